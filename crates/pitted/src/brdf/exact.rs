@@ -1,0 +1,230 @@
+//! The exact BRDF of pitted surfaces for every aperture and pair of directions (MATH.md §2–3).
+//!
+//! `f_single = ρ / (π² sin²Ψ cos θi cos θo) · ∫_Ω (m·i)(m·e) dω` over the lit and visible cap of
+//! normals `Ω = K ∖ (S_i ∪ S_e)`, done by inclusion–exclusion over intersections of caps, each in
+//! closed form ([`crate::spherical_caps`]). `f_multiple` is the direction-free interreflection term.
+//! No Monte Carlo, no fixed-grid quadrature.
+
+use super::{Brdf, BrdfValue, Effects};
+use crate::error::Error;
+use crate::geometry::{relative_azimuth, Direction, Vec3};
+use crate::pit::Pit;
+use crate::spherical_caps::{full_cap_moments, intersection_moments, Cap};
+use crate::surface::Surface;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The exact evaluator for a [`Surface`] (any coverage and aperture distribution), with optional
+/// effect switches.
+#[derive(Clone, Debug)]
+pub struct Exact {
+    surface: Surface,
+    effects: Effects,
+}
+
+impl Exact {
+    /// The full model (all effects on).
+    pub fn new(surface: Surface) -> Exact {
+        Exact { surface, effects: Effects::default() }
+    }
+    /// The same model with some effects switched off.
+    pub fn with_effects(mut self, effects: Effects) -> Exact {
+        self.effects = effects;
+        self
+    }
+    /// The surface evaluated.
+    pub fn surface(&self) -> &Surface {
+        &self.surface
+    }
+    /// The effects modelled.
+    pub fn effects(&self) -> Effects {
+        self.effects
+    }
+}
+
+impl Brdf for Exact {
+    fn name(&self) -> &'static str {
+        "exact"
+    }
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        Ok(surface_brdf(&self.surface, incident, exitant, self.effects))
+    }
+}
+
+/// Exact BRDF of a surface: `coverage · Σ w_k f_pit(Ψ_k) + (1 − coverage) ρ/π`.
+pub(crate) fn surface_brdf(
+    surface: &Surface,
+    incident: &Direction,
+    exitant: &Direction,
+    effects: Effects,
+) -> BrdfValue {
+    let rho = surface.albedo();
+    let cov = surface.coverage();
+    let (mut single, mut multiple) = (0.0, 0.0);
+    if cov > 0.0 {
+        let geometry = Geometry::new(incident, exitant);
+        for &(aperture, weight) in surface.aperture_nodes() {
+            if weight == 0.0 {
+                continue;
+            }
+            let (s, m) = pit_parts(aperture, rho, &geometry, effects);
+            single += weight * s;
+            multiple += weight * m;
+        }
+    }
+    BrdfValue::from_parts(cov * single + (1.0 - cov) * rho / PI, cov * multiple)
+}
+
+/// Exact BRDF of a single pit (its orifice is the mega-scale element), sr⁻¹.
+pub fn pit_brdf(pit: &Pit, incident: &Direction, exitant: &Direction, effects: Effects) -> BrdfValue {
+    let geometry = Geometry::new(incident, exitant);
+    let (s, m) = pit_parts(pit.aperture(), pit.albedo(), &geometry, effects);
+    BrdfValue::from_parts(s, m)
+}
+
+/// The directions reduced to (θi, θo, Δφ), the model being isotropic.
+struct Geometry {
+    theta_i: f64,
+    theta_o: f64,
+    cos_dphi: f64,
+    sin_dphi: f64,
+}
+
+impl Geometry {
+    fn new(incident: &Direction, exitant: &Direction) -> Geometry {
+        let (sin_dphi, cos_dphi) = relative_azimuth(incident, exitant).sin_cos();
+        Geometry { theta_i: incident.theta(), theta_o: exitant.theta(), cos_dphi, sin_dphi }
+    }
+}
+
+fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f64) {
+    let s = aperture.sin();
+    let reduced = reduced_single(aperture, g.theta_i.cos(), g.theta_o.cos(), g, effects);
+    let single = rho * reduced / (PI * PI * s * s);
+    let multiple = if effects.interreflection {
+        let h2 = (0.5 * aperture).sin().powi(2);
+        let d = rho * rho * s * s / (4.0 * PI * (1.0 - rho * h2));
+        if effects.interposition {
+            d
+        } else {
+            // Without interposition every front-facing cavity element is seen: scale by its projected
+            // area over the orifice's.
+            let co = g.theta_o.cos().max(f64::MIN_POSITIVE);
+            let e = exitant_vector(co, g);
+            let k = Cap::new(Vec3::Z, aperture);
+            let he = Cap::new(e, FRAC_PI_2);
+            let proj = intersection_moments(&[k, he]).linear(e);
+            d * proj / (PI * s * s * co)
+        }
+    } else {
+        0.0
+    };
+    (single, multiple)
+}
+
+/// Below this cosine the direct evaluation loses digits (a difference of two nearly equal
+/// regions); the value is then interpolated from [`GRAZING_NODES`] where it is accurate. The
+/// function is analytic in cos θ there (the shadow cap approaches K smoothly).
+const GRAZING_COS: f64 = 1e-5;
+const GRAZING_STEP: f64 = 5e-4;
+const GRAZING_NODES: usize = 4;
+
+/// `∫_Ω (m·i)(m·e) dω / (cos θi cos θo)`, finite and continuous up to θ = 90°.
+fn reduced_single(aperture: f64, ci: f64, co: f64, g: &Geometry, effects: Effects) -> f64 {
+    if ci < GRAZING_COS && effects.cast_shadow {
+        return interpolate_grazing(ci, |c| reduced_single(aperture, c, co, g, effects));
+    }
+    if co < GRAZING_COS && effects.interposition {
+        return interpolate_grazing(co, |c| reduced_single(aperture, ci, c, g, effects));
+    }
+    let (ci, co) = (ci.max(f64::MIN_POSITIVE), co.max(f64::MIN_POSITIVE));
+    let i = Vec3::new((1.0 - ci * ci).max(0.0).sqrt(), 0.0, ci);
+    let e = exitant_vector(co, g);
+    single_integral(aperture, i, e, effects) / (ci * co)
+}
+
+fn exitant_vector(co: f64, g: &Geometry) -> Vec3 {
+    let so = (1.0 - co * co).max(0.0).sqrt();
+    Vec3::new(so * g.cos_dphi, so * g.sin_dphi, co)
+}
+
+/// Cubic Lagrange interpolation in the cosine from nodes `k · GRAZING_STEP`, k = 1..4.
+fn interpolate_grazing(c: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let nodes: [f64; GRAZING_NODES] = std::array::from_fn(|k| (k + 1) as f64 * GRAZING_STEP);
+    let mut sum = 0.0;
+    for k in 0..GRAZING_NODES {
+        let mut l = 1.0;
+        for j in 0..GRAZING_NODES {
+            if j != k {
+                l *= (c - nodes[j]) / (nodes[k] - nodes[j]);
+            }
+        }
+        sum += l * f(nodes[k]);
+    }
+    sum
+}
+
+/// The shadow cap for direction `d`: centre `−u_d = n − 2 (n·d) d`, radius Ψ (MATH.md §2).
+fn shadow_cap(d: Vec3, aperture: f64) -> Cap {
+    Cap::new(Vec3::Z - d * (2.0 * d.z), aperture)
+}
+
+/// `∫_Ω (m·i)(m·e) dω` over the lit, visible part of the cap of normals.
+pub(crate) fn single_integral(aperture: f64, i: Vec3, e: Vec3, effects: Effects) -> f64 {
+    let k = Cap::new(Vec3::Z, aperture);
+    let mut included = vec![k];
+    let mut excluded = Vec::with_capacity(2);
+    if effects.cast_shadow {
+        excluded.push(shadow_cap(i, aperture));
+    } else {
+        included.push(Cap::new(i, FRAC_PI_2));
+    }
+    if effects.interposition {
+        excluded.push(shadow_cap(e, aperture));
+    } else {
+        included.push(Cap::new(e, FRAC_PI_2));
+    }
+    let mut total = 0.0;
+    let subsets = 1usize << excluded.len();
+    for mask in 0..subsets {
+        let mut caps = included.clone();
+        for (b, cap) in excluded.iter().enumerate() {
+            if mask & (1 << b) != 0 {
+                caps.push(*cap);
+            }
+        }
+        let sign = if mask.count_ones() % 2 == 0 { 1.0 } else { -1.0 };
+        let m = if caps.len() == 1 { full_cap_moments(&caps[0]) } else { intersection_moments(&caps) };
+        total += sign * m.bilinear(i, e);
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn value(rho: f64, psi_deg: f64, ti: f64, to: f64, dphi: f64) -> BrdfValue {
+        let pit = Pit::new(psi_deg.to_radians(), rho).unwrap();
+        let i = Direction::new(ti.to_radians(), 0.0).unwrap();
+        let e = Direction::new(to.to_radians(), dphi.to_radians()).unwrap();
+        pit_brdf(&pit, &i, &e, Effects::default())
+    }
+
+    #[test]
+    fn math_md_table() {
+        let table = [
+            (0.8, 90.0, 0.0, 0.0, 0.0, 0.16976527, 0.08488264, 0.25464791),
+            (0.8, 90.0, 30.0, 20.0, 0.0, 0.19359199, 0.08488264, 0.27847463),
+            (0.8, 90.0, 30.0, 20.0, 180.0, 0.12399597, 0.08488264, 0.20887861),
+            (0.8, 90.0, 60.0, 70.0, 0.0, 0.41728367, 0.08488264, 0.50216631),
+            (0.9, 60.0, 45.0, 30.0, 90.0, 0.22177753, 0.06237847, 0.28415600),
+            (1.0, 30.0, 50.0, 50.0, 30.0, 0.32435199, 0.02132272, 0.34567471),
+        ];
+        for (rho, psi, ti, to, dp, s, m, t) in table {
+            let v = value(rho, psi, ti, to, dp);
+            assert!((v.single - s).abs() < 1.01e-8, "{rho} {psi} {ti} {to} {dp}: {} vs {s}", v.single);
+            assert!((v.multiple - m).abs() < 1.01e-8);
+            assert!((v.total - t).abs() < 1.01e-8);
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! Reflectance models behind one interface, in the spirit of pbrt's BxDF: every model answers
+//! `eval` (the BRDF with its single- and multiple-scattering parts), `sample` and `pdf`.
+//!
+//! Models: [`Exact`] (deterministic closed form for every aperture and direction, MATH.md §3),
+//! [`Closed`] (the paper's eqs. 26–29, hemispherical pits in the plane of incidence),
+//! [`MonteCarlo`] (the paper's §4.1), [`PathTrace`] (brute-force Lambertian bounces), and the
+//! references [`Lambert`] and [`OrenNayar`].
+
+mod closed;
+mod exact;
+mod lambert;
+mod montecarlo;
+mod oren_nayar;
+mod pathtrace;
+
+pub use closed::Closed;
+pub use exact::{pit_brdf, Exact};
+pub use lambert::Lambert;
+pub use montecarlo::MonteCarlo;
+pub use oren_nayar::{OrenNayar, OrenNayarVariant};
+pub use pathtrace::PathTrace;
+
+use crate::error::Error;
+use crate::geometry::Direction;
+use std::f64::consts::PI;
+
+/// A BRDF value in sr⁻¹ with its parts. For stochastic evaluators `stderr` is the standard error of
+/// `total` (one standard deviation of the estimate).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BrdfValue {
+    /// The BRDF, sr⁻¹ (`single + multiple`).
+    pub total: f64,
+    /// Singly scattered part (for a partly covered surface this includes the flat plane).
+    pub single: f64,
+    /// Multiply scattered part (interreflection).
+    pub multiple: f64,
+    /// Standard error of `total` for stochastic evaluators; `None` for deterministic ones.
+    pub stderr: Option<f64>,
+}
+
+impl BrdfValue {
+    /// A deterministic value from its parts.
+    pub fn from_parts(single: f64, multiple: f64) -> Self {
+        BrdfValue { total: single + multiple, single, multiple, stderr: None }
+    }
+}
+
+/// Which of the pit's effects are modelled (the paper's question of relative contributions).
+/// All on is the full model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Effects {
+    /// Interreflection (multiple scattering). Off: the Bennett / van Diggelen single-scattering
+    /// approximation.
+    pub interreflection: bool,
+    /// Cast shadow. Off: only attached shadow (`m·i < 0`) darkens the cavity.
+    pub cast_shadow: bool,
+    /// Interposition (masking). Off: every cavity element facing the viewer is seen.
+    pub interposition: bool,
+}
+
+impl Default for Effects {
+    fn default() -> Self {
+        Effects { interreflection: true, cast_shadow: true, interposition: true }
+    }
+}
+
+/// A direction sampled by [`Brdf::sample`] with its density (per unit solid angle).
+#[derive(Clone, Copy, Debug)]
+pub struct BrdfSample {
+    /// The sampled incident direction.
+    pub incident: Direction,
+    /// Its probability density, sr⁻¹.
+    pub pdf: f64,
+}
+
+/// A reflectance model: every model in the crate answers the same questions.
+pub trait Brdf: Send + Sync {
+    /// A short name, e.g. `"exact"`.
+    fn name(&self) -> &'static str;
+
+    /// The BRDF f(i, e) in sr⁻¹, for light arriving from `incident` and leaving towards `exitant`.
+    /// Errors only where a model does not cover the geometry (the paper's closed forms hold in the
+    /// plane of incidence only).
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error>;
+
+    /// Samples an incident direction for a given exitant one from `u ∈ [0,1)²`. The default is
+    /// cosine-weighted hemisphere sampling, adequate for all these diffuse-like models.
+    fn sample(&self, exitant: &Direction, u: [f64; 2]) -> Option<BrdfSample> {
+        let _ = exitant;
+        let r = u[0].sqrt();
+        let theta = r.min(1.0).asin();
+        let phi = 2.0 * PI * u[1];
+        let incident = Direction::new(theta, phi).ok()?;
+        Some(BrdfSample { pdf: theta.cos() / PI, incident })
+    }
+
+    /// Density of [`Brdf::sample`] for `incident` given `exitant`, sr⁻¹.
+    fn pdf(&self, exitant: &Direction, incident: &Direction) -> f64 {
+        let _ = exitant;
+        incident.cos_theta() / PI
+    }
+}
+
+/// Directional albedo `∫ f(i, e) cos θo dω_e` of any model, by nested adaptive Gauss–Kronrod
+/// quadrature in (sin²θo, Δφ) to relative tolerance `tol`. For the pitted models the closed form
+/// [`crate::Surface::directional_albedo`] is exact; this is its independent check and the tool for
+/// models without one.
+pub fn directional_albedo_quadrature<B: Brdf + ?Sized>(
+    model: &B,
+    incident: &Direction,
+    tol: f64,
+) -> Result<f64, Error> {
+    use crate::quadrature::adaptive;
+    let mut failure: Option<Error> = None;
+    // s = sin²θo ∈ [0, 1]: cos θo dω = ½ ds dφ; the models are mirror symmetric in Δφ.
+    let value = adaptive(
+        &mut |s: f64| {
+            let theta = s.clamp(0.0, 1.0).sqrt().asin();
+            adaptive(
+                &mut |dphi: f64| match Direction::new(theta, incident.phi() + dphi)
+                    .and_then(|e| model.eval(incident, &e))
+                {
+                    Ok(v) => v.total,
+                    Err(e) => {
+                        failure.get_or_insert(e);
+                        0.0
+                    }
+                },
+                0.0,
+                PI,
+                tol * 0.1,
+            )
+        },
+        0.0,
+        1.0,
+        tol,
+    );
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(value),
+    }
+}

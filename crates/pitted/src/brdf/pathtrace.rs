@@ -1,0 +1,119 @@
+//! Brute-force reference: follows Lambertian bounces inside the cavity explicitly (cosine-weighted
+//! sampling, Russian roulette on the albedo), with explicit ray–sphere tests for shadows and escape.
+//! It uses none of the closed-form interreflection results.
+
+use super::montecarlo::{disc_point, frame_vectors, pick};
+use super::{Brdf, BrdfValue};
+use crate::error::Error;
+use crate::geometry::{Direction, Vec3};
+use crate::surface::Surface;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use std::f64::consts::PI;
+
+/// Path-tracing evaluator with `samples` paths per evaluation and a fixed `seed`.
+#[derive(Clone, Debug)]
+pub struct PathTrace {
+    surface: Surface,
+    samples: u64,
+    seed: u64,
+}
+
+impl PathTrace {
+    /// `samples` must be at least 2.
+    pub fn new(surface: Surface, samples: u64, seed: u64) -> Result<PathTrace, Error> {
+        if samples < 2 {
+            return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
+        }
+        Ok(PathTrace { surface, samples, seed })
+    }
+}
+
+/// Where the ray `p + t d` (p inside or on the unit sphere about `center`) leaves the ball.
+fn exit_point(p: Vec3, d: Vec3, center: Vec3) -> Vec3 {
+    let o = p - center;
+    let b = o.dot(d);
+    let c = o.dot(o) - 1.0;
+    let t = -b + (b * b - c).max(0.0).sqrt();
+    p + d * t
+}
+
+/// One path's (single, multiple) radiance contributions per unit normal irradiance.
+fn trace(
+    rng: &mut Pcg64Mcg,
+    aperture: f64,
+    rho: f64,
+    i: Vec3,
+    e: Vec3,
+) -> (f64, f64) {
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let (x, y) = disc_point(rng, aperture.sin());
+    // the view ray enters the cavity at the orifice point
+    let mut p = exit_point(Vec3::new(x, y, 0.0), -e, center);
+    let (mut single, mut multiple) = (0.0, 0.0);
+    let mut depth = 0;
+    loop {
+        let m = (center - p).normalized();
+        // direct light: lit iff the ray towards the source leaves the ball above the plane
+        let cos_i = m.dot(i);
+        if cos_i > 0.0 {
+            let q = exit_point(p, i, center);
+            if q.z > 0.0 {
+                let direct = rho / PI * cos_i;
+                if depth == 0 {
+                    single += direct;
+                } else {
+                    multiple += direct;
+                }
+            }
+        }
+        // Russian roulette with survival probability ρ keeps the throughput at one.
+        if depth >= 100_000 || rng.random::<f64>() >= rho {
+            break;
+        }
+        // cosine-weighted bounce about m
+        let (b, c) = m.orthonormal_pair();
+        let r = rng.random::<f64>().sqrt();
+        let phi = 2.0 * PI * rng.random::<f64>();
+        let d = b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt();
+        let q = exit_point(p, d, center);
+        if q.z > 0.0 {
+            break; // escaped through the orifice
+        }
+        p = q;
+        depth += 1;
+    }
+    (single, multiple)
+}
+
+impl Brdf for PathTrace {
+    fn name(&self) -> &'static str {
+        "pathtrace"
+    }
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        let rho = self.surface.albedo();
+        let cov = self.surface.coverage();
+        let (i, e) = frame_vectors(incident, exitant);
+        let ci = i.z;
+        let nodes = self.surface.aperture_nodes();
+        let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
+        let (mut s1, mut s2, mut m1, mut t2) = (0.0, 0.0, 0.0, 0.0);
+        for _ in 0..self.samples {
+            let aperture = nodes[pick(nodes, rng.random::<f64>())].0;
+            let (s, m) = trace(&mut rng, aperture, rho, i, e);
+            let (s, m) = if ci > 0.0 { (s / ci, m / ci) } else { (0.0, 0.0) };
+            s1 += s;
+            m1 += m;
+            s2 += s * s;
+            t2 += (s + m) * (s + m);
+        }
+        let n = self.samples as f64;
+        let (ms, mm) = (s1 / n, m1 / n);
+        let mt = ms + mm;
+        let var = ((t2 / n - mt * mt) * n / (n - 1.0)).max(0.0);
+        let _ = s2;
+        let mut v = BrdfValue::from_parts(cov * ms + (1.0 - cov) * rho / PI, cov * mm);
+        v.stderr = Some(cov * (var / n).sqrt());
+        Ok(v)
+    }
+}

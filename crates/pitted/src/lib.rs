@@ -1,0 +1,35 @@
+//! # pitted
+//!
+//! The reflectance of *thoroughly pitted surfaces*: a Lambertian material covered with spherical
+//! concavities (Koenderink, van Doorn, Dana & Nayar, "Bidirectional Reflection Distribution Function
+//! of Thoroughly Pitted Surfaces", IJCV 31(2/3), 1999).
+//!
+//! Conventions (MATH.md §1): mega-scale normal `(0, 0, 1)`; directions point away from the surface;
+//! angles in radians; BRDFs in sr⁻¹; irradiances per unit normal irradiance.
+//!
+//! ```
+//! use pitted::{Brdf, Direction, Exact, Surface};
+//! let surface = Surface::single(0.8, 90f64.to_radians()).unwrap();
+//! let model = Exact::new(surface);
+//! let i = Direction::new(30f64.to_radians(), 0.0).unwrap();
+//! let e = Direction::new(20f64.to_radians(), 0.0).unwrap();
+//! let f = model.eval(&i, &e).unwrap();
+//! assert!((f.total - 0.27847463).abs() < 1e-8);
+//! ```
+
+pub mod brdf;
+pub mod error;
+pub mod geometry;
+pub mod pit;
+pub mod quadrature;
+pub mod spherical_caps;
+pub mod surface;
+
+pub use brdf::{
+    Brdf, BrdfSample, BrdfValue, Closed, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
+    OrenNayarVariant, PathTrace,
+};
+pub use error::Error;
+pub use geometry::{Direction, Vec3};
+pub use pit::Pit;
+pub use surface::{ApertureDistribution, Surface};
