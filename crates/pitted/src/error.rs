@@ -29,18 +29,31 @@ pub enum Error {
 impl Error {
     /// An [`Error::Invalid`].
     pub fn invalid(name: impl Into<String>, reason: impl Into<String>) -> Self {
-        Error::Invalid { name: name.into(), reason: reason.into() }
+        Error::Invalid {
+            name: name.into(),
+            reason: reason.into(),
+        }
     }
     /// An [`Error::OutOfRange`] for a dimensionless value.
     pub fn out_of_range(name: impl Into<String>, value: f64, range: impl Into<String>) -> Self {
-        Error::OutOfRange { name: name.into(), value, range: range.into(), unit: "" }
+        Error::OutOfRange {
+            name: name.into(),
+            value,
+            range: range.into(),
+            unit: "",
+        }
     }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::OutOfRange { name, value, range, unit } => {
+            Error::OutOfRange {
+                name,
+                value,
+                range,
+                unit,
+            } => {
                 if value.is_finite() {
                     write!(f, "{name} must be in {range}, got {value}{unit}")
                 } else {
@@ -59,7 +72,10 @@ pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), Error> 
     if value.is_finite() {
         Ok(())
     } else {
-        Err(Error::invalid(name, format!("must be a finite number, got {value}")))
+        Err(Error::invalid(
+            name,
+            format!("must be a finite number, got {value}"),
+        ))
     }
 }
 

@@ -20,7 +20,11 @@ pub struct Vec3 {
 
 impl Vec3 {
     /// The mega-scale normal `(0, 0, 1)`.
-    pub const Z: Vec3 = Vec3 { x: 0.0, y: 0.0, z: 1.0 };
+    pub const Z: Vec3 = Vec3 {
+        x: 0.0,
+        y: 0.0,
+        z: 1.0,
+    };
 
     /// A vector from its components.
     #[inline]
@@ -123,18 +127,27 @@ impl Direction {
     ) -> Result<Self, Error> {
         check_finite(phi_name, phi)?;
         crate::error::check_angle(theta_name, theta, 0.0, FRAC_PI_2, true, "[0°, 90°]")?;
-        Ok(Direction { theta, phi })
+        Ok(Direction {
+            theta: theta.min(FRAC_PI_2),
+            phi,
+        })
     }
 
     /// The normal direction θ = 0.
-    pub const NORMAL: Direction = Direction { theta: 0.0, phi: 0.0 };
+    pub const NORMAL: Direction = Direction {
+        theta: 0.0,
+        phi: 0.0,
+    };
 
     /// A direction from a vector with non-negative z (normalised here). Fails for z < 0, zero or
     /// non-finite vectors.
     pub fn from_vector(v: Vec3) -> Result<Self, Error> {
         let n = v.norm();
         if !n.is_finite() || n == 0.0 {
-            return Err(Error::invalid("direction", "must be a finite non-zero vector"));
+            return Err(Error::invalid(
+                "direction",
+                "must be a finite non-zero vector",
+            ));
         }
         let u = v * (1.0 / n);
         if u.z < 0.0 {
@@ -173,12 +186,10 @@ impl Direction {
     /// The same co-elevation with a different azimuth.
     #[inline]
     pub fn with_phi(&self, phi: f64) -> Direction {
-        Direction { theta: self.theta, phi }
-    }
-    /// The same azimuth with a different co-elevation (unchecked; the caller keeps θ ∈ [0, π/2]).
-    #[inline]
-    pub(crate) fn with_theta_unchecked(&self, theta: f64) -> Direction {
-        Direction { theta, phi: self.phi }
+        Direction {
+            theta: self.theta,
+            phi,
+        }
     }
 }
 

@@ -22,7 +22,10 @@ impl Pit {
     pub fn new(aperture: f64, albedo: f64) -> Result<Pit, Error> {
         check_angle("aperture", aperture, 0.0, FRAC_PI_2, false, "(0°, 90°]")?;
         check_unit_range("albedo", albedo, 0.0, 1.0)?;
-        Ok(Pit { aperture: aperture.min(FRAC_PI_2), albedo })
+        Ok(Pit {
+            aperture: aperture.min(FRAC_PI_2),
+            albedo,
+        })
     }
     /// The hemispherical pit (Ψ = 90°) with the given albedo.
     pub fn hemispherical(albedo: f64) -> Result<Pit, Error> {
@@ -203,7 +206,9 @@ mod tests {
     fn scattering_orders_sum_to_multiple_term() {
         for (psi, rho) in [(0.3, 0.9), (1.0, 1.0), (FRAC_PI_2, 0.7)] {
             let pit = Pit::new(psi, rho).unwrap();
-            let sum: f64 = (2..400).map(|k| pit.scattering_order_brdf(k).unwrap()).sum();
+            let sum: f64 = (2..400)
+                .map(|k| pit.scattering_order_brdf(k).unwrap())
+                .sum();
             let d = pit.multiple_scattering_brdf();
             assert!((sum - d).abs() < 1e-12 * d, "{sum} vs {d}");
         }

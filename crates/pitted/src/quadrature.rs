@@ -2,7 +2,6 @@
 
 use std::f64::consts::PI;
 
-
 /// The `n` Gauss–Legendre nodes and weights on [−1, 1], by Newton iteration on Pₙ from the
 /// Tricomi initial guesses. Exact for polynomials of degree ≤ 2n − 1.
 pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
@@ -54,7 +53,11 @@ mod tests {
             let q = gauss_legendre(n);
             for deg in 0..(2 * n) {
                 let s: f64 = q.iter().map(|&(x, w)| w * x.powi(deg as i32)).sum();
-                let exact = if deg % 2 == 1 { 0.0 } else { 2.0 / (deg as f64 + 1.0) };
+                let exact = if deg % 2 == 1 {
+                    0.0
+                } else {
+                    2.0 / (deg as f64 + 1.0)
+                };
                 assert!((s - exact).abs() < 1e-13, "n={n} deg={deg}: {s} vs {exact}");
             }
         }

@@ -36,7 +36,14 @@ impl Cap {
         let (sin_r, cos_r) = radius.sin_cos();
         // cos(π/2) is 6e-17, not 0; keep hemispheres exact.
         let cos_r = if radius == PI / 2.0 { 0.0 } else { cos_r };
-        Cap { center, radius, cos_r, sin_r, b, c }
+        Cap {
+            center,
+            radius,
+            cos_r,
+            sin_r,
+            b,
+            c,
+        }
     }
     /// The cap's centre (unit vector).
     pub fn center(&self) -> Vec3 {
@@ -127,7 +134,10 @@ enum Pair {
     FirstContainsSecond,
     SecondContainsFirst,
     /// Circles cross (or touch): windows of each circle inside the other cap.
-    Crossing { on_first: ArcWindow, on_second: ArcWindow },
+    Crossing {
+        on_first: ArcWindow,
+        on_second: ArcWindow,
+    },
 }
 
 fn relate(k: &Cap, j: &Cap) -> Pair {
@@ -174,7 +184,10 @@ fn relate(k: &Cap, j: &Cap) -> Pair {
         t_center: k.center.dot(j.c).atan2(k.center.dot(j.b)),
         half_width: s_j.atan2(q_j),
     };
-    Pair::Crossing { on_first, on_second }
+    Pair::Crossing {
+        on_first,
+        on_second,
+    }
 }
 
 const MAX_CAPS: usize = 4;
@@ -196,7 +209,10 @@ pub fn intersection_moments(caps: &[Cap]) -> Moments {
                 Pair::Disjoint => return Moments::default(),
                 Pair::FirstContainsSecond => active[k] = false,
                 Pair::SecondContainsFirst => active[j] = false,
-                Pair::Crossing { on_first, on_second } => {
+                Pair::Crossing {
+                    on_first,
+                    on_second,
+                } => {
                     windows[k][j] = Some(on_first);
                     windows[j][k] = Some(on_second);
                 }
@@ -309,7 +325,16 @@ const NEGLIGIBLE_ARC: f64 = 1e-14;
 pub fn full_cap_moments(cap: &Cap) -> Moments {
     let mut acc = Accumulator::default();
     let p = cap.point(1.0, 0.0);
-    acc.arc(cap, 0.0, 2.0 * PI, p, p, None, cap.radius <= SMALL_CAP, cap.center);
+    acc.arc(
+        cap,
+        0.0,
+        2.0 * PI,
+        p,
+        p,
+        None,
+        cap.radius <= SMALL_CAP,
+        cap.center,
+    );
     acc.finish(cap.radius <= SMALL_CAP)
 }
 
@@ -407,7 +432,11 @@ impl Accumulator {
             self.small_area
         } else {
             // One boundary loop for a convex region (whole circles are counted as loops themselves).
-            let loops = if self.loops_gb > 0.0 { self.loops_gb } else { 1.0 };
+            let loops = if self.loops_gb > 0.0 {
+                self.loops_gb
+            } else {
+                1.0
+            };
             2.0 * PI * loops - self.turning
         };
         let area = area.max(0.0);
@@ -417,11 +446,14 @@ impl Accumulator {
             for c in 0..3 {
                 let delta = if r == c { area } else { 0.0 };
                 // 3 ∫ m_r m_c = |Ω| δ_rc − ∮ m_c ν_r ds; symmetrise the rounding.
-                second[r][c] =
-                    (delta - 0.5 * (self.m_nu[c][r] + self.m_nu[r][c])) / 3.0;
+                second[r][c] = (delta - 0.5 * (self.m_nu[c][r] + self.m_nu[r][c])) / 3.0;
             }
         }
-        Moments { area, first, second }
+        Moments {
+            area,
+            first,
+            second,
+        }
     }
 }
 
@@ -456,7 +488,11 @@ mod tests {
             let cap = Cap::new(Vec3::new(0.2, -0.3, 0.9).normalized(), r);
             let m = full_cap_moments(&cap);
             let area = 4.0 * PI * (0.5 * r).sin().powi(2);
-            assert!((m.area - area).abs() <= 1e-14 * area, "r={r}: {} vs {area}", m.area);
+            assert!(
+                (m.area - area).abs() <= 1e-14 * area,
+                "r={r}: {} vs {area}",
+                m.area
+            );
             let tr = m.second[0][0] + m.second[1][1] + m.second[2][2];
             assert!((tr - m.area).abs() <= 1e-13 * area);
             let f = cap.center() * (PI * r.sin() * r.sin());
@@ -467,8 +503,14 @@ mod tests {
     #[test]
     fn two_and_three_caps_against_brute_force() {
         let cases = [
-            vec![Cap::new(Vec3::Z, 1.2), Cap::new(Vec3::new(0.5, 0.0, 0.8).normalized(), 0.9)],
-            vec![Cap::new(Vec3::Z, 0.8), Cap::new(Vec3::new(0.5, 0.1, 0.8).normalized(), 0.8)],
+            vec![
+                Cap::new(Vec3::Z, 1.2),
+                Cap::new(Vec3::new(0.5, 0.0, 0.8).normalized(), 0.9),
+            ],
+            vec![
+                Cap::new(Vec3::Z, 0.8),
+                Cap::new(Vec3::new(0.5, 0.1, 0.8).normalized(), 0.8),
+            ],
             vec![
                 Cap::new(Vec3::Z, 1.3),
                 Cap::new(Vec3::new(0.6, 0.1, 0.8).normalized(), 1.3),
@@ -479,14 +521,25 @@ mod tests {
                 Cap::new(Vec3::new(0.6, 0.1, 0.8).normalized(), 0.7),
                 Cap::new(Vec3::new(0.3, -0.5, 0.8).normalized(), 0.7),
             ],
-            vec![Cap::new(Vec3::Z, PI / 2.0), Cap::new(Vec3::new(0.3, 0.0, -0.95).normalized(), PI / 2.0)],
+            vec![
+                Cap::new(Vec3::Z, PI / 2.0),
+                Cap::new(Vec3::new(0.3, 0.0, -0.95).normalized(), PI / 2.0),
+            ],
         ];
         for caps in cases {
             let m = intersection_moments(&caps);
             let (a, f, xy) = brute(&caps, 1500);
-            assert!((m.area - a).abs() < 2e-3 * a.max(1e-3), "area {} vs {a}", m.area);
+            assert!(
+                (m.area - a).abs() < 2e-3 * a.max(1e-3),
+                "area {} vs {a}",
+                m.area
+            );
             assert!((m.first - f).norm() < 2e-3 * f.norm().max(1e-3));
-            assert!((m.second[0][1] - xy).abs() < 2e-3 * a.max(1e-3), "{} {xy}", m.second[0][1]);
+            assert!(
+                (m.second[0][1] - xy).abs() < 2e-3 * a.max(1e-3),
+                "{} {xy}",
+                m.second[0][1]
+            );
         }
     }
 

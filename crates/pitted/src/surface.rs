@@ -39,7 +39,11 @@ pub struct Surface {
 
 impl Surface {
     /// A validated surface. `albedo` ∈ [0, 1], `coverage` ∈ [0, 1], apertures in (0, π/2].
-    pub fn new(albedo: f64, coverage: f64, apertures: ApertureDistribution) -> Result<Surface, Error> {
+    pub fn new(
+        albedo: f64,
+        coverage: f64,
+        apertures: ApertureDistribution,
+    ) -> Result<Surface, Error> {
         check_unit_range("albedo", albedo, 0.0, 1.0)?;
         check_unit_range("coverage", coverage, 0.0, 1.0)?;
         let nodes = match &apertures {
@@ -49,7 +53,10 @@ impl Surface {
             }
             ApertureDistribution::Weighted(list) => {
                 if list.is_empty() {
-                    return Err(Error::invalid("apertures", "must list at least one aperture"));
+                    return Err(Error::invalid(
+                        "apertures",
+                        "must list at least one aperture",
+                    ));
                 }
                 let mut total = 0.0;
                 for &(a, w) in list {
@@ -62,7 +69,9 @@ impl Surface {
                 if total <= 0.0 {
                     return Err(Error::invalid("aperture weights", "must not all be zero"));
                 }
-                list.iter().map(|&(a, w)| (a.min(FRAC_PI_2), w / total)).collect()
+                list.iter()
+                    .map(|&(a, w)| (a.min(FRAC_PI_2), w / total))
+                    .collect()
             }
             ApertureDistribution::Uniform { min, max, nodes } => {
                 check_aperture("aperture_min", *min)?;
@@ -78,7 +87,11 @@ impl Surface {
                     ));
                 }
                 if *nodes == 0 || *nodes > 256 {
-                    return Err(Error::out_of_range("quadrature nodes", *nodes as f64, "[1, 256]"));
+                    return Err(Error::out_of_range(
+                        "quadrature nodes",
+                        *nodes as f64,
+                        "[1, 256]",
+                    ));
                 }
                 if min == max {
                     vec![(*min, 1.0)]
@@ -93,7 +106,12 @@ impl Surface {
                 }
             }
         };
-        Ok(Surface { albedo, coverage, nodes, distribution: apertures })
+        Ok(Surface {
+            albedo,
+            coverage,
+            nodes,
+            distribution: apertures,
+        })
     }
 
     /// A surface fully covered (coverage 1) with pits of one aperture.
@@ -120,16 +138,24 @@ impl Surface {
     /// The same surface with another albedo (validated).
     pub fn with_albedo(&self, albedo: f64) -> Result<Surface, Error> {
         check_unit_range("albedo", albedo, 0.0, 1.0)?;
-        Ok(Surface { albedo, ..self.clone() })
+        Ok(Surface {
+            albedo,
+            ..self.clone()
+        })
     }
     /// The same surface with another coverage (validated).
     pub fn with_coverage(&self, coverage: f64) -> Result<Surface, Error> {
         check_unit_range("coverage", coverage, 0.0, 1.0)?;
-        Ok(Surface { coverage, ..self.clone() })
+        Ok(Surface {
+            coverage,
+            ..self.clone()
+        })
     }
     /// Whether every pit is hemispherical (Ψ = 90°), as the paper's closed forms require.
     pub fn is_hemispherical(&self) -> bool {
-        self.nodes.iter().all(|&(a, w)| w == 0.0 || (a - FRAC_PI_2).abs() < 1e-12)
+        self.nodes
+            .iter()
+            .all(|&(a, w)| w == 0.0 || (a - FRAC_PI_2).abs() < 1e-12)
     }
 
     /// Directional albedo of the surface (independent of the incidence direction):
@@ -166,15 +192,31 @@ mod tests {
         assert!(Surface::new(0.5, 1.0, ApertureDistribution::Weighted(vec![(1.0, -1.0)])).is_err());
         assert!(Surface::new(0.5, 1.0, ApertureDistribution::Weighted(vec![(1.0, 0.0)])).is_err());
         assert!(Surface::new(0.5, 1.0, ApertureDistribution::Weighted(vec![(2.0, 1.0)])).is_err());
-        assert!(Surface::new(0.5, 1.0, ApertureDistribution::Uniform { min: 1.0, max: 0.5, nodes: 8 })
-            .is_err());
+        assert!(Surface::new(
+            0.5,
+            1.0,
+            ApertureDistribution::Uniform {
+                min: 1.0,
+                max: 0.5,
+                nodes: 8
+            }
+        )
+        .is_err());
         assert!(Surface::new(f64::NAN, 1.0, ApertureDistribution::Single(1.0)).is_err());
     }
 
     #[test]
     fn uniform_nodes_cover_range() {
-        let s = Surface::new(0.5, 1.0, ApertureDistribution::Uniform { min: 0.2, max: 1.2, nodes: 12 })
-            .unwrap();
+        let s = Surface::new(
+            0.5,
+            1.0,
+            ApertureDistribution::Uniform {
+                min: 0.2,
+                max: 1.2,
+                nodes: 12,
+            },
+        )
+        .unwrap();
         let w: f64 = s.aperture_nodes().iter().map(|n| n.1).sum();
         assert!((w - 1.0).abs() < 1e-14);
         let mean: f64 = s.aperture_nodes().iter().map(|n| n.0 * n.1).sum();

@@ -30,7 +30,11 @@ impl Closed {
 /// `(π − 2x + sin 2x) / cos x`, finite as x → π/2 (its limit is 4).
 fn g(x: f64) -> f64 {
     let y = FRAC_PI_2 - x; // (2y + sin 2y) / sin y
-    let ratio = if y.abs() < 1e-8 { 2.0 } else { 2.0 * y / y.sin() };
+    let ratio = if y.abs() < 1e-8 {
+        2.0
+    } else {
+        2.0 * y / y.sin()
+    };
     ratio + 2.0 * y.cos()
 }
 
@@ -78,6 +82,9 @@ impl Brdf for Closed {
         let backward = dphi < FRAC_PI_2;
         let single = hemisphere_single(rho, ti, to, backward);
         let multiple = rho * rho / (2.0 * PI * (2.0 - rho));
-        Ok(BrdfValue::from_parts(cov * single + (1.0 - cov) * rho / PI, cov * multiple))
+        Ok(BrdfValue::from_parts(
+            cov * single + (1.0 - cov) * rho / PI,
+            cov * multiple,
+        ))
     }
 }

@@ -24,7 +24,10 @@ pub struct Exact {
 impl Exact {
     /// The full model (all effects on).
     pub fn new(surface: Surface) -> Exact {
-        Exact { surface, effects: Effects::default() }
+        Exact {
+            surface,
+            effects: Effects::default(),
+        }
     }
     /// The same model with some effects switched off.
     pub fn with_effects(mut self, effects: Effects) -> Exact {
@@ -75,7 +78,12 @@ pub(crate) fn surface_brdf(
 }
 
 /// Exact BRDF of a single pit (its orifice is the mega-scale element), sr⁻¹.
-pub fn pit_brdf(pit: &Pit, incident: &Direction, exitant: &Direction, effects: Effects) -> BrdfValue {
+pub fn pit_brdf(
+    pit: &Pit,
+    incident: &Direction,
+    exitant: &Direction,
+    effects: Effects,
+) -> BrdfValue {
     let geometry = Geometry::new(incident, exitant);
     let (s, m) = pit_parts(pit.aperture(), pit.albedo(), &geometry, effects);
     BrdfValue::from_parts(s, m)
@@ -92,7 +100,12 @@ struct Geometry {
 impl Geometry {
     fn new(incident: &Direction, exitant: &Direction) -> Geometry {
         let (sin_dphi, cos_dphi) = relative_azimuth(incident, exitant).sin_cos();
-        Geometry { theta_i: incident.theta(), theta_o: exitant.theta(), cos_dphi, sin_dphi }
+        Geometry {
+            theta_i: incident.theta(),
+            theta_o: exitant.theta(),
+            cos_dphi,
+            sin_dphi,
+        }
     }
 }
 
@@ -192,8 +205,16 @@ pub(crate) fn single_integral(aperture: f64, i: Vec3, e: Vec3, effects: Effects)
                 caps.push(*cap);
             }
         }
-        let sign = if mask.count_ones() % 2 == 0 { 1.0 } else { -1.0 };
-        let m = if caps.len() == 1 { full_cap_moments(&caps[0]) } else { intersection_moments(&caps) };
+        let sign = if mask.count_ones() % 2 == 0 {
+            1.0
+        } else {
+            -1.0
+        };
+        let m = if caps.len() == 1 {
+            full_cap_moments(&caps[0])
+        } else {
+            intersection_moments(&caps)
+        };
         total += sign * m.bilinear(i, e);
     }
     total
@@ -214,15 +235,29 @@ mod tests {
     fn math_md_table() {
         let table = [
             (0.8, 90.0, 0.0, 0.0, 0.0, 0.16976527, 0.08488264, 0.25464791),
-            (0.8, 90.0, 30.0, 20.0, 0.0, 0.19359199, 0.08488264, 0.27847463),
-            (0.8, 90.0, 30.0, 20.0, 180.0, 0.12399597, 0.08488264, 0.20887861),
-            (0.8, 90.0, 60.0, 70.0, 0.0, 0.41728367, 0.08488264, 0.50216631),
-            (0.9, 60.0, 45.0, 30.0, 90.0, 0.22177753, 0.06237847, 0.28415600),
-            (1.0, 30.0, 50.0, 50.0, 30.0, 0.32435199, 0.02132272, 0.34567471),
+            (
+                0.8, 90.0, 30.0, 20.0, 0.0, 0.19359199, 0.08488264, 0.27847463,
+            ),
+            (
+                0.8, 90.0, 30.0, 20.0, 180.0, 0.12399597, 0.08488264, 0.20887861,
+            ),
+            (
+                0.8, 90.0, 60.0, 70.0, 0.0, 0.41728367, 0.08488264, 0.50216631,
+            ),
+            (
+                0.9, 60.0, 45.0, 30.0, 90.0, 0.22177753, 0.06237847, 0.28415600,
+            ),
+            (
+                1.0, 30.0, 50.0, 50.0, 30.0, 0.32435199, 0.02132272, 0.34567471,
+            ),
         ];
         for (rho, psi, ti, to, dp, s, m, t) in table {
             let v = value(rho, psi, ti, to, dp);
-            assert!((v.single - s).abs() < 1.01e-8, "{rho} {psi} {ti} {to} {dp}: {} vs {s}", v.single);
+            assert!(
+                (v.single - s).abs() < 1.01e-8,
+                "{rho} {psi} {ti} {to} {dp}: {} vs {s}",
+                v.single
+            );
             assert!((v.multiple - m).abs() < 1.01e-8);
             assert!((v.total - t).abs() < 1.01e-8);
         }

@@ -41,7 +41,12 @@ pub struct BrdfValue {
 impl BrdfValue {
     /// A deterministic value from its parts.
     pub fn from_parts(single: f64, multiple: f64) -> Self {
-        BrdfValue { total: single + multiple, single, multiple, stderr: None }
+        BrdfValue {
+            total: single + multiple,
+            single,
+            multiple,
+            stderr: None,
+        }
     }
 }
 
@@ -60,7 +65,11 @@ pub struct Effects {
 
 impl Default for Effects {
     fn default() -> Self {
-        Effects { interreflection: true, cast_shadow: true, interposition: true }
+        Effects {
+            interreflection: true,
+            cast_shadow: true,
+            interposition: true,
+        }
     }
 }
 
@@ -91,7 +100,10 @@ pub trait Brdf: Send + Sync {
         let theta = r.min(1.0).asin();
         let phi = 2.0 * PI * u[1];
         let incident = Direction::new(theta, phi).ok()?;
-        Some(BrdfSample { pdf: theta.cos() / PI, incident })
+        Some(BrdfSample {
+            pdf: theta.cos() / PI,
+            incident,
+        })
     }
 
     /// Density of [`Brdf::sample`] for `incident` given `exitant`, sr⁻¹.

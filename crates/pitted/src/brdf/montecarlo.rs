@@ -26,7 +26,12 @@ impl MonteCarlo {
         if samples < 2 {
             return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
         }
-        Ok(MonteCarlo { surface, samples, seed, effects: Effects::default() })
+        Ok(MonteCarlo {
+            surface,
+            samples,
+            seed,
+            effects: Effects::default(),
+        })
     }
     /// Switch effects off. Interposition cannot be switched off here (the method traces the view
     /// ray), which is reported as an error at evaluation.
@@ -79,7 +84,10 @@ impl Brdf for MonteCarlo {
         let cov = self.surface.coverage();
         let (i, e) = frame_vectors(incident, exitant);
         let nodes = self.surface.aperture_nodes();
-        let pits: Vec<Pit> = nodes.iter().map(|&(a, _)| Pit::new(a, rho)).collect::<Result<_, _>>()?;
+        let pits: Vec<Pit> = nodes
+            .iter()
+            .map(|&(a, _)| Pit::new(a, rho))
+            .collect::<Result<_, _>>()?;
         let ci = i.z;
         let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
         let (mut sum, mut sum2) = (0.0, 0.0);
@@ -87,8 +95,16 @@ impl Brdf for MonteCarlo {
             let pit = &pits[pick(nodes, rng.random::<f64>())];
             let (x, y) = disc_point(&mut rng, pit.orifice_radius());
             let m = pit.cavity_hit(x, y, e).expect("point inside the orifice");
-            let lit = if self.effects.cast_shadow { pit.is_lit(m, i) } else { m.dot(i) >= 0.0 };
-            let v = if lit && ci > 0.0 { rho / PI * m.dot(i).max(0.0) / ci } else { 0.0 };
+            let lit = if self.effects.cast_shadow {
+                pit.is_lit(m, i)
+            } else {
+                m.dot(i) >= 0.0
+            };
+            let v = if lit && ci > 0.0 {
+                rho / PI * m.dot(i).max(0.0) / ci
+            } else {
+                0.0
+            };
             sum += v;
             sum2 += v * v;
         }
@@ -96,7 +112,11 @@ impl Brdf for MonteCarlo {
         let mean = sum / n;
         let var = ((sum2 / n - mean * mean) * n / (n - 1.0)).max(0.0);
         let multiple: f64 = if self.effects.interreflection {
-            nodes.iter().zip(&pits).map(|(nd, p)| nd.1 * p.multiple_scattering_brdf()).sum()
+            nodes
+                .iter()
+                .zip(&pits)
+                .map(|(nd, p)| nd.1 * p.multiple_scattering_brdf())
+                .sum()
         } else {
             0.0
         };

@@ -28,7 +28,11 @@ impl OrenNayar {
     pub fn new(albedo: f64, sigma: f64, variant: OrenNayarVariant) -> Result<OrenNayar, Error> {
         check_unit_range("albedo", albedo, 0.0, 1.0)?;
         check_angle("sigma", sigma, 0.0, FRAC_PI_2, true, "[0°, 90°]")?;
-        Ok(OrenNayar { albedo, sigma: sigma.min(FRAC_PI_2), variant })
+        Ok(OrenNayar {
+            albedo,
+            sigma: sigma.min(FRAC_PI_2),
+            variant,
+        })
     }
     /// The full model.
     pub fn full(albedo: f64, sigma: f64) -> Result<OrenNayar, Error> {
@@ -57,7 +61,11 @@ impl OrenNayar {
         let cos_dphi = dphi.cos();
         // tan β with β ≤ α ≤ π/2; at β = π/2 exactly use a large finite value (the model's limit
         // is unbounded there; grazing on both sides is outside its domain).
-        let tan_beta = if beta >= FRAC_PI_2 { 1.0 / f64::EPSILON } else { beta.tan() };
+        let tan_beta = if beta >= FRAC_PI_2 {
+            1.0 / f64::EPSILON
+        } else {
+            beta.tan()
+        };
         match self.variant {
             OrenNayarVariant::Qualitative => {
                 let a = 1.0 - 0.5 * s2 / (s2 + 0.33);
@@ -95,6 +103,10 @@ impl Brdf for OrenNayar {
         }
     }
     fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
-        Ok(self.value(incident.theta(), exitant.theta(), relative_azimuth(incident, exitant)))
+        Ok(self.value(
+            incident.theta(),
+            exitant.theta(),
+            relative_azimuth(incident, exitant),
+        ))
     }
 }

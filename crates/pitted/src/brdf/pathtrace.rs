@@ -25,7 +25,11 @@ impl PathTrace {
         if samples < 2 {
             return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
         }
-        Ok(PathTrace { surface, samples, seed })
+        Ok(PathTrace {
+            surface,
+            samples,
+            seed,
+        })
     }
 }
 
@@ -39,13 +43,7 @@ fn exit_point(p: Vec3, d: Vec3, center: Vec3) -> Vec3 {
 }
 
 /// One path's (single, multiple) radiance contributions per unit normal irradiance.
-fn trace(
-    rng: &mut Pcg64Mcg,
-    aperture: f64,
-    rho: f64,
-    i: Vec3,
-    e: Vec3,
-) -> (f64, f64) {
+fn trace(rng: &mut Pcg64Mcg, aperture: f64, rho: f64, i: Vec3, e: Vec3) -> (f64, f64) {
     let center = Vec3::new(0.0, 0.0, aperture.cos());
     let (x, y) = disc_point(rng, aperture.sin());
     // the view ray enters the cavity at the orifice point
@@ -101,7 +99,11 @@ impl Brdf for PathTrace {
         for _ in 0..self.samples {
             let aperture = nodes[pick(nodes, rng.random::<f64>())].0;
             let (s, m) = trace(&mut rng, aperture, rho, i, e);
-            let (s, m) = if ci > 0.0 { (s / ci, m / ci) } else { (0.0, 0.0) };
+            let (s, m) = if ci > 0.0 {
+                (s / ci, m / ci)
+            } else {
+                (0.0, 0.0)
+            };
             s1 += s;
             m1 += m;
             s2 += s * s;

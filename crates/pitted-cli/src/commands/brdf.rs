@@ -1,0 +1,259 @@
+//! `pitted brdf`: one evaluation, or a CSV batch evaluated in parallel.
+
+use super::common::{exitant, incident, DirectionArgs, ModelArgs, SurfaceArgs};
+use crate::output::write_atomic_with;
+use anyhow::{bail, Context, Result};
+use pitted::{Brdf, BrdfValue};
+use rayon::prelude::*;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `pitted brdf`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub surface: SurfaceArgs,
+    #[command(flatten)]
+    pub directions: DirectionArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Print one JSON object (keys brdf, single, multiple, and stderr for stochastic methods).
+    #[arg(long)]
+    pub json: bool,
+    /// Batch mode: CSV with header columns theta_i,phi_i,theta_o,phi_o (degrees); optional columns
+    /// aperture,albedo,coverage override the options row by row; other columns pass through.
+    #[arg(long, value_name = "FILE.csv")]
+    pub input: Option<PathBuf>,
+    /// Batch output file (default: stdout). Written completely or not at all.
+    #[arg(long, short = 'o', value_name = "FILE.csv")]
+    pub output: Option<PathBuf>,
+}
+
+/// Runs `pitted brdf`.
+pub fn run(args: Args) -> Result<()> {
+    if let Some(input) = &args.input {
+        return run_batch(&args, input);
+    }
+    let surface = args.surface.surface()?;
+    let model = args.model.model(surface)?;
+    let (i, e) = args.directions.directions(None)?;
+    let v = model.eval(&i, &e)?;
+    let stochastic = args.model.method.is_stochastic();
+    if args.json {
+        let mut obj = serde_json::json!({
+            "brdf": v.total,
+            "single": v.single,
+            "multiple": v.multiple,
+            "method": model.name(),
+        });
+        if stochastic {
+            obj["stderr"] = serde_json::json!(v.stderr.unwrap_or(f64::NAN));
+        }
+        println!("{obj}");
+    } else if stochastic {
+        println!("{} ± {} sr⁻¹", v.total, v.stderr.unwrap_or(f64::NAN));
+    } else {
+        println!("{}", v.total);
+    }
+    Ok(())
+}
+
+/// Column positions of the batch input.
+struct Columns {
+    theta_i: usize,
+    phi_i: usize,
+    theta_o: usize,
+    phi_o: usize,
+    aperture: Option<usize>,
+    albedo: Option<usize>,
+    coverage: Option<usize>,
+}
+
+impl Columns {
+    fn from_header(header: &csv::ByteRecord) -> Result<Columns> {
+        let find = |name: &str| {
+            header
+                .iter()
+                .position(|h| h.trim_ascii() == name.as_bytes())
+        };
+        let need = |name: &str| {
+            find(name).with_context(|| {
+                format!("input has no column '{name}' (needs theta_i,phi_i,theta_o,phi_o)")
+            })
+        };
+        for added in ["brdf", "single", "multiple", "stderr"] {
+            if find(added).is_some() {
+                bail!("input already has a column '{added}', which the output adds");
+            }
+        }
+        Ok(Columns {
+            theta_i: need("theta_i")?,
+            phi_i: need("phi_i")?,
+            theta_o: need("theta_o")?,
+            phi_o: need("phi_o")?,
+            aperture: find("aperture"),
+            albedo: find("albedo"),
+            coverage: find("coverage"),
+        })
+    }
+    fn overrides(&self) -> bool {
+        self.aperture.is_some() || self.albedo.is_some() || self.coverage.is_some()
+    }
+}
+
+fn field(record: &csv::ByteRecord, col: usize, name: &str) -> Result<f64> {
+    let raw = record.get(col).unwrap_or(b"");
+    let text = std::str::from_utf8(raw).unwrap_or("").trim();
+    text.parse::<f64>().map_err(|_| {
+        anyhow::anyhow!(
+            "column {name}: '{}' is not a number",
+            String::from_utf8_lossy(raw)
+        )
+    })
+}
+
+fn eval_row(
+    args: &Args,
+    cols: &Columns,
+    shared: Option<&dyn Brdf>,
+    record: &csv::ByteRecord,
+) -> Result<BrdfValue> {
+    let i = incident(
+        field(record, cols.theta_i, "theta_i")?,
+        field(record, cols.phi_i, "phi_i")?,
+    )?;
+    let e = exitant(
+        field(record, cols.theta_o, "theta_o")?,
+        field(record, cols.phi_o, "phi_o")?,
+    )?;
+    if let Some(model) = shared {
+        return Ok(model.eval(&i, &e)?);
+    }
+    let s = &args.surface;
+    let aperture = cols
+        .aperture
+        .map(|c| field(record, c, "aperture"))
+        .transpose()?
+        .unwrap_or(s.aperture);
+    let albedo = cols
+        .albedo
+        .map(|c| field(record, c, "albedo"))
+        .transpose()?
+        .unwrap_or(s.albedo);
+    let coverage = cols
+        .coverage
+        .map(|c| field(record, c, "coverage"))
+        .transpose()?
+        .unwrap_or(s.coverage);
+    let model = args
+        .model
+        .model(s.surface_with(aperture, albedo, coverage)?)?;
+    Ok(model.eval(&i, &e)?)
+}
+
+const CHUNK: usize = 1 << 16;
+
+fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
+    let file =
+        std::fs::File::open(input).with_context(|| format!("cannot open {}", input.display()))?;
+    let total_bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .buffer_capacity(1 << 20)
+        .from_reader(file);
+    let header = reader
+        .byte_headers()
+        .with_context(|| format!("{}: cannot read the header line", input.display()))?
+        .clone();
+    let cols = Columns::from_header(&header).with_context(|| input.display().to_string())?;
+    let shared: Option<Box<dyn Brdf>> = if cols.overrides() {
+        None
+    } else {
+        Some(args.model.model(args.surface.surface()?)?)
+    };
+    let stochastic = args.model.method.is_stochastic();
+
+    let progress = indicatif::ProgressBar::new(total_bytes);
+    progress.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {bytes}/{total_bytes} {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    if total_bytes < 8 << 20 {
+        progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+
+    let mut process = |out: &mut dyn Write| -> Result<()> {
+        let mut writer = csv::WriterBuilder::new()
+            .buffer_capacity(1 << 20)
+            .from_writer(out);
+        let mut out_header = header.clone();
+        for name in ["brdf", "single", "multiple"] {
+            out_header.push_field(name.as_bytes());
+        }
+        if stochastic {
+            out_header.push_field(b"stderr");
+        }
+        writer.write_byte_record(&out_header)?;
+        let mut chunk: Vec<csv::ByteRecord> = Vec::with_capacity(CHUNK);
+        let mut done = false;
+        let mut numbers = ryu::Buffer::new();
+        while !done {
+            chunk.clear();
+            while chunk.len() < CHUNK {
+                let mut rec = csv::ByteRecord::new();
+                match reader.read_byte_record(&mut rec) {
+                    Ok(true) => chunk.push(rec),
+                    Ok(false) => {
+                        done = true;
+                        break;
+                    }
+                    Err(e) => {
+                        let line = e.position().map(|p| p.line()).unwrap_or(0);
+                        bail!("{} line {line}: malformed CSV row: {e}", input.display());
+                    }
+                }
+            }
+            let shared_ref = shared.as_deref();
+            let values: Vec<Result<BrdfValue>> = chunk
+                .par_iter()
+                .with_min_len(256)
+                .map(|rec| eval_row(args, &cols, shared_ref, rec))
+                .collect();
+            for (rec, v) in chunk.iter().zip(values) {
+                let v = v.with_context(|| {
+                    format!(
+                        "{} line {}",
+                        input.display(),
+                        rec.position().map(|p| p.line()).unwrap_or(0)
+                    )
+                })?;
+                let mut row = rec.clone();
+                row.push_field(numbers.format(v.total).as_bytes());
+                row.push_field(numbers.format(v.single).as_bytes());
+                row.push_field(numbers.format(v.multiple).as_bytes());
+                if stochastic {
+                    row.push_field(numbers.format(v.stderr.unwrap_or(f64::NAN)).as_bytes());
+                }
+                writer.write_byte_record(&row)?;
+            }
+            progress.set_position(reader.position().byte());
+        }
+        writer.flush()?;
+        Ok(())
+    };
+    let result = match &args.output {
+        Some(path) => write_atomic_with(path, &mut process),
+        None => {
+            // Buffer stdout fully so that a failing row leaves no partial output.
+            let mut buf: Vec<u8> = Vec::new();
+            process(&mut buf)?;
+            std::io::stdout()
+                .lock()
+                .write_all(&buf)
+                .context("cannot write to stdout")
+        }
+    };
+    progress.finish_and_clear();
+    result
+}
