@@ -89,6 +89,20 @@ pub fn pit_brdf(
     BrdfValue::from_parts(s, m)
 }
 
+/// The single-scattering BRDF of one pit divided by its albedo, sr⁻¹: `f_single / ρ`, which
+/// depends only on the aperture (radians) and the directions. With [`crate::Pit::multiple_scattering_brdf`]
+/// it gives the pit BRDF for any albedo without re-evaluating the geometry (useful for fitting:
+/// `f_pit = ρ · single_scattering_factor + ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))`).
+pub fn single_scattering_factor(
+    aperture: f64,
+    incident: &Direction,
+    exitant: &Direction,
+    effects: Effects,
+) -> f64 {
+    let geometry = Geometry::new(incident, exitant);
+    pit_parts(aperture, 1.0, &geometry, Effects { interreflection: false, ..effects }).0
+}
+
 /// The directions reduced to (θi, θo, Δφ), the model being isotropic.
 struct Geometry {
     theta_i: f64,

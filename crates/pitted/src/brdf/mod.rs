@@ -14,7 +14,7 @@ mod oren_nayar;
 mod pathtrace;
 
 pub use closed::Closed;
-pub use exact::{pit_brdf, Exact};
+pub use exact::{pit_brdf, single_scattering_factor, Exact};
 pub use lambert::Lambert;
 pub use montecarlo::MonteCarlo;
 pub use oren_nayar::{OrenNayar, OrenNayarVariant};
