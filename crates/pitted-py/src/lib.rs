@@ -1,0 +1,819 @@
+//! Python bindings of `pitted`: numpy in, numpy out.
+//!
+//! Every function broadcasts its array arguments against each other like a numpy ufunc (scalars,
+//! lists and arrays of any numeric dtype are accepted and converted to float64), releases the GIL
+//! while it computes, and evaluates large arrays in parallel (rayon). Rejected inputs raise
+//! `ValueError` with the library's message, the text the `pitted` CLI prints after `error: `; for
+//! arrays it is the message of the first offending element in C order.
+
+use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike};
+use pitted::brdf::directional_albedo_quadrature;
+use pitted::{
+    ApertureDistribution, Brdf, Closed, Direction, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
+    OrenNayarVariant, PathTrace, Surface,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Any array-like argument, converted to float64 (numpy's `asarray(x, dtype=float64)`).
+type ArrayArg<'py> = PyArrayLike<'py, f64, IxDyn, AllowTypeChange>;
+
+/// Elements per work item; arrays from [`PARALLEL_MIN`] elements up are evaluated in parallel.
+const CHUNK: usize = 1024;
+const PARALLEL_MIN: usize = 4096;
+
+fn value_error(e: pitted::Error) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Broadcasting
+
+/// One operand, broadcast to the common shape and read by flat (C-order) index.
+enum Operand<'a> {
+    Const(f64),
+    Slice(&'a [f64]),
+    Owned(Vec<f64>),
+}
+
+impl Operand<'_> {
+    #[inline]
+    fn at(&self, k: usize) -> f64 {
+        match self {
+            Operand::Const(v) => *v,
+            Operand::Slice(s) => s[k],
+            Operand::Owned(v) => v[k],
+        }
+    }
+    fn constant(&self) -> Option<f64> {
+        match self {
+            Operand::Const(v) => Some(*v),
+            _ => None,
+        }
+    }
+}
+
+/// numpy's broadcasting rule; the error names the operands (0-d ones left out) and their shapes.
+fn broadcast_shape(shapes: &[&[usize]], names: &[&str]) -> PyResult<Vec<usize>> {
+    let ndim = shapes.iter().map(|s| s.len()).max().unwrap_or(0);
+    let mut out = vec![1usize; ndim];
+    for s in shapes {
+        for (k, &d) in s.iter().rev().enumerate() {
+            let slot = &mut out[ndim - 1 - k];
+            if *slot == 1 {
+                *slot = d;
+            } else if d != 1 && d != *slot {
+                let text: Vec<String> = shapes
+                    .iter()
+                    .zip(names)
+                    .filter(|(s, _)| !s.is_empty())
+                    .map(|(s, name)| {
+                        let dims: Vec<String> = s.iter().map(|d| d.to_string()).collect();
+                        if dims.len() == 1 {
+                            format!("{name} ({},)", dims[0])
+                        } else {
+                            format!("{name} ({})", dims.join(", "))
+                        }
+                    })
+                    .collect();
+                return Err(PyValueError::new_err(format!(
+                    "operands could not be broadcast together: {}",
+                    text.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn operand<'a>(view: &'a ArrayViewD<'a, f64>, shape: &[usize]) -> Operand<'a> {
+    if view.len() == 1 {
+        return Operand::Const(*view.iter().next().expect("one element"));
+    }
+    if view.shape() == shape {
+        if let Some(s) = view.as_slice() {
+            return Operand::Slice(s);
+        }
+    }
+    let b = view.broadcast(IxDyn(shape)).expect("shape checked");
+    Operand::Owned(b.iter().copied().collect())
+}
+
+/// Broadcasts the views (named for errors); returns the common shape and the operands.
+fn broadcast<'a>(
+    views: &'a [ArrayViewD<'a, f64>],
+    names: &[&str],
+) -> PyResult<(Vec<usize>, Vec<Operand<'a>>)> {
+    let shapes: Vec<&[usize]> = views.iter().map(|v| v.shape()).collect();
+    let shape = broadcast_shape(&shapes, names)?;
+    let ops = views.iter().map(|v| operand(v, &shape)).collect();
+    Ok((shape, ops))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation
+
+/// Evaluates `f(state, index, out)` for every index in `0..n`, `k` outputs each, in parallel for
+/// large `n`; one `state` (a model cache) per work item. Returns the outputs interleaved, or the
+/// error of the smallest failing index (deterministic, whatever the scheduling).
+fn evaluate<S, M, F>(n: usize, k: usize, make: M, f: F) -> Result<Vec<f64>, pitted::Error>
+where
+    M: Fn() -> S + Sync,
+    F: Fn(&mut S, usize, &mut [f64]) -> Result<(), pitted::Error> + Sync,
+{
+    let mut out = vec![0.0; n * k];
+    if k == 0 || n == 0 {
+        return Ok(out);
+    }
+    let failed = AtomicUsize::new(usize::MAX);
+    let run = |c: usize, chunk: &mut [f64]| {
+        let start = c * CHUNK;
+        if failed.load(Ordering::Relaxed) < start {
+            return;
+        }
+        let mut state = make();
+        for (j, slot) in chunk.chunks_mut(k).enumerate() {
+            if f(&mut state, start + j, slot).is_err() {
+                failed.fetch_min(start + j, Ordering::Relaxed);
+                return;
+            }
+        }
+    };
+    if n >= PARALLEL_MIN && rayon::current_num_threads() > 1 {
+        out.par_chunks_mut(CHUNK * k)
+            .enumerate()
+            .for_each(|(c, chunk)| run(c, chunk));
+    } else {
+        out.chunks_mut(CHUNK * k)
+            .enumerate()
+            .for_each(|(c, chunk)| run(c, chunk));
+    }
+    let bad = failed.into_inner();
+    if bad != usize::MAX {
+        let mut state = make();
+        let mut tmp = vec![0.0; k];
+        return Err(match f(&mut state, bad, &mut tmp) {
+            Err(e) => e,
+            Ok(()) => pitted::Error::invalid("evaluation", "failed"),
+        });
+    }
+    Ok(out)
+}
+
+/// A float64 array of `shape` from a flat C-order vector; a numpy float64 scalar for shape `()`,
+/// as numpy's ufuncs return for scalar inputs.
+fn to_numpy(py: Python<'_>, shape: &[usize], data: Vec<f64>) -> PyResult<Py<PyAny>> {
+    let arr = ArrayD::from_shape_vec(IxDyn(shape), data)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?
+        .into_pyarray(py);
+    if shape.is_empty() {
+        Ok(arr.as_any().get_item(PyTuple::empty(py))?.unbind())
+    } else {
+        Ok(arr.into_any().unbind())
+    }
+}
+
+/// Splits `k` interleaved outputs into `k` arrays.
+fn split(py: Python<'_>, shape: &[usize], k: usize, data: Vec<f64>) -> PyResult<Vec<Py<PyAny>>> {
+    (0..k)
+        .map(|j| to_numpy(py, shape, data.iter().skip(j).step_by(k).copied().collect()))
+        .collect()
+}
+
+fn angle(x: f64, degrees: bool) -> f64 {
+    if degrees {
+        x.to_radians()
+    } else {
+        x
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The pitted models
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Method {
+    Exact,
+    Closed,
+    MonteCarlo,
+    PathTrace,
+}
+
+impl Method {
+    fn parse(name: &str) -> PyResult<Method> {
+        Ok(match name.to_ascii_lowercase().replace('_', "-").as_str() {
+            "exact" => Method::Exact,
+            "closed" => Method::Closed,
+            "montecarlo" | "monte-carlo" => Method::MonteCarlo,
+            "pathtrace" | "path-trace" => Method::PathTrace,
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "method must be one of 'exact', 'closed', 'montecarlo', 'pathtrace', got '{name}'"
+                )))
+            }
+        })
+    }
+}
+
+/// How the apertures are given (radians).
+#[derive(Clone, Debug)]
+enum Apertures {
+    /// One aperture per element (the `aperture` operand).
+    Single,
+    /// `apertures=[(aperture, weight), ...]`.
+    Weighted(Vec<(f64, f64)>),
+    /// `aperture_range=(min, max)`, 24-point Gauss–Legendre like the CLI.
+    Range(f64, f64),
+}
+
+/// Everything but the per-element operands.
+#[derive(Clone, Debug)]
+struct ModelSpec {
+    apertures: Apertures,
+    method: Method,
+    effects: Effects,
+    samples: u64,
+    seed: u64,
+}
+
+impl ModelSpec {
+    /// The model for one element, validated in the CLI's order (surface, then model).
+    fn model(&self, aperture: f64, albedo: f64, coverage: f64) -> Result<Box<dyn Brdf>, pitted::Error> {
+        let dist = match &self.apertures {
+            Apertures::Single => ApertureDistribution::Single(aperture),
+            Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
+            Apertures::Range(min, max) => ApertureDistribution::Uniform {
+                min: *min,
+                max: *max,
+                nodes: 24,
+            },
+        };
+        let surface = Surface::new(albedo, coverage, dist)?;
+        Ok(match self.method {
+            Method::Exact => Box::new(Exact::new(surface).with_effects(self.effects)),
+            Method::Closed => Box::new(Closed::new(surface)?),
+            Method::MonteCarlo => Box::new(
+                MonteCarlo::new(surface, self.samples, self.seed)?.with_effects(self.effects),
+            ),
+            Method::PathTrace => Box::new(PathTrace::new(surface, self.samples, self.seed)?),
+        })
+    }
+}
+
+/// The last model built by a work item, reused while the parameters repeat.
+struct ModelCache {
+    key: [u64; 3],
+    model: Option<Box<dyn Brdf>>,
+}
+
+impl ModelCache {
+    fn new() -> Self {
+        ModelCache {
+            key: [0; 3],
+            model: None,
+        }
+    }
+    fn get(&mut self, spec: &ModelSpec, a: f64, r: f64, c: f64) -> Result<&dyn Brdf, pitted::Error> {
+        let key = [a.to_bits(), r.to_bits(), c.to_bits()];
+        if self.model.is_none() || self.key != key {
+            self.model = Some(spec.model(a, r, c)?);
+            self.key = key;
+        }
+        Ok(self.model.as_deref().expect("just set"))
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn spec_from_args(
+    aperture: &Option<ArrayArg<'_>>,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    method: &str,
+    degrees: bool,
+    interreflection: bool,
+    cast_shadow: bool,
+    interposition: bool,
+    samples: u64,
+    seed: u64,
+) -> PyResult<ModelSpec> {
+    let given = [aperture.is_some(), apertures.is_some(), aperture_range.is_some()];
+    if given.iter().filter(|&&g| g).count() > 1 {
+        return Err(PyValueError::new_err(
+            "give at most one of aperture, apertures and aperture_range",
+        ));
+    }
+    let apertures = if let Some(list) = apertures {
+        Apertures::Weighted(list.into_iter().map(|(a, w)| (angle(a, degrees), w)).collect())
+    } else if let Some((lo, hi)) = aperture_range {
+        Apertures::Range(angle(lo, degrees), angle(hi, degrees))
+    } else {
+        Apertures::Single
+    };
+    let method = Method::parse(method)?;
+    let effects = Effects {
+        interreflection,
+        cast_shadow,
+        interposition,
+    };
+    if effects != Effects::default() && !matches!(method, Method::Exact | Method::MonteCarlo) {
+        return Err(PyValueError::new_err(
+            "interreflection, cast_shadow and interposition can be switched off only with method 'exact' or 'montecarlo'",
+        ));
+    }
+    Ok(ModelSpec {
+        apertures,
+        method,
+        effects,
+        samples,
+        seed,
+    })
+}
+
+/// Shared body of `brdf` and `brdf_parts`: `k = 1` gives the total, `k = 2` (single, multiple).
+#[allow(clippy::too_many_arguments)]
+fn brdf_impl(
+    py: Python<'_>,
+    k: usize,
+    theta_i: ArrayArg<'_>,
+    phi_i: ArrayArg<'_>,
+    theta_o: ArrayArg<'_>,
+    phi_o: ArrayArg<'_>,
+    aperture: Option<ArrayArg<'_>>,
+    albedo: ArrayArg<'_>,
+    coverage: ArrayArg<'_>,
+    spec: ModelSpec,
+    degrees: bool,
+) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    let default_aperture = ArrayD::from_elem(IxDyn(&[]), if degrees { 90.0 } else { PI / 2.0 });
+    let mut views = vec![
+        theta_i.as_array(),
+        phi_i.as_array(),
+        theta_o.as_array(),
+        phi_o.as_array(),
+        albedo.as_array(),
+        coverage.as_array(),
+    ];
+    views.push(match &aperture {
+        Some(a) => a.as_array(),
+        None => default_aperture.view(),
+    });
+    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo", "coverage", "aperture"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let [ti, pi, to, po, rho, cov, ap] = &ops[..] else {
+        unreachable!()
+    };
+    // One model for all elements when the surface parameters are scalars (validated first, as the
+    // CLI validates the surface before the directions).
+    let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {
+        (Some(a), Some(r), Some(c)) => Some(spec.model(angle(a, degrees), r, c).map_err(value_error)?),
+        _ => None,
+    };
+    let out = py.detach(|| {
+        evaluate(
+            n,
+            k,
+            ModelCache::new,
+            |cache: &mut ModelCache, j: usize, slot: &mut [f64]| {
+                let model: &dyn Brdf = match &shared {
+                    Some(m) => m.as_ref(),
+                    None => cache.get(&spec, angle(ap.at(j), degrees), rho.at(j), cov.at(j))?,
+                };
+                let i = Direction::named(
+                    angle(ti.at(j), degrees),
+                    angle(pi.at(j), degrees),
+                    "theta_i",
+                    "phi_i",
+                )?;
+                let e = Direction::named(
+                    angle(to.at(j), degrees),
+                    angle(po.at(j), degrees),
+                    "theta_o",
+                    "phi_o",
+                )?;
+                let v = model.eval(&i, &e)?;
+                if k == 1 {
+                    slot[0] = v.total;
+                } else {
+                    slot[0] = v.single;
+                    slot[1] = v.multiple;
+                }
+                Ok(())
+            },
+        )
+    });
+    Ok((shape, out.map_err(value_error)?))
+}
+
+/// The BRDF of a thoroughly pitted surface, sr⁻¹, for light from (theta_i, phi_i) seen from
+/// (theta_o, phi_o).
+///
+/// All array arguments broadcast against each other like a numpy ufunc: the four angles and the
+/// surface parameters `aperture`, `albedo`, `coverage`. Angles (including `aperture` and
+/// `aperture_range`/`apertures`) are in degrees, or radians with `degrees=False`. Returns float64
+/// (a numpy scalar for scalar inputs).
+///
+/// - `aperture`: pit aperture Ψ in (0°, 90°] (default 90°, hemispherical pits); or instead
+///   `apertures=[(aperture, weight), ...]` (orifice-area weights) or `aperture_range=(min, max)`
+///   (uniform, 24-point Gauss–Legendre), like the CLI's `--apertures` and `--aperture-range`.
+/// - `albedo`: micro-scale albedo ρ in [0, 1]; `coverage`: fraction of the area covered by pit
+///   orifices, in [0, 1].
+/// - `method`: `"exact"` (closed form, any geometry), `"closed"` (the paper's eqs. 26–29:
+///   hemispherical pits, plane of incidence), `"montecarlo"` or `"pathtrace"` (seeded, `samples`
+///   per evaluation).
+/// - `interreflection`, `cast_shadow`, `interposition`: switch effects off (exact, montecarlo).
+///
+/// Invalid arguments raise `ValueError` with the library's message (the CLI's text after
+/// `error: `).
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
+    method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
+    cast_shadow=true, interposition=true, samples=100_000, seed=1),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
+    method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
+    cast_shadow=True, interposition=True, samples=100000, seed=1)")]
+#[allow(clippy::too_many_arguments)]
+fn brdf<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+    method: &str,
+    degrees: bool,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    interreflection: bool,
+    cast_shadow: bool,
+    interposition: bool,
+    samples: u64,
+    seed: u64,
+) -> PyResult<Py<PyAny>> {
+    let spec = spec_from_args(
+        &aperture, apertures, aperture_range, method, degrees, interreflection, cast_shadow,
+        interposition, samples, seed,
+    )?;
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let (shape, out) = brdf_impl(
+        py, 1, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
+    )?;
+    to_numpy(py, &shape, out)
+}
+
+/// The BRDF split into its singly and multiply scattered parts: returns `(single, multiple)`,
+/// float64, with `single + multiple == brdf(...)`. For a partly covered surface `single` includes
+/// the flat plane. Arguments as `brdf`.
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
+    method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
+    cast_shadow=true, interposition=true, samples=100_000, seed=1),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
+    method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
+    cast_shadow=True, interposition=True, samples=100000, seed=1)")]
+#[allow(clippy::too_many_arguments)]
+fn brdf_parts<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+    method: &str,
+    degrees: bool,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    interreflection: bool,
+    cast_shadow: bool,
+    interposition: bool,
+    samples: u64,
+    seed: u64,
+) -> PyResult<(Py<PyAny>, Py<PyAny>)> {
+    let spec = spec_from_args(
+        &aperture, apertures, aperture_range, method, degrees, interreflection, cast_shadow,
+        interposition, samples, seed,
+    )?;
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let (shape, out) = brdf_impl(
+        py, 2, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
+    )?;
+    let mut parts = split(py, &shape, 2, out)?;
+    let multiple = parts.pop().expect("two parts");
+    let single = parts.pop().expect("two parts");
+    Ok((single, multiple))
+}
+
+/// The default 1.0 for an omitted array argument.
+fn or_one<'py>(py: Python<'py>, a: Option<ArrayArg<'py>>) -> PyResult<ArrayArg<'py>> {
+    match a {
+        Some(a) => Ok(a),
+        None => 1.0f64.into_pyobject(py)?.as_any().extract(),
+    }
+}
+
+/// The exact BRDF for unit vectors in the local frame (normal +z), sr⁻¹: the kernel of the Mitsuba
+/// plugin. `wi` (towards the source) and `wo` (towards the viewer) have shape `(..., 3)` and need
+/// not be normalised; their leading shapes broadcast with `aperture` (radians), `albedo` and
+/// `coverage`. Returns 0 where either vector is at or below the horizon (z ≤ 0) or not finite,
+/// instead of raising.
+#[pyfunction]
+#[pyo3(signature = (wi, wo, *, aperture=None, albedo=None, coverage=None),
+    text_signature = "(wi, wo, *, aperture=1.5707963267948966, albedo=1.0, coverage=1.0)")]
+fn brdf_local<'py>(
+    py: Python<'py>,
+    wi: ArrayArg<'py>,
+    wo: ArrayArg<'py>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+) -> PyResult<Py<PyAny>> {
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let (wi_arr, wo_arr) = (wi.as_array(), wo.as_array());
+    let (wi, wo) = (&wi_arr, &wo_arr);
+    for (name, w) in [("wi", wi), ("wo", wo)] {
+        if w.ndim() == 0 || *w.shape().last().expect("ndim > 0") != 3 {
+            return Err(PyValueError::new_err(format!(
+                "{name} must have shape (..., 3), got {:?}",
+                w.shape()
+            )));
+        }
+    }
+    fn split3<'a>(w: &ArrayViewD<'a, f64>) -> [ArrayViewD<'a, f64>; 3] {
+        let last = w.ndim() - 1;
+        std::array::from_fn(|c| w.clone().index_axis_move(numpy::ndarray::Axis(last), c))
+    }
+    let [ix, iy, iz] = split3(wi);
+    let [ox, oy, oz] = split3(wo);
+    let default_aperture = ArrayD::from_elem(IxDyn(&[]), PI / 2.0);
+    let views = vec![
+        ix,
+        iy,
+        iz,
+        ox,
+        oy,
+        oz,
+        match &aperture {
+            Some(a) => a.as_array(),
+            None => default_aperture.view(),
+        },
+        albedo.as_array(),
+        coverage.as_array(),
+    ];
+    let names = ["wi", "wi", "wi", "wo", "wo", "wo", "aperture", "albedo", "coverage"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let spec = ModelSpec {
+        apertures: Apertures::Single,
+        method: Method::Exact,
+        effects: Effects::default(),
+        samples: 0,
+        seed: 0,
+    };
+    let (ap, rho, cov) = (&ops[6], &ops[7], &ops[8]);
+    let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {
+        (Some(a), Some(r), Some(c)) => Some(spec.model(a, r, c).map_err(value_error)?),
+        _ => None,
+    };
+    let direction = |x: f64, y: f64, z: f64| -> Option<Direction> {
+        if !(z > 0.0 && x.is_finite() && y.is_finite() && z.is_finite()) {
+            return None;
+        }
+        Direction::new(x.hypot(y).atan2(z), y.atan2(x)).ok()
+    };
+    let out = py.detach(|| {
+        evaluate(n, 1, ModelCache::new, |cache: &mut ModelCache, j, slot| {
+            let (Some(i), Some(e)) = (
+                direction(ops[0].at(j), ops[1].at(j), ops[2].at(j)),
+                direction(ops[3].at(j), ops[4].at(j), ops[5].at(j)),
+            ) else {
+                slot[0] = 0.0;
+                return Ok(());
+            };
+            let model: &dyn Brdf = match &shared {
+                Some(m) => m.as_ref(),
+                None => cache.get(&spec, ap.at(j), rho.at(j), cov.at(j))?,
+            };
+            slot[0] = model.eval(&i, &e)?.total;
+            Ok(())
+        })
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reference models
+
+/// The Oren–Nayar BRDF (MATH.md §6), sr⁻¹: the full model with its interreflection term, or the
+/// qualitative model with `qualitative=True`. `albedo` ρ in [0, 1], roughness `sigma` in
+/// [0°, 90°] (radians with `degrees=False`); arrays broadcast like `brdf`.
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, albedo=None, sigma=None, qualitative=false,
+    degrees=true),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, albedo=1.0, sigma=30.0, qualitative=False, degrees=True)")]
+#[allow(clippy::too_many_arguments)]
+fn oren_nayar<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    albedo: Option<ArrayArg<'py>>,
+    sigma: Option<ArrayArg<'py>>,
+    qualitative: bool,
+    degrees: bool,
+) -> PyResult<Py<PyAny>> {
+    let albedo = or_one(py, albedo)?;
+    let default_sigma = ArrayD::from_elem(IxDyn(&[]), angle_default(30.0, degrees));
+    let views = vec![
+        theta_i.as_array(),
+        phi_i.as_array(),
+        theta_o.as_array(),
+        phi_o.as_array(),
+        albedo.as_array(),
+        match &sigma {
+            Some(s) => s.as_array(),
+            None => default_sigma.view(),
+        },
+    ];
+    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo", "sigma"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let variant = if qualitative {
+        OrenNayarVariant::Qualitative
+    } else {
+        OrenNayarVariant::Full
+    };
+    let out = py.detach(|| {
+        evaluate(n, 1, || (), |_, j, slot| {
+            let model = OrenNayar::new(ops[4].at(j), angle(ops[5].at(j), degrees), variant)?;
+            let (i, e) = directions(&ops, j, degrees)?;
+            slot[0] = model.eval(&i, &e)?.total;
+            Ok(())
+        })
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}
+
+fn angle_default(deg: f64, degrees: bool) -> f64 {
+    if degrees {
+        deg
+    } else {
+        deg.to_radians()
+    }
+}
+
+fn directions(ops: &[Operand<'_>], j: usize, degrees: bool) -> Result<(Direction, Direction), pitted::Error> {
+    let i = Direction::named(
+        angle(ops[0].at(j), degrees),
+        angle(ops[1].at(j), degrees),
+        "theta_i",
+        "phi_i",
+    )?;
+    let e = Direction::named(
+        angle(ops[2].at(j), degrees),
+        angle(ops[3].at(j), degrees),
+        "theta_o",
+        "phi_o",
+    )?;
+    Ok((i, e))
+}
+
+/// The Lambertian BRDF ρ/π, sr⁻¹, broadcast over the directions (which are validated) and
+/// `albedo` in [0, 1].
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, albedo=None, degrees=true),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, albedo=1.0, degrees=True)")]
+#[allow(clippy::too_many_arguments)]
+fn lambert<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    albedo: Option<ArrayArg<'py>>,
+    degrees: bool,
+) -> PyResult<Py<PyAny>> {
+    let albedo = or_one(py, albedo)?;
+    let views = vec![
+        theta_i.as_array(),
+        phi_i.as_array(),
+        theta_o.as_array(),
+        phi_o.as_array(),
+        albedo.as_array(),
+    ];
+    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let out = py.detach(|| {
+        evaluate(n, 1, || (), |_, j, slot| {
+            let model = Lambert::new(ops[4].at(j))?;
+            let (i, e) = directions(&ops, j, degrees)?;
+            slot[0] = model.eval(&i, &e)?.total;
+            Ok(())
+        })
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Directional albedo
+
+/// The directional albedo `∫ f(i, e) cos θo dω_e` of a pitted surface: the closed form
+/// `coverage · Σ w ρ cos²(Ψ/2)/(1 − ρ sin²(Ψ/2)) + (1 − coverage) ρ` (independent of theta_i), or
+/// with `integrate=True` the exact BRDF integrated by adaptive quadrature to relative `tolerance`
+/// (as `pitted albedo` prints). Arrays `theta_i`, `aperture`, `albedo`, `coverage` broadcast;
+/// angles in degrees unless `degrees=False`.
+#[pyfunction]
+#[pyo3(signature = (theta_i=None, *, aperture=None, albedo=None, coverage=None, apertures=None,
+    aperture_range=None, integrate=false, tolerance=1e-9, degrees=true),
+    text_signature = "(theta_i=0.0, *, aperture=90.0, albedo=1.0, coverage=1.0, apertures=None, \
+    aperture_range=None, integrate=False, tolerance=1e-09, degrees=True)")]
+#[allow(clippy::too_many_arguments)]
+fn albedo<'py>(
+    py: Python<'py>,
+    theta_i: Option<ArrayArg<'py>>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    integrate: bool,
+    tolerance: f64,
+    degrees: bool,
+) -> PyResult<Py<PyAny>> {
+    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
+        return Err(PyValueError::new_err(format!(
+            "tolerance must be in (0, 1), got {tolerance}"
+        )));
+    }
+    let spec = spec_from_args(
+        &aperture, apertures, aperture_range, "exact", degrees, true, true, true, 0, 0,
+    )?;
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let zero = ArrayD::from_elem(IxDyn(&[]), 0.0);
+    let default_aperture = ArrayD::from_elem(IxDyn(&[]), angle_default(90.0, degrees));
+    let views = vec![
+        match &theta_i {
+            Some(t) => t.as_array(),
+            None => zero.view(),
+        },
+        match &aperture {
+            Some(a) => a.as_array(),
+            None => default_aperture.view(),
+        },
+        albedo.as_array(),
+        coverage.as_array(),
+    ];
+    let names = ["theta_i", "aperture", "albedo", "coverage"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let out = py.detach(|| {
+        evaluate(n, 1, || (), |_, j, slot| {
+            let dist = match &spec.apertures {
+                Apertures::Single => ApertureDistribution::Single(angle(ops[1].at(j), degrees)),
+                Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
+                Apertures::Range(min, max) => ApertureDistribution::Uniform {
+                    min: *min,
+                    max: *max,
+                    nodes: 24,
+                },
+            };
+            let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
+            let closed = surface.directional_albedo();
+            let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;
+            slot[0] = if integrate {
+                directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?
+            } else {
+                closed
+            };
+            Ok(())
+        })
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/// Reflectance of thoroughly pitted surfaces (Koenderink, van Doorn, Dana & Nayar, IJCV 1999):
+/// the native extension behind the `pitted` package.
+#[pymodule]
+fn _pitted(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(brdf, m)?)?;
+    m.add_function(wrap_pyfunction!(brdf_parts, m)?)?;
+    m.add_function(wrap_pyfunction!(brdf_local, m)?)?;
+    m.add_function(wrap_pyfunction!(oren_nayar, m)?)?;
+    m.add_function(wrap_pyfunction!(lambert, m)?)?;
+    m.add_function(wrap_pyfunction!(albedo, m)?)?;
+    Ok(())
+}
+
