@@ -18,6 +18,7 @@
 //! ```
 
 pub mod brdf;
+pub mod equal_caps;
 pub mod error;
 pub mod geometry;
 pub mod pit;

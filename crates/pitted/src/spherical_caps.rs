@@ -284,7 +284,13 @@ pub fn intersection_moments(caps: &[Cap]) -> Moments {
             }
         }
     }
-    if arcs.is_empty() {
+    // A region whose whole boundary is shorter than this has area below perimeter²/4π, i.e.
+    // nothing; its corner angles, though, would be noise (three circles through one point).
+    let perimeter: f64 = arcs
+        .iter()
+        .map(|&(k, t0, t1)| (t1 - t0) * caps[k].sin_r)
+        .sum();
+    if arcs.is_empty() || perimeter < TINY_PERIMETER {
         return Moments::default();
     }
     let mut acc = Accumulator::default();
@@ -319,7 +325,9 @@ pub fn intersection_moments(caps: &[Cap]) -> Moments {
 }
 
 /// Arcs shorter than this (radians of great-circle length) are dropped.
-const NEGLIGIBLE_ARC: f64 = 1e-14;
+const NEGLIGIBLE_ARC: f64 = 1e-12;
+/// Regions with a shorter boundary (radians) are empty to rounding.
+const TINY_PERIMETER: f64 = 1e-9;
 
 /// Closed-form moments of a whole cap.
 pub fn full_cap_moments(cap: &Cap) -> Moments {

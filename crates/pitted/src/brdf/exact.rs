@@ -100,13 +100,24 @@ pub fn single_scattering_factor(
     effects: Effects,
 ) -> f64 {
     let geometry = Geometry::new(incident, exitant);
-    pit_parts(aperture, 1.0, &geometry, Effects { interreflection: false, ..effects }).0
+    pit_parts(
+        aperture,
+        1.0,
+        &geometry,
+        Effects {
+            interreflection: false,
+            ..effects
+        },
+    )
+    .0
 }
 
-/// The directions reduced to (θi, θo, Δφ), the model being isotropic.
+/// The directions reduced to (θi, θo, Δφ), the model being isotropic, as sines and cosines.
 struct Geometry {
-    theta_i: f64,
-    theta_o: f64,
+    cos_i: f64,
+    sin_i: f64,
+    cos_o: f64,
+    sin_o: f64,
     cos_dphi: f64,
     sin_dphi: f64,
 }
@@ -114,18 +125,25 @@ struct Geometry {
 impl Geometry {
     fn new(incident: &Direction, exitant: &Direction) -> Geometry {
         let (sin_dphi, cos_dphi) = relative_azimuth(incident, exitant).sin_cos();
+        let (sin_i, cos_i) = incident.theta().sin_cos();
+        let (sin_o, cos_o) = exitant.theta().sin_cos();
         Geometry {
-            theta_i: incident.theta(),
-            theta_o: exitant.theta(),
+            cos_i: cos_i.max(0.0),
+            sin_i,
+            cos_o: cos_o.max(0.0),
+            sin_o,
             cos_dphi,
             sin_dphi,
         }
+    }
+    fn exitant(&self, cos_o: f64, sin_o: f64) -> Vec3 {
+        Vec3::new(sin_o * self.cos_dphi, sin_o * self.sin_dphi, cos_o)
     }
 }
 
 fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f64) {
     let s = aperture.sin();
-    let reduced = reduced_single(aperture, g.theta_i.cos(), g.theta_o.cos(), g, effects);
+    let reduced = reduced_single(aperture, (g.cos_i, g.sin_i), (g.cos_o, g.sin_o), g, effects);
     let single = rho * reduced / (PI * PI * s * s);
     let multiple = if effects.interreflection {
         let h2 = (0.5 * aperture).sin().powi(2);
@@ -135,8 +153,8 @@ fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f
         } else {
             // Without interposition every front-facing cavity element is seen: scale by its projected
             // area over the orifice's.
-            let co = g.theta_o.cos().max(f64::MIN_POSITIVE);
-            let e = exitant_vector(co, g);
+            let co = g.cos_o.max(f64::MIN_POSITIVE);
+            let e = g.exitant(co, g.sin_o);
             let k = Cap::new(Vec3::Z, aperture);
             let he = Cap::new(e, FRAC_PI_2);
             let proj = intersection_moments(&[k, he]).linear(e);
@@ -155,23 +173,30 @@ const GRAZING_COS: f64 = 1e-5;
 const GRAZING_STEP: f64 = 5e-4;
 const GRAZING_NODES: usize = 4;
 
-/// `∫_Ω (m·i)(m·e) dω / (cos θi cos θo)`, finite and continuous up to θ = 90°.
-fn reduced_single(aperture: f64, ci: f64, co: f64, g: &Geometry, effects: Effects) -> f64 {
+/// `∫_Ω (m·i)(m·e) dω / (cos θi cos θo)`, finite and continuous up to θ = 90°. Directions as
+/// (cos θ, sin θ) pairs.
+fn reduced_single(
+    aperture: f64,
+    (ci, si): (f64, f64),
+    (co, so): (f64, f64),
+    g: &Geometry,
+    effects: Effects,
+) -> f64 {
+    let sine = |c: f64| ((1.0 - c) * (1.0 + c)).max(0.0).sqrt();
     if ci < GRAZING_COS && effects.cast_shadow {
-        return interpolate_grazing(ci, |c| reduced_single(aperture, c, co, g, effects));
+        return interpolate_grazing(ci, |c| {
+            reduced_single(aperture, (c, sine(c)), (co, so), g, effects)
+        });
     }
     if co < GRAZING_COS && effects.interposition {
-        return interpolate_grazing(co, |c| reduced_single(aperture, ci, c, g, effects));
+        return interpolate_grazing(co, |c| {
+            reduced_single(aperture, (ci, si), (c, sine(c)), g, effects)
+        });
     }
     let (ci, co) = (ci.max(f64::MIN_POSITIVE), co.max(f64::MIN_POSITIVE));
-    let i = Vec3::new((1.0 - ci * ci).max(0.0).sqrt(), 0.0, ci);
-    let e = exitant_vector(co, g);
+    let i = Vec3::new(si, 0.0, ci);
+    let e = g.exitant(co, so);
     single_integral(aperture, i, e, effects) / (ci * co)
-}
-
-fn exitant_vector(co: f64, g: &Geometry) -> Vec3 {
-    let so = (1.0 - co * co).max(0.0).sqrt();
-    Vec3::new(so * g.cos_dphi, so * g.sin_dphi, co)
 }
 
 /// Cubic Lagrange interpolation in the cosine from nodes `k · GRAZING_STEP`, k = 1..4.
@@ -197,6 +222,15 @@ fn shadow_cap(d: Vec3, aperture: f64) -> Cap {
 
 /// `∫_Ω (m·i)(m·e) dω` over the lit, visible part of the cap of normals.
 pub(crate) fn single_integral(aperture: f64, i: Vec3, e: Vec3, effects: Effects) -> f64 {
+    let full = effects.cast_shadow && effects.interposition;
+    if full && aperture >= crate::equal_caps::MIN_APERTURE {
+        return crate::equal_caps::lit_visible_integral(aperture, i, e);
+    }
+    general_single_integral(aperture, i, e, effects)
+}
+
+/// [`single_integral`] by the general cap-intersection routine (every aperture and effect switch).
+pub fn general_single_integral(aperture: f64, i: Vec3, e: Vec3, effects: Effects) -> f64 {
     let k = Cap::new(Vec3::Z, aperture);
     let mut included = vec![k];
     let mut excluded = Vec::with_capacity(2);

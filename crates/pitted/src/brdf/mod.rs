@@ -13,8 +13,8 @@ mod montecarlo;
 mod oren_nayar;
 mod pathtrace;
 
-pub use closed::Closed;
-pub use exact::{pit_brdf, single_scattering_factor, Exact};
+pub use closed::{hemisphere_single as closed_single, Closed};
+pub use exact::{general_single_integral, pit_brdf, single_scattering_factor, Exact};
 pub use lambert::Lambert;
 pub use montecarlo::MonteCarlo;
 pub use oren_nayar::{OrenNayar, OrenNayarVariant};
