@@ -1,0 +1,293 @@
+"""Mitsuba 3 BSDF plugin ``"pitted"``: a thoroughly pitted surface (spherical pits in a Lambertian
+plane) as a material, evaluated with the exact BRDF of the Rust core.
+
+>>> import mitsuba as mi
+>>> mi.set_variant("scalar_rgb")
+>>> import pitted.mitsuba
+>>> pitted.mitsuba.register()
+>>> bsdf = mi.load_dict({"type": "pitted", "aperture": 90.0, "albedo": 0.8})
+
+Parameters of the plugin:
+
+- ``aperture``: pit aperture Ψ in degrees, (0, 90] (default 90, hemispherical pits);
+- ``albedo``: micro-scale albedo ρ in [0, 1], a float or any Mitsuba texture (default 0.8);
+  evaluated per colour channel (per wavelength in spectral variants), since the BRDF is not
+  linear in ρ;
+- ``coverage``: fraction of the surface covered by pit orifices, [0, 1] (default 1).
+
+``eval`` returns the exact BRDF times cos θ; ``sample`` draws cosine-weighted directions
+(``pdf`` is cos θ / π), so the sample weight is π · BRDF.
+
+Variants: every ``scalar_*`` variant works as is. In JIT variants (``llvm_ad_rgb``, ``cuda_*``)
+the BSDF leaves Dr.Jit to call the Rust extension on numpy views of the evaluated arrays, which
+needs Dr.Jit's *wavefront* mode: ``register()`` switches the flags ``SymbolicLoops``,
+``SymbolicCalls`` and ``SymbolicConditionals`` off for JIT variants (pass ``wavefront=False`` to
+leave them alone; the BSDF then raises inside symbolic code). Gradients do not flow through the
+BSDF (it is a black box to Dr.Jit).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Dict
+
+import numpy as np
+
+from . import _pitted
+
+__all__ = ["register", "PLUGIN_NAME", "cavity_mesh", "cavity_shapes"]
+
+PLUGIN_NAME = "pitted"
+
+_classes: Dict[str, Any] = {}
+
+
+def register(wavefront: bool = True) -> None:
+    """Registers the BSDF plugin ``"pitted"`` for the current Mitsuba variant (call
+    ``mi.set_variant`` first; call again after switching variants). For JIT variants and
+    ``wavefront=True`` (the default) Dr.Jit's symbolic loops, calls and conditionals are switched
+    off, as the BSDF needs evaluated arrays."""
+    import drjit as dr
+    import mitsuba as mi
+
+    variant = mi.variant()
+    if variant is None:
+        raise RuntimeError("set a Mitsuba variant first (mitsuba.set_variant)")
+    if _is_jit(variant) and wavefront:
+        for flag in ("SymbolicLoops", "SymbolicCalls", "SymbolicConditionals"):
+            if hasattr(dr.JitFlag, flag):
+                dr.set_flag(getattr(dr.JitFlag, flag), False)
+    cls = _classes.get(variant)
+    if cls is None:
+        cls = _make_class(mi, dr)
+        _classes[variant] = cls
+    mi.register_bsdf(PLUGIN_NAME, lambda props: cls(props))
+
+
+def _is_jit(variant: str) -> bool:
+    return not variant.startswith("scalar")
+
+
+def _make_class(mi: Any, dr: Any) -> type:
+    """The BSDF class for the current variant (its base class is that variant's ``mi.BSDF``)."""
+    jit = _is_jit(mi.variant())
+
+    def to_numpy_vectors(v: Any) -> np.ndarray:
+        """A Mitsuba 3-vector (scalar or JIT array) as float64 numpy of shape (N, 3)."""
+        if jit:
+            dr.eval(v)
+            if dr.flag(dr.JitFlag.SymbolicScope):
+                raise RuntimeError(
+                    "the pitted BSDF needs Dr.Jit's wavefront mode in JIT variants: "
+                    "call pitted.mitsuba.register() (wavefront=True) or switch "
+                    "dr.JitFlag.SymbolicLoops/SymbolicCalls/SymbolicConditionals off"
+                )
+            return np.stack([np.asarray(c.numpy(), dtype=np.float64) for c in (v.x, v.y, v.z)], axis=-1)
+        return np.array([[v[0], v[1], v[2]]], dtype=np.float64)
+
+    def spectrum_to_numpy(s: Any, n: int) -> np.ndarray:
+        """A spectrum (scalar/JIT, 1 or more channels) as numpy of shape (N, channels)."""
+        if jit:
+            dr.eval(s)
+            if dr.is_array_v(s) and dr.depth_v(s) > 1:
+                cols = [np.asarray(s[k].numpy(), dtype=np.float64) for k in range(len(s))]
+            else:
+                cols = [np.asarray(s.numpy(), dtype=np.float64)]
+            cols = [np.broadcast_to(c, (n,)) for c in cols]
+            return np.stack(cols, axis=-1)
+        if dr.is_array_v(s):
+            return np.array([[float(s[k]) for k in range(len(s))]], dtype=np.float64)
+        return np.array([[float(s)]], dtype=np.float64)
+
+    def numpy_to_spectrum(a: np.ndarray) -> Any:
+        """numpy (N, channels) back to ``mi.Spectrum``."""
+        channels = a.shape[-1]
+        if jit:
+            cols = [mi.Float(np.ascontiguousarray(a[:, k], dtype=np.float32)) for k in range(channels)]
+        else:
+            cols = [float(a[0, k]) for k in range(channels)]
+        if mi.is_monochromatic or channels == 1:
+            return mi.Spectrum(cols[0])
+        return mi.Spectrum(*cols)
+
+    class PittedBSDF(mi.BSDF):
+        """A thoroughly pitted surface (exact BRDF, Koenderink et al. 1999)."""
+
+        def __init__(self, props: Any) -> None:
+            mi.BSDF.__init__(self, props)
+            aperture = float(props.get("aperture", 90.0))
+            coverage = float(props.get("coverage", 1.0))
+            self.aperture = aperture
+            self.coverage = coverage
+            self.albedo_value = None  # a float when constant
+            self.albedo = None  # a texture otherwise
+            if props.has_property("albedo"):
+                raw = props.get("albedo")
+                if isinstance(raw, (int, float)):
+                    self.albedo_value = float(raw)
+                else:
+                    self.albedo = props.get_texture("albedo")
+            else:
+                self.albedo_value = 0.8
+            # validate with the library's messages (raises ValueError)
+            _pitted.brdf(0.0, 0.0, 0.0, 0.0, aperture=aperture, coverage=coverage,
+                         albedo=0.5 if self.albedo_value is None else self.albedo_value)
+            flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
+            self.m_components = [flags]
+            self.m_flags = flags
+
+        # -- the BRDF -------------------------------------------------------------------------
+        def _brdf(self, si: Any, wo: Any) -> Any:
+            """The BRDF (no cosine) as ``mi.Spectrum``."""
+            wi_np = to_numpy_vectors(si.wi)
+            wo_np = to_numpy_vectors(wo)
+            n = wi_np.shape[0]
+            aperture = math.radians(self.aperture)
+            if self.albedo is None:
+                f = _pitted.brdf_local(wi_np, wo_np, aperture=aperture, albedo=self.albedo_value,
+                                       coverage=self.coverage)
+                channels = 1 if mi.is_monochromatic else (4 if mi.is_spectral else 3)
+                f = np.repeat(np.asarray(f).reshape(n, 1), channels, axis=1)
+            else:
+                rho = spectrum_to_numpy(self.albedo.eval(si, True), n)
+                rho = np.clip(rho, 0.0, 1.0)
+                if rho.shape[1] > 1 and np.all(rho == rho[:, :1]):
+                    f = _pitted.brdf_local(wi_np, wo_np, aperture=aperture, albedo=rho[:, 0],
+                                           coverage=self.coverage)
+                    f = np.repeat(np.asarray(f).reshape(n, 1), rho.shape[1], axis=1)
+                else:
+                    f = _pitted.brdf_local(wi_np[:, None, :], wo_np[:, None, :], aperture=aperture,
+                                           albedo=rho, coverage=self.coverage)
+            return numpy_to_spectrum(np.asarray(f).reshape(n, -1))
+
+        def eval(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
+            cos_o = mi.Frame3f.cos_theta(wo)
+            cos_i = mi.Frame3f.cos_theta(si.wi)
+            ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
+            value = self._brdf(si, wo) * dr.maximum(cos_o, 0.0)
+            return dr.select(ok, value, 0.0)
+
+        def pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
+            cos_o = mi.Frame3f.cos_theta(wo)
+            cos_i = mi.Frame3f.cos_theta(si.wi)
+            ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
+            return dr.select(ok, mi.warp.square_to_cosine_hemisphere_pdf(wo), 0.0)
+
+        def eval_pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
+            return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
+
+        def sample(self, ctx: Any, si: Any, sample1: Any, sample2: Any, active: Any = True) -> Any:
+            cos_i = mi.Frame3f.cos_theta(si.wi)
+            ok = active & (cos_i > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
+            bs = dr.zeros(mi.BSDFSample3f)
+            bs.wo = mi.warp.square_to_cosine_hemisphere(sample2)
+            bs.pdf = mi.warp.square_to_cosine_hemisphere_pdf(bs.wo)
+            bs.eta = 1.0
+            bs.sampled_type = mi.UInt32(+mi.BSDFFlags.DiffuseReflection)
+            bs.sampled_component = mi.UInt32(0)
+            ok = ok & (bs.pdf > 0)
+            # weight = f cos / pdf = π f for cosine-weighted sampling
+            weight = self._brdf(si, bs.wo) * math.pi
+            bs.pdf = dr.select(ok, bs.pdf, 0.0)
+            return bs, dr.select(ok, weight, 0.0)
+
+        def traverse(self, callback: Any) -> None:
+            if self.albedo is not None:
+                callback.put("albedo", self.albedo, mi.ParamFlags.NonDifferentiable)
+
+        def parameters_changed(self, keys: Any = None) -> None:
+            pass
+
+        def to_string(self) -> str:
+            albedo = self.albedo_value if self.albedo is None else str(self.albedo)
+            return (f"PittedBSDF[aperture={self.aperture}°, albedo={albedo}, "
+                    f"coverage={self.coverage}]")
+
+    PittedBSDF.__name__ = "PittedBSDF"
+    return PittedBSDF
+
+
+# ------------------------------------------------------------------------------------------------
+# An explicit spherical cavity, for peer checks of the BRDF by path tracing
+
+
+def cavity_mesh(aperture: float = 90.0, *, n_phi: int = 512, n_theta: int = 128,
+                outer_radius: float = 4.0, n_outer: int = 8):
+    """Triangle mesh of one spherical pit of unit sphere radius in the plane z = 0 (MATH.md §2):
+    the sphere cap below z = 0 (centre ``(0, 0, cos Ψ)``, ``aperture`` Ψ in degrees) and a flat
+    annulus around its orifice out to ``outer_radius``. Vertices of the cap lie on the sphere
+    (``n_theta`` rings of equal polar step, ``n_phi`` vertices per ring; the rim ring is shared with
+    the annulus, so the mesh is watertight). Cavity faces are wound so that their normals point
+    into the cavity (towards the sphere's centre), annulus faces point up (+z).
+
+    Returns ``(vertices (V, 3) float64, faces (F, 3) int64, n_cavity)``: the first ``n_cavity``
+    faces are the cavity, the rest the annulus. The rim is a regular ``n_phi``-gon of radius
+    ``sin Ψ`` with area ``n_phi/2 · sin²Ψ · sin(2π/n_phi)``."""
+    psi = math.radians(aperture)
+    if not (0.0 < psi <= math.pi / 2 * (1 + 1e-12)):
+        raise ValueError(f"aperture must be in (0°, 90°], got {aperture}°")
+    if n_phi < 3 or n_theta < 1 or n_outer < 1:
+        raise ValueError("need n_phi ≥ 3, n_theta ≥ 1, n_outer ≥ 1")
+    c = math.cos(psi)
+    rim = math.sin(psi)
+    if not outer_radius > rim:
+        raise ValueError("outer_radius must exceed the orifice radius sin Ψ")
+    beta = 2.0 * np.pi * np.arange(n_phi) / n_phi
+    cb, sb = np.cos(beta), np.sin(beta)
+    rings = []
+    for k in range(1, n_theta + 1):
+        a = psi * k / n_theta
+        z = 0.0 if k == n_theta else c - math.cos(a)
+        # p = c − m, m = (sin a cos β, sin a sin β, cos a)
+        rings.append(np.stack([-math.sin(a) * cb, -math.sin(a) * sb, np.full(n_phi, z)], 1))
+    radii = rim * (outer_radius / rim) ** (np.arange(1, n_outer + 1) / n_outer)
+    for r in radii:
+        rings.append(np.stack([-r * cb, -r * sb, np.zeros(n_phi)], 1))
+    vertices = np.concatenate([np.array([[0.0, 0.0, c - 1.0]])] + rings)
+
+    def ring(k: int) -> np.ndarray:
+        return 1 + (k - 1) * n_phi + np.arange(n_phi)
+
+    faces = [np.stack([np.zeros(n_phi, dtype=np.int64), ring(1), np.roll(ring(1), -1)], 1)]
+    for k in range(1, n_theta + n_outer):
+        a, b = ring(k), ring(k + 1)
+        an, bn = np.roll(a, -1), np.roll(b, -1)
+        faces.append(np.stack([a, b, bn], 1))
+        faces.append(np.stack([a, bn, an], 1))
+    faces = np.concatenate(faces).astype(np.int64)
+    n_cavity = n_phi + 2 * n_phi * (n_theta - 1)
+    p0, p1, p2 = (vertices[faces[:, j]] for j in range(3))
+    normal = np.cross(p1 - p0, p2 - p0)
+    centroid = (p0 + p1 + p2) / 3.0
+    want = np.where((np.arange(len(faces)) < n_cavity)[:, None],
+                    np.array([0.0, 0.0, c]) - centroid, np.array([0.0, 0.0, 1.0]))
+    flip = np.einsum("ij,ij->i", normal, want) < 0
+    faces[flip] = faces[flip][:, [0, 2, 1]]
+    return vertices, faces, n_cavity
+
+
+def cavity_shapes(aperture: float = 90.0, reflectance: float = 0.8, *,
+                  rim_reflectance: float = 0.0, **mesh_args: Any) -> Dict[str, Any]:
+    """The cavity of :func:`cavity_mesh` as two Mitsuba meshes (current variant), ``"cavity"``
+    with a diffuse BSDF of ``reflectance`` and ``"annulus"`` with a diffuse BSDF of
+    ``rim_reflectance`` (black by default: then the image outside the orifice is zero), ready to
+    be put into a ``mi.load_dict`` scene dictionary. Flat face normals (no smoothing)."""
+    import mitsuba as mi
+
+    vertices, faces, n_cavity = cavity_mesh(aperture, **mesh_args)
+
+    def mesh(name: str, f: np.ndarray, rho: float) -> Any:
+        m = mi.Mesh(name, vertex_count=len(vertices), face_count=len(f),
+                    has_vertex_normals=False, has_vertex_texcoords=False)
+        params = mi.traverse(m)
+        positions = params["vertex_positions"]
+        indices = params["faces"]
+        params["vertex_positions"] = type(positions)(vertices.astype(np.float32).ravel())
+        params["faces"] = type(indices)(f.astype(np.uint32).ravel())
+        params.update()
+        m.set_bsdf(mi.load_dict({"type": "diffuse",
+                                 "reflectance": {"type": "rgb", "value": [rho] * 3}}))
+        return m
+
+    return {"cavity": mesh("cavity", faces[:n_cavity], reflectance),
+            "annulus": mesh("annulus", faces[n_cavity:], rim_reflectance)}
