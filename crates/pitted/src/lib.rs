@@ -20,7 +20,9 @@
 pub mod brdf;
 pub mod equal_caps;
 pub mod error;
+pub mod fitting;
 pub mod geometry;
+pub mod measured;
 pub mod pit;
 pub mod quadrature;
 pub mod spherical_caps;

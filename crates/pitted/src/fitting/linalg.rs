@@ -13,7 +13,7 @@ pub(crate) fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
         for k in 0..j {
             d -= l[j * n + k] * l[j * n + k];
         }
-        if !(d > 1e-14 * scale) || !d.is_finite() {
+        if d.is_nan() || d <= 1e-14 * scale || !d.is_finite() {
             return None;
         }
         let d = d.sqrt();
@@ -54,8 +54,10 @@ pub(crate) fn solve_pivoted(a: &[f64], n: usize, b: &[f64]) -> Option<Vec<f64>> 
     let mut x = b.to_vec();
     let scale = m.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| m[i * n + col].abs().total_cmp(&m[j * n + col].abs()))?;
-        if !(m[pivot * n + col].abs() > 1e-14 * scale) {
+        let pivot =
+            (col..n).max_by(|&i, &j| m[i * n + col].abs().total_cmp(&m[j * n + col].abs()))?;
+        let magnitude = m[pivot * n + col].abs();
+        if magnitude.is_nan() || magnitude <= 1e-14 * scale {
             return None;
         }
         if pivot != col {
@@ -125,7 +127,7 @@ pub(crate) fn inverse_identifiable(a: &[f64], n: usize, tolerance: f64) -> (Vec<
             .max_by(|x, y| residual[x.1 * n + x.1].total_cmp(&residual[y.1 * n + y.1]))
             .expect("non-empty");
         let pivot = residual[best * n + best];
-        if !(pivot > tolerance) {
+        if pivot.is_nan() || pivot <= tolerance {
             break;
         }
         remaining.remove(pos);
@@ -213,7 +215,7 @@ pub(crate) fn householder_least_squares(columns: &[Vec<f64>], b: &[f64]) -> Vec<
             break;
         }
         let norm = a[j][row..].iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(norm > 1e-13 * largest) {
+        if norm.is_nan() || norm <= 1e-13 * largest {
             continue;
         }
         let alpha = if a[j][row] > 0.0 { -norm } else { norm };

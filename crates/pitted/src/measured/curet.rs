@@ -8,7 +8,8 @@
 //!
 //! CUReT's azimuths already follow the library's convention (MATH.md §1): both directions point
 //! away from the surface, equal azimuths put source and viewer on the same side (backscatter).
-//! Negative values are saturated or failed measurements: they are missing data, skipped by
+//! Negative values (including `-0.000`) are saturated or failed measurements: they are missing
+//! data, skipped by
 //! [`CuretDatabase::sample`] and counted by [`CuretDatabase::missing_count`].
 
 use super::{
@@ -37,6 +38,12 @@ pub fn sample_label(number: u32) -> String {
         Some(name) => format!("{number} ({name})"),
         None => number.to_string(),
     }
+}
+
+/// Whether a stored value is a missing measurement: negative, including `-0.000` (a negative
+/// value rounded to three decimals in the file).
+pub fn is_missing(value: f64) -> bool {
+    value.is_sign_negative()
 }
 
 /// One sample's row of `abrdf.dat`: its number and one value per geometry (negative = missing).
@@ -114,7 +121,7 @@ impl CuretDatabase {
             .values
             .iter()
             .zip(&self.geometries)
-            .filter(|(v, _)| **v >= 0.0)
+            .filter(|(v, _)| !is_missing(**v))
             .map(|(&brdf, &(incident, exitant))| Measurement {
                 incident,
                 exitant,
@@ -124,9 +131,14 @@ impl CuretDatabase {
             .collect())
     }
 
-    /// How many of the sample's values are missing (negative in `abrdf.dat`).
+    /// How many of the sample's values are missing (negative in `abrdf.dat`, see [`is_missing`]).
     pub fn missing_count(&self, number: u32) -> Result<usize, Error> {
-        Ok(self.row(number)?.values.iter().filter(|v| **v < 0.0).count())
+        Ok(self
+            .row(number)?
+            .values
+            .iter()
+            .filter(|v| is_missing(**v))
+            .count())
     }
 
     /// The sample's raw values as stored (sr⁻¹; negative = missing), one per geometry.
@@ -169,9 +181,8 @@ fn parse_table(path: &Path, text: &str) -> Result<Vec<(Direction, Direction)>, E
         let (theta_v, phi_v) = (angle(1, "θv")?, angle(2, "φv")?);
         let (theta_i, phi_i) = (angle(3, "θi")?, angle(4, "φi")?);
         let direction = |theta: f64, phi: f64, field: usize, name: &'static str| {
-            Direction::named(theta, phi, name, "phi").map_err(|e| {
-                location_error(path, line_no, fields[field].column, e.to_string())
-            })
+            Direction::named(theta, phi, name, "phi")
+                .map_err(|e| location_error(path, line_no, fields[field].column, e.to_string()))
         };
         let exitant = direction(theta_v, phi_v, 1, "θv")?;
         let incident = direction(theta_i, phi_i, 3, "θi")?;
@@ -267,14 +278,22 @@ mod tests {
     fn errors_name_line_and_column() {
         let p = Path::new("table.txt");
         let e = parse_table(p, "1 0.5 0 0.3 0\n2 0.5 0 x 0\n").unwrap_err();
-        assert!(e.to_string().starts_with("table.txt line 2, column 9:"), "{e}");
+        assert!(
+            e.to_string().starts_with("table.txt line 2, column 9:"),
+            "{e}"
+        );
         let e = parse_table(p, "1 0.5 0 2.0 0\n").unwrap_err().to_string();
         assert!(e.contains("line 1, column 9") && e.contains("θi"), "{e}");
         let e = parse_table(p, "2 0.5 0 0.3 0\n").unwrap_err().to_string();
         assert!(e.contains("out of order"), "{e}");
         let p = Path::new("abrdf.dat");
-        let e = parse_abrdf(p, "1 0.1 0.2 0.3\n", 2).unwrap_err().to_string();
-        assert!(e.contains("line 1, column 11") && e.contains("found 4"), "{e}");
+        let e = parse_abrdf(p, "1 0.1 0.2 0.3\n", 2)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 1, column 11") && e.contains("found 4"),
+            "{e}"
+        );
         let e = parse_abrdf(p, "1 0.1\n", 2).unwrap_err().to_string();
         assert!(e.contains("line 1, column 6"), "{e}");
     }

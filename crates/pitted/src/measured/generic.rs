@@ -10,8 +10,8 @@
 //! taken in the order above. Blank lines and lines starting with `#` are skipped.
 
 use super::{
-    end_column, is_blank_or_comment, location_error, parse_number, read_text, split_fields,
-    Field, Measurement, Separator,
+    end_column, is_blank_or_comment, location_error, parse_number, read_text, split_fields, Field,
+    Measurement, Separator,
 };
 use crate::error::Error;
 use crate::geometry::Direction;
@@ -177,7 +177,8 @@ mod tests {
 
     #[test]
     fn header_in_any_order_and_optional_weight() {
-        let text = "# comment\nbrdf, theta_o,phi_o ,theta_i,phi_i,weight,note\n0.2,10,0,20,180,,a\n";
+        let text =
+            "# comment\nbrdf, theta_o,phi_o ,theta_i,phi_i,weight,note\n0.2,10,0,20,180,,a\n";
         let m = parse(Path::new("x"), text).unwrap();
         assert_eq!(m.len(), 1);
         assert!((m[0].incident.theta() - 20f64.to_radians()).abs() < 1e-15);
@@ -198,16 +199,31 @@ mod tests {
         let e = parse(Path::new("d.csv"), "10,0,20,0,0.3\n10,0,95,0,0.3\n")
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("d.csv line 2, column 6:") && e.contains("theta_o"), "{e}");
-        let e = parse(Path::new("d.csv"), "10,0,20,0,0.3,-1\n").unwrap_err().to_string();
-        assert!(e.contains("line 1, column 15") && e.contains("weight"), "{e}");
-        let e = parse(Path::new("d.csv"), "10,0,20,0\n").unwrap_err().to_string();
-        assert!(e.contains("line 1, column 10") && e.contains("found 4"), "{e}");
+        assert!(
+            e.starts_with("d.csv line 2, column 6:") && e.contains("theta_o"),
+            "{e}"
+        );
+        let e = parse(Path::new("d.csv"), "10,0,20,0,0.3,-1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 1, column 15") && e.contains("weight"),
+            "{e}"
+        );
+        let e = parse(Path::new("d.csv"), "10,0,20,0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 1, column 10") && e.contains("found 4"),
+            "{e}"
+        );
         let e = parse(Path::new("d.csv"), "theta_i,phi_i,theta_o,brdf\n")
             .unwrap_err()
             .to_string();
         assert!(e.contains("phi_o"), "{e}");
-        let e = parse(Path::new("d.csv"), "# only a comment\n").unwrap_err().to_string();
+        let e = parse(Path::new("d.csv"), "# only a comment\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no measurements"), "{e}");
     }
 }

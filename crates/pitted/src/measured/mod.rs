@@ -117,27 +117,29 @@ pub(crate) fn split_fields(line: &str, separator: Separator) -> Vec<Field<'_>> {
             }
         }
         Separator::Comma => {
-            let mut field_start_byte = 0;
-            let mut field_start_col = 1;
-            let mut push = |from: usize, to: usize, col: usize, fields: &mut Vec<Field<'_>>| {
+            fn push<'a>(
+                line: &'a str,
+                from: usize,
+                to: usize,
+                col: usize,
+                out: &mut Vec<Field<'a>>,
+            ) {
                 let raw = &line[from..to];
                 let lead = raw.len() - raw.trim_start().len();
-                let lead_chars = raw[..lead].chars().count();
-                fields.push(Field {
+                out.push(Field {
                     text: raw.trim(),
-                    column: col + lead_chars,
+                    column: col + raw[..lead].chars().count(),
                 });
-            };
-            let mut column = 1;
-            for (byte, ch) in line.char_indices() {
-                if ch == ',' {
-                    push(field_start_byte, byte, field_start_col, &mut fields);
-                    field_start_byte = byte + 1;
-                    field_start_col = column + 1;
-                }
-                column += 1;
             }
-            push(field_start_byte, line.len(), field_start_col, &mut fields);
+            let (mut start_byte, mut start_col) = (0, 1);
+            for (column0, (byte, ch)) in line.char_indices().enumerate() {
+                if ch == ',' {
+                    push(line, start_byte, byte, start_col, &mut fields);
+                    start_byte = byte + 1;
+                    start_col = column0 + 2;
+                }
+            }
+            push(line, start_byte, line.len(), start_col, &mut fields);
         }
     }
     fields
@@ -162,7 +164,12 @@ pub(crate) fn end_column(line: &str) -> usize {
 }
 
 /// Parses a field as a finite number, naming `what` it is in the error.
-pub(crate) fn parse_number(path: &Path, line: usize, field: Field<'_>, what: &str) -> Result<f64, Error> {
+pub(crate) fn parse_number(
+    path: &Path,
+    line: usize,
+    field: Field<'_>,
+    what: &str,
+) -> Result<f64, Error> {
     match field.text.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(v) => Err(location_error(
@@ -181,7 +188,12 @@ pub(crate) fn parse_number(path: &Path, line: usize, field: Field<'_>, what: &st
 }
 
 /// Parses a field as a positive integer, naming `what` it is in the error.
-pub(crate) fn parse_index(path: &Path, line: usize, field: Field<'_>, what: &str) -> Result<u32, Error> {
+pub(crate) fn parse_index(
+    path: &Path,
+    line: usize,
+    field: Field<'_>,
+    what: &str,
+) -> Result<u32, Error> {
     match field.text.parse::<u32>() {
         Ok(v) if v > 0 => Ok(v),
         _ => Err(location_error(

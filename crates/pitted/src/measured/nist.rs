@@ -292,7 +292,10 @@ mod tests {
         assert!((m[0].brdf - 0.4).abs() < 1e-15);
         let m = d.measurements(Wavelength::Single(0.6)).unwrap();
         assert_eq!(m[0].brdf, 0.5);
-        let e = d.measurements(Wavelength::Single(0.7)).unwrap_err().to_string();
+        let e = d
+            .measurements(Wavelength::Single(0.7))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("0.5, 0.6"), "{e}");
     }
 
@@ -301,7 +304,9 @@ mod tests {
         let text = format!("{HEADER}0.5,-30,0,30,180,0.3,0\n0.5,-30,0,3o,180,0.3,0\n");
         let e = parse(Path::new("p.csv"), &text).unwrap_err().to_string();
         assert!(e.starts_with("p.csv line 3, column 11:"), "{e}");
-        let e = parse(Path::new("p.csv"), "lambda,thetai\n").unwrap_err().to_string();
+        let e = parse(Path::new("p.csv"), "lambda,thetai\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 1") && e.contains("phii"), "{e}");
         let text = format!("{HEADER}0.5,-30,0\n");
         let e = parse(Path::new("p.csv"), &text).unwrap_err().to_string();
