@@ -56,8 +56,9 @@ scene = mi.load_dict({"type": "scene", "integrator": {"type": "path", "max_depth
                "sampler": {"type": "independent", "sample_count": 1}},
     "plane": {"type": "rectangle", "to_world": mi.ScalarTransform4f().translate([0, 0, -1])},
     "light": {"type": "directional", "direction": [0, 0, 1]}})
-img = mi.render(scene)
-print(float(dr.mean(dr.maximum(mi.TensorXf(img), 0.0), axis=None)))
+import numpy as np
+img = np.asarray(mi.render(scene))
+print(float(np.maximum(img, 0.0).mean()))
 """
 
 

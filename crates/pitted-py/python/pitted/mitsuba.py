@@ -121,7 +121,9 @@ def _make_class(mi: Any, dr: Any) -> type:
             self.coverage = coverage
             self.albedo_value = None  # a float when constant
             self.albedo = None  # a texture otherwise
-            if props.has_property("albedo"):
+            has = (lambda k: k in props) if hasattr(type(props), "__contains__") \
+                else props.has_property
+            if has("albedo"):
                 raw = props.get("albedo")
                 if isinstance(raw, (int, float)):
                     self.albedo_value = float(raw)
@@ -141,7 +143,9 @@ def _make_class(mi: Any, dr: Any) -> type:
             """The BRDF (no cosine) as ``mi.Spectrum``."""
             wi_np = to_numpy_vectors(si.wi)
             wo_np = to_numpy_vectors(wo)
-            n = wi_np.shape[0]
+            n = max(wi_np.shape[0], wo_np.shape[0])  # Dr.Jit broadcasts width-1 arrays
+            wi_np = np.broadcast_to(wi_np, (n, 3))
+            wo_np = np.broadcast_to(wo_np, (n, 3))
             aperture = math.radians(self.aperture)
             if self.albedo is None:
                 f = _pitted.brdf_local(wi_np, wo_np, aperture=aperture, albedo=self.albedo_value,

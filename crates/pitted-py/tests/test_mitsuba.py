@@ -1,0 +1,251 @@
+"""The Mitsuba 3 plugin ``"pitted"``: eval / pdf / sample against the library, a flat plane under a
+directional light (every pixel is BRDF · cos θi · E), textures, the JIT variant, the example."""
+
+from __future__ import annotations
+
+import math
+import re
+import sys
+
+import numpy as np
+import pytest
+
+import pitted
+
+mi = pytest.importorskip("mitsuba")
+dr = pytest.importorskip("drjit")
+
+from conftest import CRATE  # noqa: E402
+
+
+def use(variant: str):
+    mi.set_variant(variant)
+    import pitted.mitsuba
+
+    pitted.mitsuba.register()
+
+
+def sph(theta: float, phi: float):
+    t, p = math.radians(theta), math.radians(phi)
+    return [math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)]
+
+
+def interaction(wi):
+    si = dr.zeros(mi.SurfaceInteraction3f)
+    si.wi = mi.Vector3f(wi)
+    si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+    return si
+
+
+GEOMETRIES = [  # θi, φi, θo, φo, aperture, albedo, coverage
+    (30.0, 0.0, 20.0, 0.0, 90.0, 0.8, 1.0),
+    (40.0, 10.0, 30.0, 100.0, 60.0, 0.7, 0.9),
+    (0.0, 0.0, 55.0, 200.0, 30.0, 1.0, 1.0),
+    (65.0, 0.0, 65.0, 0.0, 75.0, 0.5, 1.0),  # backscatter i = e
+]
+
+
+def flat_plane(ti, pi, to, po, bsdf, res=16, spp=4):
+    """Orthographic view of a flat plane (z = 0) with ``bsdf`` under a directional light of unit
+    irradiance (normal to the beam) from (ti, pi), viewed from (to, po). Returns the image."""
+    i, e = sph(ti, pi), sph(to, po)
+    T = mi.ScalarTransform4f
+    up = [0, 0, 1] if to > 1e-6 else [0, 1, 0]
+    scene = mi.load_dict({
+        "type": "scene",
+        "integrator": {"type": "path", "max_depth": 3},
+        "sensor": {"type": "orthographic",
+                   "to_world": T().look_at(origin=[3 * x for x in e], target=[0, 0, 0], up=up)
+                   @ T().scale([0.5, 0.5, 1]),
+                   "film": {"type": "hdrfilm", "width": res, "height": res,
+                            "rfilter": {"type": "box"}},
+                   "sampler": {"type": "independent", "sample_count": spp}},
+        "plane": {"type": "rectangle", "to_world": T().scale([4, 4, 1]), "bsdf": bsdf},
+        "light": {"type": "directional", "direction": [-x for x in i], "irradiance": 1.0},
+    })
+    return np.array(mi.render(scene), dtype=np.float64)
+
+
+# -- scalar_rgb -----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("g", GEOMETRIES)
+def test_eval_pdf_sample_scalar(g):
+    use("scalar_rgb")
+    ti, pi, to, po, ap, rho, cov = g
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "coverage": cov})
+    ctx = mi.BSDFContext()
+    si = interaction(sph(ti, pi))
+    wo = mi.Vector3f(sph(to, po))
+    f = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+    cos_o = math.cos(math.radians(to))
+    value = np.array(bsdf.eval(ctx, si, wo))
+    np.testing.assert_allclose(value, f * cos_o, rtol=2e-6)
+    assert bsdf.pdf(ctx, si, wo) == pytest.approx(cos_o / math.pi, rel=1e-6)
+    v2, p2 = bsdf.eval_pdf(ctx, si, wo)
+    np.testing.assert_allclose(np.array(v2), value, rtol=1e-7)
+    assert p2 == pytest.approx(cos_o / math.pi, rel=1e-6)
+    # reciprocity through the plugin
+    back = np.array(bsdf.eval(ctx, interaction(sph(to, po)), mi.Vector3f(sph(ti, pi))))
+    np.testing.assert_allclose(back / max(math.cos(math.radians(ti)), 1e-30),
+                               value / cos_o, rtol=2e-6)
+    # below the horizon: zero
+    assert np.all(np.array(bsdf.eval(ctx, si, mi.Vector3f(0.0, 0.6, -0.8))) == 0)
+    assert bsdf.pdf(ctx, si, mi.Vector3f(0.0, 0.6, -0.8)) == 0
+
+
+def test_sample_weights_are_eval_over_pdf_and_integrate_to_albedo():
+    use("scalar_rgb")
+    ap, rho = 70.0, 0.8
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho})
+    ctx = mi.BSDFContext()
+    si = interaction(sph(35.0, 20.0))
+    rng = np.random.default_rng(7)
+    weights = []
+    for k in range(3000):
+        u = rng.random(3)
+        bs, w = bsdf.sample(ctx, si, float(u[0]), mi.Point2f(float(u[1]), float(u[2])))
+        w = np.array(w)
+        weights.append(w[0])
+        if k < 20:
+            value = np.array(bsdf.eval(ctx, si, bs.wo))
+            assert bs.pdf == pytest.approx(bsdf.pdf(ctx, si, bs.wo), rel=1e-6)
+            np.testing.assert_allclose(w, value / bs.pdf, rtol=1e-5)
+            assert bs.wo[2] > 0 and bs.sampled_type == int(mi.BSDFFlags.DiffuseReflection)
+    weights = np.array(weights)
+    estimate, se = weights.mean(), weights.std(ddof=1) / math.sqrt(len(weights))
+    expected = float(pitted.albedo(aperture=ap, albedo=rho))
+    assert abs(estimate - expected) < 4 * se, (estimate, se, expected)
+
+
+@pytest.mark.parametrize("g", GEOMETRIES)
+def test_flat_plane_render_scalar(g):
+    """Every pixel of the plane equals BRDF · cos θi (unit irradiance normal to the beam): the
+    light is a delta, so there is no noise beyond float32 rounding."""
+    use("scalar_rgb")
+    ti, pi, to, po, ap, rho, cov = g
+    img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
+                                      "coverage": cov})
+    expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+    expected = expected * math.cos(math.radians(ti))
+    np.testing.assert_allclose(img, expected, rtol=2e-5)
+
+
+def test_rgb_texture_albedo_is_per_channel():
+    use("scalar_rgb")
+    ti, pi, to, po = 35.0, 0.0, 50.0, 140.0
+    rgb = [0.2, 0.5, 0.9]
+    img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": 80.0,
+                                      "albedo": {"type": "rgb", "value": rgb}}, res=8, spp=2)
+    expected = pitted.brdf(ti, pi, to, po, aperture=80.0, albedo=np.array(rgb))
+    expected = expected * math.cos(math.radians(ti))
+    np.testing.assert_allclose(img.reshape(-1, 3), np.broadcast_to(expected, (64, 3)), rtol=2e-5)
+    # the BRDF is not linear in ρ: per-channel evaluation differs from scaling a grey one
+    grey = pitted.brdf(ti, pi, to, po, aperture=80.0, albedo=0.9)
+    assert not np.allclose(expected[0] / expected[2], grey * 0.2 / 0.9 / grey, rtol=1e-3)
+
+
+def test_checkerboard_texture_albedo():
+    use("scalar_rgb")
+    ti, pi, to, po = 20.0, 0.0, 10.0, 180.0
+    img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": 90.0, "albedo": {
+        "type": "checkerboard", "color0": 0.3, "color1": 0.9,
+        "to_uv": mi.ScalarTransform4f().scale([4, 4, 1])}}, res=32, spp=1)
+    cos_i = math.cos(math.radians(ti))
+    lo = pitted.brdf(ti, pi, to, po, albedo=0.3) * cos_i
+    hi = pitted.brdf(ti, pi, to, po, albedo=0.9) * cos_i
+    values = img[..., 0].ravel()
+    near_lo = np.isclose(values, lo, rtol=2e-5)
+    near_hi = np.isclose(values, hi, rtol=2e-5)
+    assert np.all(near_lo | near_hi)
+    assert near_lo.sum() > 100 and near_hi.sum() > 100
+
+
+def test_invalid_parameters_raise_library_messages():
+    use("scalar_rgb")
+    for params, kw in [({"aperture": 120.0}, dict(aperture=120.0)),
+                       ({"coverage": 2.0}, dict(coverage=2.0)),
+                       ({"albedo": -0.5}, dict(albedo=-0.5))]:
+        with pytest.raises(ValueError) as expected:
+            pitted.brdf(0, 0, 0, 0, **kw)
+        with pytest.raises(Exception, match=re.escape(str(expected.value))):
+            mi.load_dict({"type": "pitted", **params})
+
+
+def test_cavity_mesh_geometry():
+    from pitted.mitsuba import cavity_mesh
+
+    for ap in (20.0, 60.0, 90.0):
+        v, f, n_cav = cavity_mesh(ap, n_phi=64, n_theta=16)
+        psi = math.radians(ap)
+        c = np.array([0.0, 0.0, math.cos(psi)])
+        cav = np.unique(f[:n_cav])
+        np.testing.assert_allclose(np.linalg.norm(v[cav] - c, axis=1), 1.0, rtol=1e-12)
+        assert v[cav][:, 2].max() <= 1e-15
+        p0, p1, p2 = (v[f[:, j]] for j in range(3))
+        n = np.cross(p1 - p0, p2 - p0)
+        centroid = (p0 + p1 + p2) / 3
+        assert np.all(np.einsum("ij,ij->i", n[:n_cav], c - centroid[:n_cav]) > 0)
+        assert np.all(n[n_cav:, 2] > 0)
+        # watertight: every edge is shared by exactly two faces except the outer boundary
+        edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
+        _, counts = np.unique(edges, axis=0, return_counts=True)
+        assert set(counts.tolist()) <= {1, 2} and (counts == 1).sum() == 64
+
+
+# -- llvm_ad_rgb ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("g", GEOMETRIES[:3])
+def test_flat_plane_render_llvm(llvm_variant, g):
+    use(llvm_variant)
+    try:
+        ti, pi, to, po, ap, rho, cov = g
+        img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
+                                          "coverage": cov}, res=32, spp=4)
+        expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)), rtol=2e-5)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_vectorised_sampling_llvm(llvm_variant):
+    use(llvm_variant)
+    try:
+        ap, rho = 45.0, 0.9
+        bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho})
+        n = 200_000
+        rng = np.random.default_rng(1)
+        si = dr.zeros(mi.SurfaceInteraction3f, n)
+        si.wi = mi.Vector3f(*[mi.Float(x) for x in sph(60.0, 0.0)])
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        u = rng.random((3, n)).astype(np.float32)
+        bs, w = bsdf.sample(mi.BSDFContext(), si, mi.Float(u[0]), mi.Point2f(u[1], u[2]))
+        w = np.array(w[0])
+        estimate, se = w.mean(), w.std(ddof=1) / math.sqrt(n)
+        expected = float(pitted.albedo(aperture=ap, albedo=rho))
+        assert abs(estimate - expected) < 4 * se, (estimate, se, expected)
+        # eval on the sampled directions equals weight · pdf
+        value = np.array(bsdf.eval(mi.BSDFContext(), si, bs.wo)[0])
+        np.testing.assert_allclose(value, w * np.array(bs.pdf), rtol=1e-4, atol=1e-7)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+# -- the example ----------------------------------------------------------------------------------
+
+
+def test_moon_example(tmp_path):
+    sys.path.insert(0, str(CRATE / "examples"))
+    try:
+        import render_moon
+    finally:
+        sys.path.pop(0)
+    image, profile = render_moon.render(width=160, spp=2, variant="scalar_rgb")
+    out = tmp_path / "moon.png"
+    render_moon.write_png(image, str(out))
+    assert out.stat().st_size > 1000
+    # Lambert darkens like cos θ towards the limb; the pitted sphere stays flat (full moon)
+    assert profile["lambert"]["0.80"] == pytest.approx(0.6, abs=0.06)
+    assert profile["pitted"]["0.80"] > 0.9
+    assert profile["pitted"]["0.50"] == pytest.approx(1.0, abs=0.03)
