@@ -183,6 +183,13 @@ fn reduced_single(
     effects: Effects,
 ) -> f64 {
     let sine = |c: f64| ((1.0 - c) * (1.0 + c)).max(0.0).sqrt();
+    if ci < GRAZING_COS && co < GRAZING_COS {
+        // Both directions within 0.0006° of the horizon: no accurate finite value exists (in
+        // retro-reflection the BRDF diverges like 1/cos θ, the attitude bound); evaluate at the
+        // edge of this box, cos θ = GRAZING_COS, so the result stays finite and continuous.
+        let c = GRAZING_COS;
+        return reduced_single_direct(aperture, (c, sine(c)), (c, sine(c)), g, effects);
+    }
     if ci < GRAZING_COS && effects.cast_shadow {
         return interpolate_grazing(ci, |c| {
             reduced_single(aperture, (c, sine(c)), (co, so), g, effects)
@@ -193,6 +200,16 @@ fn reduced_single(
             reduced_single(aperture, (ci, si), (c, sine(c)), g, effects)
         });
     }
+    reduced_single_direct(aperture, (ci, si), (co, so), g, effects)
+}
+
+fn reduced_single_direct(
+    aperture: f64,
+    (ci, si): (f64, f64),
+    (co, so): (f64, f64),
+    g: &Geometry,
+    effects: Effects,
+) -> f64 {
     let (ci, co) = (ci.max(f64::MIN_POSITIVE), co.max(f64::MIN_POSITIVE));
     let i = Vec3::new(si, 0.0, ci);
     let e = g.exitant(co, so);
