@@ -48,27 +48,13 @@ if "DRJIT_LIBLLVM_PATH" not in os.environ:
         os.environ["DRJIT_LIBLLVM_PATH"] = _lib
 
 
-_PROBE = r"""
-import mitsuba as mi, drjit as dr
-mi.set_variant("llvm_ad_rgb")
-scene = mi.load_dict({"type": "scene", "integrator": {"type": "path", "max_depth": 2},
-    "sensor": {"type": "orthographic", "film": {"type": "hdrfilm", "width": 4, "height": 4},
-               "sampler": {"type": "independent", "sample_count": 1}},
-    "plane": {"type": "rectangle", "to_world": mi.ScalarTransform4f().translate([0, 0, -1])},
-    "light": {"type": "directional", "direction": [0, 0, 1]}})
-import numpy as np
-img = np.asarray(mi.render(scene))
-print(float(np.maximum(img, 0.0).mean()))
-"""
-
-
 @pytest.fixture(scope="session")
 def llvm_variant():
     """Skips unless Mitsuba's llvm_ad_rgb variant works here."""
     pytest.importorskip("mitsuba")
     try:
-        r = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
-                           timeout=120)
+        r = subprocess.run([sys.executable, str(HERE / "llvm_probe.py")], capture_output=True,
+                           text=True, timeout=120)
     except subprocess.TimeoutExpired:
         pytest.skip("llvm_ad_rgb probe timed out")
     if r.returncode != 0:

@@ -35,7 +35,7 @@ import numpy as np
 
 from . import _pitted
 
-__all__ = ["register", "PLUGIN_NAME", "cavity_mesh", "cavity_shapes"]
+__all__ = ["register", "PLUGIN_NAME", "cavity_mesh", "cavity_shapes", "cavity_brdf"]
 
 PLUGIN_NAME = "pitted"
 
@@ -295,3 +295,56 @@ def cavity_shapes(aperture: float = 90.0, reflectance: float = 0.8, *,
 
     return {"cavity": mesh("cavity", faces[:n_cavity], reflectance),
             "annulus": mesh("annulus", faces[n_cavity:], rim_reflectance)}
+
+
+def _direction(theta: float, phi: float):
+    t, p = math.radians(theta), math.radians(phi)
+    return [math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)]
+
+
+def cavity_brdf(aperture: float, albedo: float, theta_i: float, theta_o: float, dphi: float, *,
+                n_phi: int = 512, n_theta: int = 128, res: int = 96, spp: int = 32,
+                renders: int = 8, seed: int = 0, variant: str = "scalar_rgb"):
+    """A peer estimate of the pit BRDF (sr⁻¹, angles in degrees) by Mitsuba path tracing an
+    explicit cavity: :func:`cavity_shapes` (diffuse reflectance ``albedo``, black annulus), a
+    directional light of unit irradiance from (θi, 0), an orthographic camera from (θo, Δφ) whose
+    square film (box filter, ``res``² pixels, ``spp`` samples each) covers the orifice, the path
+    integrator with unlimited depth (Russian roulette from depth 10). The BRDF is
+    ``mean over the film · film area / (rim polygon area · cos θo · cos θi)``.
+
+    Returns ``(estimate, standard error)``. The standard error comes from ``renders`` independent
+    renders (seeds ``seed``, ``seed + 1``, ...): every pixel is an independent estimate, so
+    ``SE² = Σ_pixels var_renders(pixel) / (renders · pixels²)``. Sets ``variant``."""
+    import mitsuba as mi
+
+    mi.set_variant(variant)
+    shapes = cavity_shapes(aperture, albedo, n_phi=n_phi, n_theta=n_theta)
+    i, e = _direction(theta_i, 0.0), _direction(theta_o, dphi)
+    rim = math.sin(math.radians(aperture))
+    half = 1.02 * rim
+    up = [0, 0, 1] if theta_o > 1e-6 else [0, 1, 0]
+    T = mi.ScalarTransform4f
+    images = []
+    for k in range(renders):
+        scene = mi.load_dict({
+            "type": "scene",
+            "integrator": {"type": "path", "max_depth": -1, "rr_depth": 10},
+            "sensor": {"type": "orthographic",
+                       "to_world": T().look_at(origin=[4 * x for x in e], target=[0, 0, 0],
+                                               up=up) @ T().scale([half, half, 1]),
+                       "film": {"type": "hdrfilm", "width": res, "height": res,
+                                "rfilter": {"type": "box"}},
+                       "sampler": {"type": "independent", "sample_count": spp}},
+            **shapes,
+            "light": {"type": "directional", "direction": [-x for x in i], "irradiance": 1.0},
+        })
+        images.append(np.array(mi.render(scene, seed=seed + k), dtype=np.float64)[..., 0])
+    stack = np.stack(images)
+    pixels = stack[0].size
+    mean = stack.mean()
+    se = math.sqrt(stack.var(axis=0, ddof=1).sum() / renders) / pixels if renders > 1 else math.nan
+    area_film = (2 * half) ** 2
+    area_rim = 0.5 * n_phi * rim * rim * math.sin(2 * math.pi / n_phi)
+    scale = area_film / (area_rim * math.cos(math.radians(theta_o))
+                         * math.cos(math.radians(theta_i)))
+    return mean * scale, se * scale

@@ -1,0 +1,64 @@
+"""Peer check: Mitsuba path-traces an explicit spherical cavity and its mean radiance over the
+orifice agrees with ``pitted.brdf`` within 3 standard errors.
+
+Set-up (:func:`pitted.mitsuba.cavity_brdf`, ``scalar_rgb``, no pitted code involved in the
+rendering): one pit of unit sphere radius as
+a triangle mesh (:func:`pitted.mitsuba.cavity_mesh`: vertices on the sphere, flat faces, 512
+vertices per ring, 128 rings) with a diffuse BSDF of reflectance ρ, surrounded by a black annulus
+of the plane z = 0; a directional light of unit irradiance from i; an orthographic camera along e
+whose square film (box filter) covers the orifice's projection, an ellipse of area A cos θo with A
+the area of the rim polygon. The path integrator has unlimited depth (Russian roulette from depth
+10, unbiased). Then
+
+    f = mean over the film · A_film / (A cos θo cos θi).
+
+Standard error: K renders with different seeds; every pixel is an independent estimate, so
+SE² = Σ_pixels var_K(pixel) / (K M²) for M pixels (per-pixel variance across the renders, with
+K·M − M degrees of freedom, so the 3σ bound is a Gaussian one).
+
+Mesh discretisation bias: it falls as n_phi⁻² (flat facets and the polygonal rim; ``bench/
+peer_convergence.py`` measures −0.51 %, −0.11 %, −0.04 % at n_phi = 16, 32, 64 for the first
+geometry), which extrapolates to about −2e-5 relative at n_phi = 512, below a tenth of the
+tolerance (3 SE ≈ 2–4e-4 relative here). The rim polygon's area is used exactly.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+import pitted
+
+mi = pytest.importorskip("mitsuba")
+
+# (aperture Ψ, albedo ρ, θi, θo, Δφ) in degrees
+GEOMETRIES = [
+    (90.0, 0.8, 30.0, 20.0, 0.0),  # hemisphere, backscatter side (MATH.md table)
+    (90.0, 0.8, 30.0, 20.0, 180.0),  # hemisphere, forward
+    (60.0, 0.9, 45.0, 30.0, 90.0),  # off the plane of incidence
+    (30.0, 1.0, 50.0, 50.0, 30.0),  # shallow pit, off-plane, white
+    (15.0, 0.7, 70.0, 10.0, 135.0),  # very shallow pit, grazing source
+]
+
+N_PHI, N_THETA = 512, 128
+RES, SPP, RENDERS = 96, 32, 8
+
+
+@pytest.mark.parametrize("geometry", GEOMETRIES, ids=[f"psi{g[0]:g}-dphi{g[4]:g}" for g in GEOMETRIES])
+def test_cavity_path_tracing_agrees_with_exact_brdf(geometry):
+    aperture, albedo, ti, to, dphi = geometry
+    from pitted.mitsuba import cavity_brdf
+
+    f, se = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=N_PHI, n_theta=N_THETA, res=RES,
+                        spp=SPP, renders=RENDERS)
+    ref = float(pitted.brdf(ti, 0.0, to, dphi, aperture=aperture, albedo=albedo))
+    record = dict(aperture=aperture, albedo=albedo, theta_i=ti, theta_o=to, dphi=dphi,
+                  mitsuba=f, stderr=se, pitted=ref, z=(f - ref) / se)
+    out = os.environ.get("PITTED_PEER_JSON")
+    if out:
+        with open(out, "a") as fh:
+            fh.write(json.dumps(record) + "\n")
+    assert se < 2e-3 * ref, record  # the check is sharp
+    assert abs(f - ref) < 3 * se, record
