@@ -23,12 +23,15 @@ enum Command {
     Brdf(commands::brdf::Args),
     /// Directional albedo integrated from the exact BRDF, beside the closed form.
     Albedo(commands::albedo::Args),
+    /// Serve the interactive explorer (web page, embedded) on 127.0.0.1.
+    Serve(commands::serve::Args),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Brdf(args) => commands::brdf::run(args),
         Command::Albedo(args) => commands::albedo::run(args),
+        Command::Serve(args) => commands::serve::run(args),
     }
 }
 

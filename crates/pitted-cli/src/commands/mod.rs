@@ -3,3 +3,4 @@
 pub mod albedo;
 pub mod brdf;
 pub mod common;
+pub mod serve;

@@ -1,0 +1,212 @@
+//! # pitted-wasm
+//!
+//! The `pitted` model for the browser explorer (`web/`), built for `wasm32-unknown-unknown` with
+//! wasm-bindgen (`--target no-modules`, so that the page also works opened from disk). The
+//! explorer's heavy loops (curves, the hemisphere map, the rendered spheres, the texton) run here
+//! and hand back flat arrays or RGBA images.
+//!
+//! Angles at this boundary are in **degrees**, as on the command line; BRDFs in sr⁻¹; radiances per
+//! unit normal irradiance. The same functions run on the host (the tests in `views.rs`).
+
+use pitted::{
+    ApertureDistribution, Brdf, Direction, Exact, Lambert, OrenNayar, OrenNayarVariant, Pit,
+    Surface,
+};
+use wasm_bindgen::prelude::*;
+
+pub mod views;
+
+fn js_err(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn rad(deg: f64) -> f64 {
+    deg.to_radians()
+}
+
+/// A reflectance model: the pitted surface (exact BRDF) or one of the references.
+#[wasm_bindgen]
+pub struct Model {
+    inner: Box<dyn Brdf>,
+    directional_albedo: f64,
+    multiple: f64,
+}
+
+#[wasm_bindgen]
+impl Model {
+    /// A pitted surface: micro-scale albedo ρ ∈ [0, 1], aperture Ψ ∈ (0, 90] degrees, coverage
+    /// ∈ [0, 1] (the exact BRDF, MATH.md §2–4).
+    pub fn pitted(albedo: f64, aperture_deg: f64, coverage: f64) -> Result<Model, JsError> {
+        let surface = Surface::new(
+            albedo,
+            coverage,
+            ApertureDistribution::Single(rad(aperture_deg)),
+        )
+        .map_err(js_err)?;
+        let directional_albedo = surface.directional_albedo();
+        let pit = Pit::new(rad(aperture_deg), albedo).map_err(js_err)?;
+        let multiple = coverage * pit.multiple_scattering_brdf();
+        Ok(Model {
+            inner: Box::new(Exact::new(surface)),
+            directional_albedo,
+            multiple,
+        })
+    }
+
+    /// The full Oren–Nayar model (MATH.md §6) with roughness σ in degrees.
+    pub fn oren_nayar(albedo: f64, sigma_deg: f64) -> Result<Model, JsError> {
+        let m = OrenNayar::new(albedo, rad(sigma_deg), OrenNayarVariant::Full).map_err(js_err)?;
+        Ok(Model {
+            inner: Box::new(m),
+            directional_albedo: f64::NAN,
+            multiple: f64::NAN,
+        })
+    }
+
+    /// Lambert, ρ/π.
+    pub fn lambert(albedo: f64) -> Result<Model, JsError> {
+        let m = Lambert::new(albedo).map_err(js_err)?;
+        Ok(Model {
+            inner: Box::new(m),
+            directional_albedo: albedo,
+            multiple: 0.0,
+        })
+    }
+
+    /// The model's name (`exact`, `oren-nayar`, `lambert`).
+    pub fn name(&self) -> String {
+        self.inner.name().to_string()
+    }
+
+    /// `[brdf, single, multiple]` in sr⁻¹ for source (θi, φi) and viewer (θo, φo), degrees.
+    pub fn eval(
+        &self,
+        theta_i: f64,
+        phi_i: f64,
+        theta_o: f64,
+        phi_o: f64,
+    ) -> Result<Vec<f64>, JsError> {
+        let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
+        let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
+        let v = self.inner.eval(&i, &e).map_err(js_err)?;
+        Ok(vec![v.total, v.single, v.multiple])
+    }
+
+    /// Directional albedo: the closed form `Surface::directional_albedo` for the pitted surface,
+    /// ρ for Lambert, NaN for Oren–Nayar (no closed form).
+    pub fn directional_albedo(&self) -> f64 {
+        self.directional_albedo
+    }
+
+    /// The direction-free multiply scattered part of the BRDF (pitted surface), sr⁻¹.
+    pub fn multiple(&self) -> f64 {
+        self.multiple
+    }
+
+    /// The BRDF in the meridional plane at `azimuth` degrees from the plane of incidence, at `n`
+    /// signed view co-elevations from −90° to 90° (positive on the `azimuth` side: backward in the
+    /// plane of incidence). NaN where the model is not finite.
+    pub fn plane(&self, theta_i: f64, phi_i: f64, azimuth: f64, n: usize) -> Vec<f64> {
+        views::plane_curve(&*self.inner, rad(theta_i), rad(phi_i), rad(azimuth), n)
+    }
+
+    /// The BRDF on the polar grid `sin θo = j/(n_r − 1)`, `Δφ = 180° k/(n_phi − 1)`, row-major.
+    pub fn hemisphere(&self, theta_i: f64, n_r: usize, n_phi: usize) -> Vec<f64> {
+        views::hemisphere_grid(&*self.inner, rad(theta_i), n_r.max(2), n_phi.max(2))
+    }
+
+    /// A sphere of this material, `size × size` RGBA, viewed orthographically, lit from (θ, φ)
+    /// degrees about the viewing direction (φ = 0: from the right); radiance × `scale`, sRGB.
+    /// The BRDF is evaluated exactly on a `grid × grid` lattice and interpolated between.
+    pub fn sphere(&self, size: usize, theta_l: f64, phi_l: f64, scale: f64, grid: usize) -> Vec<u8> {
+        let l = views::dir(rad(theta_l), rad(phi_l)).vector();
+        views::sphere_rgba(&*self.inner, size, l, scale, grid).0
+    }
+}
+
+/// Colours a polar grid from [`Model::hemisphere`] into a `size × size` RGBA disc (backscatter on
+/// the right), from `vmin` to `vmax`.
+#[wasm_bindgen]
+pub fn hemisphere_rgba(
+    grid: &[f64],
+    n_r: usize,
+    n_phi: usize,
+    size: usize,
+    vmin: f64,
+    vmax: f64,
+) -> Result<Vec<u8>, JsError> {
+    if n_r < 2 || n_phi < 2 || grid.len() != n_r * n_phi {
+        return Err(JsError::new("grid must hold n_r × n_phi values (n_r, n_phi ≥ 2)"));
+    }
+    Ok(views::hemisphere_rgba(grid, n_r, n_phi, size, vmin, vmax))
+}
+
+/// The colour of `t ∈ [0, 1]` on the hemisphere map's scale, `[r, g, b]`.
+#[wasm_bindgen]
+pub fn colormap(t: f64) -> Vec<u8> {
+    views::colormap(t).to_vec()
+}
+
+/// The texton of one pit for a source and a viewer (MATH.md §5), with its radiance histogram.
+#[wasm_bindgen]
+pub struct Texton {
+    image: views::TextonImage,
+}
+
+#[wasm_bindgen]
+impl Texton {
+    /// Renders a `size × size` texton of a pit of aperture Ψ (degrees) and albedo ρ, source
+    /// (θi, φi), viewer (θo, φo), degrees.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        aperture_deg: f64,
+        albedo: f64,
+        theta_i: f64,
+        phi_i: f64,
+        theta_o: f64,
+        phi_o: f64,
+        size: usize,
+    ) -> Result<Texton, JsError> {
+        let pit = Pit::new(rad(aperture_deg), albedo).map_err(js_err)?;
+        let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
+        let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
+        Ok(Texton {
+            image: views::texton(&pit, i.vector(), e.vector(), size.clamp(1, 2048)),
+        })
+    }
+    /// Grey-level RGBA image, the largest radiance white.
+    pub fn rgba(&self) -> Vec<u8> {
+        self.image.rgba()
+    }
+    /// Radiance per pixel, row-major from the top.
+    pub fn radiance(&self) -> Vec<f64> {
+        self.image.radiance.clone()
+    }
+    /// Area-weighted radiance histogram of the pit, `bins` bins over `[0, hi]`, fractions of the
+    /// projected orifice.
+    pub fn histogram(&self, bins: usize, hi: f64) -> Vec<f64> {
+        self.image.histogram(bins, hi)
+    }
+    /// Largest radiance in the image.
+    pub fn max_radiance(&self) -> f64 {
+        self.image.max_radiance()
+    }
+    /// Radiance of the plane around the pit, ρ/π cos θi.
+    pub fn plane_radiance(&self) -> f64 {
+        self.image.plane
+    }
+    /// Mean radiance over the orifice (≈ the pit's BRDF × cos θi).
+    pub fn pit_mean(&self) -> f64 {
+        self.image.pit_mean().0
+    }
+    /// Half width of the image in pit-sphere radii.
+    pub fn half_width(&self) -> f64 {
+        self.image.half_width
+    }
+}
+
+/// The crate version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}

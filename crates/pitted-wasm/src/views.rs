@@ -1,0 +1,585 @@
+//! The computations behind the explorer's views, in plain Rust (tested on the host): curves in
+//! meridional planes, the BRDF over the exit hemisphere, rendered spheres, and the texton of one
+//! pit with its radiance histogram (MATH.md §5). Angles are in radians here; the wasm boundary
+//! (`lib.rs`) takes degrees, as the CLI does.
+
+use pitted::{Brdf, Direction, Pit, Vec3};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Largest co-elevation used where a model needs a finite tangent (Oren–Nayar at grazing).
+const MAX_THETA: f64 = FRAC_PI_2;
+
+/// A direction from (θ, φ) radians, θ clamped into [0, π/2].
+pub fn dir(theta: f64, phi: f64) -> Direction {
+    let t = if theta.is_finite() { theta.clamp(0.0, MAX_THETA) } else { 0.0 };
+    let p = if phi.is_finite() { phi } else { 0.0 };
+    Direction::new(t, p).expect("clamped direction is valid")
+}
+
+/// The BRDF's total, or NaN where a model fails or is not finite.
+pub fn total(model: &dyn Brdf, i: &Direction, e: &Direction) -> f64 {
+    match model.eval(i, e) {
+        Ok(v) if v.total.is_finite() => v.total,
+        _ => f64::NAN,
+    }
+}
+
+/// The BRDF along a meridional plane through the normal at azimuth `phi_i + azimuth`, at `n`
+/// signed view co-elevations from −90° to 90°: positive on the side at `azimuth` from the source's
+/// azimuth, negative on the opposite side (in the plane of incidence, `azimuth = 0`: positive
+/// backward, negative forward, as in the paper's fig. 4).
+pub fn plane_curve(model: &dyn Brdf, theta_i: f64, phi_i: f64, azimuth: f64, n: usize) -> Vec<f64> {
+    let i = dir(theta_i, phi_i);
+    (0..n)
+        .map(|k| {
+            let s = signed_angle(k, n);
+            let e = if s >= 0.0 {
+                dir(s, phi_i + azimuth)
+            } else {
+                dir(-s, phi_i + azimuth + PI)
+            };
+            total(model, &i, &e)
+        })
+        .collect()
+}
+
+/// The k-th of n signed co-elevations from −π/2 to π/2.
+pub fn signed_angle(k: usize, n: usize) -> f64 {
+    if n < 2 {
+        return 0.0;
+    }
+    -FRAC_PI_2 + PI * k as f64 / (n - 1) as f64
+}
+
+/// The BRDF on a polar grid over the exit hemisphere: `n_r` radii `sin θo = j/(n_r − 1)` by `n_phi`
+/// relative azimuths `Δφ = π k/(n_phi − 1)` (the models are mirror symmetric in Δφ), row-major in
+/// the radius.
+pub fn hemisphere_grid(model: &dyn Brdf, theta_i: f64, n_r: usize, n_phi: usize) -> Vec<f64> {
+    let i = dir(theta_i, 0.0);
+    let mut out = Vec::with_capacity(n_r * n_phi);
+    for j in 0..n_r {
+        let r = if n_r > 1 { j as f64 / (n_r - 1) as f64 } else { 0.0 };
+        let theta = r.min(1.0).asin();
+        for k in 0..n_phi {
+            let dphi = if n_phi > 1 { PI * k as f64 / (n_phi - 1) as f64 } else { 0.0 };
+            out.push(total(model, &i, &dir(theta, dphi)));
+        }
+    }
+    out
+}
+
+/// Bilinear interpolation in a polar grid from [`hemisphere_grid`] at radius `r ∈ [0, 1]` and
+/// relative azimuth `dphi ∈ [0, π]`.
+pub fn polar_lookup(grid: &[f64], n_r: usize, n_phi: usize, r: f64, dphi: f64) -> f64 {
+    let fr = (r.clamp(0.0, 1.0) * (n_r - 1) as f64).min((n_r - 1) as f64);
+    let fp = (dphi.clamp(0.0, PI) / PI * (n_phi - 1) as f64).min((n_phi - 1) as f64);
+    let (j, k) = (
+        (fr.floor() as usize).min(n_r.saturating_sub(2)),
+        (fp.floor() as usize).min(n_phi.saturating_sub(2)),
+    );
+    let (tr, tp) = (fr - j as f64, fp - k as f64);
+    let at = |a: usize, b: usize| grid[a.min(n_r - 1) * n_phi + b.min(n_phi - 1)];
+    let lo = at(j, k) * (1.0 - tp) + at(j, k + 1) * tp;
+    let hi = at(j + 1, k) * (1.0 - tp) + at(j + 1, k + 1) * tp;
+    lo * (1.0 - tr) + hi * tr
+}
+
+/// A colour map from dark blue through green to yellow (perceptually ordered), `t ∈ [0, 1]`.
+pub fn colormap(t: f64) -> [u8; 3] {
+    // control points (sRGB), evenly spaced
+    const STOPS: [[f64; 3]; 7] = [
+        [0.05, 0.03, 0.28],
+        [0.23, 0.12, 0.50],
+        [0.16, 0.36, 0.56],
+        [0.12, 0.56, 0.55],
+        [0.30, 0.74, 0.40],
+        [0.72, 0.86, 0.18],
+        [0.99, 0.91, 0.15],
+    ];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let x = t * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let u = x - k as f64;
+    let mut out = [0u8; 3];
+    for c in 0..3 {
+        let v = STOPS[k][c] * (1.0 - u) + STOPS[k + 1][c] * u;
+        out[c] = (v * 255.0 + 0.5) as u8;
+    }
+    out
+}
+
+/// The hemisphere map as an RGBA image of `size × size` pixels (orthographic view from above:
+/// radius `sin θo`, the source's azimuth towards the right so that backscatter is on the right
+/// and the plane of incidence is the horizontal diameter, as in the paper's fig. 10). Colours run
+/// from `vmin` to `vmax`; outside the disc the pixels are transparent.
+pub fn hemisphere_rgba(
+    grid: &[f64],
+    n_r: usize,
+    n_phi: usize,
+    size: usize,
+    vmin: f64,
+    vmax: f64,
+) -> Vec<u8> {
+    let mut img = vec![0u8; size * size * 4];
+    let span = if vmax > vmin { vmax - vmin } else { 1.0 };
+    // 256 colours of the map, looked up per pixel
+    let colours: Vec<[u8; 3]> = (0..256).map(|k| colormap(k as f64 / 255.0)).collect();
+    with_polar_layout(size, n_r, n_phi, |layout| {
+        for (p, &(cell, tr, tp)) in layout.iter().enumerate() {
+            if cell == u32::MAX {
+                continue;
+            }
+            let (j, k) = ((cell >> 16) as usize, (cell & 0xffff) as usize);
+            let (tr, tp) = (tr as f64, tp as f64);
+            let at = |a: usize, b: usize| grid[a * n_phi + b];
+            let lo = at(j, k) * (1.0 - tp) + at(j, k + 1) * tp;
+            let hi = at(j + 1, k) * (1.0 - tp) + at(j + 1, k + 1) * tp;
+            let v = lo * (1.0 - tr) + hi * tr;
+            let t = ((v - vmin) / span * 255.0 + 0.5).clamp(0.0, 255.0);
+            let c = colours[if t.is_finite() { t as usize } else { 0 }];
+            img[4 * p..4 * p + 3].copy_from_slice(&c);
+            img[4 * p + 3] = 255;
+        }
+    });
+    img
+}
+
+/// Per pixel of the hemisphere map: the polar grid cell `(j << 16) | k` (or `u32::MAX` outside
+/// the disc) and the bilinear weights in radius and azimuth. Computed once per layout.
+type PolarLayout = Vec<(u32, f32, f32)>;
+
+fn with_polar_layout<R>(size: usize, n_r: usize, n_phi: usize, f: impl FnOnce(&PolarLayout) -> R) -> R {
+    use std::cell::RefCell;
+    thread_local! {
+        static LAYOUT: RefCell<Option<((usize, usize, usize), PolarLayout)>> = const { RefCell::new(None) };
+    }
+    LAYOUT.with(|cell| {
+        let mut slot = cell.borrow_mut();
+        let key = (size, n_r, n_phi);
+        if slot.as_ref().map(|(k, _)| *k) != Some(key) {
+            let half = size as f64 / 2.0;
+            let mut layout = Vec::with_capacity(size * size);
+            for py in 0..size {
+                let y = (half - (py as f64 + 0.5)) / half;
+                for px in 0..size {
+                    let x = (px as f64 + 0.5 - half) / half;
+                    let r = x.hypot(y);
+                    if r > 1.0 {
+                        layout.push((u32::MAX, 0.0, 0.0));
+                        continue;
+                    }
+                    let fr = r * (n_r - 1) as f64;
+                    let fp = y.abs().atan2(x) / PI * (n_phi - 1) as f64;
+                    let j = (fr.floor() as usize).min(n_r - 2);
+                    let k = (fp.floor() as usize).min(n_phi - 2);
+                    layout.push((
+                        ((j as u32) << 16) | k as u32,
+                        (fr - j as f64) as f32,
+                        (fp - k as f64) as f32,
+                    ));
+                }
+            }
+            *slot = Some((key, layout));
+        }
+        f(&slot.as_ref().expect("layout set").1)
+    })
+}
+
+/// sRGB encoding of a linear value in [0, 1].
+pub fn srgb(v: f64) -> u8 {
+    let v = if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 };
+    let s = if v <= 0.0031308 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
+/// A sphere rendered in orthographic projection, seen along −z (the viewer at +z), lit by a
+/// distant source of unit normal irradiance from `light` (unit vector in the camera frame: x to
+/// the right, y up, z towards the viewer). Each pixel shows the radiance `f(i, e) cos θi` of its
+/// local frame, times `scale`, sRGB-encoded.
+///
+/// The radiance is evaluated exactly on a `grid × grid` lattice over the disc and interpolated
+/// bilinearly inside each cell: it is bounded and smooth there, unlike the BRDF, which grows
+/// without bound where source and viewer both graze. Unlit lattice points carry the linear
+/// continuation `f(θi = 90°) cos θi < 0` and points outside the disc the value on the limb, so the
+/// interpolant stays accurate up to the terminator, which is cut per pixel (sharp). Cells whose
+/// corners differ by more than `SPREAD` in radiance are evaluated exactly per pixel. Returns RGBA,
+/// `size × size`, transparent outside the disc, and the number of exact per-pixel evaluations.
+pub fn sphere_rgba(
+    model: &dyn Brdf,
+    size: usize,
+    light: Vec3,
+    scale: f64,
+    grid: usize,
+) -> (Vec<u8>, usize) {
+    const SPREAD: f64 = 0.06;
+    let grid = grid.max(2);
+    let l = light.normalized();
+    let lut = srgb_lut();
+    // radiance at (x, y) of the unit disc (points outside are pulled to just inside the limb,
+    // where the radiance has its limit), continued linearly past the terminator
+    const RIM: f64 = 0.9999;
+    let radiance_at = |x: f64, y: f64| -> f64 {
+        let mut r2 = x * x + y * y;
+        let (mut x, mut y) = (x, y);
+        if r2 > RIM * RIM {
+            let k = RIM / r2.sqrt();
+            x *= k;
+            y *= k;
+            r2 = RIM * RIM;
+        }
+        let n = Vec3::new(x, y, (1.0 - r2).max(0.0).sqrt());
+        let (theta_i, theta_o, dphi) = local_angles(n, l, Vec3::Z);
+        total(model, &dir(theta_i, 0.0), &dir(theta_o, dphi)) * n.dot(l)
+    };
+    let cell = 2.0 / (grid - 1) as f64;
+    let mut lattice = vec![f64::NAN; grid * grid];
+    for gy in 0..grid {
+        for gx in 0..grid {
+            let x = -1.0 + gx as f64 * cell;
+            let y = -1.0 + gy as f64 * cell;
+            // needed if a pixel of one of the four cells around the node lies on the disc
+            let dx = (x.abs() - cell).max(0.0);
+            let dy = (y.abs() - cell).max(0.0);
+            if dx * dx + dy * dy <= 1.0 {
+                lattice[gy * grid + gx] = radiance_at(x, y);
+            }
+        }
+    }
+    let smooth: Vec<bool> = (0..(grid - 1) * (grid - 1))
+        .map(|c| {
+            let (gx, gy) = (c % (grid - 1), c / (grid - 1));
+            let v = [
+                lattice[gy * grid + gx],
+                lattice[gy * grid + gx + 1],
+                lattice[(gy + 1) * grid + gx],
+                lattice[(gy + 1) * grid + gx + 1],
+            ];
+            let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            v.iter().all(|x| x.is_finite()) && hi - lo <= SPREAD
+        })
+        .collect();
+    let mut img = vec![0u8; size * size * 4];
+    let mut exact = 0;
+    let half = size as f64 / 2.0;
+    let bilinear = |v00: f64, v10: f64, v01: f64, v11: f64, tx: f64, ty: f64| {
+        (v00 * (1.0 - tx) + v10 * tx) * (1.0 - ty) + (v01 * (1.0 - tx) + v11 * tx) * ty
+    };
+    for py in 0..size {
+        let y = (half - (py as f64 + 0.5)) / half;
+        for px in 0..size {
+            let x = (px as f64 + 0.5 - half) / half;
+            let r2 = x * x + y * y;
+            if r2 > 1.0 {
+                continue;
+            }
+            let o = (py * size + px) * 4;
+            img[o + 3] = 255;
+            let n = Vec3::new(x, y, (1.0 - r2).sqrt());
+            if n.dot(l) <= 0.0 {
+                continue;
+            }
+            let gxf = ((x + 1.0) / cell).clamp(0.0, (grid - 1) as f64);
+            let gyf = ((y + 1.0) / cell).clamp(0.0, (grid - 1) as f64);
+            let gx = (gxf.floor() as usize).min(grid - 2);
+            let gy = (gyf.floor() as usize).min(grid - 2);
+            let c = gy * (grid - 1) + gx;
+            let (tx, ty) = (gxf - gx as f64, gyf - gy as f64);
+            let radiance = if smooth[c] {
+                let at = |a: usize, b: usize| lattice[b * grid + a];
+                bilinear(at(gx, gy), at(gx + 1, gy), at(gx, gy + 1), at(gx + 1, gy + 1), tx, ty)
+            } else {
+                exact += 1;
+                radiance_at(x, y)
+            };
+            let v = lut_srgb(lut, radiance * scale);
+            img[o] = v;
+            img[o + 1] = v;
+            img[o + 2] = v;
+        }
+    }
+    (img, exact)
+}
+
+/// The sphere computed exactly at every pixel (the reference for [`sphere_rgba`]'s test).
+pub fn sphere_radiance_exact(model: &dyn Brdf, size: usize, light: Vec3) -> Vec<f64> {
+    let l = light.normalized();
+    let half = size as f64 / 2.0;
+    let mut out = vec![0.0; size * size];
+    for py in 0..size {
+        let y = (half - (py as f64 + 0.5)) / half;
+        for px in 0..size {
+            let x = (px as f64 + 0.5 - half) / half;
+            let r2 = x * x + y * y;
+            if r2 > 1.0 {
+                continue;
+            }
+            let n = Vec3::new(x, y, (1.0 - r2).sqrt());
+            let c = n.dot(l);
+            if c > 0.0 {
+                let (ti, to, dphi) = local_angles(n, l, Vec3::Z);
+                out[py * size + px] = total(model, &dir(ti, 0.0), &dir(to, dphi)) * c;
+            }
+        }
+    }
+    out
+}
+
+const LUT_N: usize = 4096;
+
+/// sRGB codes of linear values k/(LUT_N − 1).
+fn srgb_lut() -> &'static [u8; LUT_N] {
+    static LUT: std::sync::OnceLock<[u8; LUT_N]> = std::sync::OnceLock::new();
+    LUT.get_or_init(|| std::array::from_fn(|k| srgb(k as f64 / (LUT_N - 1) as f64)))
+}
+
+#[inline]
+fn lut_srgb(lut: &[u8; LUT_N], v: f64) -> u8 {
+    if !(v > 0.0) {
+        return 0;
+    }
+    lut[((v * (LUT_N - 1) as f64 + 0.5) as usize).min(LUT_N - 1)]
+}
+
+/// (θi, θo, Δφ) of light `l` and view `v` in the local frame of the unit normal `n`.
+pub fn local_angles(n: Vec3, l: Vec3, v: Vec3) -> (f64, f64, f64) {
+    let ci = n.dot(l).clamp(-1.0, 1.0);
+    let co = n.dot(v).clamp(-1.0, 1.0);
+    let ti = ci.max(0.0).acos();
+    let to = co.max(0.0).acos();
+    let lt = l - n * ci;
+    let vt = v - n * co;
+    let (a, b) = (lt.norm(), vt.norm());
+    let dphi = if a < 1e-12 || b < 1e-12 {
+        0.0
+    } else {
+        lt.angle_to(vt)
+    };
+    (ti, to, dphi)
+}
+
+/// The texton of one pit (MATH.md §5) and its radiance histogram.
+#[derive(Clone, Debug)]
+pub struct TextonImage {
+    /// Image side in pixels.
+    pub size: usize,
+    /// Radiance per pixel (per unit normal irradiance), row-major from the top.
+    pub radiance: Vec<f64>,
+    /// Whether the pixel's ray enters the orifice.
+    pub in_pit: Vec<bool>,
+    /// Radiance of the flat plane around the pit, `ρ/π cos θi`.
+    pub plane: f64,
+    /// Half width of the image, in pit-sphere radii, in the image plane.
+    pub half_width: f64,
+}
+
+/// Renders the texton: orthographic view along `−e` of one pit of aperture `aperture` (radians)
+/// and albedo `albedo`, lit from `i`. The image plane has "up" towards the projection of the
+/// mega-scale normal (for a normal view, towards −x rotated by φo) and covers ±1.3 orifice radii.
+pub fn texton(pit: &Pit, i: Vec3, e: Vec3, size: usize) -> TextonImage {
+    let rho = pit.albedo();
+    let e = if e.z < 1e-3 {
+        Vec3::new(e.x, e.y, 1e-3).normalized()
+    } else {
+        e
+    };
+    let plane = rho / PI * i.z.max(0.0);
+    let st = (1.0 - e.z * e.z).max(0.0).sqrt();
+    let (cp, sp) = if st > 1e-12 {
+        (e.x / st, e.y / st)
+    } else {
+        (1.0, 0.0)
+    };
+    // up = (−cos θ cos φ, −cos θ sin φ, sin θ), right = up × e
+    let up = Vec3::new(-e.z * cp, -e.z * sp, st);
+    let right = up.cross(e);
+    let half_width = 1.3 * pit.orifice_radius();
+    let s2 = pit.orifice_radius().powi(2);
+    let mut radiance = vec![plane; size * size];
+    let mut in_pit = vec![false; size * size];
+    let h = size as f64 / 2.0;
+    for py in 0..size {
+        let v = (h - (py as f64 + 0.5)) / h * half_width;
+        for px in 0..size {
+            let u = (px as f64 + 0.5 - h) / h * half_width;
+            let q = right * u + up * v;
+            let p = q - e * (q.z / e.z);
+            if p.x * p.x + p.y * p.y > s2 {
+                continue;
+            }
+            if let Some(m) = pit.cavity_hit(p.x, p.y, e) {
+                let (a, b) = pit.radiance_parts(m, i);
+                let k = py * size + px;
+                radiance[k] = a + b;
+                in_pit[k] = true;
+            }
+        }
+    }
+    TextonImage {
+        size,
+        radiance,
+        in_pit,
+        plane,
+        half_width,
+    }
+}
+
+impl TextonImage {
+    /// Largest radiance in the image (the pit or the plane).
+    pub fn max_radiance(&self) -> f64 {
+        self.radiance.iter().cloned().fold(0.0, f64::max)
+    }
+    /// Mean radiance over the pixels inside the orifice (the pit's BRDF times cos θi) and their
+    /// count.
+    pub fn pit_mean(&self) -> (f64, usize) {
+        let mut s = 0.0;
+        let mut n = 0;
+        for (r, &p) in self.radiance.iter().zip(&self.in_pit) {
+            if p {
+                s += r;
+                n += 1;
+            }
+        }
+        (if n > 0 { s / n as f64 } else { f64::NAN }, n)
+    }
+    /// Grey-level RGBA image, the largest radiance white (as in the paper's fig. 13).
+    pub fn rgba(&self) -> Vec<u8> {
+        let max = self.max_radiance();
+        let k = if max > 0.0 { 255.0 / max } else { 0.0 };
+        let mut img = Vec::with_capacity(self.radiance.len() * 4);
+        for &r in &self.radiance {
+            let g = (r * k).round().clamp(0.0, 255.0) as u8;
+            img.extend_from_slice(&[g, g, g, 255]);
+        }
+        img
+    }
+    /// Area-weighted radiance histogram of the pit (pixels inside the orifice), `bins` bins over
+    /// `[0, hi]`, as fractions of the projected orifice (they sum to 1).
+    pub fn histogram(&self, bins: usize, hi: f64) -> Vec<f64> {
+        let bins = bins.max(1);
+        let mut h = vec![0.0; bins];
+        let (_, n) = self.pit_mean();
+        if n == 0 || hi <= 0.0 {
+            return h;
+        }
+        let w = 1.0 / n as f64;
+        for (r, &p) in self.radiance.iter().zip(&self.in_pit) {
+            if p {
+                let b = ((r / hi) * bins as f64).floor().clamp(0.0, (bins - 1) as f64) as usize;
+                h[b] += w;
+            }
+        }
+        h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pitted::{Exact, Lambert, Surface};
+
+    fn exact(rho: f64, psi_deg: f64) -> Exact {
+        Exact::new(Surface::single(rho, psi_deg.to_radians()).unwrap())
+    }
+
+    #[test]
+    fn plane_curve_is_the_exact_brdf_on_both_sides() {
+        let m = exact(0.8, 90.0);
+        let c = plane_curve(&m, 30f64.to_radians(), 0.0, 0.0, 181);
+        // signed +20° (backward) and −20° (forward): MATH.md's table
+        assert!((c[110] - 0.27847463).abs() < 1e-8, "{}", c[110]);
+        assert!((c[70] - 0.20887861).abs() < 1e-8, "{}", c[70]);
+        assert!(c.iter().all(|v| v.is_finite()));
+        // a meridional plane at 90° is mirror symmetric
+        let d = plane_curve(&m, 0.9, 0.4, FRAC_PI_2, 41);
+        for k in 0..41 {
+            assert!((d[k] - d[40 - k]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn hemisphere_grid_and_lookup() {
+        let m = exact(0.9, 60.0);
+        let g = hemisphere_grid(&m, 45f64.to_radians(), 11, 13);
+        let i = dir(45f64.to_radians(), 0.0);
+        let want = m.eval(&i, &dir(0.5f64.asin(), PI / 2.0)).unwrap().total;
+        assert!((g[5 * 13 + 6] - want).abs() < 1e-14);
+        assert!((polar_lookup(&g, 11, 13, 0.5, PI / 2.0) - want).abs() < 1e-14);
+        let img = hemisphere_rgba(&g, 11, 13, 64, 0.0, 0.5);
+        assert_eq!(img.len(), 64 * 64 * 4);
+        assert_eq!(img[3], 0); // corner outside the disc
+        assert_eq!(img[(32 * 64 + 32) * 4 + 3], 255);
+    }
+
+    #[test]
+    fn sphere_centre_pixel_is_the_brdf_at_normal_view() {
+        let m = exact(0.8, 90.0);
+        let light = Vec3::new(0.0, 0.0, 1.0);
+        let (img, _) = sphere_rgba(&m, 65, light, 1.0, 17);
+        let c = (32 * 65 + 32) * 4;
+        // f(0, 0) = 0.25464791 for ρ = 0.8, Ψ = 90° (the pixel is not exactly at the centre)
+        let want = srgb(0.25464791);
+        assert!((img[c] as i32 - want as i32).abs() <= 1, "{} vs {}", img[c], want);
+        // Lambert: a plain cosine law
+        let l = Lambert::new(1.0).unwrap();
+        let (img, _) = sphere_rgba(&l, 33, Vec3::new(1.0, 0.0, 0.0), PI, 9);
+        assert_eq!(img[(16 * 33 + 2) * 4], 0, "left limb is dark");
+        assert!(img[(16 * 33 + 30) * 4] > 100, "right limb is lit");
+    }
+
+    #[test]
+    fn interpolated_sphere_matches_the_exact_one() {
+        let pit = exact(0.8, 90.0);
+        let shallow = exact(0.9, 40.0);
+        let on = pitted::OrenNayar::full(0.8, 30f64.to_radians()).unwrap();
+        let models: [&dyn Brdf; 3] = [&pit, &shallow, &on];
+        for m in models {
+            for tl in [0.0f64, 30.0, 60.0, 85.0] {
+                let l = Vec3::new(tl.to_radians().sin(), 0.0, tl.to_radians().cos());
+                let (img, _) = sphere_rgba(m, 120, l, 2.0, 17);
+                let want = sphere_radiance_exact(m, 120, l);
+                let mut off = 0;
+                for (k, w) in want.iter().enumerate() {
+                    let d = (img[4 * k] as i32 - srgb(w * 2.0) as i32).abs();
+                    assert!(d <= 40, "{} θl {tl}: pixel {k} off by {d}", m.name());
+                    if d > 3 {
+                        off += 1;
+                    }
+                }
+                // a few pixels where the limb meets the terminator (both grazing)
+                assert!(off * 40 < want.len(), "{} θl {tl}: {off} pixels off", m.name());
+            }
+        }
+    }
+
+    #[test]
+    fn local_angles_of_the_frame() {
+        let (ti, to, dp) = local_angles(Vec3::Z, Vec3::new(0.6, 0.0, 0.8), Vec3::new(0.0, 0.6, 0.8));
+        assert!((ti - 0.8f64.acos()).abs() < 1e-12);
+        assert!((to - 0.8f64.acos()).abs() < 1e-12);
+        assert!((dp - FRAC_PI_2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn texton_mean_is_the_pit_brdf_times_cos() {
+        // The mean radiance over the projected orifice is f_pit cos θi (MATH.md §5).
+        for (psi, ti, to, dphi) in [(90.0f64, 30.0f64, 20.0f64, 0.0f64), (60.0, 45.0, 30.0, 90.0), (30.0, 0.0, 60.0, 180.0)] {
+            let pit = Pit::new(psi.to_radians(), 0.9).unwrap();
+            let i = dir(ti.to_radians(), 0.0);
+            let e = dir(to.to_radians(), dphi.to_radians());
+            let t = texton(&pit, i.vector(), e.vector(), 400);
+            let (mean, n) = t.pit_mean();
+            let f = pitted::brdf::pit_brdf(&pit, &i, &e, Default::default()).total;
+            let want = f * i.cos_theta();
+            assert!(n > 10000);
+            assert!((mean - want).abs() < 0.01 * want, "Ψ {psi}: {mean} vs {want}");
+            let h = t.histogram(32, t.max_radiance());
+            assert!((h.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+            assert_eq!(t.rgba().len(), 400 * 400 * 4);
+        }
+    }
+}

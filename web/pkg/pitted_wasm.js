@@ -1,0 +1,633 @@
+let wasm_bindgen = (function(exports) {
+    let script_src;
+    if (typeof document !== 'undefined' && document.currentScript !== null) {
+        script_src = new URL(document.currentScript.src, location.href).toString();
+    }
+
+    /**
+     * A reflectance model: the pitted surface (exact BRDF) or one of the references.
+     */
+    class Model {
+        static __wrap(ptr) {
+            const obj = Object.create(Model.prototype);
+            obj.__wbg_ptr = ptr;
+            ModelFinalization.register(obj, obj.__wbg_ptr, obj);
+            return obj;
+        }
+        __destroy_into_raw() {
+            const ptr = this.__wbg_ptr;
+            this.__wbg_ptr = 0;
+            ModelFinalization.unregister(this);
+            return ptr;
+        }
+        free() {
+            const ptr = this.__destroy_into_raw();
+            wasm.__wbg_model_free(ptr, 0);
+        }
+        /**
+         * Directional albedo: the closed form `Surface::directional_albedo` for the pitted surface,
+         * ρ for Lambert, NaN for Oren–Nayar (no closed form).
+         * @returns {number}
+         */
+        directional_albedo() {
+            const ret = wasm.model_directional_albedo(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * `[brdf, single, multiple]` in sr⁻¹ for source (θi, φi) and viewer (θo, φo), degrees.
+         * @param {number} theta_i
+         * @param {number} phi_i
+         * @param {number} theta_o
+         * @param {number} phi_o
+         * @returns {Float64Array}
+         */
+        eval(theta_i, phi_i, theta_o, phi_o) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_eval(retptr, this.__wbg_ptr, theta_i, phi_i, theta_o, phi_o);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                var r3 = getDataViewMemory0().getInt32(retptr + 4 * 3, true);
+                if (r3) {
+                    throw takeObject(r2);
+                }
+                var v1 = getArrayF64FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 8, 8);
+                return v1;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * The BRDF on the polar grid `sin θo = j/(n_r − 1)`, `Δφ = 180° k/(n_phi − 1)`, row-major.
+         * @param {number} theta_i
+         * @param {number} n_r
+         * @param {number} n_phi
+         * @returns {Float64Array}
+         */
+        hemisphere(theta_i, n_r, n_phi) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_hemisphere(retptr, this.__wbg_ptr, theta_i, n_r, n_phi);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var v1 = getArrayF64FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 8, 8);
+                return v1;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * Lambert, ρ/π.
+         * @param {number} albedo
+         * @returns {Model}
+         */
+        static lambert(albedo) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_lambert(retptr, albedo);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                if (r2) {
+                    throw takeObject(r1);
+                }
+                return Model.__wrap(r0);
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * The direction-free multiply scattered part of the BRDF (pitted surface), sr⁻¹.
+         * @returns {number}
+         */
+        multiple() {
+            const ret = wasm.model_multiple(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * The model's name (`exact`, `oren-nayar`, `lambert`).
+         * @returns {string}
+         */
+        name() {
+            let deferred1_0;
+            let deferred1_1;
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_name(retptr, this.__wbg_ptr);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                deferred1_0 = r0;
+                deferred1_1 = r1;
+                return getStringFromWasm0(r0, r1);
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+                wasm.__wbindgen_export(deferred1_0, deferred1_1, 1);
+            }
+        }
+        /**
+         * The full Oren–Nayar model (MATH.md §6) with roughness σ in degrees.
+         * @param {number} albedo
+         * @param {number} sigma_deg
+         * @returns {Model}
+         */
+        static oren_nayar(albedo, sigma_deg) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_oren_nayar(retptr, albedo, sigma_deg);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                if (r2) {
+                    throw takeObject(r1);
+                }
+                return Model.__wrap(r0);
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * A pitted surface: micro-scale albedo ρ ∈ [0, 1], aperture Ψ ∈ (0, 90] degrees, coverage
+         * ∈ [0, 1] (the exact BRDF, MATH.md §2–4).
+         * @param {number} albedo
+         * @param {number} aperture_deg
+         * @param {number} coverage
+         * @returns {Model}
+         */
+        static pitted(albedo, aperture_deg, coverage) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_pitted(retptr, albedo, aperture_deg, coverage);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                if (r2) {
+                    throw takeObject(r1);
+                }
+                return Model.__wrap(r0);
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * The BRDF in the meridional plane at `azimuth` degrees from the plane of incidence, at `n`
+         * signed view co-elevations from −90° to 90° (positive on the `azimuth` side: backward in the
+         * plane of incidence). NaN where the model is not finite.
+         * @param {number} theta_i
+         * @param {number} phi_i
+         * @param {number} azimuth
+         * @param {number} n
+         * @returns {Float64Array}
+         */
+        plane(theta_i, phi_i, azimuth, n) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_plane(retptr, this.__wbg_ptr, theta_i, phi_i, azimuth, n);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var v1 = getArrayF64FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 8, 8);
+                return v1;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * A sphere of this material, `size × size` RGBA, viewed orthographically, lit from (θ, φ)
+         * degrees about the viewing direction (φ = 0: from the right); radiance × `scale`, sRGB.
+         * The BRDF is evaluated exactly on a `grid × grid` lattice and interpolated between.
+         * @param {number} size
+         * @param {number} theta_l
+         * @param {number} phi_l
+         * @param {number} scale
+         * @param {number} grid
+         * @returns {Uint8Array}
+         */
+        sphere(size, theta_l, phi_l, scale, grid) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_sphere(retptr, this.__wbg_ptr, size, theta_l, phi_l, scale, grid);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var v1 = getArrayU8FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 1, 1);
+                return v1;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+    }
+    if (Symbol.dispose) Model.prototype[Symbol.dispose] = Model.prototype.free;
+    exports.Model = Model;
+
+    /**
+     * The texton of one pit for a source and a viewer (MATH.md §5), with its radiance histogram.
+     */
+    class Texton {
+        __destroy_into_raw() {
+            const ptr = this.__wbg_ptr;
+            this.__wbg_ptr = 0;
+            TextonFinalization.unregister(this);
+            return ptr;
+        }
+        free() {
+            const ptr = this.__destroy_into_raw();
+            wasm.__wbg_texton_free(ptr, 0);
+        }
+        /**
+         * Half width of the image in pit-sphere radii.
+         * @returns {number}
+         */
+        half_width() {
+            const ret = wasm.texton_half_width(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * Area-weighted radiance histogram of the pit, `bins` bins over `[0, hi]`, fractions of the
+         * projected orifice.
+         * @param {number} bins
+         * @param {number} hi
+         * @returns {Float64Array}
+         */
+        histogram(bins, hi) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.texton_histogram(retptr, this.__wbg_ptr, bins, hi);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var v1 = getArrayF64FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 8, 8);
+                return v1;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * Largest radiance in the image.
+         * @returns {number}
+         */
+        max_radiance() {
+            const ret = wasm.texton_max_radiance(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * Renders a `size × size` texton of a pit of aperture Ψ (degrees) and albedo ρ, source
+         * (θi, φi), viewer (θo, φo), degrees.
+         * @param {number} aperture_deg
+         * @param {number} albedo
+         * @param {number} theta_i
+         * @param {number} phi_i
+         * @param {number} theta_o
+         * @param {number} phi_o
+         * @param {number} size
+         */
+        constructor(aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.texton_new(retptr, aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                if (r2) {
+                    throw takeObject(r1);
+                }
+                this.__wbg_ptr = r0;
+                TextonFinalization.register(this, this.__wbg_ptr, this);
+                return this;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * Mean radiance over the orifice (≈ the pit's BRDF × cos θi).
+         * @returns {number}
+         */
+        pit_mean() {
+            const ret = wasm.texton_pit_mean(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * Radiance of the plane around the pit, ρ/π cos θi.
+         * @returns {number}
+         */
+        plane_radiance() {
+            const ret = wasm.texton_plane_radiance(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * Radiance per pixel, row-major from the top.
+         * @returns {Float64Array}
+         */
+        radiance() {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.texton_radiance(retptr, this.__wbg_ptr);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var v1 = getArrayF64FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 8, 8);
+                return v1;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
+         * Grey-level RGBA image, the largest radiance white.
+         * @returns {Uint8Array}
+         */
+        rgba() {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.texton_rgba(retptr, this.__wbg_ptr);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var v1 = getArrayU8FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 1, 1);
+                return v1;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+    }
+    if (Symbol.dispose) Texton.prototype[Symbol.dispose] = Texton.prototype.free;
+    exports.Texton = Texton;
+
+    /**
+     * The colour of `t ∈ [0, 1]` on the hemisphere map's scale, `[r, g, b]`.
+     * @param {number} t
+     * @returns {Uint8Array}
+     */
+    function colormap(t) {
+        try {
+            const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+            wasm.colormap(retptr, t);
+            var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+            var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+            var v1 = getArrayU8FromWasm0(r0, r1).slice();
+            wasm.__wbindgen_export(r0, r1 * 1, 1);
+            return v1;
+        } finally {
+            wasm.__wbindgen_add_to_stack_pointer(16);
+        }
+    }
+    exports.colormap = colormap;
+
+    /**
+     * Colours a polar grid from [`Model::hemisphere`] into a `size × size` RGBA disc (backscatter on
+     * the right), from `vmin` to `vmax`.
+     * @param {Float64Array} grid
+     * @param {number} n_r
+     * @param {number} n_phi
+     * @param {number} size
+     * @param {number} vmin
+     * @param {number} vmax
+     * @returns {Uint8Array}
+     */
+    function hemisphere_rgba(grid, n_r, n_phi, size, vmin, vmax) {
+        try {
+            const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+            const ptr0 = passArrayF64ToWasm0(grid, wasm.__wbindgen_export2);
+            const len0 = WASM_VECTOR_LEN;
+            wasm.hemisphere_rgba(retptr, ptr0, len0, n_r, n_phi, size, vmin, vmax);
+            var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+            var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+            var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+            var r3 = getDataViewMemory0().getInt32(retptr + 4 * 3, true);
+            if (r3) {
+                throw takeObject(r2);
+            }
+            var v2 = getArrayU8FromWasm0(r0, r1).slice();
+            wasm.__wbindgen_export(r0, r1 * 1, 1);
+            return v2;
+        } finally {
+            wasm.__wbindgen_add_to_stack_pointer(16);
+        }
+    }
+    exports.hemisphere_rgba = hemisphere_rgba;
+
+    /**
+     * The crate version.
+     * @returns {string}
+     */
+    function version() {
+        let deferred1_0;
+        let deferred1_1;
+        try {
+            const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+            wasm.version(retptr);
+            var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+            var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+            deferred1_0 = r0;
+            deferred1_1 = r1;
+            return getStringFromWasm0(r0, r1);
+        } finally {
+            wasm.__wbindgen_add_to_stack_pointer(16);
+            wasm.__wbindgen_export(deferred1_0, deferred1_1, 1);
+        }
+    }
+    exports.version = version;
+    function __wbg_get_imports() {
+        const import0 = {
+            __proto__: null,
+            __wbg_Error_30c8987f7c2ed4e2: function(arg0, arg1) {
+                const ret = Error(getStringFromWasm0(arg0, arg1));
+                return addHeapObject(ret);
+            },
+            __wbg___wbindgen_throw_41e9ee4f547fc59a: function(arg0, arg1) {
+                throw new Error(getStringFromWasm0(arg0, arg1));
+            },
+        };
+        return {
+            __proto__: null,
+            "./pitted_wasm_bg.js": import0,
+        };
+    }
+
+    const ModelFinalization = (typeof FinalizationRegistry === 'undefined')
+        ? { register: () => {}, unregister: () => {} }
+        : new FinalizationRegistry(ptr => wasm.__wbg_model_free(ptr, 1));
+    const TextonFinalization = (typeof FinalizationRegistry === 'undefined')
+        ? { register: () => {}, unregister: () => {} }
+        : new FinalizationRegistry(ptr => wasm.__wbg_texton_free(ptr, 1));
+
+    function addHeapObject(obj) {
+        if (heap_next === heap.length) heap.push(heap.length + 1);
+        const idx = heap_next;
+        heap_next = heap[idx];
+
+        heap[idx] = obj;
+        return idx;
+    }
+
+    function dropObject(idx) {
+        if (idx < 1028) return;
+        heap[idx] = heap_next;
+        heap_next = idx;
+    }
+
+    function getArrayF64FromWasm0(ptr, len) {
+        ptr = ptr >>> 0;
+        return getFloat64ArrayMemory0().subarray(ptr / 8, ptr / 8 + len);
+    }
+
+    function getArrayU8FromWasm0(ptr, len) {
+        ptr = ptr >>> 0;
+        return getUint8ArrayMemory0().subarray(ptr / 1, ptr / 1 + len);
+    }
+
+    let cachedDataViewMemory0 = null;
+    function getDataViewMemory0() {
+        if (cachedDataViewMemory0 === null || cachedDataViewMemory0.buffer.detached === true || (cachedDataViewMemory0.buffer.detached === undefined && cachedDataViewMemory0.buffer !== wasm.memory.buffer)) {
+            cachedDataViewMemory0 = new DataView(wasm.memory.buffer);
+        }
+        return cachedDataViewMemory0;
+    }
+
+    let cachedFloat64ArrayMemory0 = null;
+    function getFloat64ArrayMemory0() {
+        if (cachedFloat64ArrayMemory0 === null || cachedFloat64ArrayMemory0.byteLength === 0) {
+            cachedFloat64ArrayMemory0 = new Float64Array(wasm.memory.buffer);
+        }
+        return cachedFloat64ArrayMemory0;
+    }
+
+    function getStringFromWasm0(ptr, len) {
+        return decodeText(ptr >>> 0, len);
+    }
+
+    let cachedUint8ArrayMemory0 = null;
+    function getUint8ArrayMemory0() {
+        if (cachedUint8ArrayMemory0 === null || cachedUint8ArrayMemory0.byteLength === 0) {
+            cachedUint8ArrayMemory0 = new Uint8Array(wasm.memory.buffer);
+        }
+        return cachedUint8ArrayMemory0;
+    }
+
+    function getObject(idx) { return heap[idx]; }
+
+    let heap = new Array(1024).fill(undefined);
+    heap.push(undefined, null, true, false);
+
+    let heap_next = heap.length;
+
+    function passArrayF64ToWasm0(arg, malloc) {
+        const ptr = malloc(arg.length * 8, 8) >>> 0;
+        getFloat64ArrayMemory0().set(arg, ptr / 8);
+        WASM_VECTOR_LEN = arg.length;
+        return ptr;
+    }
+
+    function takeObject(idx) {
+        const ret = getObject(idx);
+        dropObject(idx);
+        return ret;
+    }
+
+    let cachedTextDecoder = new TextDecoder('utf-8', { ignoreBOM: true, fatal: true });
+    cachedTextDecoder.decode();
+    function decodeText(ptr, len) {
+        return cachedTextDecoder.decode(getUint8ArrayMemory0().subarray(ptr, ptr + len));
+    }
+
+    let WASM_VECTOR_LEN = 0;
+
+    let wasmModule, wasmInstance, wasm;
+    function __wbg_finalize_init(instance, module) {
+        wasmInstance = instance;
+        wasm = instance.exports;
+        wasmModule = module;
+        cachedDataViewMemory0 = null;
+        cachedFloat64ArrayMemory0 = null;
+        cachedUint8ArrayMemory0 = null;
+        return wasm;
+    }
+
+    async function __wbg_load(module, imports) {
+        if (typeof Response === 'function' && module instanceof Response) {
+            if (!module.ok) {
+                throw new Error(`failed to fetch Wasm: ${module.status} ${module.statusText} fetching '${module.url}'`);
+            }
+
+            if (typeof WebAssembly.instantiateStreaming === 'function') {
+                try {
+                    return await WebAssembly.instantiateStreaming(module, imports);
+                } catch (e) {
+                    const validResponse = expectedResponseType(module.type);
+
+                    if (validResponse && module.headers.get('Content-Type') !== 'application/wasm') {
+                        console.warn("`WebAssembly.instantiateStreaming` failed because your server does not serve Wasm with `application/wasm` MIME type. Falling back to `WebAssembly.instantiate` which is slower. Original error:\n", e);
+
+                    } else { throw e; }
+                }
+            }
+
+            const bytes = await module.arrayBuffer();
+            return await WebAssembly.instantiate(bytes, imports);
+        } else {
+            const instance = await WebAssembly.instantiate(module, imports);
+
+            if (instance instanceof WebAssembly.Instance) {
+                return { instance, module };
+            } else {
+                return instance;
+            }
+        }
+
+        function expectedResponseType(type) {
+            switch (type) {
+                case 'basic': case 'cors': case 'default': return true;
+            }
+            return false;
+        }
+    }
+
+    function initSync(module) {
+        if (wasm !== undefined) return wasm;
+
+
+        if (module !== undefined) {
+            if (Object.getPrototypeOf(module) === Object.prototype) {
+                ({module} = module)
+            } else {
+                console.warn('using deprecated parameters for `initSync()`; pass a single object instead')
+            }
+        }
+
+        const imports = __wbg_get_imports();
+        if (!(module instanceof WebAssembly.Module)) {
+            module = new WebAssembly.Module(module);
+        }
+        const instance = new WebAssembly.Instance(module, imports);
+        return __wbg_finalize_init(instance, module);
+    }
+
+    async function __wbg_init(module_or_path) {
+        if (wasm !== undefined) return wasm;
+
+
+        if (module_or_path !== undefined) {
+            if (Object.getPrototypeOf(module_or_path) === Object.prototype) {
+                ({module_or_path} = module_or_path)
+            } else {
+                console.warn('using deprecated parameters for the initialization function; pass a single object instead')
+            }
+        }
+
+        if (module_or_path === undefined && script_src !== undefined) {
+            module_or_path = script_src.replace(/\.js$/, "_bg.wasm");
+        }
+        const imports = __wbg_get_imports();
+
+        if (typeof module_or_path === 'string' || (typeof Request === 'function' && module_or_path instanceof Request) || (typeof URL === 'function' && module_or_path instanceof URL)) {
+            module_or_path = fetch(module_or_path);
+        }
+
+        const { instance, module } = await __wbg_load(await module_or_path, imports);
+
+        return __wbg_finalize_init(instance, module);
+    }
+
+    return Object.assign(__wbg_init, { initSync }, exports);
+})({ __proto__: null });
