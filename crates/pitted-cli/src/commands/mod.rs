@@ -3,4 +3,10 @@
 pub mod albedo;
 pub mod brdf;
 pub mod common;
+pub mod fit;
+pub mod histogram;
+pub mod report;
 pub mod serve;
+pub mod texton;
+pub mod textons;
+pub mod texture;

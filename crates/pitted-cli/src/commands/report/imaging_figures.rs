@@ -1,0 +1,236 @@
+//! Textons and radiance histograms (paper figs. 13 and 14) and the colour shift of pits.
+
+use super::plot::{render, Figure, LineChart, Panel, Picture, Series, Stroke, PALETTE};
+use super::{Item, Quality, Section};
+use anyhow::Result;
+use pitted::imaging::colour::linear_to_srgb;
+use pitted::imaging::histogram::HistogramSpec;
+use pitted::imaging::texton::{
+    paper_fig13_geometry, render_texton, texton_histogram, TextonSettings, PAPER_FIG13_COLUMNS,
+    PAPER_FIG13_ROWS,
+};
+use pitted::imaging::{Albedo, Scene};
+use pitted::{Brdf, Direction, Exact, Surface};
+use rayon::prelude::*;
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::Path;
+
+fn dir(theta_deg: f64, phi_deg: f64) -> Direction {
+    Direction::new(theta_deg.to_radians(), phi_deg.to_radians()).expect("valid direction")
+}
+
+fn blank(title: &str) -> Panel {
+    Panel::Picture(Picture {
+        title: title.into(),
+        width: 1,
+        height: 1,
+        rgb: vec![[1.0, 1.0, 1.0]],
+    })
+}
+
+const TEXTON_ALBEDO: f64 = 0.8;
+
+/// Figures 13 and 14.
+pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
+    let settings = TextonSettings {
+        width: q.texton_px,
+        height: q.texton_px,
+        samples_per_pixel: q.texton_spp,
+        ..TextonSettings::default()
+    };
+    let cells: Vec<(usize, usize)> = (0..PAPER_FIG13_ROWS)
+        .flat_map(|r| (0..PAPER_FIG13_COLUMNS).map(move |c| (r, c)))
+        .collect();
+    let rendered: Vec<Result<(Panel, Panel)>> = cells
+        .par_iter()
+        .map(|&(r, c)| -> Result<(Panel, Panel)> {
+            let Some((alpha, beta, eps)) = paper_fig13_geometry(r, c) else {
+                return Ok((blank(""), blank("")));
+            };
+            let scene = Scene::new(dir(alpha, 0.0), dir(beta, eps), Albedo::Grey(TEXTON_ALBEDO));
+            let texton = render_texton(FRAC_PI_2, &scene, &settings)?;
+            // "maximum radiance = paper white in each picture", as the paper's fig. 13
+            let values = texton.radiance();
+            let max = values.iter().copied().fold(0f32, f32::max).max(1e-12) as f64;
+            let rgb = values
+                .iter()
+                .map(|&v| {
+                    let g = linear_to_srgb(v as f64 / max);
+                    [g, g, g]
+                })
+                .collect();
+            let title = format!("({alpha:.0}°, {beta:.0}°, {eps:.0}°)");
+            let picture = Panel::Picture(Picture {
+                title: title.clone(),
+                width: texton.width(),
+                height: texton.height(),
+                rgb,
+            });
+            let spec = HistogramSpec {
+                bins: if q.quick { 24 } else { 60 },
+                range: None,
+                include_plane: false,
+            };
+            let hist = texton_histogram(FRAC_PI_2, &scene, &settings, &spec)?;
+            let mut pts = Vec::with_capacity(hist.bins() * 2 + 2);
+            let mut top = 0.0f64;
+            for k in 0..hist.bins() {
+                let (a, b) = hist.bin_edges(k);
+                let d = hist.density(k);
+                top = top.max(d);
+                pts.push((a, d));
+                pts.push((b, d));
+            }
+            let (lo, hi) = hist.range();
+            let chart = Panel::Line(LineChart {
+                title,
+                x_label: "radiance".into(),
+                y_label: "density".into(),
+                x_range: (lo, hi),
+                y_range: (0.0, top * 1.1),
+                series: vec![Series::new("", pts, Stroke::Solid, PALETTE[0])],
+            });
+            Ok((picture, chart))
+        })
+        .collect();
+    let mut pictures = Vec::new();
+    let mut charts = Vec::new();
+    for r in rendered {
+        let (p, c) = r?;
+        pictures.push(p);
+        charts.push(c);
+    }
+    render(
+        &Figure {
+            rows: PAPER_FIG13_ROWS,
+            cols: PAPER_FIG13_COLUMNS,
+            panel_size: (220, 230),
+            panels: pictures,
+        },
+        &out.join("fig13"),
+    )?;
+    render(
+        &Figure {
+            rows: PAPER_FIG13_ROWS,
+            cols: PAPER_FIG13_COLUMNS,
+            panel_size: (260, 200),
+            panels: charts,
+        },
+        &out.join("fig14"),
+    )?;
+    Ok(Section {
+        title: "Textons and radiance histograms (figs. 13 and 14)".into(),
+        intro: "Because the model is geometrically realisable it predicts what the surface looks like. \
+                A texton is the orthographic image of one pit with a margin of the plane; its histogram \
+                counts cavity area by radiance. At normal incidence: a light centre with a dark rim and a \
+                histogram skewed to the high end, starting at the diffuse radiance; oblique incidence \
+                adds the cast shadow, a narrow mode at the diffuse radiance; in forward view the texton \
+                becomes a light–dark dipole and then a grey blob."
+            .into(),
+        items: vec![
+            Item::Figure {
+                stem: "fig13".into(),
+                title: "Fig. 13: textons of the hemispherical pit".into(),
+                caption: format!(
+                    "Panels labelled (α, β, ε) = (θi, θo, φo) with φi = 0; rows α = 0°, 30°, 60°; columns \
+                     β = 0°, 30°, 60° backward (ε = 0°) and 30°, 60° forward (ε = 180°). Ψ = 90°, ρ = \
+                     {TEXTON_ALBEDO}, {0}×{0} pixels, {1} stratified samples per pixel; each picture's \
+                     maximum radiance is white (sRGB), as in the paper.",
+                    q.texton_px, q.texton_spp
+                ),
+            },
+            Item::Figure {
+                stem: "fig14".into(),
+                title: "Fig. 14: radiance histograms of the textons".into(),
+                caption: "Area-weighted histograms of the cavity's radiance (plane excluded), same layout \
+                          as fig. 13; radiance per unit normal irradiance, density per unit radiance."
+                    .into(),
+            },
+        ],
+    })
+}
+
+/// The colour shift of a coloured material in pits.
+pub fn colour(out: &Path, _q: &Quality) -> Result<Section> {
+    // A yellowish material, linear sRGB albedo.
+    let rgb = [0.85, 0.6, 0.25];
+    let (i, e) = (dir(0.0, 0.0), dir(0.0, 0.0));
+    let forward = (dir(60.0, 0.0), dir(60.0, 180.0));
+    let mut rows = String::new();
+    let mut swatches = Vec::new();
+    let norm = |c: [f64; 3]| {
+        let m = c.iter().copied().fold(0.0, f64::max).max(1e-12);
+        [c[0] / m, c[1] / m, c[2] / m]
+    };
+    let mut entries: Vec<(String, [f64; 3])> =
+        vec![("plane (Lambert ρ/π)".into(), rgb.map(|r| r / PI))];
+    let pit_normal = rgb.map(|r| {
+        Exact::new(Surface::single(r, FRAC_PI_2).expect("s"))
+            .eval(&i, &e)
+            .map(|v| v.total)
+            .unwrap_or(f64::NAN)
+    });
+    entries.push(("pits, normal incidence and view".into(), pit_normal));
+    let pit_forward = rgb.map(|r| {
+        Exact::new(Surface::single(r, FRAC_PI_2).expect("s"))
+            .eval(&forward.0, &forward.1)
+            .map(|v| v.total)
+            .unwrap_or(f64::NAN)
+    });
+    entries.push((
+        "pits, forward 60°/60° (interreflection only)".into(),
+        pit_forward,
+    ));
+    for (name, c) in &entries {
+        let n = norm(*c);
+        let chroma = |c: [f64; 3]| {
+            let s = c[0] + c[1] + c[2];
+            (c[0] / s, c[1] / s)
+        };
+        let (r, g) = chroma(*c);
+        rows.push_str(&format!(
+            "<tr><td>{name}</td><td>{:.4}</td><td>{:.4}</td><td>{:.4}</td><td>{r:.3}</td><td>{g:.3}</td></tr>",
+            c[0], c[1], c[2]
+        ));
+        swatches.push(Panel::Picture(Picture {
+            title: name.clone(),
+            width: 1,
+            height: 1,
+            rgb: vec![n.map(linear_to_srgb)],
+        }));
+    }
+    render(
+        &Figure {
+            rows: 1,
+            cols: swatches.len(),
+            panel_size: (260, 200),
+            panels: swatches,
+        },
+        &out.join("colour"),
+    )?;
+    Ok(Section {
+        title: "Colour shift".into(),
+        intro: "Interreflection multiplies the albedo with itself (ρ², ρ³, …), so pits boost high \
+                albedos: a yellowish material looks more saturated (more orange) in the pits than on the \
+                plane, most of all where only interreflected light is seen (the paper's remark on the \
+                painters' reddish navel)."
+            .into(),
+        items: vec![
+            Item::Figure {
+                stem: "colour".into(),
+                title: "The colour of the plane and of the pits".into(),
+                caption: format!(
+                    "Linear-sRGB albedo ({}, {}, {}); each swatch scaled so that its largest channel is \
+                     white, so only the chromaticity differs.",
+                    rgb[0], rgb[1], rgb[2]
+                ),
+            },
+            Item::Html {
+                title: "BRDF per channel (sr⁻¹) and chromaticity".into(),
+                body: format!(
+                    "<table><thead><tr><th></th><th>R</th><th>G</th><th>B</th><th>r = R/(R+G+B)</th><th>g</th></tr></thead><tbody>{rows}</tbody></table>"
+                ),
+            },
+        ],
+    })
+}
