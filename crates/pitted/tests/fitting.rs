@@ -378,9 +378,20 @@ fn curet_rough_plaster_pitted_beats_lambert_and_oren_nayar() {
 
 #[test]
 fn multistart_finds_the_same_optimum_from_many_more_starts() {
+    // Samples 28 and 36 (without its specular cone) have a flat-surface basin next to a
+    // few-deep-pits optimum, which four starts on a coarser coverage grid missed.
     let db = load_curet();
-    for sample in [10, 11, 30, 50] {
-        let data = db.sample(sample).unwrap();
+    let cases: Vec<(u32, f64)> = vec![
+        (10, 0.0),
+        (11, 0.0),
+        (28, 0.0),
+        (30, 0.0),
+        (36, 20.0),
+        (50, 0.0),
+    ];
+    for (sample, cone_deg) in cases {
+        let data =
+            pitted::measured::without_specular(&db.sample(sample).unwrap(), cone_deg.to_radians());
         for kind in [ModelKind::Pitted, ModelKind::OrenNayar] {
             let default = fit(&data, kind, &FitOptions::default()).unwrap();
             let many = fit(

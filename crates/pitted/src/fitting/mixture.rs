@@ -204,7 +204,7 @@ pub(crate) struct MixtureFit {
 }
 
 /// The name of the weight of aperture `a` (radians): `weight_<degrees>`, e.g. `weight_45`.
-pub(crate) fn weight_name(aperture: f64) -> String {
+pub fn weight_name(aperture: f64) -> String {
     let deg = (aperture.to_degrees() * 1e6).round() / 1e6;
     format!("weight_{deg}")
 }

@@ -140,6 +140,8 @@ pub struct FitOptions {
     /// Levenberg–Marquardt iterations per start.
     pub max_iterations: usize,
     /// How many of the best distinct grid candidates Levenberg–Marquardt starts from (≥ 1).
+    /// With 6 every CUReT sample (with and without its specular cone) reaches the optimum that
+    /// 60 starts find.
     pub starts: usize,
     /// The aperture grid of the mixture model, radians, each in (0, π/2], strictly increasing.
     pub mixture_apertures: Vec<f64>,
@@ -148,13 +150,13 @@ pub struct FitOptions {
 }
 
 impl Default for FitOptions {
-    /// Weights used, 200 iterations, 4 starts, mixture apertures 5°, 10°, …, 90°, full
+    /// Weights used, 200 iterations, 6 starts, mixture apertures 5°, 10°, …, 90°, full
     /// Oren–Nayar.
     fn default() -> Self {
         FitOptions {
             use_weights: true,
             max_iterations: 200,
-            starts: 4,
+            starts: 6,
             mixture_apertures: (1..=18).map(|k| (5.0 * k as f64).to_radians()).collect(),
             oren_nayar_variant: OrenNayarVariant::Full,
         }

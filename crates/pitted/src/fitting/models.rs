@@ -185,12 +185,17 @@ impl ParametricModel for PittedModel<'_> {
         }
         Ok(())
     }
+    /// Albedo 0.1, …, 1.0 × the grid apertures × coverage 0.02, 0.05, 0.1, 0.2, …, 1.0: the
+    /// small coverages matter, because a few deep pits on a nearly flat surface (a small
+    /// coverage at a large aperture) and the flat surface itself (any aperture at zero coverage)
+    /// are separate basins, and a start at coverage 0.1 can fall into the flat one.
     fn candidates(&self) -> Vec<Vec<f64>> {
+        let coverages = [0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
         let mut out = Vec::new();
         for (a, _) in &self.grid {
             for r in 1..=10 {
-                for c in 1..=10 {
-                    out.push(vec![0.1 * r as f64, *a, 0.1 * c as f64]);
+                for &c in &coverages {
+                    out.push(vec![0.1 * r as f64, *a, c]);
                 }
             }
         }

@@ -73,6 +73,24 @@ pub fn weighted_mean_brdf(data: &[Measurement]) -> Option<f64> {
     (sw > 0.0).then(|| swf / sw)
 }
 
+/// The angle (radians) between the exitant direction and the mirror direction of the incident one
+/// about the mega-scale normal, `(−i_x, −i_y, i_z)`: 0 at the specular configuration.
+pub fn specular_angle(measurement: &Measurement) -> f64 {
+    let i = measurement.incident.vector();
+    let mirror = crate::geometry::Vec3::new(-i.x, -i.y, i.z);
+    measurement.exitant.vector().angle_to(mirror)
+}
+
+/// The measurements whose exitant direction lies at least `min_angle` (radians) from the
+/// specular direction ([`specular_angle`]): a way to compare diffuse models on glossy samples
+/// without letting a few specular highlights, which none of them describes, dominate the fit.
+pub fn without_specular(data: &[Measurement], min_angle: f64) -> Vec<Measurement> {
+    data.iter()
+        .filter(|m| specular_angle(m) >= min_angle)
+        .copied()
+        .collect()
+}
+
 /// A field of a text line with the 1-based character column where it starts.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Field<'a> {
@@ -245,6 +263,19 @@ mod tests {
         assert!(Measurement::new(d, d, 0.1, -1.0).is_err());
         assert!(Measurement::new(d, d, 0.1, f64::INFINITY).is_err());
         assert!(Measurement::new(d, d, 0.1, 0.0).is_ok());
+    }
+
+    #[test]
+    fn specular_angle_is_zero_at_the_mirror_direction() {
+        let i = Direction::new(0.5, 0.3).unwrap();
+        let mirror = Direction::new(0.5, 0.3 + std::f64::consts::PI).unwrap();
+        let m = Measurement::new(i, mirror, 0.1, 1.0).unwrap();
+        assert!(specular_angle(&m) < 1e-12);
+        // backscatter: the angle is θi + θo
+        let back = Direction::new(0.2, 0.3).unwrap();
+        let m2 = Measurement::new(i, back, 0.1, 1.0).unwrap();
+        assert!((specular_angle(&m2) - 0.7).abs() < 1e-12);
+        assert_eq!(without_specular(&[m, m2], 0.1), vec![m2]);
     }
 
     #[test]
