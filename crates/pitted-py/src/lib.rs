@@ -9,6 +9,8 @@
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike};
 use pitted::brdf::directional_albedo_quadrature;
+use pitted::fitting::{self, is_angle_parameter, FitOptions, FitResult, ModelKind};
+use pitted::measured::{curet, curet::CuretDatabase, generic, nist, Measurement};
 use pitted::{
     ApertureDistribution, Brdf, Closed, Direction, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
     OrenNayarVariant, PathTrace, Surface,
@@ -802,6 +804,471 @@ fn albedo<'py>(
 }
 
 // ---------------------------------------------------------------------------------------------
+// Measured data
+
+fn degrees_of(x: f64, degrees: bool) -> f64 {
+    if degrees {
+        x.to_degrees()
+    } else {
+        x
+    }
+}
+
+/// BRDF measurements in the library's conventions (MATH.md §1): directions towards the source
+/// (theta_i, phi_i) and the viewer (theta_o, phi_o), the BRDF in sr⁻¹ and a least-squares weight
+/// (≥ 0; 0 excludes a measurement from fits).
+///
+/// `Measurements(theta_i, phi_i, theta_o, phi_o, brdf, weight=1.0, *, degrees=True)` builds one
+/// from arrays (broadcast like `brdf`); the readers `load_curet(...).sample(n)`, `load_nist` and
+/// `load_csv` return one. The properties `theta_i`, `phi_i`, `theta_o`, `phi_o` are in degrees
+/// (`angles(degrees=False)` gives radians exactly as stored), `brdf` and `weight` float64 arrays.
+#[pyclass(name = "Measurements", module = "pitted", frozen)]
+struct PyMeasurements {
+    data: Vec<Measurement>,
+}
+
+#[pymethods]
+impl PyMeasurements {
+    #[new]
+    #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, brdf, weight=None, *, degrees=true))]
+    #[allow(clippy::too_many_arguments)]
+    fn new<'py>(
+        py: Python<'py>,
+        theta_i: ArrayArg<'py>,
+        phi_i: ArrayArg<'py>,
+        theta_o: ArrayArg<'py>,
+        phi_o: ArrayArg<'py>,
+        brdf: ArrayArg<'py>,
+        weight: Option<ArrayArg<'py>>,
+        degrees: bool,
+    ) -> PyResult<Self> {
+        let weight = or_one(py, weight)?;
+        let views = vec![
+            theta_i.as_array(),
+            phi_i.as_array(),
+            theta_o.as_array(),
+            phi_o.as_array(),
+            brdf.as_array(),
+            weight.as_array(),
+        ];
+        let names = ["theta_i", "phi_i", "theta_o", "phi_o", "brdf", "weight"];
+        let (shape, ops) = broadcast(&views, &names)?;
+        let n: usize = shape.iter().product();
+        let data = (0..n)
+            .map(|j| {
+                let (i, e) = directions(&ops, j, degrees)?;
+                Measurement::new(i, e, ops[4].at(j), ops[5].at(j))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(value_error)?;
+        Ok(PyMeasurements { data })
+    }
+
+    fn __len__(&self) -> usize {
+        self.data.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Measurements(n={})", self.data.len())
+    }
+
+    /// The four angles `(theta_i, phi_i, theta_o, phi_o)` as float64 arrays, degrees (radians
+    /// as stored with `degrees=False`).
+    #[pyo3(signature = (*, degrees=true))]
+    fn angles(&self, py: Python<'_>, degrees: bool) -> PyResult<(Py<PyAny>, Py<PyAny>, Py<PyAny>, Py<PyAny>)> {
+        let get = |f: &dyn Fn(&Measurement) -> f64| -> PyResult<Py<PyAny>> {
+            let v: Vec<f64> = self.data.iter().map(|m| degrees_of(f(m), degrees)).collect();
+            to_numpy(py, &[v.len()], v)
+        };
+        Ok((
+            get(&|m| m.incident.theta())?,
+            get(&|m| m.incident.phi())?,
+            get(&|m| m.exitant.theta())?,
+            get(&|m| m.exitant.phi())?,
+        ))
+    }
+
+    /// Source co-elevation θi, degrees.
+    #[getter]
+    fn theta_i(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.column(py, |m| m.incident.theta().to_degrees())
+    }
+    /// Source azimuth φi, degrees.
+    #[getter]
+    fn phi_i(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.column(py, |m| m.incident.phi().to_degrees())
+    }
+    /// Viewer co-elevation θo, degrees.
+    #[getter]
+    fn theta_o(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.column(py, |m| m.exitant.theta().to_degrees())
+    }
+    /// Viewer azimuth φo, degrees.
+    #[getter]
+    fn phi_o(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.column(py, |m| m.exitant.phi().to_degrees())
+    }
+    /// The measured BRDF, sr⁻¹.
+    #[getter]
+    fn brdf(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.column(py, |m| m.brdf)
+    }
+    /// The least-squares weights.
+    #[getter]
+    fn weight(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.column(py, |m| m.weight)
+    }
+
+    /// The weighted mean of the BRDF values with positive weight (None if none).
+    fn weighted_mean(&self) -> Option<f64> {
+        pitted::measured::weighted_mean_brdf(&self.data)
+    }
+}
+
+impl PyMeasurements {
+    fn column(&self, py: Python<'_>, f: impl Fn(&Measurement) -> f64) -> PyResult<Py<PyAny>> {
+        let v: Vec<f64> = self.data.iter().map(f).collect();
+        to_numpy(py, &[v.len()], v)
+    }
+}
+
+/// A readable path, or `FileNotFoundError` (other problems are the library's `ValueError`s).
+fn existing(path: &std::path::Path) -> PyResult<()> {
+    if path.exists() {
+        Ok(())
+    } else {
+        Err(pyo3::exceptions::PyFileNotFoundError::new_err(format!(
+            "{} does not exist",
+            path.display()
+        )))
+    }
+}
+
+/// The CUReT BRDF database (Dana, van Ginneken, Nayar & Koenderink, ACM TOG 1999): 205
+/// measurement geometries and, per sample, one BRDF value (RGB average) per geometry; negative
+/// values are missing measurements. From `load_curet`.
+#[pyclass(name = "CuretDatabase", module = "pitted", frozen)]
+struct PyCuret {
+    db: CuretDatabase,
+}
+
+#[pymethods]
+impl PyCuret {
+    /// The sample numbers in file order (1 to 61 for the full database).
+    fn sample_numbers(&self) -> Vec<u32> {
+        self.db.sample_numbers()
+    }
+    /// The sample's valid measurements (weight 1), in `table.txt` order, missing values left out.
+    fn sample(&self, number: u32) -> PyResult<PyMeasurements> {
+        Ok(PyMeasurements {
+            data: self.db.sample(number).map_err(value_error)?,
+        })
+    }
+    /// How many of the sample's values are missing (negative in `abrdf.dat`).
+    fn missing_count(&self, number: u32) -> PyResult<usize> {
+        self.db.missing_count(number).map_err(value_error)
+    }
+    /// The sample's raw values as stored (sr⁻¹; negative = missing), one per geometry.
+    fn raw_values(&self, py: Python<'_>, number: u32) -> PyResult<Py<PyAny>> {
+        let v = self.db.raw_values(number).map_err(value_error)?.to_vec();
+        to_numpy(py, &[v.len()], v)
+    }
+    /// The measurement geometries `(theta_i, phi_i, theta_o, phi_o)`, float64 arrays in
+    /// `table.txt` order, degrees (radians with `degrees=False`).
+    #[pyo3(signature = (*, degrees=true))]
+    fn geometries(&self, py: Python<'_>, degrees: bool) -> PyResult<(Py<PyAny>, Py<PyAny>, Py<PyAny>, Py<PyAny>)> {
+        let g = self.db.geometries();
+        let col = |f: &dyn Fn(&(Direction, Direction)) -> f64| -> PyResult<Py<PyAny>> {
+            let v: Vec<f64> = g.iter().map(|x| degrees_of(f(x), degrees)).collect();
+            to_numpy(py, &[v.len()], v)
+        };
+        Ok((
+            col(&|x| x.0.theta())?,
+            col(&|x| x.0.phi())?,
+            col(&|x| x.1.theta())?,
+            col(&|x| x.1.phi())?,
+        ))
+    }
+    /// The sample's name where the project has a source for it (only 11, "rough plaster").
+    #[staticmethod]
+    fn sample_name(number: u32) -> Option<&'static str> {
+        curet::sample_name(number)
+    }
+    fn __len__(&self) -> usize {
+        self.db.sample_numbers().len()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "CuretDatabase(samples={}, geometries={})",
+            self.db.sample_numbers().len(),
+            self.db.geometries().len()
+        )
+    }
+}
+
+/// Reads the CUReT database (`abrdf.dat` and `table.txt`) from `directory`, by default
+/// `$PITTED_CURET_DIR`.
+#[pyfunction]
+#[pyo3(signature = (directory=None))]
+fn load_curet(py: Python<'_>, directory: Option<std::path::PathBuf>) -> PyResult<PyCuret> {
+    let dir = match directory {
+        Some(d) => d,
+        None => std::env::var_os(curet::DIR_ENV).map(Into::into).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "no directory given and {} is not set",
+                curet::DIR_ENV
+            ))
+        })?,
+    };
+    existing(&dir)?;
+    let db = py.detach(|| curet::load(&dir)).map_err(value_error)?;
+    Ok(PyCuret { db })
+}
+
+/// Reads the NIST sintered-PTFE BRDF file (its sign convention converted to the library's):
+/// the mean over wavelengths per geometry, or one `wavelength` in µm (e.g. 0.532). `path`
+/// defaults to `$PITTED_NIST_FILE`.
+#[pyfunction]
+#[pyo3(signature = (path=None, *, wavelength=None))]
+fn load_nist(
+    py: Python<'_>,
+    path: Option<std::path::PathBuf>,
+    wavelength: Option<f64>,
+) -> PyResult<PyMeasurements> {
+    let path = match path {
+        Some(p) => p,
+        None => std::env::var_os(nist::FILE_ENV).map(Into::into).ok_or_else(|| {
+            PyValueError::new_err(format!("no path given and {} is not set", nist::FILE_ENV))
+        })?,
+    };
+    existing(&path)?;
+    let w = match wavelength {
+        Some(w) => nist::Wavelength::Single(w),
+        None => nist::Wavelength::Average,
+    };
+    let data = py
+        .detach(|| nist::load(&path).and_then(|d| d.measurements(w)))
+        .map_err(value_error)?;
+    Ok(PyMeasurements { data })
+}
+
+/// Reads a CSV of measurements `theta_i,phi_i,theta_o,phi_o,brdf[,weight]` (degrees, sr⁻¹; header
+/// optional, see the library's `measured::generic`).
+#[pyfunction]
+fn load_csv(py: Python<'_>, path: std::path::PathBuf) -> PyResult<PyMeasurements> {
+    existing(&path)?;
+    let data = py.detach(|| generic::load(&path)).map_err(value_error)?;
+    Ok(PyMeasurements { data })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fitting
+
+/// A fit as returned by the library (wrapped by the Python `FitResult` dataclass).
+#[pyclass(name = "NativeFit", module = "pitted._pitted", frozen)]
+struct NativeFit {
+    fit: FitResult,
+}
+
+#[pymethods]
+impl NativeFit {
+    /// The model's name: pitted, pitted-mixture, oren-nayar or lambert.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.fit.model.name()
+    }
+    /// `[(name, value)]`, angles (`aperture`, `sigma`) in degrees or radians.
+    #[pyo3(signature = (*, degrees=true))]
+    fn params(&self, degrees: bool) -> Vec<(String, f64)> {
+        convert_params(&self.fit.params, degrees)
+    }
+    /// `[(name, standard error)]`, like `params`.
+    #[pyo3(signature = (*, degrees=true))]
+    fn stderr(&self, degrees: bool) -> Vec<(String, f64)> {
+        convert_params(&self.fit.stderr, degrees)
+    }
+    #[getter]
+    fn at_bound(&self) -> Vec<String> {
+        self.fit.at_bound.clone()
+    }
+    #[getter]
+    fn rms(&self) -> f64 {
+        self.fit.rms
+    }
+    #[getter]
+    fn rel_rms(&self) -> f64 {
+        self.fit.rel_rms
+    }
+    #[getter]
+    fn n(&self) -> usize {
+        self.fit.n
+    }
+    #[getter]
+    fn free_parameters(&self) -> usize {
+        self.fit.free_parameters
+    }
+    #[getter]
+    fn bic(&self) -> f64 {
+        self.fit.bic
+    }
+    #[getter]
+    fn converged(&self) -> bool {
+        self.fit.converged
+    }
+    #[getter]
+    fn residuals(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let v = self.fit.residuals.clone();
+        to_numpy(py, &[v.len()], v)
+    }
+    /// The fitted model's BRDF at the given directions (broadcast like `brdf`).
+    #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, degrees=true))]
+    fn predict<'py>(
+        &self,
+        py: Python<'py>,
+        theta_i: ArrayArg<'py>,
+        phi_i: ArrayArg<'py>,
+        theta_o: ArrayArg<'py>,
+        phi_o: ArrayArg<'py>,
+        degrees: bool,
+    ) -> PyResult<Py<PyAny>> {
+        let model = self.fit.model().map_err(value_error)?;
+        let views = vec![
+            theta_i.as_array(),
+            phi_i.as_array(),
+            theta_o.as_array(),
+            phi_o.as_array(),
+        ];
+        let names = ["theta_i", "phi_i", "theta_o", "phi_o"];
+        let (shape, ops) = broadcast(&views, &names)?;
+        let n: usize = shape.iter().product();
+        let out = py.detach(|| {
+            evaluate(n, 1, || (), |_, j, slot| {
+                let (i, e) = directions(&ops, j, degrees)?;
+                slot[0] = model.eval(&i, &e)?.total;
+                Ok(())
+            })
+        });
+        to_numpy(py, &shape, out.map_err(value_error)?)
+    }
+}
+
+fn convert_params(list: &[(String, f64)], degrees: bool) -> Vec<(String, f64)> {
+    list.iter()
+        .map(|(name, v)| {
+            let v = if degrees && is_angle_parameter(name) {
+                v.to_degrees()
+            } else {
+                *v
+            };
+            (name.clone(), v)
+        })
+        .collect()
+}
+
+fn fit_options(
+    use_weights: bool,
+    max_iterations: usize,
+    starts: usize,
+    mixture_apertures: Option<Vec<f64>>,
+    qualitative: bool,
+    degrees: bool,
+) -> FitOptions {
+    let mut o = FitOptions::default();
+    o.use_weights = use_weights;
+    o.max_iterations = max_iterations;
+    o.starts = starts;
+    if let Some(list) = mixture_apertures {
+        o.mixture_apertures = list.into_iter().map(|a| angle(a, degrees)).collect();
+    }
+    if qualitative {
+        o.oren_nayar_variant = OrenNayarVariant::Qualitative;
+    }
+    o
+}
+
+fn model_kind(name: &str) -> PyResult<ModelKind> {
+    name.parse::<ModelKind>().map_err(value_error)
+}
+
+/// Fits a reflectance model to measurements by weighted least squares (bounded
+/// Levenberg–Marquardt from a grid of starts; non-negative least squares for the mixture).
+/// `model`: "pitted" (albedo, aperture, coverage), "pitted-mixture" (albedo, coverage, one
+/// orifice-area weight per grid aperture), "oren-nayar" (sigma, albedo; `qualitative=True` for
+/// the qualitative model) or "lambert" (albedo). Returns the native result that
+/// `pitted.FitResult` wraps. Angles in degrees unless `degrees=False` (`mixture_apertures` too,
+/// default 5°, 10°, ..., 90°).
+#[pyfunction]
+#[pyo3(signature = (data, model="pitted", *, use_weights=true, max_iterations=200, starts=4,
+    mixture_apertures=None, qualitative=false, degrees=true))]
+#[allow(clippy::too_many_arguments)]
+fn fit_native(
+    py: Python<'_>,
+    data: &PyMeasurements,
+    model: &str,
+    use_weights: bool,
+    max_iterations: usize,
+    starts: usize,
+    mixture_apertures: Option<Vec<f64>>,
+    qualitative: bool,
+    degrees: bool,
+) -> PyResult<NativeFit> {
+    let kind = model_kind(model)?;
+    let options = fit_options(use_weights, max_iterations, starts, mixture_apertures, qualitative, degrees);
+    let fit = py
+        .detach(|| fitting::fit(&data.data, kind, &options))
+        .map_err(value_error)?;
+    Ok(NativeFit { fit })
+}
+
+/// Fits every model in `models` to every data set, in parallel: a list (per data set) of lists
+/// (per model) of native results or `ValueError`s. Options as `fit`.
+#[pyfunction]
+#[pyo3(signature = (datasets, models, *, use_weights=true, max_iterations=200, starts=4,
+    mixture_apertures=None, qualitative=false, degrees=true))]
+#[allow(clippy::too_many_arguments)]
+fn fit_many_native(
+    py: Python<'_>,
+    datasets: Vec<PyRef<'_, PyMeasurements>>,
+    models: Vec<String>,
+    use_weights: bool,
+    max_iterations: usize,
+    starts: usize,
+    mixture_apertures: Option<Vec<f64>>,
+    qualitative: bool,
+    degrees: bool,
+) -> PyResult<Vec<Vec<Py<PyAny>>>> {
+    let kinds = models
+        .iter()
+        .map(|m| model_kind(m))
+        .collect::<PyResult<Vec<_>>>()?;
+    let options = fit_options(use_weights, max_iterations, starts, mixture_apertures, qualitative, degrees);
+    let sets: Vec<Vec<Measurement>> = datasets.iter().map(|d| d.data.clone()).collect();
+    let results = py.detach(|| fitting::fit_many(&sets, &kinds, &options));
+    results
+        .into_iter()
+        .map(|row| {
+            row.into_iter()
+                .map(|r| match r {
+                    Ok(fit) => Ok(Py::new(py, NativeFit { fit })?.into_any()),
+                    Err(e) => Ok(value_error(e).into_value(py).into_any()),
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The best of several fits to the same data (index into `fits`): models from simple to complex,
+/// a more complex one wins only when its rel_rms is lower by more than the fraction `tolerance`.
+/// None for no fits.
+#[pyfunction]
+#[pyo3(signature = (fits, tolerance=0.01))]
+fn best_fit_index(fits: Vec<PyRef<'_, NativeFit>>, tolerance: f64) -> Option<usize> {
+    let list: Vec<FitResult> = fits.iter().map(|f| f.fit.clone()).collect();
+    let best = fitting::best_fit(&list, tolerance)?;
+    list.iter().position(|f| std::ptr::eq(f, best))
+}
+
+// ---------------------------------------------------------------------------------------------
 
 /// Reflectance of thoroughly pitted surfaces (Koenderink, van Doorn, Dana & Nayar, IJCV 1999):
 /// the native extension behind the `pitted` package.
@@ -814,6 +1281,15 @@ fn _pitted(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(oren_nayar, m)?)?;
     m.add_function(wrap_pyfunction!(lambert, m)?)?;
     m.add_function(wrap_pyfunction!(albedo, m)?)?;
+    m.add_class::<PyMeasurements>()?;
+    m.add_class::<PyCuret>()?;
+    m.add_class::<NativeFit>()?;
+    m.add_function(wrap_pyfunction!(load_curet, m)?)?;
+    m.add_function(wrap_pyfunction!(load_nist, m)?)?;
+    m.add_function(wrap_pyfunction!(load_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_native, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_many_native, m)?)?;
+    m.add_function(wrap_pyfunction!(best_fit_index, m)?)?;
     Ok(())
 }
 

@@ -52,13 +52,20 @@ def test_docstrings_and_signatures_come_from_rust():
     assert sig.parameters["aperture"].kind is inspect.Parameter.KEYWORD_ONLY
 
 
-def test_stubs_and_marker_ship():
+def test_stubs_and_marker_ship_and_cover_the_api():
     import pitted as pkg
+    import pitted._pitted as native
     from pathlib import Path
 
     d = Path(pkg.__file__).parent
     assert (d / "py.typed").exists()
-    assert (d / "__init__.pyi").exists()
+    package_stub = (d / "__init__.pyi").read_text()
+    native_stub = (d / "_pitted.pyi").read_text()
+    for name in pkg.__all__:
+        assert re.search(rf"\b{re.escape(name)} as {re.escape(name)}\b", package_stub), name
+    for name in dir(native):
+        if not name.startswith("_"):
+            assert re.search(rf"^(def|class) {name}\b", native_stub, re.M), name
 
 
 # -- reference values -----------------------------------------------------------------------------

@@ -9,26 +9,46 @@ GIL and evaluates large arrays in parallel. Angles are in degrees unless ``degre
 >>> round(float(pitted.brdf(30, 0, 20, 0, aperture=90, albedo=0.8)), 8)
 0.27847463
 
+Measured data: ``load_curet`` (the CUReT database), ``load_nist``, ``load_csv`` give
+``Measurements``; ``fit`` / ``fit_many`` fit the pitted surface, its aperture mixture,
+Oren–Nayar and Lambert and return ``FitResult`` dataclasses.
+
 ``pitted.mitsuba.register()`` registers the Mitsuba 3 BSDF plugin ``"pitted"`` (needs the
 ``mitsuba`` package).
 """
 
 from ._pitted import (
+    CuretDatabase,
+    Measurements,
     __version__,
     albedo,
     brdf,
     brdf_local,
     brdf_parts,
     lambert,
+    load_csv,
+    load_curet,
+    load_nist,
     oren_nayar,
 )
+from ._fitting import ALL_MODELS, FitResult, best_fit, fit, fit_many
 
 __all__ = [
+    "ALL_MODELS",
+    "CuretDatabase",
+    "FitResult",
+    "Measurements",
     "__version__",
     "albedo",
+    "best_fit",
     "brdf",
     "brdf_local",
     "brdf_parts",
+    "fit",
+    "fit_many",
     "lambert",
+    "load_csv",
+    "load_curet",
+    "load_nist",
     "oren_nayar",
 ]

@@ -29,7 +29,7 @@ BSDF (it is a black box to Dr.Jit).
 from __future__ import annotations
 
 import math
-from typing import Any, Dict
+from typing import Any, Dict, List, Tuple
 
 import numpy as np
 
@@ -110,7 +110,7 @@ def _make_class(mi: Any, dr: Any) -> type:
             return mi.Spectrum(cols[0])
         return mi.Spectrum(*cols)
 
-    class PittedBSDF(mi.BSDF):
+    class PittedBSDF(mi.BSDF):  # type: ignore[misc]
         """A thoroughly pitted surface (exact BRDF, Koenderink et al. 1999)."""
 
         def __init__(self, props: Any) -> None:
@@ -216,7 +216,8 @@ def _make_class(mi: Any, dr: Any) -> type:
 
 
 def cavity_mesh(aperture: float = 90.0, *, n_phi: int = 512, n_theta: int = 128,
-                outer_radius: float = 4.0, n_outer: int = 8):
+                outer_radius: float = 4.0,
+                n_outer: int = 8) -> Tuple[np.ndarray, np.ndarray, int]:
     """Triangle mesh of one spherical pit of unit sphere radius in the plane z = 0 (MATH.md §2):
     the sphere cap below z = 0 (centre ``(0, 0, cos Ψ)``, ``aperture`` Ψ in degrees) and a flat
     annulus around its orifice out to ``outer_radius``. Vertices of the cap lie on the sphere
@@ -240,25 +241,26 @@ def cavity_mesh(aperture: float = 90.0, *, n_phi: int = 512, n_theta: int = 128,
     cb, sb = np.cos(beta), np.sin(beta)
     rings = []
     for k in range(1, n_theta + 1):
-        a = psi * k / n_theta
-        z = 0.0 if k == n_theta else c - math.cos(a)
-        # p = c − m, m = (sin a cos β, sin a sin β, cos a)
-        rings.append(np.stack([-math.sin(a) * cb, -math.sin(a) * sb, np.full(n_phi, z)], 1))
+        polar = psi * k / n_theta
+        z = 0.0 if k == n_theta else c - math.cos(polar)
+        # p = c − m, m = (sin a cos β, sin a sin β, cos a) with a the polar angle of m
+        s = math.sin(polar)
+        rings.append(np.stack([-s * cb, -s * sb, np.full(n_phi, z)], 1))
     radii = rim * (outer_radius / rim) ** (np.arange(1, n_outer + 1) / n_outer)
     for r in radii:
         rings.append(np.stack([-r * cb, -r * sb, np.zeros(n_phi)], 1))
-    vertices = np.concatenate([np.array([[0.0, 0.0, c - 1.0]])] + rings)
+    vertices: np.ndarray = np.concatenate([np.array([[0.0, 0.0, c - 1.0]])] + rings)
 
     def ring(k: int) -> np.ndarray:
         return 1 + (k - 1) * n_phi + np.arange(n_phi)
 
-    faces = [np.stack([np.zeros(n_phi, dtype=np.int64), ring(1), np.roll(ring(1), -1)], 1)]
+    pieces = [np.stack([np.zeros(n_phi, dtype=np.int64), ring(1), np.roll(ring(1), -1)], 1)]
     for k in range(1, n_theta + n_outer):
         a, b = ring(k), ring(k + 1)
         an, bn = np.roll(a, -1), np.roll(b, -1)
-        faces.append(np.stack([a, b, bn], 1))
-        faces.append(np.stack([a, bn, an], 1))
-    faces = np.concatenate(faces).astype(np.int64)
+        pieces.append(np.stack([a, b, bn], 1))
+        pieces.append(np.stack([a, bn, an], 1))
+    faces = np.concatenate(pieces).astype(np.int64)
     n_cavity = n_phi + 2 * n_phi * (n_theta - 1)
     p0, p1, p2 = (vertices[faces[:, j]] for j in range(3))
     normal = np.cross(p1 - p0, p2 - p0)
@@ -297,14 +299,15 @@ def cavity_shapes(aperture: float = 90.0, reflectance: float = 0.8, *,
             "annulus": mesh("annulus", faces[n_cavity:], rim_reflectance)}
 
 
-def _direction(theta: float, phi: float):
+def _direction(theta: float, phi: float) -> List[float]:
     t, p = math.radians(theta), math.radians(phi)
     return [math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)]
 
 
 def cavity_brdf(aperture: float, albedo: float, theta_i: float, theta_o: float, dphi: float, *,
                 n_phi: int = 512, n_theta: int = 128, res: int = 96, spp: int = 32,
-                renders: int = 8, seed: int = 0, variant: str = "scalar_rgb"):
+                renders: int = 8, seed: int = 0,
+                variant: str = "scalar_rgb") -> Tuple[float, float]:
     """A peer estimate of the pit BRDF (sr⁻¹, angles in degrees) by Mitsuba path tracing an
     explicit cavity: :func:`cavity_shapes` (diffuse reflectance ``albedo``, black annulus), a
     directional light of unit irradiance from (θi, 0), an orthographic camera from (θo, Δφ) whose
@@ -338,7 +341,8 @@ def cavity_brdf(aperture: float, albedo: float, theta_i: float, theta_o: float, 
             **shapes,
             "light": {"type": "directional", "direction": [-x for x in i], "irradiance": 1.0},
         })
-        images.append(np.array(mi.render(scene, seed=seed + k), dtype=np.float64)[..., 0])
+        image = mi.render(scene, seed=seed + k)  # type: ignore[arg-type]
+        images.append(np.array(image, dtype=np.float64)[..., 0])
     stack = np.stack(images)
     pixels = stack[0].size
     mean = stack.mean()

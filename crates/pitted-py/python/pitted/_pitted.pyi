@@ -1,0 +1,182 @@
+"""Type stubs of the native extension ``pitted._pitted``."""
+
+from os import PathLike
+from typing import Any, List, Literal, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+Float64Array = npt.NDArray[np.float64]
+# A numpy float64 scalar for scalar inputs, else an array of the broadcast shape.
+Result = Union[np.float64, Float64Array]
+Method = Literal["exact", "closed", "montecarlo", "pathtrace"]
+
+def brdf(
+    theta_i: ArrayLike,
+    phi_i: ArrayLike,
+    theta_o: ArrayLike,
+    phi_o: ArrayLike,
+    *,
+    aperture: Optional[ArrayLike] = 90.0,
+    albedo: Optional[ArrayLike] = 1.0,
+    coverage: Optional[ArrayLike] = 1.0,
+    method: Method = "exact",
+    degrees: bool = True,
+    apertures: Optional[Sequence[Tuple[float, float]]] = None,
+    aperture_range: Optional[Tuple[float, float]] = None,
+    interreflection: bool = True,
+    cast_shadow: bool = True,
+    interposition: bool = True,
+    samples: int = 100000,
+    seed: int = 1,
+) -> Result: ...
+def brdf_parts(
+    theta_i: ArrayLike,
+    phi_i: ArrayLike,
+    theta_o: ArrayLike,
+    phi_o: ArrayLike,
+    *,
+    aperture: Optional[ArrayLike] = 90.0,
+    albedo: Optional[ArrayLike] = 1.0,
+    coverage: Optional[ArrayLike] = 1.0,
+    method: Method = "exact",
+    degrees: bool = True,
+    apertures: Optional[Sequence[Tuple[float, float]]] = None,
+    aperture_range: Optional[Tuple[float, float]] = None,
+    interreflection: bool = True,
+    cast_shadow: bool = True,
+    interposition: bool = True,
+    samples: int = 100000,
+    seed: int = 1,
+) -> Tuple[Result, Result]: ...
+def brdf_local(
+    wi: ArrayLike,
+    wo: ArrayLike,
+    *,
+    aperture: Optional[ArrayLike] = 1.5707963267948966,
+    albedo: Optional[ArrayLike] = 1.0,
+    coverage: Optional[ArrayLike] = 1.0,
+) -> Result: ...
+def oren_nayar(
+    theta_i: ArrayLike,
+    phi_i: ArrayLike,
+    theta_o: ArrayLike,
+    phi_o: ArrayLike,
+    *,
+    albedo: Optional[ArrayLike] = 1.0,
+    sigma: Optional[ArrayLike] = 30.0,
+    qualitative: bool = False,
+    degrees: bool = True,
+) -> Result: ...
+def lambert(
+    theta_i: ArrayLike,
+    phi_i: ArrayLike,
+    theta_o: ArrayLike,
+    phi_o: ArrayLike,
+    *,
+    albedo: Optional[ArrayLike] = 1.0,
+    degrees: bool = True,
+) -> Result: ...
+def albedo(
+    theta_i: Optional[ArrayLike] = 0.0,
+    *,
+    aperture: Optional[ArrayLike] = 90.0,
+    albedo: Optional[ArrayLike] = 1.0,
+    coverage: Optional[ArrayLike] = 1.0,
+    apertures: Optional[Sequence[Tuple[float, float]]] = None,
+    aperture_range: Optional[Tuple[float, float]] = None,
+    integrate: bool = False,
+    tolerance: float = 1e-9,
+    degrees: bool = True,
+) -> Result: ...
+
+Angles4 = Tuple[Float64Array, Float64Array, Float64Array, Float64Array]
+StrPath = Union[str, "PathLike[str]"]
+
+class Measurements:
+    def __init__(
+        self,
+        theta_i: ArrayLike,
+        phi_i: ArrayLike,
+        theta_o: ArrayLike,
+        phi_o: ArrayLike,
+        brdf: ArrayLike,
+        weight: Optional[ArrayLike] = 1.0,
+        *,
+        degrees: bool = True,
+    ) -> None: ...
+    def __len__(self) -> int: ...
+    def angles(self, *, degrees: bool = True) -> Angles4: ...
+    @property
+    def theta_i(self) -> Float64Array: ...
+    @property
+    def phi_i(self) -> Float64Array: ...
+    @property
+    def theta_o(self) -> Float64Array: ...
+    @property
+    def phi_o(self) -> Float64Array: ...
+    @property
+    def brdf(self) -> Float64Array: ...
+    @property
+    def weight(self) -> Float64Array: ...
+    def weighted_mean(self) -> Optional[float]: ...
+
+class CuretDatabase:
+    def sample_numbers(self) -> List[int]: ...
+    def sample(self, number: int) -> Measurements: ...
+    def missing_count(self, number: int) -> int: ...
+    def raw_values(self, number: int) -> Float64Array: ...
+    def geometries(self, *, degrees: bool = True) -> Angles4: ...
+    @staticmethod
+    def sample_name(number: int) -> Optional[str]: ...
+    def __len__(self) -> int: ...
+
+def load_curet(directory: Optional[StrPath] = None) -> CuretDatabase: ...
+def load_nist(path: Optional[StrPath] = None, *, wavelength: Optional[float] = None) -> Measurements: ...
+def load_csv(path: StrPath) -> Measurements: ...
+
+class NativeFit:
+    model: str
+    at_bound: List[str]
+    rms: float
+    rel_rms: float
+    n: int
+    free_parameters: int
+    bic: float
+    converged: bool
+    residuals: Float64Array
+    def params(self, *, degrees: bool = True) -> List[Tuple[str, float]]: ...
+    def stderr(self, *, degrees: bool = True) -> List[Tuple[str, float]]: ...
+    def predict(
+        self, theta_i: ArrayLike, phi_i: ArrayLike, theta_o: ArrayLike, phi_o: ArrayLike, *,
+        degrees: bool = True,
+    ) -> Result: ...
+
+ModelName = Literal["pitted", "pitted-mixture", "oren-nayar", "lambert"]
+
+def fit_native(
+    data: Measurements,
+    model: str = "pitted",
+    *,
+    use_weights: bool = True,
+    max_iterations: int = 200,
+    starts: int = 4,
+    mixture_apertures: Optional[Sequence[float]] = None,
+    qualitative: bool = False,
+    degrees: bool = True,
+) -> NativeFit: ...
+def fit_many_native(
+    datasets: Sequence[Measurements],
+    models: Sequence[str],
+    *,
+    use_weights: bool = True,
+    max_iterations: int = 200,
+    starts: int = 4,
+    mixture_apertures: Optional[Sequence[float]] = None,
+    qualitative: bool = False,
+    degrees: bool = True,
+) -> List[List[Union[NativeFit, ValueError]]]: ...
+def best_fit_index(fits: Sequence[NativeFit], tolerance: float = 0.01) -> Optional[int]: ...
