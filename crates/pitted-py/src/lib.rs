@@ -923,6 +923,22 @@ impl PyMeasurements {
     fn weighted_mean(&self) -> Option<f64> {
         pitted::measured::weighted_mean_brdf(&self.data)
     }
+
+    /// The angle between each exitant direction and the mirror direction of its incident one,
+    /// degrees (radians with `degrees=False`): 0 at the specular configuration.
+    #[pyo3(signature = (*, degrees=true))]
+    fn specular_angle(&self, py: Python<'_>, degrees: bool) -> PyResult<Py<PyAny>> {
+        self.column(py, |m| degrees_of(pitted::measured::specular_angle(m), degrees))
+    }
+
+    /// The measurements at least `min_angle` (degrees, or radians with `degrees=False`) from
+    /// the specular direction: diffuse models compared without the specular highlights.
+    #[pyo3(signature = (min_angle, *, degrees=true))]
+    fn without_specular(&self, min_angle: f64, degrees: bool) -> PyMeasurements {
+        PyMeasurements {
+            data: pitted::measured::without_specular(&self.data, angle(min_angle, degrees)),
+        }
+    }
 }
 
 impl PyMeasurements {
@@ -1167,16 +1183,20 @@ fn convert_params(list: &[(String, f64)], degrees: bool) -> Vec<(String, f64)> {
 
 fn fit_options(
     use_weights: bool,
-    max_iterations: usize,
-    starts: usize,
+    max_iterations: Option<usize>,
+    starts: Option<usize>,
     mixture_apertures: Option<Vec<f64>>,
     qualitative: bool,
     degrees: bool,
 ) -> FitOptions {
     let mut o = FitOptions::default();
     o.use_weights = use_weights;
-    o.max_iterations = max_iterations;
-    o.starts = starts;
+    if let Some(m) = max_iterations {
+        o.max_iterations = m;
+    }
+    if let Some(k) = starts {
+        o.starts = k;
+    }
     if let Some(list) = mixture_apertures {
         o.mixture_apertures = list.into_iter().map(|a| angle(a, degrees)).collect();
     }
@@ -1196,9 +1216,11 @@ fn model_kind(name: &str) -> PyResult<ModelKind> {
 /// orifice-area weight per grid aperture), "oren-nayar" (sigma, albedo; `qualitative=True` for
 /// the qualitative model) or "lambert" (albedo). Returns the native result that
 /// `pitted.FitResult` wraps. Angles in degrees unless `degrees=False` (`mixture_apertures` too,
-/// default 5°, 10°, ..., 90°).
+/// default 5°, 10°, ..., 90°). `max_iterations` (per start) and `starts` (Levenberg–Marquardt
+/// starts from the best grid candidates) default to the library's settings; `use_weights=False`
+/// weighs every measurement equally.
 #[pyfunction]
-#[pyo3(signature = (data, model="pitted", *, use_weights=true, max_iterations=200, starts=4,
+#[pyo3(signature = (data, model="pitted", *, use_weights=true, max_iterations=None, starts=None,
     mixture_apertures=None, qualitative=false, degrees=true))]
 #[allow(clippy::too_many_arguments)]
 fn fit_native(
@@ -1206,8 +1228,8 @@ fn fit_native(
     data: &PyMeasurements,
     model: &str,
     use_weights: bool,
-    max_iterations: usize,
-    starts: usize,
+    max_iterations: Option<usize>,
+    starts: Option<usize>,
     mixture_apertures: Option<Vec<f64>>,
     qualitative: bool,
     degrees: bool,
@@ -1223,7 +1245,7 @@ fn fit_native(
 /// Fits every model in `models` to every data set, in parallel: a list (per data set) of lists
 /// (per model) of native results or `ValueError`s. Options as `fit`.
 #[pyfunction]
-#[pyo3(signature = (datasets, models, *, use_weights=true, max_iterations=200, starts=4,
+#[pyo3(signature = (datasets, models, *, use_weights=true, max_iterations=None, starts=None,
     mixture_apertures=None, qualitative=false, degrees=true))]
 #[allow(clippy::too_many_arguments)]
 fn fit_many_native(
@@ -1231,8 +1253,8 @@ fn fit_many_native(
     datasets: Vec<PyRef<'_, PyMeasurements>>,
     models: Vec<String>,
     use_weights: bool,
-    max_iterations: usize,
-    starts: usize,
+    max_iterations: Option<usize>,
+    starts: Option<usize>,
     mixture_apertures: Option<Vec<f64>>,
     qualitative: bool,
     degrees: bool,

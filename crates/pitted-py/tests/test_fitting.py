@@ -91,6 +91,9 @@ def test_measurements_constructor_and_csv(tmp_path):
     np.testing.assert_array_equal(m.weight, [1.0, 2.0, 0.0])
     np.testing.assert_array_equal(m.angles(degrees=False)[2], np.array([math.radians(x) for x in to]))
     assert m.weighted_mean() == pytest.approx((0.1 + 0.4) / 3)
+    # specular angle: mirror of (θi, 0) is (θi, 180°); here Δφ = 180°, so |θo − θi|
+    np.testing.assert_allclose(m.specular_angle(), np.abs(to - ti), rtol=1e-9)
+    assert len(m.without_specular(4.9)) == 3 and len(m.without_specular(5.1)) == 0
     path = tmp_path / "m.csv"
     path.write_text("theta_i,phi_i,theta_o,phi_o,brdf,weight\n"
                     + "".join(f"{a},0,{b},180,{f},{w}\n" for a, b, f, w in

@@ -76,7 +76,7 @@ class FitResult:
 
 
 def fit(data: Any, model: str = "pitted", *, use_weights: bool = True,
-        max_iterations: int = 200, starts: int = 4,
+        max_iterations: Optional[int] = None, starts: Optional[int] = None,
         mixture_apertures: Optional[Sequence[float]] = None, qualitative: bool = False,
         degrees: bool = True) -> FitResult:
     native = _pitted.fit_native(
@@ -94,7 +94,7 @@ ALL_MODELS = ("pitted", "pitted-mixture", "oren-nayar", "lambert")
 
 def fit_many(datasets: Sequence[Any], models: Sequence[str] = ALL_MODELS, *,
              return_exceptions: bool = False, use_weights: bool = True,
-             max_iterations: int = 200, starts: int = 4,
+             max_iterations: Optional[int] = None, starts: Optional[int] = None,
              mixture_apertures: Optional[Sequence[float]] = None, qualitative: bool = False,
              degrees: bool = True) -> List[List[Union[FitResult, ValueError]]]:
     """Fits every model to every data set in parallel (the GIL released): one list per data set,

@@ -123,6 +123,8 @@ class Measurements:
     @property
     def weight(self) -> Float64Array: ...
     def weighted_mean(self) -> Optional[float]: ...
+    def specular_angle(self, *, degrees: bool = True) -> Float64Array: ...
+    def without_specular(self, min_angle: float, *, degrees: bool = True) -> "Measurements": ...
 
 class CuretDatabase:
     def sample_numbers(self) -> List[int]: ...
@@ -162,8 +164,8 @@ def fit_native(
     model: str = "pitted",
     *,
     use_weights: bool = True,
-    max_iterations: int = 200,
-    starts: int = 4,
+    max_iterations: Optional[int] = None,
+    starts: Optional[int] = None,
     mixture_apertures: Optional[Sequence[float]] = None,
     qualitative: bool = False,
     degrees: bool = True,
@@ -173,8 +175,8 @@ def fit_many_native(
     models: Sequence[str],
     *,
     use_weights: bool = True,
-    max_iterations: int = 200,
-    starts: int = 4,
+    max_iterations: Optional[int] = None,
+    starts: Optional[int] = None,
     mixture_apertures: Optional[Sequence[float]] = None,
     qualitative: bool = False,
     degrees: bool = True,
