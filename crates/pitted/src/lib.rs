@@ -22,6 +22,7 @@ pub mod equal_caps;
 pub mod error;
 pub mod fitting;
 pub mod geometry;
+pub mod imaging;
 pub mod measured;
 pub mod pit;
 pub mod quadrature;

@@ -1,0 +1,155 @@
+//! `pitted histogram`: the area-weighted radiance histogram (paper fig. 14) of a texton or of a
+//! texture region, as CSV (and optionally a bar chart PNG).
+
+use super::texton::{LookArgs, SamplingArg};
+use super::texture::{parse_region, LayoutArgs};
+use crate::images::{write_histogram_csv, write_histogram_csv_file, Canvas};
+use anyhow::{bail, Context, Result};
+use pitted::imaging::{HistogramSpec, PixelRect, TextonRenderer, TextonSettings};
+use std::path::PathBuf;
+
+/// Whether the plane between the pits is counted.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlaneArg {
+    /// Count plane samples (a spike at ρ/π cos θi).
+    Include,
+    /// Count the cavity only (the paper's fig. 14).
+    Exclude,
+}
+
+/// Histogram options shared by the imaging commands.
+#[derive(clap::Args, Clone, Debug)]
+pub struct HistogramArgs {
+    /// Number of histogram bins.
+    #[arg(long, default_value_t = 64)]
+    pub bins: usize,
+    /// Histogram radiance range "LO:HI" (per unit normal irradiance) [default: 0 to the largest
+    /// sample].
+    #[arg(long, value_name = "LO:HI")]
+    pub range: Option<String>,
+    /// Count the plane between the pits [default: exclude for textons, include for textures].
+    #[arg(long, value_enum)]
+    pub plane: Option<PlaneArg>,
+}
+
+impl HistogramArgs {
+    /// The validated spec; `include_plane_default` applies when --plane is absent.
+    pub fn spec(&self, include_plane_default: bool) -> Result<HistogramSpec> {
+        let range = match &self.range {
+            None => None,
+            Some(text) => {
+                let (lo, hi) = text
+                    .split_once(':')
+                    .with_context(|| format!("--range must be LO:HI, got '{text}'"))?;
+                let lo: f64 = lo
+                    .trim()
+                    .parse()
+                    .with_context(|| format!("--range: '{lo}' is not a number"))?;
+                let hi: f64 = hi
+                    .trim()
+                    .parse()
+                    .with_context(|| format!("--range: '{hi}' is not a number"))?;
+                Some((lo, hi))
+            }
+        };
+        let spec = HistogramSpec {
+            bins: self.bins,
+            range,
+            include_plane: match self.plane {
+                None => include_plane_default,
+                Some(p) => p == PlaneArg::Include,
+            },
+        };
+        spec.validate()?;
+        Ok(spec)
+    }
+}
+
+/// Of what the histogram is taken.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// One pit with a margin of plane (as `pitted texton`).
+    Texton,
+    /// A laid-out texture (as `pitted texture`).
+    Texture,
+}
+
+/// Arguments of `pitted histogram`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Histogram of a texton or of a texture.
+    #[arg(long = "of", value_enum, default_value_t = Source::Texton)]
+    pub source: Source,
+    #[command(flatten)]
+    pub look: LookArgs,
+    #[command(flatten)]
+    pub layout: LayoutArgs,
+    /// Image size in pixels: N or WxH [default: 256 for textons, 512x512 for textures].
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Texton only: plane shown on each side of the orifice, in orifice radii.
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    pub margin: f64,
+    /// Texture only: the region "WxH+X+Y" in pixels (default: the whole image).
+    #[arg(long)]
+    pub region: Option<String>,
+    #[command(flatten)]
+    pub histogram: HistogramArgs,
+    /// Output CSV file (default: stdout). Written completely or not at all.
+    #[arg(long, short = 'o', value_name = "FILE.csv")]
+    pub output: Option<PathBuf>,
+    /// Also draw the histogram as a bar chart PNG (shadowed dark, lit blue-grey, plane tan; red
+    /// ticks at the plane radiance).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs `pitted histogram`.
+pub fn run(args: Args) -> Result<()> {
+    let (hist, plane) = match args.source {
+        Source::Texton => {
+            if args.region.is_some() {
+                bail!("--region applies to --of texture");
+            }
+            let spec = args.histogram.spec(false)?;
+            let (width, height) = super::texton::parse_size(args.size.as_deref().unwrap_or("256"))?;
+            let scene = args.look.scene()?;
+            let settings = TextonSettings {
+                width,
+                height,
+                samples_per_pixel: args.look.spp_or(16),
+                margin: args.margin,
+                projection: args.look.projection.into(),
+                jitter_seed: args.look.jitter(SamplingArg::Centred, args.layout.seed),
+            };
+            let renderer =
+                TextonRenderer::new(args.layout.aperture.to_radians(), &scene, &settings)?;
+            let plane = scene.albedo.channels()?;
+            let plane = plane.luminance(
+                &plane.combine(|rho| rho / std::f64::consts::PI * scene.incident.cos_theta()),
+            );
+            (renderer.histogram(&spec)?, plane)
+        }
+        Source::Texture => {
+            let spec = args.histogram.spec(true)?;
+            let size = args.size.as_deref().unwrap_or("512x512");
+            let (renderer, _) = super::texture::build(&args.look, &args.layout, size)?;
+            let region: Option<PixelRect> = args.region.as_deref().map(parse_region).transpose()?;
+            let plane = renderer.luminance(&renderer.plane_radiance());
+            (renderer.histogram(region, &spec)?, plane)
+        }
+    };
+    match &args.output {
+        Some(path) => write_histogram_csv_file(path, &hist)?,
+        None => {
+            let mut out = std::io::stdout().lock();
+            write_histogram_csv(&mut out, &hist)?;
+        }
+    }
+    if let Some(path) = &args.plot {
+        let mut canvas = Canvas::new(480, 240, [1.0; 3]);
+        canvas.draw_histogram(0, 0, 480, 240, &hist, Some(plane));
+        canvas.write_png(path, crate::images::BitDepth::Eight)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,406 @@
+//! `pitted texton`: the image of one pit and the plane around it (paper fig. 13), as PNG or OpenEXR,
+//! with optional statistics as JSON. Also holds the options every imaging command shares.
+
+use super::common::DirectionArgs;
+use super::histogram::HistogramArgs;
+use crate::images::{
+    histogram_json, radiance_channel_names, write_exr, write_png, BitDepth, Canvas, Exposure,
+    ImageFormat, ImageRef, ImageShape,
+};
+use anyhow::{bail, Context, Result};
+use pitted::imaging::{
+    Albedo, AlbedoChannels, PixelClass, Projection, Scene, SpectralAlbedo, Texton, TextonRenderer,
+    TextonSettings,
+};
+use pitted::{Brdf, Direction, Exact, Surface};
+use std::path::PathBuf;
+
+/// How image coordinates map onto the surface.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProjectionArg {
+    /// As the viewer sees it: the plane foreshortened by cos θo, pits as ellipses.
+    View,
+    /// Rectified: image coordinates are surface coordinates (a texture map).
+    Plane,
+}
+
+impl From<ProjectionArg> for Projection {
+    fn from(p: ProjectionArg) -> Projection {
+        match p {
+            ProjectionArg::View => Projection::View,
+            ProjectionArg::Plane => Projection::Plane,
+        }
+    }
+}
+
+/// Where the samples of a pixel lie within its strata.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SamplingArg {
+    /// At the strata centres (deterministic, mirror symmetric).
+    Centred,
+    /// Jittered within the strata, seeded by --seed (less aliasing).
+    Jittered,
+}
+
+/// The look shared by the imaging commands: albedo, directions, sampling and projection.
+#[derive(clap::Args, Clone, Debug)]
+pub struct LookArgs {
+    /// Micro-scale albedo: one value ρ in [0, 1] (grey image), or linear-sRGB "R,G,B" (colour).
+    #[arg(long, default_value = "1")]
+    pub albedo: String,
+    /// Albedo spectrum instead of --albedo: "NM:ALBEDO,..." (e.g. "450:0.2,550:0.5,650:0.9") or a
+    /// CSV file of wavelength_nm,albedo rows; rendered spectrally under D65, shown in linear sRGB.
+    #[arg(long, value_name = "SPECTRUM")]
+    pub albedo_spectrum: Option<String>,
+    #[command(flatten)]
+    pub directions: DirectionArgs,
+    /// Projection: view (as seen from the viewer) or plane (rectified texture map).
+    #[arg(long, value_enum, default_value_t = ProjectionArg::View)]
+    pub projection: ProjectionArg,
+    /// Samples per pixel, a perfect square (1, 4, 9, 16, …, 1024) [default: 16 for textons, 4 for
+    /// textures].
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Sample placement within each pixel's strata [default: centred for textons, jittered for
+    /// textures].
+    #[arg(long, value_enum)]
+    pub sampling: Option<SamplingArg>,
+}
+
+impl LookArgs {
+    /// The albedo from --albedo or --albedo-spectrum.
+    pub fn albedo(&self) -> Result<Albedo> {
+        if let Some(spec) = &self.albedo_spectrum {
+            return Ok(Albedo::Spectral(parse_spectrum(spec)?));
+        }
+        parse_albedo(&self.albedo)
+    }
+    /// The scene (directions default to the normal, 0°).
+    pub fn scene(&self) -> Result<Scene> {
+        let (i, e) = self.directions.directions(Some(0.0))?;
+        Ok(Scene::new(i, e, self.albedo()?))
+    }
+    /// Samples per pixel, or the command's default.
+    pub fn spp_or(&self, default: u32) -> u32 {
+        self.spp.unwrap_or(default)
+    }
+    /// The jitter seed: `None` for centred samples.
+    pub fn jitter(&self, default: SamplingArg, seed: u64) -> Option<u64> {
+        match self.sampling.unwrap_or(default) {
+            SamplingArg::Centred => None,
+            SamplingArg::Jittered => Some(seed),
+        }
+    }
+}
+
+/// Parses "ρ" or "R,G,B".
+pub fn parse_albedo(text: &str) -> Result<Albedo> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let value = |s: &str| -> Result<f64> {
+        s.parse::<f64>()
+            .with_context(|| format!("--albedo must be a number or R,G,B, got '{text}'"))
+    };
+    let albedo = match parts.as_slice() {
+        [a] => Albedo::Grey(value(a)?),
+        [r, g, b] => Albedo::Rgb([value(r)?, value(g)?, value(b)?]),
+        _ => bail!("--albedo must be one value or three (R,G,B), got '{text}'"),
+    };
+    albedo.validate()?;
+    Ok(albedo)
+}
+
+/// Parses "NM:ALBEDO,..." or reads a CSV file of `wavelength_nm,albedo` rows (a header row and
+/// lines starting with # are skipped).
+pub fn parse_spectrum(text: &str) -> Result<SpectralAlbedo> {
+    let owned;
+    let (body, separator, source) = if text.contains(':') {
+        (text, ',', "--albedo-spectrum")
+    } else {
+        owned = std::fs::read_to_string(text)
+            .with_context(|| format!("--albedo-spectrum: cannot read '{text}'"))?;
+        (owned.as_str(), '\n', text)
+    };
+    let mut points = Vec::new();
+    for item in body.split(separator) {
+        let item = item.trim();
+        if item.is_empty() || item.starts_with('#') {
+            continue;
+        }
+        let (w, a) = item
+            .split_once(if separator == ',' { ':' } else { ',' })
+            .with_context(|| format!("{source}: '{item}' is not WAVELENGTH:ALBEDO"))?;
+        let (w, a) = (w.trim(), a.trim());
+        match (w.parse::<f64>(), a.parse::<f64>()) {
+            (Ok(w), Ok(a)) => points.push((w, a)),
+            // a CSV header
+            _ if separator == '\n' && points.is_empty() => continue,
+            _ => bail!("{source}: '{item}' is not a pair of numbers"),
+        }
+    }
+    Ok(SpectralAlbedo::new(points)?)
+}
+
+/// Parses "N" (square) or "WxH".
+pub fn parse_size(text: &str) -> Result<(usize, usize)> {
+    let t = text.trim().to_ascii_lowercase();
+    let parse = |s: &str| -> Result<usize> {
+        s.trim()
+            .parse::<usize>()
+            .with_context(|| format!("--size must be N or WxH in pixels, got '{text}'"))
+    };
+    let (w, h) = match t.split_once('x') {
+        Some((w, h)) => (parse(w)?, parse(h)?),
+        None => {
+            let n = parse(&t)?;
+            (n, n)
+        }
+    };
+    if w == 0 || h == 0 {
+        bail!("--size must be at least 1x1 pixel, got '{text}'");
+    }
+    Ok((w, h))
+}
+
+/// Output image options shared by `texton` and `texture`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ImageOutputArgs {
+    /// Output image: FILE.png (sRGB, 8 or 16 bits) or FILE.exr (linear float radiance).
+    /// Written completely or not at all.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Exposure: "max" (the largest pixel value is white, as in the paper's fig. 13) or the
+    /// radiance shown as white (per unit normal irradiance).
+    #[arg(long, default_value = "max")]
+    pub exposure: String,
+    /// PNG bits per sample.
+    #[arg(long, value_enum, default_value_t = BitDepth::Eight)]
+    pub bit_depth: BitDepth,
+    /// Print statistics as one JSON object on stdout (mean_radiance, model_radiance, coverage,
+    /// histogram, …).
+    #[arg(long)]
+    pub stats: bool,
+}
+
+impl ImageOutputArgs {
+    /// The format of -o, checked before any work.
+    pub fn format(&self) -> Result<Option<ImageFormat>> {
+        match &self.output {
+            None if !self.stats => bail!("nothing to do: give -o FILE.png|FILE.exr or --stats"),
+            None => Ok(None),
+            Some(p) => Ok(Some(ImageFormat::of(p)?)),
+        }
+    }
+}
+
+/// Arguments of `pitted texton`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Pit aperture Ψ in degrees, in (0, 90]; 90 is the hemispherical pit.
+    #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
+    pub aperture: f64,
+    #[command(flatten)]
+    pub look: LookArgs,
+    /// Image size in pixels: N (square) or WxH; the width spans the orifice and the margins.
+    #[arg(long, default_value = "256")]
+    pub size: String,
+    /// Plane shown on each side of the orifice, in orifice radii.
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    pub margin: f64,
+    /// Seed of the jittered sampling.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub image: ImageOutputArgs,
+    #[command(flatten)]
+    pub histogram: HistogramArgs,
+    /// Also write what each pixel shows as a PNG: plane grey, lit cavity orange, shadowed cavity
+    /// blue (blended by the fraction of the pixel's samples).
+    #[arg(long, value_name = "FILE.png")]
+    pub class_map: Option<PathBuf>,
+}
+
+impl Args {
+    /// The renderer the options describe.
+    pub fn renderer(&self) -> Result<TextonRenderer> {
+        let (width, height) = parse_size(&self.size)?;
+        let settings = TextonSettings {
+            width,
+            height,
+            samples_per_pixel: self.look.spp_or(16),
+            margin: self.margin,
+            projection: self.look.projection.into(),
+            jitter_seed: self.look.jitter(SamplingArg::Centred, self.seed),
+        };
+        Ok(TextonRenderer::new(
+            self.aperture.to_radians(),
+            &self.look.scene()?,
+            &settings,
+        )?)
+    }
+}
+
+/// Runs `pitted texton`.
+pub fn run(args: Args) -> Result<()> {
+    let format = args.image.format()?;
+    let exposure = Exposure::parse(&args.image.exposure)?;
+    let hist_spec = args.histogram.spec(false)?;
+    if let Some(p) = &args.class_map {
+        if ImageFormat::of(p)? != ImageFormat::Png {
+            bail!("--class-map must name a .png file");
+        }
+    }
+    let renderer = args.renderer()?;
+    let texton = renderer.render();
+    if let (Some(path), Some(format)) = (&args.image.output, format) {
+        write_texton(path, format, &texton, exposure, args.image.bit_depth)?;
+    }
+    if let Some(path) = &args.class_map {
+        class_map(&texton).write_png(path, BitDepth::Eight)?;
+    }
+    if args.image.stats {
+        let scene = args.look.scene()?;
+        let hist = renderer.histogram(&hist_spec)?;
+        let stats = texton_stats(&texton, args.aperture.to_radians(), &scene)?;
+        let mut obj = stats;
+        obj["histogram"] = histogram_json(&hist);
+        println!("{obj}");
+    }
+    Ok(())
+}
+
+/// Writes a texton: PNG (radiance) or OpenEXR (radiance, its single and multiple parts, and the
+/// per-pixel fractions `plane`, `lit`, `shadowed`).
+pub fn write_texton(
+    path: &std::path::Path,
+    format: ImageFormat,
+    texton: &Texton,
+    exposure: Exposure,
+    depth: BitDepth,
+) -> Result<()> {
+    let (w, h, nc) = (texton.width(), texton.height(), texton.channels());
+    match format {
+        ImageFormat::Png => write_png(
+            path,
+            ImageRef::new(ImageShape::new(w, h, nc), texton.radiance())?,
+            exposure.white(texton.max_channel_value()),
+            depth,
+        ),
+        ImageFormat::Exr => {
+            let base = radiance_channel_names(nc);
+            let mut names: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+            names.extend(base.iter().map(|s| format!("single.{s}")));
+            names.extend(base.iter().map(|s| format!("multiple.{s}")));
+            names.extend(PixelClass::ALL.iter().map(|c| c.name().to_string()));
+            let per = names.len();
+            let multiple = texton.multiple();
+            let mut data = Vec::with_capacity(w * h * per);
+            for y in 0..h {
+                for x in 0..w {
+                    let k = (y * w + x) * nc;
+                    data.extend_from_slice(&texton.radiance()[k..k + nc]);
+                    data.extend_from_slice(&texton.single()[k..k + nc]);
+                    data.extend_from_slice(&multiple[k..k + nc]);
+                    data.extend(texton.class_fractions(x, y).iter().map(|&f| f as f32));
+                }
+            }
+            let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+            write_exr(
+                path,
+                ImageRef::new(ImageShape::new(w, h, per), &data)?,
+                &refs,
+            )
+        }
+    }
+}
+
+/// The class map: plane grey, lit orange, shadowed blue, blended by sample fractions.
+fn class_map(texton: &Texton) -> Canvas {
+    const COLOURS: [[f32; 3]; 3] = [[0.45, 0.45, 0.45], [0.9, 0.45, 0.05], [0.03, 0.1, 0.6]];
+    let mut canvas = Canvas::new(texton.width(), texton.height(), [0.0; 3]);
+    for y in 0..texton.height() {
+        for x in 0..texton.width() {
+            let f = texton.class_fractions(x, y);
+            let k = (y * texton.width() + x) * 3;
+            for (c, out) in canvas.rgb[k..k + 3].iter_mut().enumerate() {
+                *out = f
+                    .iter()
+                    .zip(&COLOURS)
+                    .map(|(w, col)| *w as f32 * col[c])
+                    .sum();
+            }
+        }
+    }
+    canvas
+}
+
+/// One channel vector as JSON: a number for grey, an array for colour.
+fn channel_value(values: &[f64], channels: &AlbedoChannels) -> f64 {
+    let mut v = [0.0; 3];
+    v[..values.len()].copy_from_slice(values);
+    channels.luminance(&v)
+}
+
+/// The surface model of a texton image: the image is a surface whose coverage is the orifice's
+/// share of the image; its mean is `f_surface cos θi` per channel.
+fn texton_models(
+    aperture: f64,
+    coverage: f64,
+    scene: &Scene,
+    channels: &AlbedoChannels,
+) -> Result<([f64; 3], [f64; 3])> {
+    let cos_i = scene.incident.cos_theta();
+    let eval = |rho: f64, cov: f64| -> Result<f64, pitted::Error> {
+        let s = Surface::new(rho, cov, pitted::ApertureDistribution::Single(aperture))?;
+        Ok(Exact::new(s).eval(&scene.incident, &scene.exitant)?.total * cos_i)
+    };
+    let image = channels.try_combine(|rho| eval(rho, coverage))?;
+    let pit = channels.try_combine(|rho| eval(rho, 1.0))?;
+    Ok((image, pit))
+}
+
+/// The statistics object of a texton (without the histogram).
+pub fn texton_stats(texton: &Texton, aperture: f64, scene: &Scene) -> Result<serde_json::Value> {
+    let channels = scene.albedo.channels()?;
+    let nc = texton.channels();
+    let coverage = texton.orifice_fraction();
+    let (image_model, pit_model) = texton_models(aperture, coverage, scene, &channels)?;
+    let mean = texton.mean_radiance();
+    let orifice = texton
+        .orifice_mean_radiance()
+        .unwrap_or_else(|| vec![0.0; nc]);
+    let (single, multiple) = texton
+        .orifice_mean_parts()
+        .unwrap_or_else(|| (vec![0.0; nc], vec![0.0; nc]));
+    let lum = |v: &[f64]| channel_value(v, &channels);
+    let mut obj = serde_json::json!({
+        "mean_radiance": lum(&mean),
+        "model_radiance": lum(&image_model[..nc]),
+        "coverage": coverage,
+        "sampled_coverage": texton.sampled_orifice_fraction(),
+        "orifice_mean_radiance": lum(&orifice),
+        "pit_model_radiance": lum(&pit_model[..nc]),
+        "orifice_single_radiance": lum(&single),
+        "orifice_multiple_radiance": lum(&multiple),
+        "plane_radiance": lum(&texton.plane_radiance()),
+        "max_radiance": texton.max_pixel(),
+        "width": texton.width(),
+        "height": texton.height(),
+        "samples_per_pixel": texton.samples_per_pixel(),
+        "channels": nc,
+    });
+    if nc == 3 {
+        obj["mean_radiance_rgb"] = serde_json::json!(mean);
+        obj["model_radiance_rgb"] = serde_json::json!(&image_model[..3]);
+        obj["orifice_mean_radiance_rgb"] = serde_json::json!(orifice);
+        obj["pit_model_radiance_rgb"] = serde_json::json!(&pit_model[..3]);
+    }
+    Ok(obj)
+}
+
+/// The incident and exitant directions of a paper geometry `(α, β, ε)` in degrees.
+pub fn paper_directions(alpha: f64, beta: f64, epsilon: f64) -> Result<(Direction, Direction)> {
+    Ok((
+        super::common::incident(alpha, 0.0)?,
+        super::common::exitant(beta, epsilon)?,
+    ))
+}

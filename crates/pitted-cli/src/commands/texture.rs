@@ -1,0 +1,323 @@
+//! `pitted texture`: a surface of many pits laid out up to a coverage, rendered in bands of rows
+//! streamed to the PNG or OpenEXR encoder (memory stays bounded for any size), with a progress bar
+//! and optional statistics as JSON.
+
+use super::common::parse_weighted;
+use super::histogram::HistogramArgs;
+use super::texton::{parse_size, ImageOutputArgs, LookArgs, SamplingArg};
+use crate::images::{
+    histogram_json, radiance_channel_names, write_exr_streamed, write_png_streamed, Exposure,
+    ImageFormat, ImageShape, EXR_BLOCK_ROWS,
+};
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use pitted::imaging::{
+    texture_domain, DiameterDistribution, Layout, LayoutKind, LayoutSpec, PixelRect,
+    RadianceHistogram, RenderStats, TextureRenderer, TextureSettings,
+};
+use pitted::ApertureDistribution;
+
+/// How pits are laid out.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LayoutArg {
+    /// Random sequential adsorption (jams near coverage 0.547 for equal pits).
+    Rsa,
+    /// Hexagonal packing (up to coverage 0.9069 for equal pits).
+    Hex,
+    /// Poisson-disk blue noise.
+    Poisson,
+}
+
+impl From<LayoutArg> for LayoutKind {
+    fn from(l: LayoutArg) -> LayoutKind {
+        match l {
+            LayoutArg::Rsa => LayoutKind::RandomSequentialAdsorption,
+            LayoutArg::Hex => LayoutKind::Hexagonal,
+            LayoutArg::Poisson => LayoutKind::PoissonDisk,
+        }
+    }
+}
+
+/// The pits: layout, coverage, diameters and apertures.
+#[derive(clap::Args, Clone, Debug)]
+pub struct LayoutArgs {
+    /// Pit aperture Ψ in degrees, in (0, 90]; 90 is the hemispherical pit.
+    #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
+    pub aperture: f64,
+    /// A weighted list of apertures instead of one: "APERTURE:WEIGHT,..." in degrees, drawn per
+    /// pit with these probabilities (so weighted by orifice area), e.g. "30:1,60:2,90:1".
+    #[arg(long, conflicts_with = "aperture_range")]
+    pub apertures: Option<String>,
+    /// Apertures drawn uniformly from "MIN:MAX" degrees (256 levels).
+    #[arg(long, value_name = "MIN:MAX")]
+    pub aperture_range: Option<String>,
+    /// How pits are laid out.
+    #[arg(long, value_enum, default_value_t = LayoutArg::Rsa)]
+    pub layout: LayoutArg,
+    /// Fraction of the surface covered by pit orifices, in [0, 1).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub coverage: f64,
+    /// Orifice diameter in pixels: "D", uniform "MIN:MAX", or log-normal "lognormal:MEDIAN:SIGMA"
+    /// (σ of ln d, truncated at ±3σ).
+    #[arg(long, default_value = "16")]
+    pub diameter: String,
+    /// Random seed of the layout (and of the jittered sampling).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl LayoutArgs {
+    /// The aperture distribution (radians).
+    pub fn apertures(&self) -> Result<ApertureDistribution> {
+        Ok(if let Some(list) = &self.apertures {
+            ApertureDistribution::Weighted(parse_weighted(list)?)
+        } else if let Some(range) = &self.aperture_range {
+            let (lo, hi) = parse_pair(range, "--aperture-range")?;
+            ApertureDistribution::Uniform {
+                min: lo.to_radians(),
+                max: hi.to_radians(),
+                nodes: 24,
+            }
+        } else {
+            ApertureDistribution::Single(self.aperture.to_radians())
+        })
+    }
+    /// The diameter distribution.
+    pub fn diameters(&self) -> Result<DiameterDistribution> {
+        let t = self.diameter.trim();
+        let number = |s: &str| -> Result<f64> {
+            s.trim().parse::<f64>().with_context(|| {
+                format!("--diameter must be D, MIN:MAX or lognormal:MEDIAN:SIGMA, got '{t}'")
+            })
+        };
+        let parts: Vec<&str> = t.split(':').collect();
+        let d = match parts.as_slice() {
+            [d] => DiameterDistribution::Fixed(number(d)?),
+            [lo, hi] => DiameterDistribution::Uniform {
+                min: number(lo)?,
+                max: number(hi)?,
+            },
+            [kind, m, s] if kind.eq_ignore_ascii_case("lognormal") => {
+                DiameterDistribution::LogNormal {
+                    median: number(m)?,
+                    sigma: number(s)?,
+                }
+            }
+            _ => bail!("--diameter must be D, MIN:MAX or lognormal:MEDIAN:SIGMA, got '{t}'"),
+        };
+        d.validate()?;
+        Ok(d)
+    }
+}
+
+fn parse_pair(text: &str, name: &str) -> Result<(f64, f64)> {
+    let (a, b) = text
+        .split_once(':')
+        .with_context(|| format!("{name} must be MIN:MAX, got '{text}'"))?;
+    let a: f64 = a
+        .trim()
+        .parse()
+        .with_context(|| format!("{name}: '{a}' is not a number"))?;
+    let b: f64 = b
+        .trim()
+        .parse()
+        .with_context(|| format!("{name}: '{b}' is not a number"))?;
+    Ok((a, b))
+}
+
+/// Parses a region "WxH+X+Y" (pixels).
+pub fn parse_region(text: &str) -> Result<PixelRect> {
+    let bad = || format!("--region must be WxH+X+Y in pixels, got '{text}'");
+    let (size, offset) = text.split_once('+').with_context(bad)?;
+    let (x, y) = offset.split_once('+').with_context(bad)?;
+    let (w, h) = parse_size(size).with_context(bad)?;
+    let x: usize = x.trim().parse().with_context(bad)?;
+    let y: usize = y.trim().parse().with_context(bad)?;
+    Ok(PixelRect::new(x, y, w, h))
+}
+
+/// Arguments of `pitted texture`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub layout: LayoutArgs,
+    #[command(flatten)]
+    pub look: LookArgs,
+    /// Image size in pixels, WxH (or N for square).
+    #[arg(long, default_value = "512x512")]
+    pub size: String,
+    #[command(flatten)]
+    pub image: ImageOutputArgs,
+    #[command(flatten)]
+    pub histogram: HistogramArgs,
+    /// Rows rendered per band (tile row) streamed to the encoder; memory grows with it.
+    #[arg(long, default_value_t = 64)]
+    pub tile_rows: usize,
+}
+
+/// The layout and renderer for a look, layout options and size "WxH": the layout fills the
+/// texture's periodic patch ([`texture_domain`]), so the texture tiles.
+pub fn build(
+    look: &LookArgs,
+    layout: &LayoutArgs,
+    size: &str,
+) -> Result<(TextureRenderer, Layout)> {
+    let (width, height) = parse_size(size)?;
+    let scene = look.scene()?;
+    let projection = look.projection.into();
+    let settings = TextureSettings {
+        width,
+        height,
+        samples_per_pixel: look.spp_or(4),
+        projection,
+        jitter_seed: look.jitter(SamplingArg::Jittered, layout.seed),
+    };
+    let (dw, dh) = texture_domain(width, height, projection, &scene.exitant)?;
+    let spec = LayoutSpec {
+        kind: layout.layout.into(),
+        width: dw,
+        height: dh,
+        coverage: layout.coverage,
+        diameters: layout.diameters()?,
+        apertures: layout.apertures()?,
+        seed: layout.seed,
+    };
+    let pits = Layout::generate(&spec)?;
+    let renderer = TextureRenderer::new(&pits, &scene, &settings)?;
+    Ok((renderer, pits))
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+fn progress_bar(total: u64) -> ProgressBar {
+    let bar = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} rows ({eta} left)",
+    ) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Runs `pitted texture`.
+pub fn run(args: Args) -> Result<()> {
+    let format = args.image.format()?;
+    let exposure = Exposure::parse(&args.image.exposure)?;
+    let spec = args.histogram.spec(true)?;
+    if args.tile_rows == 0 || args.tile_rows > 4096 {
+        bail!("--tile-rows must be in [1, 4096], got {}", args.tile_rows);
+    }
+    let (renderer, layout) = build(&args.look, &args.layout, &args.size)?;
+    let (w, h) = (renderer.width(), renderer.height());
+    let nc = renderer.channels();
+    let want_hist = args.image.stats;
+    let prepass =
+        (format.is_some() && exposure.needs_maximum()) || (want_hist && spec.range.is_none());
+    let passes = if format.is_some() { 1 } else { 0 } + if prepass { 1 } else { 0 };
+    let passes = passes.max(1);
+    let bar = progress_bar((passes * h) as u64);
+    let full = PixelRect::new(0, 0, w, h);
+
+    // Pass 1: the maximum (exposure) and the largest sample (histogram range).
+    let mut first: Option<RenderStats> = None;
+    if prepass {
+        bar.set_message("scanning");
+        let (stats, _) = renderer.scan(full, None, &mut |rows| bar.set_position(rows as u64))?;
+        first = Some(stats);
+    }
+    let empty_hist: Option<RadianceHistogram> = if want_hist {
+        let largest = first
+            .as_ref()
+            .map(|s| renderer.largest_sample(s, spec.include_plane))
+            .unwrap_or(0.0);
+        Some(spec.empty(largest)?)
+    } else {
+        None
+    };
+
+    // Pass 2: render and encode band by band (or only scan when there is no image to write).
+    let offset = if prepass { h as u64 } else { 0 };
+    let mut stats = RenderStats::default();
+    let mut hist = empty_hist.clone();
+    match (&args.image.output, format) {
+        (Some(path), Some(format)) => {
+            bar.set_message("rendering");
+            let mut produce = |y0: usize, rows: usize| -> Result<Vec<f32>> {
+                let band = renderer.render_band(y0, rows, empty_hist.as_ref())?;
+                stats.merge(&band.stats);
+                if let (Some(total), Some(part)) = (hist.as_mut(), band.histogram.as_ref()) {
+                    total.merge(part)?;
+                }
+                bar.set_position(offset + (y0 + rows) as u64);
+                Ok(band.radiance)
+            };
+            match format {
+                ImageFormat::Png => {
+                    let white = exposure.white(first.map(|s| s.max_channel).unwrap_or(0.0));
+                    write_png_streamed(
+                        path,
+                        ImageShape::new(w, h, nc),
+                        args.image.bit_depth,
+                        white,
+                        args.tile_rows,
+                        &mut produce,
+                    )?
+                }
+                ImageFormat::Exr => write_exr_streamed(
+                    path,
+                    w,
+                    h,
+                    radiance_channel_names(nc),
+                    args.tile_rows.div_ceil(EXR_BLOCK_ROWS) * EXR_BLOCK_ROWS,
+                    &mut produce,
+                )?,
+            }
+        }
+        _ => {
+            bar.set_message("rendering");
+            let (s, hh) = renderer.scan(full, empty_hist.as_ref(), &mut |rows| {
+                bar.set_position(offset + rows as u64)
+            })?;
+            stats = s;
+            hist = hh;
+        }
+    }
+    bar.finish_and_clear();
+
+    if args.image.stats {
+        let mean = stats.mean_radiance(nc);
+        let model = renderer.model_radiance();
+        let mean_l = renderer.luminance(&mean);
+        let model_l = renderer.luminance(&model);
+        let mut obj = serde_json::json!({
+            "mean_radiance": mean_l,
+            "model_radiance": model_l,
+            "relative_difference": if model_l != 0.0 { (mean_l - model_l) / model_l } else { 0.0 },
+            "coverage": layout.coverage(),
+            "sampled_coverage": stats.cavity_fraction(),
+            "requested_coverage": args.layout.coverage,
+            "pits": layout.pits().len(),
+            "layout": renderer_layout_name(args.layout.layout),
+            "seed": args.layout.seed,
+            "plane_radiance": renderer.luminance(&renderer.plane_radiance()),
+            "max_radiance": stats.max_channel,
+            "width": w,
+            "height": h,
+            "samples_per_pixel": renderer.samples_per_pixel(),
+            "samples": stats.samples,
+            "channels": nc,
+        });
+        if nc == 3 {
+            obj["mean_radiance_rgb"] = serde_json::json!(mean);
+            obj["model_radiance_rgb"] = serde_json::json!(model);
+        }
+        if let Some(h) = &hist {
+            obj["histogram"] = histogram_json(h);
+        }
+        println!("{obj}");
+    }
+    Ok(())
+}
+
+fn renderer_layout_name(l: LayoutArg) -> &'static str {
+    LayoutKind::from(l).name()
+}

@@ -1,0 +1,853 @@
+//! Layouts of non-overlapping pits on a periodic patch of the mega-scale plane.
+//!
+//! Three ways to lay out orifice discs (diameters from a distribution, apertures from another, drawn
+//! independently per pit, so that the orifice-area-weighted aperture distribution of MATH.md §4 is
+//! the drawn one in expectation), up to a requested coverage (the fraction of the patch covered by
+//! orifices), seeded and reproducible:
+//!
+//! - [`LayoutKind::RandomSequentialAdsorption`]: pits are placed one after another at uniformly
+//!   random positions, a position being redrawn until the pit overlaps no earlier one. Equal discs jam
+//!   near coverage 0.547.
+//! - [`LayoutKind::Hexagonal`]: a hexagonal lattice fitted to the periodic patch, spaced for the
+//!   requested coverage (up to π/(2√3) ≈ 0.9069 for equal discs), a few random sites left empty to
+//!   meet the coverage exactly.
+//! - [`LayoutKind::PoissonDisk`]: blue noise: Bridson's maximal Poisson-disk sampling of the centres
+//!   with a minimum spacing chosen for the coverage (at least the largest diameter), thinned at
+//!   random to the coverage.
+//!
+//! The patch `[0, width) × [0, height)` is periodic (a torus): a pit near an edge continues across
+//! it, so the coverage is exact and textures tile. Coverage stops within half the area of one pit of
+//! the requested value; a layout that cannot reach the coverage is an error that states the coverage
+//! it reached. Overlap means centre distance below the mean of the two diameters (touching is fine).
+
+use crate::error::Error;
+use crate::surface::{ApertureDistribution, Surface};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use std::f64::consts::PI;
+
+/// The largest number of pits in a layout.
+pub const MAX_PITS: usize = 50_000_000;
+/// Number of equal strata of `[min, max]` whose midpoints are the apertures drawn from a
+/// [`ApertureDistribution::Uniform`] (so that a layout has at most this many distinct apertures).
+pub const UNIFORM_APERTURE_LEVELS: usize = 256;
+/// Random positions tried for one pit before random sequential adsorption gives up.
+pub const RSA_TRIES_PER_PIT: usize = 100_000;
+/// Log-normal diameters are truncated to `median · e^{±3σ}`.
+pub const LOG_NORMAL_TRUNCATION: f64 = 3.0;
+
+/// How pits are laid out (module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LayoutKind {
+    /// Random sequential adsorption of non-overlapping discs.
+    RandomSequentialAdsorption,
+    /// Hexagonal packing.
+    Hexagonal,
+    /// Poisson-disk (blue-noise) layout.
+    PoissonDisk,
+}
+
+impl LayoutKind {
+    /// Short name: `rsa`, `hex`, `poisson`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LayoutKind::RandomSequentialAdsorption => "rsa",
+            LayoutKind::Hexagonal => "hex",
+            LayoutKind::PoissonDisk => "poisson",
+        }
+    }
+}
+
+/// Distribution of orifice diameters (plane units, e.g. pixels).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DiameterDistribution {
+    /// Every orifice has this diameter.
+    Fixed(f64),
+    /// Uniform in `[min, max]`.
+    Uniform {
+        /// Smallest diameter.
+        min: f64,
+        /// Largest diameter.
+        max: f64,
+    },
+    /// Log-normal: `ln d` normal with median `median` and standard deviation `sigma` (in [0, 2]),
+    /// truncated to `median · e^{±3σ}`.
+    LogNormal {
+        /// Median diameter.
+        median: f64,
+        /// Standard deviation of `ln d`.
+        sigma: f64,
+    },
+}
+
+impl DiameterDistribution {
+    /// Checks the parameters (positive finite diameters, `min ≤ max`, σ in [0, 2]).
+    pub fn validate(&self) -> Result<(), Error> {
+        let positive = |name: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::out_of_range(name, v, "(0, ∞)"))
+            }
+        };
+        match *self {
+            DiameterDistribution::Fixed(d) => positive("diameter", d),
+            DiameterDistribution::Uniform { min, max } => {
+                positive("diameter min", min)?;
+                positive("diameter max", max)?;
+                if min > max {
+                    return Err(Error::invalid(
+                        "diameter range",
+                        format!("must have min ≤ max, got {min} > {max}"),
+                    ));
+                }
+                Ok(())
+            }
+            DiameterDistribution::LogNormal { median, sigma } => {
+                positive("diameter median", median)?;
+                if !(sigma.is_finite() && (0.0..=2.0).contains(&sigma)) {
+                    return Err(Error::out_of_range("diameter sigma", sigma, "[0, 2]"));
+                }
+                Ok(())
+            }
+        }
+    }
+    /// Smallest and largest possible diameter.
+    pub fn bounds(&self) -> (f64, f64) {
+        match *self {
+            DiameterDistribution::Fixed(d) => (d, d),
+            DiameterDistribution::Uniform { min, max } => (min, max),
+            DiameterDistribution::LogNormal { median, sigma } => (
+                median * (-LOG_NORMAL_TRUNCATION * sigma).exp(),
+                median * (LOG_NORMAL_TRUNCATION * sigma).exp(),
+            ),
+        }
+    }
+    /// Expected orifice area `E[π d²/4]`.
+    pub fn mean_area(&self) -> f64 {
+        let mean_d2 = match *self {
+            DiameterDistribution::Fixed(d) => d * d,
+            DiameterDistribution::Uniform { min, max } => {
+                if max > min {
+                    (max.powi(3) - min.powi(3)) / (3.0 * (max - min))
+                } else {
+                    min * min
+                }
+            }
+            DiameterDistribution::LogNormal { median, sigma } => {
+                // E[e^{2σZ}] for Z standard normal truncated to [−3, 3], Simpson's rule in z
+                let n = 600;
+                let h = 2.0 * LOG_NORMAL_TRUNCATION / n as f64;
+                let (mut num, mut den) = (0.0, 0.0);
+                for k in 0..=n {
+                    let z = -LOG_NORMAL_TRUNCATION + k as f64 * h;
+                    let w = if k == 0 || k == n {
+                        1.0
+                    } else if k % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    let g = (-0.5 * z * z).exp();
+                    num += w * g * (2.0 * sigma * z).exp();
+                    den += w * g;
+                }
+                median * median * num / den
+            }
+        };
+        PI / 4.0 * mean_d2
+    }
+    fn sample(&self, rng: &mut Pcg64Mcg) -> f64 {
+        match *self {
+            DiameterDistribution::Fixed(d) => d,
+            DiameterDistribution::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
+            DiameterDistribution::LogNormal { median, sigma } => loop {
+                // Box–Muller
+                let u1: f64 = 1.0 - rng.random::<f64>();
+                let u2: f64 = rng.random::<f64>();
+                let z = (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos();
+                if z.abs() <= LOG_NORMAL_TRUNCATION {
+                    break median * (sigma * z).exp();
+                }
+            },
+        }
+    }
+}
+
+/// Draws apertures from an [`ApertureDistribution`].
+#[derive(Clone, Debug)]
+enum ApertureSampler {
+    Fixed(f64),
+    Weighted {
+        values: Vec<f64>,
+        cumulative: Vec<f64>,
+    },
+    Uniform {
+        min: f64,
+        max: f64,
+    },
+}
+
+impl ApertureSampler {
+    fn new(dist: &ApertureDistribution) -> Result<ApertureSampler, Error> {
+        // Validation (aperture ranges, weights) is the surface's.
+        let surface = Surface::new(0.5, 0.5, dist.clone())?;
+        Ok(match dist {
+            ApertureDistribution::Single(_) => {
+                ApertureSampler::Fixed(surface.aperture_nodes()[0].0)
+            }
+            ApertureDistribution::Weighted(_) => {
+                let mut acc = 0.0;
+                let (values, cumulative) = surface
+                    .aperture_nodes()
+                    .iter()
+                    .map(|&(a, w)| {
+                        acc += w;
+                        (a, acc)
+                    })
+                    .unzip();
+                ApertureSampler::Weighted { values, cumulative }
+            }
+            ApertureDistribution::Uniform { min, max, .. } => ApertureSampler::Uniform {
+                min: *min,
+                max: max.min(std::f64::consts::FRAC_PI_2),
+            },
+        })
+    }
+    fn sample(&self, rng: &mut Pcg64Mcg) -> f64 {
+        match self {
+            ApertureSampler::Fixed(a) => *a,
+            ApertureSampler::Weighted { values, cumulative } => {
+                let u = rng.random::<f64>() * cumulative[cumulative.len() - 1];
+                let k = cumulative
+                    .partition_point(|&c| c <= u)
+                    .min(values.len() - 1);
+                values[k]
+            }
+            ApertureSampler::Uniform { min, max } => {
+                let k = (rng.random::<f64>() * UNIFORM_APERTURE_LEVELS as f64) as usize;
+                let k = k.min(UNIFORM_APERTURE_LEVELS - 1);
+                min + (k as f64 + 0.5) * (max - min) / UNIFORM_APERTURE_LEVELS as f64
+            }
+        }
+    }
+}
+
+/// What a layout should be.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayoutSpec {
+    /// How to lay the pits out.
+    pub kind: LayoutKind,
+    /// Width of the periodic patch (plane units, e.g. pixels).
+    pub width: f64,
+    /// Height of the periodic patch.
+    pub height: f64,
+    /// Requested fraction of the patch covered by orifices, in [0, 1).
+    pub coverage: f64,
+    /// Orifice diameters (the largest at most half the patch's smaller side).
+    pub diameters: DiameterDistribution,
+    /// Apertures (radians), drawn per pit.
+    pub apertures: ApertureDistribution,
+    /// Random seed: the same seed gives the same layout.
+    pub seed: u64,
+}
+
+/// One pit of a layout: orifice centre, orifice diameter (plane units) and aperture Ψ (radians).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacedPit {
+    /// Centre x, in `[0, width)`.
+    pub x: f64,
+    /// Centre y, in `[0, height)`.
+    pub y: f64,
+    /// Orifice diameter `2 R sin Ψ`.
+    pub diameter: f64,
+    /// Aperture Ψ, radians, in (0, π/2].
+    pub aperture: f64,
+}
+
+impl PlacedPit {
+    /// Orifice area `π d²/4`.
+    pub fn area(&self) -> f64 {
+        PI / 4.0 * self.diameter * self.diameter
+    }
+}
+
+/// Non-overlapping pits on the periodic patch `[0, width) × [0, height)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    width: f64,
+    height: f64,
+    pits: Vec<PlacedPit>,
+}
+
+impl Layout {
+    /// Lays out pits as `spec` asks; an error names the parameter at fault, and for an unreachable
+    /// coverage states the coverage reached.
+    pub fn generate(spec: &LayoutSpec) -> Result<Layout, Error> {
+        check_patch(spec.width, spec.height)?;
+        if !(spec.coverage.is_finite() && (0.0..1.0).contains(&spec.coverage)) {
+            return Err(Error::out_of_range("coverage", spec.coverage, "[0, 1)"));
+        }
+        spec.diameters.validate()?;
+        let (_, d_max) = spec.diameters.bounds();
+        check_diameter(d_max, spec.width, spec.height)?;
+        let apertures = ApertureSampler::new(&spec.apertures)?;
+        let area = spec.width * spec.height;
+        let expected = spec.coverage * area / spec.diameters.mean_area();
+        if expected > MAX_PITS as f64 {
+            return Err(Error::invalid(
+                "diameter",
+                format!(
+                    "is too small for this size and coverage: the layout would hold about {expected:.3e} \
+                     pits, more than {MAX_PITS}"
+                ),
+            ));
+        }
+        let mut rng = Pcg64Mcg::seed_from_u64(spec.seed);
+        let mut g = Generator {
+            spec,
+            apertures,
+            rng: &mut rng,
+            target_area: spec.coverage * area,
+        };
+        let pits = match spec.kind {
+            LayoutKind::RandomSequentialAdsorption => g.rsa()?,
+            LayoutKind::Hexagonal => g.hexagonal()?,
+            LayoutKind::PoissonDisk => g.poisson_disk()?,
+        };
+        Ok(Layout {
+            width: spec.width,
+            height: spec.height,
+            pits,
+        })
+    }
+
+    /// A layout from given pits (centres are wrapped into the patch). Fails if pits overlap, or a
+    /// diameter or aperture is out of range.
+    pub fn from_pits(width: f64, height: f64, pits: Vec<PlacedPit>) -> Result<Layout, Error> {
+        check_patch(width, height)?;
+        let mut d_max: f64 = 0.0;
+        let mut out = Vec::with_capacity(pits.len());
+        for p in pits {
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                return Err(Error::invalid("pit centre", "must be finite"));
+            }
+            if !(p.diameter.is_finite() && p.diameter > 0.0) {
+                return Err(Error::out_of_range("pit diameter", p.diameter, "(0, ∞)"));
+            }
+            crate::pit::Pit::new(p.aperture, 0.5)?;
+            d_max = d_max.max(p.diameter);
+            out.push(PlacedPit {
+                x: p.x.rem_euclid(width).min(width * (1.0 - f64::EPSILON)),
+                y: p.y.rem_euclid(height).min(height * (1.0 - f64::EPSILON)),
+                ..p
+            });
+        }
+        if out.len() > MAX_PITS {
+            return Err(Error::invalid(
+                "layout",
+                format!("must have at most {MAX_PITS} pits"),
+            ));
+        }
+        if !out.is_empty() {
+            check_diameter(d_max, width, height)?;
+            let mut grid = OverlapGrid::new(width, height, d_max);
+            for (k, p) in out.iter().enumerate() {
+                if let Some(j) = grid.overlapping(&out, p.x, p.y, p.diameter) {
+                    return Err(Error::invalid(
+                        "layout",
+                        format!("pits {j} and {k} overlap"),
+                    ));
+                }
+                grid.insert(k, p.x, p.y);
+            }
+        }
+        Ok(Layout {
+            width,
+            height,
+            pits: out,
+        })
+    }
+
+    /// Width of the periodic patch.
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+    /// Height of the periodic patch.
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+    /// The pits.
+    pub fn pits(&self) -> &[PlacedPit] {
+        &self.pits
+    }
+    /// The realised coverage: total orifice area over the patch area.
+    pub fn coverage(&self) -> f64 {
+        self.pits.iter().map(PlacedPit::area).sum::<f64>() / (self.width * self.height)
+    }
+    /// The largest orifice diameter (0 for no pits).
+    pub fn max_diameter(&self) -> f64 {
+        self.pits.iter().fold(0.0, |m, p| m.max(p.diameter))
+    }
+    /// The distinct apertures (radians, increasing) with their orifice-area weights (normalised).
+    pub fn aperture_weights(&self) -> Vec<(f64, f64)> {
+        let mut list: Vec<(f64, f64)> = self.pits.iter().map(|p| (p.aperture, p.area())).collect();
+        list.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for (a, w) in list {
+            match out.last_mut() {
+                Some(last) if last.0 == a => last.1 += w,
+                _ => out.push((a, w)),
+            }
+        }
+        let total: f64 = out.iter().map(|x| x.1).sum();
+        for x in &mut out {
+            x.1 /= total;
+        }
+        out
+    }
+    /// The surface this layout realises for a micro-scale albedo: its coverage and its orifice-area
+    /// weighted apertures. Its BRDF times cos θi is the mean radiance of the texture (MATH.md §4–5).
+    pub fn surface(&self, albedo: f64) -> Result<Surface, Error> {
+        if self.pits.is_empty() {
+            return Surface::new(
+                albedo,
+                0.0,
+                ApertureDistribution::Single(std::f64::consts::FRAC_PI_2),
+            );
+        }
+        Surface::new(
+            albedo,
+            self.coverage().min(1.0),
+            ApertureDistribution::Weighted(self.aperture_weights()),
+        )
+    }
+    /// The mirror image `x → width − x` (pits and patch).
+    pub fn mirrored(&self) -> Layout {
+        Layout {
+            width: self.width,
+            height: self.height,
+            pits: self
+                .pits
+                .iter()
+                .map(|p| PlacedPit {
+                    x: (self.width - p.x).rem_euclid(self.width),
+                    ..*p
+                })
+                .collect(),
+        }
+    }
+}
+
+fn check_patch(width: f64, height: f64) -> Result<(), Error> {
+    for (name, v) in [("layout width", width), ("layout height", height)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::out_of_range(name, v, "(0, ∞)"));
+        }
+    }
+    Ok(())
+}
+
+fn check_diameter(d_max: f64, width: f64, height: f64) -> Result<(), Error> {
+    let limit = 0.5 * width.min(height);
+    if d_max > limit {
+        return Err(Error::invalid(
+            "diameter",
+            format!(
+                "must be at most half the patch's smaller side ({limit}), got a largest diameter of {d_max}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The difference `d` of two coordinates in `[0, period)`, reduced to the nearest periodic image.
+#[inline]
+pub(crate) fn wrap_delta(d: f64, period: f64) -> f64 {
+    if d > 0.5 * period {
+        d - period
+    } else if d < -0.5 * period {
+        d + period
+    } else {
+        d
+    }
+}
+
+/// Up to three distinct cell indices `i − 1, i, i + 1` modulo `n`.
+#[inline]
+fn neighbours(i: usize, n: usize, reach: usize) -> impl Iterator<Item = usize> {
+    let span = (2 * reach + 1).min(n);
+    let start = (i + n * (reach / n + 1) - reach) % n;
+    (0..span).map(move |k| (start + k) % n)
+}
+
+/// A uniform grid of linked lists over the periodic patch, cells at least `cell` wide.
+struct OverlapGrid {
+    nx: usize,
+    ny: usize,
+    cw: f64,
+    ch: f64,
+    head: Vec<u32>,
+    next: Vec<u32>,
+    width: f64,
+    height: f64,
+}
+
+const EMPTY: u32 = u32::MAX;
+
+impl OverlapGrid {
+    fn new(width: f64, height: f64, cell: f64) -> OverlapGrid {
+        // at most 2²⁵ cells (128 MiB of list heads)
+        let cell = cell.max((width * height / (1u64 << 25) as f64).sqrt());
+        let nx = ((width / cell).floor() as usize).max(1);
+        let ny = ((height / cell).floor() as usize).max(1);
+        OverlapGrid {
+            nx,
+            ny,
+            cw: width / nx as f64,
+            ch: height / ny as f64,
+            head: vec![EMPTY; nx * ny],
+            next: Vec::new(),
+            width,
+            height,
+        }
+    }
+    #[inline]
+    fn cell(&self, x: f64, y: f64) -> (usize, usize) {
+        (
+            ((x / self.cw) as usize).min(self.nx - 1),
+            ((y / self.ch) as usize).min(self.ny - 1),
+        )
+    }
+    fn insert(&mut self, index: usize, x: f64, y: f64) {
+        let (i, j) = self.cell(x, y);
+        if self.next.len() <= index {
+            self.next.resize(index + 1, EMPTY);
+        }
+        self.next[index] = self.head[j * self.nx + i];
+        self.head[j * self.nx + i] = index as u32;
+    }
+    /// An earlier pit that a disc of diameter `d` at `(x, y)` would overlap.
+    fn overlapping(&self, pits: &[PlacedPit], x: f64, y: f64, d: f64) -> Option<usize> {
+        let (i, j) = self.cell(x, y);
+        for jj in neighbours(j, self.ny, 1) {
+            for ii in neighbours(i, self.nx, 1) {
+                let mut k = self.head[jj * self.nx + ii];
+                while k != EMPTY {
+                    let p = &pits[k as usize];
+                    let dx = wrap_delta(x - p.x, self.width);
+                    let dy = wrap_delta(y - p.y, self.height);
+                    let s = 0.5 * (d + p.diameter);
+                    if dx * dx + dy * dy < s * s * (1.0 - 1e-12) {
+                        return Some(k as usize);
+                    }
+                    k = self.next[k as usize];
+                }
+            }
+        }
+        None
+    }
+}
+
+struct Generator<'a> {
+    spec: &'a LayoutSpec,
+    apertures: ApertureSampler,
+    rng: &'a mut Pcg64Mcg,
+    target_area: f64,
+}
+
+impl Generator<'_> {
+    fn unreachable(&self, reached: f64, why: &str) -> Error {
+        Error::invalid(
+            "coverage",
+            format!(
+                "{} cannot be reached by the {} layout: it reached {reached:.4} ({why})",
+                self.spec.coverage,
+                self.spec.kind.name(),
+            ),
+        )
+    }
+
+    /// Random sequential adsorption until the coverage is met.
+    fn rsa(&mut self) -> Result<Vec<PlacedPit>, Error> {
+        let (w, h) = (self.spec.width, self.spec.height);
+        let (_, d_max) = self.spec.diameters.bounds();
+        let mut grid = OverlapGrid::new(w, h, d_max);
+        let mut pits: Vec<PlacedPit> = Vec::new();
+        let mut placed = 0.0;
+        while placed < self.target_area {
+            let diameter = self.spec.diameters.sample(self.rng);
+            let aperture = self.apertures.sample(self.rng);
+            let area = PI / 4.0 * diameter * diameter;
+            if !closer_with(placed, area, self.target_area) {
+                break;
+            }
+            let mut tries = 0;
+            loop {
+                let x = self.rng.random::<f64>() * w;
+                let y = self.rng.random::<f64>() * h;
+                if grid.overlapping(&pits, x, y, diameter).is_none() {
+                    grid.insert(pits.len(), x, y);
+                    pits.push(PlacedPit {
+                        x,
+                        y,
+                        diameter,
+                        aperture,
+                    });
+                    placed += area;
+                    break;
+                }
+                tries += 1;
+                if tries >= RSA_TRIES_PER_PIT {
+                    return Err(self.unreachable(
+                        placed / (w * h),
+                        &format!(
+                            "no free place for a pit in {RSA_TRIES_PER_PIT} tries; random sequential \
+                             adsorption of equal discs jams near 0.547: use a lower coverage or the \
+                             hex layout"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(pits)
+    }
+
+    /// Keeps a random subset of `sites` (each gets a diameter and an aperture) whose area meets the
+    /// coverage, in site order.
+    fn thin(&mut self, sites: &[(f64, f64)], why: &str) -> Result<Vec<PlacedPit>, Error> {
+        let mut pits: Vec<PlacedPit> = sites
+            .iter()
+            .map(|&(x, y)| PlacedPit {
+                x,
+                y,
+                diameter: self.spec.diameters.sample(self.rng),
+                aperture: self.apertures.sample(self.rng),
+            })
+            .collect();
+        let capacity: f64 = pits.iter().map(PlacedPit::area).sum();
+        let (_, d_max) = self.spec.diameters.bounds();
+        if capacity < self.target_area - 0.5 * PI / 4.0 * d_max * d_max {
+            return Err(self.unreachable(capacity / (self.spec.width * self.spec.height), why));
+        }
+        // Fisher–Yates, then keep a prefix
+        let mut order: Vec<usize> = (0..pits.len()).collect();
+        for k in (1..order.len()).rev() {
+            let j = self.rng.random_range(0..=k);
+            order.swap(k, j);
+        }
+        let mut keep = vec![false; pits.len()];
+        let mut placed = 0.0;
+        for &k in &order {
+            if placed >= self.target_area || !closer_with(placed, pits[k].area(), self.target_area)
+            {
+                break;
+            }
+            keep[k] = true;
+            placed += pits[k].area();
+        }
+        let mut k = 0;
+        pits.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
+        Ok(pits)
+    }
+
+    /// A hexagonal lattice fitted to the periodic patch.
+    fn hexagonal(&mut self) -> Result<Vec<PlacedPit>, Error> {
+        let (w, h) = (self.spec.width, self.spec.height);
+        let (_, d_max) = self.spec.diameters.bounds();
+        let fixed = matches!(self.spec.diameters, DiameterDistribution::Fixed(_));
+        let margin = if fixed { 1.0 } else { 1.02 };
+        let needed = (self.target_area * margin / self.spec.diameters.mean_area()).ceil();
+        let mut best: Option<(f64, usize, usize)> = None;
+        let mut densest = 0usize;
+        let nx_max = (w / d_max).floor() as usize;
+        for nx in 1..=nx_max {
+            let ax = w / nx as f64;
+            // row spacing: two rows apart (same x) and the diagonal neighbour must be ≥ d_max away
+            let ay_min = (0.5 * d_max).max((d_max * d_max - 0.25 * ax * ax).max(0.0).sqrt());
+            let ny_max = 2 * ((h / ay_min * (1.0 + 1e-12)).floor() as usize / 2);
+            if ny_max < 2 {
+                continue;
+            }
+            densest = densest.max(nx * ny_max);
+            let ny = (2 * ((needed / nx as f64 / 2.0).ceil() as usize)).max(2);
+            if ny > ny_max {
+                continue;
+            }
+            let ay = h / ny as f64;
+            let regularity = ((ay / ax) / (0.75f64).sqrt()).ln().abs();
+            let excess = (nx * ny) as f64 / needed.max(1.0) - 1.0;
+            let score = regularity + 2.0 * excess;
+            match best {
+                Some((s, _, _)) if s <= score => {}
+                _ => best = Some((score, nx, ny)),
+            }
+        }
+        let Some((_, nx, ny)) = best else {
+            let reached = densest as f64 * self.spec.diameters.mean_area() / (w * h);
+            return Err(self.unreachable(
+                reached.min(self.spec.coverage),
+                &format!(
+                    "the densest hexagonal lattice that fits the patch with diameters up to {d_max} \
+                     covers {reached:.4}"
+                ),
+            ));
+        };
+        let (ax, ay) = (w / nx as f64, h / ny as f64);
+        let mut sites = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                let x = (i as f64 + 0.5 + 0.5 * (j % 2) as f64) * ax;
+                sites.push((x.rem_euclid(w), (j as f64 + 0.5) * ay));
+            }
+        }
+        self.thin(&sites, "the hexagonal lattice has too few sites")
+    }
+
+    /// Bridson's Poisson-disk sampling with a spacing calibrated for the coverage, then thinned.
+    fn poisson_disk(&mut self) -> Result<Vec<PlacedPit>, Error> {
+        let (w, h) = (self.spec.width, self.spec.height);
+        let (_, d_max) = self.spec.diameters.bounds();
+        let mean_area = self.spec.diameters.mean_area();
+        if self.target_area == 0.0 {
+            return Ok(Vec::new());
+        }
+        // Bridson's maximal sets have a scale-free density ν = n D² / A; calibrate it on a small
+        // periodic patch.
+        let calibration = bridson(24.0, 24.0, 1.0, self.rng);
+        let nu = calibration.len() as f64 / (24.0 * 24.0);
+        let mut spacing = (nu * mean_area / (self.spec.coverage * 1.03)).sqrt();
+        let mut reached = 0.0;
+        for _ in 0..6 {
+            let clamped = spacing.max(d_max);
+            let sites = bridson(w, h, clamped, self.rng);
+            let capacity = sites.len() as f64 * mean_area;
+            reached = capacity / (w * h);
+            if capacity >= self.target_area * 1.005 {
+                return self.thin(&sites, "too few Poisson-disk sites");
+            }
+            if clamped == d_max {
+                break;
+            }
+            spacing = clamped * (capacity / (self.target_area * 1.03)).sqrt().min(0.99);
+        }
+        Err(self.unreachable(
+            reached.min(self.spec.coverage),
+            &format!(
+                "Poisson-disk spacing cannot go below the largest diameter {d_max}; use the hex layout"
+            ),
+        ))
+    }
+}
+
+/// Whether adding `area` to `placed` lands closer to `target` than stopping at `placed`.
+#[inline]
+fn closer_with(placed: f64, area: f64, target: f64) -> bool {
+    placed + area - target <= target - placed
+}
+
+/// Bridson's Poisson-disk sampling on the periodic patch `[0, w) × [0, h)` with minimum distance
+/// `spacing` between points (30 candidates per active point, uniform in the annulus [D, 2D]).
+fn bridson(w: f64, h: f64, spacing: f64, rng: &mut Pcg64Mcg) -> Vec<(f64, f64)> {
+    const CANDIDATES: usize = 30;
+    let cell = spacing / std::f64::consts::SQRT_2;
+    let gx = ((w / cell).ceil() as usize).max(1);
+    let gy = ((h / cell).ceil() as usize).max(1);
+    let (cw, ch) = (w / gx as f64, h / gy as f64);
+    let reach = (spacing / cw.min(ch)).ceil() as usize;
+    let mut grid = vec![EMPTY; gx * gy];
+    let mut points: Vec<(f64, f64)> = Vec::new();
+    let mut active: Vec<u32> = Vec::new();
+    let cell_of = |x: f64, y: f64| {
+        (
+            ((x / cw) as usize).min(gx - 1),
+            ((y / ch) as usize).min(gy - 1),
+        )
+    };
+    let d2 = spacing * spacing;
+    let far_enough = |grid: &[u32], points: &[(f64, f64)], x: f64, y: f64| {
+        let (i, j) = cell_of(x, y);
+        for jj in neighbours(j, gy, reach) {
+            for ii in neighbours(i, gx, reach) {
+                let k = grid[jj * gx + ii];
+                if k != EMPTY {
+                    let (px, py) = points[k as usize];
+                    let dx = wrap_delta(x - px, w);
+                    let dy = wrap_delta(y - py, h);
+                    if dx * dx + dy * dy < d2 {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    };
+    let first = (rng.random::<f64>() * w, rng.random::<f64>() * h);
+    let (i, j) = cell_of(first.0, first.1);
+    grid[j * gx + i] = 0;
+    points.push(first);
+    active.push(0);
+    while !active.is_empty() {
+        let a = rng.random_range(0..active.len());
+        let (px, py) = points[active[a] as usize];
+        let mut found = false;
+        for _ in 0..CANDIDATES {
+            let r = spacing * (1.0 + 3.0 * rng.random::<f64>()).sqrt();
+            let t = 2.0 * PI * rng.random::<f64>();
+            let x = (px + r * t.cos())
+                .rem_euclid(w)
+                .min(w * (1.0 - f64::EPSILON));
+            let y = (py + r * t.sin())
+                .rem_euclid(h)
+                .min(h * (1.0 - f64::EPSILON));
+            if far_enough(&grid, &points, x, y) {
+                let (i, j) = cell_of(x, y);
+                grid[j * gx + i] = points.len() as u32;
+                active.push(points.len() as u32);
+                points.push((x, y));
+                found = true;
+                break;
+            }
+        }
+        if !found {
+            active.swap_remove(a);
+        }
+    }
+    points
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn neighbour_cells_are_distinct() {
+        let v: Vec<usize> = neighbours(0, 5, 1).collect();
+        assert_eq!(v, vec![4, 0, 1]);
+        let v: Vec<usize> = neighbours(1, 2, 1).collect();
+        assert_eq!(v.len(), 2);
+        let v: Vec<usize> = neighbours(0, 1, 2).collect();
+        assert_eq!(v, vec![0]);
+        let v: Vec<usize> = neighbours(6, 7, 2).collect();
+        assert_eq!(v, vec![4, 5, 6, 0, 1]);
+    }
+
+    #[test]
+    fn bridson_respects_spacing() {
+        let mut rng = Pcg64Mcg::seed_from_u64(3);
+        let p = bridson(30.0, 20.0, 2.0, &mut rng);
+        for a in 0..p.len() {
+            for b in 0..a {
+                let dx = wrap_delta(p[a].0 - p[b].0, 30.0);
+                let dy = wrap_delta(p[a].1 - p[b].1, 20.0);
+                assert!(dx * dx + dy * dy >= 4.0 - 1e-9);
+            }
+        }
+        // maximal: density ν = n D²/A well above RSA's
+        let nu = p.len() as f64 * 4.0 / 600.0;
+        assert!(nu > 0.6 && nu < 1.0, "{nu}");
+    }
+}
