@@ -101,8 +101,7 @@ impl Columns {
     }
 }
 
-fn field(record: &csv::ByteRecord, col: usize, name: &str) -> Result<f64> {
-    let raw = record.get(col).unwrap_or(b"");
+fn parse_field(raw: &[u8], name: &str) -> Result<f64> {
     let text = std::str::from_utf8(raw).unwrap_or("").trim();
     text.parse::<f64>().map_err(|_| {
         anyhow::anyhow!(
@@ -112,37 +111,33 @@ fn field(record: &csv::ByteRecord, col: usize, name: &str) -> Result<f64> {
     })
 }
 
-fn eval_row(
+/// Evaluates one row given an accessor for its fields by column index.
+fn eval_fields<'a>(
     args: &Args,
     cols: &Columns,
     shared: Option<&dyn Brdf>,
-    record: &csv::ByteRecord,
+    get: impl Fn(usize) -> &'a [u8],
 ) -> Result<BrdfValue> {
-    let i = incident(
-        field(record, cols.theta_i, "theta_i")?,
-        field(record, cols.phi_i, "phi_i")?,
-    )?;
-    let e = exitant(
-        field(record, cols.theta_o, "theta_o")?,
-        field(record, cols.phi_o, "phi_o")?,
-    )?;
+    let field = |col: usize, name: &str| parse_field(get(col), name);
+    let i = incident(field(cols.theta_i, "theta_i")?, field(cols.phi_i, "phi_i")?)?;
+    let e = exitant(field(cols.theta_o, "theta_o")?, field(cols.phi_o, "phi_o")?)?;
     if let Some(model) = shared {
         return Ok(model.eval(&i, &e)?);
     }
     let s = &args.surface;
     let aperture = cols
         .aperture
-        .map(|c| field(record, c, "aperture"))
+        .map(|c| field(c, "aperture"))
         .transpose()?
         .unwrap_or(s.aperture);
     let albedo = cols
         .albedo
-        .map(|c| field(record, c, "albedo"))
+        .map(|c| field(c, "albedo"))
         .transpose()?
         .unwrap_or(s.albedo);
     let coverage = cols
         .coverage
-        .map(|c| field(record, c, "coverage"))
+        .map(|c| field(c, "coverage"))
         .transpose()?
         .unwrap_or(s.coverage);
     let model = args
@@ -151,9 +146,21 @@ fn eval_row(
     Ok(model.eval(&i, &e)?)
 }
 
+fn eval_row(
+    args: &Args,
+    cols: &Columns,
+    shared: Option<&dyn Brdf>,
+    record: &csv::ByteRecord,
+) -> Result<BrdfValue> {
+    eval_fields(args, cols, shared, |c| record.get(c).unwrap_or(b""))
+}
+
 const CHUNK: usize = 1 << 16;
 
 fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
+    if !file_contains_quote(input)? {
+        return run_batch_plain(args, input);
+    }
     let file =
         std::fs::File::open(input).with_context(|| format!("cannot open {}", input.display()))?;
     let total_bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
@@ -256,4 +263,170 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
     };
     progress.finish_and_clear();
     result
+}
+
+/// Whether the file has a double quote anywhere (then the full CSV parser is needed).
+fn file_contains_quote(path: &PathBuf) -> Result<bool> {
+    use std::io::Read;
+    let mut file =
+        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut buf = vec![0u8; 1 << 22];
+    loop {
+        let n = file
+            .read(&mut buf)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        if n == 0 {
+            return Ok(false);
+        }
+        if memchr::memchr(b'"', &buf[..n]).is_some() {
+            return Ok(true);
+        }
+    }
+}
+
+/// Lines per parallel task in the plain-CSV path.
+const LINES_PER_TASK: usize = 2048;
+
+/// The batch for CSV without quoting (the usual numeric file): blocks of lines are split, parsed,
+/// evaluated and formatted in parallel, and every input line is passed through byte for byte.
+fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
+    use std::io::Read;
+    let name = input.display().to_string();
+    let mut file = std::fs::File::open(input).with_context(|| format!("cannot open {name}"))?;
+    let total_bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let progress = indicatif::ProgressBar::new(total_bytes);
+    progress.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {bytes}/{total_bytes} {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    if total_bytes < 8 << 20 {
+        progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let stochastic = args.model.method.is_stochastic();
+    const BLOCK: usize = 8 << 20;
+    let mut pending: Vec<u8> = Vec::with_capacity(BLOCK * 2);
+    let mut block = vec![0u8; BLOCK];
+    let mut eof = false;
+    // header
+    let header_end = loop {
+        if let Some(p) = memchr::memchr(b'\n', &pending) {
+            break p;
+        }
+        if eof {
+            if pending.is_empty() {
+                bail!("{name}: cannot read the header line: the file is empty");
+            }
+            break pending.len();
+        }
+        let n = file
+            .read(&mut block)
+            .with_context(|| format!("cannot read {name}"))?;
+        eof = n == 0;
+        pending.extend_from_slice(&block[..n]);
+    };
+    let header_line = trim_cr(&pending[..header_end]).to_vec();
+    let header = csv::ByteRecord::from(header_line.split(|&b| b == b',').collect::<Vec<&[u8]>>());
+    let n_fields = header.len();
+    let cols = Columns::from_header(&header).with_context(|| name.clone())?;
+    let shared: Option<Box<dyn Brdf>> = if cols.overrides() {
+        None
+    } else {
+        Some(args.model.model(args.surface.surface()?)?)
+    };
+    let shared_ref = shared.as_deref();
+    pending.drain(..(header_end + 1).min(pending.len()));
+    let mut line_number: u64 = 2;
+
+    let mut process = |out: &mut dyn Write| -> Result<()> {
+        out.write_all(&header_line)?;
+        out.write_all(if stochastic {
+            b",brdf,single,multiple,stderr\n"
+        } else {
+            b",brdf,single,multiple\n"
+        })?;
+        loop {
+            if !eof {
+                let n = file
+                    .read(&mut block)
+                    .with_context(|| format!("cannot read {name}"))?;
+                eof = n == 0;
+                pending.extend_from_slice(&block[..n]);
+            }
+            // complete lines only, unless the file has ended
+            let usable = if eof {
+                pending.len()
+            } else {
+                match memchr::memrchr(b'\n', &pending) {
+                    Some(p) => p + 1,
+                    None => continue,
+                }
+            };
+            if usable > 0 {
+                let lines: Vec<(u64, &[u8])> = pending[..usable]
+                    .split(|&b| b == b'\n')
+                    .enumerate()
+                    .map(|(k, l)| (line_number + k as u64, trim_cr(l)))
+                    .filter(|(_, l)| !l.is_empty())
+                    .collect();
+                line_number += memchr::memchr_iter(b'\n', &pending[..usable]).count() as u64;
+                let outputs: Vec<Result<Vec<u8>>> = lines
+                    .par_chunks(LINES_PER_TASK)
+                    .map(|task| {
+                        let mut buf = Vec::with_capacity(task.len() * 96);
+                        let mut fields: Vec<&[u8]> = Vec::with_capacity(n_fields);
+                        let mut numbers = ryu::Buffer::new();
+                        for &(line, text) in task {
+                            fields.clear();
+                            fields.extend(text.split(|&b| b == b','));
+                            if fields.len() != n_fields {
+                                bail!(
+                                    "{name} line {line}: malformed CSV row: expected {n_fields} fields, found {}",
+                                    fields.len()
+                                );
+                            }
+                            let v = eval_fields(args, &cols, shared_ref, |c| fields[c])
+                                .with_context(|| format!("{name} line {line}"))?;
+                            buf.extend_from_slice(text);
+                            for x in [v.total, v.single, v.multiple] {
+                                buf.push(b',');
+                                buf.extend_from_slice(numbers.format(x).as_bytes());
+                            }
+                            if stochastic {
+                                buf.push(b',');
+                                buf.extend_from_slice(numbers.format(v.stderr.unwrap_or(f64::NAN)).as_bytes());
+                            }
+                            buf.push(b'\n');
+                        }
+                        Ok(buf)
+                    })
+                    .collect();
+                for o in outputs {
+                    out.write_all(&o?)?;
+                }
+                pending.drain(..usable);
+            }
+            progress.inc(usable as u64);
+            if eof && pending.is_empty() {
+                break;
+            }
+        }
+        Ok(())
+    };
+    let result = match &args.output {
+        Some(path) => write_atomic_with(path, &mut process),
+        None => {
+            let mut buf: Vec<u8> = Vec::new();
+            process(&mut buf)?;
+            std::io::stdout()
+                .lock()
+                .write_all(&buf)
+                .context("cannot write to stdout")
+        }
+    };
+    progress.finish_and_clear();
+    result
+}
+
+fn trim_cr(line: &[u8]) -> &[u8] {
+    line.strip_suffix(b"\r").unwrap_or(line)
 }

@@ -72,7 +72,15 @@ fn parse_pair(text: &str, name: &str) -> Result<(f64, f64)> {
 pub fn parse_weighted(text: &str) -> Result<Vec<(f64, f64)>> {
     let mut out = Vec::new();
     for item in text.split(',').filter(|s| !s.trim().is_empty()) {
-        let (a, w) = parse_pair(item, "apertures")?;
+        let (a, w) = item.split_once(':').with_context(|| {
+            format!("--apertures must be APERTURE:WEIGHT,... in degrees, got '{item}'")
+        })?;
+        let number = |t: &str| {
+            t.trim()
+                .parse::<f64>()
+                .with_context(|| format!("--apertures: '{t}' is not a number"))
+        };
+        let (a, w) = (number(a)?, number(w)?);
         out.push((a.to_radians(), w));
     }
     if out.is_empty() {
