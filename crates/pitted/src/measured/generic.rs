@@ -33,7 +33,7 @@ struct Layout {
     weight: Option<usize>,
     /// Fields a row must have at least.
     needed: usize,
-    /// For headerless files: the exact field counts allowed.
+    /// Whether the file has no header (its rows then have exactly 5 or 6 fields).
     positional: bool,
 }
 

@@ -1,0 +1,529 @@
+//! `pitted fit`: fit the pitted surface, its aperture mixture, Oren–Nayar and Lambert to
+//! measured BRDFs: one CUReT sample, a user's CSV, the NIST PTFE file, or all of CUReT.
+//!
+//! Angles are reported in degrees (parameter names `aperture_deg`, `sigma_deg`); the library
+//! works in radians.
+
+use crate::output::write_atomic;
+use anyhow::{bail, Context, Result};
+use pitted::fitting::{
+    best_fit, fit, fit_many, is_angle_parameter, FitOptions, FitResult, ModelKind,
+};
+use pitted::measured::{curet, generic, nist, without_specular, Measurement};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The margin by which a more complex model must lower rel_rms to be called the best
+/// (see [`pitted::fitting::best_fit`]): 1 %.
+const BEST_MODEL_MARGIN: f64 = 0.01;
+
+/// Which model(s) to fit.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelChoice {
+    /// Pitted surface, one aperture: albedo, aperture, coverage.
+    Pitted,
+    /// Pitted surface, non-negative mixture of apertures on a grid.
+    PittedMixture,
+    /// Oren–Nayar full model: sigma, albedo.
+    OrenNayar,
+    /// Lambert: albedo.
+    Lambert,
+    /// All four.
+    All,
+}
+
+impl ModelChoice {
+    fn kinds(self) -> Vec<ModelKind> {
+        match self {
+            ModelChoice::Pitted => vec![ModelKind::Pitted],
+            ModelChoice::PittedMixture => vec![ModelKind::PittedMixture],
+            ModelChoice::OrenNayar => vec![ModelKind::OrenNayar],
+            ModelChoice::Lambert => vec![ModelKind::Lambert],
+            ModelChoice::All => ModelKind::ALL.to_vec(),
+        }
+    }
+}
+
+/// Arguments of `pitted fit`.
+#[derive(clap::Args, Debug)]
+#[command(group(
+    clap::ArgGroup::new("source")
+        .required(true)
+        .args(["sample", "all", "data", "nist"])
+))]
+pub struct Args {
+    /// Folder with CUReT's abrdf.dat and table.txt [default: $PITTED_CURET_DIR, else
+    /// ../shared/data/curet-brdf].
+    #[arg(long, value_name = "DIR")]
+    pub curet_dir: Option<PathBuf>,
+    /// Fit one CUReT sample (1 to 61; 11 is the paper's rough plaster).
+    #[arg(long, value_name = "N")]
+    pub sample: Option<u32>,
+    /// Fit every CUReT sample with every model: CSV with -o, Markdown table on stdout or
+    /// --markdown.
+    #[arg(long, conflicts_with_all = ["json", "model", "residuals"])]
+    pub all: bool,
+    /// Fit a CSV of measurements: theta_i,phi_i,theta_o,phi_o,brdf[,weight] (degrees, sr⁻¹).
+    #[arg(long, value_name = "FILE.csv")]
+    pub data: Option<PathBuf>,
+    /// Fit the NIST PTFE data file (its sign convention is converted).
+    #[arg(long, value_name = "FILE.csv")]
+    pub nist: Option<PathBuf>,
+    /// With --nist: one wavelength in µm (e.g. 0.532) instead of the mean over wavelengths.
+    #[arg(
+        long,
+        value_name = "UM",
+        requires = "nist",
+        allow_negative_numbers = true
+    )]
+    pub wavelength: Option<f64>,
+    /// Model to fit.
+    #[arg(long, value_enum, default_value_t = ModelChoice::All)]
+    pub model: ModelChoice,
+    /// Print JSON: one object per fit (keys model, params, stderr, rms, rel_rms, n, bic,
+    /// at_bound, converged); an array for --model all.
+    #[arg(long)]
+    pub json: bool,
+    /// With --json: include the residuals (model − measured, sr⁻¹, in input order).
+    #[arg(long, requires = "json")]
+    pub residuals: bool,
+    /// With --all: write the CSV table here (written completely or not at all).
+    #[arg(long, short = 'o', value_name = "FILE.csv", requires = "all")]
+    pub output: Option<PathBuf>,
+    /// With --all: write the Markdown table here instead of stdout.
+    #[arg(long, value_name = "FILE.md", requires = "all")]
+    pub markdown: Option<PathBuf>,
+    /// Ignore the measurements' weights (every measurement counts equally).
+    #[arg(long)]
+    pub no_weights: bool,
+    /// Levenberg–Marquardt runs from the best distinct grid candidates.
+    #[arg(long, default_value_t = 6)]
+    pub starts: usize,
+    /// Leave out measurements whose view lies within this angle (degrees) of the specular
+    /// direction: compares the diffuse models on glossy samples without their highlights.
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "DEG",
+        allow_negative_numbers = true
+    )]
+    pub exclude_specular: f64,
+    /// Aperture step of the mixture's grid, degrees (grid: step, 2·step, …, 90).
+    #[arg(
+        long,
+        default_value_t = 5.0,
+        value_name = "DEG",
+        allow_negative_numbers = true
+    )]
+    pub mixture_step: f64,
+}
+
+/// The CUReT folder: `--curet-dir`, else `$PITTED_CURET_DIR`, else `../shared/data/curet-brdf`.
+pub fn curet_dir(explicit: Option<&Path>) -> PathBuf {
+    if let Some(dir) = explicit {
+        return dir.to_path_buf();
+    }
+    match std::env::var_os(curet::DIR_ENV) {
+        Some(dir) if !dir.is_empty() => PathBuf::from(dir),
+        _ => PathBuf::from("../shared/data/curet-brdf"),
+    }
+}
+
+fn options(args: &Args) -> Result<FitOptions> {
+    let step = args.mixture_step;
+    if !(step.is_finite() && step > 0.0 && step <= 90.0) {
+        bail!("--mixture-step must be in (0, 90] degrees, got {step}");
+    }
+    let count = (90.0 / step + 1e-9).floor() as usize;
+    if count > 180 {
+        bail!("--mixture-step {step} gives more than 180 grid apertures; use at least 0.5");
+    }
+    let mut apertures: Vec<f64> = (1..=count)
+        .map(|k| (step * k as f64).to_radians())
+        .collect();
+    let ends_at_90 = match apertures.last() {
+        Some(&a) => (a.to_degrees() - 90.0).abs() <= 1e-9,
+        None => false,
+    };
+    if !ends_at_90 {
+        apertures.push(90f64.to_radians());
+    }
+    let cone = args.exclude_specular;
+    if !(cone.is_finite() && (0.0..180.0).contains(&cone)) {
+        bail!("--exclude-specular must be in [0, 180) degrees, got {cone}");
+    }
+    let options = FitOptions {
+        use_weights: !args.no_weights,
+        starts: args.starts,
+        mixture_apertures: apertures,
+        ..FitOptions::default()
+    };
+    options.validate()?;
+    Ok(options)
+}
+
+/// Runs `pitted fit`.
+pub fn run(args: Args) -> Result<()> {
+    let options = options(&args)?;
+    if args.all {
+        return run_all(&args, &options);
+    }
+    let (mut label, data, missing) = load_one(&args)?;
+    let data = exclude_specular(&args, data, &mut label)?;
+    let fits: Vec<FitResult> = args
+        .model
+        .kinds()
+        .into_iter()
+        .map(|kind| fit(&data, kind, &options).with_context(|| format!("fitting {kind}")))
+        .collect::<Result<_>>()?;
+    if args.json {
+        let objects: Vec<serde_json::Value> =
+            fits.iter().map(|f| fit_json(f, args.residuals)).collect();
+        let value = if objects.len() == 1 {
+            objects.into_iter().next().unwrap_or_default()
+        } else {
+            serde_json::Value::Array(objects)
+        };
+        println!("{value}");
+    } else {
+        print!("{}", text_report(&label, data.len(), missing, &fits));
+    }
+    Ok(())
+}
+
+/// The measurements outside the `--exclude-specular` cone (all of them when it is 0); notes the
+/// cone in `label`.
+fn exclude_specular(
+    args: &Args,
+    data: Vec<Measurement>,
+    label: &mut String,
+) -> Result<Vec<Measurement>> {
+    if args.exclude_specular <= 0.0 {
+        return Ok(data);
+    }
+    let kept = without_specular(&data, args.exclude_specular.to_radians());
+    let _ = write!(
+        label,
+        ", {} within {}° of the specular direction left out",
+        data.len() - kept.len(),
+        args.exclude_specular
+    );
+    if kept.is_empty() {
+        bail!(
+            "--exclude-specular {} leaves no measurements",
+            args.exclude_specular
+        );
+    }
+    Ok(kept)
+}
+
+/// The data of a single fit with a label and the number of missing values.
+fn load_one(args: &Args) -> Result<(String, Vec<Measurement>, usize)> {
+    if let Some(number) = args.sample {
+        let dir = curet_dir(args.curet_dir.as_deref());
+        let db = curet::load(&dir)?;
+        let data = db.sample(number)?;
+        let missing = db.missing_count(number)?;
+        return Ok((
+            format!("CUReT sample {}", curet::sample_label(number)),
+            data,
+            missing,
+        ));
+    }
+    if let Some(path) = &args.data {
+        let data = generic::load(path)?;
+        return Ok((path.display().to_string(), data, 0));
+    }
+    if let Some(path) = &args.nist {
+        let file = nist::load(path)?;
+        let (selection, what) = match args.wavelength {
+            Some(um) => (nist::Wavelength::Single(um), format!("{um} µm")),
+            None => (
+                nist::Wavelength::Average,
+                "mean over wavelengths".to_string(),
+            ),
+        };
+        let data = file.measurements(selection)?;
+        return Ok((format!("{} ({what})", path.display()), data, 0));
+    }
+    bail!("one of --sample, --all, --data or --nist is required")
+}
+
+/// A parameter's name and value (and standard error) as the CLI reports them: angles in degrees
+/// with the suffix `_deg`.
+fn display_parameter(name: &str, value: f64) -> (String, f64) {
+    if is_angle_parameter(name) {
+        (format!("{name}_deg"), value.to_degrees())
+    } else {
+        (name.to_string(), value)
+    }
+}
+
+fn number_or_null(v: f64) -> serde_json::Value {
+    serde_json::Number::from_f64(v).map_or(serde_json::Value::Null, serde_json::Value::Number)
+}
+
+/// The JSON object of one fit.
+fn fit_json(fit: &FitResult, residuals: bool) -> serde_json::Value {
+    let mut params = serde_json::Map::new();
+    let mut stderr = serde_json::Map::new();
+    for ((name, value), (_, se)) in fit.params.iter().zip(&fit.stderr) {
+        let (shown, v) = display_parameter(name, *value);
+        let (_, s) = display_parameter(name, *se);
+        params.insert(shown.clone(), number_or_null(v));
+        stderr.insert(shown, number_or_null(s));
+    }
+    let at_bound: Vec<serde_json::Value> = fit
+        .at_bound
+        .iter()
+        .map(|n| serde_json::Value::String(display_parameter(n, 0.0).0))
+        .collect();
+    let mut object = serde_json::json!({
+        "model": fit.model.name(),
+        "params": params,
+        "stderr": stderr,
+        "rms": number_or_null(fit.rms),
+        "rel_rms": number_or_null(fit.rel_rms),
+        "n": fit.n,
+        "bic": number_or_null(fit.bic),
+        "at_bound": at_bound,
+        "converged": fit.converged,
+    });
+    if residuals {
+        object["residuals"] = fit.residuals.iter().map(|&r| number_or_null(r)).collect();
+    }
+    object
+}
+
+/// `value ± stderr` with units, skipping zero mixture weights.
+fn parameter_text(fit: &FitResult) -> String {
+    let mut parts = Vec::new();
+    for ((name, value), (_, se)) in fit.params.iter().zip(&fit.stderr) {
+        if name.starts_with("weight_") && *value == 0.0 {
+            continue;
+        }
+        let (unit, v, s) = if is_angle_parameter(name) {
+            ("°", value.to_degrees(), se.to_degrees())
+        } else {
+            ("", *value, *se)
+        };
+        let digits = if unit.is_empty() { 4 } else { 2 };
+        let err = if s.is_finite() {
+            format!(" ± {s:.digits$}{unit}")
+        } else if s.is_infinite() {
+            " (undetermined)".to_string()
+        } else {
+            String::new()
+        };
+        parts.push(format!("{name} {v:.digits$}{unit}{err}"));
+    }
+    parts.join(", ")
+}
+
+fn text_report(label: &str, n: usize, missing: usize, fits: &[FitResult]) -> String {
+    let mut s = String::new();
+    let _ = write!(s, "{label}: {n} measurements");
+    if missing > 0 {
+        let _ = write!(s, " ({missing} missing values skipped)");
+    }
+    s.push('\n');
+    let _ = writeln!(
+        s,
+        "{:<15} {:>8} {:>12} {:>9}  parameters",
+        "model", "rel_rms", "rms (sr⁻¹)", "BIC"
+    );
+    for f in fits {
+        let _ = writeln!(
+            s,
+            "{:<15} {:>8.4} {:>12.5} {:>9.1}  {}",
+            f.model.name(),
+            f.rel_rms,
+            f.rms,
+            f.bic,
+            parameter_text(f)
+        );
+    }
+    if fits.len() > 1 {
+        if let Some(best) = best_fit(fits, BEST_MODEL_MARGIN) {
+            let _ = writeln!(
+                s,
+                "best: {} (lowest rel_rms; a model with more parameters must improve it by more \
+                 than 1 %)",
+                best.model.name()
+            );
+        }
+    }
+    s
+}
+
+/// Fits every CUReT sample with every model; CSV and Markdown.
+fn run_all(args: &Args, options: &FitOptions) -> Result<()> {
+    let dir = curet_dir(args.curet_dir.as_deref());
+    let db = curet::load(&dir)?;
+    let numbers = db.sample_numbers();
+    let cone = args.exclude_specular.to_radians();
+    let datasets: Vec<Vec<Measurement>> = numbers
+        .iter()
+        .map(|&n| {
+            db.sample(n).map(|d| {
+                if cone > 0.0 {
+                    without_specular(&d, cone)
+                } else {
+                    d
+                }
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let models = ModelKind::ALL;
+    let results = fit_many(&datasets, &models, options);
+    let mut table: Vec<(u32, Vec<FitResult>)> = Vec::with_capacity(numbers.len());
+    for (number, row) in numbers.iter().zip(results) {
+        let fits = row
+            .into_iter()
+            .zip(models)
+            .map(|(r, m)| r.with_context(|| format!("fitting {m} to CUReT sample {number}")))
+            .collect::<Result<Vec<_>>>()?;
+        table.push((*number, fits));
+    }
+    if let Some(path) = &args.output {
+        write_atomic(path, csv_table(&table, options).as_bytes())?;
+    }
+    let mut markdown = markdown_table(&table);
+    if args.exclude_specular > 0.0 {
+        let _ = writeln!(
+            markdown,
+            "Measurements within {}° of the specular direction were left out.",
+            args.exclude_specular
+        );
+    }
+    match &args.markdown {
+        Some(path) => write_atomic(path, markdown.as_bytes())?,
+        None => print!("{markdown}"),
+    }
+    Ok(())
+}
+
+/// The fixed parameter columns of the CSV (display names), each followed by its `_stderr`.
+const SCALAR_COLUMNS: [&str; 4] = ["albedo", "aperture_deg", "coverage", "sigma_deg"];
+
+fn csv_number(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else {
+        v.to_string()
+    }
+}
+
+/// One row per sample and model: `sample,model,rms,rel_rms,n`, then albedo, aperture_deg,
+/// coverage, sigma_deg with their `_stderr` columns, the mixture's `weight_<deg>` columns, and
+/// `bic`. Cells of parameters a model does not have are empty; an undetermined standard error
+/// is `inf`, one that does not exist (a parameter fixed by the mixture's constraints) is empty.
+fn csv_table(table: &[(u32, Vec<FitResult>)], options: &FitOptions) -> String {
+    let weight_columns: Vec<String> = options
+        .mixture_apertures
+        .iter()
+        .map(|a| pitted::fitting::mixture::weight_name(*a))
+        .collect();
+    let mut out = String::from("sample,model,rms,rel_rms,n");
+    for c in SCALAR_COLUMNS {
+        let _ = write!(out, ",{c},{c}_stderr");
+    }
+    for c in &weight_columns {
+        let _ = write!(out, ",{c}");
+    }
+    out.push_str(",bic\n");
+    for (number, fits) in table {
+        for f in fits {
+            let _ = write!(
+                out,
+                "{number},{},{},{},{}",
+                f.model.name(),
+                csv_number(f.rms),
+                csv_number(f.rel_rms),
+                f.n
+            );
+            let shown: Vec<(String, f64, f64)> = f
+                .params
+                .iter()
+                .zip(&f.stderr)
+                .map(|((n, v), (_, s))| {
+                    let (name, v) = display_parameter(n, *v);
+                    (name, v, display_parameter(n, *s).1)
+                })
+                .collect();
+            for c in SCALAR_COLUMNS {
+                match shown.iter().find(|p| p.0 == c) {
+                    Some((_, v, s)) => {
+                        let _ = write!(out, ",{},{}", csv_number(*v), csv_number(*s));
+                    }
+                    None => out.push_str(",,"),
+                }
+            }
+            for c in &weight_columns {
+                match shown.iter().find(|p| &p.0 == c) {
+                    Some((_, v, _)) => {
+                        let _ = write!(out, ",{}", csv_number(*v));
+                    }
+                    None => out.push(','),
+                }
+            }
+            let _ = writeln!(out, ",{}", csv_number(f.bic));
+        }
+    }
+    out
+}
+
+/// `| sample | pitted | pitted-mixture | oren-nayar | lambert | best |` with rel_rms, and a
+/// count of wins per model below.
+fn markdown_table(table: &[(u32, Vec<FitResult>)]) -> String {
+    let models = ModelKind::ALL;
+    let mut out = String::from("| sample |");
+    for m in models {
+        let _ = write!(out, " {m} |");
+    }
+    out.push_str(" best |\n|---|");
+    for _ in models {
+        out.push_str("---:|");
+    }
+    out.push_str("---|\n");
+    let mut wins = vec![0usize; models.len()];
+    let (mut pitted_better, mut oren_nayar_better) = (0, 0);
+    for (number, fits) in table {
+        let _ = write!(out, "| {} |", curet::sample_label(*number));
+        for m in models {
+            match fits.iter().find(|f| f.model == m) {
+                Some(f) => {
+                    let _ = write!(out, " {:.4} |", f.rel_rms);
+                }
+                None => out.push_str(" |"),
+            }
+        }
+        let best = best_fit(fits, BEST_MODEL_MARGIN);
+        if let Some(b) = best {
+            if let Some(k) = models.iter().position(|&m| m == b.model) {
+                wins[k] += 1;
+            }
+        }
+        let _ = writeln!(out, " {} |", best.map_or("", |b| b.model.name()));
+        let get = |k: ModelKind| fits.iter().find(|f| f.model == k).map(|f| f.rel_rms);
+        if let (Some(p), Some(o)) = (get(ModelKind::Pitted), get(ModelKind::OrenNayar)) {
+            if p < o * (1.0 - BEST_MODEL_MARGIN) {
+                pitted_better += 1;
+            } else if o < p * (1.0 - BEST_MODEL_MARGIN) {
+                oren_nayar_better += 1;
+            }
+        }
+    }
+    let _ = write!(out, "\nBest model (lowest rel_rms; a model with more parameters must lower it by more than 1 %) over {} samples:", table.len());
+    for (m, w) in models.iter().zip(&wins) {
+        let _ = write!(out, " {m} {w},");
+    }
+    out.pop();
+    let _ = writeln!(
+        out,
+        ".\nPitted against Oren–Nayar (by more than 1 % of rel_rms): pitted better on {pitted_better}, \
+         Oren–Nayar better on {oren_nayar_better}, within 1 % on {}.",
+        table.len() - pitted_better - oren_nayar_better
+    );
+    out
+}

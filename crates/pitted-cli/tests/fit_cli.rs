@@ -1,0 +1,426 @@
+//! `pitted fit` end to end: one CUReT sample (JSON keys, text), a user's CSV, the NIST file, the
+//! whole database (`--all`: CSV columns and Markdown), and the error exits.
+//!
+//! The data are read from `../shared/data/` relative to the workspace, or from
+//! `$PITTED_CURET_DIR` / `$PITTED_NIST_FILE`.
+
+use assert_cmd::Command;
+use std::path::PathBuf;
+
+fn pitted() -> Command {
+    let mut c = Command::cargo_bin("pitted").unwrap();
+    c.env_remove("PITTED_CURET_DIR");
+    c
+}
+
+fn curet_dir() -> String {
+    std::env::var("PITTED_CURET_DIR").unwrap_or_else(|_| {
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/data/curet-brdf"
+        )
+        .to_string()
+    })
+}
+
+fn nist_file() -> String {
+    std::env::var("PITTED_NIST_FILE").unwrap_or_else(|_| {
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/data/nist-ptfe-brdf/PTFE.data.csv"
+        )
+        .to_string()
+    })
+}
+
+fn stdout_of(args: &[&str]) -> String {
+    let out = pitted().args(args).assert().success().get_output().clone();
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&stdout_of(args)).unwrap()
+}
+
+/// Runs and expects failure with exactly one non-empty line on stderr containing `needle`.
+fn fails_with(args: &[&str], needle: &str) {
+    let out = pitted().args(args).assert().failure().get_output().clone();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(
+        lines.len(),
+        1,
+        "expected one line on stderr, got {stderr:?}"
+    );
+    assert!(
+        lines[0].contains(needle),
+        "{:?} does not contain {needle:?}",
+        lines[0]
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(out.stdout.is_empty(), "no output on failure");
+}
+
+#[test]
+fn one_sample_json_has_the_documented_keys() {
+    let dir = curet_dir();
+    let v = json_of(&[
+        "fit",
+        "--curet-dir",
+        &dir,
+        "--sample",
+        "11",
+        "--model",
+        "pitted",
+        "--json",
+    ]);
+    for key in ["model", "params", "stderr", "rms", "rel_rms", "n"] {
+        assert!(v.get(key).is_some(), "missing key {key} in {v}");
+    }
+    assert_eq!(v["model"], "pitted");
+    assert_eq!(v["n"], 205);
+    let params = v["params"].as_object().unwrap();
+    let names: Vec<&str> = params.keys().map(|k| k.as_str()).collect();
+    assert_eq!(names, vec!["albedo", "aperture_deg", "coverage"]);
+    for name in &names {
+        assert!(v["stderr"][name].as_f64().unwrap() > 0.0);
+    }
+    // degrees on the command line: the aperture lies well inside (0°, 90°)
+    let psi = v["params"]["aperture_deg"].as_f64().unwrap();
+    assert!(psi > 20.0 && psi < 89.0, "{psi}");
+    let rel = v["rel_rms"].as_f64().unwrap();
+    let rms = v["rms"].as_f64().unwrap();
+    assert!(rel > 0.0 && rel < 0.1 && rms > 0.0);
+    assert!(v.get("residuals").is_none());
+
+    // --model all: an array of four fits, in the documented order; residuals on request
+    let all = json_of(&[
+        "fit",
+        "--curet-dir",
+        &dir,
+        "--sample",
+        "11",
+        "--json",
+        "--residuals",
+    ]);
+    let fits = all.as_array().unwrap();
+    let models: Vec<&str> = fits.iter().map(|f| f["model"].as_str().unwrap()).collect();
+    assert_eq!(
+        models,
+        vec!["pitted", "pitted-mixture", "oren-nayar", "lambert"]
+    );
+    assert_eq!(fits[0]["residuals"].as_array().unwrap().len(), 205);
+    assert!(fits[2]["params"]["sigma_deg"].as_f64().is_some());
+    // pitted beats Lambert on rough plaster
+    assert!(fits[0]["rel_rms"].as_f64().unwrap() < fits[3]["rel_rms"].as_f64().unwrap());
+}
+
+#[test]
+fn curet_dir_comes_from_the_environment() {
+    let out = Command::cargo_bin("pitted")
+        .unwrap()
+        .env("PITTED_CURET_DIR", curet_dir())
+        .args(["fit", "--sample", "11", "--model", "lambert"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    assert!(
+        text.contains("rough plaster") && text.contains("lambert"),
+        "{text}"
+    );
+}
+
+#[test]
+fn text_report_names_the_sample_and_the_best_model() {
+    let text = stdout_of(&["fit", "--curet-dir", &curet_dir(), "--sample", "61"]);
+    assert!(
+        text.starts_with("CUReT sample 61: 165 measurements (40 missing values skipped)"),
+        "{text}"
+    );
+    for m in ["pitted", "pitted-mixture", "oren-nayar", "lambert", "best:"] {
+        assert!(text.contains(m), "{text}");
+    }
+}
+
+#[test]
+fn user_csv_and_nist_files_are_fitted() {
+    let dir = tempfile::tempdir().unwrap();
+    // A Lambertian ρ = 0.5 measured without noise: every model returns albedo 0.5.
+    let mut csv = String::from("theta_i,phi_i,theta_o,phi_o,brdf\n");
+    for ti in [0, 20, 40, 60] {
+        for to in [10, 30, 50, 70] {
+            for dp in [0, 90, 180] {
+                csv += &format!("{ti},0,{to},{dp},{}\n", 0.5 / std::f64::consts::PI);
+            }
+        }
+    }
+    let path = dir.path().join("lambertian.csv");
+    std::fs::write(&path, csv).unwrap();
+    let v = json_of(&[
+        "fit",
+        "--data",
+        path.to_str().unwrap(),
+        "--model",
+        "lambert",
+        "--json",
+    ]);
+    assert!((v["params"]["albedo"].as_f64().unwrap() - 0.5).abs() < 1e-10);
+    assert_eq!(v["n"], 48);
+    let v = json_of(&[
+        "fit",
+        "--data",
+        path.to_str().unwrap(),
+        "--model",
+        "pitted",
+        "--json",
+    ]);
+    assert!((v["params"]["albedo"].as_f64().unwrap() - 0.5).abs() < 1e-6);
+    assert!(v["rms"].as_f64().unwrap() < 1e-8);
+
+    // NIST PTFE, one wavelength: near-Lambertian, Oren–Nayar finds σ ≈ 0
+    let v = json_of(&[
+        "fit",
+        "--nist",
+        &nist_file(),
+        "--wavelength",
+        "0.532",
+        "--model",
+        "oren-nayar",
+        "--json",
+    ]);
+    assert_eq!(v["n"], 1824);
+    assert!(v["params"]["sigma_deg"].as_f64().unwrap() < 5.0);
+}
+
+#[test]
+fn all_samples_write_csv_and_markdown() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv_path = dir.path().join("table.csv");
+    let md_path = dir.path().join("table.md");
+    let out = pitted()
+        .args(["fit", "--curet-dir", &curet_dir(), "--all", "-o"])
+        .arg(&csv_path)
+        .arg("--markdown")
+        .arg(&md_path)
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(out.stdout.is_empty(), "Markdown went to the file");
+
+    let mut reader = csv::Reader::from_path(&csv_path).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(&header[..5], &["sample", "model", "rms", "rel_rms", "n"]);
+    for c in [
+        "albedo",
+        "albedo_stderr",
+        "aperture_deg",
+        "coverage",
+        "sigma_deg",
+        "weight_5",
+        "weight_90",
+        "bic",
+    ] {
+        assert!(header.iter().any(|h| h == c), "no column {c} in {header:?}");
+    }
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 61 * 4);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let models: std::collections::BTreeSet<&str> = rows.iter().map(|r| r.get(1).unwrap()).collect();
+    assert_eq!(models.len(), 4);
+    for r in &rows {
+        let rel: f64 = r[col("rel_rms")].parse().unwrap();
+        let rms: f64 = r[col("rms")].parse().unwrap();
+        assert!(rel.is_finite() && rel > 0.0 && rms > 0.0);
+        let albedo: f64 = r[col("albedo")].parse().unwrap();
+        assert!((0.0..=1.0).contains(&albedo));
+        // Oren–Nayar rows have sigma and no aperture; pitted rows the reverse
+        match &r[1] {
+            "oren-nayar" => {
+                assert!(!r[col("sigma_deg")].is_empty() && r[col("aperture_deg")].is_empty())
+            }
+            "pitted" => {
+                assert!(r[col("sigma_deg")].is_empty() && !r[col("aperture_deg")].is_empty())
+            }
+            _ => {}
+        }
+    }
+    // sample 11 row of the pitted model agrees with a single fit
+    let single = json_of(&[
+        "fit",
+        "--curet-dir",
+        &curet_dir(),
+        "--sample",
+        "11",
+        "--model",
+        "pitted",
+        "--json",
+    ]);
+    let row = rows
+        .iter()
+        .find(|r| &r[0] == "11" && &r[1] == "pitted")
+        .unwrap();
+    let rel: f64 = row[col("rel_rms")].parse().unwrap();
+    assert_eq!(rel, single["rel_rms"].as_f64().unwrap());
+
+    let md = std::fs::read_to_string(&md_path).unwrap();
+    let lines: Vec<&str> = md.lines().collect();
+    assert_eq!(
+        lines[0],
+        "| sample | pitted | pitted-mixture | oren-nayar | lambert | best |"
+    );
+    assert_eq!(md.lines().filter(|l| l.starts_with("| ")).count(), 62);
+    let plaster = lines
+        .iter()
+        .find(|l| l.starts_with("| 11 (rough plaster) |"))
+        .unwrap();
+    assert!(plaster.ends_with("| pitted |"), "{plaster}");
+    assert!(md.contains("Best model"), "{md}");
+}
+
+#[test]
+fn markdown_goes_to_stdout_by_default() {
+    let text = stdout_of(&["fit", "--curet-dir", &curet_dir(), "--all", "--starts", "1"]);
+    assert!(text.starts_with("| sample |"), "{text}");
+}
+
+#[test]
+fn errors_exit_with_one_line() {
+    let dir = curet_dir();
+    fails_with(
+        &["fit", "--curet-dir", &dir, "--sample", "99"],
+        "99 is not in the database",
+    );
+    fails_with(
+        &["fit", "--curet-dir", "/nonexistent/curet", "--sample", "11"],
+        "cannot be read",
+    );
+    fails_with(
+        &["fit", "--sample", "11", "--data", "x.csv"],
+        "cannot be used with",
+    );
+    fails_with(&["fit", "--curet-dir", &dir], "required");
+    fails_with(
+        &["fit", "--curet-dir", &dir, "--all", "--json"],
+        "cannot be used with",
+    );
+    fails_with(
+        &[
+            "fit",
+            "--curet-dir",
+            &dir,
+            "--sample",
+            "11",
+            "--model",
+            "gauss",
+        ],
+        "gauss",
+    );
+    fails_with(
+        &[
+            "fit",
+            "--curet-dir",
+            &dir,
+            "--sample",
+            "11",
+            "--mixture-step",
+            "0",
+        ],
+        "--mixture-step",
+    );
+    fails_with(
+        &[
+            "fit",
+            "--curet-dir",
+            &dir,
+            "--sample",
+            "11",
+            "--starts",
+            "0",
+        ],
+        "starts",
+    );
+    fails_with(
+        &[
+            "fit",
+            "--nist",
+            &nist_file(),
+            "--wavelength",
+            "0.7",
+            "--model",
+            "lambert",
+        ],
+        "0.7 µm is not in the data",
+    );
+    // A malformed user file: line and column
+    let tmp = tempfile::tempdir().unwrap();
+    let path: PathBuf = tmp.path().join("bad.csv");
+    std::fs::write(
+        &path,
+        "theta_i,phi_i,theta_o,phi_o,brdf\n10,0,20,0,0.1\n10,0,20,0,abc\n",
+    )
+    .unwrap();
+    fails_with(
+        &["fit", "--data", path.to_str().unwrap()],
+        "line 3, column 11",
+    );
+    // A failed --all leaves no partial CSV behind
+    let out = tmp.path().join("t.csv");
+    pitted()
+        .args(["fit", "--curet-dir", "/nonexistent/curet", "--all", "-o"])
+        .arg(&out)
+        .assert()
+        .failure();
+    assert!(!out.exists());
+}
+
+#[test]
+fn specular_cone_is_left_out() {
+    let dir = curet_dir();
+    let db = pitted::measured::curet::load(&dir).unwrap();
+    let kept = pitted::measured::without_specular(&db.sample(11).unwrap(), 20f64.to_radians());
+    let v = json_of(&[
+        "fit",
+        "--curet-dir",
+        &dir,
+        "--sample",
+        "11",
+        "--model",
+        "lambert",
+        "--exclude-specular",
+        "20",
+        "--json",
+    ]);
+    assert_eq!(v["n"].as_u64().unwrap() as usize, kept.len());
+    assert!(kept.len() < 205);
+    let text = stdout_of(&[
+        "fit",
+        "--curet-dir",
+        &dir,
+        "--sample",
+        "11",
+        "--model",
+        "lambert",
+        "--exclude-specular",
+        "20",
+    ]);
+    assert!(
+        text.contains("of the specular direction left out"),
+        "{text}"
+    );
+    fails_with(
+        &[
+            "fit",
+            "--curet-dir",
+            &dir,
+            "--sample",
+            "11",
+            "--exclude-specular",
+            "-1",
+        ],
+        "--exclude-specular",
+    );
+}
