@@ -5,12 +5,30 @@ use assert_cmd::Command;
 use std::path::Path;
 
 const FIGURES: [&str; 16] = [
-    "fig04", "fig05", "fig07", "fig08", "fig09", "fig10", "fig12", "fig13", "fig14", "fig15", "fig16",
-    "fig17", "curet_scatter", "orders", "albedo", "colour",
+    "fig04",
+    "fig05",
+    "fig07",
+    "fig08",
+    "fig09",
+    "fig10",
+    "fig12",
+    "fig13",
+    "fig14",
+    "fig15",
+    "fig16",
+    "fig17",
+    "curet_scatter",
+    "orders",
+    "albedo",
+    "colour",
 ];
 
 fn curet_dir() -> String {
-    concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/curet-brdf").to_string()
+    concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/curet-brdf"
+    )
+    .to_string()
 }
 
 /// Every `src="…"` and `href="…"` of the page that is a local file must exist.
@@ -41,7 +59,9 @@ fn quick_report_writes_every_figure() {
     for stem in FIGURES {
         for ext in ["svg", "png"] {
             let path = out.join(format!("{stem}.{ext}"));
-            let size = std::fs::metadata(&path).unwrap_or_else(|_| panic!("missing {}", path.display())).len();
+            let size = std::fs::metadata(&path)
+                .unwrap_or_else(|_| panic!("missing {}", path.display()))
+                .len();
             assert!(size > 900, "{} is only {size} bytes", path.display());
         }
         let png = std::fs::read(out.join(format!("{stem}.png"))).unwrap();
@@ -51,10 +71,19 @@ fn quick_report_writes_every_figure() {
     }
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     check_references(&out, &html);
-    for needle in ["Fig. 4", "Fig. 17", "Validation", "rough plaster", "<table>"] {
+    for needle in [
+        "Fig. 4",
+        "Fig. 17",
+        "Validation",
+        "rough plaster",
+        "<table>",
+    ] {
         assert!(html.contains(needle), "index.html lacks {needle}");
     }
-    assert!(!html.contains("<script"), "the report must not need scripts");
+    assert!(
+        !html.contains("<script"),
+        "the report must not need scripts"
+    );
 }
 
 #[test]

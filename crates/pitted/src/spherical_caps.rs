@@ -449,14 +449,13 @@ impl Accumulator {
         };
         let area = area.max(0.0);
         let first = self.nu * -0.5;
-        let mut second = [[0.0; 3]; 3];
-        for r in 0..3 {
-            for c in 0..3 {
+        // 3 ∫ m_r m_c = |Ω| δ_rc − ∮ m_c ν_r ds; symmetrise the rounding.
+        let second: Mat3 = std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
                 let delta = if r == c { area } else { 0.0 };
-                // 3 ∫ m_r m_c = |Ω| δ_rc − ∮ m_c ν_r ds; symmetrise the rounding.
-                second[r][c] = (delta - 0.5 * (self.m_nu[c][r] + self.m_nu[r][c])) / 3.0;
-            }
-        }
+                (delta - 0.5 * (self.m_nu[c][r] + self.m_nu[r][c])) / 3.0
+            })
+        });
         Moments {
             area,
             first,
