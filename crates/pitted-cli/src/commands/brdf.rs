@@ -181,14 +181,7 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
     };
     let stochastic = args.model.method.is_stochastic();
 
-    let progress = indicatif::ProgressBar::new(total_bytes);
-    progress.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {bytes}/{total_bytes} {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    if total_bytes < 8 << 20 {
-        progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
+    let progress = byte_progress(total_bytes);
 
     let mut process = |out: &mut dyn Write| -> Result<()> {
         let mut writer = csv::WriterBuilder::new()
@@ -249,18 +242,7 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
         writer.flush()?;
         Ok(())
     };
-    let result = match &args.output {
-        Some(path) => write_atomic_with(path, &mut process),
-        None => {
-            // Buffer stdout fully so that a failing row leaves no partial output.
-            let mut buf: Vec<u8> = Vec::new();
-            process(&mut buf)?;
-            std::io::stdout()
-                .lock()
-                .write_all(&buf)
-                .context("cannot write to stdout")
-        }
-    };
+    let result = write_output(args.output.as_deref(), &mut process);
     progress.finish_and_clear();
     result
 }
@@ -294,14 +276,7 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
     let name = input.display().to_string();
     let mut file = std::fs::File::open(input).with_context(|| format!("cannot open {name}"))?;
     let total_bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
-    let progress = indicatif::ProgressBar::new(total_bytes);
-    progress.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {bytes}/{total_bytes} {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    if total_bytes < 8 << 20 {
-        progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
+    let progress = byte_progress(total_bytes);
     let stochastic = args.model.method.is_stochastic();
     const BLOCK: usize = 8 << 20;
     let mut pending: Vec<u8> = Vec::with_capacity(BLOCK * 2);
@@ -412,8 +387,36 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
         }
         Ok(())
     };
-    let result = match &args.output {
-        Some(path) => write_atomic_with(path, &mut process),
+    let result = write_output(args.output.as_deref(), &mut process);
+    progress.finish_and_clear();
+    result
+}
+
+fn trim_cr(line: &[u8]) -> &[u8] {
+    line.strip_suffix(b"\r").unwrap_or(line)
+}
+
+/// A progress bar over the input bytes, shown on stderr for inputs of 8 MB and more.
+fn byte_progress(total_bytes: u64) -> indicatif::ProgressBar {
+    let progress = indicatif::ProgressBar::new(total_bytes);
+    progress.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {bytes}/{total_bytes} {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    if total_bytes < 8 << 20 {
+        progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    progress
+}
+
+/// Runs `process` into the output file (atomically) or into stdout, fully buffered so that a
+/// failing row leaves no partial output.
+fn write_output(
+    output: Option<&std::path::Path>,
+    process: &mut dyn FnMut(&mut dyn Write) -> Result<()>,
+) -> Result<()> {
+    match output {
+        Some(path) => write_atomic_with(path, process),
         None => {
             let mut buf: Vec<u8> = Vec::new();
             process(&mut buf)?;
@@ -422,11 +425,5 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
                 .write_all(&buf)
                 .context("cannot write to stdout")
         }
-    };
-    progress.finish_and_clear();
-    result
-}
-
-fn trim_cr(line: &[u8]) -> &[u8] {
-    line.strip_suffix(b"\r").unwrap_or(line)
+    }
 }
