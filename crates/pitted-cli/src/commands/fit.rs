@@ -81,7 +81,9 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = ModelChoice::All)]
     pub model: ModelChoice,
     /// Print JSON: one object per fit (keys model, params, stderr, rms, rel_rms, n, bic,
-    /// at_bound, converged); an array for --model all.
+    /// at_bound, converged); an array for --model all. Angles in degrees (aperture_deg,
+    /// sigma_deg); a standard error is null where the data do not determine the parameter or
+    /// the mixture's constraints fix it.
     #[arg(long)]
     pub json: bool,
     /// With --json: include the residuals (model − measured, sr⁻¹, in input order).

@@ -232,7 +232,8 @@ pub struct FitResult {
     /// sigma, albedo. Lambert: albedo.
     pub params: Vec<(String, f64)>,
     /// Standard errors by the same names and units: `+∞` for a parameter the data cannot
-    /// determine, NaN where there are no more measurements than parameters and, for the mixture,
+    /// determine (a dependent Jacobian column, or a linearised error beyond ten times the
+    /// parameter's allowed range), NaN where there are no more measurements than parameters and, for the mixture,
     /// for a parameter fixed by its constraints (a zero weight; the coverage when it is 1).
     pub stderr: Vec<(String, f64)>,
     /// The parameters that ended on a bound of their range.
@@ -382,6 +383,9 @@ fn bic(n: usize, mean_square: f64, k: usize) -> f64 {
     n * mean_square.max(f64::MIN_POSITIVE).ln() + k as f64 * n.ln()
 }
 
+/// A standard error above this many times the parameter's range is reported as `+∞`.
+const UNDETERMINED_RANGES: f64 = 10.0;
+
 fn fit_parametric<M: ParametricModel>(
     kind: ModelKind,
     model: &M,
@@ -416,10 +420,17 @@ fn fit_parametric<M: ParametricModel>(
     if data.used <= p {
         cov.stderr.iter_mut().for_each(|s| *s = f64::NAN);
     }
+    // A linearised uncertainty beyond ten times the parameter's whole range means the data do
+    // not determine it (e.g. σ at 0, where ∂f/∂σ vanishes, or any aperture at coverage 0).
+    let (lo, hi) = model.bounds();
+    for (k, se) in cov.stderr.iter_mut().enumerate() {
+        if *se > UNDETERMINED_RANGES * (hi[k] - lo[k]) {
+            *se = f64::INFINITY;
+        }
+    }
     let mut predicted = vec![0.0; data.measured.len()];
     model.predict(&best.params, &mut predicted)?;
     let (rms, rel_rms, ms) = data.summary(&predicted);
-    let (lo, hi) = model.bounds();
     let names = model.names();
     let at_bound = names
         .iter()
@@ -531,4 +542,60 @@ pub fn fit_many(
         out[*d].push(r);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lambertian_data() -> Vec<Measurement> {
+        let mut data = Vec::new();
+        for k in 0..40 {
+            let i = Direction::new(0.03 * k as f64, 0.0).unwrap();
+            let e = Direction::new(0.035 * k as f64, 0.4 * k as f64).unwrap();
+            // a Lambertian surface with a small deterministic ripple as "noise"
+            let f = 0.5 / std::f64::consts::PI + 1e-3 * (1.7 * k as f64).sin();
+            data.push(Measurement::new(i, e, f, 1.0).unwrap());
+        }
+        data
+    }
+
+    #[test]
+    fn best_fit_prefers_the_simpler_of_equal_fits() {
+        let data = lambertian_data();
+        let fits: Vec<FitResult> = ModelKind::ALL
+            .iter()
+            .map(|&k| fit(&data, k, &FitOptions::default()).unwrap())
+            .collect();
+        // the richer models can only shave off a sliver of the ripple
+        let lambert = fits.iter().find(|f| f.model == ModelKind::Lambert).unwrap();
+        assert!(fits
+            .iter()
+            .all(|f| f.rel_rms <= lambert.rel_rms * (1.0 + 1e-9)));
+        assert_eq!(best_fit(&fits, 0.5).unwrap().model, ModelKind::Lambert);
+        let lowest = fits
+            .iter()
+            .min_by(|a, b| a.rel_rms.total_cmp(&b.rel_rms))
+            .unwrap();
+        assert_eq!(best_fit(&fits, 0.0).unwrap().rel_rms, lowest.rel_rms);
+        assert!(best_fit(&[], 0.01).is_none());
+    }
+
+    #[test]
+    fn undetermined_parameters_get_infinite_standard_errors() {
+        // A flat surface: Oren–Nayar's σ ends at 0, where ∂f/∂σ vanishes; the pitted fit ends
+        // at coverage 0, where the aperture has no effect at all, and the coverage is only
+        // known to lie somewhere in its range (an error larger than the range).
+        let data = lambertian_data();
+        let r = fit(&data, ModelKind::OrenNayar, &FitOptions::default()).unwrap();
+        assert_eq!(r.param("sigma"), Some(0.0));
+        assert_eq!(r.at_bound, vec!["sigma".to_string()]);
+        assert!(r.stderr_of("sigma").unwrap().is_infinite());
+        assert!(r.stderr_of("albedo").unwrap() < 1e-3);
+        let r = fit(&data, ModelKind::Pitted, &FitOptions::default()).unwrap();
+        assert_eq!(r.param("coverage"), Some(0.0));
+        assert!(r.stderr_of("aperture").unwrap().is_infinite());
+        assert!(r.stderr_of("coverage").unwrap() > 1.0);
+        assert!((r.param("albedo").unwrap() - 0.5).abs() < 3.0 * r.stderr_of("albedo").unwrap());
+    }
 }
