@@ -351,7 +351,7 @@ impl Layout {
         }
         if !out.is_empty() {
             check_diameter(d_max, width, height)?;
-            let mut grid = OverlapGrid::new(width, height, d_max);
+            let mut grid = OverlapGrid::new(width, height, d_max, 1.0);
             for (k, p) in out.iter().enumerate() {
                 if let Some(j) = grid.overlapping(&out, p.x, p.y, p.diameter) {
                     return Err(Error::invalid(
@@ -481,8 +481,10 @@ fn neighbours(i: usize, n: usize, reach: usize) -> impl Iterator<Item = usize> {
     (0..span).map(move |k| (start + k) % n)
 }
 
-/// A uniform grid of linked lists over the periodic patch, cells at least `cell` wide.
+/// A uniform grid of linked lists over the periodic patch, cells at least `cell` wide; discs
+/// "overlap" when their centres are closer than `spacing` times the mean of their diameters.
 struct OverlapGrid {
+    spacing: f64,
     nx: usize,
     ny: usize,
     cw: f64,
@@ -496,12 +498,13 @@ struct OverlapGrid {
 const EMPTY: u32 = u32::MAX;
 
 impl OverlapGrid {
-    fn new(width: f64, height: f64, cell: f64) -> OverlapGrid {
+    fn new(width: f64, height: f64, cell: f64, spacing: f64) -> OverlapGrid {
         // at most 2²⁵ cells (128 MiB of list heads)
         let cell = cell.max((width * height / (1u64 << 25) as f64).sqrt());
         let nx = ((width / cell).floor() as usize).max(1);
         let ny = ((height / cell).floor() as usize).max(1);
         OverlapGrid {
+            spacing,
             nx,
             ny,
             cw: width / nx as f64,
@@ -537,7 +540,7 @@ impl OverlapGrid {
                     let p = &pits[k as usize];
                     let dx = wrap_delta(x - p.x, self.width);
                     let dy = wrap_delta(y - p.y, self.height);
-                    let s = 0.5 * (d + p.diameter);
+                    let s = 0.5 * self.spacing * (d + p.diameter);
                     if dx * dx + dy * dy < s * s * (1.0 - 1e-12) {
                         return Some(k as usize);
                     }
@@ -568,20 +571,35 @@ impl Generator<'_> {
         )
     }
 
-    /// Random sequential adsorption until the coverage is met.
-    fn rsa(&mut self) -> Result<Vec<PlacedPit>, Error> {
-        let (w, h) = (self.spec.width, self.spec.height);
-        let (_, d_max) = self.spec.diameters.bounds();
-        let mut grid = OverlapGrid::new(w, h, d_max);
-        let mut pits: Vec<PlacedPit> = Vec::new();
-        let mut placed = 0.0;
-        while placed < self.target_area {
+    /// Draws pits (diameter, aperture) until their area meets the coverage.
+    fn draw_pits(&mut self) -> Vec<(f64, f64)> {
+        let mut drawn = Vec::new();
+        let mut total = 0.0;
+        while total < self.target_area {
             let diameter = self.spec.diameters.sample(self.rng);
             let aperture = self.apertures.sample(self.rng);
             let area = PI / 4.0 * diameter * diameter;
-            if !closer_with(placed, area, self.target_area) {
+            if !closer_with(total, area, self.target_area) {
                 break;
             }
+            drawn.push((diameter, aperture));
+            total += area;
+        }
+        drawn
+    }
+
+    /// Random sequential adsorption: the pits are drawn first and placed largest first, each at
+    /// uniformly random positions until it overlaps no earlier pit (so the realised diameters are
+    /// exactly the drawn ones, and large pits are not left without room at the end).
+    fn rsa(&mut self) -> Result<Vec<PlacedPit>, Error> {
+        let (w, h) = (self.spec.width, self.spec.height);
+        let (_, d_max) = self.spec.diameters.bounds();
+        let mut drawn = self.draw_pits();
+        drawn.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut grid = OverlapGrid::new(w, h, d_max, 1.0);
+        let mut pits: Vec<PlacedPit> = Vec::with_capacity(drawn.len());
+        let mut placed = 0.0;
+        for (diameter, aperture) in drawn {
             let mut tries = 0;
             loop {
                 let x = self.rng.random::<f64>() * w;
@@ -594,7 +612,7 @@ impl Generator<'_> {
                         diameter,
                         aperture,
                     });
-                    placed += area;
+                    placed += PI / 4.0 * diameter * diameter;
                     break;
                 }
                 tries += 1;
@@ -616,7 +634,7 @@ impl Generator<'_> {
     /// Keeps a random subset of `sites` (each gets a diameter and an aperture) whose area meets the
     /// coverage, in site order.
     fn thin(&mut self, sites: &[(f64, f64)], why: &str) -> Result<Vec<PlacedPit>, Error> {
-        let mut pits: Vec<PlacedPit> = sites
+        let pits: Vec<PlacedPit> = sites
             .iter()
             .map(|&(x, y)| PlacedPit {
                 x,
@@ -630,28 +648,7 @@ impl Generator<'_> {
         if capacity < self.target_area - 0.5 * PI / 4.0 * d_max * d_max {
             return Err(self.unreachable(capacity / (self.spec.width * self.spec.height), why));
         }
-        // Fisher–Yates, then keep a prefix
-        let mut order: Vec<usize> = (0..pits.len()).collect();
-        for k in (1..order.len()).rev() {
-            let j = self.rng.random_range(0..=k);
-            order.swap(k, j);
-        }
-        let mut keep = vec![false; pits.len()];
-        let mut placed = 0.0;
-        for &k in &order {
-            if placed >= self.target_area || !closer_with(placed, pits[k].area(), self.target_area)
-            {
-                break;
-            }
-            keep[k] = true;
-            placed += pits[k].area();
-        }
-        let mut k = 0;
-        pits.retain(|_| {
-            k += 1;
-            keep[k - 1]
-        });
-        Ok(pits)
+        Ok(self.keep_random_subset(pits))
     }
 
     /// A hexagonal lattice fitted to the periodic patch.
@@ -707,39 +704,118 @@ impl Generator<'_> {
         self.thin(&sites, "the hexagonal lattice has too few sites")
     }
 
-    /// Bridson's Poisson-disk sampling with a spacing calibrated for the coverage, then thinned.
+    /// Poisson-disk sampling with a spacing factor calibrated for the coverage, then thinned.
     fn poisson_disk(&mut self) -> Result<Vec<PlacedPit>, Error> {
         let (w, h) = (self.spec.width, self.spec.height);
         let (_, d_max) = self.spec.diameters.bounds();
-        let mean_area = self.spec.diameters.mean_area();
         if self.target_area == 0.0 {
             return Ok(Vec::new());
         }
-        // Bridson's maximal sets have a scale-free density ν = n D² / A; calibrate it on a small
-        // periodic patch.
-        let calibration = bridson(24.0, 24.0, 1.0, self.rng);
-        let nu = calibration.len() as f64 / (24.0 * 24.0);
-        let mut spacing = (nu * mean_area / (self.spec.coverage * 1.03)).sqrt();
+        let target = self.spec.coverage;
+        // The maximal sets' coverage scales as 1/s²: calibrate on a small periodic patch.
+        let d_mean = (4.0 / PI * self.spec.diameters.mean_area()).sqrt();
+        let mut s: f64 = 1.2;
+        let patch = (30.0 * d_mean).max(4.0 * d_max) * s;
+        let calibration = self.poisson_pits(patch, patch, s);
+        let covered = calibration.iter().map(PlacedPit::area).sum::<f64>() / (patch * patch);
+        s = (s * (covered / (target * 1.03)).sqrt()).max(1.0);
         let mut reached = 0.0;
-        for _ in 0..6 {
-            let clamped = spacing.max(d_max);
-            let sites = bridson(w, h, clamped, self.rng);
-            let capacity = sites.len() as f64 * mean_area;
-            reached = capacity / (w * h);
-            if capacity >= self.target_area * 1.005 {
-                return self.thin(&sites, "too few Poisson-disk sites");
+        for _ in 0..8 {
+            let pits = self.poisson_pits(w, h, s);
+            let area: f64 = pits.iter().map(PlacedPit::area).sum();
+            reached = area / (w * h);
+            if area >= self.target_area * 1.005 {
+                return Ok(self.keep_random_subset(pits));
             }
-            if clamped == d_max {
+            if s == 1.0 {
                 break;
             }
-            spacing = clamped * (capacity / (self.target_area * 1.03)).sqrt().min(0.99);
+            s = (s * (area / (self.target_area * 1.03)).sqrt().min(0.99)).max(1.0);
         }
         Err(self.unreachable(
-            reached.min(self.spec.coverage),
-            &format!(
-                "Poisson-disk spacing cannot go below the largest diameter {d_max}; use the hex layout"
-            ),
+            reached.min(target),
+            "even touching Poisson-disk pits cover no more; use the hex layout",
         ))
+    }
+
+    /// Keeps a random subset of `pits` whose area meets the coverage, in their order.
+    fn keep_random_subset(&mut self, mut pits: Vec<PlacedPit>) -> Vec<PlacedPit> {
+        let mut order: Vec<usize> = (0..pits.len()).collect();
+        for k in (1..order.len()).rev() {
+            let j = self.rng.random_range(0..=k);
+            order.swap(k, j);
+        }
+        let mut keep = vec![false; pits.len()];
+        let mut placed = 0.0;
+        for &k in &order {
+            if placed >= self.target_area || !closer_with(placed, pits[k].area(), self.target_area)
+            {
+                break;
+            }
+            keep[k] = true;
+            placed += pits[k].area();
+        }
+        let mut k = 0;
+        pits.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
+        pits
+    }
+
+    /// Bridson's maximal Poisson-disk sampling on the periodic patch `[0, w) × [0, h)`, for discs of
+    /// random diameters: centres at least `s (d₁ + d₂)/2` apart (`s ≥ 1`). Each drawn pit is tried at
+    /// 30 random places in the annulus `[r, 2r]`, `r = s (d_active + d)/2`, around random active pits
+    /// until it fits; a pit that does not fit around an active pit retires that pit and is tried
+    /// around the next, so the realised diameters are the drawn ones in order.
+    fn poisson_pits(&mut self, w: f64, h: f64, s: f64) -> Vec<PlacedPit> {
+        const CANDIDATES: usize = 30;
+        let (_, d_max) = self.spec.diameters.bounds();
+        let mut grid = OverlapGrid::new(w, h, s * d_max, s);
+        let draw = |g: &mut Self| PlacedPit {
+            x: 0.0,
+            y: 0.0,
+            diameter: g.spec.diameters.sample(g.rng),
+            aperture: g.apertures.sample(g.rng),
+        };
+        let mut pending = draw(self);
+        let first = PlacedPit {
+            x: self.rng.random::<f64>() * w,
+            y: self.rng.random::<f64>() * h,
+            ..pending
+        };
+        let mut pits = vec![first];
+        grid.insert(0, first.x, first.y);
+        let mut active: Vec<u32> = vec![0];
+        pending = draw(self);
+        while !active.is_empty() {
+            let a = self.rng.random_range(0..active.len());
+            let around = pits[active[a] as usize];
+            let r0 = 0.5 * s * (around.diameter + pending.diameter);
+            let mut found = false;
+            for _ in 0..CANDIDATES {
+                let r = r0 * (1.0 + 3.0 * self.rng.random::<f64>()).sqrt();
+                let t = 2.0 * PI * self.rng.random::<f64>();
+                let x = (around.x + r * t.cos())
+                    .rem_euclid(w)
+                    .min(w * (1.0 - f64::EPSILON));
+                let y = (around.y + r * t.sin())
+                    .rem_euclid(h)
+                    .min(h * (1.0 - f64::EPSILON));
+                if grid.overlapping(&pits, x, y, pending.diameter).is_none() {
+                    grid.insert(pits.len(), x, y);
+                    active.push(pits.len() as u32);
+                    pits.push(PlacedPit { x, y, ..pending });
+                    pending = draw(self);
+                    found = true;
+                    break;
+                }
+            }
+            if !found {
+                active.swap_remove(a);
+            }
+        }
+        pits
     }
 }
 
@@ -747,76 +823,6 @@ impl Generator<'_> {
 #[inline]
 fn closer_with(placed: f64, area: f64, target: f64) -> bool {
     placed + area - target <= target - placed
-}
-
-/// Bridson's Poisson-disk sampling on the periodic patch `[0, w) × [0, h)` with minimum distance
-/// `spacing` between points (30 candidates per active point, uniform in the annulus [D, 2D]).
-fn bridson(w: f64, h: f64, spacing: f64, rng: &mut Pcg64Mcg) -> Vec<(f64, f64)> {
-    const CANDIDATES: usize = 30;
-    let cell = spacing / std::f64::consts::SQRT_2;
-    let gx = ((w / cell).ceil() as usize).max(1);
-    let gy = ((h / cell).ceil() as usize).max(1);
-    let (cw, ch) = (w / gx as f64, h / gy as f64);
-    let reach = (spacing / cw.min(ch)).ceil() as usize;
-    let mut grid = vec![EMPTY; gx * gy];
-    let mut points: Vec<(f64, f64)> = Vec::new();
-    let mut active: Vec<u32> = Vec::new();
-    let cell_of = |x: f64, y: f64| {
-        (
-            ((x / cw) as usize).min(gx - 1),
-            ((y / ch) as usize).min(gy - 1),
-        )
-    };
-    let d2 = spacing * spacing;
-    let far_enough = |grid: &[u32], points: &[(f64, f64)], x: f64, y: f64| {
-        let (i, j) = cell_of(x, y);
-        for jj in neighbours(j, gy, reach) {
-            for ii in neighbours(i, gx, reach) {
-                let k = grid[jj * gx + ii];
-                if k != EMPTY {
-                    let (px, py) = points[k as usize];
-                    let dx = wrap_delta(x - px, w);
-                    let dy = wrap_delta(y - py, h);
-                    if dx * dx + dy * dy < d2 {
-                        return false;
-                    }
-                }
-            }
-        }
-        true
-    };
-    let first = (rng.random::<f64>() * w, rng.random::<f64>() * h);
-    let (i, j) = cell_of(first.0, first.1);
-    grid[j * gx + i] = 0;
-    points.push(first);
-    active.push(0);
-    while !active.is_empty() {
-        let a = rng.random_range(0..active.len());
-        let (px, py) = points[active[a] as usize];
-        let mut found = false;
-        for _ in 0..CANDIDATES {
-            let r = spacing * (1.0 + 3.0 * rng.random::<f64>()).sqrt();
-            let t = 2.0 * PI * rng.random::<f64>();
-            let x = (px + r * t.cos())
-                .rem_euclid(w)
-                .min(w * (1.0 - f64::EPSILON));
-            let y = (py + r * t.sin())
-                .rem_euclid(h)
-                .min(h * (1.0 - f64::EPSILON));
-            if far_enough(&grid, &points, x, y) {
-                let (i, j) = cell_of(x, y);
-                grid[j * gx + i] = points.len() as u32;
-                active.push(points.len() as u32);
-                points.push((x, y));
-                found = true;
-                break;
-            }
-        }
-        if !found {
-            active.swap_remove(a);
-        }
-    }
-    points
 }
 
 #[cfg(test)]
@@ -836,18 +842,56 @@ mod tests {
     }
 
     #[test]
-    fn bridson_respects_spacing() {
+    fn poisson_pits_keep_their_spacing() {
+        let spec = LayoutSpec {
+            kind: LayoutKind::PoissonDisk,
+            width: 60.0,
+            height: 40.0,
+            coverage: 0.3,
+            diameters: DiameterDistribution::Uniform { min: 1.0, max: 3.0 },
+            apertures: ApertureDistribution::Single(1.0),
+            seed: 3,
+        };
         let mut rng = Pcg64Mcg::seed_from_u64(3);
-        let p = bridson(30.0, 20.0, 2.0, &mut rng);
+        let mut g = Generator {
+            spec: &spec,
+            apertures: ApertureSampler::new(&spec.apertures).unwrap(),
+            rng: &mut rng,
+            target_area: 0.3 * 2400.0,
+        };
+        let s = 1.4;
+        let p = g.poisson_pits(60.0, 40.0, s);
         for a in 0..p.len() {
             for b in 0..a {
-                let dx = wrap_delta(p[a].0 - p[b].0, 30.0);
-                let dy = wrap_delta(p[a].1 - p[b].1, 20.0);
-                assert!(dx * dx + dy * dy >= 4.0 - 1e-9);
+                let dx = wrap_delta(p[a].x - p[b].x, 60.0);
+                let dy = wrap_delta(p[a].y - p[b].y, 40.0);
+                let min = 0.5 * s * (p[a].diameter + p[b].diameter);
+                assert!(dx * dx + dy * dy >= min * min * (1.0 - 1e-9));
             }
         }
-        // maximal: density ν = n D²/A well above RSA's
-        let nu = p.len() as f64 * 4.0 / 600.0;
-        assert!(nu > 0.6 && nu < 1.0, "{nu}");
+        // equal pits: maximal, hardly any room left for another
+        let fixed = LayoutSpec {
+            diameters: DiameterDistribution::Fixed(2.0),
+            ..spec.clone()
+        };
+        let mut rng = Pcg64Mcg::seed_from_u64(4);
+        let mut g = Generator {
+            spec: &fixed,
+            apertures: ApertureSampler::new(&spec.apertures).unwrap(),
+            rng: &mut rng,
+            target_area: 0.3 * 2400.0,
+        };
+        let p = g.poisson_pits(60.0, 40.0, s);
+        let mut free = 0;
+        for k in 0..2000 {
+            let (x, y) = ((k % 50) as f64 * 1.2, (k / 50) as f64 * 1.0);
+            let fits = p.iter().all(|q| {
+                let dx = wrap_delta(x - q.x, 60.0);
+                let dy = wrap_delta(y - q.y, 40.0);
+                (dx * dx + dy * dy).sqrt() >= s * 2.0
+            });
+            free += fits as usize;
+        }
+        assert!(free < 20, "{free}");
     }
 }
