@@ -1,7 +1,7 @@
 """Type stubs of the native extension ``pitted._pitted``."""
 
 from os import PathLike
-from typing import Any, List, Literal, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -182,3 +182,113 @@ def fit_many_native(
     degrees: bool = True,
 ) -> List[List[Union[NativeFit, ValueError]]]: ...
 def best_fit_index(fits: Sequence[NativeFit], tolerance: float = 0.01) -> Optional[int]: ...
+
+AlbedoLike = Union[float, Sequence[float]]
+Spectrum = Optional[Sequence[Tuple[float, float]]]
+Window = Optional[Tuple[int, int, int, int]]
+
+class TextonRenderer:
+    def render(self) -> Dict[str, Any]: ...
+    def histogram(
+        self, bins: int = 64, range: Optional[Tuple[float, float]] = None, include_plane: bool = True
+    ) -> Dict[str, Any]: ...
+
+def texton_renderer(
+    theta_i: float,
+    phi_i: float,
+    theta_o: float,
+    phi_o: float,
+    *,
+    aperture: float = 90.0,
+    albedo: Optional[AlbedoLike] = 1.0,
+    spectrum: Spectrum = None,
+    width: int = 256,
+    height: int = 256,
+    samples_per_pixel: int = 16,
+    margin: float = 0.25,
+    projection: str = "view",
+    jitter_seed: Optional[int] = None,
+    degrees: bool = True,
+) -> TextonRenderer: ...
+
+class Layout:
+    def __init__(
+        self,
+        width: float,
+        height: float,
+        x: ArrayLike,
+        y: ArrayLike,
+        diameter: ArrayLike,
+        aperture: Optional[ArrayLike] = 90.0,
+        *,
+        degrees: bool = True,
+    ) -> None: ...
+    @property
+    def width(self) -> float: ...
+    @property
+    def height(self) -> float: ...
+    @property
+    def coverage(self) -> float: ...
+    @property
+    def x(self) -> Float64Array: ...
+    @property
+    def y(self) -> Float64Array: ...
+    @property
+    def diameter(self) -> Float64Array: ...
+    @property
+    def aperture(self) -> Float64Array: ...
+    def aperture_weights(self) -> List[Tuple[float, float]]: ...
+    def __len__(self) -> int: ...
+
+def layout(
+    width: float,
+    height: float,
+    *,
+    coverage: float,
+    diameter: Optional[float] = None,
+    diameter_range: Optional[Tuple[float, float]] = None,
+    diameter_lognormal: Optional[Tuple[float, float]] = None,
+    aperture: Optional[float] = None,
+    apertures: Optional[Sequence[Tuple[float, float]]] = None,
+    aperture_range: Optional[Tuple[float, float]] = None,
+    kind: Literal["rsa", "hex", "poisson"] = "rsa",
+    seed: int = 1,
+    degrees: bool = True,
+) -> Layout: ...
+def texture_domain(
+    width: int,
+    height: int,
+    theta_o: float,
+    phi_o: float = 0.0,
+    *,
+    projection: str = "view",
+    degrees: bool = True,
+) -> Tuple[float, float]: ...
+
+class TextureRenderer:
+    def render(self, window: Window = None) -> Dict[str, Any]: ...
+    def scan(self, window: Window = None) -> Dict[str, Any]: ...
+    def histogram(
+        self,
+        bins: int = 64,
+        range: Optional[Tuple[float, float]] = None,
+        include_plane: bool = True,
+        window: Window = None,
+    ) -> Dict[str, Any]: ...
+
+def texture_renderer(
+    layout: Layout,
+    theta_i: float,
+    phi_i: float,
+    theta_o: float,
+    phi_o: float,
+    *,
+    albedo: Optional[AlbedoLike] = 1.0,
+    spectrum: Spectrum = None,
+    width: int = 512,
+    height: int = 512,
+    samples_per_pixel: int = 4,
+    projection: str = "view",
+    jitter_seed: Optional[int] = 1,
+    degrees: bool = True,
+) -> TextureRenderer: ...
