@@ -16,10 +16,14 @@ Standard error: K renders with different seeds; every pixel is an independent es
 SE² = Σ_pixels var_K(pixel) / (K M²) for M pixels (per-pixel variance across the renders, with
 K·M − M degrees of freedom, so the 3σ bound is a Gaussian one).
 
-Mesh discretisation bias: it falls as n_phi⁻² (flat facets and the polygonal rim; ``bench/
-peer_convergence.py`` measures −0.51 %, −0.11 %, −0.04 % at n_phi = 16, 32, 64 for the first
-geometry), which extrapolates to about −2e-5 relative at n_phi = 512, below a tenth of the
-tolerance (3 SE ≈ 2–4e-4 relative here). The rim polygon's area is used exactly.
+Mesh discretisation bias: it falls as n_phi⁻² (flat facets and the polygonal rim).
+``bench/peer_convergence.py`` measures it where it is large enough to see: for the hemisphere
+(first geometry) −0.52 %, −0.10 %, −0.016 % at n_phi = 16, 32, 64 (± 0.025 %, the same seeds at
+every n), a factor 4–5 per doubling, so about 5e-6 relative at the test's n_phi = 512; shallow pits
+are less sensitive (Ψ = 30°: +0.04 % at n_phi = 16). That is far below the tolerance, 3 SE =
+3e-4 to 1.2e-3 relative here. The rim polygon's exact area is used, so the orifice's own discretisation
+does not bias the estimate at all. (At n_phi = 16 the bias is about 15 SE: the check would catch
+an error of that size.)
 """
 
 from __future__ import annotations
