@@ -355,7 +355,7 @@ fn texton_histogram_modes() {
     let h = texton_histogram(FRAC_PI_2, &s, &settings, &spec).unwrap();
     let total: f64 = h.fractions().iter().sum();
     assert!((total - 1.0).abs() < 1e-12);
-    assert_eq!(h.excluded_plane_samples() > 0, true);
+    assert!(h.excluded_plane_samples() > 0);
     let diffuse = Pit::hemispherical(1.0)
         .unwrap()
         .diffuse_irradiance(deg(30.0).cos())
