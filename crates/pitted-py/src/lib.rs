@@ -27,6 +27,9 @@ use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// Four float64 arrays `(theta_i, phi_i, theta_o, phi_o)`.
+type Angles4 = (Py<PyAny>, Py<PyAny>, Py<PyAny>, Py<PyAny>);
+
 /// Any array-like argument, converted to float64 (numpy's `asarray(x, dtype=float64)`).
 type ArrayArg<'py> = PyArrayLike<'py, f64, IxDyn, AllowTypeChange>;
 
@@ -218,11 +221,9 @@ impl Method {
             "closed" => Method::Closed,
             "montecarlo" | "monte-carlo" => Method::MonteCarlo,
             "pathtrace" | "path-trace" => Method::PathTrace,
-            _ => {
-                return Err(PyValueError::new_err(format!(
-                    "method must be one of 'exact', 'closed', 'montecarlo', 'pathtrace', got '{name}'"
-                )))
-            }
+            _ => return Err(PyValueError::new_err(format!(
+                "method must be one of 'exact', 'closed', 'montecarlo', 'pathtrace', got '{name}'"
+            ))),
         })
     }
 }
@@ -250,7 +251,12 @@ struct ModelSpec {
 
 impl ModelSpec {
     /// The model for one element, validated in the CLI's order (surface, then model).
-    fn model(&self, aperture: f64, albedo: f64, coverage: f64) -> Result<Box<dyn Brdf>, pitted::Error> {
+    fn model(
+        &self,
+        aperture: f64,
+        albedo: f64,
+        coverage: f64,
+    ) -> Result<Box<dyn Brdf>, pitted::Error> {
         let dist = match &self.apertures {
             Apertures::Single => ApertureDistribution::Single(aperture),
             Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
@@ -285,7 +291,13 @@ impl ModelCache {
             model: None,
         }
     }
-    fn get(&mut self, spec: &ModelSpec, a: f64, r: f64, c: f64) -> Result<&dyn Brdf, pitted::Error> {
+    fn get(
+        &mut self,
+        spec: &ModelSpec,
+        a: f64,
+        r: f64,
+        c: f64,
+    ) -> Result<&dyn Brdf, pitted::Error> {
         let key = [a.to_bits(), r.to_bits(), c.to_bits()];
         if self.model.is_none() || self.key != key {
             self.model = Some(spec.model(a, r, c)?);
@@ -308,14 +320,22 @@ fn spec_from_args(
     samples: u64,
     seed: u64,
 ) -> PyResult<ModelSpec> {
-    let given = [aperture.is_some(), apertures.is_some(), aperture_range.is_some()];
+    let given = [
+        aperture.is_some(),
+        apertures.is_some(),
+        aperture_range.is_some(),
+    ];
     if given.iter().filter(|&&g| g).count() > 1 {
         return Err(PyValueError::new_err(
             "give at most one of aperture, apertures and aperture_range",
         ));
     }
     let apertures = if let Some(list) = apertures {
-        Apertures::Weighted(list.into_iter().map(|(a, w)| (angle(a, degrees), w)).collect())
+        Apertures::Weighted(
+            list.into_iter()
+                .map(|(a, w)| (angle(a, degrees), w))
+                .collect(),
+        )
     } else if let Some((lo, hi)) = aperture_range {
         Apertures::Range(angle(lo, degrees), angle(hi, degrees))
     } else {
@@ -369,7 +389,9 @@ fn brdf_impl(
         Some(a) => a.as_array(),
         None => default_aperture.view(),
     });
-    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo", "coverage", "aperture"];
+    let names = [
+        "theta_i", "phi_i", "theta_o", "phi_o", "albedo", "coverage", "aperture",
+    ];
     let (shape, ops) = broadcast(&views, &names)?;
     let n: usize = shape.iter().product();
     let [ti, pi, to, po, rho, cov, ap] = &ops[..] else {
@@ -378,7 +400,9 @@ fn brdf_impl(
     // One model for all elements when the surface parameters are scalars (validated first, as the
     // CLI validates the surface before the directions).
     let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {
-        (Some(a), Some(r), Some(c)) => Some(spec.model(angle(a, degrees), r, c).map_err(value_error)?),
+        (Some(a), Some(r), Some(c)) => {
+            Some(spec.model(angle(a, degrees), r, c).map_err(value_error)?)
+        }
         _ => None,
     };
     let out = py.detach(|| {
@@ -465,8 +489,16 @@ fn brdf<'py>(
     seed: u64,
 ) -> PyResult<Py<PyAny>> {
     let spec = spec_from_args(
-        &aperture, apertures, aperture_range, method, degrees, interreflection, cast_shadow,
-        interposition, samples, seed,
+        &aperture,
+        apertures,
+        aperture_range,
+        method,
+        degrees,
+        interreflection,
+        cast_shadow,
+        interposition,
+        samples,
+        seed,
     )?;
     let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
     let (shape, out) = brdf_impl(
@@ -506,8 +538,16 @@ fn brdf_parts<'py>(
     seed: u64,
 ) -> PyResult<(Py<PyAny>, Py<PyAny>)> {
     let spec = spec_from_args(
-        &aperture, apertures, aperture_range, method, degrees, interreflection, cast_shadow,
-        interposition, samples, seed,
+        &aperture,
+        apertures,
+        aperture_range,
+        method,
+        degrees,
+        interreflection,
+        cast_shadow,
+        interposition,
+        samples,
+        seed,
     )?;
     let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
     let (shape, out) = brdf_impl(
@@ -575,7 +615,9 @@ fn brdf_local<'py>(
         albedo.as_array(),
         coverage.as_array(),
     ];
-    let names = ["wi", "wi", "wi", "wo", "wo", "wo", "aperture", "albedo", "coverage"];
+    let names = [
+        "wi", "wi", "wi", "wo", "wo", "wo", "aperture", "albedo", "coverage",
+    ];
     let (shape, ops) = broadcast(&views, &names)?;
     let n: usize = shape.iter().product();
     let spec = ModelSpec {
@@ -660,12 +702,17 @@ fn oren_nayar<'py>(
         OrenNayarVariant::Full
     };
     let out = py.detach(|| {
-        evaluate(n, 1, || (), |_, j, slot| {
-            let model = OrenNayar::new(ops[4].at(j), angle(ops[5].at(j), degrees), variant)?;
-            let (i, e) = directions(&ops, j, degrees)?;
-            slot[0] = model.eval(&i, &e)?.total;
-            Ok(())
-        })
+        evaluate(
+            n,
+            1,
+            || (),
+            |_, j, slot| {
+                let model = OrenNayar::new(ops[4].at(j), angle(ops[5].at(j), degrees), variant)?;
+                let (i, e) = directions(&ops, j, degrees)?;
+                slot[0] = model.eval(&i, &e)?.total;
+                Ok(())
+            },
+        )
     });
     to_numpy(py, &shape, out.map_err(value_error)?)
 }
@@ -678,7 +725,11 @@ fn angle_default(deg: f64, degrees: bool) -> f64 {
     }
 }
 
-fn directions(ops: &[Operand<'_>], j: usize, degrees: bool) -> Result<(Direction, Direction), pitted::Error> {
+fn directions(
+    ops: &[Operand<'_>],
+    j: usize,
+    degrees: bool,
+) -> Result<(Direction, Direction), pitted::Error> {
     let i = Direction::named(
         angle(ops[0].at(j), degrees),
         angle(ops[1].at(j), degrees),
@@ -721,12 +772,17 @@ fn lambert<'py>(
     let (shape, ops) = broadcast(&views, &names)?;
     let n: usize = shape.iter().product();
     let out = py.detach(|| {
-        evaluate(n, 1, || (), |_, j, slot| {
-            let model = Lambert::new(ops[4].at(j))?;
-            let (i, e) = directions(&ops, j, degrees)?;
-            slot[0] = model.eval(&i, &e)?.total;
-            Ok(())
-        })
+        evaluate(
+            n,
+            1,
+            || (),
+            |_, j, slot| {
+                let model = Lambert::new(ops[4].at(j))?;
+                let (i, e) = directions(&ops, j, degrees)?;
+                slot[0] = model.eval(&i, &e)?.total;
+                Ok(())
+            },
+        )
     });
     to_numpy(py, &shape, out.map_err(value_error)?)
 }
@@ -763,7 +819,16 @@ fn albedo<'py>(
         )));
     }
     let spec = spec_from_args(
-        &aperture, apertures, aperture_range, "exact", degrees, true, true, true, 0, 0,
+        &aperture,
+        apertures,
+        aperture_range,
+        "exact",
+        degrees,
+        true,
+        true,
+        true,
+        0,
+        0,
     )?;
     let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
     let zero = ArrayD::from_elem(IxDyn(&[]), 0.0);
@@ -784,26 +849,31 @@ fn albedo<'py>(
     let (shape, ops) = broadcast(&views, &names)?;
     let n: usize = shape.iter().product();
     let out = py.detach(|| {
-        evaluate(n, 1, || (), |_, j, slot| {
-            let dist = match &spec.apertures {
-                Apertures::Single => ApertureDistribution::Single(angle(ops[1].at(j), degrees)),
-                Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
-                Apertures::Range(min, max) => ApertureDistribution::Uniform {
-                    min: *min,
-                    max: *max,
-                    nodes: 24,
-                },
-            };
-            let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
-            let closed = surface.directional_albedo();
-            let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;
-            slot[0] = if integrate {
-                directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?
-            } else {
-                closed
-            };
-            Ok(())
-        })
+        evaluate(
+            n,
+            1,
+            || (),
+            |_, j, slot| {
+                let dist = match &spec.apertures {
+                    Apertures::Single => ApertureDistribution::Single(angle(ops[1].at(j), degrees)),
+                    Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
+                    Apertures::Range(min, max) => ApertureDistribution::Uniform {
+                        min: *min,
+                        max: *max,
+                        nodes: 24,
+                    },
+                };
+                let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
+                let closed = surface.directional_albedo();
+                let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;
+                slot[0] = if integrate {
+                    directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?
+                } else {
+                    closed
+                };
+                Ok(())
+            },
+        )
     });
     to_numpy(py, &shape, out.map_err(value_error)?)
 }
@@ -880,9 +950,13 @@ impl PyMeasurements {
     /// The four angles `(theta_i, phi_i, theta_o, phi_o)` as float64 arrays, degrees (radians
     /// as stored with `degrees=False`).
     #[pyo3(signature = (*, degrees=true))]
-    fn angles(&self, py: Python<'_>, degrees: bool) -> PyResult<(Py<PyAny>, Py<PyAny>, Py<PyAny>, Py<PyAny>)> {
+    fn angles(&self, py: Python<'_>, degrees: bool) -> PyResult<Angles4> {
         let get = |f: &dyn Fn(&Measurement) -> f64| -> PyResult<Py<PyAny>> {
-            let v: Vec<f64> = self.data.iter().map(|m| degrees_of(f(m), degrees)).collect();
+            let v: Vec<f64> = self
+                .data
+                .iter()
+                .map(|m| degrees_of(f(m), degrees))
+                .collect();
             to_numpy(py, &[v.len()], v)
         };
         Ok((
@@ -933,7 +1007,9 @@ impl PyMeasurements {
     /// degrees (radians with `degrees=False`): 0 at the specular configuration.
     #[pyo3(signature = (*, degrees=true))]
     fn specular_angle(&self, py: Python<'_>, degrees: bool) -> PyResult<Py<PyAny>> {
-        self.column(py, |m| degrees_of(pitted::measured::specular_angle(m), degrees))
+        self.column(py, |m| {
+            degrees_of(pitted::measured::specular_angle(m), degrees)
+        })
     }
 
     /// The measurements at least `min_angle` (degrees, or radians with `degrees=False`) from
@@ -997,7 +1073,7 @@ impl PyCuret {
     /// The measurement geometries `(theta_i, phi_i, theta_o, phi_o)`, float64 arrays in
     /// `table.txt` order, degrees (radians with `degrees=False`).
     #[pyo3(signature = (*, degrees=true))]
-    fn geometries(&self, py: Python<'_>, degrees: bool) -> PyResult<(Py<PyAny>, Py<PyAny>, Py<PyAny>, Py<PyAny>)> {
+    fn geometries(&self, py: Python<'_>, degrees: bool) -> PyResult<Angles4> {
         let g = self.db.geometries();
         let col = |f: &dyn Fn(&(Direction, Direction)) -> f64| -> PyResult<Py<PyAny>> {
             let v: Vec<f64> = g.iter().map(|x| degrees_of(f(x), degrees)).collect();
@@ -1034,12 +1110,14 @@ impl PyCuret {
 fn load_curet(py: Python<'_>, directory: Option<std::path::PathBuf>) -> PyResult<PyCuret> {
     let dir = match directory {
         Some(d) => d,
-        None => std::env::var_os(curet::DIR_ENV).map(Into::into).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "no directory given and {} is not set",
-                curet::DIR_ENV
-            ))
-        })?,
+        None => std::env::var_os(curet::DIR_ENV)
+            .map(Into::into)
+            .ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "no directory given and {} is not set",
+                    curet::DIR_ENV
+                ))
+            })?,
     };
     existing(&dir)?;
     let db = py.detach(|| curet::load(&dir)).map_err(value_error)?;
@@ -1058,9 +1136,11 @@ fn load_nist(
 ) -> PyResult<PyMeasurements> {
     let path = match path {
         Some(p) => p,
-        None => std::env::var_os(nist::FILE_ENV).map(Into::into).ok_or_else(|| {
-            PyValueError::new_err(format!("no path given and {} is not set", nist::FILE_ENV))
-        })?,
+        None => std::env::var_os(nist::FILE_ENV)
+            .map(Into::into)
+            .ok_or_else(|| {
+                PyValueError::new_err(format!("no path given and {} is not set", nist::FILE_ENV))
+            })?,
     };
     existing(&path)?;
     let w = match wavelength {
@@ -1163,11 +1243,16 @@ impl NativeFit {
         let (shape, ops) = broadcast(&views, &names)?;
         let n: usize = shape.iter().product();
         let out = py.detach(|| {
-            evaluate(n, 1, || (), |_, j, slot| {
-                let (i, e) = directions(&ops, j, degrees)?;
-                slot[0] = model.eval(&i, &e)?.total;
-                Ok(())
-            })
+            evaluate(
+                n,
+                1,
+                || (),
+                |_, j, slot| {
+                    let (i, e) = directions(&ops, j, degrees)?;
+                    slot[0] = model.eval(&i, &e)?.total;
+                    Ok(())
+                },
+            )
         });
         to_numpy(py, &shape, out.map_err(value_error)?)
     }
@@ -1194,8 +1279,10 @@ fn fit_options(
     qualitative: bool,
     degrees: bool,
 ) -> FitOptions {
-    let mut o = FitOptions::default();
-    o.use_weights = use_weights;
+    let mut o = FitOptions {
+        use_weights,
+        ..FitOptions::default()
+    };
     if let Some(m) = max_iterations {
         o.max_iterations = m;
     }
@@ -1240,7 +1327,14 @@ fn fit_native(
     degrees: bool,
 ) -> PyResult<NativeFit> {
     let kind = model_kind(model)?;
-    let options = fit_options(use_weights, max_iterations, starts, mixture_apertures, qualitative, degrees);
+    let options = fit_options(
+        use_weights,
+        max_iterations,
+        starts,
+        mixture_apertures,
+        qualitative,
+        degrees,
+    );
     let fit = py
         .detach(|| fitting::fit(&data.data, kind, &options))
         .map_err(value_error)?;
@@ -1268,7 +1362,14 @@ fn fit_many_native(
         .iter()
         .map(|m| model_kind(m))
         .collect::<PyResult<Vec<_>>>()?;
-    let options = fit_options(use_weights, max_iterations, starts, mixture_apertures, qualitative, degrees);
+    let options = fit_options(
+        use_weights,
+        max_iterations,
+        starts,
+        mixture_apertures,
+        qualitative,
+        degrees,
+    );
     let sets: Vec<Vec<Measurement>> = datasets.iter().map(|d| d.data.clone()).collect();
     let results = py.detach(|| fitting::fit_many(&sets, &kinds, &options));
     results
@@ -1344,15 +1445,31 @@ fn image_scene(
     spectrum: Option<Vec<(f64, f64)>>,
     degrees: bool,
 ) -> PyResult<Scene> {
-    let i = Direction::named(angle(theta_i, degrees), angle(phi_i, degrees), "theta_i", "phi_i")
-        .map_err(value_error)?;
-    let e = Direction::named(angle(theta_o, degrees), angle(phi_o, degrees), "theta_o", "phi_o")
-        .map_err(value_error)?;
+    let i = Direction::named(
+        angle(theta_i, degrees),
+        angle(phi_i, degrees),
+        "theta_i",
+        "phi_i",
+    )
+    .map_err(value_error)?;
+    let e = Direction::named(
+        angle(theta_o, degrees),
+        angle(phi_o, degrees),
+        "theta_o",
+        "phi_o",
+    )
+    .map_err(value_error)?;
     Ok(Scene::new(i, e, image_albedo(albedo, spectrum)?))
 }
 
 /// An image as a float32 array `(height, width)` or `(height, width, channels)`.
-fn image_array(py: Python<'_>, h: usize, w: usize, nc: usize, data: Vec<f32>) -> PyResult<Py<PyAny>> {
+fn image_array(
+    py: Python<'_>,
+    h: usize,
+    w: usize,
+    nc: usize,
+    data: Vec<f32>,
+) -> PyResult<Py<PyAny>> {
     let shape: Vec<usize> = if nc == 1 { vec![h, w] } else { vec![h, w, nc] };
     let arr = ArrayD::from_shape_vec(IxDyn(&shape), data)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -1402,7 +1519,10 @@ impl PyTextonRenderer {
         let t = py.detach(|| self.renderer.render());
         let (w, h, nc) = (t.width(), t.height(), t.channels());
         let d = PyDict::new(py);
-        d.set_item("radiance", image_array(py, h, w, nc, t.radiance().to_vec())?)?;
+        d.set_item(
+            "radiance",
+            image_array(py, h, w, nc, t.radiance().to_vec())?,
+        )?;
         d.set_item("single", image_array(py, h, w, nc, t.single().to_vec())?)?;
         d.set_item("multiple", image_array(py, h, w, nc, t.multiple())?)?;
         let mut classes = Vec::with_capacity(w * h * 3);
@@ -1411,7 +1531,10 @@ impl PyTextonRenderer {
                 classes.extend_from_slice(&t.class_fractions(x, y));
             }
         }
-        d.set_item("classes", image_array(py, h, w, 3, classes.iter().map(|&c| c as f32).collect())?)?;
+        d.set_item(
+            "classes",
+            image_array(py, h, w, 3, classes.iter().map(|&c| c as f32).collect())?,
+        )?;
         d.set_item("samples_per_pixel", t.samples_per_pixel())?;
         d.set_item("pixel_size", t.pixel_size())?;
         d.set_item("plane_radiance", t.plane_radiance())?;
@@ -1509,9 +1632,17 @@ impl PyLayout {
     ) -> PyResult<Self> {
         let aperture = match aperture {
             Some(a) => a,
-            None => angle_default(90.0, degrees).into_pyobject(py)?.as_any().extract()?,
+            None => angle_default(90.0, degrees)
+                .into_pyobject(py)?
+                .as_any()
+                .extract()?,
         };
-        let views = vec![x.as_array(), y.as_array(), diameter.as_array(), aperture.as_array()];
+        let views = vec![
+            x.as_array(),
+            y.as_array(),
+            diameter.as_array(),
+            aperture.as_array(),
+        ];
         let (shape, ops) = broadcast(&views, &["x", "y", "diameter", "aperture"])?;
         let n: usize = shape.iter().product();
         let pits = (0..n)
@@ -1625,14 +1756,22 @@ fn layout(
             ))
         }
     };
-    let given = [aperture.is_some(), apertures.is_some(), aperture_range.is_some()];
+    let given = [
+        aperture.is_some(),
+        apertures.is_some(),
+        aperture_range.is_some(),
+    ];
     if given.iter().filter(|&&g| g).count() > 1 {
         return Err(PyValueError::new_err(
             "give at most one of aperture, apertures and aperture_range",
         ));
     }
     let apertures = if let Some(list) = apertures {
-        ApertureDistribution::Weighted(list.into_iter().map(|(a, w)| (angle(a, degrees), w)).collect())
+        ApertureDistribution::Weighted(
+            list.into_iter()
+                .map(|(a, w)| (angle(a, degrees), w))
+                .collect(),
+        )
     } else if let Some((lo, hi)) = aperture_range {
         ApertureDistribution::Uniform {
             min: angle(lo, degrees),
@@ -1640,7 +1779,10 @@ fn layout(
             nodes: 24,
         }
     } else {
-        ApertureDistribution::Single(angle(aperture.unwrap_or(angle_default(90.0, degrees)), degrees))
+        ApertureDistribution::Single(angle(
+            aperture.unwrap_or(angle_default(90.0, degrees)),
+            degrees,
+        ))
     };
     let kind = match kind {
         "rsa" => LayoutKind::RandomSequentialAdsorption,
@@ -1678,8 +1820,13 @@ fn texture_domain(
     projection: &str,
     degrees: bool,
 ) -> PyResult<(f64, f64)> {
-    let e = Direction::named(angle(theta_o, degrees), angle(phi_o, degrees), "theta_o", "phi_o")
-        .map_err(value_error)?;
+    let e = Direction::named(
+        angle(theta_o, degrees),
+        angle(phi_o, degrees),
+        "theta_o",
+        "phi_o",
+    )
+    .map_err(value_error)?;
     imaging::texture_domain(width, height, self::projection(projection)?, &e).map_err(value_error)
 }
 
@@ -1727,7 +1874,9 @@ impl PyTextureRenderer {
     ) -> PyResult<Bound<'py, PyDict>> {
         let r = &self.renderer;
         let rect = rect(r, window);
-        let band = py.detach(|| r.render_window(rect, None)).map_err(value_error)?;
+        let band = py
+            .detach(|| r.render_window(rect, None))
+            .map_err(value_error)?;
         let d = stats_dict(py, r, &band.stats)?;
         d.set_item(
             "radiance",
@@ -1764,7 +1913,9 @@ impl PyTextureRenderer {
         let r = &self.renderer;
         let rect = window.map(|(x, y, w, h)| PixelRect::new(x, y, w, h));
         let spec = histogram_spec(bins, range, include_plane);
-        let hist = py.detach(|| r.histogram(rect, &spec)).map_err(value_error)?;
+        let hist = py
+            .detach(|| r.histogram(rect, &spec))
+            .map_err(value_error)?;
         histogram_dict(py, &hist)
     }
 }
@@ -1839,4 +1990,3 @@ fn _pitted(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(texture_renderer, m)?)?;
     Ok(())
 }
-
