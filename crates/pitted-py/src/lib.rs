@@ -1103,21 +1103,17 @@ impl PyCuret {
     }
 }
 
-/// Reads the CUReT database (`abrdf.dat` and `table.txt`) from `directory`, by default
-/// `$PITTED_CURET_DIR`.
+/// Reads the CUReT database (`abrdf.dat` and `table.txt`) from `directory`, by default (as the
+/// CLI's `pitted fit`) `$PITTED_CURET_DIR`, else `../shared/data/curet-brdf`.
 #[pyfunction]
 #[pyo3(signature = (directory=None))]
 fn load_curet(py: Python<'_>, directory: Option<std::path::PathBuf>) -> PyResult<PyCuret> {
     let dir = match directory {
         Some(d) => d,
-        None => std::env::var_os(curet::DIR_ENV)
-            .map(Into::into)
-            .ok_or_else(|| {
-                PyValueError::new_err(format!(
-                    "no directory given and {} is not set",
-                    curet::DIR_ENV
-                ))
-            })?,
+        None => match std::env::var_os(curet::DIR_ENV) {
+            Some(d) if !d.is_empty() => d.into(),
+            _ => std::path::PathBuf::from("../shared/data/curet-brdf"),
+        },
     };
     existing(&dir)?;
     let db = py.detach(|| curet::load(&dir)).map_err(value_error)?;
