@@ -18,6 +18,8 @@
     sphere: 200,       // sphere diameter, px
     sphereGrid: 25,    // BRDF lattice over the sphere (interpolated in between)
     texton: 120,       // texton pixels per side (shown at 2×)
+    textonSamples: 4,  // stratified samples per texton pixel
+    textonMargin: 0.3, // plane around the orifice, orifice radii
     bins: 48,          // histogram bins
   };
   const SPHERE_SCALE = 2.0; // display radiance × this, then sRGB
@@ -372,10 +374,11 @@
     const dphi = ((s.po - s.pi) % 360 + 360) % 360;
     const tx = cached('texton', [s.psi, s.rho, s.ti, s.to, dphi].join(','), () => {
       // the texton depends on φo − φi only up to a rotation of the scene: render with φi = 0
-      const t = new W.Texton(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton);
+      const t = new W.Texton(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin);
       try {
-        const max = t.max_radiance();
-        return { rgba: t.rgba(), hist: t.histogram(RES.bins, max), max, plane: t.plane_radiance(), mean: t.pit_mean() };
+        const plane = t.plane_radiance();
+        const hi = Math.max(t.max_cavity_radiance(), plane) * 1.0001;
+        return { rgba: t.rgba(), hist: t.histogram(RES.bins, hi), max: hi, plane, mean: t.pit_mean() };
       } finally {
         t.free();
       }
@@ -386,9 +389,6 @@
     g.fillStyle = COL.axis; g.textAlign = 'left'; g.textBaseline = 'top';
     g.font = 'bold 12px system-ui, "DejaVu Sans", sans-serif';
     g.fillText(`Texton: Ψ ${s.psi}°, θi ${s.ti}°, θo ${s.to}°, Δφ ${Math.round(dphi)}°`, 4, 2);
-    g.font = '11px system-ui, "DejaVu Sans", sans-serif';
-    g.fillStyle = '#666';
-    g.fillText('up: the surface normal', 4, c.height - 14);
     drawHistogram(tx.hist, tx.max, tx.plane, tx.mean);
     api.values.texton = { max: tx.max, plane: tx.plane, mean: tx.mean };
   }

@@ -223,7 +223,9 @@ let wasm_bindgen = (function(exports) {
     exports.Model = Model;
 
     /**
-     * The texton of one pit for a source and a viewer (MATH.md §5), with its radiance histogram.
+     * The texton of one pit for a source and a viewer (MATH.md §5, paper fig. 13) with its
+     * area-weighted radiance histogram (fig. 14), rendered by the core's `pitted::imaging` (view
+     * projection: the viewer's side of the pit at the bottom of the image).
      */
     class Texton {
         __destroy_into_raw() {
@@ -237,16 +239,9 @@ let wasm_bindgen = (function(exports) {
             wasm.__wbg_texton_free(ptr, 0);
         }
         /**
-         * Half width of the image in pit-sphere radii.
-         * @returns {number}
-         */
-        half_width() {
-            const ret = wasm.texton_half_width(this.__wbg_ptr);
-            return ret;
-        }
-        /**
-         * Area-weighted radiance histogram of the pit, `bins` bins over `[0, hi]`, fractions of the
-         * projected orifice.
+         * Area-weighted radiance histogram of the pit (plane excluded), `bins` bins over `[0, hi]`,
+         * as fractions of the orifice's projected area (samples above `hi` are counted in the total
+         * but in no bin).
          * @param {number} bins
          * @param {number} hi
          * @returns {Float64Array}
@@ -257,6 +252,11 @@ let wasm_bindgen = (function(exports) {
                 wasm.texton_histogram(retptr, this.__wbg_ptr, bins, hi);
                 var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
                 var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                var r3 = getDataViewMemory0().getInt32(retptr + 4 * 3, true);
+                if (r3) {
+                    throw takeObject(r2);
+                }
                 var v1 = getArrayF64FromWasm0(r0, r1).slice();
                 wasm.__wbindgen_export(r0, r1 * 8, 8);
                 return v1;
@@ -265,7 +265,15 @@ let wasm_bindgen = (function(exports) {
             }
         }
         /**
-         * Largest radiance in the image.
+         * Largest sample radiance inside the orifice.
+         * @returns {number}
+         */
+        max_cavity_radiance() {
+            const ret = wasm.texton_max_cavity_radiance(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * Largest pixel radiance.
          * @returns {number}
          */
         max_radiance() {
@@ -274,7 +282,8 @@ let wasm_bindgen = (function(exports) {
         }
         /**
          * Renders a `size × size` texton of a pit of aperture Ψ (degrees) and albedo ρ, source
-         * (θi, φi), viewer (θo, φo), degrees.
+         * (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …; stratified)
+         * and `margin` orifice radii of plane around the orifice.
          * @param {number} aperture_deg
          * @param {number} albedo
          * @param {number} theta_i
@@ -282,11 +291,13 @@ let wasm_bindgen = (function(exports) {
          * @param {number} theta_o
          * @param {number} phi_o
          * @param {number} size
+         * @param {number} samples
+         * @param {number} margin
          */
-        constructor(aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size) {
+        constructor(aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin) {
             try {
                 const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
-                wasm.texton_new(retptr, aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size);
+                wasm.texton_new(retptr, aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin);
                 var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
                 var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
                 var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
@@ -301,7 +312,7 @@ let wasm_bindgen = (function(exports) {
             }
         }
         /**
-         * Mean radiance over the orifice (≈ the pit's BRDF × cos θi).
+         * Mean radiance over the orifice: the pit's BRDF × cos θi (NaN if no sample fell inside).
          * @returns {number}
          */
         pit_mean() {
@@ -317,8 +328,8 @@ let wasm_bindgen = (function(exports) {
             return ret;
         }
         /**
-         * Radiance per pixel, row-major from the top.
-         * @returns {Float64Array}
+         * Radiance per pixel (per unit normal irradiance), row-major from the top.
+         * @returns {Float32Array}
          */
         radiance() {
             try {
@@ -326,15 +337,15 @@ let wasm_bindgen = (function(exports) {
                 wasm.texton_radiance(retptr, this.__wbg_ptr);
                 var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
                 var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
-                var v1 = getArrayF64FromWasm0(r0, r1).slice();
-                wasm.__wbindgen_export(r0, r1 * 8, 8);
+                var v1 = getArrayF32FromWasm0(r0, r1).slice();
+                wasm.__wbindgen_export(r0, r1 * 4, 4);
                 return v1;
             } finally {
                 wasm.__wbindgen_add_to_stack_pointer(16);
             }
         }
         /**
-         * Grey-level RGBA image, the largest radiance white.
+         * Grey-level RGBA image, the brightest pixel white (as in the paper's fig. 13).
          * @returns {Uint8Array}
          */
         rgba() {
@@ -467,6 +478,11 @@ let wasm_bindgen = (function(exports) {
         heap_next = idx;
     }
 
+    function getArrayF32FromWasm0(ptr, len) {
+        ptr = ptr >>> 0;
+        return getFloat32ArrayMemory0().subarray(ptr / 4, ptr / 4 + len);
+    }
+
     function getArrayF64FromWasm0(ptr, len) {
         ptr = ptr >>> 0;
         return getFloat64ArrayMemory0().subarray(ptr / 8, ptr / 8 + len);
@@ -483,6 +499,14 @@ let wasm_bindgen = (function(exports) {
             cachedDataViewMemory0 = new DataView(wasm.memory.buffer);
         }
         return cachedDataViewMemory0;
+    }
+
+    let cachedFloat32ArrayMemory0 = null;
+    function getFloat32ArrayMemory0() {
+        if (cachedFloat32ArrayMemory0 === null || cachedFloat32ArrayMemory0.byteLength === 0) {
+            cachedFloat32ArrayMemory0 = new Float32Array(wasm.memory.buffer);
+        }
+        return cachedFloat32ArrayMemory0;
     }
 
     let cachedFloat64ArrayMemory0 = null;
@@ -539,6 +563,7 @@ let wasm_bindgen = (function(exports) {
         wasm = instance.exports;
         wasmModule = module;
         cachedDataViewMemory0 = null;
+        cachedFloat32ArrayMemory0 = null;
         cachedFloat64ArrayMemory0 = null;
         cachedUint8ArrayMemory0 = null;
         return wasm;

@@ -26,7 +26,9 @@ fn start() -> (Server, String) {
     let mut server = Server(child);
     let stdout = server.0.stdout.take().expect("stdout");
     let mut line = String::new();
-    BufReader::new(stdout).read_line(&mut line).expect("read the address line");
+    BufReader::new(stdout)
+        .read_line(&mut line)
+        .expect("read the address line");
     let url = line
         .split_whitespace()
         .find(|w| w.starts_with("http://"))
@@ -34,7 +36,10 @@ fn start() -> (Server, String) {
         .trim_end_matches('/')
         .to_string();
     let addr = url.trim_start_matches("http://").to_string();
-    assert!(addr.starts_with("127.0.0.1:"), "listens on loopback only: {addr}");
+    assert!(
+        addr.starts_with("127.0.0.1:"),
+        "listens on loopback only: {addr}"
+    );
     (server, addr)
 }
 
@@ -42,7 +47,11 @@ fn start() -> (Server, String) {
 fn request(addr: &str, method: &str, path: &str) -> (u16, Vec<(String, String)>, Vec<u8>) {
     let mut s = TcpStream::connect(addr).expect("connect");
     s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
-    write!(s, "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n").unwrap();
+    write!(
+        s,
+        "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
     let mut raw = Vec::new();
     s.read_to_end(&mut raw).expect("read response");
     let split = raw
@@ -69,7 +78,9 @@ fn header<'a>(h: &'a [(String, String)], name: &str) -> Option<&'a str> {
 }
 
 fn web(path: &str) -> Vec<u8> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../web").join(path);
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../web")
+        .join(path);
     std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
@@ -93,14 +104,20 @@ fn serves_the_embedded_explorer() {
     assert_eq!(status, 200);
     assert_eq!(header(&h, "content-type"), Some("application/wasm"));
     assert_eq!(&body[..4], b"\0asm");
-    assert_eq!(header(&h, "content-length"), Some(body.len().to_string().as_str()));
+    assert_eq!(
+        header(&h, "content-length"),
+        Some(body.len().to_string().as_str())
+    );
     assert_eq!(body, web("pkg/pitted_wasm_bg.wasm"));
 
     for (path, mime) in [
         ("/app.js", "text/javascript; charset=utf-8"),
         ("/style.css", "text/css; charset=utf-8"),
         ("/pkg/pitted_wasm.js", "text/javascript; charset=utf-8"),
-        ("/pkg/pitted_wasm_bg.wasm.js", "text/javascript; charset=utf-8"),
+        (
+            "/pkg/pitted_wasm_bg.wasm.js",
+            "text/javascript; charset=utf-8",
+        ),
     ] {
         let (status, h, body) = request(&addr, "GET", path);
         assert_eq!(status, 200, "{path}");

@@ -3,11 +3,13 @@
 //! The `pitted` model for the browser explorer (`web/`), built for `wasm32-unknown-unknown` with
 //! wasm-bindgen (`--target no-modules`, so that the page also works opened from disk). The
 //! explorer's heavy loops (curves, the hemisphere map, the rendered spheres, the texton) run here
-//! and hand back flat arrays or RGBA images.
+//! and hand back flat arrays or RGBA images; textons and their histograms come from the core's
+//! `pitted::imaging`.
 //!
 //! Angles at this boundary are in **degrees**, as on the command line; BRDFs in sr⁻¹; radiances per
 //! unit normal irradiance. The same functions run on the host (the tests in `views.rs`).
 
+use pitted::imaging::{Albedo, HistogramSpec, Projection, Scene, TextonRenderer, TextonSettings};
 use pitted::{
     ApertureDistribution, Brdf, Direction, Exact, Lambert, OrenNayar, OrenNayarVariant, Pit,
     Surface,
@@ -118,7 +120,14 @@ impl Model {
     /// A sphere of this material, `size × size` RGBA, viewed orthographically, lit from (θ, φ)
     /// degrees about the viewing direction (φ = 0: from the right); radiance × `scale`, sRGB.
     /// The BRDF is evaluated exactly on a `grid × grid` lattice and interpolated between.
-    pub fn sphere(&self, size: usize, theta_l: f64, phi_l: f64, scale: f64, grid: usize) -> Vec<u8> {
+    pub fn sphere(
+        &self,
+        size: usize,
+        theta_l: f64,
+        phi_l: f64,
+        scale: f64,
+        grid: usize,
+    ) -> Vec<u8> {
         let l = views::dir(rad(theta_l), rad(phi_l)).vector();
         views::sphere_rgba(&*self.inner, size, l, scale, grid).0
     }
@@ -136,7 +145,9 @@ pub fn hemisphere_rgba(
     vmax: f64,
 ) -> Result<Vec<u8>, JsError> {
     if n_r < 2 || n_phi < 2 || grid.len() != n_r * n_phi {
-        return Err(JsError::new("grid must hold n_r × n_phi values (n_r, n_phi ≥ 2)"));
+        return Err(JsError::new(
+            "grid must hold n_r × n_phi values (n_r, n_phi ≥ 2)",
+        ));
     }
     Ok(views::hemisphere_rgba(grid, n_r, n_phi, size, vmin, vmax))
 }
@@ -147,17 +158,22 @@ pub fn colormap(t: f64) -> Vec<u8> {
     views::colormap(t).to_vec()
 }
 
-/// The texton of one pit for a source and a viewer (MATH.md §5), with its radiance histogram.
+/// The texton of one pit for a source and a viewer (MATH.md §5, paper fig. 13) with its
+/// area-weighted radiance histogram (fig. 14), rendered by the core's `pitted::imaging` (view
+/// projection: the viewer's side of the pit at the bottom of the image).
 #[wasm_bindgen]
 pub struct Texton {
-    image: views::TextonImage,
+    renderer: TextonRenderer,
+    image: pitted::imaging::Texton,
 }
 
 #[wasm_bindgen]
 impl Texton {
     /// Renders a `size × size` texton of a pit of aperture Ψ (degrees) and albedo ρ, source
-    /// (θi, φi), viewer (θo, φo), degrees.
+    /// (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …; stratified)
+    /// and `margin` orifice radii of plane around the orifice.
     #[wasm_bindgen(constructor)]
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         aperture_deg: f64,
         albedo: f64,
@@ -166,42 +182,68 @@ impl Texton {
         theta_o: f64,
         phi_o: f64,
         size: usize,
+        samples: u32,
+        margin: f64,
     ) -> Result<Texton, JsError> {
-        let pit = Pit::new(rad(aperture_deg), albedo).map_err(js_err)?;
         let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
         let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
-        Ok(Texton {
-            image: views::texton(&pit, i.vector(), e.vector(), size.clamp(1, 2048)),
-        })
+        let scene = Scene::new(i, e, Albedo::Grey(albedo));
+        let settings = TextonSettings {
+            width: size,
+            height: size,
+            samples_per_pixel: samples,
+            margin,
+            projection: Projection::View,
+            jitter_seed: None,
+        };
+        let renderer = TextonRenderer::new(rad(aperture_deg), &scene, &settings).map_err(js_err)?;
+        let image = renderer.render();
+        Ok(Texton { renderer, image })
     }
-    /// Grey-level RGBA image, the largest radiance white.
+    /// Grey-level RGBA image, the brightest pixel white (as in the paper's fig. 13).
     pub fn rgba(&self) -> Vec<u8> {
-        self.image.rgba()
+        let max = self.image.max_pixel();
+        let k = if max > 0.0 { 255.0 / max } else { 0.0 };
+        let mut img = Vec::with_capacity(self.image.radiance().len() * 4);
+        for &r in self.image.radiance() {
+            let g = (r as f64 * k).round().clamp(0.0, 255.0) as u8;
+            img.extend_from_slice(&[g, g, g, 255]);
+        }
+        img
     }
-    /// Radiance per pixel, row-major from the top.
-    pub fn radiance(&self) -> Vec<f64> {
-        self.image.radiance.clone()
+    /// Radiance per pixel (per unit normal irradiance), row-major from the top.
+    pub fn radiance(&self) -> Vec<f32> {
+        self.image.radiance().to_vec()
     }
-    /// Area-weighted radiance histogram of the pit, `bins` bins over `[0, hi]`, fractions of the
-    /// projected orifice.
-    pub fn histogram(&self, bins: usize, hi: f64) -> Vec<f64> {
-        self.image.histogram(bins, hi)
+    /// Area-weighted radiance histogram of the pit (plane excluded), `bins` bins over `[0, hi]`,
+    /// as fractions of the orifice's projected area (samples above `hi` are counted in the total
+    /// but in no bin).
+    pub fn histogram(&self, bins: usize, hi: f64) -> Result<Vec<f64>, JsError> {
+        let spec = HistogramSpec {
+            bins,
+            range: Some((0.0, hi)),
+            include_plane: false,
+        };
+        Ok(self.renderer.histogram(&spec).map_err(js_err)?.fractions())
     }
-    /// Largest radiance in the image.
+    /// Largest pixel radiance.
     pub fn max_radiance(&self) -> f64 {
-        self.image.max_radiance()
+        self.image.max_pixel()
+    }
+    /// Largest sample radiance inside the orifice.
+    pub fn max_cavity_radiance(&self) -> f64 {
+        self.image.max_cavity_sample()
     }
     /// Radiance of the plane around the pit, ρ/π cos θi.
     pub fn plane_radiance(&self) -> f64 {
-        self.image.plane
+        self.image.plane_radiance()[0]
     }
-    /// Mean radiance over the orifice (≈ the pit's BRDF × cos θi).
+    /// Mean radiance over the orifice: the pit's BRDF × cos θi (NaN if no sample fell inside).
     pub fn pit_mean(&self) -> f64 {
-        self.image.pit_mean().0
-    }
-    /// Half width of the image in pit-sphere radii.
-    pub fn half_width(&self) -> f64 {
-        self.image.half_width
+        self.image
+            .orifice_mean_radiance()
+            .map(|v| v[0])
+            .unwrap_or(f64::NAN)
     }
 }
 
@@ -209,4 +251,37 @@ impl Texton {
 #[wasm_bindgen]
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texton_mean_is_the_pit_brdf_times_cos() {
+        // MATH.md §5: the mean radiance over the orifice is f_pit cos θi
+        for (psi, ti, to, po) in [
+            (90.0, 30.0, 20.0, 0.0),
+            (60.0, 45.0, 30.0, 90.0),
+            (30.0, 0.0, 60.0, 180.0),
+        ] {
+            let t = Texton::new(psi, 0.9, ti, 0.0, to, po, 200, 4, 0.3).unwrap();
+            let pit = Pit::new(rad(psi), 0.9).unwrap();
+            let i = Direction::new(rad(ti), 0.0).unwrap();
+            let e = Direction::new(rad(to), rad(po)).unwrap();
+            let want =
+                pitted::brdf::pit_brdf(&pit, &i, &e, Default::default()).total * i.cos_theta();
+            let mean = t.pit_mean();
+            assert!(
+                (mean - want).abs() < 0.01 * want,
+                "Ψ {psi}: {mean} vs {want}"
+            );
+            let h = t.histogram(32, t.max_cavity_radiance() * 1.0001).unwrap();
+            assert!((h.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+            assert_eq!(t.rgba().len(), 200 * 200 * 4);
+            assert!(
+                (t.plane_radiance() - 0.9 / std::f64::consts::PI * i.cos_theta()).abs() < 1e-12
+            );
+        }
+    }
 }

@@ -1,9 +1,9 @@
 //! The computations behind the explorer's views, in plain Rust (tested on the host): curves in
-//! meridional planes, the BRDF over the exit hemisphere, rendered spheres, and the texton of one
-//! pit with its radiance histogram (MATH.md §5). Angles are in radians here; the wasm boundary
-//! (`lib.rs`) takes degrees, as the CLI does.
+//! meridional planes, the BRDF over the exit hemisphere and rendered spheres. (Textons and their
+//! histograms come from the core's `pitted::imaging`.) Angles are in radians here; the wasm
+//! boundary (`lib.rs`) takes degrees, as the CLI does.
 
-use pitted::{Brdf, Direction, Pit, Vec3};
+use pitted::{Brdf, Direction, Vec3};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Largest co-elevation used where a model needs a finite tangent (Oren–Nayar at grazing).
@@ -11,7 +11,11 @@ const MAX_THETA: f64 = FRAC_PI_2;
 
 /// A direction from (θ, φ) radians, θ clamped into [0, π/2].
 pub fn dir(theta: f64, phi: f64) -> Direction {
-    let t = if theta.is_finite() { theta.clamp(0.0, MAX_THETA) } else { 0.0 };
+    let t = if theta.is_finite() {
+        theta.clamp(0.0, MAX_THETA)
+    } else {
+        0.0
+    };
     let p = if phi.is_finite() { phi } else { 0.0 };
     Direction::new(t, p).expect("clamped direction is valid")
 }
@@ -58,10 +62,18 @@ pub fn hemisphere_grid(model: &dyn Brdf, theta_i: f64, n_r: usize, n_phi: usize)
     let i = dir(theta_i, 0.0);
     let mut out = Vec::with_capacity(n_r * n_phi);
     for j in 0..n_r {
-        let r = if n_r > 1 { j as f64 / (n_r - 1) as f64 } else { 0.0 };
+        let r = if n_r > 1 {
+            j as f64 / (n_r - 1) as f64
+        } else {
+            0.0
+        };
         let theta = r.min(1.0).asin();
         for k in 0..n_phi {
-            let dphi = if n_phi > 1 { PI * k as f64 / (n_phi - 1) as f64 } else { 0.0 };
+            let dphi = if n_phi > 1 {
+                PI * k as f64 / (n_phi - 1) as f64
+            } else {
+                0.0
+            };
             out.push(total(model, &i, &dir(theta, dphi)));
         }
     }
@@ -96,7 +108,11 @@ pub fn colormap(t: f64) -> [u8; 3] {
         [0.72, 0.86, 0.18],
         [0.99, 0.91, 0.15],
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (STOPS.len() - 1) as f64;
     let k = (x.floor() as usize).min(STOPS.len() - 2);
     let u = x - k as f64;
@@ -147,11 +163,18 @@ pub fn hemisphere_rgba(
 /// Per pixel of the hemisphere map: the polar grid cell `(j << 16) | k` (or `u32::MAX` outside
 /// the disc) and the bilinear weights in radius and azimuth. Computed once per layout.
 type PolarLayout = Vec<(u32, f32, f32)>;
+/// The layout cached with its `(size, n_r, n_phi)`.
+type CachedLayout = Option<((usize, usize, usize), PolarLayout)>;
 
-fn with_polar_layout<R>(size: usize, n_r: usize, n_phi: usize, f: impl FnOnce(&PolarLayout) -> R) -> R {
+fn with_polar_layout<R>(
+    size: usize,
+    n_r: usize,
+    n_phi: usize,
+    f: impl FnOnce(&PolarLayout) -> R,
+) -> R {
     use std::cell::RefCell;
     thread_local! {
-        static LAYOUT: RefCell<Option<((usize, usize, usize), PolarLayout)>> = const { RefCell::new(None) };
+        static LAYOUT: RefCell<CachedLayout> = const { RefCell::new(None) };
     }
     LAYOUT.with(|cell| {
         let mut slot = cell.borrow_mut();
@@ -187,7 +210,11 @@ fn with_polar_layout<R>(size: usize, n_r: usize, n_phi: usize, f: impl FnOnce(&P
 
 /// sRGB encoding of a linear value in [0, 1].
 pub fn srgb(v: f64) -> u8 {
-    let v = if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 };
+    let v = if v.is_finite() {
+        v.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let s = if v <= 0.0031308 {
         12.92 * v
     } else {
@@ -291,7 +318,14 @@ pub fn sphere_rgba(
             let (tx, ty) = (gxf - gx as f64, gyf - gy as f64);
             let radiance = if smooth[c] {
                 let at = |a: usize, b: usize| lattice[b * grid + a];
-                bilinear(at(gx, gy), at(gx + 1, gy), at(gx, gy + 1), at(gx + 1, gy + 1), tx, ty)
+                bilinear(
+                    at(gx, gy),
+                    at(gx + 1, gy),
+                    at(gx, gy + 1),
+                    at(gx + 1, gy + 1),
+                    tx,
+                    ty,
+                )
             } else {
                 exact += 1;
                 radiance_at(x, y)
@@ -339,7 +373,7 @@ fn srgb_lut() -> &'static [u8; LUT_N] {
 
 #[inline]
 fn lut_srgb(lut: &[u8; LUT_N], v: f64) -> u8 {
-    if !(v > 0.0) {
+    if v.is_nan() || v <= 0.0 {
         return 0;
     }
     lut[((v * (LUT_N - 1) as f64 + 0.5) as usize).min(LUT_N - 1)]
@@ -360,121 +394,6 @@ pub fn local_angles(n: Vec3, l: Vec3, v: Vec3) -> (f64, f64, f64) {
         lt.angle_to(vt)
     };
     (ti, to, dphi)
-}
-
-/// The texton of one pit (MATH.md §5) and its radiance histogram.
-#[derive(Clone, Debug)]
-pub struct TextonImage {
-    /// Image side in pixels.
-    pub size: usize,
-    /// Radiance per pixel (per unit normal irradiance), row-major from the top.
-    pub radiance: Vec<f64>,
-    /// Whether the pixel's ray enters the orifice.
-    pub in_pit: Vec<bool>,
-    /// Radiance of the flat plane around the pit, `ρ/π cos θi`.
-    pub plane: f64,
-    /// Half width of the image, in pit-sphere radii, in the image plane.
-    pub half_width: f64,
-}
-
-/// Renders the texton: orthographic view along `−e` of one pit of aperture `aperture` (radians)
-/// and albedo `albedo`, lit from `i`. The image plane has "up" towards the projection of the
-/// mega-scale normal (for a normal view, towards −x rotated by φo) and covers ±1.3 orifice radii.
-pub fn texton(pit: &Pit, i: Vec3, e: Vec3, size: usize) -> TextonImage {
-    let rho = pit.albedo();
-    let e = if e.z < 1e-3 {
-        Vec3::new(e.x, e.y, 1e-3).normalized()
-    } else {
-        e
-    };
-    let plane = rho / PI * i.z.max(0.0);
-    let st = (1.0 - e.z * e.z).max(0.0).sqrt();
-    let (cp, sp) = if st > 1e-12 {
-        (e.x / st, e.y / st)
-    } else {
-        (1.0, 0.0)
-    };
-    // up = (−cos θ cos φ, −cos θ sin φ, sin θ), right = up × e
-    let up = Vec3::new(-e.z * cp, -e.z * sp, st);
-    let right = up.cross(e);
-    let half_width = 1.3 * pit.orifice_radius();
-    let s2 = pit.orifice_radius().powi(2);
-    let mut radiance = vec![plane; size * size];
-    let mut in_pit = vec![false; size * size];
-    let h = size as f64 / 2.0;
-    for py in 0..size {
-        let v = (h - (py as f64 + 0.5)) / h * half_width;
-        for px in 0..size {
-            let u = (px as f64 + 0.5 - h) / h * half_width;
-            let q = right * u + up * v;
-            let p = q - e * (q.z / e.z);
-            if p.x * p.x + p.y * p.y > s2 {
-                continue;
-            }
-            if let Some(m) = pit.cavity_hit(p.x, p.y, e) {
-                let (a, b) = pit.radiance_parts(m, i);
-                let k = py * size + px;
-                radiance[k] = a + b;
-                in_pit[k] = true;
-            }
-        }
-    }
-    TextonImage {
-        size,
-        radiance,
-        in_pit,
-        plane,
-        half_width,
-    }
-}
-
-impl TextonImage {
-    /// Largest radiance in the image (the pit or the plane).
-    pub fn max_radiance(&self) -> f64 {
-        self.radiance.iter().cloned().fold(0.0, f64::max)
-    }
-    /// Mean radiance over the pixels inside the orifice (the pit's BRDF times cos θi) and their
-    /// count.
-    pub fn pit_mean(&self) -> (f64, usize) {
-        let mut s = 0.0;
-        let mut n = 0;
-        for (r, &p) in self.radiance.iter().zip(&self.in_pit) {
-            if p {
-                s += r;
-                n += 1;
-            }
-        }
-        (if n > 0 { s / n as f64 } else { f64::NAN }, n)
-    }
-    /// Grey-level RGBA image, the largest radiance white (as in the paper's fig. 13).
-    pub fn rgba(&self) -> Vec<u8> {
-        let max = self.max_radiance();
-        let k = if max > 0.0 { 255.0 / max } else { 0.0 };
-        let mut img = Vec::with_capacity(self.radiance.len() * 4);
-        for &r in &self.radiance {
-            let g = (r * k).round().clamp(0.0, 255.0) as u8;
-            img.extend_from_slice(&[g, g, g, 255]);
-        }
-        img
-    }
-    /// Area-weighted radiance histogram of the pit (pixels inside the orifice), `bins` bins over
-    /// `[0, hi]`, as fractions of the projected orifice (they sum to 1).
-    pub fn histogram(&self, bins: usize, hi: f64) -> Vec<f64> {
-        let bins = bins.max(1);
-        let mut h = vec![0.0; bins];
-        let (_, n) = self.pit_mean();
-        if n == 0 || hi <= 0.0 {
-            return h;
-        }
-        let w = 1.0 / n as f64;
-        for (r, &p) in self.radiance.iter().zip(&self.in_pit) {
-            if p {
-                let b = ((r / hi) * bins as f64).floor().clamp(0.0, (bins - 1) as f64) as usize;
-                h[b] += w;
-            }
-        }
-        h
-    }
 }
 
 #[cfg(test)]
@@ -523,7 +442,12 @@ mod tests {
         let c = (32 * 65 + 32) * 4;
         // f(0, 0) = 0.25464791 for ρ = 0.8, Ψ = 90° (the pixel is not exactly at the centre)
         let want = srgb(0.25464791);
-        assert!((img[c] as i32 - want as i32).abs() <= 1, "{} vs {}", img[c], want);
+        assert!(
+            (img[c] as i32 - want as i32).abs() <= 1,
+            "{} vs {}",
+            img[c],
+            want
+        );
         // Lambert: a plain cosine law
         let l = Lambert::new(1.0).unwrap();
         let (img, _) = sphere_rgba(&l, 33, Vec3::new(1.0, 0.0, 0.0), PI, 9);
@@ -551,35 +475,21 @@ mod tests {
                     }
                 }
                 // a few pixels where the limb meets the terminator (both grazing)
-                assert!(off * 40 < want.len(), "{} θl {tl}: {off} pixels off", m.name());
+                assert!(
+                    off * 40 < want.len(),
+                    "{} θl {tl}: {off} pixels off",
+                    m.name()
+                );
             }
         }
     }
 
     #[test]
     fn local_angles_of_the_frame() {
-        let (ti, to, dp) = local_angles(Vec3::Z, Vec3::new(0.6, 0.0, 0.8), Vec3::new(0.0, 0.6, 0.8));
+        let (ti, to, dp) =
+            local_angles(Vec3::Z, Vec3::new(0.6, 0.0, 0.8), Vec3::new(0.0, 0.6, 0.8));
         assert!((ti - 0.8f64.acos()).abs() < 1e-12);
         assert!((to - 0.8f64.acos()).abs() < 1e-12);
         assert!((dp - FRAC_PI_2).abs() < 1e-12);
-    }
-
-    #[test]
-    fn texton_mean_is_the_pit_brdf_times_cos() {
-        // The mean radiance over the projected orifice is f_pit cos θi (MATH.md §5).
-        for (psi, ti, to, dphi) in [(90.0f64, 30.0f64, 20.0f64, 0.0f64), (60.0, 45.0, 30.0, 90.0), (30.0, 0.0, 60.0, 180.0)] {
-            let pit = Pit::new(psi.to_radians(), 0.9).unwrap();
-            let i = dir(ti.to_radians(), 0.0);
-            let e = dir(to.to_radians(), dphi.to_radians());
-            let t = texton(&pit, i.vector(), e.vector(), 400);
-            let (mean, n) = t.pit_mean();
-            let f = pitted::brdf::pit_brdf(&pit, &i, &e, Default::default()).total;
-            let want = f * i.cos_theta();
-            assert!(n > 10000);
-            assert!((mean - want).abs() < 0.01 * want, "Ψ {psi}: {mean} vs {want}");
-            let h = t.histogram(32, t.max_radiance());
-            assert!((h.iter().sum::<f64>() - 1.0).abs() < 1e-9);
-            assert_eq!(t.rgba().len(), 400 * 400 * 4);
-        }
     }
 }

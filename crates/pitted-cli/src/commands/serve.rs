@@ -31,7 +31,10 @@ pub const FILES: &[(&str, &str, &[u8])] = &[
     web_file!("app.js", "text/javascript; charset=utf-8"),
     web_file!("pkg/pitted_wasm.js", "text/javascript; charset=utf-8"),
     web_file!("pkg/pitted_wasm_bg.wasm", "application/wasm"),
-    web_file!("pkg/pitted_wasm_bg.wasm.js", "text/javascript; charset=utf-8"),
+    web_file!(
+        "pkg/pitted_wasm_bg.wasm.js",
+        "text/javascript; charset=utf-8"
+    ),
 ];
 
 /// The embedded file for a request path (query string ignored; `/` is index.html).
@@ -94,7 +97,10 @@ mod tests {
     #[test]
     fn lookup_maps_paths_and_types() {
         assert_eq!(lookup("/").unwrap().0, "text/html; charset=utf-8");
-        assert_eq!(lookup("/index.html?x=1").unwrap().0, "text/html; charset=utf-8");
+        assert_eq!(
+            lookup("/index.html?x=1").unwrap().0,
+            "text/html; charset=utf-8"
+        );
         let (mime, wasm) = lookup("/pkg/pitted_wasm_bg.wasm").unwrap();
         assert_eq!(mime, "application/wasm");
         assert_eq!(&wasm[..4], b"\0asm");
