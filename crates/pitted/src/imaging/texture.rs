@@ -121,9 +121,21 @@ impl PitGrid {
         let nx = ((w / cell).floor() as usize).max(1);
         let ny = ((h / cell).floor() as usize).max(1);
         let (cw, ch) = (w / nx as f64, h / ny as f64);
-        let pits: Vec<GridPit> = layout
+        // pits in row-major cell order of their centres, for memory locality along image rows
+        let mut order: Vec<(usize, usize)> = layout
             .pits()
             .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let i = ((p.x / cw) as usize).min(nx - 1);
+                let j = ((p.y / ch) as usize).min(ny - 1);
+                (j * nx + i, k)
+            })
+            .collect();
+        order.sort_unstable();
+        let pits: Vec<GridPit> = order
+            .iter()
+            .map(|&(_, k)| &layout.pits()[k])
             .map(|p| {
                 let a = apertures.partition_point(|&x| x < p.aperture) as u32;
                 let r = 0.5 * p.diameter;
