@@ -82,6 +82,8 @@ pub struct Args {
     pub source: Source,
     #[command(flatten)]
     pub look: LookArgs,
+    /// Pits (--layout, --coverage, --diameter, --apertures, --aperture-range, --seed apply to
+    /// textures; a texton uses --aperture).
     #[command(flatten)]
     pub layout: LayoutArgs,
     /// Image size in pixels: N or WxH [default: 256 for textons, 512x512 for textures].
@@ -110,6 +112,9 @@ pub fn run(args: Args) -> Result<()> {
         Source::Texton => {
             if args.region.is_some() {
                 bail!("--region applies to --of texture");
+            }
+            if args.layout.apertures.is_some() || args.layout.aperture_range.is_some() {
+                bail!("a texton has one pit: use --aperture (--apertures and --aperture-range apply to --of texture)");
             }
             let spec = args.histogram.spec(false)?;
             let (width, height) = super::texton::parse_size(args.size.as_deref().unwrap_or("256"))?;
