@@ -13,7 +13,7 @@
 //! general routine (which switches to a triangle-fan area) below [`MIN_APERTURE`].
 
 use crate::geometry::Vec3;
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Apertures below this (radians) go to the general routine.
 pub const MIN_APERTURE: f64 = 0.1;
@@ -27,6 +27,9 @@ struct Circle {
     a: Vec3,
     ai: f64,
     ae: f64,
+    /// `i × a` and `e × a`: `(a × w)·i = w·(i × a)` saves a cross product per arc end.
+    ia: Vec3,
+    ea: Vec3,
 }
 
 /// Solution of one pair of equal circles.
@@ -104,7 +107,8 @@ fn solve_pair(k: &Circle, j: &Circle, sr: f64, cr: f64) -> PairSolution {
     };
     let q = cr * half / cos_half; // cos r tan(δ/2)
     let s = ((sr - q) * (sr + q)).max(0.0).sqrt();
-    let h = s.atan2(q);
+    // great circles cross at right angles to the line of centres: h = 90° exactly
+    let h = if cr == 0.0 { FRAC_PI_2 } else { s.atan2(q) };
     let tau = 2.0 * (half / sr).min(1.0).asin();
     PairSolution::Crossing(Crossing {
         h,
@@ -142,14 +146,18 @@ impl Integrator {
     fn line(&self, c: &Circle, w0: Vec3, w1: Vec3, dt: f64) -> f64 {
         let (sr, cr) = (self.sr, self.cr);
         let (ai, ae) = (c.ai, c.ae);
-        let big_w = c.a.cross(w0 - w1); // ∫ w dt
-        let d0 = c.a.cross(w0);
-        let d1 = c.a.cross(w1);
+        // ∫ w dt = a × (w0 − w1), dotted with i and e
+        let dw = w0 - w1;
+        let (big_wi, big_we) = (dw.dot(c.ia), dw.dot(c.ea));
+        if cr == 0.0 {
+            // hemispherical caps: only the −sin³r (W·i)(a·e) term survives
+            return -sr * sr * sr * big_wi * ae;
+        }
         let (i, e) = (self.i, self.e);
-        let bracket = (w1.dot(i) * d1.dot(e) + d1.dot(i) * w1.dot(e))
-            - (w0.dot(i) * d0.dot(e) + d0.dot(i) * w0.dot(e));
+        let bracket = (w1.dot(i) * w1.dot(c.ea) + w1.dot(c.ia) * w1.dot(e))
+            - (w0.dot(i) * w0.dot(c.ea) + w0.dot(c.ia) * w0.dot(e));
         let ww = 0.5 * dt * (self.ie - ai * ae) - 0.25 * bracket; // ∫ (w·i)(w·e) dt
-        sr * (-cr * sr * dt * ai * ae + cr * cr * ai * big_w.dot(e) - sr * sr * big_w.dot(i) * ae
+        sr * (-cr * sr * dt * ai * ae + cr * cr * ai * big_we - sr * sr * big_wi * ae
             + sr * cr * ww)
     }
 
@@ -164,24 +172,36 @@ impl Integrator {
         }
         let mut line = 0.0;
         let mut turning = 0.0;
-        for (n, arc) in arcs.iter().enumerate() {
-            let c = &circles[arc.circle];
-            line += self.line(c, arc.w0, arc.w1, arc.dt);
+        for arc in arcs {
+            line += self.line(&circles[arc.circle], arc.w0, arc.w1, arc.dt);
             turning += self.cr * arc.dt;
-            // the next arc starts where this one ends
-            let end = c.a * self.cr + arc.w1 * self.sr;
-            let mut best = (f64::INFINITY, arc.circle);
-            for (m, other) in arcs.iter().enumerate() {
-                if m != n {
-                    let start = circles[other.circle].a * self.cr + other.w0 * self.sr;
-                    let dist = (start - end).norm();
-                    if dist < best.0 {
-                        best = (dist, other.circle);
+        }
+        // Corners: the next arc starts where this one ends (for two arcs, the other one).
+        if arcs.len() == 2 {
+            if arcs[0].circle != arcs[1].circle {
+                turning += 2.0 * taus[arcs[0].circle][arcs[1].circle];
+            }
+        } else {
+            let point = |circle: usize, w: Vec3| circles[circle].a * self.cr + w * self.sr;
+            let mut starts = [Vec3::Z; 3];
+            for (n, arc) in arcs.iter().enumerate() {
+                starts[n] = point(arc.circle, arc.w0);
+            }
+            for (n, arc) in arcs.iter().enumerate() {
+                let end = point(arc.circle, arc.w1);
+                let mut best = (f64::INFINITY, arc.circle);
+                for (m, other) in arcs.iter().enumerate() {
+                    if m != n {
+                        let d = starts[m] - end;
+                        let dist2 = d.dot(d);
+                        if dist2 < best.0 {
+                            best = (dist2, other.circle);
+                        }
                     }
                 }
-            }
-            if best.1 != arc.circle {
-                turning += taus[arc.circle][best.1];
+                if best.1 != arc.circle {
+                    turning += taus[arc.circle][best.1];
+                }
             }
         }
         let area = (2.0 * PI - turning).max(0.0);
@@ -194,12 +214,20 @@ impl Integrator {
 pub fn lit_visible_integral(aperture: f64, i: Vec3, e: Vec3) -> f64 {
     let (sr, cr) = aperture.sin_cos();
     let cr = if aperture == PI / 2.0 { 0.0 } else { cr };
+    lit_visible_integral_with(sr, cr, (0.5 * aperture).sin().powi(2), i, e)
+}
+
+/// [`lit_visible_integral`] from `sin Ψ`, `cos Ψ` (exactly 0 for Ψ = 90°) and `sin²(Ψ/2)`, for
+/// callers that have them already.
+pub fn lit_visible_integral_with(sr: f64, cr: f64, half_sin2: f64, i: Vec3, e: Vec3) -> f64 {
     let ie = i.dot(e);
     let integ = Integrator { sr, cr, i, e, ie };
     let mk = |a: Vec3| Circle {
         a,
         ai: a.dot(i),
         ae: a.dot(e),
+        ia: i.cross(a),
+        ea: e.cross(a),
     };
     let circles = [
         mk(Vec3::Z),
@@ -207,7 +235,7 @@ pub fn lit_visible_integral(aperture: f64, i: Vec3, e: Vec3) -> f64 {
         mk((Vec3::Z - e * (2.0 * e.z)).normalized()),
     ];
     // Whole cap K: |K| = 4π sin²(Ψ/2); ∮ over its circle: π sin²Ψ cos Ψ (i·e − 3 ci ce).
-    let area_k = 4.0 * PI * (0.5 * aperture).sin().powi(2);
+    let area_k = 4.0 * PI * half_sin2;
     let j_k = (area_k * ie - PI * sr * sr * cr * (ie - 3.0 * i.z * e.z)) / 3.0;
 
     let p01 = solve_pair(&circles[0], &circles[1], sr, cr);

@@ -141,12 +141,37 @@ impl Geometry {
     }
 }
 
+/// An aperture with the trigonometric values every evaluation needs.
+#[derive(Clone, Copy)]
+struct ApertureTrig {
+    aperture: f64,
+    sin: f64,
+    /// cos Ψ, exactly 0 for the hemisphere.
+    cos: f64,
+    /// sin²(Ψ/2), accurate for small Ψ.
+    half_sin2: f64,
+}
+
+impl ApertureTrig {
+    fn new(aperture: f64) -> ApertureTrig {
+        let (sin, cos) = aperture.sin_cos();
+        let cos = if aperture == FRAC_PI_2 { 0.0 } else { cos };
+        ApertureTrig {
+            aperture,
+            sin,
+            cos,
+            half_sin2: (0.5 * aperture).sin().powi(2),
+        }
+    }
+}
+
 fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f64) {
-    let s = aperture.sin();
-    let reduced = reduced_single(aperture, (g.cos_i, g.sin_i), (g.cos_o, g.sin_o), g, effects);
+    let trig = ApertureTrig::new(aperture);
+    let s = trig.sin;
+    let reduced = reduced_single(&trig, (g.cos_i, g.sin_i), (g.cos_o, g.sin_o), g, effects);
     let single = rho * reduced / (PI * PI * s * s);
     let multiple = if effects.interreflection {
-        let h2 = (0.5 * aperture).sin().powi(2);
+        let h2 = trig.half_sin2;
         let d = rho * rho * s * s / (4.0 * PI * (1.0 - rho * h2));
         if effects.interposition {
             d
@@ -176,7 +201,7 @@ const GRAZING_NODES: usize = 4;
 /// `∫_Ω (m·i)(m·e) dω / (cos θi cos θo)`, finite and continuous up to θ = 90°. Directions as
 /// (cos θ, sin θ) pairs.
 fn reduced_single(
-    aperture: f64,
+    aperture: &ApertureTrig,
     (ci, si): (f64, f64),
     (co, so): (f64, f64),
     g: &Geometry,
@@ -204,7 +229,7 @@ fn reduced_single(
 }
 
 fn reduced_single_direct(
-    aperture: f64,
+    aperture: &ApertureTrig,
     (ci, si): (f64, f64),
     (co, so): (f64, f64),
     g: &Geometry,
@@ -238,12 +263,18 @@ fn shadow_cap(d: Vec3, aperture: f64) -> Cap {
 }
 
 /// `∫_Ω (m·i)(m·e) dω` over the lit, visible part of the cap of normals.
-pub(crate) fn single_integral(aperture: f64, i: Vec3, e: Vec3, effects: Effects) -> f64 {
+fn single_integral(aperture: &ApertureTrig, i: Vec3, e: Vec3, effects: Effects) -> f64 {
     let full = effects.cast_shadow && effects.interposition;
-    if full && aperture >= crate::equal_caps::MIN_APERTURE {
-        return crate::equal_caps::lit_visible_integral(aperture, i, e);
+    if full && aperture.aperture >= crate::equal_caps::MIN_APERTURE {
+        return crate::equal_caps::lit_visible_integral_with(
+            aperture.sin,
+            aperture.cos,
+            aperture.half_sin2,
+            i,
+            e,
+        );
     }
-    general_single_integral(aperture, i, e, effects)
+    general_single_integral(aperture.aperture, i, e, effects)
 }
 
 /// [`single_integral`] by the general cap-intersection routine (every aperture and effect switch).
