@@ -206,17 +206,29 @@ impl Strata {
     pub(crate) fn per_axis(&self) -> u32 {
         self.per_axis
     }
-    /// Offset `(u, v) ∈ [0, 1)²` within the pixel of the sample in stratum `(sx, sy)` of pixel
-    /// number `pixel`.
+    /// The jitter state of pixel number `pixel` (a hash of the seed and the pixel, so that results
+    /// do not depend on the order pixels are rendered in).
     #[inline]
-    pub(crate) fn offset(&self, pixel: u64, sx: u32, sy: u32) -> (f64, f64) {
+    pub(crate) fn pixel_state(&self, pixel: u64) -> u64 {
+        match self.jitter_key {
+            None => 0,
+            Some(key) => mix64(key ^ pixel),
+        }
+    }
+    /// Offset `(u, v) ∈ [0, 1)²` within the pixel of the next sample, in stratum `(sx, sy)`,
+    /// advancing the pixel's jitter `state` (two steps of a 64-bit LCG, high bits).
+    #[inline]
+    pub(crate) fn offset(&self, state: &mut u64, sx: u32, sy: u32) -> (f64, f64) {
         let (jx, jy) = match self.jitter_key {
             None => (0.5, 0.5),
-            Some(key) => {
-                let s = (sy * self.per_axis + sx) as u64;
-                let h = mix64(key ^ (pixel << 10 | s));
+            Some(_) => {
+                const A: u64 = 6_364_136_223_846_793_005;
+                const C: u64 = 1_442_695_040_888_963_407;
                 const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
-                ((h >> 32) as f64 * SCALE, (h & 0xffff_ffff) as f64 * SCALE)
+                *state = state.wrapping_mul(A).wrapping_add(C);
+                let jx = ((*state >> 32) as u32 as i64) as f64 * SCALE;
+                *state = state.wrapping_mul(A).wrapping_add(C);
+                (jx, ((*state >> 32) as u32 as i64) as f64 * SCALE)
             }
         };
         ((sx as f64 + jx) * self.inv, (sy as f64 + jy) * self.inv)

@@ -232,9 +232,10 @@ pub(crate) fn shade_pixel<L: Locate>(
     let pixel = (row as u64) * (mapping.width as u64) + col as u64;
     let plane_luminance = shader.channels.luminance(&shader.plane);
     let k = strata.per_axis();
+    let mut state = strata.pixel_state(pixel);
     for sy in 0..k {
         for sx in 0..k {
-            let (u, v) = strata.offset(pixel, sx, sy);
+            let (u, v) = strata.offset(&mut state, sx, sy);
             let x = mapping.x0 + (col as f64 + u) * mapping.sx;
             let y = mapping.y0 - (row as f64 + v) * mapping.sy;
             match locate.locate(x, y) {
