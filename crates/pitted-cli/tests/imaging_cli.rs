@@ -241,13 +241,15 @@ fn colour_albedos_give_rgb_images() {
         spectrum.to_str().unwrap(),
         "--theta-i",
         "30",
+        "--spp",
+        "16",
     ]);
     assert_eq!(v["channels"], 3);
     let mean = v["mean_radiance_rgb"].as_array().unwrap();
     let model = v["model_radiance_rgb"].as_array().unwrap();
     for c in 0..3 {
         let (m, e) = (mean[c].as_f64().unwrap(), model[c].as_f64().unwrap());
-        assert!((m - e).abs() < 5e-3 * e, "channel {c}: {m} vs {e}");
+        assert!((m - e).abs() < 1e-3 * e, "channel {c}: {m} vs {e}");
     }
     assert!(mean[0].as_f64().unwrap() > mean[2].as_f64().unwrap());
     // the same as an inline list
@@ -259,6 +261,8 @@ fn colour_albedos_give_rgb_images() {
         "450:0.1,550:0.3,650:0.9",
         "--theta-i",
         "30",
+        "--spp",
+        "16",
     ]);
     assert_eq!(inline["mean_radiance_rgb"], v["mean_radiance_rgb"]);
 }
@@ -291,7 +295,7 @@ fn texture_stats_match_the_model_for_each_layout() {
             assert!(!v[key].is_null(), "{key} missing in {v}");
         }
         let rel = (f(&v, "mean_radiance") - f(&v, "model_radiance")) / f(&v, "model_radiance");
-        assert!(rel.abs() < 3e-3, "{layout}: {rel:.2e} {v}");
+        assert!(rel.abs() < 1e-3, "{layout}: {rel:.2e} {v}");
         let requested: f64 = coverage.parse().unwrap();
         let half_pit = 0.5 * PI * 49.0 / (160.0 * 128.0 / 30f64.to_radians().cos());
         assert!(

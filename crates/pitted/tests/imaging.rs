@@ -908,7 +908,7 @@ fn texture_mean_is_the_surface_brdf_times_cos_theta_i() {
         assert!((model - r.model_radiance()[0]).abs() < 1e-14);
         let rel = (mean - model) / model;
         assert!(
-            rel.abs() < 2e-3,
+            rel.abs() < 1e-3,
             "{kind:?}: mean {mean} vs model {model} ({rel:.2e})"
         );
         // the mean of the pixel values is the mean of the samples
@@ -943,7 +943,7 @@ fn colour_texture_mean_matches_the_model_per_channel() {
     let model = r.model_radiance();
     for c in 0..3 {
         assert!(
-            (mean[c] - model[c]).abs() < 3e-3 * model[c],
+            (mean[c] - model[c]).abs() < 1e-3 * model[c],
             "{c}: {mean:?} vs {model:?}"
         );
     }
