@@ -67,8 +67,13 @@
         if (x !== null && String(x) !== num.value) { num.value = String(x); schedule(); }
       });
     }
-    $('cmp').addEventListener('change', schedule);
-    $('cmp').addEventListener('input', schedule);
+    const cmpChanged = () => {
+      const lambert = $('cmp').value === 'lambert';
+      $('sigma').disabled = lambert; $('sigma-num').disabled = lambert;
+      schedule();
+    };
+    $('cmp').addEventListener('change', cmpChanged);
+    $('cmp').addEventListener('input', cmpChanged);
     const hemi = $('hemi');
     hemi.addEventListener('mousemove', (ev) => hemiCursor(ev, false));
     hemi.addEventListener('click', (ev) => hemiCursor(ev, true));
@@ -124,6 +129,7 @@
     return value;
   }
   api.memo = memo;
+  api.clearMemo = () => { for (const k of Object.keys(memo)) delete memo[k]; };
 
   // ---------- drawing helpers ----------
   const COL = { pit: '#1f5fbf', mult: '#7aa6e8', cmp: '#c0392b', lam: '#555', grid: '#e3e6eb', axis: '#333', data: '#e67e22' };

@@ -191,11 +191,12 @@ check('read-outs equal `pitted brdf --json` and the closed-form albedo for the s
   }
   // the comparison models
   for (const [cmp, sigma] of [['oren-nayar', 40], ['oren-nayar', 10], ['lambert', 10]]) {
-    const p = { ...CASES[6], cmp, sigma };
+    const p = { ...CASES[6], sigma, cmp }; // σ first: its input is disabled under Lambert
     await setParams(page, p);
     const got = await readouts(page);
     const want = cli(['brdf', '--json', '--method', cmp, '--sigma', String(sigma), ...brdfArgs(p)]);
     assert.equal(got.cmp, fmt(want.brdf), `${cmp} σ ${sigma}`);
+    assert.equal(await page.isDisabled('#sigma'), cmp === 'lambert');
   }
   await page.close();
 });
@@ -233,6 +234,19 @@ check('moving every slider redraws every view; values follow; time per redraw me
     perSliderMedian: Object.fromEntries(Object.entries(perSlider).map(([k, t]) => [k, [...t].sort((a, b) => a - b)[Math.floor(t.length / 2)]])),
   };
   console.log(`# redraw of every view per slider move: median ${q(0.5).toFixed(2)} ms, p90 ${q(0.9).toFixed(2)} ms, max ${all[all.length - 1].toFixed(2)} ms over ${all.length} moves (target < 16 ms)`);
+  // the worst case: nothing kept from the previous redraw (every view recomputed)
+  const cold = await page.evaluate(() => {
+    const t = [];
+    for (let k = 0; k < 20; k++) {
+      self.pitted.clearMemo();
+      document.getElementById('theta_i-num').value = String(20 + 2 * k);
+      self.pitted.redraw();
+      t.push(self.pitted.lastMs);
+    }
+    return t.sort((a, b) => a - b);
+  });
+  results.redrawMs.fullRecompute = { median: cold[10], max: cold[19], parts: await page.evaluate(() => self.pitted.viewMs) };
+  console.log(`# full recompute of every view (θi moved, nothing cached): median ${cold[10].toFixed(2)} ms, max ${cold[19].toFixed(2)} ms`);
   // not a tight bound: the target is 16 ms; this only catches a pathological slow-down
   assert.ok(q(0.5) < 250, `median redraw ${q(0.5)} ms`);
   assert.deepEqual(errors, []);
