@@ -35,7 +35,7 @@ pub struct Args {
     /// Micro-scale albedo: ρ or linear-sRGB "R,G,B".
     #[arg(long, default_value = "1")]
     pub albedo: String,
-    /// Side of each texton, pixels.
+    /// Side of each texton, pixels (1 to 1024).
     #[arg(long, default_value_t = 160)]
     pub size: usize,
     /// Samples per pixel (perfect square).
@@ -111,6 +111,12 @@ pub fn run(args: Args) -> Result<()> {
         .clone()
         .unwrap_or_else(|| histogram_path(&args.output));
     check_png(&hist_path, "--histograms")?;
+    if args.size == 0 || args.size > 1024 {
+        bail!(
+            "--size must be in [1, 1024] pixels per picture, got {}",
+            args.size
+        );
+    }
     if args.gap > 1024 {
         bail!("--gap must be at most 1024 pixels, got {}", args.gap);
     }
