@@ -233,14 +233,14 @@
     const cx = c.width / 2, cy = c.height - 24, R = Math.min(cx - 20, cy - 22);
     const rmax = niceMax(Math.max(maxFinite(radiance), lamRad) * 1.05);
     const P = (sdeg, r) => {
-      const a = sdeg * DEG, k = Math.min(r, rmax * 1.3) / rmax * R;
+      const a = sdeg * DEG, k = Math.min(r, rmax * 1.15) / rmax * R;
       return [cx + k * Math.sin(a), cy - k * Math.cos(a)];
     };
     g.strokeStyle = COL.grid; g.lineWidth = 1; g.fillStyle = COL.axis;
     for (const t of ticks(rmax, 3)) {
       if (t === 0) continue;
       g.beginPath(); g.arc(cx, cy, t / rmax * R, Math.PI, 2 * Math.PI); g.stroke();
-      g.textAlign = 'left'; g.textBaseline = 'top'; g.fillText(t.toPrecision(2), cx + t / rmax * R + 2, cy + 2);
+      g.textAlign = 'center'; g.textBaseline = 'top'; g.fillText(t.toPrecision(2), cx + t / rmax * R, cy + 2);
     }
     for (let d = -90; d <= 90; d += 30) {
       const [x, y] = P(d, rmax);
@@ -266,8 +266,10 @@
       }
       g.stroke();
     };
+    g.save(); g.beginPath(); g.rect(0, 0, c.width, cy + 1); g.clip();
     line(cmpRad, COL.cmp, [6, 3], 1.3);
     line(radiance, COL.pit, [], 2);
+    g.restore();
     g.setLineDash([]);
     // the source
     const [sx, sy] = P(s.ti, rmax * 1.12);
@@ -383,7 +385,7 @@
       const t = new W.Texton(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin);
       try {
         const plane = t.plane_radiance();
-        const hi = Math.max(t.max_cavity_radiance(), plane) * 1.0001;
+        const hi = Math.max(t.max_cavity_radiance(), plane) * 1.0001 || 1; // 1 where all is black (ρ = 0)
         return { rgba: t.rgba(), hist: t.histogram(RES.bins, hi), max: hi, plane, mean: t.pit_mean() };
       } finally {
         t.free();
