@@ -448,21 +448,26 @@
 
   // ---------- measured data ----------
   let measured = [];
+  // The fitting's plain CSV (pitted::measured::generic): theta_i,phi_i,theta_o,phi_o,brdf[,weight]
+  // in degrees, header optional (columns then by name, any order), `#` comments and blank lines
+  // skipped. Without a header the first five columns are taken in that order.
   function parseCsv(text) {
-    const lines = text.split(/\r?\n/).filter((l) => l.trim() && !l.startsWith('#'));
-    if (!lines.length) throw new Error('empty file');
-    const head = lines[0].split(',').map((h) => h.trim().toLowerCase());
-    const col = (names) => { for (const n of names) { const k = head.indexOf(n); if (k >= 0) return k; } return -1; };
-    const c = {
-      ti: col(['theta_i']), pi: col(['phi_i']), to: col(['theta_o']), po: col(['phi_o']),
-      f: col(['brdf', 'value', 'f']),
-    };
-    for (const [k, v] of Object.entries(c)) if (v < 0 && k !== 'pi' && k !== 'po') throw new Error('no column ' + { ti: 'theta_i', to: 'theta_o', f: 'brdf' }[k]);
+    const lines = text.split(/\r?\n/).filter((l) => l.trim() && !l.trim().startsWith('#'));
+    if (!lines.length) throw new Error('no data');
+    const first = lines[0].split(',').map((h) => h.trim().toLowerCase());
+    const header = !Number.isFinite(parseFloat(first[0]));
+    let c = { ti: 0, pi: 1, to: 2, po: 3, f: 4 };
+    if (header) {
+      const col = (names) => { for (const n of names) { const k = first.indexOf(n); if (k >= 0) return k; } return -1; };
+      c = { ti: col(['theta_i']), pi: col(['phi_i']), to: col(['theta_o']), po: col(['phi_o']), f: col(['brdf']) };
+      const names = { ti: 'theta_i', pi: 'phi_i', to: 'theta_o', po: 'phi_o', f: 'brdf' };
+      for (const [k, v] of Object.entries(c)) if (v < 0) throw new Error(`the header has no column '${names[k]}' (expected theta_i,phi_i,theta_o,phi_o,brdf)`);
+    }
     const out = [];
-    for (const line of lines.slice(1)) {
+    for (const line of header ? lines.slice(1) : lines) {
       const f = line.split(',').map((x) => parseFloat(x));
-      const p = { ti: f[c.ti], pi: c.pi >= 0 ? f[c.pi] : 0, to: f[c.to], po: c.po >= 0 ? f[c.po] : 0, f: f[c.f] };
-      if ([p.ti, p.pi, p.to, p.po, p.f].every(Number.isFinite) && p.f >= 0) out.push(p);
+      const p = { ti: f[c.ti], pi: f[c.pi], to: f[c.to], po: f[c.po], f: f[c.f] };
+      if ([p.ti, p.pi, p.to, p.po, p.f].every(Number.isFinite)) out.push(p);
     }
     return out;
   }

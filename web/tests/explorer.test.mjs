@@ -315,6 +315,10 @@ check('a measured CSV is read and overlaid', async () => {
   await page.setInputFiles('#csv-file', path.join(dir, 'points.csv'));
   await page.waitForFunction(() => self.pitted.measuredCount === 18);
   assert.match(await page.textContent('#csv-info'), /points\.csv: 18 points/);
+  // the fitting's headerless form: the first five columns in order, comments skipped
+  writeFileSync(path.join(dir, 'bare.csv'), '# theta_i,phi_i,theta_o,phi_o,brdf\n30,0,10,0,0.25\n30,0,40,180,0.1,2\n');
+  await page.setInputFiles('#csv-file', path.join(dir, 'bare.csv'));
+  await page.waitForFunction(() => self.pitted.measuredCount === 2);
   await page.screenshot({ path: path.join(OUT, 'explorer-csv.png'), fullPage: true });
   rmSync(dir, { recursive: true, force: true });
   await page.close();
