@@ -210,8 +210,9 @@ pub fn run(args: Args) -> Result<()> {
     let (w, h) = (renderer.width(), renderer.height());
     let nc = renderer.channels();
     let want_hist = args.image.stats;
-    let prepass =
-        (format.is_some() && exposure.needs_maximum()) || (want_hist && spec.range.is_none());
+    // the exposure matters for PNG only (OpenEXR keeps linear radiance)
+    let prepass = (format == Some(ImageFormat::Png) && exposure.needs_maximum())
+        || (want_hist && spec.range.is_none());
     let passes = if format.is_some() { 1 } else { 0 } + if prepass { 1 } else { 0 };
     let passes = passes.max(1);
     let bar = progress_bar((passes * h) as u64);
