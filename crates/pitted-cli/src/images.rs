@@ -13,7 +13,7 @@ use pitted::imaging::colour::linear_to_srgb;
 use pitted::imaging::{PixelClass, RadianceHistogram};
 use rayon::prelude::*;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The size of an image: `width × height` pixels of `channels` values (1 grey, 3 linear RGB).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -327,7 +327,7 @@ pub fn write_exr_streamed(
     );
     let band_rows = band_rows.max(1).div_ceil(EXR_BLOCK_ROWS) * EXR_BLOCK_ROWS;
     let mut failure: Option<anyhow::Error> = None;
-    write_atomic_file(path, |file| {
+    crate::output::write_atomic_file(path, |file| {
         let result = exr::block::write(file, smallvec_of(header), true, |meta, writer| {
             let headers = &meta.headers;
             let mut block_index = 0usize;
@@ -427,45 +427,6 @@ pub fn radiance_channel_names(channels: usize) -> &'static [&'static str] {
     } else {
         &["R", "G", "B"]
     }
-}
-
-/// As [`crate::output::write_atomic_with`] for writers that must seek (OpenEXR writes its offset
-/// table last): fills a temporary file next to `path`, then renames it; on error removes it.
-fn write_atomic_file(
-    path: &Path,
-    fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> Result<()>,
-) -> Result<()> {
-    let tmp = temp_path(path);
-    let result = (|| -> Result<()> {
-        let file = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", path.display()))?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-        fill(&mut w)?;
-        w.flush()
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        let file = w
-            .into_inner()
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e))?;
-        file.sync_all().ok();
-        std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    dir.join(format!(".{name}.tmp{}", std::process::id()))
 }
 
 /// Writes a histogram as CSV: one row per bin, `radiance_lo,radiance_hi,fraction,density,plane,lit,

@@ -16,6 +16,15 @@ pub fn write_atomic_with(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> Result<()>,
 ) -> Result<()> {
+    write_atomic_file(path, |w| fill(w))
+}
+
+/// As [`write_atomic_with`], handing over the buffered file itself, for writers that must seek
+/// (OpenEXR writes its offset table last).
+pub fn write_atomic_file(
+    path: &Path,
+    fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> Result<()>,
+) -> Result<()> {
     let tmp = temp_path(path);
     let result = (|| -> Result<()> {
         let file = std::fs::File::create(&tmp)
