@@ -41,14 +41,36 @@ pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
     let cells: Vec<(usize, usize)> = (0..PAPER_FIG13_ROWS)
         .flat_map(|r| (0..PAPER_FIG13_COLUMNS).map(move |c| (r, c)))
         .collect();
-    let rendered: Vec<Result<(Panel, Panel)>> = cells
+    // first the textons, then the histograms on one radiance axis for the whole panel (as the
+    // paper's fig. 14)
+    type Entry = Option<(String, Scene, pitted::imaging::texton::Texton)>;
+    let textons: Vec<Entry> = cells
         .par_iter()
-        .map(|&(r, c)| -> Result<(Panel, Panel)> {
+        .map(|&(r, c)| -> Result<Entry> {
             let Some((alpha, beta, eps)) = paper_fig13_geometry(r, c) else {
-                return Ok((blank(""), blank("")));
+                return Ok(None);
             };
             let scene = Scene::new(dir(alpha, 0.0), dir(beta, eps), Albedo::Grey(TEXTON_ALBEDO));
             let texton = render_texton(FRAC_PI_2, &scene, &settings)?;
+            Ok(Some((
+                format!("({alpha:.0}°, {beta:.0}°, {eps:.0}°)"),
+                scene,
+                texton,
+            )))
+        })
+        .collect::<Result<_>>()?;
+    let top_radiance = textons
+        .iter()
+        .flatten()
+        .map(|t| t.2.max_cavity_sample())
+        .fold(0.0, f64::max)
+        * 1.05;
+    let rendered: Vec<Result<(Panel, Panel)>> = textons
+        .par_iter()
+        .map(|entry| -> Result<(Panel, Panel)> {
+            let Some((title, scene, texton)) = entry else {
+                return Ok((blank(""), blank("")));
+            };
             // "maximum radiance = paper white in each picture", as the paper's fig. 13
             let values = texton.radiance();
             let max = values.iter().copied().fold(0f32, f32::max).max(1e-12) as f64;
@@ -59,7 +81,6 @@ pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
                     [g, g, g]
                 })
                 .collect();
-            let title = format!("({alpha:.0}°, {beta:.0}°, {eps:.0}°)");
             let picture = Panel::Picture(Picture {
                 title: title.clone(),
                 width: texton.width(),
@@ -68,10 +89,10 @@ pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
             });
             let spec = HistogramSpec {
                 bins: if q.quick { 24 } else { 60 },
-                range: None,
+                range: Some((0.0, top_radiance)),
                 include_plane: false,
             };
-            let hist = texton_histogram(FRAC_PI_2, &scene, &settings, &spec)?;
+            let hist = texton_histogram(FRAC_PI_2, scene, &settings, &spec)?;
             let mut pts = Vec::with_capacity(hist.bins() * 2 + 2);
             let mut top = 0.0f64;
             for k in 0..hist.bins() {
@@ -81,12 +102,11 @@ pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
                 pts.push((a, d));
                 pts.push((b, d));
             }
-            let (lo, hi) = hist.range();
             let chart = Panel::Line(LineChart {
-                title,
+                title: title.clone(),
                 x_label: "radiance".into(),
                 y_label: "density".into(),
-                x_range: (lo, hi),
+                x_range: (0.0, top_radiance),
                 y_range: (0.0, top * 1.1),
                 series: vec![Series::new("", pts, Stroke::Solid, PALETTE[0])],
             });
