@@ -133,6 +133,12 @@ impl Direction {
         })
     }
 
+    /// A validated direction from degrees (θ ∈ [0°, 90°], φ finite), as the CLI and Python take
+    /// them: `Direction::from_degrees(30.0, 180.0)`.
+    pub fn from_degrees(theta_deg: f64, phi_deg: f64) -> Result<Self, Error> {
+        Self::new(theta_deg.to_radians(), phi_deg.to_radians())
+    }
+
     /// The normal direction θ = 0.
     pub const NORMAL: Direction = Direction {
         theta: 0.0,
