@@ -7,7 +7,7 @@
 //! values per pixel. An exposure maps a radiance `white` to the display's white; PNG values are then
 //! clamped to [0, 1] and sRGB encoded.
 
-use crate::output::write_atomic_with;
+use crate::output::{write_seekable, write_with, WriteSeek};
 use anyhow::{bail, Context, Result};
 use pitted::imaging::colour::linear_to_srgb;
 use pitted::imaging::{PixelClass, RadianceHistogram};
@@ -225,13 +225,29 @@ pub fn write_png_streamed(
     depth: BitDepth,
     white: f64,
     band_rows: usize,
+    produce: impl FnMut(usize, usize) -> Result<Vec<f32>>,
+) -> Result<()> {
+    check_image(shape)?;
+    write_with(path, |w| {
+        encode_png_streamed(w, shape, depth, white, band_rows, produce)
+            .with_context(|| format!("cannot write {}", path.display()))
+    })
+}
+
+/// Encodes a PNG into `w` as [`write_png_streamed`] writes it into a file.
+pub fn encode_png_streamed(
+    w: &mut dyn Write,
+    shape: ImageShape,
+    depth: BitDepth,
+    white: f64,
+    band_rows: usize,
     mut produce: impl FnMut(usize, usize) -> Result<Vec<f32>>,
 ) -> Result<()> {
     check_image(shape)?;
     let (width, height) = (shape.width, shape.height);
     let table = SrgbTable::new(depth);
     let band_rows = band_rows.max(1);
-    write_atomic_with(path, |w| {
+    {
         let mut encoder = png::Encoder::new(w, width as u32, height as u32);
         encoder.set_color(if shape.channels == 1 {
             png::ColorType::Grayscale
@@ -246,10 +262,10 @@ pub fn write_png_streamed(
         encoder.set_compression(png::Compression::Fast);
         let mut writer = encoder
             .write_header()
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            .context("PNG encoding")?;
         let mut stream = writer
             .stream_writer_with_size(1 << 20)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            .context("PNG encoding")?;
         let mut y = 0;
         while y < height {
             let rows = band_rows.min(height - y);
@@ -262,23 +278,23 @@ pub fn write_png_streamed(
             }
             stream
                 .write_all(&encode_png_rows(&data, white, depth, &table))
-                .with_context(|| format!("cannot write {}", path.display()))?;
+                .context("PNG encoding")?;
             y += rows;
         }
         stream
             .finish()
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            .context("PNG encoding")?;
         writer
             .finish()
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            .context("PNG encoding")?;
         Ok(())
-    })
+    }
 }
 
-/// Writes an in-memory image as PNG (see [`write_png_streamed`]); radiance `white` is white.
-pub fn write_png(path: &Path, image: ImageRef<'_>, white: f64, depth: BitDepth) -> Result<()> {
+/// Encodes an in-memory image as PNG into `w` (radiance `white` is white).
+pub fn encode_png(w: &mut dyn Write, image: ImageRef<'_>, white: f64, depth: BitDepth) -> Result<()> {
     let row = image.shape.row_len();
-    write_png_streamed(path, image.shape, depth, white, 256, |y, rows| {
+    encode_png_streamed(w, image.shape, depth, white, 256, |y, rows| {
         Ok(image.data[y * row..(y + rows) * row].to_vec())
     })
 }
@@ -296,6 +312,32 @@ pub fn write_exr_streamed(
     height: usize,
     channel_names: &[&str],
     band_rows: usize,
+    produce: impl FnMut(usize, usize) -> Result<Vec<f32>>,
+) -> Result<()> {
+    check_exr(width, height, channel_names)?;
+    write_seekable(path, |w| {
+        encode_exr_streamed(w, width, height, channel_names, band_rows, produce)
+            .with_context(|| format!("cannot write {}", path.display()))
+    })
+}
+
+fn check_exr(width: usize, height: usize, channel_names: &[&str]) -> Result<()> {
+    if width == 0 || height == 0 || width > i32::MAX as usize || height > i32::MAX as usize {
+        bail!("image size {width}x{height} is out of range");
+    }
+    if channel_names.is_empty() {
+        bail!("an OpenEXR image needs at least one channel");
+    }
+    Ok(())
+}
+
+/// Encodes an OpenEXR image into `w` as [`write_exr_streamed`] writes it into a file.
+pub fn encode_exr_streamed(
+    w: &mut dyn WriteSeek,
+    width: usize,
+    height: usize,
+    channel_names: &[&str],
+    band_rows: usize,
     mut produce: impl FnMut(usize, usize) -> Result<Vec<f32>>,
 ) -> Result<()> {
     use exr::block::chunk::Chunk;
@@ -306,13 +348,8 @@ pub fn write_exr_streamed(
     use exr::meta::BlockDescription;
     use exr::prelude::{Compression, Vec2};
 
-    if width == 0 || height == 0 || width > i32::MAX as usize || height > i32::MAX as usize {
-        bail!("image size {width}x{height} is out of range");
-    }
+    check_exr(width, height, channel_names)?;
     let nc = channel_names.len();
-    if nc == 0 {
-        bail!("an OpenEXR image needs at least one channel");
-    }
     // OpenEXR stores channels sorted by name
     let mut order: Vec<usize> = (0..nc).collect();
     order.sort_by(|&a, &b| channel_names[a].cmp(channel_names[b]));
@@ -327,8 +364,8 @@ pub fn write_exr_streamed(
     );
     let band_rows = band_rows.max(1).div_ceil(EXR_BLOCK_ROWS) * EXR_BLOCK_ROWS;
     let mut failure: Option<anyhow::Error> = None;
-    crate::output::write_atomic_file(path, |file| {
-        let result = exr::block::write(file, smallvec_of(header), true, |meta, writer| {
+    {
+        let result = exr::block::write(w, smallvec_of(header), true, |meta, writer| {
             let headers = &meta.headers;
             let mut block_index = 0usize;
             let mut y = 0;
@@ -387,10 +424,10 @@ pub fn write_exr_streamed(
         });
         match (result, failure.take()) {
             (_, Some(e)) => Err(e),
-            (Err(e), None) => Err(anyhow::anyhow!("cannot write {}: {e}", path.display())),
+            (Err(e), None) => Err(anyhow::anyhow!("OpenEXR encoding: {e}")),
             (Ok(()), None) => Ok(()),
         }
-    })
+    }
 }
 
 fn smallvec_of(header: exr::meta::header::Header) -> exr::meta::Headers {
@@ -399,9 +436,9 @@ fn smallvec_of(header: exr::meta::header::Header) -> exr::meta::Headers {
     headers
 }
 
-/// Writes an in-memory image as OpenEXR (see [`write_exr_streamed`]); `image.shape.channels`
+/// Encodes an in-memory image as OpenEXR into `w`; `image.shape.channels`
 /// must equal the number of names.
-pub fn write_exr(path: &Path, image: ImageRef<'_>, channel_names: &[&str]) -> Result<()> {
+pub fn encode_exr(w: &mut dyn WriteSeek, image: ImageRef<'_>, channel_names: &[&str]) -> Result<()> {
     if image.shape.channels != channel_names.len() {
         bail!(
             "{} channel names for {} channels",
@@ -410,8 +447,8 @@ pub fn write_exr(path: &Path, image: ImageRef<'_>, channel_names: &[&str]) -> Re
         );
     }
     let row = image.shape.row_len();
-    write_exr_streamed(
-        path,
+    encode_exr_streamed(
+        w,
         image.shape.width,
         image.shape.height,
         channel_names,
@@ -452,11 +489,6 @@ pub fn write_histogram_csv(w: &mut dyn Write, hist: &RadianceHistogram) -> Resul
         )?;
     }
     Ok(())
-}
-
-/// Writes a histogram CSV file (see [`write_histogram_csv`]), completely or not at all.
-pub fn write_histogram_csv_file(path: &Path, hist: &RadianceHistogram) -> Result<()> {
-    write_atomic_with(path, |w| write_histogram_csv(w, hist))
 }
 
 /// A histogram as JSON: `range`, `bins`, `include_plane`, `edges` (bins + 1), `fraction` (of the
@@ -603,10 +635,10 @@ impl Canvas {
         self.fill_rect(left, bottom, plot_w, 1, AXIS);
         self.fill_rect(left, top, 1, bottom - top, AXIS);
     }
-    /// Writes the canvas as PNG with white = 1.
-    pub fn write_png(&self, path: &Path, depth: BitDepth) -> Result<()> {
+    /// Encodes the canvas as PNG into `w` with white = 1.
+    pub fn encode_png(&self, w: &mut dyn Write, depth: BitDepth) -> Result<()> {
         let shape = ImageShape::new(self.width, self.height, 3);
-        write_png(path, ImageRef::new(shape, &self.rgb)?, 1.0, depth)
+        encode_png(w, ImageRef::new(shape, &self.rgb)?, 1.0, depth)
     }
 }
 

@@ -55,12 +55,23 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    // A closed stdout ends the program quietly, as it ends other Unix tools: restore the default
+    // action of SIGPIPE, which Rust's runtime ignores (then `print!` would panic on EPIPE).
+    // SAFETY: called before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+    if let Err(e) = output::install_signal_cleanup() {
+        eprintln!("error: {e:#}");
+        return ExitCode::from(1);
+    }
+    let cli = match Cli::try_parse_from(join_negative_values(std::env::args_os())) {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                print!("{e}");
+                use std::io::Write;
+                let _ = write!(std::io::stdout().lock(), "{e}");
                 return ExitCode::SUCCESS;
             }
             // One line on stderr: clap's first line carries the message.
@@ -73,8 +84,20 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if matches!(cli.command, Command::Serve(_)) {
+        // The server writes to sockets: a client that hangs up is its business, not a signal.
+        // SAFETY: no other thread is using the signal disposition.
+        unsafe {
+            libc::signal(libc::SIGPIPE, libc::SIG_IGN);
+        }
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.chain().any(is_broken_pipe) => ExitCode::from(141),
+        Err(e) if e.chain().any(|c| c.is::<commands::common::UsageError>()) => {
+            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::from(2)
+        }
         Err(e) => {
             // The whole cause chain on one line.
             let msg = format!("{e:#}").replace('\n', " ");
@@ -82,4 +105,39 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// A write into a closed pipe or FIFO (quiet end, as with SIGPIPE).
+fn is_broken_pipe(e: &(dyn std::error::Error + 'static)) -> bool {
+    e.downcast_ref::<std::io::Error>()
+        .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+}
+
+/// Joins `--flag -VALUE` into `--flag=-VALUE` when VALUE is numeric (`-1`, `-.5`, `-inf`, `-nan`,
+/// `-30:1`), so that negative numbers reach the range checks instead of being read as short flags
+/// (clap only recognises digits after the minus sign).
+fn join_negative_values(args: impl Iterator<Item = std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    let mut out: Vec<std::ffi::OsString> = Vec::new();
+    for arg in args {
+        let joined = match (out.last().and_then(|p| p.to_str()), arg.to_str()) {
+            (Some(flag), Some(value))
+                if flag.starts_with("--") && flag.len() > 2 && !flag.contains('=') =>
+            {
+                looks_negative(value).then(|| format!("{flag}={value}"))
+            }
+            _ => None,
+        };
+        match joined {
+            Some(j) => *out.last_mut().expect("a flag precedes") = j.into(),
+            None => out.push(arg),
+        }
+    }
+    out
+}
+
+fn looks_negative(value: &str) -> bool {
+    let Some(rest) = value.strip_prefix('-') else {
+        return false;
+    };
+    rest.starts_with(|c: char| c.is_ascii_digit() || c == '.') || value.parse::<f64>().is_ok()
 }

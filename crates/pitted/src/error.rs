@@ -45,6 +45,21 @@ impl Error {
     }
 }
 
+/// A number for a message: at most 10 significant digits (so that 60° converted to radians and
+/// back reads "60", not "59.99999999999999"), exponent notation below 10⁻⁶ and from 10¹⁵ on;
+/// NaN and ±∞ as Rust prints them.
+pub fn format_number(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format!("{x}");
+    }
+    let rounded: f64 = format!("{x:.9e}").parse().unwrap_or(x);
+    if rounded.abs() < 1e-6 || rounded.abs() >= 1e15 {
+        format!("{rounded:e}")
+    } else {
+        format!("{rounded}")
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -54,10 +69,11 @@ impl fmt::Display for Error {
                 range,
                 unit,
             } => {
+                let shown = format_number(*value);
                 if value.is_finite() {
-                    write!(f, "{name} must be in {range}, got {value}{unit}")
+                    write!(f, "{name} must be in {range}, got {shown}{unit}")
                 } else {
-                    write!(f, "{name} must be a finite number in {range}, got {value}")
+                    write!(f, "{name} must be a finite number in {range}, got {shown}")
                 }
             }
             Error::Invalid { name, reason } => write!(f, "{name} {reason}"),
@@ -74,7 +90,7 @@ pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), Error> 
     } else {
         Err(Error::invalid(
             name,
-            format!("must be a finite number, got {value}"),
+            format!("must be a finite number, got {}", format_number(value)),
         ))
     }
 }

@@ -81,8 +81,8 @@ impl Surface {
                         "aperture range",
                         format!(
                             "must have aperture_min ≤ aperture_max, got {}° > {}°",
-                            min.to_degrees(),
-                            max.to_degrees()
+                            crate::error::format_number(min.to_degrees()),
+                            crate::error::format_number(max.to_degrees())
                         ),
                     ));
                 }

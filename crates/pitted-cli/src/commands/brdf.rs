@@ -1,7 +1,7 @@
 //! `pitted brdf`: one evaluation, or a CSV batch evaluated in parallel.
 
-use super::common::{exitant, incident, DirectionArgs, ModelArgs, SurfaceArgs};
-use crate::output::write_atomic_with;
+use super::common::{exitant, incident, usage, DirectionArgs, ModelArgs, SurfaceArgs};
+use crate::output::{or_stdout, print_line, write_with};
 use anyhow::{bail, Context, Result};
 use pitted::{Brdf, BrdfValue};
 use rayon::prelude::*;
@@ -17,14 +17,16 @@ pub struct Args {
     pub directions: DirectionArgs,
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Print one JSON object (keys brdf, single, multiple, and stderr for stochastic methods).
+    /// Print one JSON object (keys brdf, single, multiple, and stderr for stochastic methods);
+    /// one evaluation only (a batch writes CSV).
     #[arg(long)]
     pub json: bool,
     /// Batch mode: CSV with header columns theta_i,phi_i,theta_o,phi_o (degrees); optional columns
     /// aperture,albedo,coverage override the options row by row; other columns pass through.
     #[arg(long, value_name = "FILE.csv")]
     pub input: Option<PathBuf>,
-    /// Batch output file (default: stdout). Written completely or not at all.
+    /// Batch output file, `-` for stdout (the default). A regular file is written completely or
+    /// not at all; stdout, a FIFO or a device is streamed.
     #[arg(long, short = 'o', value_name = "FILE.csv")]
     pub output: Option<PathBuf>,
 }
@@ -32,7 +34,23 @@ pub struct Args {
 /// Runs `pitted brdf`.
 pub fn run(args: Args) -> Result<()> {
     if let Some(input) = &args.input {
+        if args.json {
+            return Err(usage(
+                "--json applies to one evaluation; a batch (--input) writes CSV",
+            ));
+        }
+        if args.directions.theta_i.is_some() || args.directions.theta_o.is_some() {
+            return Err(usage(
+                "--theta-i and --theta-o apply to one evaluation; a batch (--input) takes the \
+                 directions from its columns",
+            ));
+        }
         return run_batch(&args, input);
+    }
+    if args.output.is_some() {
+        return Err(usage(
+            "--output applies to a batch: give --input FILE.csv (one evaluation prints on stdout)",
+        ));
     }
     let surface = args.surface.surface()?;
     let model = args.model.model(surface)?;
@@ -49,11 +67,15 @@ pub fn run(args: Args) -> Result<()> {
         if stochastic {
             obj["stderr"] = serde_json::json!(v.stderr.unwrap_or(f64::NAN));
         }
-        println!("{obj}");
+        print_line(&obj.to_string())?;
     } else if stochastic {
-        println!("{} ± {} sr⁻¹", v.total, v.stderr.unwrap_or(f64::NAN));
+        print_line(&format!(
+            "{} ± {} sr⁻¹",
+            v.total,
+            v.stderr.unwrap_or(f64::NAN)
+        ))?;
     } else {
-        println!("{}", v.total);
+        print_line(&v.total.to_string())?;
     }
     Ok(())
 }
@@ -158,21 +180,38 @@ fn eval_row(
 const CHUNK: usize = 1 << 16;
 
 fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
-    if !file_contains_quote(input)? {
-        return run_batch_plain(args, input);
+    let name = input.display().to_string();
+    let file = std::fs::File::open(input).with_context(|| format!("cannot open {name}"))?;
+    let meta = file
+        .metadata()
+        .with_context(|| format!("cannot read {name}"))?;
+    if meta.is_dir() {
+        bail!("cannot read {name}: it is a directory");
     }
-    let file =
-        std::fs::File::open(input).with_context(|| format!("cannot open {}", input.display()))?;
-    let total_bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
+    // A regular file is read twice: once to find quotes (and check them, so that a bad file
+    // writes nothing, even to stdout), then to evaluate. A pipe is read once, checked on the way.
+    if meta.is_file() {
+        if !file_contains_quote(input)? {
+            return run_batch_plain(args, input);
+        }
+        let mut checked = CheckedInput::new(skip_bom(file)?);
+        std::io::copy(&mut checked, &mut std::io::sink())
+            .map_err(|e| anyhow::anyhow!("{name} {e}"))?;
+    }
+    let file = std::fs::File::open(input).with_context(|| format!("cannot open {name}"))?;
+    let total_bytes = if meta.is_file() { meta.len() } else { 0 };
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(false)
-        .buffer_capacity(1 << 20)
-        .from_reader(file);
-    let header = reader
-        .byte_headers()
-        .with_context(|| format!("{}: cannot read the header line", input.display()))?
-        .clone();
+        .buffer_capacity(1 << 16)
+        .from_reader(CheckedInput::new(skip_bom(file)?));
+    let header = match reader.byte_headers() {
+        Ok(h) => h.clone(),
+        Err(e) => match e.kind() {
+            csv::ErrorKind::Io(io) => bail!("{name} {io}"),
+            _ => bail!("{name}: cannot read the header line: {e}"),
+        },
+    };
     let cols = Columns::from_header(&header).with_context(|| input.display().to_string())?;
     let shared: Option<Box<dyn Brdf>> = if cols.overrides() {
         None
@@ -209,6 +248,9 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
                         break;
                     }
                     Err(e) => {
+                        if let csv::ErrorKind::Io(io) = e.kind() {
+                            bail!("{} {io}", input.display());
+                        }
                         let line = e.position().map(|p| p.line()).unwrap_or(0);
                         bail!("{} line {line}: malformed CSV row: {e}", input.display());
                     }
@@ -242,9 +284,108 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
         writer.flush()?;
         Ok(())
     };
-    let result = write_output(args.output.as_deref(), &mut process);
+    let result = write_with(or_stdout(args.output.as_deref()), |w| process(w));
     progress.finish_and_clear();
     result
+}
+
+/// The longest input line (record) accepted, in bytes: a longer one is an error, so that memory
+/// stays bounded whatever the input.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+fn too_long(line: u64) -> String {
+    format!("line {line}: longer than {MAX_LINE_BYTES} bytes (1 MiB), the longest line accepted")
+}
+
+/// The file without its UTF-8 byte order mark, if it has one.
+fn skip_bom(mut file: std::fs::File) -> Result<impl std::io::Read> {
+    use std::io::Read;
+    let mut head = Vec::with_capacity(3);
+    (&mut file)
+        .take(3)
+        .read_to_end(&mut head)
+        .context("cannot read the input")?;
+    if head == b"\xEF\xBB\xBF" {
+        head.clear();
+    }
+    Ok(std::io::Cursor::new(head).chain(file))
+}
+
+/// Where a CSV reader is within a record (the quoting rules of the `csv` crate).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum CsvState {
+    FieldStart,
+    Unquoted,
+    Quoted,
+    QuoteInQuoted,
+}
+
+/// Passes CSV bytes through while following the quoting, and fails with the line number on a
+/// record longer than [`MAX_LINE_BYTES`] or on a quote still open at the end of the input (which
+/// the `csv` crate would take as a field running to the end of the file).
+struct CheckedInput<R> {
+    inner: R,
+    state: CsvState,
+    line: u64,
+    record_start_line: u64,
+    quote_line: u64,
+    record_bytes: usize,
+}
+
+impl<R: std::io::Read> CheckedInput<R> {
+    fn new(inner: R) -> Self {
+        CheckedInput {
+            inner,
+            state: CsvState::FieldStart,
+            line: 1,
+            record_start_line: 1,
+            quote_line: 1,
+            record_bytes: 0,
+        }
+    }
+}
+
+impl<R: std::io::Read> std::io::Read for CheckedInput<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        let invalid = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidData, m);
+        if n == 0 {
+            if matches!(self.state, CsvState::Quoted) {
+                return Err(invalid(format!(
+                    "line {}: unterminated quote (no closing '\"' before the end of the input)",
+                    self.quote_line
+                )));
+            }
+            return Ok(0);
+        }
+        for &b in &buf[..n] {
+            use CsvState::*;
+            self.state = match (self.state, b) {
+                (Quoted, b'"') => QuoteInQuoted,
+                (Quoted, _) => Quoted,
+                (QuoteInQuoted, b'"') => Quoted,
+                (FieldStart, b'"') => {
+                    self.quote_line = self.line;
+                    Quoted
+                }
+                (_, b',') => FieldStart,
+                (_, b'\n') => FieldStart,
+                _ => Unquoted,
+            };
+            self.record_bytes += 1;
+            if b == b'\n' {
+                self.line += 1;
+                if self.state == FieldStart {
+                    self.record_bytes = 0;
+                    self.record_start_line = self.line;
+                }
+            }
+            if self.record_bytes > MAX_LINE_BYTES {
+                return Err(invalid(too_long(self.record_start_line)));
+            }
+        }
+        Ok(n)
+    }
 }
 
 /// Whether the file has a double quote anywhere (then the full CSV parser is needed).
@@ -287,6 +428,9 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
         if let Some(p) = memchr::memchr(b'\n', &pending) {
             break p;
         }
+        if pending.len() > MAX_LINE_BYTES {
+            bail!("{name} {}", too_long(1));
+        }
         if eof {
             if pending.is_empty() {
                 bail!("{name}: cannot read the header line: the file is empty");
@@ -299,7 +443,11 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
         eof = n == 0;
         pending.extend_from_slice(&block[..n]);
     };
-    let header_line = trim_cr(&pending[..header_end]).to_vec();
+    if header_end > MAX_LINE_BYTES {
+        bail!("{name} {}", too_long(1));
+    }
+    let bom = if pending.starts_with(b"\xEF\xBB\xBF") { 3 } else { 0 };
+    let header_line = trim_cr(&pending[bom..header_end]).to_vec();
     let header = csv::ByteRecord::from(header_line.split(|&b| b == b',').collect::<Vec<&[u8]>>());
     let n_fields = header.len();
     let cols = Columns::from_header(&header).with_context(|| name.clone())?;
@@ -333,6 +481,9 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
             } else {
                 match memchr::memrchr(b'\n', &pending) {
                     Some(p) => p + 1,
+                    None if pending.len() > MAX_LINE_BYTES => {
+                        bail!("{name} {}", too_long(line_number));
+                    }
                     None => continue,
                 }
             };
@@ -351,6 +502,9 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
                         let mut fields: Vec<&[u8]> = Vec::with_capacity(n_fields);
                         let mut numbers = ryu::Buffer::new();
                         for &(line, text) in task {
+                            if text.len() > MAX_LINE_BYTES {
+                                bail!("{name} {}", too_long(line));
+                            }
                             fields.clear();
                             fields.extend(text.split(|&b| b == b','));
                             if fields.len() != n_fields {
@@ -387,7 +541,7 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
         }
         Ok(())
     };
-    let result = write_output(args.output.as_deref(), &mut process);
+    let result = write_with(or_stdout(args.output.as_deref()), |w| process(w));
     progress.finish_and_clear();
     result
 }
@@ -407,23 +561,4 @@ fn byte_progress(total_bytes: u64) -> indicatif::ProgressBar {
         progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     progress
-}
-
-/// Runs `process` into the output file (atomically) or into stdout, fully buffered so that a
-/// failing row leaves no partial output.
-fn write_output(
-    output: Option<&std::path::Path>,
-    process: &mut dyn FnMut(&mut dyn Write) -> Result<()>,
-) -> Result<()> {
-    match output {
-        Some(path) => write_atomic_with(path, process),
-        None => {
-            let mut buf: Vec<u8> = Vec::new();
-            process(&mut buf)?;
-            std::io::stdout()
-                .lock()
-                .write_all(&buf)
-                .context("cannot write to stdout")
-        }
-    }
 }

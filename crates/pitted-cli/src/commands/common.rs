@@ -7,6 +7,24 @@ use pitted::{
     OrenNayarVariant, PathTrace, Surface,
 };
 
+/// A usage error found after parsing (a required option missing, options that do not go
+/// together): the program exits with status 2, as for the errors clap finds.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// A [`UsageError`] as an `anyhow::Error`.
+pub fn usage(message: impl Into<String>) -> anyhow::Error {
+    UsageError(message.into()).into()
+}
+
 /// The pitted surface: micro-scale albedo, coverage and the aperture distribution.
 #[derive(clap::Args, Clone, Debug)]
 pub struct SurfaceArgs {
@@ -113,11 +131,24 @@ impl DirectionArgs {
         let ti = self
             .theta_i
             .or(default_theta)
-            .context("--theta-i is required")?;
+            .ok_or_else(|| usage("--theta-i is required"))?;
         let to = self
             .theta_o
             .or(default_theta)
-            .context("--theta-o is required")?;
+            .ok_or_else(|| usage("--theta-o is required"))?;
+        for (flag, value) in [
+            ("--theta-i", ti),
+            ("--phi-i", self.phi_i),
+            ("--theta-o", to),
+            ("--phi-o", self.phi_o),
+        ] {
+            if !value.is_finite() {
+                bail!(
+                    "{flag} must be a finite number of degrees, got {}",
+                    pitted::error::format_number(value)
+                );
+            }
+        }
         Ok((incident(ti, self.phi_i)?, exitant(to, self.phi_o)?))
     }
 }

@@ -3,7 +3,8 @@
 
 use super::texton::{LookArgs, SamplingArg};
 use super::texture::{parse_region, LayoutArgs};
-use crate::images::{write_histogram_csv, write_histogram_csv_file, Canvas};
+use crate::images::{write_histogram_csv, Canvas};
+use crate::output::{or_stdout, Transaction};
 use anyhow::{bail, Context, Result};
 use pitted::imaging::{HistogramSpec, PixelRect, TextonRenderer, TextonSettings};
 use std::path::PathBuf;
@@ -108,6 +109,10 @@ pub struct Args {
 
 /// Runs `pitted histogram`.
 pub fn run(args: Args) -> Result<()> {
+    // both outputs are checked before the rendering and replaced together after it
+    let mut outputs = Transaction::new();
+    let csv_slot = outputs.add(or_stdout(args.output.as_deref()))?;
+    let plot_slot = args.plot.as_deref().map(|p| outputs.add(p)).transpose()?;
     let (hist, plane) = match args.source {
         Source::Texton => {
             if args.region.is_some() {
@@ -144,17 +149,11 @@ pub fn run(args: Args) -> Result<()> {
             (renderer.histogram(region, &spec)?, plane)
         }
     };
-    match &args.output {
-        Some(path) => write_histogram_csv_file(path, &hist)?,
-        None => {
-            let mut out = std::io::stdout().lock();
-            write_histogram_csv(&mut out, &hist)?;
-        }
-    }
-    if let Some(path) = &args.plot {
+    outputs.write_with(csv_slot, |w| write_histogram_csv(w, &hist))?;
+    if let Some(slot) = plot_slot {
         let mut canvas = Canvas::new(480, 240, [1.0; 3]);
         canvas.draw_histogram(0, 0, 480, 240, &hist, Some(plane));
-        canvas.write_png(path, crate::images::BitDepth::Eight)?;
+        outputs.write_with(slot, |w| canvas.encode_png(w, crate::images::BitDepth::Eight))?;
     }
-    Ok(())
+    outputs.commit()
 }

@@ -4,9 +4,10 @@
 use super::common::DirectionArgs;
 use super::histogram::HistogramArgs;
 use crate::images::{
-    histogram_json, radiance_channel_names, write_exr, write_png, BitDepth, Canvas, Exposure,
+    encode_exr, encode_png, histogram_json, radiance_channel_names, BitDepth, Canvas, Exposure,
     ImageFormat, ImageRef, ImageShape,
 };
+use crate::output::{Transaction, WriteSeek};
 use anyhow::{bail, Context, Result};
 use pitted::imaging::{
     Albedo, AlbedoChannels, PixelClass, Projection, Scene, SpectralAlbedo, Texton, TextonRenderer,
@@ -249,38 +250,60 @@ pub fn run(args: Args) -> Result<()> {
             bail!("--class-map must name a .png file");
         }
     }
+    // every output location is checked first; the files are replaced together at the end, only
+    // when the image, the class map and the statistics all succeeded
+    let mut outputs = Transaction::new();
+    let image_slot = args
+        .image
+        .output
+        .as_deref()
+        .map(|p| outputs.add(p))
+        .transpose()?;
+    let map_slot = args
+        .class_map
+        .as_deref()
+        .map(|p| outputs.add(p))
+        .transpose()?;
     let renderer = args.renderer()?;
     let texton = renderer.render();
-    if let (Some(path), Some(format)) = (&args.image.output, format) {
-        write_texton(path, format, &texton, exposure, args.image.bit_depth)?;
-    }
-    if let Some(path) = &args.class_map {
-        class_map(&texton).write_png(path, BitDepth::Eight)?;
-    }
-    if args.image.stats {
+    let stats = if args.image.stats {
         let scene = args.look.scene()?;
         let hist = renderer.histogram(&hist_spec)?;
-        let stats = texton_stats(&texton, args.aperture.to_radians(), &scene)?;
-        let mut obj = stats;
+        let mut obj = texton_stats(&texton, args.aperture.to_radians(), &scene)?;
         obj["histogram"] = histogram_json(&hist);
-        println!("{obj}");
+        Some(obj)
+    } else {
+        None
+    };
+    if let (Some(slot), Some(format)) = (image_slot, format) {
+        outputs.write_with(slot, |w| {
+            encode_texton(w, format, &texton, exposure, args.image.bit_depth)
+        })?;
+    }
+    if let Some(slot) = map_slot {
+        outputs.write_with(slot, |w| class_map(&texton).encode_png(w, BitDepth::Eight))?;
+    }
+    outputs.commit()?;
+    if let Some(obj) = stats {
+        crate::output::print_line(&obj.to_string())?;
     }
     Ok(())
 }
 
-/// Writes a texton: PNG (radiance) or OpenEXR (radiance, its single and multiple parts, and the
+/// Encodes a texton: PNG (radiance) or OpenEXR (radiance, its single and multiple parts, and the
 /// per-pixel fractions `plane`, `lit`, `shadowed`).
-pub fn write_texton(
-    path: &std::path::Path,
+pub fn encode_texton(
+    w: &mut dyn WriteSeek,
     format: ImageFormat,
     texton: &Texton,
     exposure: Exposure,
     depth: BitDepth,
 ) -> Result<()> {
+    let out = w;
     let (w, h, nc) = (texton.width(), texton.height(), texton.channels());
     match format {
-        ImageFormat::Png => write_png(
-            path,
+        ImageFormat::Png => encode_png(
+            out,
             ImageRef::new(ImageShape::new(w, h, nc), texton.radiance())?,
             exposure.white(texton.max_channel_value()),
             depth,
@@ -304,8 +327,8 @@ pub fn write_texton(
                 }
             }
             let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-            write_exr(
-                path,
+            encode_exr(
+                out,
                 ImageRef::new(ImageShape::new(w, h, per), &data)?,
                 &refs,
             )

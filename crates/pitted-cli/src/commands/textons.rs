@@ -5,7 +5,7 @@
 use super::histogram::HistogramArgs;
 use super::texton::{paper_directions, parse_albedo};
 use crate::images::{BitDepth, Canvas, Exposure, ImageRef, ImageShape};
-use crate::output::write_atomic_with;
+use crate::output::Transaction;
 use anyhow::{bail, Result};
 use pitted::imaging::{
     paper_fig13_geometry, Albedo, HistogramSpec, RadianceHistogram, Scene, Texton, TextonRenderer,
@@ -111,6 +111,15 @@ pub fn run(args: Args) -> Result<()> {
         .clone()
         .unwrap_or_else(|| histogram_path(&args.output));
     check_png(&hist_path, "--histograms")?;
+    // every output location is checked before anything is rendered; all are replaced together
+    let mut outputs = Transaction::new();
+    let pictures_slot = outputs.add(&args.output)?;
+    let charts_slot = outputs.add(&hist_path)?;
+    let csv_slot = args
+        .histograms_csv
+        .as_deref()
+        .map(|p| outputs.add(p))
+        .transpose()?;
     if args.size == 0 || args.size > 1024 {
         bail!(
             "--size must be in [1, 1024] pixels per picture, got {}",
@@ -202,19 +211,19 @@ pub fn run(args: Args) -> Result<()> {
         let image = ImageRef::new(ImageShape::new(n, n, t.channels()), t.radiance())?;
         pictures.blit(x, y, image, (1.0 / white) as f32);
     }
-    pictures.write_png(&args.output, args.bit_depth)?;
+    outputs.write_with(pictures_slot, |w| pictures.encode_png(w, args.bit_depth))?;
 
     let mut charts = Canvas::new(width, height, [0.8; 3]);
     for cell in &cells {
         let (x, y) = origin(cell.row, cell.column);
         charts.draw_histogram(x, y, n, n, &cell.histogram, Some(cell.plane));
     }
-    charts.write_png(&hist_path, args.bit_depth)?;
+    outputs.write_with(charts_slot, |w| charts.encode_png(w, args.bit_depth))?;
 
-    if let Some(path) = &args.histograms_csv {
-        write_atomic_with(path, |w| write_cells_csv(w, &cells))?;
+    if let Some(slot) = csv_slot {
+        outputs.write_with(slot, |w| write_cells_csv(w, &cells))?;
     }
-    Ok(())
+    outputs.commit()
 }
 
 fn write_cells_csv(w: &mut dyn Write, cells: &[Cell]) -> Result<()> {

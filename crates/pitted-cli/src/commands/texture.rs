@@ -206,6 +206,10 @@ pub fn run(args: Args) -> Result<()> {
     if args.tile_rows == 0 || args.tile_rows > 4096 {
         bail!("--tile-rows must be in [1, 4096], got {}", args.tile_rows);
     }
+    if let Some(path) = &args.image.output {
+        // before the layout and the rendering, which may take long
+        crate::output::Destination::check(path)?;
+    }
     let (renderer, layout) = build(&args.look, &args.layout, &args.size)?;
     let (w, h) = (renderer.width(), renderer.height());
     let nc = renderer.channels();
@@ -314,7 +318,7 @@ pub fn run(args: Args) -> Result<()> {
         if let Some(h) = &hist {
             obj["histogram"] = histogram_json(h);
         }
-        println!("{obj}");
+        crate::output::print_line(&obj.to_string())?;
     }
     Ok(())
 }

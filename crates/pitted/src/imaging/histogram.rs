@@ -93,6 +93,9 @@ pub struct RadianceHistogram {
     below: [u64; 3],
     above: [u64; 3],
     excluded: u64,
+    /// Every counted sample, in range or not, kept as samples are added so that per-bin fractions
+    /// cost O(1) and a whole histogram O(samples + bins).
+    counted: u64,
 }
 
 impl RadianceHistogram {
@@ -115,6 +118,7 @@ impl RadianceHistogram {
             below: [0; 3],
             above: [0; 3],
             excluded: 0,
+            counted: 0,
         })
     }
 
@@ -126,6 +130,7 @@ impl RadianceHistogram {
             self.excluded += 1;
             return;
         }
+        self.counted += 1;
         if value.is_nan() || value < self.lo {
             self.below[c] += 1;
         } else if value > self.hi {
@@ -158,6 +163,7 @@ impl RadianceHistogram {
             self.above[c] += other.above[c];
         }
         self.excluded += other.excluded;
+        self.counted += other.counted;
         Ok(())
     }
 
@@ -201,8 +207,7 @@ impl RadianceHistogram {
     }
     /// All counted samples, in range or not (the area the fractions are relative to).
     pub fn total(&self) -> u64 {
-        let in_range: u64 = self.counts.iter().map(|c| c[0] + c[1] + c[2]).sum();
-        in_range + self.below.iter().sum::<u64>() + self.above.iter().sum::<u64>()
+        self.counted
     }
     /// Fraction of the counted area in bin `k` (all classes); 0 for an empty histogram.
     pub fn fraction(&self, k: usize) -> f64 {
