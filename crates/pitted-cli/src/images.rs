@@ -260,9 +260,7 @@ pub fn encode_png_streamed(
         });
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         encoder.set_compression(png::Compression::Fast);
-        let mut writer = encoder
-            .write_header()
-            .context("PNG encoding")?;
+        let mut writer = encoder.write_header().context("PNG encoding")?;
         let mut stream = writer
             .stream_writer_with_size(1 << 20)
             .context("PNG encoding")?;
@@ -281,18 +279,19 @@ pub fn encode_png_streamed(
                 .context("PNG encoding")?;
             y += rows;
         }
-        stream
-            .finish()
-            .context("PNG encoding")?;
-        writer
-            .finish()
-            .context("PNG encoding")?;
+        stream.finish().context("PNG encoding")?;
+        writer.finish().context("PNG encoding")?;
         Ok(())
     }
 }
 
 /// Encodes an in-memory image as PNG into `w` (radiance `white` is white).
-pub fn encode_png(w: &mut dyn Write, image: ImageRef<'_>, white: f64, depth: BitDepth) -> Result<()> {
+pub fn encode_png(
+    w: &mut dyn Write,
+    image: ImageRef<'_>,
+    white: f64,
+    depth: BitDepth,
+) -> Result<()> {
     let row = image.shape.row_len();
     encode_png_streamed(w, image.shape, depth, white, 256, |y, rows| {
         Ok(image.data[y * row..(y + rows) * row].to_vec())
@@ -438,7 +437,11 @@ fn smallvec_of(header: exr::meta::header::Header) -> exr::meta::Headers {
 
 /// Encodes an in-memory image as OpenEXR into `w`; `image.shape.channels`
 /// must equal the number of names.
-pub fn encode_exr(w: &mut dyn WriteSeek, image: ImageRef<'_>, channel_names: &[&str]) -> Result<()> {
+pub fn encode_exr(
+    w: &mut dyn WriteSeek,
+    image: ImageRef<'_>,
+    channel_names: &[&str],
+) -> Result<()> {
     if image.shape.channels != channel_names.len() {
         bail!(
             "{} channel names for {} channels",

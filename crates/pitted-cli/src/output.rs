@@ -195,7 +195,7 @@ fn check_folder(target: &Path, shown: &str) -> Result<()> {
     match std::fs::metadata(&folder) {
         Ok(m) if m.is_dir() => {}
         Ok(_) => bail!("cannot write {shown}: {} is not a folder", folder.display()),
-        Err(_) => bail!("cannot write {shown}: no folder {}", folder.display()),
+        Err(_) => bail!("cannot create {shown}: no folder {}", folder.display()),
     }
     may_write(&folder, libc::W_OK | libc::X_OK)
         .with_context(|| format!("cannot write {shown}: folder {}", folder.display()))

@@ -1,9 +1,11 @@
 //! `pitted albedo`: the directional albedo integrated from the exact BRDF beside the closed form.
 
 use super::common::{incident, SurfaceArgs};
-use anyhow::Result;
+use anyhow::{bail, Result};
 use pitted::brdf::directional_albedo_quadrature;
-use pitted::Exact;
+use pitted::error::format_number;
+use pitted::{Brdf, BrdfValue, Direction, Exact};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Arguments of `pitted albedo`.
 #[derive(clap::Args, Debug)]
@@ -13,37 +15,80 @@ pub struct Args {
     /// Source co-elevation θi, degrees, in [0, 90].
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub theta_i: f64,
-    /// Relative tolerance of the adaptive quadrature.
-    #[arg(long, default_value_t = 1e-9)]
+    /// Relative tolerance of the adaptive quadrature, in [1e-12, 1) (double precision reaches no
+    /// further); the work is bounded by 5·10⁷ BRDF evaluations (a few seconds).
+    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Print JSON (keys integrated, closed_form, difference).
     #[arg(long)]
     pub json: bool,
 }
 
+/// The smallest relative tolerance: below it the quadrature's own rounding dominates.
+const MIN_TOLERANCE: f64 = 1e-12;
+
+/// The most BRDF evaluations one run may spend (about 5 s): near-grazing light on shallow pits
+/// can make a tight tolerance cost hours otherwise.
+const MAX_EVALUATIONS: u64 = 50_000_000;
+
+/// The exact model with an evaluation budget: once spent, every evaluation fails at once, which
+/// ends the (nested, adaptive) quadrature quickly.
+struct Budgeted {
+    model: Exact,
+    left: AtomicU64,
+}
+
+impl Brdf for Budgeted {
+    fn name(&self) -> &'static str {
+        self.model.name()
+    }
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, pitted::Error> {
+        // one thread evaluates: a plain load and store suffice
+        let left = self.left.load(Ordering::Relaxed);
+        if left == 0 {
+            return Err(pitted::Error::invalid("albedo", "evaluation budget spent"));
+        }
+        self.left.store(left - 1, Ordering::Relaxed);
+        self.model.eval(incident, exitant)
+    }
+}
+
 /// Runs `pitted albedo`.
 pub fn run(args: Args) -> Result<()> {
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0 && args.tolerance < 1.0) {
-        anyhow::bail!("tolerance must be in (0, 1), got {}", args.tolerance);
+    if !(args.tolerance.is_finite() && args.tolerance >= MIN_TOLERANCE && args.tolerance < 1.0) {
+        bail!(
+            "--tolerance must be in [1e-12, 1), got {} (double precision reaches no further)",
+            format_number(args.tolerance)
+        );
     }
     let surface = args.surface.surface()?;
     let closed = surface.directional_albedo();
     let i = incident(args.theta_i, 0.0)?;
-    let model = Exact::new(surface);
-    let integrated = directional_albedo_quadrature(&model, &i, args.tolerance)?;
-    if args.json {
-        println!(
-            "{}",
-            serde_json::json!({
-                "integrated": integrated,
-                "closed_form": closed,
-                "difference": integrated - closed,
-            })
+    let model = Budgeted {
+        model: Exact::new(surface),
+        left: AtomicU64::new(MAX_EVALUATIONS),
+    };
+    let integrated = directional_albedo_quadrature(&model, &i, args.tolerance);
+    if model.left.load(Ordering::Relaxed) == 0 {
+        bail!(
+            "the quadrature did not reach --tolerance {} within {MAX_EVALUATIONS} BRDF \
+             evaluations; give a larger tolerance",
+            format_number(args.tolerance)
         );
+    }
+    let integrated = integrated?;
+    if args.json {
+        let obj = serde_json::json!({
+            "integrated": integrated,
+            "closed_form": closed,
+            "difference": integrated - closed,
+        });
+        crate::output::print_line(&obj.to_string())?;
     } else {
-        println!("integrated  {integrated:.12}");
-        println!("closed form {closed:.12}");
-        println!("difference  {:.3e}", integrated - closed);
+        crate::output::print_line(&format!(
+            "integrated  {integrated:.12}\nclosed form {closed:.12}\ndifference  {:.3e}",
+            integrated - closed
+        ))?;
     }
     Ok(())
 }

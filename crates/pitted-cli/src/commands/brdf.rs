@@ -446,7 +446,11 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
     if header_end > MAX_LINE_BYTES {
         bail!("{name} {}", too_long(1));
     }
-    let bom = if pending.starts_with(b"\xEF\xBB\xBF") { 3 } else { 0 };
+    let bom = if pending.starts_with(b"\xEF\xBB\xBF") {
+        3
+    } else {
+        0
+    };
     let header_line = trim_cr(&pending[bom..header_end]).to_vec();
     let header = csv::ByteRecord::from(header_line.split(|&b| b == b',').collect::<Vec<&[u8]>>());
     let n_fields = header.len();

@@ -136,15 +136,15 @@ impl DirectionArgs {
             .theta_o
             .or(default_theta)
             .ok_or_else(|| usage("--theta-o is required"))?;
-        for (flag, value) in [
-            ("--theta-i", ti),
-            ("--phi-i", self.phi_i),
-            ("--theta-o", to),
-            ("--phi-o", self.phi_o),
+        for (flag, name, value) in [
+            ("--theta-i", "theta_i", ti),
+            ("--phi-i", "phi_i", self.phi_i),
+            ("--theta-o", "theta_o", to),
+            ("--phi-o", "phi_o", self.phi_o),
         ] {
             if !value.is_finite() {
                 bail!(
-                    "{flag} must be a finite number of degrees, got {}",
+                    "{flag} ({name}) must be a finite number of degrees, got {}",
                     pitted::error::format_number(value)
                 );
             }

@@ -153,7 +153,9 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(slot) = plot_slot {
         let mut canvas = Canvas::new(480, 240, [1.0; 3]);
         canvas.draw_histogram(0, 0, 480, 240, &hist, Some(plane));
-        outputs.write_with(slot, |w| canvas.encode_png(w, crate::images::BitDepth::Eight))?;
+        outputs.write_with(slot, |w| {
+            canvas.encode_png(w, crate::images::BitDepth::Eight)
+        })?;
     }
     outputs.commit()
 }
