@@ -569,3 +569,50 @@ pub fn print_line(text: &str) -> Result<()> {
         .and_then(|()| out.flush())
         .context("cannot write to stdout")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_transaction_changes_nothing_until_commit() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.txt"), dir.path().join("b.txt"));
+        std::fs::write(&a, "old a").unwrap();
+        let mut tx = Transaction::new();
+        tx.stage(&a, b"new a").unwrap();
+        let slot = tx.add(&b).unwrap();
+        tx.write(slot, b"new b").unwrap();
+        assert!(tx.add(&a).is_err(), "one file named twice");
+        assert_eq!(std::fs::read(&a).unwrap(), b"old a");
+        assert_eq!(names(dir.path()), ["a.txt"]);
+        tx.commit().unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"new a");
+        assert_eq!(std::fs::read(&b).unwrap(), b"new b");
+        // dropped without commit: nothing changes, nothing stays behind
+        let mut tx = Transaction::new();
+        tx.stage(&a, b"newer a").unwrap();
+        drop(tx);
+        assert_eq!(std::fs::read(&a).unwrap(), b"new a");
+        assert_eq!(names(dir.path()), ["a.txt", "b.txt"]);
+    }
+
+    #[test]
+    fn an_unrendered_slot_fails_the_commit() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.txt");
+        let mut tx = Transaction::new();
+        tx.add(&a).unwrap();
+        assert!(tx.commit().is_err());
+        assert!(!a.exists());
+    }
+}

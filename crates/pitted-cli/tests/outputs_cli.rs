@@ -263,7 +263,19 @@ fn directory_and_missing_folder_are_errors() {
     cmd.args(["histogram", "--size", "16", "-o"]).arg(&sub);
     fails_with(&mut cmd, "is a directory");
     assert!(sub.is_dir());
-    assert_eq!(names(dir.path()), ["in.csv", "sub"]);
+    let socket = dir.path().join("sock");
+    let _listener = std::os::unix::net::UnixListener::bind(&socket).unwrap();
+    let mut cmd = pitted();
+    cmd.args(["brdf", "--input"])
+        .arg(&input)
+        .arg("-o")
+        .arg(&socket);
+    fails_with(&mut cmd, "not a regular file, FIFO or character device");
+    assert!(std::fs::symlink_metadata(&socket)
+        .unwrap()
+        .file_type()
+        .is_socket());
+    assert_eq!(names(dir.path()), ["in.csv", "sock", "sub"]);
 }
 
 /// Files that exist before a failing multi-output command, with their contents.

@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub theta_i: f64,
     /// Relative tolerance of the adaptive quadrature, in [1e-12, 1) (double precision reaches no
-    /// further); the work is bounded by 5·10⁷ BRDF evaluations (a few seconds).
+    /// further); the work is bounded by 2·10⁷ BRDF evaluations (some 20 s).
     #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Print JSON (keys integrated, closed_form, difference).
@@ -27,14 +27,17 @@ pub struct Args {
 /// The smallest relative tolerance: below it the quadrature's own rounding dominates.
 const MIN_TOLERANCE: f64 = 1e-12;
 
-/// The most BRDF evaluations one run may spend (about 5 s): near-grazing light on shallow pits
-/// can make a tight tolerance cost hours otherwise.
-const MAX_EVALUATIONS: u64 = 50_000_000;
+/// The most single-aperture BRDF evaluations one run may spend (some 20 s; an evaluation of an
+/// aperture distribution counts once per aperture): near-grazing light on shallow pits can make a
+/// tight tolerance cost an hour otherwise (the defaults use 10⁵ to 10⁷).
+const MAX_EVALUATIONS: u64 = 20_000_000;
 
 /// The exact model with an evaluation budget: once spent, every evaluation fails at once, which
 /// ends the (nested, adaptive) quadrature quickly.
 struct Budgeted {
     model: Exact,
+    /// Single-aperture evaluations per evaluation of the model.
+    cost: u64,
     left: AtomicU64,
 }
 
@@ -48,7 +51,8 @@ impl Brdf for Budgeted {
         if left == 0 {
             return Err(pitted::Error::invalid("albedo", "evaluation budget spent"));
         }
-        self.left.store(left - 1, Ordering::Relaxed);
+        self.left
+            .store(left.saturating_sub(self.cost), Ordering::Relaxed);
         self.model.eval(incident, exitant)
     }
 }
@@ -64,15 +68,24 @@ pub fn run(args: Args) -> Result<()> {
     let surface = args.surface.surface()?;
     let closed = surface.directional_albedo();
     let i = incident(args.theta_i, 0.0)?;
+    let cost = if args.surface.aperture_range.is_some() {
+        24
+    } else if let Some(list) = &args.surface.apertures {
+        super::common::parse_weighted(list)?.len() as u64
+    } else {
+        1
+    };
     let model = Budgeted {
         model: Exact::new(surface),
+        cost,
         left: AtomicU64::new(MAX_EVALUATIONS),
     };
     let integrated = directional_albedo_quadrature(&model, &i, args.tolerance);
     if model.left.load(Ordering::Relaxed) == 0 {
         bail!(
             "the quadrature did not reach --tolerance {} within {MAX_EVALUATIONS} BRDF \
-             evaluations; give a larger tolerance",
+             evaluations (grazing light on shallow pits converges slowly); give a larger \
+             tolerance",
             format_number(args.tolerance)
         );
     }

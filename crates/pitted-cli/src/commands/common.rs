@@ -199,6 +199,9 @@ impl Method {
     }
 }
 
+/// The most samples per stochastic evaluation: a bound on the work of one evaluation.
+pub const MAX_SAMPLES: u64 = 1_000_000_000;
+
 /// Model choice and its settings.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ModelArgs {
@@ -208,7 +211,8 @@ pub struct ModelArgs {
     /// Oren–Nayar roughness σ, degrees, in [0, 90].
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     pub sigma: f64,
-    /// Samples per evaluation for montecarlo and pathtrace.
+    /// Samples per evaluation for montecarlo and pathtrace, in [2, 10⁹] (10⁹ path-traced samples
+    /// take minutes).
     #[arg(long, default_value_t = 100_000)]
     pub samples: u64,
     /// Random seed for montecarlo and pathtrace.
@@ -237,6 +241,12 @@ impl ModelArgs {
 
     /// The model for `surface`.
     pub fn model(&self, surface: Surface) -> Result<Box<dyn Brdf>> {
+        if self.method.is_stochastic() && self.samples > MAX_SAMPLES {
+            bail!(
+                "--samples must be in [2, {MAX_SAMPLES}] (the work grows with it), got {}",
+                self.samples
+            );
+        }
         let effects = self.effects();
         let rho = surface.albedo();
         let sigma = self.sigma.to_radians();
