@@ -144,6 +144,13 @@ pub fn run(args: Args) -> Result<()> {
         .filter_map(|(r, c)| paper_fig13_geometry(r, c).map(|g| (r, c, g)))
         .collect();
     let aperture = args.aperture.to_radians();
+    // up to 13 × 1024² pixels × 1024 samples: show the textons done and the time left
+    let bar = indicatif::ProgressBar::new(places.len() as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "[{elapsed_precise}] {wide_bar} {pos}/{len} textons ({eta} left)",
+    ) {
+        bar.set_style(style);
+    }
     let rendered: Vec<Rendered> = places
         .par_iter()
         .map(|&(row, column, (alpha, beta, eps))| {
@@ -154,6 +161,7 @@ pub fn run(args: Args) -> Result<()> {
             let plane = channels
                 .luminance(&channels.combine(|rho| rho / std::f64::consts::PI * i.cos_theta()));
             let texton = renderer.render();
+            bar.inc(1);
             Ok(Rendered {
                 row,
                 column,
@@ -164,6 +172,7 @@ pub fn run(args: Args) -> Result<()> {
             })
         })
         .collect::<Result<_>>()?;
+    bar.finish_and_clear();
     // one radiance axis for all histograms, so that their modes can be compared
     let spec = if spec.range.is_none() {
         let largest = rendered
