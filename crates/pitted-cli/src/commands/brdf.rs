@@ -180,6 +180,8 @@ fn eval_row(
 const CHUNK: usize = 1 << 16;
 
 fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
+    // the output location first, before the input is read (once more when it is written)
+    crate::output::Destination::check(or_stdout(args.output.as_deref()))?;
     let name = input.display().to_string();
     let file = std::fs::File::open(input).with_context(|| format!("cannot open {name}"))?;
     let meta = file
