@@ -142,3 +142,23 @@ fn finishing_the_input_commits_the_output() {
     assert_eq!(out.lines().count(), 3, "{out}");
     assert_eq!(names(run.dir.path()), ["in.fifo", "out.csv"]);
 }
+
+#[test]
+fn interrupted_exr_texture_leaves_nothing() {
+    for (name, code) in [("INT", Some(130)), ("KILL", None)] {
+        let dir = tempfile::tempdir().unwrap();
+        let mut child = Command::new(assert_cmd::cargo::cargo_bin("pitted"))
+            .args(["texture", "--size", "2048x2048", "-o"])
+            .arg(dir.path().join("t.exr"))
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let pid = child.id();
+        wait_for("the texture's temporary file", || {
+            holds_anonymous_file_in(pid, dir.path())
+        });
+        signal(pid, name);
+        assert_eq!(child.wait().unwrap().code(), code, "{name}");
+        assert!(names(dir.path()).is_empty(), "{name} left files");
+    }
+}
