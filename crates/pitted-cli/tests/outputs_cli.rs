@@ -364,3 +364,23 @@ fn multi_output_commands_change_all_files_or_none() {
         .unwrap()
         .starts_with(b"\x89PNG"));
 }
+
+#[test]
+fn fit_table_into_dev_null_leaves_the_device() {
+    let curet = std::env::var("PITTED_CURET_DIR").unwrap_or_else(|_| {
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/data/curet-brdf"
+        )
+        .to_string()
+    });
+    pitted()
+        .args(["fit", "--all", "--curet-dir", &curet, "-o", "/dev/null"])
+        .args(["--markdown", "/dev/null"])
+        .assert()
+        .success();
+    assert!(std::fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
+}
