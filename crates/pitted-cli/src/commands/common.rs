@@ -7,6 +7,24 @@ use pitted::{
     OrenNayarVariant, PathTrace, Surface,
 };
 
+/// A usage error found after parsing (a required option missing, options that do not go
+/// together): the program exits with status 2, as for the errors clap finds.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// A [`UsageError`] as an `anyhow::Error`.
+pub fn usage(message: impl Into<String>) -> anyhow::Error {
+    UsageError(message.into()).into()
+}
+
 /// The pitted surface: micro-scale albedo, coverage and the aperture distribution.
 #[derive(clap::Args, Clone, Debug)]
 pub struct SurfaceArgs {
@@ -113,11 +131,24 @@ impl DirectionArgs {
         let ti = self
             .theta_i
             .or(default_theta)
-            .context("--theta-i is required")?;
+            .ok_or_else(|| usage("--theta-i is required"))?;
         let to = self
             .theta_o
             .or(default_theta)
-            .context("--theta-o is required")?;
+            .ok_or_else(|| usage("--theta-o is required"))?;
+        for (flag, name, value) in [
+            ("--theta-i", "theta_i", ti),
+            ("--phi-i", "phi_i", self.phi_i),
+            ("--theta-o", "theta_o", to),
+            ("--phi-o", "phi_o", self.phi_o),
+        ] {
+            if !value.is_finite() {
+                bail!(
+                    "{flag} ({name}) must be a finite number of degrees, got {}",
+                    pitted::error::format_number(value)
+                );
+            }
+        }
         Ok((incident(ti, self.phi_i)?, exitant(to, self.phi_o)?))
     }
 }
@@ -168,6 +199,9 @@ impl Method {
     }
 }
 
+/// The most samples per stochastic evaluation: a bound on the work of one evaluation.
+pub const MAX_SAMPLES: u64 = 1_000_000_000;
+
 /// Model choice and its settings.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ModelArgs {
@@ -177,7 +211,8 @@ pub struct ModelArgs {
     /// Oren–Nayar roughness σ, degrees, in [0, 90].
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     pub sigma: f64,
-    /// Samples per evaluation for montecarlo and pathtrace.
+    /// Samples per evaluation for montecarlo and pathtrace, in [2, 10⁹] (10⁹ path-traced samples
+    /// take minutes).
     #[arg(long, default_value_t = 100_000)]
     pub samples: u64,
     /// Random seed for montecarlo and pathtrace.
@@ -206,6 +241,12 @@ impl ModelArgs {
 
     /// The model for `surface`.
     pub fn model(&self, surface: Surface) -> Result<Box<dyn Brdf>> {
+        if self.method.is_stochastic() && self.samples > MAX_SAMPLES {
+            bail!(
+                "--samples must be in [2, {MAX_SAMPLES}] (the work grows with it), got {}",
+                self.samples
+            );
+        }
         let effects = self.effects();
         let rho = surface.albedo();
         let sigma = self.sigma.to_radians();
