@@ -30,6 +30,7 @@
 pub mod colour;
 pub mod histogram;
 pub mod layout;
+pub mod normal_histogram;
 pub(crate) mod shading;
 pub mod texton;
 pub mod texture;

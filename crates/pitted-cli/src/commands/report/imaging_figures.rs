@@ -1,37 +1,29 @@
 //! Textons and radiance histograms (paper figs. 13 and 14) and the colour shift of pits.
 
-use super::plot::{render, Figure, LineChart, Panel, Picture, Series, Stroke, PALETTE};
-use super::{Item, Quality, Section};
+use super::plot::{render, Figure, Legend, LineChart, Panel, Picture, Series, Stroke, PALETTE};
+use super::{csv_numbers, Quality, Section};
 use anyhow::Result;
 use pitted::imaging::colour::linear_to_srgb;
 use pitted::imaging::histogram::HistogramSpec;
+use pitted::imaging::normal_histogram::NormalIncidenceHistogram;
 use pitted::imaging::texton::{
     paper_fig13_geometry, render_texton, texton_histogram, TextonSettings, PAPER_FIG13_COLUMNS,
     PAPER_FIG13_ROWS,
 };
 use pitted::imaging::{Albedo, Scene};
-use pitted::{Brdf, Direction, Exact, Surface};
+use pitted::{Brdf, Direction, Exact, Pit, Surface};
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
-use std::path::Path;
 
 fn dir(theta_deg: f64, phi_deg: f64) -> Direction {
     Direction::new(theta_deg.to_radians(), phi_deg.to_radians()).expect("valid direction")
 }
 
-fn blank(title: &str) -> Panel {
-    Panel::Picture(Picture {
-        title: title.into(),
-        width: 1,
-        height: 1,
-        rgb: vec![[1.0, 1.0, 1.0]],
-    })
-}
-
-const TEXTON_ALBEDO: f64 = 0.8;
+/// A white material, as the paper's figs. 13 and 14 (tied to its white-surface figs. 4 and 5).
+const TEXTON_ALBEDO: f64 = 1.0;
 
 /// Figures 13 and 14.
-pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
+pub fn textons(q: &Quality) -> Result<Section> {
     let settings = TextonSettings {
         width: q.texton_px,
         height: q.texton_px,
@@ -65,11 +57,13 @@ pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
         .map(|t| t.2.max_cavity_sample())
         .fold(0.0, f64::max)
         * 1.05;
-    let rendered: Vec<Result<(Panel, Panel)>> = textons
+    type Cell = (Panel, Panel, Vec<Vec<f64>>);
+    let analytic = NormalIncidenceHistogram::new(Pit::hemispherical(TEXTON_ALBEDO)?)?;
+    let rendered: Vec<Result<Cell>> = textons
         .par_iter()
-        .map(|entry| -> Result<(Panel, Panel)> {
+        .map(|entry| -> Result<Cell> {
             let Some((title, scene, texton)) = entry else {
-                return Ok((blank(""), blank("")));
+                return Ok((Panel::Empty, Panel::Empty, vec![]));
             };
             // "maximum radiance = paper white in each picture", as the paper's fig. 13
             let values = texton.radiance();
@@ -102,76 +96,119 @@ pub fn textons(out: &Path, q: &Quality) -> Result<Section> {
                 pts.push((a, d));
                 pts.push((b, d));
             }
-            let chart = Panel::Line(LineChart {
-                title: title.clone(),
-                x_label: "radiance".into(),
-                y_label: "density".into(),
-                x_range: (0.0, top_radiance),
-                y_range: (0.0, top * 1.1),
-                series: vec![Series::new("", pts, Stroke::Solid, PALETTE[0])],
-            });
-            Ok((picture, chart))
+            let (a, b, e) = (
+                scene.incident.theta().to_degrees(),
+                scene.exitant.theta().to_degrees(),
+                scene.exitant.phi().to_degrees(),
+            );
+            let rows: Vec<Vec<f64>> = (0..hist.bins())
+                .map(|k| {
+                    let (lo, hi) = hist.bin_edges(k);
+                    vec![a, b, e, lo, hi, hist.density(k)]
+                })
+                .collect();
+            let mut series = vec![Series::new(
+                if a == 0.0 && b == 0.0 { "rendered" } else { "" },
+                pts,
+                Stroke::Solid,
+                PALETTE[0],
+            )];
+            if a == 0.0 && b == 0.0 {
+                // the paper's analytic histogram at normal incidence and view
+                let (lo, hi) = analytic.range();
+                let mut curve = vec![(lo, 0.0)];
+                curve.extend((0..=100).map(|k| {
+                    let l = lo + (hi - lo) * k as f64 / 100.0;
+                    (l, analytic.density(l.min(hi)))
+                }));
+                curve.push((hi, 0.0));
+                top = top.max(analytic.density(hi));
+                series.push(Series::new("closed form", curve, Stroke::Dashed, PALETTE[3]));
+            }
+            let chart = Panel::Line(
+                LineChart::new(
+                    title.clone(),
+                    "radiance per unit H⊥",
+                    "density (1/radiance)",
+                    (0.0, top_radiance),
+                    (0.0, top * 1.12),
+                    series,
+                )
+                .legend(Legend::UpperLeft)
+                .ticks(5, 4),
+            );
+            Ok((picture, chart, rows))
         })
         .collect();
     let mut pictures = Vec::new();
     let mut charts = Vec::new();
+    let mut rows = Vec::new();
     for r in rendered {
-        let (p, c) = r?;
+        let (p, c, d) = r?;
         pictures.push(p);
         charts.push(c);
+        rows.extend(d);
     }
-    render(
-        &Figure {
-            rows: PAPER_FIG13_ROWS,
-            cols: PAPER_FIG13_COLUMNS,
-            panel_size: (220, 230),
-            panels: pictures,
-        },
-        &out.join("fig13"),
-    )?;
-    render(
-        &Figure {
-            rows: PAPER_FIG13_ROWS,
-            cols: PAPER_FIG13_COLUMNS,
-            panel_size: (260, 200),
-            panels: charts,
-        },
-        &out.join("fig14"),
-    )?;
-    Ok(Section {
-        title: "Textons and radiance histograms (figs. 13 and 14)".into(),
-        intro: "Because the model is geometrically realisable it predicts what the surface looks like. \
-                A texton is the orthographic image of one pit with a margin of the plane; its histogram \
-                counts cavity area by radiance. At normal incidence: a light centre with a dark rim and a \
-                histogram skewed to the high end, starting at the diffuse radiance; oblique incidence \
-                adds the cast shadow, a narrow mode at the diffuse radiance; in forward view the texton \
-                becomes a light–dark dipole and then a grey blob."
-            .into(),
-        items: vec![
-            Item::Figure {
-                stem: "fig13".into(),
-                title: "Fig. 13: textons of the hemispherical pit".into(),
-                caption: format!(
-                    "Panels labelled (α, β, ε) = (θi, θo, φo) with φi = 0; rows α = 0°, 30°, 60°; columns \
-                     β = 0°, 30°, 60° backward (ε = 0°) and 30°, 60° forward (ε = 180°). Ψ = 90°, ρ = \
-                     {TEXTON_ALBEDO}, {0}×{0} pixels, {1} stratified samples per pixel; each picture's \
-                     maximum radiance is white (sRGB), as in the paper.",
-                    q.texton_px, q.texton_spp
-                ),
+    let mut sec = Section::new(
+        "Textons and radiance histograms (figs. 13 and 14)",
+        "Because the model is geometrically realisable it predicts what the surface looks like. \
+         A texton is the orthographic image of one pit with a margin of the plane; its histogram \
+         counts cavity area by radiance. At normal incidence: a light centre with a dark rim and a \
+         histogram skewed to the high end, starting at the diffuse radiance; oblique incidence \
+         adds the cast shadow, a narrow mode at the diffuse radiance; in forward view the texton \
+         becomes a light–dark dipole and then a grey blob.",
+    );
+    sec.figure(
+        render(
+            &Figure {
+                rows: PAPER_FIG13_ROWS,
+                cols: PAPER_FIG13_COLUMNS,
+                panel_size: (220, 230),
+                panels: pictures,
             },
-            Item::Figure {
-                stem: "fig14".into(),
-                title: "Fig. 14: radiance histograms of the textons".into(),
-                caption: "Area-weighted histograms of the cavity's radiance (plane excluded), same layout \
-                          as fig. 13; radiance per unit normal irradiance, density per unit radiance."
-                    .into(),
+            "fig13",
+        )?,
+        "Fig. 13: textons of the hemispherical pit",
+        format!(
+            "Orthographic images of one hemispherical pit (Ψ = 90°) of a white material (ρ = \
+             {TEXTON_ALBEDO}, as the paper) with a margin of the plane; panels labelled (α, β, ε) = \
+             (θi, θo, φo) with φi = 0; rows α = 0°, 30°, 60°; columns β = 0°, 30°, 60° backward (ε = 0°) \
+             and 30°, 60° forward (ε = 180°). {0}×{0} pixels, {1} stratified samples per pixel; each \
+             picture's maximum radiance is white (sRGB), as in the paper.",
+            q.texton_px, q.texton_spp
+        ),
+        vec![],
+    );
+    sec.figure(
+        render(
+            &Figure {
+                rows: PAPER_FIG13_ROWS,
+                cols: PAPER_FIG13_COLUMNS,
+                panel_size: (270, 210),
+                panels: charts,
             },
-        ],
-    })
+            "fig14",
+        )?,
+        "Fig. 14: radiance histograms of the textons",
+        format!(
+            "Area-weighted histograms of the cavity's radiance (plane excluded) of the textons of fig. \
+             13, same layout: probability density (per unit radiance) against radiance per unit normal \
+             irradiance H⊥ (sr⁻¹), one radiance axis for all panels; Ψ = 90°, ρ = {TEXTON_ALBEDO}. \
+             Dashed red in the (0°, 0°) panel: the closed-form histogram at normal incidence and view, \
+             p(L) = 2π u/(ρ sin²Ψ) with u = πL/ρ − H_d on [ρ H_d/π, ρ(1 + H_d)/π] (H_d the diffuse \
+             irradiance, paper eq. 11): linear, its mode at the brightest radiance."
+        ),
+        vec![csv_numbers(
+            "fig14.csv",
+            &["alpha", "beta", "epsilon", "radiance_lo", "radiance_hi", "density"],
+            &rows,
+        )?],
+    );
+    Ok(sec)
 }
 
 /// The colour shift of a coloured material in pits.
-pub fn colour(out: &Path, _q: &Quality) -> Result<Section> {
+pub fn colour(_q: &Quality) -> Result<Section> {
     // A yellowish material, linear sRGB albedo.
     let rgb = [0.85, 0.6, 0.25];
     let (i, e) = (dir(0.0, 0.0), dir(0.0, 0.0));
@@ -201,6 +238,11 @@ pub fn colour(out: &Path, _q: &Quality) -> Result<Section> {
         "pits, forward 60°/60° (interreflection only)".into(),
         pit_forward,
     ));
+    let csv_rows: Vec<Vec<f64>> = entries
+        .iter()
+        .enumerate()
+        .map(|(k, (_, c))| vec![k as f64, c[0], c[1], c[2]])
+        .collect();
     for (name, c) in &entries {
         let n = norm(*c);
         let chroma = |c: [f64; 3]| {
@@ -219,38 +261,36 @@ pub fn colour(out: &Path, _q: &Quality) -> Result<Section> {
             rgb: vec![n.map(linear_to_srgb)],
         }));
     }
-    render(
-        &Figure {
-            rows: 1,
-            cols: swatches.len(),
-            panel_size: (260, 200),
-            panels: swatches,
-        },
-        &out.join("colour"),
-    )?;
-    Ok(Section {
-        title: "Colour shift".into(),
-        intro: "Interreflection multiplies the albedo with itself (ρ², ρ³, …), so pits boost high \
-                albedos: a yellowish material looks more saturated (more orange) in the pits than on the \
-                plane, most of all where only interreflected light is seen (the paper's remark on the \
-                painters' reddish navel)."
-            .into(),
-        items: vec![
-            Item::Figure {
-                stem: "colour".into(),
-                title: "The colour of the plane and of the pits".into(),
-                caption: format!(
-                    "Linear-sRGB albedo ({}, {}, {}); each swatch scaled so that its largest channel is \
-                     white, so only the chromaticity differs.",
-                    rgb[0], rgb[1], rgb[2]
-                ),
+    let mut sec = Section::new(
+        "Colour shift",
+        "Interreflection multiplies the albedo with itself (ρ², ρ³, …), so pits boost high \
+         albedos: a yellowish material looks more saturated (more orange) in the pits than on the \
+         plane, most of all where only interreflected light is seen (the paper's remark on the \
+         painters' reddish navel).",
+    );
+    sec.figure(
+        render(
+            &Figure {
+                rows: 1,
+                cols: swatches.len(),
+                panel_size: (260, 200),
+                panels: swatches,
             },
-            Item::Html {
-                title: "BRDF per channel (sr⁻¹) and chromaticity".into(),
-                body: format!(
-                    "<table><thead><tr><th></th><th>R</th><th>G</th><th>B</th><th>r = R/(R+G+B)</th><th>g</th></tr></thead><tbody>{rows}</tbody></table>"
-                ),
-            },
-        ],
-    })
+            "colour",
+        )?,
+        "The colour of the plane and of the pits",
+        format!(
+            "Linear-sRGB albedo ({}, {}, {}); hemispherical pits, coverage 1; each swatch scaled so \
+             that its largest channel is white, so only the chromaticity differs.",
+            rgb[0], rgb[1], rgb[2]
+        ),
+        vec![csv_numbers("colour.csv", &["case", "r", "g", "b"], &csv_rows)?],
+    );
+    sec.html(
+        "BRDF per channel (sr⁻¹) and chromaticity",
+        format!(
+            "<table><thead><tr><th></th><th>R</th><th>G</th><th>B</th><th>r = R/(R+G+B)</th><th>g</th></tr></thead><tbody>{rows}</tbody></table>"
+        ),
+    );
+    Ok(sec)
 }

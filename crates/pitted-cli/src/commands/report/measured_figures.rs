@@ -1,8 +1,8 @@
 //! CUReT sample 11 (rough plaster, paper figs. 15–17) and the 61-sample comparison of the pitted
 //! model with Oren–Nayar and Lambert.
 
-use super::plot::{render, Figure, LineChart, Panel, Picture, Series, Stroke, PALETTE};
-use super::{Item, Quality, Section};
+use super::plot::{render, Figure, Legend, LineChart, Panel, Picture, Series, Stroke, PALETTE};
+use super::{csv_file, csv_numbers, num, Quality, Section};
 use anyhow::Result;
 use pitted::fitting::{best_fit, fit, fit_many, FitOptions, FitResult, ModelKind};
 use pitted::geometry::relative_azimuth;
@@ -11,10 +11,19 @@ use pitted::imaging::layout::{DiameterDistribution, Layout, LayoutKind, LayoutSp
 use pitted::imaging::texture::{texture_domain, TextureRenderer, TextureSettings};
 use pitted::imaging::{Albedo, Projection, Scene};
 use pitted::measured::curet;
-use pitted::measured::Measurement;
+use pitted::measured::{specular_angle, without_specular, Measurement};
 use pitted::{ApertureDistribution, Brdf, Direction};
 use rayon::prelude::*;
 use std::path::Path;
+
+/// The models of the all-samples table, one column each (models added to the library go here).
+const TABLE_MODELS: [ModelKind; 4] = ModelKind::ALL;
+
+/// Fits whose rel_rms agree within this relative tolerance are a tie.
+const TIE: f64 = 1e-9;
+
+/// The cone about the mirror direction left out in the last table column, degrees.
+const SPECULAR_CONE: f64 = 20.0;
 
 const SOURCES: [f64; 4] = [11.25, 33.75, 56.25, 78.75];
 const VIEWS: [f64; 8] = [-78.75, -56.25, -33.75, -11.25, 11.25, 33.75, 56.25, 78.75];
@@ -62,22 +71,21 @@ fn param_text(f: &FitResult) -> String {
 }
 
 /// The measured-data section.
-pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
+pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
     let title = "Measured data: CUReT sample 11 (rough plaster, figs. 15–17) and all 61 samples"
         .to_string();
     let db = match curet::load(dir_path) {
         Ok(db) => db,
         Err(e) => {
-            return Ok(Section {
+            return Ok(Section::new(
                 title,
-                intro: format!(
+                format!(
                     "The CUReT BRDF data was not found ({e}). This section needs abrdf.dat and table.txt \
                      from the CUReT database (Dana, van Ginneken, Nayar & Koenderink, ACM TOG 1999; \
                      Columbia University) in --curet-dir or $PITTED_CURET_DIR. The rest of the report \
                      does not depend on it."
                 ),
-                items: vec![],
-            })
+            ))
         }
     };
     let options = FitOptions::default();
@@ -94,7 +102,6 @@ pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
 
     // Fig. 15: plane of incidence, one panel per source co-elevation
     let points = plane_points(&data);
-    let ymax = points.iter().map(|p| p.2).fold(0.0, f64::max) * 1.3;
     let curve = |model: &dyn Brdf, ti: f64| -> Vec<(f64, f64)> {
         (-89..=89)
             .map(|b| {
@@ -114,47 +121,64 @@ pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
             })
             .collect()
     };
+    let models: Vec<(Vec<(f64, f64)>, Vec<(f64, f64)>)> = SOURCES
+        .iter()
+        .map(|&ti| (curve(pitted_model.as_ref(), ti), curve(on_model.as_ref(), ti)))
+        .collect();
+    // one scale for the four panels, large enough for the data and for both models' curves
+    let ymax = models
+        .iter()
+        .flat_map(|(a, b)| a.iter().chain(b).map(|p| p.1))
+        .chain(points.iter().map(|p| p.2))
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        * 1.06;
     let panels: Vec<Panel> = SOURCES
         .iter()
+        .zip(&models)
         .enumerate()
-        .map(|(k, &ti)| {
+        .map(|(k, (&ti, (pc, oc)))| {
             let measured: Vec<(f64, f64)> = points
                 .iter()
                 .filter(|p| p.0 == ti)
                 .map(|p| (p.1, p.2))
                 .collect();
-            Panel::Line(LineChart {
-                title: format!("source at {ti}°"),
-                x_label: "view co-elevation (°), forward < 0".into(),
-                y_label: "BRDF (sr⁻¹)".into(),
-                x_range: (-90.0, 90.0),
-                y_range: (0.0, ymax),
-                series: vec![
-                    Series::new("measured", measured, Stroke::Points, PALETTE[k]),
-                    Series::new(
-                        "pitted fit",
-                        curve(pitted_model.as_ref(), ti),
-                        Stroke::Solid,
-                        PALETTE[k],
-                    ),
-                    Series::new(
-                        "Oren–Nayar fit",
-                        curve(on_model.as_ref(), ti),
-                        Stroke::Dashed,
-                        PALETTE[7],
-                    ),
-                ],
-            })
+            Panel::Line(
+                LineChart::new(
+                    format!("source at θi = {ti}°"),
+                    "view co-elevation β (°), forward < 0 < backward",
+                    "BRDF (sr⁻¹)",
+                    (-90.0, 90.0),
+                    (0.0, ymax),
+                    vec![
+                        Series::new("measured", measured, Stroke::Points, PALETTE[k]),
+                        Series::new("pitted fit", pc.clone(), Stroke::Solid, PALETTE[k]),
+                        Series::new("Oren–Nayar fit", oc.clone(), Stroke::Dashed, PALETTE[7]),
+                    ],
+                )
+                .legend(if ti > 60.0 {
+                    Legend::UpperLeft
+                } else {
+                    Legend::UpperRight
+                })
+                .ticks(7, 6),
+            )
         })
         .collect();
-    render(
+    let mut sec = Section::new(title, String::new());
+    let mut fig15_rows: Vec<Vec<f64>> = points.iter().map(|p| vec![0.0, p.0, p.1, p.2]).collect();
+    for (&ti, (pc, oc)) in SOURCES.iter().zip(&models) {
+        fig15_rows.extend(pc.iter().map(|&(b, f)| vec![1.0, ti, b, f]));
+        fig15_rows.extend(oc.iter().map(|&(b, f)| vec![2.0, ti, b, f]));
+    }
+    let fig15 = render(
         &Figure {
             rows: 2,
             cols: 2,
             panel_size: (560, 400),
             panels,
         },
-        &out.join("fig15"),
+        "fig15",
     )?;
 
     // Figs. 16–17: the fitted pitted model's predicted textures and histograms
@@ -217,12 +241,13 @@ pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
         .flat_map(|i| i.0.iter().copied())
         .fold(0f32, f32::max)
         .max(1e-12) as f64;
+    let label = |r: usize, c: usize| format!("θi {}°, θo {}°", SOURCES[c], super::plot::tick(VIEWS[r]));
     let pictures: Vec<Panel> = cells
         .iter()
         .zip(&images)
         .map(|(&(r, c), (img, _))| {
             Panel::Picture(Picture {
-                title: format!("θi {} / θo {:+}", SOURCES[c], VIEWS[r]),
+                title: label(r, c),
                 width: px,
                 height: px,
                 rgb: img
@@ -235,17 +260,18 @@ pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
             })
         })
         .collect();
-    render(
+    let fig16 = render(
         &Figure {
             rows: VIEWS.len(),
             cols: SOURCES.len(),
             panel_size: (170, 180),
             panels: pictures,
         },
-        &out.join("fig16"),
+        "fig16",
     )?;
-    let bins = if q.quick { 20 } else { 48 };
-    let hists: Vec<Panel> = cells
+    let bins = if q.quick { 20 } else { 40 };
+    let mut fig17_rows = Vec::new();
+    let hists: Vec<(Panel, f64)> = cells
         .iter()
         .zip(&images)
         .map(|(&(r, c), (img, model))| {
@@ -259,73 +285,159 @@ pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
             let mut pts = Vec::new();
             for (k, &n) in counts.iter().enumerate() {
                 let d = n as f64 / total / width;
+                fig17_rows.push(vec![
+                    SOURCES[c],
+                    VIEWS[r],
+                    k as f64 * width,
+                    (k + 1) as f64 * width,
+                    d,
+                    *model,
+                ]);
                 pts.push((k as f64 * width, d));
                 pts.push(((k + 1) as f64 * width, d));
             }
-            let top = pts.iter().map(|p| p.1).fold(0.0, f64::max) * 1.1;
-            Panel::Line(LineChart {
-                title: format!("θi {} / θo {:+}", SOURCES[c], VIEWS[r]),
-                x_label: String::new(),
-                y_label: String::new(),
-                x_range: (0.0, global_max),
-                y_range: (0.0, top.max(1e-9)),
-                series: vec![
-                    Series::new("", pts, Stroke::Solid, PALETTE[0]),
-                    Series::new(
-                        "",
-                        vec![(*model, 0.0), (*model, top)],
-                        Stroke::Dashed,
-                        PALETTE[3],
-                    ),
-                ],
-            })
+            let top = pts.iter().map(|p| p.1).fold(0.0, f64::max);
+            (
+                Panel::Line(
+                    LineChart::new(
+                        label(r, c),
+                        if r + 1 == VIEWS.len() { "pixel radiance / H⊥ (sr⁻¹)" } else { "" },
+                        if c == 0 { "density" } else { "" },
+                        (0.0, global_max),
+                        (0.0, 1.0),
+                        vec![
+                            Series::new("", pts, Stroke::Solid, PALETTE[0]).width(1.5),
+                            Series::new(
+                                "",
+                                vec![(*model, 0.0), (*model, 1e9)],
+                                Stroke::Dashed,
+                                PALETTE[3],
+                            )
+                            .width(1.5),
+                        ],
+                    )
+                    .legend(Legend::None)
+                    .ticks(4, 3),
+                ),
+                top,
+            )
         })
         .collect();
-    render(
+    // one density scale per row of views, so that rows compare
+    let hists: Vec<Panel> = hists
+        .iter()
+        .enumerate()
+        .map(|(k, (p, _))| {
+            let row = k / SOURCES.len();
+            let top = hists[row * SOURCES.len()..(row + 1) * SOURCES.len()]
+                .iter()
+                .map(|h| h.1)
+                .fold(0.0, f64::max)
+                * 1.1;
+            match p {
+                Panel::Line(c) => {
+                    let mut c = c.clone();
+                    c.y_range = (0.0, top.max(1e-9));
+                    for s in &mut c.series {
+                        for pt in &mut s.points {
+                            pt.1 = pt.1.min(top.max(1e-9));
+                        }
+                    }
+                    Panel::Line(c)
+                }
+                other => other.clone(),
+            }
+        })
+        .collect();
+    let fig17 = render(
         &Figure {
             rows: VIEWS.len(),
             cols: SOURCES.len(),
-            panel_size: (200, 150),
+            panel_size: (250, 165),
             panels: hists,
         },
-        &out.join("fig17"),
+        "fig17",
     )?;
 
-    // All samples, all models
+    // All samples, all models, all data and without the specular cone
     let numbers = db.sample_numbers();
     let datasets: Vec<Vec<Measurement>> = numbers
         .iter()
         .map(|&n| db.sample(n))
         .collect::<Result<_, _>>()?;
-    let all = fit_many(&datasets, &ModelKind::ALL, &options);
+    let cone = SPECULAR_CONE.to_radians();
+    let diffuse_sets: Vec<Vec<Measurement>> =
+        datasets.iter().map(|d| without_specular(d, cone)).collect();
+    let all = fit_many(&datasets, &TABLE_MODELS, &options);
+    let all_diffuse = fit_many(&diffuse_sets, &[ModelKind::Pitted], &options);
     let mut rows = String::new();
+    let mut csv_rows = Vec::new();
     let mut scatter = Vec::new();
-    let mut wins = [0usize; 4];
-    for (n, res) in numbers.iter().zip(&all) {
+    let mut ties = Vec::new();
+    let mut wins = [0usize; TABLE_MODELS.len()];
+    let mut glossy = Vec::new();
+    for (k, (n, res)) in numbers.iter().zip(&all).enumerate() {
         let ok: Vec<FitResult> = res
             .iter()
             .filter_map(|r| r.as_ref().ok().cloned())
             .collect();
-        let rel = |k: ModelKind| {
+        let rel = |m: ModelKind| {
             ok.iter()
-                .find(|f| f.model == k)
+                .find(|f| f.model == m)
                 .map(|f| f.rel_rms)
                 .unwrap_or(f64::NAN)
         };
-        let best = best_fit(&ok, 0.0).map(|f| f.model);
-        if let Some(b) = best {
-            wins[ModelKind::ALL.iter().position(|m| *m == b).unwrap_or(0)] += 1;
+        let values: Vec<f64> = TABLE_MODELS.iter().map(|&m| rel(m)).collect();
+        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = values.iter().copied().fold(0.0, f64::max);
+        let tie = values.iter().all(|v| v.is_finite()) && hi - lo <= TIE * lo.abs();
+        let best = if tie {
+            ties.push(*n);
+            "Lambert-level (tie)".to_string()
+        } else {
+            match best_fit(&ok, 0.0) {
+                Some(b) => {
+                    wins[TABLE_MODELS.iter().position(|m| *m == b.model).unwrap_or(0)] += 1;
+                    b.model.name().to_string()
+                }
+                None => "—".into(),
+            }
+        };
+        // gloss: the mean measured BRDF within the specular cone over the mean outside it
+        let (mut si, mut ni, mut so, mut no) = (0.0, 0usize, 0.0, 0usize);
+        for m in &datasets[k] {
+            if specular_angle(m) < cone {
+                si += m.brdf;
+                ni += 1;
+            } else {
+                so += m.brdf;
+                no += 1;
+            }
         }
+        let gloss = (si / ni.max(1) as f64) / (so / no.max(1) as f64);
+        let is_glossy = gloss > 2.0;
+        if is_glossy {
+            glossy.push(curet::sample_label(*n));
+        }
+        let diffuse_rel = all_diffuse[k]
+            .first()
+            .and_then(|r| r.as_ref().ok())
+            .map(|f| f.rel_rms)
+            .unwrap_or(f64::NAN);
         scatter.push((rel(ModelKind::OrenNayar), rel(ModelKind::Pitted)));
+        let cells: String = values.iter().map(|v| format!("<td>{v:.4}</td>")).collect();
         rows.push_str(&format!(
-            "<tr><td>{}</td><td>{:.4}</td><td>{:.4}</td><td>{:.4}</td><td>{:.4}</td><td>{}</td></tr>",
+            "<tr><td style=\"text-align:left\">{}</td>{cells}<td>{best}</td><td>{gloss:.2}{}</td><td>{diffuse_rel:.4}</td></tr>",
             curet::sample_label(*n),
-            rel(ModelKind::Pitted),
-            rel(ModelKind::PittedMixture),
-            rel(ModelKind::OrenNayar),
-            rel(ModelKind::Lambert),
-            best.map(|b| b.name()).unwrap_or("—")
+            if is_glossy { " glossy" } else { "" }
         ));
+        let mut r = vec![n.to_string(), curet::sample_label(*n)];
+        r.extend(values.iter().map(|&v| num(v)));
+        r.push(best.clone());
+        r.push(num(gloss));
+        r.push(is_glossy.to_string());
+        r.push(num(diffuse_rel));
+        csv_rows.push(r);
     }
     let smax = scatter
         .iter()
@@ -333,28 +445,35 @@ pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max)
         * 1.05;
+    let scatter_rows: Vec<Vec<f64>> = numbers
+        .iter()
+        .zip(&scatter)
+        .map(|(&n, p)| vec![n as f64, p.0, p.1])
+        .collect();
     let fig = Figure {
         rows: 1,
         cols: 1,
         panel_size: (560, 520),
-        panels: vec![Panel::Line(LineChart {
-            title: "rel_rms per CUReT sample".into(),
-            x_label: "Oren–Nayar rel_rms".into(),
-            y_label: "pitted rel_rms".into(),
-            x_range: (0.0, smax),
-            y_range: (0.0, smax),
-            series: vec![
-                Series::new("samples", scatter, Stroke::Points, PALETTE[0]),
-                Series::new(
-                    "equal",
-                    vec![(0.0, 0.0), (smax, smax)],
-                    Stroke::Dashed,
-                    PALETTE[7],
-                ),
-            ],
-        })],
+        panels: vec![Panel::Line(
+            LineChart::new(
+                "rel_rms per CUReT sample",
+                "Oren–Nayar rel_rms",
+                "pitted rel_rms",
+                (0.0, smax),
+                (0.0, smax),
+                vec![
+                    Series::new("samples", scatter, Stroke::Points, PALETTE[0]),
+                    Series::new(
+                        "equal",
+                        vec![(0.0, 0.0), (smax, smax)],
+                        Stroke::Dashed,
+                        PALETTE[7],
+                    ),
+                ],
+            )
+            .ticks(6, 6),
+        )],
     };
-    render(&fig, &out.join("curet_scatter"))?;
     let fit_rows: String = fits
         .iter()
         .map(|f| {
@@ -368,67 +487,106 @@ pub fn curet(out: &Path, q: &Quality, dir_path: &Path) -> Result<Section> {
             )
         })
         .collect();
-    let wins_text = ModelKind::ALL
+    let wins_text = TABLE_MODELS
         .iter()
         .zip(wins)
         .map(|(m, w)| format!("{}: {w}", m.name()))
         .collect::<Vec<_>>()
         .join(", ");
-    Ok(Section {
-        title,
-        intro: format!(
-            "The paper compares the model with sample 11 by eye; here every model is fitted by bounded \
-             Levenberg–Marquardt (multi-start) to all {} valid measurements of the sample (205 conditions, \
-             negative values treated as missing), and the same for all {} samples. rel_rms = rms / mean \
-             measured BRDF. Lowest rel_rms per sample — {wins_text}.",
-            data.len(),
-            numbers.len()
+    sec.intro = format!(
+        "The paper compares the model with sample 11 by eye; here every model is fitted by bounded \
+         Levenberg–Marquardt (multi-start) to all {} valid measurements of the sample (205 conditions, \
+         negative values treated as missing), and the same for all {} samples. rel_rms = rms / mean \
+         measured BRDF. On {} samples every model collapses to Lambert and all rel_rms agree within \
+         {TIE:e} relative: these are ties (“Lambert-level”), not wins. Lowest rel_rms among the other \
+         {} samples — {wins_text}. Glossy samples (mean BRDF within {SPECULAR_CONE}° of the mirror \
+         direction more than twice the mean elsewhere), which no diffuse model describes: {}. The \
+         last column refits the pitted model without the measurements within {SPECULAR_CONE}° of \
+         the mirror direction (as `pitted fit --exclude-specular {SPECULAR_CONE}`).",
+        data.len(),
+        numbers.len(),
+        ties.len(),
+        numbers.len() - ties.len(),
+        if glossy.is_empty() {
+            "none".to_string()
+        } else {
+            glossy.join(", ")
+        }
+    );
+    sec.html(
+        "Fits to sample 11",
+        format!("<table><thead><tr><th>model</th><th>parameters ± s.e.</th><th>rms (sr⁻¹)</th><th>rel_rms</th><th>n</th></tr></thead><tbody>{fit_rows}</tbody></table>"),
+    );
+    sec.figure(
+        fig15,
+        "Fig. 15: sample 11 in the plane of incidence",
+        format!(
+            "BRDF (sr⁻¹) against the signed view co-elevation β (°, forward negative) for the four \
+             source co-elevations of the database; one scale for all panels. Points: CUReT \
+             measurements with view and source in one plane; solid: the pitted model fitted to all \
+             conditions ({}); dashed: Oren–Nayar fitted the same way ({}). CSV: kind 0 = measured, \
+             1 = pitted fit, 2 = Oren–Nayar fit.",
+            param_text(pitted_fit),
+            param_text(on_fit)
         ),
-        items: vec![
-            Item::Html {
-                title: "Fits to sample 11".into(),
-                body: format!("<table><thead><tr><th>model</th><th>parameters ± s.e.</th><th>rms (sr⁻¹)</th><th>rel_rms</th><th>n</th></tr></thead><tbody>{fit_rows}</tbody></table>"),
-            },
-            Item::Figure {
-                stem: "fig15".into(),
-                title: "Fig. 15: sample 11 in the plane of incidence".into(),
-                caption: format!(
-                    "Points: CUReT measurements with view and source in one plane; solid: the pitted model \
-                     fitted to all conditions ({}); dashed: Oren–Nayar fitted the same way ({}).",
-                    param_text(pitted_fit),
-                    param_text(on_fit)
-                ),
-            },
-            Item::Figure {
-                stem: "fig16".into(),
-                title: "Fig. 16: predicted textures for sample 11".into(),
-                caption: format!(
-                    "PREDICTIONS of the fitted pitted model (the CUReT images are not part of the data): \
-                     albedo {albedo:.3}, aperture {:.1}°, {layout_note}, fixed orifice diameter; columns: \
-                     source 11.25°–78.75°; rows: view −78.75° (forward) to +78.75° (backward); one exposure \
-                     for all panels. {px}×{px} pixels, 4 samples per pixel.",
-                    aperture.to_degrees()
-                ),
-            },
-            Item::Figure {
-                stem: "fig17".into(),
-                title: "Fig. 17: predicted histograms for sample 11".into(),
-                caption: "Pixel-radiance histograms of the textures of fig. 16 (same layout); dashed: the \
-                          model's mean radiance BRDF·cos θi for the realised coverage."
-                    .into(),
-            },
-            Item::Figure {
-                stem: "curet_scatter".into(),
-                title: "Pitted against Oren–Nayar on all samples".into(),
-                caption: "Each point is one CUReT sample: rel_rms of the fitted Oren–Nayar model (x) and \
-                          of the fitted single-aperture pitted model (y); below the diagonal the pitted \
-                          model fits better."
-                    .into(),
-            },
-            Item::Html {
-                title: "All samples: rel_rms per model".into(),
-                body: format!("<table><thead><tr><th>sample</th><th>pitted</th><th>pitted-mixture</th><th>oren-nayar</th><th>lambert</th><th>best</th></tr></thead><tbody>{rows}</tbody></table>"),
-            },
-        ],
-    })
+        vec![csv_numbers("fig15.csv", &["kind", "theta_i", "beta", "brdf"], &fig15_rows)?],
+    );
+    sec.figure(
+        fig16,
+        "Fig. 16: predicted textures for sample 11",
+        format!(
+            "PREDICTIONS of the fitted pitted model (the CUReT images are not part of the data): \
+             albedo {albedo:.3}, aperture {:.1}°, {layout_note}, fixed orifice diameter; columns: \
+             source 11.25°–78.75°; rows: view −78.75° (forward) to +78.75° (backward), in the plane \
+             of incidence; one exposure for all panels (sRGB). {px}×{px} pixels, 4 samples per pixel.",
+            aperture.to_degrees()
+        ),
+        vec![],
+    );
+    sec.figure(
+        fig17,
+        "Fig. 17: predicted histograms for sample 11",
+        "Pixel-radiance histograms of the textures of fig. 16 (same layout; plane and pits): \
+         probability density per unit radiance against the pixel radiance per unit normal \
+         irradiance H⊥ (sr⁻¹, one axis for all panels; one density scale per row); dashed red: \
+         the model's mean radiance BRDF·cos θi for the realised coverage.",
+        vec![csv_numbers(
+            "fig17.csv",
+            &["theta_i", "beta", "radiance_lo", "radiance_hi", "density", "model_mean"],
+            &fig17_rows,
+        )?],
+    );
+    sec.figure(
+        render(&fig, "curet_scatter")?,
+        "Pitted against Oren–Nayar on all samples",
+        "Each point is one CUReT sample: rel_rms (dimensionless) of the fitted Oren–Nayar model (x) \
+         and of the fitted single-aperture pitted model (y); below the diagonal the pitted model \
+         fits better. The Lambert-level ties lie on the diagonal.",
+        vec![csv_numbers(
+            "curet_scatter.csv",
+            &["sample", "oren_nayar_rel_rms", "pitted_rel_rms"],
+            &scatter_rows,
+        )?],
+    );
+    let heads: String = TABLE_MODELS
+        .iter()
+        .map(|m| format!("<th>{}</th>", m.name()))
+        .collect();
+    let mut header: Vec<String> = vec!["sample".into(), "label".into()];
+    header.extend(TABLE_MODELS.iter().map(|m| m.name().to_string()));
+    header.extend(
+        ["best", "specular_ratio", "glossy", "pitted_exclude_specular_20"].map(String::from),
+    );
+    let header_refs: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let table_csv = csv_file("curet_fits.csv", &header_refs, &csv_rows)?;
+    sec.html(
+        "All samples: rel_rms per model",
+        format!(
+            "<p>Data: <a href=\"{}\">curet_fits.csv</a>.</p><table><thead><tr><th>sample</th>{heads}<th>best</th>\
+             <th>specular ratio</th><th>pitted, --exclude-specular {SPECULAR_CONE}</th></tr></thead><tbody>{rows}</tbody></table>",
+            table_csv.name
+        ),
+    );
+    sec.files.push(table_csv);
+    Ok(sec)
 }
