@@ -52,7 +52,7 @@ impl Quality {
         if quick {
             Quality {
                 angle_step: 3.0,
-                map_cells: 24,
+                map_cells: 25,
                 samples: 4_000,
                 texton_px: 40,
                 texton_spp: 4,
@@ -62,7 +62,7 @@ impl Quality {
         } else {
             Quality {
                 angle_step: 0.5,
-                map_cells: 90,
+                map_cells: 91,
                 samples: 200_000,
                 texton_px: 128,
                 texton_spp: 16,
