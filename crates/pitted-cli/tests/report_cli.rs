@@ -72,7 +72,10 @@ fn quick_report_writes_every_figure() {
             .unwrap_or_else(|_| panic!("missing {stem}.svg"));
         assert!(svg.contains("<svg"), "{stem}.svg is not SVG");
         // curves are vector paths with sub-pixel coordinates, not a wrapped bitmap
-        assert!(svg.contains("<path d=\"M"), "{stem}.svg has no vector curves");
+        assert!(
+            svg.contains("<path d=\"M"),
+            "{stem}.svg has no vector curves"
+        );
         assert!(svg.len() < 600_000, "{stem}.svg is {} bytes", svg.len());
     }
     for stem in PICTURES {
@@ -153,8 +156,18 @@ fn hemisphere_plane_of_incidence(rho: f64, alpha: f64, beta: f64) -> f64 {
 
 fn check_against_closed_form(path: &Path, value_column: &str) {
     let (header, rows) = read_csv(path);
-    assert_eq!(header, ["theta_i", "beta", value_column], "{}", path.display());
-    assert!(rows.len() > 300, "{} has {} rows", path.display(), rows.len());
+    assert_eq!(
+        header,
+        ["theta_i", "beta", value_column],
+        "{}",
+        path.display()
+    );
+    assert!(
+        rows.len() > 300,
+        "{} has {} rows",
+        path.display(),
+        rows.len()
+    );
     let mut sources = std::collections::BTreeSet::new();
     let mut forward = 0;
     for r in &rows {
@@ -171,7 +184,10 @@ fn check_against_closed_form(path: &Path, value_column: &str) {
         sources.insert(v[0] as i64);
         forward += (v[1] < 0.0) as usize;
     }
-    assert_eq!(sources.into_iter().collect::<Vec<_>>(), [0, 15, 30, 45, 60, 75]);
+    assert_eq!(
+        sources.into_iter().collect::<Vec<_>>(),
+        [0, 15, 30, 45, 60, 75]
+    );
     assert!(forward > 100, "β is signed, forward negative");
 }
 
@@ -220,7 +236,12 @@ fn quick_report_data_match_the_closed_forms_and_every_claim_is_computed() {
         assert!(c[4] == "true" || c[4] == "false", "{c:?}");
     }
     // the closed forms that the model reproduces exactly must hold
-    for id in ["eq30_forward_brdf", "eqs26_29_plane_of_incidence", "eq13_orders", "pit_albedo"] {
+    for id in [
+        "eq30_forward_brdf",
+        "eqs26_29_plane_of_incidence",
+        "eq13_orders",
+        "pit_albedo",
+    ] {
         let c = claims.iter().find(|c| c[0] == id).expect(id);
         assert_eq!(c[4], "true", "{c:?}");
     }

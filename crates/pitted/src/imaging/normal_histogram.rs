@@ -78,13 +78,16 @@ mod tests {
     #[test]
     fn integrates_to_one_and_matches_its_fraction() {
         for (psi, rho) in [(90f64, 1.0), (45.0, 0.5), (20.0, 0.9)] {
-            let h = NormalIncidenceHistogram::new(Pit::new(psi.to_radians(), rho).unwrap()).unwrap();
+            let h =
+                NormalIncidenceHistogram::new(Pit::new(psi.to_radians(), rho).unwrap()).unwrap();
             let (lo, hi) = h.range();
             assert!((h.fraction(lo, hi) - 1.0).abs() < 1e-12);
             // midpoint rule on the density, independent of the closed-form fraction
             let n = 20_000;
             let dl = (hi - lo) / n as f64;
-            let s: f64 = (0..n).map(|k| h.density(lo + (k as f64 + 0.5) * dl) * dl).sum();
+            let s: f64 = (0..n)
+                .map(|k| h.density(lo + (k as f64 + 0.5) * dl) * dl)
+                .sum();
             assert!((s - 1.0).abs() < 1e-8, "{s}");
         }
     }

@@ -144,7 +144,11 @@ pub fn plane_of_incidence(q: &Quality) -> Result<Section> {
          hemispherical pits (Ψ = 90°), ρ = 1, coverage 1, sources at co-elevation θi = 0°–75° in \
          15° steps, exact evaluator. Dashed grey: Lambert ρ/π; dashed black: the attitude-effect \
          bound ρ/(π cos β) of the saw-tooth surface (fig. 6).",
-        vec![csv_numbers("fig04.csv", &["theta_i", "beta", "brdf"], &rows)?],
+        vec![csv_numbers(
+            "fig04.csv",
+            &["theta_i", "beta", "brdf"],
+            &rows,
+        )?],
     );
 
     // Fig. 5: the remitted radiance per unit irradiance of the mean plane, N / (H⊥ cos θi) = f.
@@ -161,8 +165,7 @@ pub fn plane_of_incidence(q: &Quality) -> Result<Section> {
         .iter()
         .enumerate()
         .map(|(k, &ti)| {
-            let lambert: Vec<(f64, f64)> =
-                (-90..=90).map(|b| (b as f64, rho / PI)).collect();
+            let lambert: Vec<(f64, f64)> = (-90..=90).map(|b| (b as f64, rho / PI)).collect();
             Panel::Polar(PolarChart {
                 title: format!("θi = {ti}°"),
                 radius,
@@ -281,8 +284,15 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
     let ymax = (max_of(&s_on).max(max_of(&s_pits)) * 1.05).min(1.2);
     let mk = |title: &str, series: Vec<Series>| {
         Panel::Line(
-            LineChart::new(title, BETA_LABEL, "BRDF (sr⁻¹)", (-90.0, 90.0), (0.0, ymax), series)
-                .ticks(7, 8),
+            LineChart::new(
+                title,
+                BETA_LABEL,
+                "BRDF (sr⁻¹)",
+                (-90.0, 90.0),
+                (0.0, ymax),
+                series,
+            )
+            .ticks(7, 8),
         )
     };
     let fig8 = Figure {
@@ -426,7 +436,8 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
 
     let n = q.map_cells;
     let sources = [0.0, 30.0, 60.0];
-    let computed: Vec<(Vec<Vec<f64>>, Vec<Vec<f64>>)> = sources
+    type Grid = Vec<Vec<f64>>;
+    let computed: Vec<(Grid, Grid)> = sources
         .iter()
         .map(|&ti| hemisphere_map(&model, ti, n))
         .collect();
@@ -435,7 +446,8 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
         .flat_map(|m| m.0.iter().flatten().copied())
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max);
-    let vmax = super::plot::nice_step(vmax / 5.0) * (vmax / super::plot::nice_step(vmax / 5.0)).ceil();
+    let vmax =
+        super::plot::nice_step(vmax / 5.0) * (vmax / super::plot::nice_step(vmax / 5.0)).ceil();
     let mut csv_rows = Vec::new();
     let mut panels = Vec::new();
     for (&ti, (values, rows)) in sources.iter().zip(computed) {
@@ -479,7 +491,10 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
 /// The best linear combination c·f_hemisphere + (1 − c)·ρ/π of a shallow pit's plane-of-incidence
 /// BRDFs (least squares over all given curves) and its relative rms residual: the paper's
 /// "not linear combinations" made quantitative.
-pub fn best_linear_combination(shallow: &[Vec<(f64, f64)>], hemi: &[Vec<(f64, f64)>]) -> (f64, f64) {
+pub fn best_linear_combination(
+    shallow: &[Vec<(f64, f64)>],
+    hemi: &[Vec<(f64, f64)>],
+) -> (f64, f64) {
     let lambert = 1.0 / PI;
     let (mut num, mut den) = (0.0, 0.0);
     for (s, h) in shallow.iter().zip(hemi) {
@@ -537,9 +552,15 @@ pub fn apertures(q: &Quality) -> Result<Section> {
                 Stroke::Dashed,
                 RGB_BLACK,
             )];
-            series.extend(FIG12_APERTURES.iter().zip(cs).enumerate().map(|(k, (&psi, c))| {
-                Series::new(format!("Ψ = {psi}°"), c.clone(), Stroke::Solid, PALETTE[k])
-            }));
+            series.extend(
+                FIG12_APERTURES
+                    .iter()
+                    .zip(cs)
+                    .enumerate()
+                    .map(|(k, (&psi, c))| {
+                        Series::new(format!("Ψ = {psi}°"), c.clone(), Stroke::Solid, PALETTE[k])
+                    }),
+            );
             Panel::Line(
                 LineChart::new(
                     format!("θi = {ti}°"),
@@ -550,7 +571,7 @@ pub fn apertures(q: &Quality) -> Result<Section> {
                     series,
                 )
                 .legend(Legend::UpperLeft)
-                .ticks(7, 6),
+                .ticks(7, 12),
             )
         })
         .collect();
@@ -894,7 +915,9 @@ pub fn orders_and_effects(q: &Quality) -> Result<Section> {
     );
     sec.html(
         "BRDF of k-fold scattering (sr⁻¹)",
-        format!("<table><thead><tr><th>k</th><th>f_k</th></tr></thead><tbody>{table}</tbody></table>"),
+        format!(
+            "<table><thead><tr><th>k</th><th>f_k</th></tr></thead><tbody>{table}</tbody></table>"
+        ),
     );
     Ok(sec)
 }
@@ -916,7 +939,10 @@ pub fn directional_albedo(q: &Quality) -> Result<Section> {
                 )
             })
             .collect();
-        rows.extend(pts.iter().map(|&(psi, a)| vec![rho, psi, f64::NAN, a, f64::NAN]));
+        rows.extend(
+            pts.iter()
+                .map(|&(psi, a)| vec![rho, psi, f64::NAN, a, f64::NAN]),
+        );
         series.push(Series::new(
             format!("ρ = {rho}"),
             pts,
@@ -957,7 +983,11 @@ pub fn directional_albedo(q: &Quality) -> Result<Section> {
             colours[k],
         ));
     }
-    rows.extend(check.iter().map(|&(ti, psi, v, c)| vec![0.8, psi, ti, c, v]));
+    rows.extend(
+        check
+            .iter()
+            .map(|&(ti, psi, v, c)| vec![0.8, psi, ti, c, v]),
+    );
     let fig = Figure {
         rows: 1,
         cols: 1,
@@ -967,7 +997,7 @@ pub fn directional_albedo(q: &Quality) -> Result<Section> {
                 "Directional albedo of a pit",
                 "aperture Ψ (°)",
                 "directional albedo (reflected / incident flux)",
-                (0.0, 90.0),
+                (0.0, 92.0),
                 (0.0, 1.75),
                 series,
             )

@@ -84,17 +84,24 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
     }
     out.push(Claim {
         id: "eq30_forward_brdf",
-        claim: "In the oblique forward region (α + |β| > 90°) only multiply scattered light is seen; \
+        claim:
+            "In the oblique forward region (α + |β| > 90°) only multiply scattered light is seen; \
                 its BRDF is ρ²/(2π(2 − ρ)) (eq. 30)"
-            .into(),
-        expected: "exact evaluator = ρ²/(2π(2 − ρ)) to rounding, ρ = 0.1–1, three forward geometries".into(),
+                .into(),
+        expected:
+            "exact evaluator = ρ²/(2π(2 − ρ)) to rounding, ρ = 0.1–1, three forward geometries"
+                .into(),
         computed: format!("largest relative difference {worst:.1e}"),
         holds: worst < 1e-10,
     });
 
     // 2. eq. 31
     let series = |r: f64| {
-        (r * r + r.powi(3) / 2.0 + r.powi(4) / 4.0 + r.powi(5) / 8.0 + r.powi(6) / 16.0
+        (r * r
+            + r.powi(3) / 2.0
+            + r.powi(4) / 4.0
+            + r.powi(5) / 8.0
+            + r.powi(6) / 16.0
             + r.powi(7) / 32.0)
             / (4.0 * PI)
     };
@@ -104,7 +111,8 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
     };
     out.push(Claim {
         id: "eq31_series",
-        claim: "Eq. 31: ρ²/(2π(2 − ρ)) ≈ (1/4π)(ρ² + ρ³/2 + ρ⁴/4 + ρ⁵/8 + ρ⁶/16 + ρ⁷/32) + O(ρ⁸)".into(),
+        claim: "Eq. 31: ρ²/(2π(2 − ρ)) ≈ (1/4π)(ρ² + ρ³/2 + ρ⁴/4 + ρ⁵/8 + ρ⁶/16 + ρ⁷/32) + O(ρ⁸)"
+            .into(),
         expected: "the truncated series falls short by exactly the factor (ρ/2)⁶: 1.6 % at ρ = 1, \
                    0.024 % at ρ = 0.5"
             .into(),
@@ -227,7 +235,10 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
     });
 
     // 7. backscatter grows with obliquity (fig. 5)
-    let peaks: Vec<(f64, f64)> = sources.iter().map(|&ti| (ti, plane(&white, ti, ti))).collect();
+    let peaks: Vec<(f64, f64)> = sources
+        .iter()
+        .map(|&ti| (ti, plane(&white, ti, ti)))
+        .collect();
     let grows = peaks.windows(2).all(|w| w[1].1 > w[0].1);
     let per_beam: Vec<(f64, f64)> = peaks
         .iter()
@@ -235,9 +246,10 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
         .collect();
     out.push(Claim {
         id: "backscatter_grows",
-        claim: "The backscattered radiance grows as the beam becomes more oblique (fig. 5 caption), \
+        claim:
+            "The backscattered radiance grows as the beam becomes more oblique (fig. 5 caption), \
                 radiance per unit irradiance of the mean plane"
-            .into(),
+                .into(),
         expected: "f(θi, θi) increasing in θi".into(),
         computed: format!(
             "f(θi, θi) (sr⁻¹) {}; per unit beam irradiance (f cos θi) it would instead fall: {}",
@@ -248,7 +260,10 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
     });
 
     // 8. forward radiance roughly independent of incidence
-    let fwd: Vec<(f64, f64)> = sources.iter().map(|&ti| (ti, plane(&white, ti, -75.0))).collect();
+    let fwd: Vec<(f64, f64)> = sources
+        .iter()
+        .map(|&ti| (ti, plane(&white, ti, -75.0)))
+        .collect();
     let (mn, mx) = fwd
         .iter()
         .fold((f64::INFINITY, 0f64), |(a, b), r| (a.min(r.1), b.max(r.1)));
@@ -298,9 +313,10 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
         .collect();
     out.push(Claim {
         id: "shallow_attitude",
-        claim: "For shallower cavities the attitude effect is less effective, the required surface \
+        claim:
+            "For shallower cavities the attitude effect is less effective, the required surface \
                 orientations are lacking (§3.2.1)"
-            .into(),
+                .into(),
         expected: "backscatter f(60°, 60°) increasing with the aperture Ψ (ρ = 1)".into(),
         computed: format!("f(60°, 60°) (sr⁻¹): {}", list(&back, 4)),
         holds: back.windows(2).all(|w| w[1].1 > w[0].1),
@@ -333,7 +349,8 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
         claim: "The BRDFs of shallow pits lie between those of the hemispherical pit and of the \
                 Lambertian surface (fig. 12 caption)"
             .into(),
-        expected: "min(f₉₀, ρ/π) ≤ f_Ψ ≤ max(f₉₀, ρ/π) at every β, θi = 0° and 60°, Ψ = 15°–75°".into(),
+        expected: "min(f₉₀, ρ/π) ≤ f_Ψ ≤ max(f₉₀, ρ/π) at every β, θi = 0° and 60°, Ψ = 15°–75°"
+            .into(),
         computed: format!(
             "{inside} of {count} points in between; the largest excursion is {:.3} × ρ/π",
             worst_out
@@ -419,7 +436,9 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
 
     // 14. eq. 13: the orders of scattering sum to the multiple-scattering BRDF
     let p = Pit::new(50f64.to_radians(), 0.9)?;
-    let sum: f64 = (2..400).map(|k| p.scattering_order_brdf(k).unwrap_or(0.0)).sum();
+    let sum: f64 = (2..400)
+        .map(|k| p.scattering_order_brdf(k).unwrap_or(0.0))
+        .sum();
     out.push(Claim {
         id: "eq13_orders",
         claim: "The k-fold scattered light is sin²Ψ/(4π) ρ^k sin^(2(k−2))(Ψ/2) and these orders sum to \
@@ -441,9 +460,10 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
         .fold(0.0, f64::max);
     out.push(Claim {
         id: "perpendicular_near_lambert",
-        claim: "In the section at right angles to the plane of incidence the BRDF almost coincides \
+        claim:
+            "In the section at right angles to the plane of incidence the BRDF almost coincides \
                 with Lambert (§3.2.2, fig. 9; source at 60°)"
-            .into(),
+                .into(),
         expected: "|f − ρ/π| small (within 10 %) along the 90° meridian, |θo| ≤ 80°".into(),
         computed: format!("largest |f − 1/π| / (1/π) = {:.1} %", 100.0 * dev),
         holds: dev < 0.10,
@@ -467,7 +487,12 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
         include_plane: false,
     };
     let n = dir(0.0, 0.0);
-    let h = texton_histogram(FRAC_PI_2, &Scene::new(n, n, Albedo::Grey(1.0)), &settings, &spec)?;
+    let h = texton_histogram(
+        FRAC_PI_2,
+        &Scene::new(n, n, Albedo::Grey(1.0)),
+        &settings,
+        &spec,
+    )?;
     let analytic = pitted::imaging::normal_histogram::NormalIncidenceHistogram::new(pit)?;
     let (lowest, _) = analytic.range();
     let worst_bin = (0..bins)

@@ -123,12 +123,17 @@ pub fn textons(q: &Quality) -> Result<Section> {
                 }));
                 curve.push((hi, 0.0));
                 top = top.max(analytic.density(hi));
-                series.push(Series::new("closed form", curve, Stroke::Dashed, PALETTE[3]));
+                series.push(Series::new(
+                    "closed form",
+                    curve,
+                    Stroke::Dashed,
+                    PALETTE[3],
+                ));
             }
             let chart = Panel::Line(
                 LineChart::new(
                     title.clone(),
-                    "radiance per unit H⊥",
+                    "radiance per unit H⊥ (sr⁻¹)",
                     "density (1/radiance)",
                     (0.0, top_radiance),
                     (0.0, top * 1.12),

@@ -25,6 +25,10 @@ const TIE: f64 = 1e-9;
 /// The cone about the mirror direction left out in the last table column, degrees.
 const SPECULAR_CONE: f64 = 20.0;
 
+/// A sample is called glossy when its mean BRDF within [`SPECULAR_CONE`] of the mirror
+/// direction exceeds this multiple of its mean BRDF elsewhere.
+const GLOSSY_RATIO: f64 = 3.0;
+
 const SOURCES: [f64; 4] = [11.25, 33.75, 56.25, 78.75];
 const VIEWS: [f64; 8] = [-78.75, -56.25, -33.75, -11.25, 11.25, 33.75, 56.25, 78.75];
 
@@ -121,9 +125,15 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
             })
             .collect()
     };
-    let models: Vec<(Vec<(f64, f64)>, Vec<(f64, f64)>)> = SOURCES
+    type Curve = Vec<(f64, f64)>;
+    let models: Vec<(Curve, Curve)> = SOURCES
         .iter()
-        .map(|&ti| (curve(pitted_model.as_ref(), ti), curve(on_model.as_ref(), ti)))
+        .map(|&ti| {
+            (
+                curve(pitted_model.as_ref(), ti),
+                curve(on_model.as_ref(), ti),
+            )
+        })
         .collect();
     // one scale for the four panels, large enough for the data and for both models' curves
     let ymax = models
@@ -241,7 +251,8 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
         .flat_map(|i| i.0.iter().copied())
         .fold(0f32, f32::max)
         .max(1e-12) as f64;
-    let label = |r: usize, c: usize| format!("θi {}°, θo {}°", SOURCES[c], super::plot::tick(VIEWS[r]));
+    let label =
+        |r: usize, c: usize| format!("θi {}°, θo {}°", SOURCES[c], super::plot::tick(VIEWS[r]));
     let pictures: Vec<Panel> = cells
         .iter()
         .zip(&images)
@@ -301,7 +312,11 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
                 Panel::Line(
                     LineChart::new(
                         label(r, c),
-                        if r + 1 == VIEWS.len() { "pixel radiance / H⊥ (sr⁻¹)" } else { "" },
+                        if r + 1 == VIEWS.len() {
+                            "pixel radiance / H⊥ (sr⁻¹)"
+                        } else {
+                            ""
+                        },
                         if c == 0 { "density" } else { "" },
                         (0.0, global_max),
                         (0.0, 1.0),
@@ -415,7 +430,7 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
             }
         }
         let gloss = (si / ni.max(1) as f64) / (so / no.max(1) as f64);
-        let is_glossy = gloss > 2.0;
+        let is_glossy = gloss > GLOSSY_RATIO;
         if is_glossy {
             glossy.push(curet::sample_label(*n));
         }
@@ -500,7 +515,8 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
          measured BRDF. On {} samples every model collapses to Lambert and all rel_rms agree within \
          {TIE:e} relative: these are ties (“Lambert-level”), not wins. Lowest rel_rms among the other \
          {} samples — {wins_text}. Glossy samples (mean BRDF within {SPECULAR_CONE}° of the mirror \
-         direction more than twice the mean elsewhere), which no diffuse model describes: {}. The \
+         direction more than {GLOSSY_RATIO} times the mean elsewhere; the database's files name only \
+         sample 11), which no diffuse model describes: {}; most of them are Lambert-level ties. The \
          last column refits the pitted model without the measurements within {SPECULAR_CONE}° of \
          the mirror direction (as `pitted fit --exclude-specular {SPECULAR_CONE}`).",
         data.len(),
@@ -529,7 +545,11 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
             param_text(pitted_fit),
             param_text(on_fit)
         ),
-        vec![csv_numbers("fig15.csv", &["kind", "theta_i", "beta", "brdf"], &fig15_rows)?],
+        vec![csv_numbers(
+            "fig15.csv",
+            &["kind", "theta_i", "beta", "brdf"],
+            &fig15_rows,
+        )?],
     );
     sec.figure(
         fig16,
@@ -552,7 +572,14 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
          the model's mean radiance BRDF·cos θi for the realised coverage.",
         vec![csv_numbers(
             "fig17.csv",
-            &["theta_i", "beta", "radiance_lo", "radiance_hi", "density", "model_mean"],
+            &[
+                "theta_i",
+                "beta",
+                "radiance_lo",
+                "radiance_hi",
+                "density",
+                "model_mean",
+            ],
             &fig17_rows,
         )?],
     );
@@ -575,7 +602,13 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
     let mut header: Vec<String> = vec!["sample".into(), "label".into()];
     header.extend(TABLE_MODELS.iter().map(|m| m.name().to_string()));
     header.extend(
-        ["best", "specular_ratio", "glossy", "pitted_exclude_specular_20"].map(String::from),
+        [
+            "best",
+            "specular_ratio",
+            "glossy",
+            "pitted_exclude_specular_20",
+        ]
+        .map(String::from),
     );
     let header_refs: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     let table_csv = csv_file("curet_fits.csv", &header_refs, &csv_rows)?;

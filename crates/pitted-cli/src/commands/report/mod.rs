@@ -4,11 +4,11 @@
 
 mod brdf_figures;
 mod claims;
-mod schematics;
 mod html;
 mod imaging_figures;
 mod measured_figures;
 pub mod plot;
+mod schematics;
 
 use anyhow::{bail, Context, Result};
 use plot::{OutFile, Rendered};

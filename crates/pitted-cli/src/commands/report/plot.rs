@@ -63,14 +63,13 @@ impl Series {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Legend {
     UpperLeft,
-    UpperMiddle,
     UpperRight,
     LowerLeft,
-    LowerMiddle,
-    LowerRight,
-    MiddleRight,
     None,
 }
+
+/// A filled region: outline (data coordinates), colour and opacity.
+pub type Fill = (Vec<(f64, f64)>, RGBColor, f64);
 
 /// A cartesian chart.
 #[derive(Clone, Debug)]
@@ -85,7 +84,7 @@ pub struct LineChart {
     /// Approximate numbers of tick labels on x and y.
     pub ticks: (usize, usize),
     /// Filled regions drawn under the series: (outline, colour, opacity).
-    pub fills: Vec<(Vec<(f64, f64)>, RGBColor, f64)>,
+    pub fills: Vec<Fill>,
 }
 
 impl LineChart {
@@ -168,7 +167,7 @@ pub struct Diagram {
     pub title: String,
     pub x_range: (f64, f64),
     pub y_range: (f64, f64),
-    pub fills: Vec<(Vec<(f64, f64)>, RGBColor, f64)>,
+    pub fills: Vec<Fill>,
     pub series: Vec<Series>,
     pub labels: Vec<Label>,
     pub legend: Legend,
@@ -470,7 +469,7 @@ type Chart<'a, DB> = ChartContext<
 fn draw_content<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     sink: &Sink,
-    fills: &[(Vec<(f64, f64)>, RGBColor, f64)],
+    fills: &[Fill],
     series: &[Series],
     x_range: (f64, f64),
     y_range: (f64, f64),
@@ -482,7 +481,10 @@ fn draw_content<'a, DB: DrawingBackend + 'a>(
         clip_margin * (y_range.1 - y_range.0),
     );
     let inside = |p: &(f64, f64)| {
-        p.0 >= x_range.0 - xm && p.0 <= x_range.1 + xm && p.1 >= y_range.0 - ym && p.1 <= y_range.1 + ym
+        p.0 >= x_range.0 - xm
+            && p.0 <= x_range.1 + xm
+            && p.1 >= y_range.0 - ym
+            && p.1 <= y_range.1 + ym
     };
     let mut svg = String::new();
     for (outline, color, alpha) in fills {
@@ -573,8 +575,7 @@ fn draw_content<'a, DB: DrawingBackend + 'a>(
                         };
                         chart
                             .draw_series(seg.iter().map(|p| {
-                                EmptyElement::at(*p)
-                                    + Rectangle::new([(-r, -r), (r, r)], sq)
+                                EmptyElement::at(*p) + Rectangle::new([(-r, -r), (r, r)], sq)
                             }))
                             .map_err(err)?
                     }
@@ -604,12 +605,14 @@ fn draw_content<'a, DB: DrawingBackend + 'a>(
                             Rectangle::new([(x + len / 2 - r, y - r), (x + len / 2 + r, y + r)], sq)
                                 .into_dyn()
                         }
-                        Stroke::Solid => PathElement::new(vec![(x, y), (x + len, y)], st).into_dyn(),
+                        Stroke::Solid => {
+                            PathElement::new(vec![(x, y), (x + len, y)], st).into_dyn()
+                        }
                         Stroke::Dashed | Stroke::Dotted => {
                             // a dashed swatch for a dashed line
                             let (a, b) = dash(stroke).expect("dashed");
                             plotters::element::DashedPathElement::new(
-                                vec![(x, y), (x + len, y)].into_iter(),
+                                vec![(x, y), (x + len, y)],
                                 (a * k) as i32,
                                 (b * k) as i32,
                                 st,
@@ -644,12 +647,8 @@ fn draw_content<'a, DB: DrawingBackend + 'a>(
 fn legend_position(l: Legend) -> Option<SeriesLabelPosition> {
     Some(match l {
         Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-        Legend::UpperMiddle => SeriesLabelPosition::UpperMiddle,
         Legend::UpperRight => SeriesLabelPosition::UpperRight,
         Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-        Legend::LowerMiddle => SeriesLabelPosition::LowerMiddle,
-        Legend::LowerRight => SeriesLabelPosition::LowerRight,
-        Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
         Legend::None => return None,
     })
 }
@@ -717,7 +716,9 @@ fn draw_line<DB: DrawingBackend>(
         .set_all_tick_mark_size(sink.px(4.0))
         .draw()
         .map_err(err)?;
-    if draw_content(&mut chart, sink, &c.fills, &c.series, c.x_range, c.y_range, 0.0)? {
+    if draw_content(
+        &mut chart, sink, &c.fills, &c.series, c.x_range, c.y_range, 0.0,
+    )? {
         draw_legend(&mut chart, sink, c.legend)?;
     }
     Ok(())
@@ -743,7 +744,9 @@ fn draw_diagram<DB: DrawingBackend>(
     let mut chart = ChartBuilder::on(&inner)
         .build_cartesian_2d(d.x_range.0..d.x_range.1, d.y_range.0..d.y_range.1)
         .map_err(err)?;
-    let labelled = draw_content(&mut chart, sink, &d.fills, &d.series, d.x_range, d.y_range, 0.02)?;
+    let labelled = draw_content(
+        &mut chart, sink, &d.fills, &d.series, d.x_range, d.y_range, 0.02,
+    )?;
     let map = Map2::new(chart.plotting_area(), d.x_range, d.y_range);
     for l in &d.labels {
         let (x, y) = map.at(l.at);
@@ -819,16 +822,18 @@ fn draw_polar<DB: DrawingBackend>(
         );
     }
     let mut series = grid;
-    series.extend(c.series.iter().map(|s| Series {
-        points: s
-            .points
-            .iter()
-            .map(|&(a, rad)| {
-                let t = a.to_radians();
-                (rad * t.sin(), rad * t.cos())
-            })
-            .collect(),
-        ..s.clone()
+    series.extend(c.series.iter().map(|s| {
+        Series {
+            points: s
+                .points
+                .iter()
+                .map(|&(a, rad)| {
+                    let t = a.to_radians();
+                    (rad * t.sin(), rad * t.cos())
+                })
+                .collect(),
+            ..s.clone()
+        }
     }));
     let labelled = draw_content(&mut chart, sink, &[], &series, xr, yr, 0.0)?;
     // ring labels along the baseline, angle labels at the rim
@@ -852,7 +857,11 @@ fn draw_polar<DB: DrawingBackend>(
         text(tick(rr), (rr, -0.01 * r), 10.0)?;
         k += 1;
     }
-    text(format!("radius in {}", c.unit), (-0.55 * r, -0.01 * r), 10.0)?;
+    text(
+        format!("radius in {}", c.unit),
+        (-0.55 * r, -0.01 * r),
+        10.0,
+    )?;
     for a in [-60, -30, 0, 30, 60] {
         let t = (a as f64).to_radians();
         let s = tick(a as f64) + "°";
@@ -936,7 +945,12 @@ fn draw_map<DB: DrawingBackend>(
     let side = (w.min(h) as i32 - sink.px(52.0) as i32).max(10);
     let left = (w as i32 - side) / 2 + sink.px(14.0) as i32;
     let top = sink.px(10.0) as i32;
-    let inner = titled.margin(top, h as i32 - side - sink.px(44.0) as i32 - top, left, w as i32 - side - left);
+    let inner = titled.margin(
+        top,
+        h as i32 - side - sink.px(44.0) as i32 - top,
+        left,
+        w as i32 - side - left,
+    );
     let mut chart = ChartBuilder::on(&inner)
         .x_label_area_size(sink.px(40.0))
         .y_label_area_size(0)
@@ -1004,9 +1018,23 @@ fn draw_map<DB: DrawingBackend>(
         .collect();
     let cross = vec![
         Series::new("", ring, Stroke::Solid, RGBColor(0, 0, 0)).width(1.0),
-        Series::new("", vec![(-90.0, 0.0), (90.0, 0.0)], Stroke::Dotted, RGBColor(255, 255, 255)).width(1.0),
+        Series::new(
+            "",
+            vec![(-90.0, 0.0), (90.0, 0.0)],
+            Stroke::Dotted,
+            RGBColor(255, 255, 255),
+        )
+        .width(1.0),
     ];
-    draw_content(&mut chart, sink, &[], &cross, (-90.0, 90.0), (-90.0, 90.0), 0.02)?;
+    draw_content(
+        &mut chart,
+        sink,
+        &[],
+        &cross,
+        (-90.0, 90.0),
+        (-90.0, 90.0),
+        0.02,
+    )?;
     // colour bar: vector rectangles and round labels
     let mut cb = ChartBuilder::on(&bar)
         .margin_top(sink.px(44.0))
@@ -1028,7 +1056,7 @@ fn draw_map<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     let steps = 64;
-    let bars: Vec<(Vec<(f64, f64)>, RGBColor, f64)> = (0..steps)
+    let bars: Vec<Fill> = (0..steps)
         .map(|k| {
             let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
             let (a, b) = (a * m.max, (b * m.max * 1.002).min(m.max));
@@ -1092,7 +1120,9 @@ mod tests {
 
     #[test]
     fn svg_curves_have_sub_pixel_coordinates_and_real_dashes() {
-        let pts: Vec<(f64, f64)> = (0..50).map(|k| (k as f64 * 0.0137, (k as f64).sin())).collect();
+        let pts: Vec<(f64, f64)> = (0..50)
+            .map(|k| (k as f64 * 0.0137, (k as f64).sin()))
+            .collect();
         let fig = Figure {
             rows: 1,
             cols: 1,
@@ -1110,12 +1140,30 @@ mod tests {
         let svg = String::from_utf8(r.files[1].bytes.clone()).unwrap();
         assert!(svg.contains("stroke-dasharray"));
         let d = &svg[svg.find("<path d=\"M").unwrap()..];
-        let first = d[10..d.find(' ').unwrap()].to_string();
+        let rest = &d[10..];
+        let first = rest[..rest.find(' ').unwrap()].to_string();
         assert!(first.contains('.'), "{first}");
         // the PNG is twice the nominal size and has intermediate (anti-aliased) grey levels
         let png = &r.files[0].bytes;
         assert_eq!(&png[1..4], b"PNG");
         let w = u32::from_be_bytes([png[16], png[17], png[18], png[19]]);
         assert_eq!(w, 600);
+        let mut reader = png::Decoder::new(std::io::Cursor::new(png.clone()))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0u8; reader.output_buffer_size().unwrap()];
+        reader.next_frame(&mut buf).unwrap();
+        // pixels that mix the curve's colour with the white background: edge coverage
+        let c = PALETTE[0];
+        let mixed = buf
+            .chunks(3)
+            .filter(|p| {
+                let t = (p[0] as f64 - c.0 as f64) / (255.0 - c.0 as f64);
+                let g = c.1 as f64 + t * (255.0 - c.1 as f64);
+                let b = c.2 as f64 + t * (255.0 - c.2 as f64);
+                t > 0.2 && t < 0.8 && (p[1] as f64 - g).abs() < 4.0 && (p[2] as f64 - b).abs() < 4.0
+            })
+            .count();
+        assert!(mixed > 50, "only {mixed} anti-aliased edge pixels");
     }
 }

@@ -3,7 +3,9 @@
 //! normal-space picture, the saw-tooth surface), none is sketched.
 
 use super::brdf_figures::meridian;
-use super::plot::{render, Diagram, Figure, Label, Legend, LineChart, Panel, Series, Stroke, PALETTE};
+use super::plot::{
+    render, Diagram, Figure, Label, Legend, LineChart, Panel, Series, Stroke, PALETTE,
+};
 use super::{csv_numbers, Quality, Section};
 use anyhow::Result;
 use pitted::geometry::Vec3;
@@ -65,7 +67,15 @@ fn cross_section(psi_deg: f64, alpha: f64, beta: f64) -> Result<(Diagram, Vec<Ve
         let lit = pit.is_lit(m, i) && m.dot(i) > 0.0;
         let seen = pit.is_visible(m, e) && m.dot(e) > 0.0;
         classes.push((p, lit, seen));
-        rows.push(vec![psi_deg, alpha, beta, p.0, p.1, lit as u8 as f64, seen as u8 as f64]);
+        rows.push(vec![
+            psi_deg,
+            alpha,
+            beta,
+            p.0,
+            p.1,
+            lit as u8 as f64,
+            seen as u8 as f64,
+        ]);
     }
     let mut series = Vec::new();
     // runs of equal class, drawn thick: colour = lit/shadowed, dashed = interposed (not seen)
@@ -129,7 +139,11 @@ fn cross_section(psi_deg: f64, alpha: f64, beta: f64) -> Result<(Diagram, Vec<Ve
             (x0 + l * i.x, l * i.z),
             end,
             LIT,
-            if k == 0 { Stroke::Solid } else { Stroke::Dashed },
+            if k == 0 {
+                Stroke::Solid
+            } else {
+                Stroke::Dashed
+            },
         ));
     }
     let le = above(view_rim, e);
@@ -139,25 +153,21 @@ fn cross_section(psi_deg: f64, alpha: f64, beta: f64) -> Result<(Diagram, Vec<Ve
         BLACK,
         Stroke::Solid,
     ));
-    series.push(
-        Series::new("", vec![(r, 0.0), hit_i], Stroke::Solid, LIT).width(1.5),
-    );
+    series.push(Series::new("", vec![(r, 0.0), hit_i], Stroke::Solid, LIT).width(1.5));
     // the orifice
     series.push(Series::new("", vec![(-r, 0.0), (r, 0.0)], Stroke::Dotted, BLACK).width(1.0));
     // legend entries
     series.push(Series::new("lit, visible", vec![], Stroke::Solid, LIT).width(5.0));
     series.push(Series::new("shadowed, visible", vec![], Stroke::Solid, SHADOW).width(5.0));
     series.push(Series::new("interposed (not seen)", vec![], Stroke::Dotted, BLACK).width(3.0));
-    fills.push((
-        vec![(-r, 0.0), (r, 0.0), (r, 0.0)],
-        BLACK,
-        0.0,
-    ));
+    fills.push((vec![(-r, 0.0), (r, 0.0), (r, 0.0)], BLACK, 0.0));
+    // the source's label above the tail of the third ray
+    let src_x = r - 4.0 * r / 3.0;
     let labels = vec![
         Label {
             at: (
-                (r + above(r, i) * i.x).clamp(-w + 0.4, w - 0.4),
-                above(r, i) * i.z + 0.08,
+                (src_x + above(src_x, i) * i.x).clamp(-w + 0.4, w - 0.4),
+                above(src_x, i) * i.z + 0.08,
             ),
             text: format!("source, θi = {alpha}°"),
             color: BLACK,
@@ -305,7 +315,12 @@ fn normal_space(psi_deg: f64, ti: f64, to: f64, dphi: f64) -> Diagram {
         fills.push((o, HIDDEN, 0.55));
     }
     let mut series = vec![
-        Series::new("∂K: cap of normals (radius Ψ about n)", circle(n, psi), Stroke::Solid, BLACK),
+        Series::new(
+            "∂K: cap of normals (radius Ψ about n)",
+            circle(n, psi),
+            Stroke::Solid,
+            BLACK,
+        ),
         Series::new(
             "shadow cap S_i: radius Ψ about −u_i",
             circle(ui * -1.0, psi),
@@ -333,13 +348,25 @@ fn normal_space(psi_deg: f64, ti: f64, to: f64, dphi: f64) -> Diagram {
             }
         }
     }
-    let omega_at = if on > 0.0 { (ox / on, oy / on + 8.0) } else { (0.0, 0.0) };
-    series.push(Series::new("i (source)", vec![project(i)], Stroke::Points, LIT));
-    series.push(Series::new("e (viewer)", vec![project(e)], Stroke::Squares, BLACK));
+    let omega_at = if on > 0.0 {
+        (ox / on, oy / on + 8.0)
+    } else {
+        (0.0, 0.0)
+    };
+    series.push(Series::new(
+        "i (source)",
+        vec![project(i)],
+        Stroke::Points,
+        LIT,
+    ));
+    series.push(Series::new(
+        "e (viewer)",
+        vec![project(e)],
+        Stroke::Squares,
+        BLACK,
+    ));
     Diagram {
-        title: format!(
-            "Normal space: Ψ = {psi_deg}°, θi = {ti}°, θo = {to}°, Δφ = {dphi}°"
-        ),
+        title: format!("Normal space: Ψ = {psi_deg}°, θi = {ti}°, θo = {to}°, Δφ = {dphi}°"),
         x_range: (-185.0, 185.0),
         y_range: (-285.0, 185.0),
         fills,
@@ -386,7 +413,11 @@ fn saw_tooth(theta: f64) -> Diagram {
     for (k, seg) in lit.into_iter().enumerate() {
         series.push(
             Series::new(
-                if k == 0 { "facets facing the beam: normal irradiance" } else { "" },
+                if k == 0 {
+                    "facets facing the beam: normal irradiance"
+                } else {
+                    ""
+                },
                 seg,
                 Stroke::Solid,
                 LIT,
@@ -400,8 +431,22 @@ fn saw_tooth(theta: f64) -> Diagram {
         let from = (to.0 + 0.8 * t.sin(), to.1 + 0.8 * t.cos());
         series.extend(arrow(from, to, LIT, Stroke::Solid));
     }
-    series.push(Series::new("", vec![(0.0, 0.0), (span, 0.0)], Stroke::Dotted, PALETTE[7]).width(1.0));
-    series.push(Series::new("mean plane", vec![], Stroke::Dotted, PALETTE[7]));
+    let mean = -0.5 * la * t.sin();
+    series.push(
+        Series::new(
+            "",
+            vec![(0.0, mean), (span, mean)],
+            Stroke::Dotted,
+            PALETTE[7],
+        )
+        .width(1.0),
+    );
+    series.push(Series::new(
+        "mean plane",
+        vec![],
+        Stroke::Dotted,
+        PALETTE[7],
+    ));
     Diagram {
         title: format!("Saw-tooth surface tuned to backscatter at {theta}° (fig. 6)"),
         x_range: (-0.1, span + 0.5),
@@ -409,12 +454,12 @@ fn saw_tooth(theta: f64) -> Diagram {
         fills: vec![(body, MATERIAL, 0.6)],
         series,
         labels: vec![Label {
-            at: (span * 0.5, 0.9),
+            at: (span * 0.5, -0.68),
             text: format!("source and viewer at {theta}°: f = ρ/(π cos θ)"),
             color: BLACK,
             size: 12.0,
         }],
-        legend: Legend::LowerRight,
+        legend: Legend::UpperRight,
     }
 }
 
