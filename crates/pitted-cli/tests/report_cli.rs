@@ -122,6 +122,8 @@ fn report_without_measured_data_says_so_and_makes_the_rest() {
     assert!(html.contains("was not found"));
     assert!(out.join("fig04.svg").is_file() && !out.join("fig15.svg").exists());
     check_references(&out, &html);
+    // the same run serves the data checks (one report run less in the test suite)
+    check_data_and_claims(&out);
 }
 
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -191,17 +193,8 @@ fn check_against_closed_form(path: &Path, value_column: &str) {
     assert!(forward > 100, "β is signed, forward negative");
 }
 
-#[test]
-fn quick_report_data_match_the_closed_forms_and_every_claim_is_computed() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("report");
-    Command::cargo_bin("pitted")
-        .unwrap()
-        .args(["report", "--quick", "--out"])
-        .arg(&out)
-        .args(["--curet-dir", dir.path().join("none").to_str().unwrap()])
-        .assert()
-        .success();
+/// The data behind figs. 4, 5 and 10 against the closed forms, and every claim computed.
+fn check_data_and_claims(out: &Path) {
     // fig. 4: BRDF; fig. 5: radiance per unit irradiance of the mean plane, numerically the BRDF
     check_against_closed_form(&out.join("data/fig04.csv"), "brdf");
     check_against_closed_form(&out.join("data/fig05.csv"), "radiance");
