@@ -503,16 +503,24 @@ pub fn schematics(q: &Quality) -> Result<Section> {
             &rows,
         )?],
     );
+    let maps = [
+        normal_space(70.0, 45.0, 40.0, 150.0),
+        normal_space(90.0, 60.0, 30.0, 0.0),
+    ];
+    // the three boundary circles of each panel, projected (degrees)
+    let mut circle_rows = Vec::new();
+    for (k, d) in maps.iter().enumerate() {
+        for (c, s) in d.series.iter().take(3).enumerate() {
+            circle_rows.extend(s.points.iter().map(|p| vec![k as f64, c as f64, p.0, p.1]));
+        }
+    }
     sec.figure(
         render(
             &Figure {
                 rows: 1,
                 cols: 2,
                 panel_size: (520, 540),
-                panels: vec![
-                    Panel::Diagram(normal_space(70.0, 45.0, 40.0, 150.0)),
-                    Panel::Diagram(normal_space(90.0, 60.0, 30.0, 0.0)),
-                ],
+                panels: maps.into_iter().map(Panel::Diagram).collect(),
             },
             "schematic_normals",
         )?,
@@ -522,8 +530,13 @@ pub fn schematics(q: &Quality) -> Result<Section> {
          (m·n ≥ cos Ψ, one normal per cavity point); blue: the normals in cast shadow, the cap of \
          radius Ψ about −u_i (u_i = 2(n·i)i − n); red: those interposed, the cap about −u_e; what \
          stays orange is Ω, the lit and visible normals (MATH.md §2). Left: Ψ = 70°, θi = 45°, \
-         θo = 40°, Δφ = 150°; right: hemispherical pit, backscatter-side view θi = 60°, θo = 30°.",
-        vec![],
+         θo = 40°, Δφ = 150°; right: hemispherical pit, backscatter-side view θi = 60°, θo = 30°. \
+         CSV: the boundary circles (curve 0 = ∂K, 1 = shadow cap, 2 = masking cap) in map degrees.",
+        vec![csv_numbers(
+            "schematic_normals.csv",
+            &["panel", "curve", "x_deg", "y_deg"],
+            &circle_rows,
+        )?],
     );
     // the attitude bound against the pitted surface's backscatter
     let white = Exact::new(Surface::single(1.0, FRAC_PI_2)?);
