@@ -399,13 +399,11 @@ impl Transaction {
     }
 
     /// Renders `bytes` as the content of `slot`.
-    #[allow(dead_code)] // for `pitted report` (wired at merge)
     pub fn write(&mut self, slot: Slot, bytes: &[u8]) -> Result<()> {
         self.write_with(slot, |w| Ok(w.write_all(bytes)?))
     }
 
     /// Adds `path` and renders `bytes` into it in one step (for outputs discovered while rendering).
-    #[allow(dead_code)] // for `pitted report` (wired at merge)
     pub fn stage(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
         let slot = self.add(path)?;
         self.write(slot, bytes)

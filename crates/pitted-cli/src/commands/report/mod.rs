@@ -206,10 +206,13 @@ pub fn write_report(out: &Path, files: &[OutFile]) -> Result<()> {
     for d in &dirs {
         std::fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
     }
+    // All or nothing: every file is rendered to a temporary beside its destination, and the
+    // destinations are replaced only once every one of them was rendered.
+    let mut outputs = crate::output::Transaction::new();
     for f in files {
-        crate::output::write_atomic(&out.join(&f.name), &f.bytes)?;
+        outputs.stage(&out.join(&f.name), &f.bytes)?;
     }
-    Ok(())
+    outputs.commit()
 }
 
 /// Runs `pitted report`.
