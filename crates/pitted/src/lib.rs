@@ -33,6 +33,7 @@ pub use brdf::{
     Brdf, BrdfSample, BrdfValue, Closed, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
     OrenNayarVariant, PathTrace,
 };
+pub use brdf::{GlossyPathTrace, GlossySurface, Wall};
 pub use error::Error;
 pub use geometry::{Direction, Vec3};
 pub use pit::Pit;

@@ -8,6 +8,7 @@
 
 mod closed;
 mod exact;
+pub mod glossy;
 mod lambert;
 mod montecarlo;
 mod oren_nayar;
@@ -15,6 +16,7 @@ mod pathtrace;
 
 pub use closed::{hemisphere_single as closed_single, Closed};
 pub use exact::{general_single_integral, pit_brdf, single_scattering_factor, Exact};
+pub use glossy::{GlossyPathTrace, GlossySurface, Wall};
 pub use lambert::Lambert;
 pub use montecarlo::MonteCarlo;
 pub use oren_nayar::{OrenNayar, OrenNayarVariant};

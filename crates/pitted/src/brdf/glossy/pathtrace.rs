@@ -1,0 +1,211 @@
+//! Brute-force reference for glossy pits: follows every bounce of the view path inside the cavity
+//! (analytic ray–sphere intersections), with next-event estimation towards the source at each wall
+//! hit and one-sample mixture sampling of the wall (cosine-weighted body, GGX visible normals for the
+//! lobe), Russian roulette after three bounces. Shares nothing with the exact single-scattering
+//! cubature or with the closed-form interreflection of the matte model.
+
+use super::single::frame;
+use super::wall::{ggx_distribution, sample_visible_normal, smith_g1, Wall};
+use super::GlossySurface;
+use crate::brdf::montecarlo::{disc_point, pick};
+use crate::brdf::{Brdf, BrdfValue};
+use crate::error::Error;
+use crate::geometry::{Direction, Vec3};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use std::f64::consts::PI;
+
+/// A path-traced estimate of a glossy surface's BRDF with the standard errors of its parts, sr⁻¹.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlossyEstimate {
+    /// Single scattering (one wall hit; the flat plane between pits included, exactly).
+    pub single: f64,
+    /// Multiple scattering (two or more wall hits).
+    pub multiple: f64,
+    /// Standard error of `single`.
+    pub single_stderr: f64,
+    /// Standard error of `single + multiple`.
+    pub total_stderr: f64,
+}
+
+/// Path-tracing evaluator of a [`GlossySurface`] with `samples` paths per evaluation and a fixed
+/// `seed` (every evaluation restarts the generator from it).
+#[derive(Clone, Debug)]
+pub struct GlossyPathTrace {
+    surface: GlossySurface,
+    samples: u64,
+    seed: u64,
+    max_bounces: u32,
+}
+
+impl GlossyPathTrace {
+    /// `samples` ≥ 2. The roughness must be positive: a mirror's lobe is a Dirac distribution that a
+    /// point source cannot be connected to (use a small α, or the mirror limit of the exact single
+    /// scattering).
+    pub fn new(surface: GlossySurface, samples: u64, seed: u64) -> Result<GlossyPathTrace, Error> {
+        if samples < 2 {
+            return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
+        }
+        if surface.wall().specular() > 0.0 && surface.wall().is_mirror() {
+            return Err(Error::out_of_range(
+                "roughness",
+                0.0,
+                "(0, 1] for path tracing (a mirror lobe cannot meet a point source)",
+            ));
+        }
+        Ok(GlossyPathTrace {
+            surface,
+            samples,
+            seed,
+            max_bounces: u32::MAX,
+        })
+    }
+    /// Only paths with at most `bounces` wall hits (1: single scattering only).
+    pub fn with_max_bounces(mut self, bounces: u32) -> GlossyPathTrace {
+        self.max_bounces = bounces.max(1);
+        self
+    }
+
+    /// The estimate with its parts and standard errors.
+    pub fn estimate(&self, incident: &Direction, exitant: &Direction) -> GlossyEstimate {
+        let wall = *self.surface.wall();
+        let cov = self.surface.surface().coverage();
+        let (i, e) = frame(incident, exitant);
+        let flat = super::single::flat_wall(&wall, incident, exitant);
+        let nodes = self.surface.surface().aperture_nodes();
+        let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
+        let (mut s1, mut s2, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0);
+        let ci = i.z;
+        for _ in 0..self.samples {
+            let aperture = nodes[pick(nodes, rng.random::<f64>())].0;
+            let (s, m) = if ci > 0.0 && e.z > 0.0 {
+                let (s, m) = trace(&mut rng, aperture, &wall, i, e, self.max_bounces);
+                (s / ci, m / ci)
+            } else {
+                (0.0, 0.0)
+            };
+            s1 += s;
+            s2 += s * s;
+            t1 += s + m;
+            t2 += (s + m) * (s + m);
+        }
+        let n = self.samples as f64;
+        let var = |a: f64, b: f64| ((b / n - (a / n) * (a / n)) * n / (n - 1.0)).max(0.0);
+        let (ms, mt) = (s1 / n, t1 / n);
+        GlossyEstimate {
+            single: cov * ms + (1.0 - cov) * flat,
+            multiple: cov * (mt - ms),
+            single_stderr: cov * (var(s1, s2) / n).sqrt(),
+            total_stderr: cov * (var(t1, t2) / n).sqrt(),
+        }
+    }
+}
+
+/// Where the ray `p + t d` (p inside or on the unit sphere about `center`) leaves the ball.
+fn exit_point(p: Vec3, d: Vec3, center: Vec3) -> Vec3 {
+    let o = p - center;
+    let b = o.dot(d);
+    let c = o.dot(o) - 1.0;
+    let t = -b + (b * b - c).max(0.0).sqrt();
+    p + d * t
+}
+
+/// One view path's (single, multiple) radiance per unit normal irradiance, for source direction
+/// `i` and view direction `e` in the frame of the mega-scale normal.
+fn trace(
+    rng: &mut Pcg64Mcg,
+    aperture: f64,
+    wall: &Wall,
+    i: Vec3,
+    e: Vec3,
+    max_bounces: u32,
+) -> (f64, f64) {
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let (x, y) = disc_point(rng, aperture.sin());
+    let mut p = exit_point(Vec3::new(x, y, 0.0), -e, center);
+    let mut wo = e;
+    let mut beta = 1.0;
+    let (mut single, mut multiple) = (0.0, 0.0);
+    let (s, rho, alpha) = (wall.specular(), wall.albedo(), wall.roughness());
+    let body = (1.0 - s) * rho;
+    // probability of sampling the lobe: its weight against the body's albedo
+    let p_lobe = if s == 0.0 {
+        0.0
+    } else if body == 0.0 {
+        1.0
+    } else {
+        (s / (s + body)).clamp(0.05, 0.95)
+    };
+    let mut depth = 0u32;
+    loop {
+        let m = (center - p).normalized();
+        let cos_i = m.dot(i);
+        if cos_i > 0.0 && exit_point(p, i, center).z > 0.0 {
+            let direct = beta * wall.eval(m, i, wo) * cos_i;
+            if depth == 0 {
+                single += direct;
+            } else {
+                multiple += direct;
+            }
+        }
+        depth += 1;
+        if depth >= max_bounces || depth > 100_000 {
+            break;
+        }
+        // sample the next direction from the mixture of the body and the lobe
+        let (b, c) = m.orthonormal_pair();
+        let wi = if rng.random::<f64>() < p_lobe {
+            let lo = Vec3::new(wo.dot(b), wo.dot(c), wo.dot(m));
+            if lo.z <= 0.0 {
+                break;
+            }
+            let hl = sample_visible_normal(lo, alpha, [rng.random(), rng.random()]);
+            let h = b * hl.x + c * hl.y + m * hl.z;
+            h * (2.0 * wo.dot(h)) - wo
+        } else {
+            let r = rng.random::<f64>().sqrt();
+            let phi = 2.0 * PI * rng.random::<f64>();
+            b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt()
+        };
+        let (cwi, cwo) = (m.dot(wi), m.dot(wo));
+        if cwi <= 0.0 || cwo <= 0.0 {
+            break;
+        }
+        let mut pdf = (1.0 - p_lobe) * cwi / PI;
+        if p_lobe > 0.0 {
+            let h = (wi + wo).normalized();
+            pdf += p_lobe * smith_g1(cwo, alpha) * ggx_distribution(m.dot(h), alpha) / (4.0 * cwo);
+        }
+        if pdf <= 0.0 {
+            break;
+        }
+        beta *= wall.eval(m, wi, wo) * cwi / pdf;
+        // Russian roulette on the throughput after three bounces
+        if depth >= 3 {
+            let q = beta.min(1.0);
+            if rng.random::<f64>() >= q {
+                break;
+            }
+            beta /= q;
+        }
+        let next = exit_point(p, wi, center);
+        if next.z > 0.0 {
+            break; // escaped through the orifice
+        }
+        p = next;
+        wo = -wi;
+    }
+    (single, multiple)
+}
+
+impl Brdf for GlossyPathTrace {
+    fn name(&self) -> &'static str {
+        "glossy-pathtrace"
+    }
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        let est = self.estimate(incident, exitant);
+        let mut v = BrdfValue::from_parts(est.single, est.multiple);
+        v.stderr = Some(est.total_stderr);
+        Ok(v)
+    }
+}

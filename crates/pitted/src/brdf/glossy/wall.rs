@@ -1,0 +1,180 @@
+//! The glossy wall of MATH.md §8: `f_wall = (1 − s) ρ/π + s · F(i·h; η) D(h) G1(i) G1(o) / (4 (m·i)(m·o))`,
+//! a Lambertian body blended with a GGX microfacet interface (separable Smith shadowing, exact
+//! unpolarised dielectric Fresnel). This is exactly Mitsuba 3's `blendbsdf` (weight s) of `diffuse`
+//! (reflectance ρ) and `roughconductor` (`ggx`, `alpha` α, `eta` η, `k` 0).
+
+use crate::error::{check_unit_range, Error};
+use crate::geometry::Vec3;
+use std::f64::consts::PI;
+
+/// Exact unpolarised Fresnel reflectance of a dielectric of relative index `eta` > 1 seen from
+/// the air side, for the cosine `cos` ∈ [0, 1] of the angle of incidence (Born & Wolf; with
+/// `g = √(η² − 1 + c²)`: `F = ½ ((g − c)/(g + c))² (1 + ((c (g + c) − 1)/(c (g − c) + 1))²)`).
+pub fn fresnel_dielectric(cos: f64, eta: f64) -> f64 {
+    let c = cos.clamp(0.0, 1.0);
+    let g = (eta * eta - 1.0 + c * c).sqrt();
+    let a = (g - c) / (g + c);
+    let b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+    0.5 * a * a * (1.0 + b * b)
+}
+
+/// The GGX (Trowbridge–Reitz) distribution of microfacet normals, sr⁻¹, for the cosine of the angle
+/// between the half vector and the wall normal and roughness `alpha` > 0:
+/// `D = α² / (π ((m·h)² (α² − 1) + 1)²)` (the same as MATH.md §8's form in tan θ_h, without its
+/// 1/cos⁴ cancellation). Zero for `cos_h ≤ 0`.
+pub fn ggx_distribution(cos_h: f64, alpha: f64) -> f64 {
+    if cos_h <= 0.0 {
+        return 0.0;
+    }
+    let a2 = alpha * alpha;
+    let t = cos_h * cos_h * (a2 - 1.0) + 1.0;
+    a2 / (PI * t * t)
+}
+
+/// The separable Smith shadowing term of GGX for a direction at cosine `cos` ∈ [0, 1] to the wall
+/// normal: `G1 = 2 / (1 + √(1 + α² tan²θ))`, written as `2c / (c + √(c² + α² (1 − c²)))` so that it
+/// is smooth down to `c = 0` (where it vanishes). Zero for `cos ≤ 0`.
+pub fn smith_g1(cos: f64, alpha: f64) -> f64 {
+    if cos <= 0.0 {
+        return 0.0;
+    }
+    let c = cos.min(1.0);
+    2.0 * c / (c + (c * c + alpha * alpha * (1.0 - c) * (1.0 + c)).sqrt())
+}
+
+/// The material of the pit walls (and of the flat plane between the pits): albedo ρ of the body,
+/// specular weight s, GGX roughness α and index of refraction η (MATH.md §8).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wall {
+    albedo: f64,
+    specular: f64,
+    roughness: f64,
+    ior: f64,
+}
+
+impl Wall {
+    /// A validated wall: `albedo` ρ ∈ [0, 1], `specular` s ∈ [0, 1], `roughness` α ∈ [0, 1]
+    /// (0 is a mirror), `ior` η ∈ (1, 3].
+    pub fn new(albedo: f64, specular: f64, roughness: f64, ior: f64) -> Result<Wall, Error> {
+        check_unit_range("albedo", albedo, 0.0, 1.0)?;
+        check_unit_range("specular", specular, 0.0, 1.0)?;
+        check_unit_range("roughness", roughness, 0.0, 1.0)?;
+        if !(ior.is_finite() && ior > 1.0 && ior <= 3.0) {
+            return Err(Error::out_of_range("ior", ior, "(1, 3]"));
+        }
+        Ok(Wall {
+            albedo,
+            specular,
+            roughness,
+            ior,
+        })
+    }
+    /// The matte (Lambertian) wall of the paper: s = 0.
+    pub fn matte(albedo: f64) -> Result<Wall, Error> {
+        Wall::new(albedo, 0.0, 0.5, 1.5)
+    }
+    /// Albedo ρ of the Lambertian body.
+    pub fn albedo(&self) -> f64 {
+        self.albedo
+    }
+    /// Specular weight s.
+    pub fn specular(&self) -> f64 {
+        self.specular
+    }
+    /// GGX roughness α (0: mirror).
+    pub fn roughness(&self) -> f64 {
+        self.roughness
+    }
+    /// Index of refraction η.
+    pub fn ior(&self) -> f64 {
+        self.ior
+    }
+    /// The same wall with another body albedo (validated).
+    pub fn with_albedo(&self, albedo: f64) -> Result<Wall, Error> {
+        Wall::new(albedo, self.specular, self.roughness, self.ior)
+    }
+    /// Whether the specular part is a mirror (α = 0, a Dirac lobe that [`Wall::eval`] omits).
+    pub fn is_mirror(&self) -> bool {
+        self.roughness == 0.0
+    }
+
+    /// The specular lobe without its weight s: `F(i·h) D(h) G1(i) G1(o) / (4 (m·i)(m·o))`, sr⁻¹, for
+    /// unit wall normal `m` and unit directions `i`, `o` pointing away from the wall. Zero below the
+    /// wall's horizon and, for the mirror (α = 0), everywhere (its lobe is a Dirac distribution).
+    pub fn lobe(&self, m: Vec3, i: Vec3, o: Vec3) -> f64 {
+        let (ci, co) = (m.dot(i), m.dot(o));
+        if ci <= 0.0 || co <= 0.0 || self.roughness == 0.0 {
+            return 0.0;
+        }
+        let h = (i + o).normalized();
+        let a = self.roughness;
+        fresnel_dielectric(i.dot(h), self.ior)
+            * ggx_distribution(m.dot(h), a)
+            * smith_g1(ci, a)
+            * smith_g1(co, a)
+            / (4.0 * ci * co)
+    }
+
+    /// The wall BRDF `f_wall(i, o; m)` of MATH.md §8, sr⁻¹ (the Dirac part of a mirror excluded).
+    pub fn eval(&self, m: Vec3, i: Vec3, o: Vec3) -> f64 {
+        if m.dot(i) <= 0.0 || m.dot(o) <= 0.0 {
+            return 0.0;
+        }
+        (1.0 - self.specular) * self.albedo / PI + self.specular * self.lobe(m, i, o)
+    }
+}
+
+/// A GGX normal sampled from the distribution of normals visible from `o` (Heitz 2018,
+/// "Sampling the GGX distribution of visible normals"), in the frame where the wall normal is +z;
+/// `o.z > 0`, `u ∈ [0, 1)²`. Its density is `G1(o) max(0, o·h) D(h) / (o·z)`.
+pub fn sample_visible_normal(o: Vec3, alpha: f64, u: [f64; 2]) -> Vec3 {
+    // stretch the view direction to the unit-roughness configuration
+    let vh = Vec3::new(alpha * o.x, alpha * o.y, o.z).normalized();
+    let lensq = vh.x * vh.x + vh.y * vh.y;
+    let t1 = if lensq > 0.0 {
+        Vec3::new(-vh.y, vh.x, 0.0) * (1.0 / lensq.sqrt())
+    } else {
+        Vec3::new(1.0, 0.0, 0.0)
+    };
+    let t2 = vh.cross(t1);
+    let r = u[0].sqrt();
+    let phi = 2.0 * PI * u[1];
+    let p1 = r * phi.cos();
+    let s = 0.5 * (1.0 + vh.z);
+    let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * r * phi.sin();
+    let nh = t1 * p1 + t2 * p2 + vh * (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
+    Vec3::new(alpha * nh.x, alpha * nh.y, nh.z.max(0.0)).normalized()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fresnel_limits() {
+        // normal incidence ((η − 1)/(η + 1))², grazing 1
+        assert!((fresnel_dielectric(1.0, 1.5) - 0.04).abs() < 1e-15);
+        assert!((fresnel_dielectric(0.0, 1.5) - 1.0).abs() < 1e-15);
+        // Brewster angle: the p-polarised part vanishes, F = R_s / 2
+        let tb = 1.5f64.atan();
+        let (c, s) = (tb.cos(), tb.sin());
+        let ct = (1.0 - s * s / 2.25).sqrt();
+        let rs = ((c - 1.5 * ct) / (c + 1.5 * ct)).powi(2);
+        assert!((fresnel_dielectric(c, 1.5) - rs / 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn ggx_projected_area_is_one() {
+        // ∫ D(h) cos θh dω = 1, by midpoint rule in cos θh
+        for alpha in [0.05, 0.3, 1.0] {
+            let n = 200_000;
+            let sum: f64 = (0..n)
+                .map(|k| {
+                    let c = (k as f64 + 0.5) / n as f64;
+                    ggx_distribution(c, alpha) * c * 2.0 * PI / n as f64
+                })
+                .sum();
+            assert!((sum - 1.0).abs() < 1e-5, "{alpha}: {sum}");
+        }
+    }
+}

@@ -1,0 +1,189 @@
+//! Glossy pits (MATH.md §8) against references that share none of the code under test: the matte
+//! closed form (s = 0), brute-force path tracing in units of its standard error (fixed seeds),
+//! identities (reciprocity, energy, the mirror limit), and a midpoint-rule quadrature written here.
+
+use pitted::brdf::glossy::{fresnel_dielectric, GlossyPathTrace, GlossySurface, Wall};
+use pitted::{Brdf, Direction, Exact, Surface};
+use std::f64::consts::PI;
+
+fn dir(theta_deg: f64, phi_deg: f64) -> Direction {
+    Direction::new(theta_deg.to_radians(), phi_deg.to_radians()).unwrap()
+}
+
+fn glossy(rho: f64, psi_deg: f64, cov: f64, s: f64, alpha: f64) -> GlossySurface {
+    let surface = Surface::single(rho, psi_deg.to_radians())
+        .unwrap()
+        .with_coverage(cov)
+        .unwrap();
+    GlossySurface::new(surface, s, alpha, 1.5).unwrap()
+}
+
+/// Geometries (θi, φi, θo, φo) in degrees: normal, plane of incidence both sides, off-plane, near
+/// the mirror direction, grazing.
+const GEOMETRIES: [(f64, f64, f64, f64); 7] = [
+    (0.0, 0.0, 0.0, 0.0),
+    (30.0, 0.0, 20.0, 0.0),
+    (30.0, 0.0, 25.0, 180.0),
+    (45.0, 0.0, 30.0, 90.0),
+    (60.0, 10.0, 58.0, 185.0),
+    (70.0, 0.0, 75.0, 170.0),
+    (80.0, 0.0, 40.0, 120.0),
+];
+
+#[test]
+fn matte_wall_reproduces_exact_to_1e12() {
+    for psi in [20.0, 60.0, 90.0] {
+        let g = glossy(0.7, psi, 0.6, 0.0, 0.3);
+        let exact = Exact::new(g.surface().clone());
+        for &(ti, pi, to, po) in &GEOMETRIES {
+            let (i, e) = (dir(ti, pi), dir(to, po));
+            let single = g.single_scattering(&i, &e, 1e-10);
+            let want = exact.eval(&i, &e).unwrap().single;
+            assert!(
+                (single - want).abs() <= 1e-12 * want.abs(),
+                "{psi} {ti} {to}: {single} vs {want}"
+            );
+        }
+    }
+}
+
+#[test]
+fn wall_parameters_are_validated() {
+    assert!(Wall::new(0.5, 1.1, 0.2, 1.5).is_err());
+    assert!(Wall::new(0.5, f64::NAN, 0.2, 1.5).is_err());
+    assert!(Wall::new(0.5, 0.5, -0.1, 1.5).is_err());
+    assert!(Wall::new(0.5, 0.5, 0.2, 1.0).is_err());
+    assert!(Wall::new(0.5, 0.5, 0.2, 3.5).is_err());
+    let msg = Wall::new(0.5, 0.5, 0.2, f64::INFINITY)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("ior"), "{msg}");
+}
+
+#[test]
+fn single_scattering_is_reciprocal() {
+    let g = glossy(0.6, 70.0, 1.0, 0.7, 0.25);
+    for &(ti, pi, to, po) in &GEOMETRIES[1..] {
+        let a = g.single_scattering(&dir(ti, pi), &dir(to, po), 1e-11);
+        let b = g.single_scattering(&dir(to, po), &dir(ti, pi), 1e-11);
+        assert!((a - b).abs() <= 1e-9 * a, "{ti} {to}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn exact_single_scattering_matches_one_bounce_path_tracing() {
+    // in units of the path tracer's standard error, fixed seed, several walls and apertures
+    let cases = [
+        (0.5, 90.0, 0.8, 0.3),
+        (0.8, 50.0, 0.5, 0.1),
+        (0.3, 75.0, 1.0, 0.6),
+    ];
+    for (k, &(rho, psi, s, alpha)) in cases.iter().enumerate() {
+        let g = glossy(rho, psi, 1.0, s, alpha);
+        let pt = GlossyPathTrace::new(g.clone(), 60_000, 17 + k as u64)
+            .unwrap()
+            .with_max_bounces(1);
+        for &(ti, pi, to, po) in &GEOMETRIES {
+            let (i, e) = (dir(ti, pi), dir(to, po));
+            let exact = g.single_scattering(&i, &e, 1e-9);
+            let est = pt.estimate(&i, &e);
+            let z = (exact - est.single) / est.single_stderr.max(1e-300);
+            assert!(
+                z.abs() < 4.5,
+                "ρ{rho} Ψ{psi} s{s} α{alpha} ({ti},{pi})→({to},{po}): exact {exact} pt {} ± {} (z {z})",
+                est.single,
+                est.single_stderr
+            );
+            assert_eq!(est.multiple, 0.0);
+        }
+    }
+}
+
+#[test]
+fn path_tracer_with_matte_walls_matches_exact() {
+    let g = glossy(0.8, 90.0, 1.0, 0.0, 0.5);
+    let exact = Exact::new(g.surface().clone());
+    let pt = GlossyPathTrace::new(g, 40_000, 5).unwrap();
+    for &(ti, pi, to, po) in &GEOMETRIES {
+        let (i, e) = (dir(ti, pi), dir(to, po));
+        let want = exact.eval(&i, &e).unwrap().total;
+        let est = pt.estimate(&i, &e);
+        let z = (est.single + est.multiple - want) / est.total_stderr;
+        assert!(z.abs() < 4.5, "({ti},{to}): {want} vs {est:?}");
+    }
+}
+
+#[test]
+fn mirror_limit_is_continuous() {
+    // α → 0: the lobe's single scattering tends to the closed-form mirror limit
+    let mirror = glossy(0.5, 80.0, 1.0, 1.0, 0.0);
+    let nearly = glossy(0.5, 80.0, 1.0, 1.0, 1e-4);
+    for &(ti, pi, to, po) in &GEOMETRIES[1..] {
+        let (i, e) = (dir(ti, pi), dir(to, po));
+        let a = mirror.single_scattering(&i, &e, 1e-9);
+        let b = nearly.single_scattering(&i, &e, 1e-9);
+        assert!(
+            (a - b).abs() <= 2e-3 * a.max(1e-3),
+            "({ti},{to}): {a} vs {b}"
+        );
+    }
+    // normal incidence and view on a hemisphere: h = n ∈ Ω, F = 0.04, mirror single = F/(4π)
+    let h = glossy(0.5, 90.0, 1.0, 1.0, 0.0);
+    let v = h.single_scattering(&dir(0.0, 0.0), &dir(0.0, 0.0), 1e-9);
+    let want = fresnel_dielectric(1.0, 1.5) / (4.0 * PI);
+    assert!((v - want).abs() < 1e-15, "{v} vs {want}");
+}
+
+#[test]
+fn lobe_single_scattering_against_midpoint_quadrature() {
+    // An independent quadrature of MATH.md §8's integral over the cap of normals in polar
+    // coordinates about the mega-scale normal, with the GGX written in its tangent form and the
+    // lit/visible tests done by ray–sphere intersection here; a coarse check (the indicator's edge
+    // limits a midpoint rule to ~1e-3).
+    let (rho, psi, s, alpha, eta) = (0.4, 70f64.to_radians(), 1.0, 0.4, 1.5);
+    let g = glossy(rho, psi.to_degrees(), 1.0, s, alpha);
+    let (i, e) = (dir(40.0, 0.0), dir(35.0, 150.0));
+    let (iv, ev) = (i.vector(), e.with_phi(150f64.to_radians()).vector());
+    let center = [0.0, 0.0, psi.cos()];
+    let leaves_above = |p: [f64; 3], d: [f64; 3]| {
+        let o = [p[0] - center[0], p[1] - center[1], p[2] - center[2]];
+        let b = o[0] * d[0] + o[1] * d[1] + o[2] * d[2];
+        let c = o[0] * o[0] + o[1] * o[1] + o[2] * o[2] - 1.0;
+        let t = -b + (b * b - c).max(0.0).sqrt();
+        p[2] + t * d[2] > 0.0
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let (ia, ea) = ([iv.x, iv.y, iv.z], [ev.x, ev.y, ev.z]);
+    let hn = {
+        let h = [ia[0] + ea[0], ia[1] + ea[1], ia[2] + ea[2]];
+        let n = dot(h, h).sqrt();
+        [h[0] / n, h[1] / n, h[2] / n]
+    };
+    let g1 = |c: f64| 2.0 / (1.0 + (1.0 + alpha * alpha * (1.0 - c * c) / (c * c)).sqrt());
+    let (nt, np) = (1200, 2400);
+    let mut sum = 0.0;
+    for a in 0..nt {
+        let t = psi * (a as f64 + 0.5) / nt as f64;
+        for b in 0..np {
+            let p = 2.0 * PI * (b as f64 + 0.5) / np as f64;
+            let m = [t.sin() * p.cos(), t.sin() * p.sin(), t.cos()];
+            let (mi, me) = (dot(m, ia), dot(m, ea));
+            if mi <= 0.0 || me <= 0.0 {
+                continue;
+            }
+            let x = [-m[0], -m[1], center[2] - m[2]]; // the cavity point of normal m
+            if !leaves_above(x, ia) || !leaves_above(x, ea) {
+                continue;
+            }
+            let ch = dot(m, hn);
+            let tan2 = (1.0 - ch * ch) / (ch * ch);
+            let d = alpha * alpha / (PI * ch.powi(4) * (alpha * alpha + tan2).powi(2));
+            let f = fresnel_dielectric(dot(ia, hn), eta) * d * g1(mi) * g1(me) / (4.0 * mi * me);
+            sum += f * mi * me * t.sin();
+        }
+    }
+    let area = (psi / nt as f64) * (2.0 * PI / np as f64);
+    let want = sum * area / (PI * psi.sin().powi(2) * iv.z * ev.z);
+    let got = g.single_scattering(&i, &e, 1e-10);
+    assert!((got - want).abs() < 3e-3 * want, "{got} vs {want}");
+}
