@@ -284,6 +284,8 @@ fn fitted_models_evaluate_to_the_fitted_predictions() {
                 ModelKind::Pitted | ModelKind::PittedMixture => "exact",
                 ModelKind::OrenNayar => "oren-nayar",
                 ModelKind::Lambert => "lambert",
+                ModelKind::PittedGlossy => "glossy",
+                ModelKind::OrenNayarGlossy | ModelKind::OrenNayarGgx => "oren-nayar-glossy",
             }
         );
     }

@@ -23,6 +23,7 @@
 //! println!("{} rel_rms {:.3}", result.model, result.rel_rms);
 //! ```
 
+mod glossy_models;
 pub mod least_squares;
 mod linalg;
 pub mod mixture;
@@ -51,6 +52,14 @@ pub enum ModelKind {
     OrenNayar,
     /// Lambert: albedo.
     Lambert,
+    /// Glossy pitted surface (MATH.md §8): albedo, aperture (rad), coverage, specular s, roughness α
+    /// (η = 1.5).
+    PittedGlossy,
+    /// The physically bounded sum Oren–Nayar + s·F(η)·GGX(α): sigma (rad), albedo, specular ≤ 1,
+    /// roughness, ior ≤ 3.
+    OrenNayarGlossy,
+    /// The unbounded sum Oren–Nayar + ks·F(1.5)·GGX(α): sigma (rad), albedo, ks ≤ 100, roughness.
+    OrenNayarGgx,
 }
 
 impl ModelKind {
@@ -62,6 +71,17 @@ impl ModelKind {
         ModelKind::Lambert,
     ];
 
+    /// Every model including the glossy ones (issue 15), as `pitted fit --model all` fits them.
+    pub const EVERY: [ModelKind; 7] = [
+        ModelKind::Pitted,
+        ModelKind::PittedMixture,
+        ModelKind::OrenNayar,
+        ModelKind::Lambert,
+        ModelKind::PittedGlossy,
+        ModelKind::OrenNayarGlossy,
+        ModelKind::OrenNayarGgx,
+    ];
+
     /// The model's name as on the command line: `pitted`, `pitted-mixture`, `oren-nayar`,
     /// `lambert`.
     pub fn name(self) -> &'static str {
@@ -70,6 +90,9 @@ impl ModelKind {
             ModelKind::PittedMixture => "pitted-mixture",
             ModelKind::OrenNayar => "oren-nayar",
             ModelKind::Lambert => "lambert",
+            ModelKind::PittedGlossy => "pitted-glossy",
+            ModelKind::OrenNayarGlossy => "oren-nayar-glossy",
+            ModelKind::OrenNayarGgx => "oren-nayar-ggx",
         }
     }
 }
@@ -83,6 +106,9 @@ impl ModelKind {
             ModelKind::OrenNayar => 1,
             ModelKind::Pitted => 2,
             ModelKind::PittedMixture => 3,
+            ModelKind::OrenNayarGgx => 4,
+            ModelKind::OrenNayarGlossy => 5,
+            ModelKind::PittedGlossy => 6,
         }
     }
 }
@@ -113,13 +139,13 @@ impl fmt::Display for ModelKind {
 impl FromStr for ModelKind {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self, Error> {
-        ModelKind::ALL
+        ModelKind::EVERY
             .into_iter()
             .find(|m| m.name() == s)
             .ok_or_else(|| {
                 Error::invalid(
                     "model",
-                    format!("'{s}' is not one of pitted, pitted-mixture, oren-nayar, lambert"),
+                    format!("'{s}' is not one of pitted, pitted-mixture, oren-nayar, lambert, pitted-glossy, oren-nayar-glossy, oren-nayar-ggx"),
                 )
             })
     }
@@ -219,6 +245,20 @@ pub(crate) enum FittedBrdf {
     Lambert {
         albedo: f64,
     },
+    PittedGlossy {
+        albedo: f64,
+        aperture: f64,
+        coverage: f64,
+        specular: f64,
+        roughness: f64,
+    },
+    OrenNayarLobe {
+        sigma: f64,
+        albedo: f64,
+        weight: f64,
+        roughness: f64,
+        ior: f64,
+    },
 }
 
 /// The outcome of a fit.
@@ -304,6 +344,29 @@ impl FitResult {
                 variant,
             } => Box::new(OrenNayar::new(*albedo, *sigma, *variant)?),
             FittedBrdf::Lambert { albedo } => Box::new(Lambert::new(*albedo)?),
+            FittedBrdf::PittedGlossy {
+                albedo,
+                aperture,
+                coverage,
+                specular,
+                roughness,
+            } => Box::new(crate::brdf::glossy::Glossy::new(
+                crate::brdf::glossy::GlossySurface::new(
+                    Surface::new(*albedo, *coverage, ApertureDistribution::Single(*aperture))?,
+                    *specular,
+                    *roughness,
+                    glossy_models::PIT_IOR,
+                )?,
+            )),
+            FittedBrdf::OrenNayarLobe {
+                sigma,
+                albedo,
+                weight,
+                roughness,
+                ior,
+            } => Box::new(crate::brdf::glossy::OrenNayarLobe::new(
+                *albedo, *sigma, *weight, *roughness, *ior,
+            )?),
         })
     }
 
@@ -488,6 +551,15 @@ pub fn fit(
         }
         ModelKind::Lambert => {
             let m = LambertModel::new(prepared.geometries.len());
+            fit_parametric(model, &m, &prepared, options)
+        }
+        ModelKind::PittedGlossy => {
+            let m = glossy_models::PittedGlossyModel::new(&prepared.geometries);
+            fit_parametric(model, &m, &prepared, options)
+        }
+        ModelKind::OrenNayarGlossy | ModelKind::OrenNayarGgx => {
+            let bounded = model == ModelKind::OrenNayarGlossy;
+            let m = glossy_models::OrenNayarLobeModel::new(&prepared.geometries, bounded);
             fit_parametric(model, &m, &prepared, options)
         }
         ModelKind::PittedMixture => {

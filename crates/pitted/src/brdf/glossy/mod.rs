@@ -1,14 +1,22 @@
 //! Pits with glossy walls (MATH.md §8): the wall model, its exact single scattering, a path tracer,
 //! and the full model used for fitting.
 
+mod multiple;
 mod pathtrace;
 mod single;
+mod sum;
 mod wall;
 
+pub use multiple::LobeAlbedo;
+pub(crate) use multiple::{lobe_averages, multiple_from_albedos};
 pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
 pub use single::{flat_wall, glossy_pit_single};
+pub(crate) use single::{frame, pit_lobe_single, Rule};
+pub(crate) use sum::flat_lobe_vectors;
+pub use sum::{flat_lobe, OrenNayarLobe};
 pub use wall::{fresnel_dielectric, ggx_distribution, sample_visible_normal, smith_g1, Wall};
 
+use crate::brdf::{Brdf, BrdfValue};
 use crate::error::Error;
 use crate::geometry::Direction;
 use crate::surface::Surface;
@@ -57,5 +65,56 @@ impl GlossySurface {
             }
         }
         cov * pits + (1.0 - cov) * flat_wall(&self.wall, incident, exitant)
+    }
+}
+
+/// The full model of a glossy pitted surface: exact single scattering (cubature to relative
+/// tolerance 1e-10) plus the effective-albedo multiple scattering of [`LobeAlbedo`]'s module.
+#[derive(Clone, Debug)]
+pub struct Glossy {
+    surface: GlossySurface,
+    lobe: LobeAlbedo,
+    tol: f64,
+}
+
+impl Glossy {
+    /// The model of `surface`.
+    pub fn new(surface: GlossySurface) -> Glossy {
+        let lobe = LobeAlbedo::new(surface.wall.roughness(), surface.wall.ior());
+        Glossy {
+            surface,
+            lobe,
+            tol: 1e-10,
+        }
+    }
+    /// The same model with another relative tolerance of the single-scattering cubature.
+    pub fn with_tolerance(mut self, tol: f64) -> Glossy {
+        self.tol = tol;
+        self
+    }
+    /// The surface modelled.
+    pub fn surface(&self) -> &GlossySurface {
+        &self.surface
+    }
+}
+
+impl Brdf for Glossy {
+    fn name(&self) -> &'static str {
+        "glossy"
+    }
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        let single = self.surface.single_scattering(incident, exitant, self.tol);
+        let cov = self.surface.surface.coverage();
+        let mut multiple = 0.0;
+        if cov > 0.0 {
+            let (i, e) = single::frame(incident, exitant);
+            for &(aperture, w) in self.surface.surface.aperture_nodes() {
+                if w > 0.0 {
+                    multiple +=
+                        w * multiple::pit_multiple(aperture, &self.surface.wall, &self.lobe, i, e);
+                }
+            }
+        }
+        Ok(BrdfValue::from_parts(single, cov * multiple))
     }
 }

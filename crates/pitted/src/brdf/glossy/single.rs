@@ -46,7 +46,7 @@ pub(crate) fn omega_caps(aperture: f64, i: Vec3, e: Vec3) -> [Half; 5] {
 
 /// The arcs (φ intervals, sorted, disjoint, within [0, 2π)) of the circle
 /// `m(φ) = cos θ h + sin θ (cos φ b + sin φ c)` that lie in every cap of `caps`.
-fn arcs_on_circle(
+pub(crate) fn arcs_on_circle(
     caps: &[Half],
     h: Vec3,
     b: Vec3,
@@ -108,9 +108,19 @@ fn arcs_on_circle(
     }
 }
 
-/// `∫_Ω D(m·h) G1(m·i) G1(m·e) dω(m)` for unit `i`, `e` with `h = (i + e)/|i + e|`, roughness α, to
-/// relative tolerance `tol`. For α = 0 the closed-form mirror limit `[h ∈ Ω]`.
-pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, tol: f64) -> f64 {
+/// How the lobe's cubature is done.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Rule {
+    /// Nested adaptive Gauss–Kronrod to this relative tolerance (the exact evaluator).
+    Adaptive(f64),
+    /// Fixed Gauss–Legendre rules, `(nodes per q segment, nodes per φ arc)`: smooth in the
+    /// parameters (no adaptive decisions), for fitting by finite differences.
+    Fixed(usize, usize),
+}
+
+/// `∫_Ω D(m·h) G1(m·i) G1(m·e) dω(m)` for unit `i`, `e` with `h = (i + e)/|i + e|`, roughness α, by
+/// `rule`. For α = 0 the closed-form mirror limit `[h ∈ Ω]`.
+pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: Rule) -> f64 {
     let h = (i + e).normalized();
     if alpha == 0.0 {
         return if caps.iter().all(|k| h.dot(k.a) >= k.c) {
@@ -146,17 +156,23 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, tol: f6
             return 0.0;
         }
         let mut inner_sum = 0.0;
+        let mut g = |phi: f64| {
+            let (sp, cp) = phi.sin_cos();
+            let m = h * cos_t + (b * cp + c * sp) * sin_t;
+            smith_g1(m.dot(i), alpha) * smith_g1(m.dot(e), alpha)
+        };
         for &(p0, p1) in arcs.iter() {
-            inner_sum += adaptive(
-                &mut |phi: f64| {
-                    let (sp, cp) = phi.sin_cos();
-                    let m = h * cos_t + (b * cp + c * sp) * sin_t;
-                    smith_g1(m.dot(i), alpha) * smith_g1(m.dot(e), alpha)
-                },
-                p0,
-                p1,
-                tol * 0.1,
-            );
+            inner_sum += match rule {
+                Rule::Adaptive(tol) => adaptive(&mut g, p0, p1, tol * 0.1),
+                Rule::Fixed(_, n) => {
+                    let (mid, half) = (0.5 * (p0 + p1), 0.5 * (p1 - p0));
+                    fixed_nodes(n)
+                        .iter()
+                        .map(|&(x, w)| w * g(mid + half * x))
+                        .sum::<f64>()
+                        * half
+                }
+            };
         }
         // D dω = (2 sin q cos q / (2π cos θ)) dq dφ = sin q · norm / π dq dφ
         sq * norm / PI * inner_sum
@@ -164,16 +180,43 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, tol: f6
     let mut total = 0.0;
     for w in breaks.windows(2) {
         if w[1] > w[0] {
-            total += adaptive(&mut outer, w[0], w[1], tol);
+            total += match rule {
+                Rule::Adaptive(tol) => adaptive(&mut outer, w[0], w[1], tol),
+                Rule::Fixed(n, _) => {
+                    // q = a + (b − a) u(t), u = t²(3 − 2t): smooths the square roots at both ends
+                    let (a, len) = (w[0], w[1] - w[0]);
+                    fixed_nodes(n)
+                        .iter()
+                        .map(|&(x, wt)| {
+                            let t = 0.5 * (x + 1.0);
+                            let u = t * t * (3.0 - 2.0 * t);
+                            0.5 * wt * 6.0 * t * (1.0 - t) * outer(a + len * u)
+                        })
+                        .sum::<f64>()
+                        * len
+                }
+            };
         }
     }
     total
 }
 
+/// Gauss–Legendre nodes on [−1, 1], cached per size.
+fn fixed_nodes(n: usize) -> std::sync::Arc<Vec<(f64, f64)>> {
+    use std::collections::HashMap;
+    use std::sync::{Arc, Mutex, OnceLock};
+    static CACHE: OnceLock<Mutex<HashMap<usize, Arc<Vec<(f64, f64)>>>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    let mut map = cache.lock().unwrap_or_else(|p| p.into_inner());
+    map.entry(n)
+        .or_insert_with(|| Arc::new(crate::quadrature::gauss_legendre(n)))
+        .clone()
+}
+
 /// The lobe part of one pit's single scattering without the weight s, sr⁻¹:
 /// `F(i·h) / (4π sin²Ψ cos θi cos θo) · ∫_Ω D G1 G1 dω`. Vectors in any common frame (mega-scale
 /// normal +z). Zero where a cosine vanishes (the lit and visible region then has measure zero).
-pub(crate) fn pit_lobe_single(aperture: f64, wall: &Wall, i: Vec3, e: Vec3, tol: f64) -> f64 {
+pub(crate) fn pit_lobe_single(aperture: f64, wall: &Wall, i: Vec3, e: Vec3, rule: Rule) -> f64 {
     let (ci, co) = (i.z, e.z);
     if ci <= 0.0 || co <= 0.0 {
         return 0.0;
@@ -182,7 +225,7 @@ pub(crate) fn pit_lobe_single(aperture: f64, wall: &Wall, i: Vec3, e: Vec3, tol:
     let h = (i + e).normalized();
     let f = fresnel_dielectric(i.dot(h), wall.ior());
     let s = aperture.sin();
-    f * lobe_integral(&caps, i, e, wall.roughness(), tol) / (4.0 * PI * s * s * ci * co)
+    f * lobe_integral(&caps, i, e, wall.roughness(), rule) / (4.0 * PI * s * s * ci * co)
 }
 
 /// Exact single-scattering BRDF of one glossy pit (its orifice as the mega-scale element), sr⁻¹, for
@@ -203,7 +246,7 @@ pub fn glossy_pit_single(
         return body;
     }
     let (i, e) = frame(incident, exitant);
-    body + s * pit_lobe_single(aperture, wall, i, e, tol)
+    body + s * pit_lobe_single(aperture, wall, i, e, Rule::Adaptive(tol))
 }
 
 /// The flat wall (the plane between pits, normal +z) as a BRDF, sr⁻¹.
@@ -223,4 +266,36 @@ pub(crate) fn frame(incident: &Direction, exitant: &Direction) -> (Vec3, Vec3) {
         incident.with_phi(0.0).vector(),
         exitant.with_phi(dphi).vector(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fixed rule used in fits against the adaptive cubature.
+    #[test]
+    fn fixed_rule_agrees_with_adaptive() {
+        let mut worst: f64 = 0.0;
+        for &alpha in &[0.02, 0.1, 0.4] {
+            for &psi in &[30f64, 70.0, 90.0] {
+                for &(ti, to, dp) in &[
+                    (10f64, 20f64, 0f64),
+                    (40.0, 35.0, 150.0),
+                    (70.0, 60.0, 90.0),
+                ] {
+                    let (ti, to, dp) = (ti.to_radians(), to.to_radians(), dp.to_radians());
+                    let i = Vec3::new(ti.sin(), 0.0, ti.cos());
+                    let e = Vec3::new(to.sin() * dp.cos(), to.sin() * dp.sin(), to.cos());
+                    let caps = omega_caps(psi.to_radians(), i, e);
+                    let a = lobe_integral(&caps, i, e, alpha, Rule::Adaptive(1e-11));
+                    let f = lobe_integral(&caps, i, e, alpha, Rule::Fixed(10, 12));
+                    if a > 1e-12 {
+                        worst = worst.max(((f - a) / a).abs());
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-3, "worst relative difference {worst:.2e}");
+        eprintln!("fixed rule: worst relative difference {worst:.2e}");
+    }
 }

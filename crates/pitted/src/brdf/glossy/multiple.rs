@@ -1,0 +1,166 @@
+//! Multiple scattering in a glossy pit by an effective-albedo bounce decomposition (MATH.md §8).
+//!
+//! For matte walls every scattering after the first irradiates the cavity uniformly, and the
+//! interreflection term is `ρ · ρ · sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))`: one ρ for the first scattering
+//! (of the direct light), one for the last (towards the viewer), and the geometric series of the
+//! intermediate ones, each keeping the fraction sin²(Ψ/2) inside. With glossy walls the body keeps
+//! this structure exactly; the lobe's energy does not distribute uniformly. This module treats the
+//! energy the lobe reflects as if it joined the uniform field, with the lobe's *directional* albedo
+//! `A(μ) = ∫ lobe(i, o) cos θo dω_o` (μ = cos of incidence on the wall) averaged where it acts:
+//!
+//! - first scattering: `ρ₁(i) = (1 − s)ρ + s ⟨A(m·i)⟩_lit`, averaged over the lit cavity weighted by
+//!   the irradiance `m·i` (exactly the distribution of the direct light);
+//! - last scattering: `ρ_e(e) = (1 − s)ρ + s ⟨A(m·e)⟩_visible` (by reciprocity, the same with e);
+//! - intermediate scatterings: `ρ̄ = (1 − s)ρ + s Ā`, with Ā the lobe's albedo under uniform
+//!   (cosine-weighted) incidence;
+//!
+//! `f_multiple ≈ ρ₁(i) ρ_e(e) sin²Ψ / (4π (1 − ρ̄ sin²(Ψ/2)))`. It is exact for s = 0, reciprocal, and
+//! conserves energy (every factor is an albedo ≤ 1). It neglects where the lobe sends its light
+//! (towards the orifice or the walls); its error against path tracing is measured in
+//! `tests/glossy.rs` and reported in the README.
+
+use super::single::{arcs_on_circle, omega_caps, Half};
+use super::wall::{fresnel_dielectric, smith_g1, Wall};
+use crate::geometry::Vec3;
+use crate::quadrature::gauss_legendre;
+use std::f64::consts::PI;
+
+/// Nodes in μ = cos θ for the lobe's directional albedo and the region averages.
+const MU_NODES: usize = 32;
+/// Nodes of the half-vector quadrature of the directional albedo (q and φ).
+const Q_NODES: usize = 24;
+const PHI_NODES: usize = 48;
+
+/// The directional albedo `A(μ)` of the lobe `F D G1 G1 / (4 cos cos)` (without the weight s) at fixed
+/// Gauss–Legendre nodes in μ ∈ [0, 1], for one roughness and index.
+#[derive(Clone, Debug)]
+pub struct LobeAlbedo {
+    nodes: Vec<(f64, f64)>,
+    values: Vec<f64>,
+    hemispherical: f64,
+}
+
+impl LobeAlbedo {
+    /// The table for GGX roughness `alpha` ∈ [0, 1] and index `ior` > 1 (α = 0: the mirror, A = F).
+    pub fn new(alpha: f64, ior: f64) -> LobeAlbedo {
+        let nodes: Vec<(f64, f64)> = gauss_legendre(MU_NODES)
+            .into_iter()
+            .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
+            .collect();
+        let qn: Vec<(f64, f64)> = gauss_legendre(Q_NODES)
+            .into_iter()
+            .map(|(x, w)| (FRAC_PI_4 * (x + 1.0), FRAC_PI_4 * w))
+            .collect();
+        let values: Vec<f64> = nodes
+            .iter()
+            .map(|&(mu, _)| {
+                if alpha == 0.0 {
+                    return fresnel_dielectric(mu, ior);
+                }
+                let i = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
+                // G1(μ)/μ without the 0/0 at grazing
+                let g1_over_mu =
+                    2.0 / (mu + (mu * mu + alpha * alpha * (1.0 - mu) * (1.0 + mu)).sqrt());
+                let mut sum = 0.0;
+                for &(q, wq) in &qn {
+                    let (sq, cq) = q.sin_cos();
+                    let norm = (cq * cq + alpha * alpha * sq * sq).sqrt();
+                    let (ct, st) = (cq / norm, alpha * sq / norm);
+                    let mut ring = 0.0;
+                    for k in 0..PHI_NODES {
+                        let phi = 2.0 * PI * (k as f64 + 0.5) / PHI_NODES as f64;
+                        let h = Vec3::new(st * phi.cos(), st * phi.sin(), ct);
+                        let ih = i.dot(h);
+                        if ih <= 0.0 {
+                            continue;
+                        }
+                        let oz = 2.0 * ih * h.z - i.z;
+                        if oz <= 0.0 {
+                            continue;
+                        }
+                        ring += fresnel_dielectric(ih, ior) * smith_g1(oz, alpha) * ih;
+                    }
+                    // D dω_h = sin q · norm / π dq dφ; dω_o = 4 (i·h) dω_h cancels the 1/4
+                    sum += wq * sq * norm / PI * ring * (2.0 * PI / PHI_NODES as f64);
+                }
+                sum * g1_over_mu
+            })
+            .collect();
+        let hemispherical = nodes
+            .iter()
+            .zip(&values)
+            .map(|(&(mu, w), a)| 2.0 * w * mu * a)
+            .sum();
+        LobeAlbedo {
+            nodes,
+            values,
+            hemispherical,
+        }
+    }
+
+    /// The lobe's albedo under uniform cosine-weighted incidence, `2 ∫ A(μ) μ dμ`.
+    pub fn hemispherical(&self) -> f64 {
+        self.hemispherical
+    }
+
+    /// `⟨A(m·d)⟩` over the part of the sphere of normals inside every cap of `caps`, weighted by
+    /// `m·d` (d unit): `∫ A(μ) μ ℓ(μ) dμ / ∫ μ ℓ(μ) dμ` with ℓ(μ) the angular length of the region's
+    /// arcs on the circle m·d = μ. 0 for an empty region.
+    pub(crate) fn region_average(&self, caps: &[Half], d: Vec3) -> f64 {
+        let (b, c) = d.orthonormal_pair();
+        let mut arcs = Vec::with_capacity(4);
+        let (mut num, mut den) = (0.0, 0.0);
+        for (&(mu, w), a) in self.nodes.iter().zip(&self.values) {
+            let st = ((1.0 - mu) * (1.0 + mu)).sqrt();
+            arcs_on_circle(caps, d, b, c, mu, st, &mut arcs);
+            let len: f64 = arcs.iter().map(|(p0, p1)| p1 - p0).sum();
+            num += w * mu * len * a;
+            den += w * mu * len;
+        }
+        if den > 0.0 {
+            num / den
+        } else {
+            0.0
+        }
+    }
+}
+
+const FRAC_PI_4: f64 = PI / 4.0;
+
+/// The lobe's albedo averaged over the lit and over the visible cavity of a pit of aperture Ψ,
+/// `(⟨A(m·i)⟩_lit, ⟨A(m·e)⟩_visible)` (module docs).
+pub(crate) fn lobe_averages(aperture: f64, lobe: &LobeAlbedo, i: Vec3, e: Vec3) -> (f64, f64) {
+    let caps = omega_caps(aperture, i, e);
+    // caps[0] = K, caps[1] = lit, caps[2] = visible
+    (
+        lobe.region_average(&[caps[0], caps[1]], i),
+        lobe.region_average(&[caps[0], caps[2]], e),
+    )
+}
+
+/// `f_multiple ≈ ρ₁ ρ_e sin²Ψ / (4π (1 − ρ̄ sin²(Ψ/2)))` from the body albedo `(1 − s)ρ`, the weight
+/// s and the lobe albedos `(lit, visible, hemispherical)` (module docs), sr⁻¹.
+pub(crate) fn multiple_from_albedos(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    (lit, visible, hemispherical): (f64, f64, f64),
+) -> f64 {
+    let sin2 = aperture.sin().powi(2);
+    let h2 = (0.5 * aperture).sin().powi(2);
+    let (r1, re, rbar) = (body + s * lit, body + s * visible, body + s * hemispherical);
+    r1 * re * sin2 / (4.0 * PI * (1.0 - rbar * h2))
+}
+
+/// The multiple-scattering BRDF of one glossy pit (module docs), sr⁻¹; `i`, `e` unit vectors in the
+/// mega-scale frame, `lobe` the table for the wall's roughness and index.
+pub(crate) fn pit_multiple(aperture: f64, wall: &Wall, lobe: &LobeAlbedo, i: Vec3, e: Vec3) -> f64 {
+    let s = wall.specular();
+    let body = (1.0 - s) * wall.albedo();
+    let (lit, vis) = if s == 0.0 {
+        (0.0, 0.0)
+    } else {
+        lobe_averages(aperture, lobe, i, e)
+    };
+    multiple_from_albedos(aperture, body, s, (lit, vis, lobe.hemispherical()))
+}
