@@ -187,3 +187,54 @@ fn lobe_single_scattering_against_midpoint_quadrature() {
     let got = g.single_scattering(&i, &e, 1e-10);
     assert!((got - want).abs() < 3e-3 * want, "{got} vs {want}");
 }
+
+#[test]
+fn linear_combination_holds_for_single_scattering_only() {
+    use pitted::brdf::glossy::linear_combination;
+    let g = glossy(0.8, 90.0, 1.0, 0.5, 0.2);
+    let lc = linear_combination(&g, &dir(30.0, 0.0), &dir(30.0, 180.0), 40_000, 3).unwrap();
+    // single scattering is linear in the wall BRDF: equal within noise (the exact values agree)
+    let exact = g.single_scattering(&dir(30.0, 0.0), &dir(30.0, 180.0), 1e-9);
+    assert!((lc.single.1 - exact).abs() < 5e-3 * exact, "{lc:?} {exact}");
+    assert!(lc.glossy > 0.0 && lc.combination > 0.0 && lc.stderr > 0.0);
+}
+
+#[test]
+fn glossy_fit_recovers_synthetic_parameters() {
+    use pitted::brdf::glossy::Glossy;
+    use pitted::fitting::{fit, FitOptions, ModelKind};
+    use pitted::measured::Measurement;
+    let truth = Glossy::new(
+        GlossySurface::new(
+            Surface::single(0.7, 60f64.to_radians())
+                .unwrap()
+                .with_coverage(0.8)
+                .unwrap(),
+            0.4,
+            0.15,
+            1.5,
+        )
+        .unwrap(),
+    );
+    let mut data = Vec::new();
+    for a in 0..5 {
+        for b in 0..5 {
+            let i = dir(10.0 + 12.0 * a as f64, 0.0);
+            let e = dir(5.0 + 13.0 * b as f64, 30.0 * (a + b) as f64);
+            let f = truth.eval(&i, &e).unwrap().total;
+            data.push(Measurement::new(i, e, f, 1.0).unwrap());
+        }
+    }
+    let options = FitOptions {
+        starts: 2,
+        ..FitOptions::default()
+    };
+    let r = fit(&data, ModelKind::PittedGlossy, &options).unwrap();
+    // the fit's fixed-rule cubature against the data's adaptive one: ~1e-4
+    assert!(r.rel_rms < 2e-3, "{r:?}");
+    let predicted = r.predict(&data).unwrap();
+    for (j, m) in data.iter().enumerate() {
+        assert!((predicted[j] - (m.brdf + r.residuals[j])).abs() < 1e-3 * m.brdf);
+    }
+    assert!((r.param("specular").unwrap() - 0.4).abs() < 0.05, "{r:?}");
+}

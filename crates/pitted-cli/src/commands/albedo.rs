@@ -10,6 +10,8 @@ use pitted::Exact;
 pub struct Args {
     #[command(flatten)]
     pub surface: SurfaceArgs,
+    #[command(flatten)]
+    pub wall: super::wall_args::WallArgs,
     /// Source co-elevation θi, degrees, in [0, 90].
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub theta_i: f64,
@@ -27,8 +29,24 @@ pub fn run(args: Args) -> Result<()> {
         anyhow::bail!("tolerance must be in (0, 1), got {}", args.tolerance);
     }
     let surface = args.surface.surface()?;
-    let closed = surface.directional_albedo();
     let i = incident(args.theta_i, 0.0)?;
+    if args.wall.is_glossy()? {
+        // no closed form with a glossy lobe: the integral of the glossy model only
+        let model = pitted::brdf::glossy::Glossy::new(args.wall.glossy_surface(surface)?)
+            .with_tolerance(args.tolerance.max(1e-12) * 0.1);
+        let integrated = directional_albedo_quadrature(&model, &i, args.tolerance)?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::json!({"integrated": integrated, "closed_form": null, "difference": null})
+            );
+        } else {
+            println!("integrated  {integrated:.12}");
+            println!("closed form none (glossy walls)");
+        }
+        return Ok(());
+    }
+    let closed = surface.directional_albedo();
     let model = Exact::new(surface);
     let integrated = directional_albedo_quadrature(&model, &i, args.tolerance)?;
     if args.json {

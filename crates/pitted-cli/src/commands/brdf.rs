@@ -17,6 +17,8 @@ pub struct Args {
     pub directions: DirectionArgs,
     #[command(flatten)]
     pub model: ModelArgs,
+    #[command(flatten)]
+    pub wall: super::wall_args::WallArgs,
     /// Print one JSON object (keys brdf, single, multiple, and stderr for stochastic methods).
     #[arg(long)]
     pub json: bool,
@@ -32,10 +34,16 @@ pub struct Args {
 /// Runs `pitted brdf`.
 pub fn run(args: Args) -> Result<()> {
     if let Some(input) = &args.input {
+        if args.wall.is_glossy()? {
+            bail!("--specular is not available with --input; evaluate glossy walls one at a time");
+        }
         return run_batch(&args, input);
     }
     let surface = args.surface.surface()?;
-    let model = args.model.model(surface)?;
+    let model = match args.wall.model(&surface, &args.model)? {
+        Some(m) => m,
+        None => args.model.model(surface)?,
+    };
     let (i, e) = args.directions.directions(None)?;
     let v = model.eval(&i, &e)?;
     let stochastic = args.model.method.is_stochastic();

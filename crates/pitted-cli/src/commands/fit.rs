@@ -28,7 +28,13 @@ pub enum ModelChoice {
     OrenNayar,
     /// Lambert: albedo.
     Lambert,
-    /// All four.
+    /// Glossy pitted surface (MATH.md §8): albedo, aperture, coverage, specular, roughness (η 1.5).
+    PittedGlossy,
+    /// Physically bounded sum Oren–Nayar + s·F(η)·GGX: sigma, albedo, specular ≤ 1, roughness, ior ≤ 3.
+    OrenNayarGlossy,
+    /// Unbounded sum Oren–Nayar + ks·F(1.5)·GGX: sigma, albedo, ks ≤ 100, roughness.
+    OrenNayarGgx,
+    /// Every model, the glossy ones included (without --model: the four matte models).
     All,
 }
 
@@ -39,9 +45,18 @@ impl ModelChoice {
             ModelChoice::PittedMixture => vec![ModelKind::PittedMixture],
             ModelChoice::OrenNayar => vec![ModelKind::OrenNayar],
             ModelChoice::Lambert => vec![ModelKind::Lambert],
-            ModelChoice::All => ModelKind::ALL.to_vec(),
+            ModelChoice::PittedGlossy => vec![ModelKind::PittedGlossy],
+            ModelChoice::OrenNayarGlossy => vec![ModelKind::OrenNayarGlossy],
+            ModelChoice::OrenNayarGgx => vec![ModelKind::OrenNayarGgx],
+            ModelChoice::All => ModelKind::EVERY.to_vec(),
         }
     }
+}
+
+/// The models of `--model`, without it the four matte models (pitted, pitted-mixture,
+/// oren-nayar, lambert).
+fn chosen_models(choice: Option<ModelChoice>) -> Vec<ModelKind> {
+    choice.map_or_else(|| ModelKind::ALL.to_vec(), ModelChoice::kinds)
 }
 
 /// Arguments of `pitted fit`.
@@ -61,7 +76,7 @@ pub struct Args {
     pub sample: Option<u32>,
     /// Fit every CUReT sample with every model: CSV with -o, Markdown table on stdout or
     /// --markdown.
-    #[arg(long, conflicts_with_all = ["json", "model", "residuals"])]
+    #[arg(long, conflicts_with_all = ["json", "residuals"])]
     pub all: bool,
     /// Fit a CSV of measurements: theta_i,phi_i,theta_o,phi_o,brdf[,weight] (degrees, sr⁻¹).
     #[arg(long, value_name = "FILE.csv")]
@@ -77,9 +92,10 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     pub wavelength: Option<f64>,
-    /// Model to fit.
-    #[arg(long, value_enum, default_value_t = ModelChoice::All)]
-    pub model: ModelChoice,
+    /// Model to fit [default: the four matte models pitted, pitted-mixture, oren-nayar, lambert;
+    /// `all` adds pitted-glossy, oren-nayar-glossy and oren-nayar-ggx].
+    #[arg(long, value_enum)]
+    pub model: Option<ModelChoice>,
     /// Print JSON: one object per fit (keys model, params, stderr, rms, rel_rms, n, bic,
     /// at_bound, converged); an array for --model all. Angles in degrees (aperture_deg,
     /// sigma_deg); a standard error is null where the data do not determine the parameter or
@@ -172,9 +188,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let (mut label, data, missing) = load_one(&args)?;
     let data = exclude_specular(&args, data, &mut label)?;
-    let fits: Vec<FitResult> = args
-        .model
-        .kinds()
+    let fits: Vec<FitResult> = chosen_models(args.model)
         .into_iter()
         .map(|kind| fit(&data, kind, &options).with_context(|| format!("fitting {kind}")))
         .collect::<Result<_>>()?;
@@ -376,13 +390,13 @@ fn run_all(args: &Args, options: &FitOptions) -> Result<()> {
             })
         })
         .collect::<Result<_, _>>()?;
-    let models = ModelKind::ALL;
-    let results = fit_many(&datasets, &models, options);
+    let models = chosen_models(args.model);
+    let results = fit_all_with_progress(&datasets, &models, options);
     let mut table: Vec<(u32, Vec<FitResult>)> = Vec::with_capacity(numbers.len());
     for (number, row) in numbers.iter().zip(results) {
         let fits = row
             .into_iter()
-            .zip(models)
+            .zip(models.iter().copied())
             .map(|(r, m)| r.with_context(|| format!("fitting {m} to CUReT sample {number}")))
             .collect::<Result<Vec<_>>>()?;
         table.push((*number, fits));
@@ -390,7 +404,7 @@ fn run_all(args: &Args, options: &FitOptions) -> Result<()> {
     if let Some(path) = &args.output {
         write_atomic(path, csv_table(&table, options).as_bytes())?;
     }
-    let mut markdown = markdown_table(&table);
+    let mut markdown = markdown_table(&table, &models);
     if args.exclude_specular > 0.0 {
         let _ = writeln!(
             markdown,
@@ -405,8 +419,55 @@ fn run_all(args: &Args, options: &FitOptions) -> Result<()> {
     Ok(())
 }
 
+/// `fit_many` with a progress bar on stderr (hidden when stderr is not a terminal); the glossy
+/// pit's fits take seconds each, the others milliseconds.
+fn fit_all_with_progress(
+    datasets: &[Vec<Measurement>],
+    models: &[ModelKind],
+    options: &FitOptions,
+) -> Vec<Vec<std::result::Result<FitResult, pitted::Error>>> {
+    use rayon::prelude::*;
+    if !models.contains(&ModelKind::PittedGlossy) {
+        return fit_many(datasets, models, options);
+    }
+    let bar = indicatif::ProgressBar::new((datasets.len() * models.len()) as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "fitting [{elapsed_precise}] {wide_bar} {pos}/{len} fits ({eta} left)",
+    ) {
+        bar.set_style(style);
+    }
+    let jobs: Vec<(usize, usize)> = (0..datasets.len())
+        .flat_map(|d| (0..models.len()).map(move |m| (d, m)))
+        .collect();
+    let flat: Vec<std::result::Result<FitResult, pitted::Error>> = jobs
+        .par_iter()
+        .map(|&(d, m)| {
+            let r = fit(&datasets[d], models[m], options);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut out: Vec<Vec<std::result::Result<FitResult, pitted::Error>>> = (0..datasets.len())
+        .map(|_| Vec::with_capacity(models.len()))
+        .collect();
+    for ((d, _), r) in jobs.iter().zip(flat) {
+        out[*d].push(r);
+    }
+    out
+}
+
 /// The fixed parameter columns of the CSV (display names), each followed by its `_stderr`.
-const SCALAR_COLUMNS: [&str; 4] = ["albedo", "aperture_deg", "coverage", "sigma_deg"];
+const SCALAR_COLUMNS: [&str; 8] = [
+    "albedo",
+    "aperture_deg",
+    "coverage",
+    "sigma_deg",
+    "specular",
+    "roughness",
+    "ior",
+    "ks",
+];
 
 fn csv_number(v: f64) -> String {
     if v.is_nan() {
@@ -477,22 +538,24 @@ fn csv_table(table: &[(u32, Vec<FitResult>)], options: &FitOptions) -> String {
 
 /// `| sample | pitted | pitted-mixture | oren-nayar | lambert | best |` with rel_rms, and a
 /// count of wins per model below.
-fn markdown_table(table: &[(u32, Vec<FitResult>)]) -> String {
-    let models = ModelKind::ALL;
+fn markdown_table(table: &[(u32, Vec<FitResult>)], models: &[ModelKind]) -> String {
+    let models = models.to_vec();
     let mut out = String::from("| sample |");
-    for m in models {
+    for m in &models {
         let _ = write!(out, " {m} |");
     }
     out.push_str(" best |\n|---|");
-    for _ in models {
+    for _ in &models {
         out.push_str("---:|");
     }
     out.push_str("---|\n");
     let mut wins = vec![0usize; models.len()];
     let (mut pitted_better, mut oren_nayar_better) = (0, 0);
+    // glossy pit against the bounded sum, and against the matte pit: (better, worse)
+    let (mut glossy_vs_sum, mut glossy_vs_matte) = ((0, 0), (0, 0));
     for (number, fits) in table {
         let _ = write!(out, "| {} |", curet::sample_label(*number));
-        for m in models {
+        for &m in &models {
             match fits.iter().find(|f| f.model == m) {
                 Some(f) => {
                     let _ = write!(out, " {:.4} |", f.rel_rms);
@@ -515,6 +578,20 @@ fn markdown_table(table: &[(u32, Vec<FitResult>)]) -> String {
                 oren_nayar_better += 1;
             }
         }
+        if let Some(g) = get(ModelKind::PittedGlossy) {
+            for (other, tally) in [
+                (ModelKind::OrenNayarGlossy, &mut glossy_vs_sum),
+                (ModelKind::Pitted, &mut glossy_vs_matte),
+            ] {
+                if let Some(o) = get(other) {
+                    if g < o {
+                        tally.0 += 1;
+                    } else if o < g {
+                        tally.1 += 1;
+                    }
+                }
+            }
+        }
     }
     let _ = write!(out, "\nBest model (lowest rel_rms; a model with more parameters must lower it by more than 1 %) over {} samples:", table.len());
     for (m, w) in models.iter().zip(&wins) {
@@ -527,5 +604,13 @@ fn markdown_table(table: &[(u32, Vec<FitResult>)]) -> String {
          Oren–Nayar better on {oren_nayar_better}, within 1 % on {}.",
         table.len() - pitted_better - oren_nayar_better
     );
+    if models.contains(&ModelKind::PittedGlossy) {
+        let _ = writeln!(
+            out,
+            "pitted-glossy against oren-nayar-glossy (lower rel_rms): better on {}, worse on {}; \
+             against the matte pitted model: better on {}, worse on {}.",
+            glossy_vs_sum.0, glossy_vs_sum.1, glossy_vs_matte.0, glossy_vs_matte.1
+        );
+    }
     out
 }

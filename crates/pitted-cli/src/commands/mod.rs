@@ -10,3 +10,4 @@ pub mod serve;
 pub mod texton;
 pub mod textons;
 pub mod texture;
+pub mod wall_args;

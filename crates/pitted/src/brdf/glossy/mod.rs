@@ -118,3 +118,46 @@ impl Brdf for Glossy {
         Ok(BrdfValue::from_parts(single, cov * multiple))
     }
 }
+
+/// The linear-combination test of MATH.md §8 at one pair of directions, by path tracing (every
+/// order, `samples` paths, fixed `seed`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearCombination {
+    /// The glossy surface's BRDF `f_glossy(s)`, sr⁻¹.
+    pub glossy: f64,
+    /// `(1 − s) f_matte + s f_glossy(s = 1)`, sr⁻¹ (matte part exact, the s = 1 part path traced).
+    pub combination: f64,
+    /// Standard error of `glossy − combination`.
+    pub stderr: f64,
+    /// The same two quantities for single scattering only (they agree there, exactly in
+    /// expectation): `(glossy, combination)`.
+    pub single: (f64, f64),
+}
+
+/// Compares a glossy surface with the linear combination of its matte and fully specular versions
+/// (Pont & Koenderink's claim: interreflections mix body and interface, so they differ).
+pub fn linear_combination(
+    surface: &GlossySurface,
+    incident: &Direction,
+    exitant: &Direction,
+    samples: u64,
+    seed: u64,
+) -> Result<LinearCombination, Error> {
+    let s = surface.wall.specular();
+    let g = GlossyPathTrace::new(surface.clone(), samples, seed)?.estimate(incident, exitant);
+    let spec = GlossySurface::new(
+        surface.surface.clone(),
+        1.0,
+        surface.wall.roughness(),
+        surface.wall.ior(),
+    )?;
+    let p = GlossyPathTrace::new(spec, samples, seed ^ 0x9e37_79b9_7f4a_7c15)?
+        .estimate(incident, exitant);
+    let matte = crate::brdf::Exact::new(surface.surface.clone()).eval(incident, exitant)?;
+    Ok(LinearCombination {
+        glossy: g.single + g.multiple,
+        combination: (1.0 - s) * matte.total + s * (p.single + p.multiple),
+        stderr: g.total_stderr.hypot(s * p.total_stderr),
+        single: (g.single, (1.0 - s) * matte.single + s * p.single),
+    })
+}

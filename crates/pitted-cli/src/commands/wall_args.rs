@@ -1,0 +1,86 @@
+//! `--specular/--roughness/--ior`: the glossy wall of MATH.md §8, shared by the commands that
+//! evaluate a pitted surface.
+
+use super::common::{Method, ModelArgs};
+use anyhow::{bail, Result};
+use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface};
+use pitted::{Brdf, Surface};
+
+/// The wall material: `f_wall = (1 − s) ρ/π + s · F(η) GGX(α)` (MATH.md §8); s = 0 is matte.
+#[derive(clap::Args, Clone, Debug)]
+pub struct WallArgs {
+    /// Specular weight s of the walls and of the plane between the pits, in [0, 1] (0: matte).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
+    pub specular: f64,
+    /// GGX roughness α of the specular part, in [0, 1] (0: mirror).
+    #[arg(
+        long,
+        default_value_t = 0.2,
+        value_name = "A",
+        allow_negative_numbers = true
+    )]
+    pub roughness: f64,
+    /// Index of refraction η of the specular part (exact dielectric Fresnel), in (1, 3].
+    #[arg(
+        long,
+        default_value_t = 1.5,
+        value_name = "N",
+        allow_negative_numbers = true
+    )]
+    pub ior: f64,
+}
+
+impl WallArgs {
+    /// Checks the three values (one-line errors naming the flag).
+    pub fn validate(&self) -> Result<()> {
+        if !(self.specular.is_finite() && (0.0..=1.0).contains(&self.specular)) {
+            bail!("--specular must be in [0, 1], got {}", self.specular);
+        }
+        if !(self.roughness.is_finite() && (0.0..=1.0).contains(&self.roughness)) {
+            bail!("--roughness must be in [0, 1], got {}", self.roughness);
+        }
+        if !(self.ior.is_finite() && self.ior > 1.0 && self.ior <= 3.0) {
+            bail!("--ior must be in (1, 3], got {}", self.ior);
+        }
+        Ok(())
+    }
+
+    /// Whether the walls are glossy (s > 0).
+    pub fn is_glossy(&self) -> Result<bool> {
+        self.validate()?;
+        Ok(self.specular > 0.0)
+    }
+
+    /// The glossy surface of these walls on `surface`.
+    pub fn glossy_surface(&self, surface: Surface) -> Result<GlossySurface> {
+        self.validate()?;
+        Ok(GlossySurface::new(
+            surface,
+            self.specular,
+            self.roughness,
+            self.ior,
+        )?)
+    }
+
+    /// The glossy model for `--method exact` (exact single scattering + effective-albedo
+    /// interreflection) or `--method pathtrace`; `None` for matte walls.
+    pub fn model(&self, surface: &Surface, model: &ModelArgs) -> Result<Option<Box<dyn Brdf>>> {
+        if !self.is_glossy()? {
+            return Ok(None);
+        }
+        let glossy = self.glossy_surface(surface.clone())?;
+        if model.effects() != pitted::Effects::default() {
+            bail!("--specular cannot be combined with --no-interreflection, --no-cast-shadow or --no-interposition");
+        }
+        Ok(Some(match model.method {
+            Method::Exact => Box::new(Glossy::new(glossy)),
+            Method::Pathtrace => Box::new(GlossyPathTrace::new(glossy, model.samples, model.seed)?),
+            _ => bail!("--specular needs --method exact or pathtrace"),
+        }))
+    }
+}
