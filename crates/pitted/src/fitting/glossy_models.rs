@@ -66,12 +66,15 @@ struct PitColumns {
     hemispherical: f64,
 }
 
+/// A cached column set keyed by the bits of (Ψ, α).
+type ColumnEntry = ((u64, u64), Rc<PitColumns>);
+
 /// The glossy pitted surface: `f = c (f_pit) + (1 − c) ((1 − s)ρ/π + s lobe_flat)`,
 /// parameters `(albedo ρ, aperture Ψ [rad], coverage c, specular s, roughness α)`.
 pub(crate) struct PittedGlossyModel<'a> {
     geometries: &'a [(Direction, Direction)],
     vectors: Vec<(Vec3, Vec3)>,
-    recent: RefCell<Vec<((u64, u64), Rc<PitColumns>)>>,
+    recent: RefCell<Vec<ColumnEntry>>,
     flat: RefCell<Vec<(u64, Rc<Vec<f64>>)>>,
 }
 

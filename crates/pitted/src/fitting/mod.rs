@@ -24,6 +24,7 @@
 //! ```
 
 mod glossy_models;
+pub(crate) use glossy_models::FIT_RULE;
 pub mod least_squares;
 mod linalg;
 pub mod mixture;

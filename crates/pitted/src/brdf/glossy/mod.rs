@@ -55,12 +55,23 @@ impl GlossySurface {
     /// (1 − coverage) f_wall(n)` (the flat plane between pits is the same glossy wall), with the
     /// lobe's cubature to relative tolerance `tol`.
     pub fn single_scattering(&self, incident: &Direction, exitant: &Direction, tol: f64) -> f64 {
+        self.single_scattering_rule(incident, exitant, Rule::Adaptive(tol))
+    }
+
+    pub(crate) fn single_scattering_rule(
+        &self,
+        incident: &Direction,
+        exitant: &Direction,
+        rule: Rule,
+    ) -> f64 {
         let cov = self.surface.coverage();
         let mut pits = 0.0;
         if cov > 0.0 {
             for &(aperture, w) in self.surface.aperture_nodes() {
                 if w > 0.0 {
-                    pits += w * glossy_pit_single(aperture, &self.wall, incident, exitant, tol);
+                    pits += w * single::glossy_pit_single_rule(
+                        aperture, &self.wall, incident, exitant, rule,
+                    );
                 }
             }
         }
@@ -75,6 +86,7 @@ pub struct Glossy {
     surface: GlossySurface,
     lobe: LobeAlbedo,
     tol: f64,
+    fixed: bool,
 }
 
 impl Glossy {
@@ -85,7 +97,14 @@ impl Glossy {
             surface,
             lobe,
             tol: 1e-10,
+            fixed: false,
         }
+    }
+    /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: ~3e-4
+    /// relative in the lobe's single scattering, and much faster).
+    pub fn with_fixed_rule(mut self) -> Glossy {
+        self.fixed = true;
+        self
     }
     /// The same model with another relative tolerance of the single-scattering cubature.
     pub fn with_tolerance(mut self, tol: f64) -> Glossy {
@@ -103,7 +122,12 @@ impl Brdf for Glossy {
         "glossy"
     }
     fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
-        let single = self.surface.single_scattering(incident, exitant, self.tol);
+        let single = if self.fixed {
+            self.surface
+                .single_scattering_rule(incident, exitant, crate::fitting::FIT_RULE)
+        } else {
+            self.surface.single_scattering(incident, exitant, self.tol)
+        };
         let cov = self.surface.surface.coverage();
         let mut multiple = 0.0;
         if cov > 0.0 {

@@ -201,11 +201,14 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
     total
 }
 
+/// Shared Gauss–Legendre nodes and weights.
+type Nodes = std::sync::Arc<Vec<(f64, f64)>>;
+
 /// Gauss–Legendre nodes on [−1, 1], cached per size.
-fn fixed_nodes(n: usize) -> std::sync::Arc<Vec<(f64, f64)>> {
+fn fixed_nodes(n: usize) -> Nodes {
     use std::collections::HashMap;
     use std::sync::{Arc, Mutex, OnceLock};
-    static CACHE: OnceLock<Mutex<HashMap<usize, Arc<Vec<(f64, f64)>>>>> = OnceLock::new();
+    static CACHE: OnceLock<Mutex<HashMap<usize, Nodes>>> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
     let mut map = cache.lock().unwrap_or_else(|p| p.into_inner());
     map.entry(n)
@@ -238,6 +241,17 @@ pub fn glossy_pit_single(
     exitant: &Direction,
     tol: f64,
 ) -> f64 {
+    glossy_pit_single_rule(aperture, wall, incident, exitant, Rule::Adaptive(tol))
+}
+
+/// [`glossy_pit_single`] with the lobe's cubature by `rule`.
+pub(crate) fn glossy_pit_single_rule(
+    aperture: f64,
+    wall: &Wall,
+    incident: &Direction,
+    exitant: &Direction,
+    rule: Rule,
+) -> f64 {
     let s = wall.specular();
     let body = (1.0 - s)
         * wall.albedo()
@@ -246,7 +260,7 @@ pub fn glossy_pit_single(
         return body;
     }
     let (i, e) = frame(incident, exitant);
-    body + s * pit_lobe_single(aperture, wall, i, e, Rule::Adaptive(tol))
+    body + s * pit_lobe_single(aperture, wall, i, e, rule)
 }
 
 /// The flat wall (the plane between pits, normal +z) as a BRDF, sr⁻¹.
