@@ -238,3 +238,47 @@ fn glossy_fit_recovers_synthetic_parameters() {
     }
     assert!((r.param("specular").unwrap() - 0.4).abs() < 0.05, "{r:?}");
 }
+
+#[test]
+fn full_model_is_reciprocal_and_conserves_energy() {
+    use pitted::brdf::directional_albedo_quadrature;
+    use pitted::brdf::glossy::Glossy;
+    // white body: s = 0 returns all light (MATH.md §4), a lobe loses some, never gains
+    let white = |s: f64| Glossy::new(glossy(1.0, 70.0, 1.0, s, 0.3)).with_fixed_rule();
+    let i = dir(35.0, 0.0);
+    let a0 = directional_albedo_quadrature(&white(0.0), &i, 1e-6).unwrap();
+    assert!((a0 - 1.0).abs() < 1e-5, "{a0}");
+    let a1 = directional_albedo_quadrature(&white(0.5), &i, 1e-4).unwrap();
+    assert!(a1 < 1.0 && a1 > 0.4, "{a1}");
+    // reciprocal to the cubature's tolerance (the cubature runs about h = (i + e)/|i + e|)
+    let m = Glossy::new(glossy(1.0, 70.0, 1.0, 0.7, 0.3)).with_tolerance(1e-11);
+    for &(ti, pi, to, po) in &GEOMETRIES[1..] {
+        let a = m.eval(&dir(ti, pi), &dir(to, po)).unwrap().total;
+        let b = m.eval(&dir(to, po), &dir(ti, pi)).unwrap().total;
+        assert!((a - b).abs() <= 1e-9 * a, "{ti} {to}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn path_tracer_is_reciprocal_and_loses_energy() {
+    let g = glossy(1.0, 80.0, 1.0, 0.6, 0.25);
+    let pt = GlossyPathTrace::new(g, 30_000, 9).unwrap();
+    let (i, e) = (dir(50.0, 0.0), dir(30.0, 140.0));
+    let a = pt.estimate(&i, &e);
+    let b = pt.estimate(&e, &i);
+    let z = (a.single + a.multiple - b.single - b.multiple) / a.total_stderr.hypot(b.total_stderr);
+    assert!(z.abs() < 4.5, "{a:?} {b:?}");
+    // directional albedo ≤ 1: cosine-weighted exitant directions (π · mean f), white body
+    let pt = GlossyPathTrace::new(glossy(1.0, 80.0, 1.0, 0.6, 0.25), 3_000, 11).unwrap();
+    let mut sum = 0.0;
+    let n = 100;
+    for k in 0..n {
+        let u = (k as f64 + 0.5) / n as f64;
+        let theta = u.sqrt().asin();
+        let phi = 2.0 * PI * ((k as f64 * 0.618_033_988_75) % 1.0);
+        let v = pt.estimate(&i, &Direction::new(theta, phi).unwrap());
+        sum += v.single + v.multiple;
+    }
+    let albedo = PI * sum / n as f64;
+    assert!(albedo < 1.0 && albedo > 0.3, "{albedo}");
+}
