@@ -7,7 +7,9 @@
 //! - `pitted-mixture`: albedo and non-negative orifice-area fractions on a grid of apertures
 //!   summing to the coverage ≤ 1 ([`mixture`]);
 //! - `oren-nayar`: the full Oren–Nayar model (MATH.md §6), σ ∈ [0°, 90°] (radians) and ρ;
-//! - `lambert`: ρ/π.
+//! - `lambert`: ρ/π;
+//! - `pitted-glossy`, `oren-nayar-glossy`, `oren-nayar-ggx`: the glossy pit and the two diffuse +
+//!   specular sums of MATH.md §8 (`glossy_models`); [`ModelKind::EVERY`] lists them with the others.
 //!
 //! The parametric models are fitted by bounded Levenberg–Marquardt from a deterministic grid of
 //! starts ([`least_squares`]); residuals are `√w (f_model − f_measured)` with the measurements'
