@@ -4,10 +4,9 @@
 //! lobe), Russian roulette after three bounces. Shares nothing with the exact single-scattering
 //! cubature or with the closed-form interreflection of the matte model.
 
-use super::single::frame;
 use super::wall::{ggx_distribution, sample_visible_normal, smith_g1, Wall};
 use super::GlossySurface;
-use crate::brdf::montecarlo::{disc_point, pick};
+use crate::brdf::montecarlo::{disc_point, frame_vectors, pick};
 use crate::brdf::{Brdf, BrdfValue};
 use crate::error::Error;
 use crate::geometry::{Direction, Vec3};
@@ -70,7 +69,7 @@ impl GlossyPathTrace {
     pub fn estimate(&self, incident: &Direction, exitant: &Direction) -> GlossyEstimate {
         let wall = *self.surface.wall();
         let cov = self.surface.surface().coverage();
-        let (i, e) = frame(incident, exitant);
+        let (i, e) = frame_vectors(incident, exitant);
         let flat = super::single::flat_wall(&wall, incident, exitant);
         let nodes = self.surface.surface().aperture_nodes();
         let mut rng = Pcg64Mcg::seed_from_u64(self.seed);

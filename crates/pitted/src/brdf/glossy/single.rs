@@ -273,12 +273,24 @@ pub fn flat_wall(wall: &Wall, incident: &Direction, exitant: &Direction) -> f64 
     wall.eval(Vec3::Z, i, e)
 }
 
-/// Incident and exitant vectors in the frame with φi = 0.
+/// Below this cosine a direction is evaluated at it (the lit or visible region shrinks to nothing
+/// at the horizon and its arcs become ill-conditioned): the value is continuous up to θ = 90° and
+/// differs from the limit by O(1e-5) relative, as the matte [`crate::Exact`] does near grazing.
+pub(crate) const GRAZING_COS: f64 = 1e-5;
+
+/// Incident and exitant vectors in the frame with φi = 0, each raised to cos θ ≥ [`GRAZING_COS`].
 pub(crate) fn frame(incident: &Direction, exitant: &Direction) -> (Vec3, Vec3) {
     let dphi = relative_azimuth(incident, exitant);
+    let lift = |v: Vec3| {
+        if v.z >= GRAZING_COS {
+            return v;
+        }
+        let s = (1.0 - GRAZING_COS * GRAZING_COS).sqrt() / v.x.hypot(v.y);
+        Vec3::new(v.x * s, v.y * s, GRAZING_COS)
+    };
     (
-        incident.with_phi(0.0).vector(),
-        exitant.with_phi(dphi).vector(),
+        lift(incident.with_phi(0.0).vector()),
+        lift(exitant.with_phi(dphi).vector()),
     )
 }
 
