@@ -12,6 +12,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub struct Args {
     #[command(flatten)]
     pub surface: SurfaceArgs,
+    #[command(flatten)]
+    pub wall: super::wall_args::WallArgs,
     /// Source co-elevation θi, degrees, in [0, 90].
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub theta_i: f64,
@@ -34,14 +36,14 @@ const MAX_EVALUATIONS: u64 = 20_000_000;
 
 /// The exact model with an evaluation budget: once spent, every evaluation fails at once, which
 /// ends the (nested, adaptive) quadrature quickly.
-struct Budgeted {
-    model: Exact,
+struct Budgeted<B: Brdf> {
+    model: B,
     /// Single-aperture evaluations per evaluation of the model.
     cost: u64,
     left: AtomicU64,
 }
 
-impl Brdf for Budgeted {
+impl<B: Brdf> Brdf for Budgeted<B> {
     fn name(&self) -> &'static str {
         self.model.name()
     }
@@ -66,7 +68,6 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let surface = args.surface.surface()?;
-    let closed = surface.directional_albedo();
     let i = incident(args.theta_i, 0.0)?;
     let cost = if args.surface.aperture_range.is_some() {
         24
@@ -75,13 +76,28 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         1
     };
-    let model = Budgeted {
-        model: Exact::new(surface),
-        cost,
-        left: AtomicU64::new(MAX_EVALUATIONS),
+    // With a glossy lobe there is no closed form: the integral of the glossy model only.
+    let glossy = args.wall.is_glossy()?;
+    let closed = (!glossy).then(|| surface.directional_albedo());
+    let (integrated, spent) = if glossy {
+        let model = Budgeted {
+            model: pitted::brdf::glossy::Glossy::new(args.wall.glossy_surface(surface)?)
+                .with_tolerance(args.tolerance * 0.1),
+            cost,
+            left: AtomicU64::new(MAX_EVALUATIONS),
+        };
+        let integrated = directional_albedo_quadrature(&model, &i, args.tolerance);
+        (integrated, model.left.load(Ordering::Relaxed) == 0)
+    } else {
+        let model = Budgeted {
+            model: Exact::new(surface),
+            cost,
+            left: AtomicU64::new(MAX_EVALUATIONS),
+        };
+        let integrated = directional_albedo_quadrature(&model, &i, args.tolerance);
+        (integrated, model.left.load(Ordering::Relaxed) == 0)
     };
-    let integrated = directional_albedo_quadrature(&model, &i, args.tolerance);
-    if model.left.load(Ordering::Relaxed) == 0 {
+    if spent {
         bail!(
             "the quadrature did not reach --tolerance {} within {MAX_EVALUATIONS} BRDF \
              evaluations (grazing light on shallow pits converges slowly); give a larger \
@@ -94,13 +110,17 @@ pub fn run(args: Args) -> Result<()> {
         let obj = serde_json::json!({
             "integrated": integrated,
             "closed_form": closed,
-            "difference": integrated - closed,
+            "difference": closed.map(|c| integrated - c),
         });
         crate::output::print_line(&obj.to_string())?;
-    } else {
+    } else if let Some(closed) = closed {
         crate::output::print_line(&format!(
             "integrated  {integrated:.12}\nclosed form {closed:.12}\ndifference  {:.3e}",
             integrated - closed
+        ))?;
+    } else {
+        crate::output::print_line(&format!(
+            "integrated  {integrated:.12}\nclosed form none (glossy walls)"
         ))?;
     }
     Ok(())

@@ -17,6 +17,8 @@ pub struct Args {
     pub directions: DirectionArgs,
     #[command(flatten)]
     pub model: ModelArgs,
+    #[command(flatten)]
+    pub wall: super::wall_args::WallArgs,
     /// Print one JSON object (keys brdf, single, multiple, and stderr for stochastic methods);
     /// one evaluation only (a batch writes CSV).
     #[arg(long)]
@@ -45,6 +47,11 @@ pub fn run(args: Args) -> Result<()> {
                  directions from its columns",
             ));
         }
+        if args.wall.is_glossy()? {
+            return Err(usage(
+                "--specular is not available with --input; evaluate glossy walls one at a time",
+            ));
+        }
         return run_batch(&args, input);
     }
     if args.output.is_some() {
@@ -53,7 +60,10 @@ pub fn run(args: Args) -> Result<()> {
         ));
     }
     let surface = args.surface.surface()?;
-    let model = args.model.model(surface)?;
+    let model = match args.wall.model(&surface, &args.model)? {
+        Some(m) => m,
+        None => args.model.model(surface)?,
+    };
     let (i, e) = args.directions.directions(None)?;
     let v = model.eval(&i, &e)?;
     let stochastic = args.model.method.is_stochastic();

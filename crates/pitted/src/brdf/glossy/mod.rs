@@ -1,0 +1,187 @@
+//! Pits with glossy walls (MATH.md §8): the wall model, its exact single scattering, a path tracer,
+//! and the full model used for fitting.
+
+mod multiple;
+mod pathtrace;
+mod single;
+mod sum;
+mod wall;
+
+pub use multiple::LobeAlbedo;
+pub(crate) use multiple::{lobe_averages, multiple_from_albedos};
+pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
+pub use single::{flat_wall, glossy_pit_single};
+pub(crate) use single::{frame, pit_lobe_single, Rule};
+pub(crate) use sum::flat_lobe_vectors;
+pub use sum::{flat_lobe, OrenNayarLobe};
+pub use wall::{fresnel_dielectric, ggx_distribution, sample_visible_normal, smith_g1, Wall};
+
+use crate::brdf::{Brdf, BrdfValue};
+use crate::error::Error;
+use crate::geometry::Direction;
+use crate::surface::Surface;
+
+/// A pitted surface whose walls (and the flat plane between the pits) are glossy: the matte
+/// [`Surface`] (albedo ρ, coverage, apertures) with a specular weight s, GGX roughness α and index
+/// of refraction η (MATH.md §8). s = 0 is the matte model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GlossySurface {
+    surface: Surface,
+    wall: Wall,
+}
+
+impl GlossySurface {
+    /// A validated glossy surface: `specular` s ∈ [0, 1], `roughness` α ∈ [0, 1] (0: mirror),
+    /// `ior` η ∈ (1, 3]; the wall's body albedo is the surface's.
+    pub fn new(
+        surface: Surface,
+        specular: f64,
+        roughness: f64,
+        ior: f64,
+    ) -> Result<GlossySurface, Error> {
+        let wall = Wall::new(surface.albedo(), specular, roughness, ior)?;
+        Ok(GlossySurface { surface, wall })
+    }
+    /// The matte surface underneath (albedo, coverage, apertures).
+    pub fn surface(&self) -> &Surface {
+        &self.surface
+    }
+    /// The wall material.
+    pub fn wall(&self) -> &Wall {
+        &self.wall
+    }
+
+    /// Exact single-scattering BRDF of the surface, sr⁻¹: `coverage · Σ w_k f_single(Ψ_k) +
+    /// (1 − coverage) f_wall(n)` (the flat plane between pits is the same glossy wall), with the
+    /// lobe's cubature to relative tolerance `tol`.
+    pub fn single_scattering(&self, incident: &Direction, exitant: &Direction, tol: f64) -> f64 {
+        self.single_scattering_rule(incident, exitant, Rule::Adaptive(tol))
+    }
+
+    pub(crate) fn single_scattering_rule(
+        &self,
+        incident: &Direction,
+        exitant: &Direction,
+        rule: Rule,
+    ) -> f64 {
+        let cov = self.surface.coverage();
+        let mut pits = 0.0;
+        if cov > 0.0 {
+            for &(aperture, w) in self.surface.aperture_nodes() {
+                if w > 0.0 {
+                    pits += w * single::glossy_pit_single_rule(
+                        aperture, &self.wall, incident, exitant, rule,
+                    );
+                }
+            }
+        }
+        cov * pits + (1.0 - cov) * flat_wall(&self.wall, incident, exitant)
+    }
+}
+
+/// The full model of a glossy pitted surface: exact single scattering (cubature to relative
+/// tolerance 1e-10) plus the effective-albedo multiple scattering of [`LobeAlbedo`]'s module.
+#[derive(Clone, Debug)]
+pub struct Glossy {
+    surface: GlossySurface,
+    lobe: LobeAlbedo,
+    tol: f64,
+    fixed: bool,
+}
+
+impl Glossy {
+    /// The model of `surface`.
+    pub fn new(surface: GlossySurface) -> Glossy {
+        let lobe = LobeAlbedo::new(surface.wall.roughness(), surface.wall.ior());
+        Glossy {
+            surface,
+            lobe,
+            tol: 1e-10,
+            fixed: false,
+        }
+    }
+    /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: ~3e-4
+    /// relative in the lobe's single scattering, and much faster).
+    pub fn with_fixed_rule(mut self) -> Glossy {
+        self.fixed = true;
+        self
+    }
+    /// The same model with another relative tolerance of the single-scattering cubature.
+    pub fn with_tolerance(mut self, tol: f64) -> Glossy {
+        self.tol = tol;
+        self
+    }
+    /// The surface modelled.
+    pub fn surface(&self) -> &GlossySurface {
+        &self.surface
+    }
+}
+
+impl Brdf for Glossy {
+    fn name(&self) -> &'static str {
+        "glossy"
+    }
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        let single = if self.fixed {
+            self.surface
+                .single_scattering_rule(incident, exitant, crate::fitting::FIT_RULE)
+        } else {
+            self.surface.single_scattering(incident, exitant, self.tol)
+        };
+        let cov = self.surface.surface.coverage();
+        let mut multiple = 0.0;
+        if cov > 0.0 {
+            let (i, e) = single::frame(incident, exitant);
+            for &(aperture, w) in self.surface.surface.aperture_nodes() {
+                if w > 0.0 {
+                    multiple +=
+                        w * multiple::pit_multiple(aperture, &self.surface.wall, &self.lobe, i, e);
+                }
+            }
+        }
+        Ok(BrdfValue::from_parts(single, cov * multiple))
+    }
+}
+
+/// The linear-combination test of MATH.md §8 at one pair of directions, by path tracing (every
+/// order, `samples` paths, fixed `seed`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearCombination {
+    /// The glossy surface's BRDF `f_glossy(s)`, sr⁻¹.
+    pub glossy: f64,
+    /// `(1 − s) f_matte + s f_glossy(s = 1)`, sr⁻¹ (matte part exact, the s = 1 part path traced).
+    pub combination: f64,
+    /// Standard error of `glossy − combination`.
+    pub stderr: f64,
+    /// The same two quantities for single scattering only (they agree there, exactly in
+    /// expectation): `(glossy, combination)`.
+    pub single: (f64, f64),
+}
+
+/// Compares a glossy surface with the linear combination of its matte and fully specular versions
+/// (Pont & Koenderink's claim: interreflections mix body and interface, so they differ).
+pub fn linear_combination(
+    surface: &GlossySurface,
+    incident: &Direction,
+    exitant: &Direction,
+    samples: u64,
+    seed: u64,
+) -> Result<LinearCombination, Error> {
+    let s = surface.wall.specular();
+    let g = GlossyPathTrace::new(surface.clone(), samples, seed)?.estimate(incident, exitant);
+    let spec = GlossySurface::new(
+        surface.surface.clone(),
+        1.0,
+        surface.wall.roughness(),
+        surface.wall.ior(),
+    )?;
+    let p = GlossyPathTrace::new(spec, samples, seed ^ 0x9e37_79b9_7f4a_7c15)?
+        .estimate(incident, exitant);
+    let matte = crate::brdf::Exact::new(surface.surface.clone()).eval(incident, exitant)?;
+    Ok(LinearCombination {
+        glossy: g.single + g.multiple,
+        combination: (1.0 - s) * matte.total + s * (p.single + p.multiple),
+        stderr: g.total_stderr.hypot(s * p.total_stderr),
+        single: (g.single, (1.0 - s) * matte.single + s * p.single),
+    })
+}
