@@ -522,6 +522,48 @@ pub fn covariance<P: LeastSquaresProblem + ?Sized>(
     ))
 }
 
+/// The parameters flagged identifiable by the pivoted factorisation that take part in a null
+/// vector of the normal matrix `a` (p × p, row-major): for every column `u` left out (a
+/// dependent one, with a positive diagonal), the null vector is `(−C_ss⁻¹ c_su, 1)` in the
+/// correlation scaling, and each kept parameter with a component above 10⁻⁶ trades off against
+/// `u`, so the data do not determine it (its `e_k` is not in the range of `JᵀJ`).
+fn in_null_space(a: &[f64], p: usize, identifiable: &[bool]) -> Vec<usize> {
+    let d: Vec<f64> = (0..p).map(|k| a[k * p + k].max(0.0).sqrt()).collect();
+    let kept: Vec<usize> = (0..p).filter(|&k| identifiable[k]).collect();
+    let left_out: Vec<usize> = (0..p)
+        .filter(|&k| !identifiable[k] && d[k] > 0.0 && d[k].is_finite())
+        .collect();
+    if kept.is_empty() || left_out.is_empty() {
+        return Vec::new();
+    }
+    let m = kept.len();
+    let corr = |i: usize, j: usize| a[i * p + j] / (d[i] * d[j]);
+    let mut sub = vec![0.0; m * m];
+    for (r, &i) in kept.iter().enumerate() {
+        for (c, &j) in kept.iter().enumerate() {
+            sub[r * m + c] = corr(i, j);
+        }
+    }
+    let mut dependent = vec![false; m];
+    for &u in &left_out {
+        let b: Vec<f64> = kept.iter().map(|&i| corr(i, u)).collect();
+        match solve_symmetric(&sub, m, &b) {
+            Some(x) => {
+                for (flag, v) in dependent.iter_mut().zip(&x) {
+                    if !(v.abs() <= 1e-6) {
+                        *flag = true;
+                    }
+                }
+            }
+            None => dependent.iter_mut().for_each(|f| *f = true),
+        }
+    }
+    kept.into_iter()
+        .zip(dependent)
+        .filter_map(|(k, dep)| dep.then_some(k))
+        .collect()
+}
+
 /// The covariance from a Jacobian (row-major n × p), the residual sum of squares and the number
 /// of independent observations `observations` (usually n): `s² = rss / (observations − p)`.
 pub(crate) fn covariance_from_jacobian(
@@ -540,7 +582,17 @@ pub(crate) fn covariance_from_jacobian(
             }
         }
     }
-    let (inverse, identifiable) = inverse_identifiable(&normal, p, 1e-10);
+    let (mut inverse, mut identifiable) = inverse_identifiable(&normal, p, 1e-10);
+    // The pivoting keeps one parameter of each dependent group; it is determined only if the
+    // others were known, so it is not identifiable either.
+    for k in in_null_space(&normal, p, &identifiable) {
+        identifiable[k] = false;
+        for j in 0..p {
+            inverse[k * p + j] = 0.0;
+            inverse[j * p + k] = 0.0;
+        }
+        inverse[k * p + k] = f64::INFINITY;
+    }
     let dof = observations.saturating_sub(p);
     let s2 = if dof > 0 { rss / dof as f64 } else { f64::NAN };
     let matrix: Vec<f64> = inverse

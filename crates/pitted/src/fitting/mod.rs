@@ -104,6 +104,20 @@ pub fn best_fit(fits: &[FitResult], tolerance: f64) -> Option<&FitResult> {
     best
 }
 
+impl ModelKind {
+    /// The number of parameters the model fits with `options`: Lambert 1, Oren–Nayar 2, pitted
+    /// 3, the mixture 2 + one weight per grid aperture. A fit needs more measurements (of
+    /// positive weight) than this.
+    pub fn parameter_count(self, options: &FitOptions) -> usize {
+        match self {
+            ModelKind::Lambert => 1,
+            ModelKind::OrenNayar => 2,
+            ModelKind::Pitted => 3,
+            ModelKind::PittedMixture => 2 + options.mixture_apertures.len(),
+        }
+    }
+}
+
 impl fmt::Display for ModelKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -232,9 +246,10 @@ pub struct FitResult {
     /// sigma, albedo. Lambert: albedo.
     pub params: Vec<(String, f64)>,
     /// Standard errors by the same names and units: `+∞` for a parameter the data cannot
-    /// determine (a dependent Jacobian column, or a linearised error beyond ten times the
-    /// parameter's allowed range), NaN where there are no more measurements than parameters and, for the mixture,
-    /// for a parameter fixed by its constraints (a zero weight; the coverage when it is 1).
+    /// determine (its Jacobian column depends on others, or a linearised error beyond ten times
+    /// the parameter's allowed range), and, for the mixture only, NaN for a parameter fixed by
+    /// its constraints (a zero weight; the coverage when it is 1). (A fit needs more
+    /// measurements than the model has parameters, [`ModelKind::parameter_count`].)
     pub stderr: Vec<(String, f64)>,
     /// The parameters that ended on a bound of their range.
     pub at_bound: Vec<String>,
@@ -329,11 +344,13 @@ pub(crate) struct FitData {
 impl FitData {
     fn new(data: &[Measurement], use_weights: bool) -> Result<FitData, Error> {
         for (k, m) in data.iter().enumerate() {
-            if !(m.brdf.is_finite() && m.weight.is_finite() && m.weight >= 0.0) {
+            // a BRDF is non-negative: a negative value is a mistake (or noise the caller must
+            // deal with), and it would make rel_rms meaningless
+            if !(m.brdf.is_finite() && m.brdf >= 0.0 && m.weight.is_finite() && m.weight >= 0.0) {
                 return Err(Error::invalid(
                     "measurement",
                     format!(
-                        "{} needs a finite BRDF and a finite weight ≥ 0, got {} and {}",
+                        "{} needs a finite BRDF ≥ 0 and a finite weight ≥ 0, got {} and {}",
                         k + 1,
                         m.brdf,
                         m.weight
@@ -350,6 +367,16 @@ impl FitData {
             return Err(Error::invalid(
                 "measurements",
                 "must include at least one with positive weight",
+            ));
+        }
+        if data
+            .iter()
+            .zip(&weight)
+            .all(|(m, &w)| w == 0.0 || m.brdf == 0.0)
+        {
+            return Err(Error::invalid(
+                "measurements",
+                "are all 0 (a black surface): there is nothing to fit and rel_rms is undefined",
             ));
         }
         Ok(FitData {
@@ -417,9 +444,6 @@ fn fit_parametric<M: ParametricModel>(
             }
         }
     }
-    if data.used <= p {
-        cov.stderr.iter_mut().for_each(|s| *s = f64::NAN);
-    }
     // A linearised uncertainty beyond ten times the parameter's whole range means the data do
     // not determine it (e.g. σ at 0, where ∂f/∂σ vanishes, or any aperture at coverage 0).
     let (lo, hi) = model.bounds();
@@ -468,8 +492,10 @@ fn fit_parametric<M: ParametricModel>(
 
 /// Fits `model` to `data`.
 ///
-/// Errors for invalid options, data without a measurement of positive weight, or (never
-/// expected) a numerical failure of the model.
+/// Errors for invalid options; for data with a negative or non-finite BRDF, without a
+/// measurement of positive weight, or all 0; for no more measurements of positive weight than
+/// the model has parameters ([`ModelKind::parameter_count`]); or (never expected) for a
+/// numerical failure of the model.
 pub fn fit(
     data: &[Measurement],
     model: ModelKind,
@@ -477,6 +503,18 @@ pub fn fit(
 ) -> Result<FitResult, Error> {
     options.validate()?;
     let prepared = FitData::new(data, options.use_weights)?;
+    let p = model.parameter_count(options);
+    if prepared.used <= p {
+        return Err(Error::invalid(
+            "measurements",
+            format!(
+                "{} with positive weight are too few for {model}, which has {p} parameters: \
+                 it needs at least {}",
+                prepared.used,
+                p + 1
+            ),
+        ));
+    }
     match model {
         ModelKind::Pitted => {
             let m = PittedModel::new(&prepared.geometries);

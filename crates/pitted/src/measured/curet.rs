@@ -13,8 +13,8 @@
 //! [`CuretDatabase::sample`] and counted by [`CuretDatabase::missing_count`].
 
 use super::{
-    end_column, is_blank_or_comment, location_error, parse_index, parse_number, read_text,
-    split_fields, Measurement, Separator,
+    end_column, is_blank_or_comment, location_error, open, parse_index, parse_number, split_fields,
+    Lines, Measurement, Separator,
 };
 use crate::error::Error;
 use crate::geometry::Direction;
@@ -69,8 +69,29 @@ pub fn load(dir: impl AsRef<Path>) -> Result<CuretDatabase, Error> {
 
 /// Reads the database from explicit paths of `abrdf.dat` and `table.txt`.
 pub fn load_files(abrdf: &Path, table: &Path) -> Result<CuretDatabase, Error> {
-    let geometries = parse_table(table, &read_text(table)?)?;
-    let samples = parse_abrdf(abrdf, &read_text(abrdf)?, geometries.len())?;
+    let geometries = parse_table(table, open(table)?)?;
+    let samples = parse_abrdf(abrdf, open(abrdf)?, geometries.len())?;
+    Ok(CuretDatabase {
+        geometries,
+        samples,
+    })
+}
+
+/// Reads the database from any two byte sources, `abrdf.dat`'s and `table.txt`'s; the names
+/// stand for them in error messages. Memory: the database and one line (at most
+/// [`super::MAX_LINE_BYTES`]).
+pub fn from_readers(
+    abrdf_name: impl AsRef<Path>,
+    abrdf: impl std::io::Read,
+    table_name: impl AsRef<Path>,
+    table: impl std::io::Read,
+) -> Result<CuretDatabase, Error> {
+    let geometries = parse_table(table_name.as_ref(), std::io::BufReader::new(table))?;
+    let samples = parse_abrdf(
+        abrdf_name.as_ref(),
+        std::io::BufReader::new(abrdf),
+        geometries.len(),
+    )?;
     Ok(CuretDatabase {
         geometries,
         samples,
@@ -147,14 +168,19 @@ impl CuretDatabase {
     }
 }
 
-fn parse_table(path: &Path, text: &str) -> Result<Vec<(Direction, Direction)>, Error> {
+fn parse_table(
+    path: &Path,
+    source: impl std::io::BufRead,
+) -> Result<Vec<(Direction, Direction)>, Error> {
     let mut geometries = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line_no = k + 1;
+    for item in Lines::new(path, source) {
+        let (line_no, line) = item?;
+        let line = line.as_str();
         if is_blank_or_comment(line) {
             continue;
         }
-        let fields = split_fields(line, Separator::Whitespace);
+        let fields = split_fields(line, Separator::Whitespace)
+            .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
         if fields.len() != 5 {
             let column = fields.get(5).map_or(end_column(line), |f| f.column);
             return Err(location_error(
@@ -197,14 +223,20 @@ fn parse_table(path: &Path, text: &str) -> Result<Vec<(Direction, Direction)>, E
     Ok(geometries)
 }
 
-fn parse_abrdf(path: &Path, text: &str, geometry_count: usize) -> Result<Vec<SampleRow>, Error> {
+fn parse_abrdf(
+    path: &Path,
+    source: impl std::io::BufRead,
+    geometry_count: usize,
+) -> Result<Vec<SampleRow>, Error> {
     let mut samples: Vec<SampleRow> = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line_no = k + 1;
+    for item in Lines::new(path, source) {
+        let (line_no, line) = item?;
+        let line = line.as_str();
         if is_blank_or_comment(line) {
             continue;
         }
-        let fields = split_fields(line, Separator::Whitespace);
+        let fields = split_fields(line, Separator::Whitespace)
+            .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
         let expected = geometry_count + 1;
         if fields.len() != expected {
             let column = fields.get(expected).map_or(end_column(line), |f| f.column);
@@ -258,12 +290,12 @@ mod tests {
     #[test]
     fn parses_small_database_and_skips_negative_values() {
         let p = Path::new("t");
-        let g = parse_table(p, "1 0.5 0.0 0.3 0.0\r\n2 0.2 3.14 1.0 -1.0\r\n").unwrap();
+        let g = parse_table(p, "1 0.5 0.0 0.3 0.0\r\n2 0.2 3.14 1.0 -1.0\r\n".as_bytes()).unwrap();
         assert_eq!(g.len(), 2);
         assert_eq!(g[0].1.theta(), 0.5); // exitant = view
         assert_eq!(g[0].0.theta(), 0.3); // incident = illumination
         assert_eq!(g[1].0.phi(), -1.0);
-        let s = parse_abrdf(p, "3 0.1 -0.2\n", 2).unwrap();
+        let s = parse_abrdf(p, "3 0.1 -0.2\n".as_bytes(), 2).unwrap();
         let db = CuretDatabase {
             geometries: g,
             samples: s,
@@ -277,24 +309,30 @@ mod tests {
     #[test]
     fn errors_name_line_and_column() {
         let p = Path::new("table.txt");
-        let e = parse_table(p, "1 0.5 0 0.3 0\n2 0.5 0 x 0\n").unwrap_err();
+        let e = parse_table(p, "1 0.5 0 0.3 0\n2 0.5 0 x 0\n".as_bytes()).unwrap_err();
         assert!(
             e.to_string().starts_with("table.txt line 2, column 9:"),
             "{e}"
         );
-        let e = parse_table(p, "1 0.5 0 2.0 0\n").unwrap_err().to_string();
+        let e = parse_table(p, "1 0.5 0 2.0 0\n".as_bytes())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 1, column 9") && e.contains("θi"), "{e}");
-        let e = parse_table(p, "2 0.5 0 0.3 0\n").unwrap_err().to_string();
+        let e = parse_table(p, "2 0.5 0 0.3 0\n".as_bytes())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("out of order"), "{e}");
         let p = Path::new("abrdf.dat");
-        let e = parse_abrdf(p, "1 0.1 0.2 0.3\n", 2)
+        let e = parse_abrdf(p, "1 0.1 0.2 0.3\n".as_bytes(), 2)
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("line 1, column 11") && e.contains("found 4"),
             "{e}"
         );
-        let e = parse_abrdf(p, "1 0.1\n", 2).unwrap_err().to_string();
+        let e = parse_abrdf(p, "1 0.1\n".as_bytes(), 2)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 1, column 6"), "{e}");
     }
 }

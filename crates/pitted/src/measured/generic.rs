@@ -2,16 +2,18 @@
 //!
 //! Angles in degrees in the library's convention (MATH.md §1): θ ∈ [0°, 90°] from the normal,
 //! both directions pointing away from the surface, `phi_o = phi_i` on the source's side
-//! (backscatter). `brdf` in sr⁻¹ (any finite value: noisy measurements of dark surfaces may be
-//! slightly negative); `weight` finite and ≥ 0, default 1.
+//! (backscatter). `brdf` in sr⁻¹, finite and ≥ 0 (a BRDF is non-negative: clip or drop the
+//! noise of dark measurements before); `weight` finite and ≥ 0, default 1.
 //!
 //! A header line is optional. With one, columns are found by name (case-insensitive, any order,
 //! other columns ignored; `weight` optional). Without one, the first five (or six) columns are
-//! taken in the order above. Blank lines and lines starting with `#` are skipped.
+//! taken in the order above. Blank lines and lines starting with `#` are skipped. A UTF-8
+//! byte-order mark is accepted; fields may be quoted within a line (see `split_fields`); lines
+//! are at most [`super::MAX_LINE_BYTES`] long.
 
 use super::{
-    end_column, is_blank_or_comment, location_error, parse_number, read_text, split_fields, Field,
-    Measurement, Separator,
+    end_column, is_blank_or_comment, location_error, open, parse_number, split_fields, Field,
+    Lines, Measurement, Separator,
 };
 use crate::error::Error;
 use crate::geometry::Direction;
@@ -23,7 +25,17 @@ pub const COLUMNS: [&str; 6] = ["theta_i", "phi_i", "theta_o", "phi_o", "brdf", 
 /// Reads a generic measurement CSV.
 pub fn load(path: impl AsRef<Path>) -> Result<Vec<Measurement>, Error> {
     let path = path.as_ref();
-    parse(path, &read_text(path)?)
+    parse(path, open(path)?)
+}
+
+/// Reads the format from any byte source (a pipe, bytes in memory); `name` stands for it in
+/// error messages. Memory: the measurements and one line (at most
+/// [`super::MAX_LINE_BYTES`]).
+pub fn from_reader(
+    name: impl AsRef<Path>,
+    source: impl std::io::Read,
+) -> Result<Vec<Measurement>, Error> {
+    parse(name.as_ref(), std::io::BufReader::new(source))
 }
 
 /// Column positions: the five required ones and the optional weight.
@@ -67,15 +79,17 @@ fn header_layout(path: &Path, line_no: usize, fields: &[Field<'_>]) -> Result<La
     })
 }
 
-fn parse(path: &Path, text: &str) -> Result<Vec<Measurement>, Error> {
+fn parse(path: &Path, source: impl std::io::BufRead) -> Result<Vec<Measurement>, Error> {
     let mut layout: Option<Layout> = None;
     let mut out = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line_no = k + 1;
+    for item in Lines::new(path, source) {
+        let (line_no, line) = item?;
+        let line = line.as_str();
         if is_blank_or_comment(line) {
             continue;
         }
-        let fields = split_fields(line, Separator::Comma);
+        let fields = split_fields(line, Separator::Comma)
+            .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
         if layout.is_none() {
             let numeric = fields.iter().all(|f| f.text.parse::<f64>().is_ok());
             if !numeric {
@@ -155,6 +169,14 @@ fn parse(path: &Path, text: &str) -> Result<Vec<Measurement>, Error> {
             }
             None => 1.0,
         };
+        if v[4] < 0.0 {
+            return Err(location_error(
+                path,
+                line_no,
+                fields[l.required[4]].column,
+                format!("brdf must be ≥ 0 (a BRDF is non-negative), got {}", v[4]),
+            ));
+        }
         out.push(Measurement {
             incident,
             exitant,
@@ -179,7 +201,7 @@ mod tests {
     fn header_in_any_order_and_optional_weight() {
         let text =
             "# comment\nbrdf, theta_o,phi_o ,theta_i,phi_i,weight,note\n0.2,10,0,20,180,,a\n";
-        let m = parse(Path::new("x"), text).unwrap();
+        let m = parse(Path::new("x"), text.as_bytes()).unwrap();
         assert_eq!(m.len(), 1);
         assert!((m[0].incident.theta() - 20f64.to_radians()).abs() < 1e-15);
         assert!((m[0].exitant.theta() - 10f64.to_radians()).abs() < 1e-15);
@@ -189,39 +211,49 @@ mod tests {
 
     #[test]
     fn headerless_positional() {
-        let m = parse(Path::new("x"), "10,0,20,0,0.3\n10,0,20,0,0.3,2.5\n").unwrap();
+        let m = parse(
+            Path::new("x"),
+            "10,0,20,0,0.3\n10,0,20,0,0.3,2.5\n".as_bytes(),
+        )
+        .unwrap();
         assert_eq!(m[0].weight, 1.0);
         assert_eq!(m[1].weight, 2.5);
     }
 
     #[test]
     fn errors_name_line_and_column() {
-        let e = parse(Path::new("d.csv"), "10,0,20,0,0.3\n10,0,95,0,0.3\n")
-            .unwrap_err()
-            .to_string();
+        let e = parse(
+            Path::new("d.csv"),
+            "10,0,20,0,0.3\n10,0,95,0,0.3\n".as_bytes(),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(
             e.starts_with("d.csv line 2, column 6:") && e.contains("theta_o"),
             "{e}"
         );
-        let e = parse(Path::new("d.csv"), "10,0,20,0,0.3,-1\n")
+        let e = parse(Path::new("d.csv"), "10,0,20,0,0.3,-1\n".as_bytes())
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("line 1, column 15") && e.contains("weight"),
             "{e}"
         );
-        let e = parse(Path::new("d.csv"), "10,0,20,0\n")
+        let e = parse(Path::new("d.csv"), "10,0,20,0\n".as_bytes())
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("line 1, column 10") && e.contains("found 4"),
             "{e}"
         );
-        let e = parse(Path::new("d.csv"), "theta_i,phi_i,theta_o,brdf\n")
-            .unwrap_err()
-            .to_string();
+        let e = parse(
+            Path::new("d.csv"),
+            "theta_i,phi_i,theta_o,brdf\n".as_bytes(),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("phi_o"), "{e}");
-        let e = parse(Path::new("d.csv"), "# only a comment\n")
+        let e = parse(Path::new("d.csv"), "# only a comment\n".as_bytes())
             .unwrap_err()
             .to_string();
         assert!(e.contains("no measurements"), "{e}");

@@ -108,7 +108,16 @@ pub(crate) enum Separator {
 }
 
 /// Splits `line` into fields, recording where each starts (characters, from 1).
-pub(crate) fn split_fields(line: &str, separator: Separator) -> Vec<Field<'_>> {
+///
+/// With [`Separator::Comma`] a field may be quoted (`"a, b"`, RFC 4180): commas inside do not
+/// separate, the field's text is what lies between the quotes (a doubled quote `""` is kept as
+/// it is: no field the readers interpret contains one), and only blanks may follow the closing
+/// quote. A quote does not continue onto the next line: a quote left open is an error, so that it
+/// cannot swallow the following rows. Errors are `(column, reason)`.
+pub(crate) fn split_fields(
+    line: &str,
+    separator: Separator,
+) -> Result<Vec<Field<'_>>, (usize, String)> {
     let mut fields = Vec::new();
     match separator {
         Separator::Whitespace => {
@@ -135,32 +144,83 @@ pub(crate) fn split_fields(line: &str, separator: Separator) -> Vec<Field<'_>> {
             }
         }
         Separator::Comma => {
-            fn push<'a>(
-                line: &'a str,
-                from: usize,
-                to: usize,
-                col: usize,
-                out: &mut Vec<Field<'a>>,
-            ) {
-                let raw = &line[from..to];
-                let lead = raw.len() - raw.trim_start().len();
-                out.push(Field {
-                    text: raw.trim(),
-                    column: col + raw[..lead].chars().count(),
-                });
-            }
-            let (mut start_byte, mut start_col) = (0, 1);
-            for (column0, (byte, ch)) in line.char_indices().enumerate() {
-                if ch == ',' {
-                    push(line, start_byte, byte, start_col, &mut fields);
-                    start_byte = byte + 1;
-                    start_col = column0 + 2;
+            let blank = |c: char| c == ' ' || c == '\t' || c == '\r';
+            // (byte, char, column from 1)
+            let chars: Vec<(usize, char, usize)> = line
+                .char_indices()
+                .enumerate()
+                .map(|(k, (b, c))| (b, c, k + 1))
+                .collect();
+            let end_col = chars.len() + 1;
+            let mut k = 0;
+            loop {
+                // leading blanks
+                let field_start = k;
+                while k < chars.len() && blank(chars[k].1) {
+                    k += 1;
                 }
+                if k < chars.len() && chars[k].1 == '"' {
+                    let quote_col = chars[k].2;
+                    let inner = chars[k].0 + 1;
+                    k += 1;
+                    let close = loop {
+                        match chars.get(k) {
+                            None => {
+                                return Err((
+                                    quote_col,
+                                    "unterminated quote (a quoted field must end on its line)"
+                                        .to_string(),
+                                ))
+                            }
+                            Some(&(_, '"', _)) if chars.get(k + 1).is_some_and(|c| c.1 == '"') => {
+                                k += 2
+                            }
+                            Some(&(b, '"', _)) => break b,
+                            Some(_) => k += 1,
+                        }
+                    };
+                    k += 1;
+                    while k < chars.len() && blank(chars[k].1) {
+                        k += 1;
+                    }
+                    match chars.get(k) {
+                        None | Some(&(_, ',', _)) => {}
+                        Some(&(_, _, col)) => {
+                            return Err((
+                                col,
+                                "unexpected text after a closing quote (a quote inside a quoted \
+                                 field is written twice)"
+                                    .to_string(),
+                            ))
+                        }
+                    }
+                    fields.push(Field {
+                        text: &line[inner..close],
+                        column: quote_col,
+                    });
+                } else {
+                    let from = chars.get(field_start).map_or(line.len(), |c| c.0);
+                    while k < chars.len() && chars[k].1 != ',' {
+                        k += 1;
+                    }
+                    let to = chars.get(k).map_or(line.len(), |c| c.0);
+                    let raw = &line[from..to];
+                    let lead = raw.len() - raw.trim_start().len();
+                    let column = chars.get(field_start).map_or(end_col, |c| c.2);
+                    fields.push(Field {
+                        text: raw.trim(),
+                        column: column + raw[..lead].chars().count(),
+                    });
+                }
+                // at a comma or the end
+                if k >= chars.len() {
+                    break;
+                }
+                k += 1;
             }
-            push(line, start_byte, line.len(), start_col, &mut fields);
         }
     }
-    fields
+    Ok(fields)
 }
 
 /// The error for a malformed file: `PATH line L, column C: reason`.
@@ -223,10 +283,114 @@ pub(crate) fn parse_index(
     }
 }
 
-/// Reads a whole text file, naming the file when it cannot be read.
-pub(crate) fn read_text(path: &Path) -> Result<String, Error> {
-    std::fs::read_to_string(path)
+/// Longest line the readers accept, bytes (without its line end): 1 MiB. A longer line is an
+/// error, found after reading at most this much of it, so that memory stays bounded.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// Opens a file for [`Lines`], naming the file when it cannot be opened.
+pub(crate) fn open(path: &Path) -> Result<std::io::BufReader<std::fs::File>, Error> {
+    std::fs::File::open(path)
+        .map(std::io::BufReader::new)
         .map_err(|e| Error::invalid(path.display().to_string(), format!("cannot be read: {e}")))
+}
+
+/// The lines of a text source, numbered from 1 and without their line ends (`\n` or `\r\n`),
+/// one at a time: a UTF-8 byte-order mark before the first is dropped; a line longer than
+/// [`MAX_LINE_BYTES`] or not UTF-8 is an error naming the path and the line.
+pub(crate) struct Lines<'p, R> {
+    path: &'p Path,
+    source: R,
+    line_no: usize,
+    buf: Vec<u8>,
+    done: bool,
+}
+
+impl<'p, R: std::io::BufRead> Lines<'p, R> {
+    /// The lines of `source`; `path` names it in errors.
+    pub(crate) fn new(path: &'p Path, source: R) -> Self {
+        Lines {
+            path,
+            source,
+            line_no: 0,
+            buf: Vec::new(),
+            done: false,
+        }
+    }
+
+    fn fail(&mut self, reason: String) -> Option<Result<(usize, String), Error>> {
+        self.done = true;
+        Some(Err(Error::invalid(
+            format!("{} line {}:", self.path.display(), self.line_no),
+            reason,
+        )))
+    }
+}
+
+impl<R: std::io::BufRead> Iterator for Lines<'_, R> {
+    type Item = Result<(usize, String), Error>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        self.buf.clear();
+        let mut ended = false;
+        loop {
+            let available = match self.source.fill_buf() {
+                Ok(b) => b,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(e) => {
+                    self.line_no += 1;
+                    return self.fail(format!("cannot be read: {e}"));
+                }
+            };
+            if available.is_empty() {
+                break;
+            }
+            let (take, newline) = match available.iter().position(|&b| b == b'\n') {
+                Some(k) => (k, true),
+                None => (available.len(), false),
+            };
+            // one byte more than the bound for a `\r` before the `\n`
+            if self.buf.len() + take > MAX_LINE_BYTES + 1 {
+                self.line_no += 1;
+                return self.fail(format!(
+                    "is longer than {MAX_LINE_BYTES} bytes (1 MiB), the longest line accepted"
+                ));
+            }
+            self.buf.extend_from_slice(&available[..take]);
+            self.source.consume(take + usize::from(newline));
+            if newline {
+                ended = true;
+                break;
+            }
+        }
+        if !ended && self.buf.is_empty() {
+            self.done = true;
+            return None;
+        }
+        self.line_no += 1;
+        if self.buf.last() == Some(&b'\r') {
+            self.buf.pop();
+        }
+        if self.buf.len() > MAX_LINE_BYTES {
+            return self.fail(format!(
+                "is longer than {MAX_LINE_BYTES} bytes (1 MiB), the longest line accepted"
+            ));
+        }
+        let mut bytes = std::mem::take(&mut self.buf);
+        if self.line_no == 1 && bytes.starts_with(b"\xEF\xBB\xBF") {
+            bytes.drain(..3);
+        }
+        match String::from_utf8(bytes) {
+            Ok(line) => Some(Ok((self.line_no, line))),
+            Err(e) => {
+                let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+                let column = String::from_utf8_lossy(good).chars().count() + 1;
+                self.fail(format!("column {column}: is not valid UTF-8 text"))
+            }
+        }
+    }
 }
 
 /// Whether a line carries no data: blank, or a comment starting with `#`.
@@ -241,19 +405,90 @@ mod tests {
 
     #[test]
     fn whitespace_fields_record_columns() {
-        let f = split_fields("  12\t 0.5  abc\r", Separator::Whitespace);
+        let f = split_fields("  12\t 0.5  abc\r", Separator::Whitespace).unwrap();
         let got: Vec<(&str, usize)> = f.iter().map(|f| (f.text, f.column)).collect();
         assert_eq!(got, vec![("12", 3), ("0.5", 7), ("abc", 12)]);
     }
 
     #[test]
     fn comma_fields_record_columns_and_keep_empty_fields() {
-        let f = split_fields("1, 2,,x ", Separator::Comma);
+        let f = split_fields("1, 2,,x ", Separator::Comma).unwrap();
         let got: Vec<(&str, usize)> = f.iter().map(|f| (f.text, f.column)).collect();
         assert_eq!(got, vec![("1", 1), ("2", 4), ("", 6), ("x", 7)]);
         // columns count characters, not bytes
-        let f = split_fields("θ,ab", Separator::Comma);
+        let f = split_fields("θ,ab", Separator::Comma).unwrap();
         assert_eq!(f[1].column, 3);
+    }
+
+    #[test]
+    fn quoted_fields() {
+        let f = split_fields(r#"1, "a, b" ,"",x"#, Separator::Comma).unwrap();
+        let got: Vec<(&str, usize)> = f.iter().map(|f| (f.text, f.column)).collect();
+        assert_eq!(got, vec![("1", 1), ("a, b", 4), ("", 12), ("x", 15)]);
+        let f = split_fields(r#""say ""hi""",2"#, Separator::Comma).unwrap();
+        assert_eq!(f[0].text, r#"say ""hi"""#);
+        assert_eq!(f[1].text, "2");
+        assert_eq!(
+            split_fields(r#"1,"open, 2"#, Separator::Comma)
+                .unwrap_err()
+                .0,
+            3
+        );
+        assert_eq!(
+            split_fields(r#""a"b,2"#, Separator::Comma).unwrap_err().0,
+            4
+        );
+        // a quote inside an unquoted field is a character like any other
+        assert_eq!(
+            split_fields(r#"ab"c,1"#, Separator::Comma).unwrap()[0].text,
+            r#"ab"c"#
+        );
+    }
+
+    fn lines(bytes: &[u8]) -> Vec<Result<(usize, String), String>> {
+        Lines::new(Path::new("f"), bytes)
+            .map(|r| r.map_err(|e| e.to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn lines_drop_the_bom_and_line_ends() {
+        let got = lines(b"\xEF\xBB\xBFa,b\r\nc\n\nd");
+        let want: Vec<Result<(usize, String), String>> = vec![
+            Ok((1, "a,b".into())),
+            Ok((2, "c".into())),
+            Ok((3, String::new())),
+            Ok((4, "d".into())),
+        ];
+        assert_eq!(got, want);
+        assert!(lines(b"").is_empty());
+        // a BOM is dropped on the first line only
+        assert_eq!(lines(b"x\n\xEF\xBB\xBFy")[1], Ok((2, "\u{feff}y".into())));
+    }
+
+    #[test]
+    fn lines_are_bounded_and_utf8() {
+        let mut long = b"ok\n".to_vec();
+        long.extend(std::iter::repeat(b'1').take(MAX_LINE_BYTES));
+        long.extend_from_slice(b"\r\nnext\n");
+        let got = lines(&long);
+        assert_eq!(got.len(), 3, "a line of exactly the bound is accepted");
+        long.insert(5, b'1');
+        let got = lines(&long);
+        assert_eq!(got.len(), 2, "reading stops at the error");
+        let e = got[1].as_ref().unwrap_err();
+        assert!(
+            e.starts_with("f line 2:") && e.contains("longer than"),
+            "{e}"
+        );
+        // a reader that never ends: the error comes after about 1 MiB
+        let endless = std::io::repeat(b'7');
+        let mut it = Lines::new(Path::new("f"), std::io::BufReader::new(endless));
+        assert!(it.next().unwrap().is_err());
+        assert!(it.next().is_none());
+        let got = lines(b"ab\xffc\n");
+        let e = got[0].as_ref().unwrap_err();
+        assert!(e.contains("line 1:") && e.contains("column 3"), "{e}");
     }
 
     #[test]

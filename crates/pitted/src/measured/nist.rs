@@ -18,7 +18,7 @@
 //! [`Wavelength::Single`] keeps one wavelength.
 
 use super::{
-    end_column, is_blank_or_comment, location_error, parse_number, read_text, split_fields,
+    end_column, is_blank_or_comment, location_error, open, parse_number, split_fields, Lines,
     Measurement, Separator,
 };
 use crate::error::Error;
@@ -58,7 +58,13 @@ pub struct NistData {
 /// Reads a NIST PTFE data file (`PTFE.data.csv` or `PTFE.data.random.csv`).
 pub fn load(path: impl AsRef<Path>) -> Result<NistData, Error> {
     let path = path.as_ref();
-    parse(path, &read_text(path)?)
+    parse(path, open(path)?)
+}
+
+/// Reads the format from any byte source (a pipe, bytes in memory); `name` stands for it in
+/// error messages. Memory: the rows and one line (at most [`super::MAX_LINE_BYTES`]).
+pub fn from_reader(name: impl AsRef<Path>, source: impl std::io::Read) -> Result<NistData, Error> {
+    parse(name.as_ref(), std::io::BufReader::new(source))
 }
 
 /// The direction of a signed NIST polar angle and azimuth (degrees), in the library's
@@ -161,7 +167,8 @@ struct Columns {
 }
 
 fn find_columns(path: &Path, line_no: usize, header: &str) -> Result<Columns, Error> {
-    let fields = split_fields(header, Separator::Comma);
+    let fields = split_fields(header, Separator::Comma)
+        .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
     let find = |names: &[&str]| {
         fields
             .iter()
@@ -189,11 +196,12 @@ fn find_columns(path: &Path, line_no: usize, header: &str) -> Result<Columns, Er
     })
 }
 
-fn parse(path: &Path, text: &str) -> Result<NistData, Error> {
+fn parse(path: &Path, source: impl std::io::BufRead) -> Result<NistData, Error> {
     let mut columns: Option<Columns> = None;
     let mut rows = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line_no = k + 1;
+    for item in Lines::new(path, source) {
+        let (line_no, line) = item?;
+        let line = line.as_str();
         if is_blank_or_comment(line) {
             continue;
         }
@@ -201,7 +209,8 @@ fn parse(path: &Path, text: &str) -> Result<NistData, Error> {
             columns = Some(find_columns(path, line_no, line)?);
             continue;
         };
-        let fields = split_fields(line, Separator::Comma);
+        let fields = split_fields(line, Separator::Comma)
+            .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
         let needed = [c.lambda, c.theta_i, c.phi_i, c.theta_r, c.phi_r, c.brdf]
             .into_iter()
             .max()
@@ -231,6 +240,14 @@ fn parse(path: &Path, text: &str) -> Result<NistData, Error> {
         let (ti, pi) = (num(c.theta_i, "thetai")?, num(c.phi_i, "phii")?);
         let (tr, pr) = (num(c.theta_r, "thetar")?, num(c.phi_r, "phir")?);
         let brdf = num(c.brdf, "f_r11")?;
+        if brdf < 0.0 {
+            return Err(location_error(
+                path,
+                line_no,
+                fields[c.brdf].column,
+                format!("f_r11 must be ≥ 0 (a BRDF is non-negative), got {brdf}"),
+            ));
+        }
         let direction = |theta: f64, phi: f64, col: usize, name: &str| {
             if theta.abs() > 90.0 {
                 return Err(location_error(
@@ -272,7 +289,7 @@ mod tests {
     #[test]
     fn sign_convention_puts_phir_180_on_the_backscatter_side() {
         let text = format!("{HEADER}0.5,-30,0,30,180,0.3,0\n0.5,-30,0,30,0,0.4,0\n");
-        let d = parse(Path::new("x"), &text).unwrap();
+        let d = parse(Path::new("x"), text.as_bytes()).unwrap();
         let m = d.measurements(Wavelength::Average).unwrap();
         assert!((m[0].incident.theta() - 30f64.to_radians()).abs() < 1e-15);
         // viewer at φr = 180°: same side as the source → Δφ = 0 (backscatter)
@@ -285,7 +302,7 @@ mod tests {
     #[test]
     fn average_and_single_wavelength() {
         let text = format!("{HEADER}0.5,-30,0,30,180,0.3,0\n0.6,-30,0,30,180,0.5,0\n");
-        let d = parse(Path::new("x"), &text).unwrap();
+        let d = parse(Path::new("x"), text.as_bytes()).unwrap();
         assert_eq!(d.wavelengths(), vec![0.5, 0.6]);
         let m = d.measurements(Wavelength::Average).unwrap();
         assert_eq!(m.len(), 1);
@@ -302,14 +319,18 @@ mod tests {
     #[test]
     fn malformed_rows_name_line_and_column() {
         let text = format!("{HEADER}0.5,-30,0,30,180,0.3,0\n0.5,-30,0,3o,180,0.3,0\n");
-        let e = parse(Path::new("p.csv"), &text).unwrap_err().to_string();
+        let e = parse(Path::new("p.csv"), text.as_bytes())
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("p.csv line 3, column 11:"), "{e}");
-        let e = parse(Path::new("p.csv"), "lambda,thetai\n")
+        let e = parse(Path::new("p.csv"), "lambda,thetai\n".as_bytes())
             .unwrap_err()
             .to_string();
         assert!(e.contains("line 1") && e.contains("phii"), "{e}");
         let text = format!("{HEADER}0.5,-30,0\n");
-        let e = parse(Path::new("p.csv"), &text).unwrap_err().to_string();
+        let e = parse(Path::new("p.csv"), text.as_bytes())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 2, column 10"), "{e}");
     }
 }
