@@ -424,3 +424,153 @@ fn specular_cone_is_left_out() {
         "--exclude-specular",
     );
 }
+
+// ---------- hostile input (issue 11) ----------
+
+fn csv_file(dir: &tempfile::TempDir, name: &str, bytes: &[u8]) -> String {
+    let p = dir.path().join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+/// Rows `theta_i,phi_i,theta_o,phi_o,brdf` of a Lambertian surface with a ripple, `n` of them.
+fn lambertian_rows(n: usize) -> String {
+    (0..n)
+        .map(|k| {
+            let f = 0.2 + 0.01 * (1.3 * k as f64).sin();
+            format!("{},{},{},{},{f}\n", 5 * (k % 15), 17 * k, 4 * (k % 20), 0)
+        })
+        .collect()
+}
+
+#[test]
+fn measurements_that_are_not_a_brdf_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let neg = csv_file(&dir, "neg.csv", b"10,0,20,0,0.3\n10,0,30,0,-5.11\n");
+    fails_with(
+        &["fit", "--data", &neg],
+        "neg.csv line 2, column 11: brdf must be ≥ 0",
+    );
+    let inf = csv_file(&dir, "inf.csv", b"10,0,20,0,0.3\n10,0,30,0,inf\n");
+    fails_with(
+        &["fit", "--data", &inf],
+        "line 2, column 11: brdf must be a finite",
+    );
+    let zeros = csv_file(&dir, "zeros.csv", "10,0,20,0,0\n".repeat(30).as_bytes());
+    fails_with(&["fit", "--data", &zeros], "every measured BRDF is 0");
+}
+
+#[test]
+fn too_few_measurements_refuse_the_models_they_cannot_determine() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = csv_file(&dir, "one.csv", b"10,0,20,0,0.3\n");
+    fails_with(&["fit", "--data", &one], "too few for any model");
+    fails_with(
+        &["fit", "--data", &one, "--model", "pitted-mixture"],
+        "pitted-mixture has 20 parameters and needs at least 21",
+    );
+    let three = csv_file(&dir, "three.csv", lambertian_rows(3).as_bytes());
+    fails_with(
+        &["fit", "--data", &three, "--model", "pitted"],
+        "pitted has 3 parameters",
+    );
+    let text = stdout_of(&["fit", "--data", &three]);
+    assert!(
+        text.contains("pitted          not fitted: pitted has 3 parameters"),
+        "{text}"
+    );
+    assert!(text.contains("pitted-mixture  not fitted"), "{text}");
+    let best = text
+        .lines()
+        .find(|l| l.starts_with("best: "))
+        .expect("best");
+    assert!(
+        best.starts_with("best: lambert") || best.starts_with("best: oren-nayar"),
+        "{best}"
+    );
+    assert!(!text.contains("0.0000 ") && !text.contains("NaN"), "{text}");
+    let v = json_of(&["fit", "--data", &three, "--json"]);
+    let fitted: Vec<(String, bool)> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| {
+            (
+                o["model"].as_str().unwrap().to_string(),
+                o["fitted"].as_bool().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        fitted,
+        [
+            ("pitted".to_string(), false),
+            ("pitted-mixture".to_string(), false),
+            ("oren-nayar".to_string(), true),
+            ("lambert".to_string(), true)
+        ]
+    );
+    assert!(v[0].get("bic").is_none() && v[3]["bic"].is_f64());
+}
+
+#[test]
+fn a_rank_deficient_jacobian_gives_undetermined_errors() {
+    // every measurement at the same geometry: each Jacobian row is the same, rank 1, so none
+    // of the pitted model's three parameters is determined (only one combination is)
+    let dir = tempfile::tempdir().unwrap();
+    let rows: String = (0..40)
+        .map(|k| format!("30,0,20,0,{}\n", 0.2 + 0.01 * (k as f64).sin()))
+        .collect();
+    let same = csv_file(&dir, "same.csv", rows.as_bytes());
+    let v = json_of(&["fit", "--data", &same, "--model", "pitted", "--json"]);
+    let undetermined: Vec<&str> = v["undetermined"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert_eq!(undetermined, ["albedo", "aperture_deg", "coverage"], "{v}");
+    for (_, se) in v["stderr"].as_object().unwrap() {
+        assert!(se.is_null(), "{v}");
+    }
+    let text = stdout_of(&["fit", "--data", &same, "--model", "pitted"]);
+    assert_eq!(text.matches("(undetermined)").count(), 3, "{text}");
+    assert!(!text.contains('±'), "{text}");
+    // Lambert's single parameter is determined by the same data: the mean, with the error of
+    // a mean, σ/√n (computed here independently)
+    let v = json_of(&["fit", "--data", &same, "--model", "lambert", "--json"]);
+    let f: Vec<f64> = (0..40).map(|k| 0.2 + 0.01 * (k as f64).sin()).collect();
+    let mean = f.iter().sum::<f64>() / 40.0;
+    let s2 = f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 39.0;
+    let want = std::f64::consts::PI * (s2 / 40.0).sqrt();
+    let got = v["stderr"]["albedo"].as_f64().unwrap();
+    assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
+    assert!(v["undetermined"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn readers_accept_a_bom_and_refuse_open_quotes_and_huge_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bom = b"\xEF\xBB\xBFtheta_i,phi_i,theta_o,phi_o,brdf,note\n".to_vec();
+    bom.extend_from_slice(b"10,0,20,0,0.3,\"a, quoted note\"\n");
+    bom.extend_from_slice(lambertian_rows(5).replace('\n', ",x\n").as_bytes());
+    let p = csv_file(&dir, "bom.csv", &bom);
+    let text = stdout_of(&["fit", "--data", &p, "--model", "lambert"]);
+    assert!(text.contains("6 measurements"), "{text}");
+    let open = csv_file(
+        &dir,
+        "open.csv",
+        b"theta_i,phi_i,theta_o,phi_o,brdf,note\n10,0,20,0,0.3,\"open\n10,0,30,0,0.3,x\n",
+    );
+    fails_with(
+        &["fit", "--data", &open],
+        "open.csv line 2, column 15: unterminated quote",
+    );
+    let mut huge = b"10,0,20,0,0.3\n10,0,20,0,0.".to_vec();
+    huge.extend(std::iter::repeat(b'1').take(3 << 20));
+    let p = csv_file(&dir, "huge.csv", &huge);
+    fails_with(
+        &["fit", "--data", &p],
+        "huge.csv line 2: is longer than 1048576 bytes",
+    );
+}

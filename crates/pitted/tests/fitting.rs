@@ -644,3 +644,73 @@ fn options_and_empty_data_are_rejected() {
     assert!("oren-nayar".parse::<ModelKind>().unwrap() == ModelKind::OrenNayar);
     assert!("gauss".parse::<ModelKind>().is_err());
 }
+
+/// Issue 11: what is not a BRDF, and models with as many parameters as measurements, are
+/// refused; the readers take a byte-order mark and refuse an open quote.
+#[test]
+fn hostile_data_are_refused() {
+    let d = |t: f64| Direction::new(t, 0.0).unwrap();
+    let rows: Vec<Measurement> = (0..5)
+        .map(|k| Measurement::new(d(0.1 * k as f64), d(0.2), 0.1 + 0.01 * k as f64, 1.0).unwrap())
+        .collect();
+    let o = FitOptions::default();
+    let mut negative = rows.clone();
+    negative[2].brdf = -0.5;
+    let e = fit(&negative, ModelKind::Lambert, &o)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("measurement") && e.contains("3") && e.contains("≥ 0"),
+        "{e}"
+    );
+    let zeros: Vec<Measurement> = rows
+        .iter()
+        .map(|m| Measurement { brdf: 0.0, ..*m })
+        .collect();
+    let e = fit(&zeros, ModelKind::Lambert, &o).unwrap_err().to_string();
+    assert!(e.contains("all 0"), "{e}");
+    // 5 measurements: enough for 1, 2 or 3 parameters, not for the 20 of the mixture
+    for kind in [ModelKind::Lambert, ModelKind::OrenNayar, ModelKind::Pitted] {
+        assert!(fit(&rows, kind, &o).is_ok(), "{kind}");
+        assert!(
+            fit(&rows[..kind.parameter_count(&o)], kind, &o).is_err(),
+            "{kind}"
+        );
+    }
+    assert_eq!(ModelKind::PittedMixture.parameter_count(&o), 20);
+    let e = fit(&rows, ModelKind::PittedMixture, &o)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("20 parameters") && e.contains("at least 21"),
+        "{e}"
+    );
+
+    let bom = b"\xEF\xBB\xBFtheta_i,phi_i,theta_o,phi_o,brdf\n10,0,20,0,0.3\n";
+    assert_eq!(generic::from_reader("b.csv", &bom[..]).unwrap().len(), 1);
+    let e = generic::from_reader("q.csv", &b"10,0,20,0,0.3,\"2\n10,0,20,0,0.3\n"[..])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("q.csv line 1, column 15:") && e.contains("unterminated quote"),
+        "{e}"
+    );
+    let e = nist::from_reader(
+        "n.csv",
+        &b"lambda,thetai,phi,thetar,phir,f_r11\n0.5,-30,0,30,0,-1\n"[..],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("line 2, column 16") && e.contains("f_r11 must be ≥ 0"),
+        "{e}"
+    );
+    let db = curet::from_readers(
+        "a",
+        &b"\xEF\xBB\xBF1 0.1\n"[..],
+        "t",
+        &b"1 0.5 0 0.3 0\n"[..],
+    )
+    .unwrap();
+    assert_eq!(db.sample_numbers(), vec![1]);
+}

@@ -80,10 +80,11 @@ pub struct Args {
     /// Model to fit.
     #[arg(long, value_enum, default_value_t = ModelChoice::All)]
     pub model: ModelChoice,
-    /// Print JSON: one object per fit (keys model, params, stderr, rms, rel_rms, n, bic,
-    /// at_bound, converged); an array for --model all. Angles in degrees (aperture_deg,
-    /// sigma_deg); a standard error is null where the data do not determine the parameter or
-    /// the mixture's constraints fix it.
+    /// Print JSON: one object per fit (keys model, fitted, params, stderr, rms, rel_rms, n, bic,
+    /// at_bound, undetermined, converged); an array for --model all, where a model with too
+    /// few measurements is {model, fitted: false, reason, n, parameters}. Angles in degrees
+    /// (aperture_deg, sigma_deg); a standard error is null where the data do not determine the
+    /// parameter (then listed in undetermined) or the mixture's constraints fix it.
     #[arg(long)]
     pub json: bool,
     /// With --json: include the residuals (model − measured, sr⁻¹, in input order).
@@ -172,15 +173,51 @@ pub fn run(args: Args) -> Result<()> {
     }
     let (mut label, data, missing) = load_one(&args)?;
     let data = exclude_specular(&args, data, &mut label)?;
-    let fits: Vec<FitResult> = args
-        .model
-        .kinds()
-        .into_iter()
-        .map(|kind| fit(&data, kind, &options).with_context(|| format!("fitting {kind}")))
-        .collect::<Result<_>>()?;
+    check_measurements(&data, &label)?;
+    // a model needs more measurements (of positive weight) than it has parameters
+    let used = data
+        .iter()
+        .filter(|m| !options.use_weights || m.weight > 0.0)
+        .count();
+    let kinds = args.model.kinds();
+    let mut outcomes = Vec::with_capacity(kinds.len());
+    for kind in kinds {
+        let p = kind.parameter_count(&options);
+        if used <= p {
+            let reason = format!(
+                "{kind} has {p} parameters and needs at least {} measurements with positive \
+                 weight, got {used}",
+                p + 1
+            );
+            if args.model != ModelChoice::All {
+                bail!("{label}: {reason}");
+            }
+            outcomes.push(Outcome::NotFitted { kind, reason });
+            continue;
+        }
+        let f = fit(&data, kind, &options).with_context(|| format!("fitting {kind}"))?;
+        outcomes.push(Outcome::Fitted(f));
+    }
+    if !outcomes.iter().any(|o| matches!(o, Outcome::Fitted(_))) {
+        bail!(
+            "{label}: {used} measurements with positive weight are too few for any model \
+             (Lambert, with 1 parameter, needs 2)"
+        );
+    }
     if args.json {
-        let objects: Vec<serde_json::Value> =
-            fits.iter().map(|f| fit_json(f, args.residuals)).collect();
+        let objects: Vec<serde_json::Value> = outcomes
+            .iter()
+            .map(|o| match o {
+                Outcome::Fitted(f) => fit_json(f, args.residuals),
+                Outcome::NotFitted { kind, reason } => serde_json::json!({
+                    "model": kind.name(),
+                    "fitted": false,
+                    "reason": reason,
+                    "n": used,
+                    "parameters": kind.parameter_count(&options),
+                }),
+            })
+            .collect();
         let value = if objects.len() == 1 {
             objects.into_iter().next().unwrap_or_default()
         } else {
@@ -188,7 +225,33 @@ pub fn run(args: Args) -> Result<()> {
         };
         println!("{value}");
     } else {
-        print!("{}", text_report(&label, data.len(), missing, &fits));
+        print!("{}", text_report(&label, data.len(), missing, &outcomes));
+    }
+    Ok(())
+}
+
+/// A model's fit, or why it was not fitted.
+enum Outcome {
+    Fitted(FitResult),
+    NotFitted { kind: ModelKind, reason: String },
+}
+
+/// The measurements must be BRDF values (finite, ≥ 0) and not all 0. The readers already refuse
+/// negative values with the file's line; this names the measurement for any other source.
+fn check_measurements(data: &[Measurement], label: &str) -> Result<()> {
+    if let Some((k, m)) = data
+        .iter()
+        .enumerate()
+        .find(|(_, m)| !(m.brdf.is_finite() && m.brdf >= 0.0))
+    {
+        bail!(
+            "{label}: measurement {} has BRDF {}; a BRDF is finite and ≥ 0",
+            k + 1,
+            m.brdf
+        );
+    }
+    if data.iter().all(|m| m.brdf == 0.0) {
+        bail!("{label}: every measured BRDF is 0; there is nothing to fit");
     }
     Ok(())
 }
@@ -280,6 +343,12 @@ fn fit_json(fit: &FitResult, residuals: bool) -> serde_json::Value {
         .iter()
         .map(|n| serde_json::Value::String(display_parameter(n, 0.0).0))
         .collect();
+    let undetermined: Vec<serde_json::Value> = fit
+        .stderr
+        .iter()
+        .filter(|(_, se)| se.is_infinite())
+        .map(|(n, _)| serde_json::Value::String(display_parameter(n, 0.0).0))
+        .collect();
     let mut object = serde_json::json!({
         "model": fit.model.name(),
         "params": params,
@@ -289,7 +358,9 @@ fn fit_json(fit: &FitResult, residuals: bool) -> serde_json::Value {
         "n": fit.n,
         "bic": number_or_null(fit.bic),
         "at_bound": at_bound,
+        "undetermined": undetermined,
         "converged": fit.converged,
+        "fitted": true,
     });
     if residuals {
         object["residuals"] = fit.residuals.iter().map(|&r| number_or_null(r)).collect();
@@ -310,19 +381,39 @@ fn parameter_text(fit: &FitResult) -> String {
             ("", *value, *se)
         };
         let digits = if unit.is_empty() { 4 } else { 2 };
-        let err = if s.is_finite() {
-            format!(" ± {s:.digits$}{unit}")
-        } else if s.is_infinite() {
+        let err = if s.is_infinite() {
             " (undetermined)".to_string()
+        } else if s.is_nan() {
+            // only the mixture's constrained parameters (the coverage at 1) have none
+            " (fixed by the constraints)".to_string()
         } else {
-            String::new()
+            format!(" ± {}{unit}", stderr_text(s, digits))
         };
         parts.push(format!("{name} {v:.digits$}{unit}{err}"));
     }
     parts.join(", ")
 }
 
-fn text_report(label: &str, n: usize, missing: usize, fits: &[FitResult]) -> String {
+/// A standard error with `digits` decimals, or with two significant digits where those
+/// decimals would show nothing (never "0.0000" for an error that is not 0).
+fn stderr_text(s: f64, digits: usize) -> String {
+    if s == 0.0 {
+        "0 (the model reproduces the data exactly)".to_string()
+    } else if s < 0.5 * 10f64.powi(-(digits as i32)) {
+        format!("{s:.1e}")
+    } else {
+        format!("{s:.digits$}")
+    }
+}
+
+fn text_report(label: &str, n: usize, missing: usize, outcomes: &[Outcome]) -> String {
+    let fits: Vec<FitResult> = outcomes
+        .iter()
+        .filter_map(|o| match o {
+            Outcome::Fitted(f) => Some(f.clone()),
+            Outcome::NotFitted { .. } => None,
+        })
+        .collect();
     let mut s = String::new();
     let _ = write!(s, "{label}: {n} measurements");
     if missing > 0 {
@@ -334,19 +425,26 @@ fn text_report(label: &str, n: usize, missing: usize, fits: &[FitResult]) -> Str
         "{:<15} {:>8} {:>12} {:>9}  parameters",
         "model", "rel_rms", "rms (sr⁻¹)", "BIC"
     );
-    for f in fits {
-        let _ = writeln!(
-            s,
-            "{:<15} {:>8.4} {:>12.5} {:>9.1}  {}",
-            f.model.name(),
-            f.rel_rms,
-            f.rms,
-            f.bic,
-            parameter_text(f)
-        );
+    for o in outcomes {
+        match o {
+            Outcome::Fitted(f) => {
+                let _ = writeln!(
+                    s,
+                    "{:<15} {:>8.4} {:>12.5} {:>9.1}  {}",
+                    f.model.name(),
+                    f.rel_rms,
+                    f.rms,
+                    f.bic,
+                    parameter_text(f)
+                );
+            }
+            Outcome::NotFitted { kind, reason } => {
+                let _ = writeln!(s, "{:<15} not fitted: {reason}", kind.name());
+            }
+        }
     }
     if fits.len() > 1 {
-        if let Some(best) = best_fit(fits, BEST_MODEL_MARGIN) {
+        if let Some(best) = best_fit(&fits, BEST_MODEL_MARGIN) {
             let _ = writeln!(
                 s,
                 "best: {} (lowest rel_rms; a model with more parameters must improve it by more \
@@ -416,10 +514,21 @@ fn csv_number(v: f64) -> String {
     }
 }
 
+/// A standard error's cell: `undetermined` where the data do not determine the parameter, empty
+/// where the mixture's constraints fix it.
+fn csv_stderr(s: f64) -> String {
+    if s.is_infinite() {
+        "undetermined".to_string()
+    } else {
+        csv_number(s)
+    }
+}
+
 /// One row per sample and model: `sample,model,rms,rel_rms,n`, then albedo, aperture_deg,
 /// coverage, sigma_deg with their `_stderr` columns, the mixture's `weight_<deg>` columns, and
 /// `bic`. Cells of parameters a model does not have are empty; an undetermined standard error
-/// is `inf`, one that does not exist (a parameter fixed by the mixture's constraints) is empty.
+/// is `undetermined`, one that does not exist (a parameter fixed by the mixture's constraints)
+/// is empty.
 fn csv_table(table: &[(u32, Vec<FitResult>)], options: &FitOptions) -> String {
     let weight_columns: Vec<String> = options
         .mixture_apertures
@@ -456,7 +565,7 @@ fn csv_table(table: &[(u32, Vec<FitResult>)], options: &FitOptions) -> String {
             for c in SCALAR_COLUMNS {
                 match shown.iter().find(|p| p.0 == c) {
                     Some((_, v, s)) => {
-                        let _ = write!(out, ",{},{}", csv_number(*v), csv_number(*s));
+                        let _ = write!(out, ",{},{}", csv_number(*v), csv_stderr(*s));
                     }
                     None => out.push_str(",,"),
                 }

@@ -620,6 +620,32 @@ pub(crate) fn covariance_from_jacobian(
 mod tests {
     use super::*;
 
+    #[test]
+    fn dependent_columns_are_all_undetermined() {
+        // J = [a, 2a, b] with b ⟂ a: parameters 0 and 1 trade off (only a + 2·p1 combination is
+        // known), parameter 2 is determined with variance s²/|b|² (b orthogonal to the rest).
+        let a = [1.0, 2.0, -1.0, 0.5, 3.0];
+        let b = [2.0, -1.0, 1.0, 2.0, 0.0];
+        assert_eq!(a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>(), 0.0);
+        let n = a.len();
+        let jac: Vec<f64> = (0..n).flat_map(|j| [a[j], 2.0 * a[j], b[j]]).collect();
+        let rss = 0.8;
+        let cov = covariance_from_jacobian(&jac, n, 3, rss, n);
+        assert_eq!(cov.identifiable, vec![false, false, true]);
+        assert!(cov.stderr[0].is_infinite() && cov.stderr[1].is_infinite());
+        let b2: f64 = b.iter().map(|x| x * x).sum();
+        let want = (rss / (n - 3) as f64 / b2).sqrt();
+        assert!(
+            (cov.stderr[2] - want).abs() < 1e-12 * want,
+            "{:?}",
+            cov.stderr
+        );
+        // a zero column alone leaves the others determined
+        let jac: Vec<f64> = (0..n).flat_map(|j| [a[j], 0.0, b[j]]).collect();
+        let cov = covariance_from_jacobian(&jac, n, 3, rss, n);
+        assert_eq!(cov.identifiable, vec![true, false, true]);
+    }
+
     /// Exponential decay `y = a exp(−b t)` with analytic Jacobian.
     struct Decay {
         t: Vec<f64>,
