@@ -4,6 +4,8 @@
 //! non-zero status and one line on stderr.
 
 mod commands;
+#[cfg(test)]
+mod fuzz_args;
 mod images;
 mod output;
 
