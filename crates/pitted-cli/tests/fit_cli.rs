@@ -567,7 +567,7 @@ fn readers_accept_a_bom_and_refuse_open_quotes_and_huge_lines() {
         "open.csv line 2, column 15: unterminated quote",
     );
     let mut huge = b"10,0,20,0,0.3\n10,0,20,0,0.".to_vec();
-    huge.extend(std::iter::repeat(b'1').take(3 << 20));
+    huge.extend_from_slice(&vec![b'1'; 3 << 20]);
     let p = csv_file(&dir, "huge.csv", &huge);
     fails_with(
         &["fit", "--data", &p],

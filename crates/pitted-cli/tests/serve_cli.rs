@@ -313,7 +313,7 @@ fn bodies_are_never_read_and_stalled_clients_delay_nobody() {
         assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
         // ... and one followed by 4 MB of it: answered, the rest discarded, not kept
         let mut big = post.into_bytes();
-        big.extend(std::iter::repeat(b'x').take(4 << 20));
+        big.extend_from_slice(&vec![b'x'; 4 << 20]);
         assert_eq!(raw_status(&addr, &big), 405);
         #[cfg(target_os = "linux")]
         assert!(

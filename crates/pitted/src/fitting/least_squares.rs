@@ -550,7 +550,7 @@ fn in_null_space(a: &[f64], p: usize, identifiable: &[bool]) -> Vec<usize> {
         match solve_symmetric(&sub, m, &b) {
             Some(x) => {
                 for (flag, v) in dependent.iter_mut().zip(&x) {
-                    if !(v.abs() <= 1e-6) {
+                    if v.is_nan() || v.abs() > 1e-6 {
                         *flag = true;
                     }
                 }

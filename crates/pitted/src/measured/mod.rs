@@ -469,7 +469,7 @@ mod tests {
     #[test]
     fn lines_are_bounded_and_utf8() {
         let mut long = b"ok\n".to_vec();
-        long.extend(std::iter::repeat(b'1').take(MAX_LINE_BYTES));
+        long.extend_from_slice(&vec![b'1'; MAX_LINE_BYTES]);
         long.extend_from_slice(b"\r\nnext\n");
         let got = lines(&long);
         assert_eq!(got.len(), 3, "a line of exactly the bound is accepted");
