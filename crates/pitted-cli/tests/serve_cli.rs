@@ -299,6 +299,13 @@ fn foreign_hosts_and_traversal_are_refused() {
     );
     assert_eq!(raw_status(&addr, huge_header.as_bytes()), 431);
     assert_eq!(raw_status(&addr, b"\x00\xff\r\n\r\n"), 400);
+    // a malformed line is answered at once, without waiting for the end of the head
+    let t = std::time::Instant::now();
+    assert_eq!(raw_status(&addr, b"\x00\xff garbage\r\n"), 400);
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+    // bare LF line ends are a complete head too
+    let lf = format!("GET /app.js HTTP/1.1\nHost: {local}\n\n");
+    assert_eq!(raw_status(&addr, lf.as_bytes()), 200);
 }
 
 #[test]
@@ -373,6 +380,7 @@ fn a_thousand_concurrent_requests_are_all_answered() {
     let n = 1000;
     let barrier = std::sync::Barrier::new(n);
     let ok = std::sync::atomic::AtomicUsize::new(0);
+    let failures = std::sync::Mutex::new(Vec::new());
     let css = web("style.css");
     while_watched(&addr, || {
         std::thread::scope(|s| {
@@ -384,11 +392,15 @@ fn a_thousand_concurrent_requests_are_all_answered() {
                         let (status, _, body) = request(&addr, "GET", "/style.css");
                         if status == 200 && body == css {
                             ok.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        } else {
+                            failures.lock().unwrap().push((status, body.len()));
                         }
                     })
                     .expect("spawn a client");
             }
         });
     });
+    let failures = failures.into_inner().unwrap();
+    assert!(failures.is_empty(), "(status, body bytes): {failures:?}");
     assert_eq!(ok.into_inner(), n);
 }

@@ -253,11 +253,19 @@ fn read_head(stream: &mut TcpStream) -> Result<Option<Vec<u8>>, Answer> {
         match stream.read(&mut buf[..room]) {
             Ok(0) => return Ok(None),
             Ok(n) => {
-                let from = head.len().saturating_sub(3);
                 head.extend_from_slice(&buf[..n]);
-                if let Some(k) = memchr::memmem::find(&head[from..], b"\r\n\r\n") {
-                    head.truncate(from + k + 4);
-                    return Ok(Some(head));
+                // a head can only have ended (or gone wrong) where a line ended
+                if memchr::memchr(b'\n', &buf[..n]).is_some() {
+                    let mut headers = [httparse::EMPTY_HEADER; MAX_HEADERS];
+                    match httparse::Request::new(&mut headers).parse(&head) {
+                        Ok(httparse::Status::Complete(end)) => {
+                            head.truncate(end);
+                            return Ok(Some(head));
+                        }
+                        Ok(httparse::Status::Partial) => {}
+                        // malformed: answered from what there is, without waiting for more
+                        Err(_) => return Ok(Some(head)),
+                    }
                 }
                 if head.len() > MAX_HEAD_BYTES {
                     return Err(Answer::error(431, "request head too large\n"));
@@ -295,13 +303,21 @@ fn write_answer(stream: &mut TcpStream, a: &Answer) -> std::io::Result<()> {
     head.push_str("\r\n");
     stream.set_write_timeout(Some(WRITE_TIMEOUT))?;
     let start = Instant::now();
-    stream.write_all(head.as_bytes())?;
-    if a.send_body {
-        for chunk in a.body.chunks(64 * 1024) {
+    let body: &[u8] = if a.send_body { a.body } else { &[] };
+    for part in [head.as_bytes(), body] {
+        let mut rest = part;
+        // write by write, so that a client reading a byte now and then cannot hold the
+        // connection past the deadline
+        while !rest.is_empty() {
             if start.elapsed() > WRITE_DEADLINE {
                 return Err(std::io::ErrorKind::TimedOut.into());
             }
-            stream.write_all(chunk)?;
+            match stream.write(rest) {
+                Ok(0) => return Err(std::io::ErrorKind::WriteZero.into()),
+                Ok(n) => rest = &rest[n..],
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(e),
+            }
         }
     }
     stream.flush()
@@ -371,10 +387,30 @@ impl Drop for SlotGuard {
     }
 }
 
+/// Connections the kernel queues before they are accepted.
+pub const LISTEN_BACKLOG: i32 = 1024;
+
+/// Raises the listen queue from std's 128 to [`LISTEN_BACKLOG`] (the kernel caps it at
+/// `net.core.somaxconn`). With 128, a burst of a thousand connections overflows the queue, the
+/// kernel falls back to SYN cookies, and the first bytes a client sent with its handshake can be
+/// lost: its request then arrives without its method. Listening again on a listening socket only
+/// changes the queue's length (Linux, BSDs); where it fails the default stays.
+fn widen_backlog(listener: &TcpListener) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::io::AsRawFd;
+        // SAFETY: `listen` on the descriptor the listener owns, open for the whole call.
+        let _ = unsafe { libc::listen(listener.as_raw_fd(), LISTEN_BACKLOG) };
+    }
+    #[cfg(not(unix))]
+    let _ = listener;
+}
+
 /// Runs `pitted serve` until the process is stopped.
 pub fn run(args: Args) -> Result<()> {
     let listener = TcpListener::bind(("127.0.0.1", args.port))
         .map_err(|e| anyhow!("cannot listen on 127.0.0.1:{}: {e}", args.port))?;
+    widen_backlog(&listener);
     let addr: SocketAddr = listener.local_addr()?;
     {
         let mut out = std::io::stdout().lock();
