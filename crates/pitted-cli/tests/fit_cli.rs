@@ -574,3 +574,10 @@ fn readers_accept_a_bom_and_refuse_open_quotes_and_huge_lines() {
         "huge.csv line 2: is longer than 1048576 bytes",
     );
 }
+
+#[test]
+fn a_folder_is_not_a_data_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap().to_string();
+    fails_with(&["fit", "--data", &d], "cannot be read");
+}

@@ -340,8 +340,12 @@ impl<R: std::io::BufRead> Iterator for Lines<'_, R> {
                 Ok(b) => b,
                 Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
                 Err(e) => {
-                    self.line_no += 1;
-                    return self.fail(format!("cannot be read: {e}"));
+                    // a read error (a folder, a vanished device) concerns the file, not a line
+                    self.done = true;
+                    return Some(Err(Error::invalid(
+                        self.path.display().to_string(),
+                        format!("cannot be read: {e}"),
+                    )));
                 }
             };
             if available.is_empty() {
