@@ -549,11 +549,6 @@ pub fn write_seekable(
     tx.commit()
 }
 
-/// Writes `bytes` to `path` (see [`write_with`]).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_with(path, |w| Ok(w.write_all(bytes)?))
-}
-
 /// The path `-` (stdout) unless `path` is given.
 pub fn or_stdout(path: Option<&Path>) -> &Path {
     path.unwrap_or(Path::new("-"))
