@@ -38,6 +38,8 @@ enum Command {
     Histogram(commands::histogram::Args),
     /// Panels of the paper's figs. 13 (textons) and 14 (their histograms).
     Textons(commands::textons::Args),
+    /// Tabulate the BRDF for other tools: MERL .binary (BRDF Explorer, renderers) or a CSV grid.
+    Export(commands::export::Args),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -51,6 +53,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Texture(args) => commands::texture::run(args),
         Command::Histogram(args) => commands::histogram::run(args),
         Command::Textons(args) => commands::textons::run(args),
+        Command::Export(args) => commands::export::run(args),
     }
 }
 

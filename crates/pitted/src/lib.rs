@@ -28,6 +28,7 @@ pub mod pit;
 pub mod quadrature;
 pub mod spherical_caps;
 pub mod surface;
+pub mod tabulate;
 
 pub use brdf::{
     Brdf, BrdfSample, BrdfValue, Closed, Effects, Exact, Lambert, MonteCarlo, OrenNayar,

@@ -3,6 +3,7 @@
 pub mod albedo;
 pub mod brdf;
 pub mod common;
+pub mod export;
 pub mod fit;
 pub mod histogram;
 pub mod report;
