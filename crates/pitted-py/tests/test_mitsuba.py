@@ -69,18 +69,26 @@ def flat_plane(ti, pi, to, po, bsdf, res=16, spp=4):
 # -- scalar_rgb -----------------------------------------------------------------------------------
 
 
+# Relative tolerance of each evaluation against the Rust core at these geometries: float32 for
+# "exact"; the table's trilinear interpolation error for "table" (measured accuracy: README).
+RTOL = {"exact": 2e-6, "table": 2e-3}
+
+
+@pytest.mark.parametrize("evaluation", ["exact", "table"])
 @pytest.mark.parametrize("g", GEOMETRIES)
-def test_eval_pdf_sample_scalar(g):
+def test_eval_pdf_sample_scalar(g, evaluation):
     use("scalar_rgb")
     ti, pi, to, po, ap, rho, cov = g
-    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "coverage": cov})
+    rtol = RTOL[evaluation]
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "coverage": cov,
+                         "evaluation": evaluation})
     ctx = mi.BSDFContext()
     si = interaction(sph(ti, pi))
     wo = mi.Vector3f(sph(to, po))
     f = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
     cos_o = math.cos(math.radians(to))
     value = np.array(bsdf.eval(ctx, si, wo))
-    np.testing.assert_allclose(value, f * cos_o, rtol=2e-6)
+    np.testing.assert_allclose(value, f * cos_o, rtol=rtol)
     assert bsdf.pdf(ctx, si, wo) == pytest.approx(cos_o / math.pi, rel=1e-6)
     v2, p2 = bsdf.eval_pdf(ctx, si, wo)
     np.testing.assert_allclose(np.array(v2), value, rtol=1e-7)
@@ -88,7 +96,7 @@ def test_eval_pdf_sample_scalar(g):
     # reciprocity through the plugin
     back = np.array(bsdf.eval(ctx, interaction(sph(to, po)), mi.Vector3f(sph(ti, pi))))
     np.testing.assert_allclose(back / max(math.cos(math.radians(ti)), 1e-30),
-                               value / cos_o, rtol=2e-6)
+                               value / cos_o, rtol=2e-6 if evaluation == "exact" else 1e-5)
     # below the horizon: zero
     assert np.all(np.array(bsdf.eval(ctx, si, mi.Vector3f(0.0, 0.6, -0.8))) == 0)
     assert bsdf.pdf(ctx, si, mi.Vector3f(0.0, 0.6, -0.8)) == 0
@@ -118,17 +126,18 @@ def test_sample_weights_are_eval_over_pdf_and_integrate_to_albedo():
     assert abs(estimate - expected) < 4 * se, (estimate, se, expected)
 
 
+@pytest.mark.parametrize("evaluation", ["exact", "table"])
 @pytest.mark.parametrize("g", GEOMETRIES)
-def test_flat_plane_render_scalar(g):
+def test_flat_plane_render_scalar(g, evaluation):
     """Every pixel of the plane equals BRDF · cos θi (unit irradiance normal to the beam): the
     light is a delta, so there is no noise beyond float32 rounding."""
     use("scalar_rgb")
     ti, pi, to, po, ap, rho, cov = g
     img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
-                                      "coverage": cov})
+                                      "coverage": cov, "evaluation": evaluation})
     expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
     expected = expected * math.cos(math.radians(ti))
-    np.testing.assert_allclose(img, expected, rtol=2e-5)
+    np.testing.assert_allclose(img, expected, rtol=max(2e-5, RTOL[evaluation]))
 
 
 def test_rgb_texture_albedo_is_per_channel():
@@ -139,7 +148,8 @@ def test_rgb_texture_albedo_is_per_channel():
                                       "albedo": {"type": "rgb", "value": rgb}}, res=8, spp=2)
     expected = pitted.brdf(ti, pi, to, po, aperture=80.0, albedo=np.array(rgb))
     expected = expected * math.cos(math.radians(ti))
-    np.testing.assert_allclose(img.reshape(-1, 3), np.broadcast_to(expected, (64, 3)), rtol=2e-5)
+    np.testing.assert_allclose(img.reshape(-1, 3), np.broadcast_to(expected, (64, 3)),
+                               rtol=RTOL["table"])
     # the BRDF is not linear in ρ: per-channel evaluation differs from scaling a grey one
     grey = pitted.brdf(ti, pi, to, po, aperture=80.0, albedo=0.9)
     assert not np.allclose(expected[0] / expected[2], grey * 0.2 / 0.9 / grey, rtol=1e-3)
@@ -155,8 +165,8 @@ def test_checkerboard_texture_albedo():
     lo = pitted.brdf(ti, pi, to, po, albedo=0.3) * cos_i
     hi = pitted.brdf(ti, pi, to, po, albedo=0.9) * cos_i
     values = img[..., 0].ravel()
-    near_lo = np.isclose(values, lo, rtol=2e-5)
-    near_hi = np.isclose(values, hi, rtol=2e-5)
+    near_lo = np.isclose(values, lo, rtol=RTOL["table"])
+    near_hi = np.isclose(values, hi, rtol=RTOL["table"])
     assert np.all(near_lo | near_hi)
     assert near_lo.sum() > 100 and near_hi.sum() > 100
 
@@ -204,7 +214,8 @@ def test_flat_plane_render_llvm(llvm_variant, g):
         img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
                                           "coverage": cov}, res=32, spp=4)
         expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
-        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)), rtol=2e-5)
+        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)),
+                                   rtol=RTOL["table"])
     finally:
         mi.set_variant("scalar_rgb")
 
@@ -228,6 +239,73 @@ def test_vectorised_sampling_llvm(llvm_variant):
         # eval on the sampled directions equals weight · pdf
         value = np.array(bsdf.eval(mi.BSDFContext(), si, bs.wo)[0])
         np.testing.assert_allclose(value, w * np.array(bs.pdf), rtol=1e-4, atol=1e-7)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_register_leaves_jit_flags(llvm_variant):
+    mi.set_variant(llvm_variant)
+    try:
+        before = {f.name: dr.flag(f) for f in dr.JitFlag}
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        assert {f.name: dr.flag(f) for f in dr.JitFlag} == before
+        assert dr.flag(dr.JitFlag.SymbolicLoops) and dr.flag(dr.JitFlag.SymbolicCalls)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_table_accuracy_against_rust_core(llvm_variant):
+    """10⁵ random geometries (θ ≤ 89°), float32, against the Rust core. Measured bounds (README):
+    the median and the 99th percentile; the worst cases lie where both directions graze."""
+    mi.set_variant(llvm_variant)
+    try:
+        from pitted.mitsuba import table_accuracy
+
+        for ap in (15.0, 45.0, 90.0):
+            acc = table_accuracy(ap, albedo=0.8, n=100_000, max_theta=89.0)
+            assert acc["median"] < 4e-5 and acc["p99"] < 2.5e-3 and acc["max"] < 0.15, (ap, acc)
+            acc = table_accuracy(ap, albedo=0.8, n=100_000, max_theta=80.0, seed=1)
+            assert acc["max"] < 1.5e-2, (ap, acc)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def _eval_local(bsdf, wi, wo, n=1):
+    si = dr.zeros(mi.SurfaceInteraction3f, n)
+    si.wi = mi.Vector3f(*[mi.Float(x) for x in wi])
+    si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+    return bsdf.eval(mi.BSDFContext(), si, mi.Vector3f(*[mi.Float(x) for x in wo]))
+
+
+@pytest.mark.parametrize("key", ["albedo_value", "coverage", "albedo.value"])
+def test_gradients_match_finite_differences(llvm_variant, key):
+    """d eval / d(albedo, coverage) by Dr.Jit's AD against central differences of the Rust core
+    (float64), ≤ 1e-3 relative."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ti, pi, to, po, ap, rho, cov = 40.0, 0.0, 25.0, 130.0, 60.0, 0.7, 0.8
+        albedo = rho if key != "albedo.value" else {"type": "rgb", "value": [rho] * 3}
+        bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": albedo, "coverage": cov})
+        params = mi.traverse(bsdf)
+        x = params[key]
+        dr.enable_grad(x)
+        params.update()
+        value = _eval_local(bsdf, sph(ti, pi), sph(to, po))
+        dr.backward(value[0])
+        grad = dr.grad(x)
+        grad = float(grad[0][0]) if key == "albedo.value" else float(grad[0])
+        h = 1e-5
+        name = "coverage" if key == "coverage" else "albedo"
+        base = dict(aperture=ap, albedo=rho, coverage=cov)
+        up = pitted.brdf(ti, pi, to, po, **{**base, name: base[name] + h})
+        down = pitted.brdf(ti, pi, to, po, **{**base, name: base[name] - h})
+        fd = (up - down) / (2 * h) * math.cos(math.radians(to))
+        assert grad == pytest.approx(fd, rel=1e-3), (key, grad, fd)
     finally:
         mi.set_variant("scalar_rgb")
 

@@ -1,8 +1,8 @@
 """Mitsuba 3 BSDF plugin ``"pitted"``: a thoroughly pitted surface (spherical pits in a Lambertian
-plane) as a material, evaluated with the exact BRDF of the Rust core.
+plane) as a material.
 
 >>> import mitsuba as mi
->>> mi.set_variant("scalar_rgb")
+>>> mi.set_variant("llvm_ad_rgb")
 >>> import pitted.mitsuba
 >>> pitted.mitsuba.register()
 >>> bsdf = mi.load_dict({"type": "pitted", "aperture": 90.0, "albedo": 0.8})
@@ -13,17 +13,27 @@ Parameters of the plugin:
 - ``albedo``: micro-scale albedo ρ in [0, 1], a float or any Mitsuba texture (default 0.8);
   evaluated per colour channel (per wavelength in spectral variants), since the BRDF is not
   linear in ρ;
-- ``coverage``: fraction of the surface covered by pit orifices, [0, 1] (default 1).
+- ``coverage``: fraction of the surface covered by pit orifices, [0, 1] (default 1);
+- ``evaluation``: ``"table"`` (default) or ``"exact"``.
 
-``eval`` returns the exact BRDF times cos θ; ``sample`` draws cosine-weighted directions
-(``pdf`` is cos θ / π), so the sample weight is π · BRDF.
+**Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
+G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
+``coverage · (ρ G + ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))) + (1 − coverage) ρ/π``. With ``"table"``
+G comes from a 3-D table filled once per aperture by the Rust core (exact) and interpolated
+trilinearly by Dr.Jit (``Texture3f``) inside the renderer's kernels, so JIT variants trace the BSDF
+into their symbolic loops with no callback and ``register()`` changes no Dr.Jit flag. ρ and the
+coverage enter exactly and are differentiable (albedo textures, constant albedo and coverage are
+parameters of ``mi.traverse``). Table coordinates: ``cos θmax``, ``θmin / θmax`` (θmax, θmin the
+larger and smaller of θi, θo: reciprocity folds the table, and the ridge θi = θo of
+retro-reflection lies on its edge) and Δφ; the table holds ``G cos θmax``, finite up to the horizon.
+Accuracy against the Rust core: see ``table_accuracy`` and the README.
 
-Variants: every ``scalar_*`` variant works as is. In JIT variants (``llvm_ad_rgb``, ``cuda_*``)
-the BSDF leaves Dr.Jit to call the Rust extension on numpy views of the evaluated arrays, which
-needs Dr.Jit's *wavefront* mode: ``register()`` switches the flags ``SymbolicLoops``,
-``SymbolicCalls`` and ``SymbolicConditionals`` off for JIT variants (pass ``wavefront=False`` to
-leave them alone; the BSDF then raises inside symbolic code). Gradients do not flow through the
-BSDF (it is a black box to Dr.Jit).
+``"exact"`` calls the Rust core on numpy views of evaluated arrays (float64, exact): it needs
+Dr.Jit's wavefront mode in JIT variants (switch ``dr.JitFlag.SymbolicLoops``, ``SymbolicCalls``,
+``SymbolicConditionals`` off yourself, or call ``register(wavefront=True)``, which does) and does
+not propagate gradients.
+
+``sample`` draws cosine-weighted directions (``pdf`` is cos θ / π); the weight is π · BRDF.
 """
 
 from __future__ import annotations
@@ -35,18 +45,23 @@ import numpy as np
 
 from . import _pitted
 
-__all__ = ["register", "PLUGIN_NAME", "cavity_mesh", "cavity_shapes", "cavity_brdf"]
+__all__ = ["register", "PLUGIN_NAME", "geometric_table", "table_accuracy", "cavity_mesh",
+           "cavity_shapes", "cavity_brdf"]
 
 PLUGIN_NAME = "pitted"
 
+#: Table resolution: nodes in cos θmax, θmin/θmax and Δφ.
+TABLE_SHAPE = (129, 65, 129)
+
 _classes: Dict[str, Any] = {}
+_tables: Dict[Tuple[float, Tuple[int, int, int]], np.ndarray] = {}
 
 
-def register(wavefront: bool = True) -> None:
+def register(wavefront: bool = False) -> None:
     """Registers the BSDF plugin ``"pitted"`` for the current Mitsuba variant (call
-    ``mi.set_variant`` first; call again after switching variants). For JIT variants and
-    ``wavefront=True`` (the default) Dr.Jit's symbolic loops, calls and conditionals are switched
-    off, as the BSDF needs evaluated arrays."""
+    ``mi.set_variant`` first; call again after switching variants). Dr.Jit's flags are left as
+    they are unless ``wavefront=True``, which switches symbolic loops, calls and conditionals off
+    for JIT variants (only ``"evaluation": "exact"`` needs that)."""
     import drjit as dr
     import mitsuba as mi
 
@@ -68,6 +83,52 @@ def _is_jit(variant: str) -> bool:
     return not variant.startswith("scalar")
 
 
+def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) -> np.ndarray:
+    """The table of ``G cos θmax`` (float64, shape ``shape``) for pits of ``aperture`` degrees,
+    G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Axis 0: ``x = cos θmax`` on [0, 1];
+    axis 1: ``y = θmin/θmax`` on [0, 1]; axis 2: Δφ on [0°, 180°]; nodes evenly spaced, ends
+    included. Cached per aperture."""
+    key = (float(aperture), tuple(shape))
+    table = _tables.get(key)
+    if table is None:
+        nx, ny, nphi = shape
+        x = np.linspace(0.0, 1.0, nx)
+        y = np.linspace(0.0, 1.0, ny)
+        dphi = np.linspace(0.0, math.pi, nphi)
+        X, Y, D = np.meshgrid(x, y, dphi, indexing="ij")
+        theta_max = np.arccos(X)
+        theta_min = Y * theta_max
+        single, _ = _pitted.brdf_parts(theta_max.ravel(), np.zeros(X.size), theta_min.ravel(),
+                                       D.ravel(), aperture=math.radians(aperture), albedo=1.0,
+                                       coverage=1.0, degrees=False)
+        table = np.asarray(single).reshape(X.shape) * X
+        _tables[key] = table
+    return table
+
+
+def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
+    """G(wi, wo) by trilinear interpolation of :func:`geometric_table` (Dr.Jit, any variant);
+    both directions in the local frame with z > 0."""
+    nx, ny, nphi = shape
+    rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
+    rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
+    theta_i = dr.atan2(rho_i, wi.z)
+    theta_o = dr.atan2(rho_o, wo.z)
+    theta_max = dr.maximum(theta_i, theta_o)
+    theta_min = dr.minimum(theta_i, theta_o)
+    cos_max = dr.minimum(wi.z, wo.z)
+    y = dr.select(theta_max > 0, theta_min / theta_max, 1.0)
+    cross = wi.x * wo.y - wi.y * wo.x
+    dot = wi.x * wo.x + wi.y * wo.y
+    dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
+    # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
+    pos = mi.Point3f((dphi * ((nphi - 1) / math.pi) + 0.5) / nphi,
+                     (y * (ny - 1) + 0.5) / ny,
+                     (cos_max * (nx - 1) + 0.5) / nx)
+    value = texture.eval(pos)[0]
+    return value / dr.maximum(cos_max, 1e-7)
+
+
 def _make_class(mi: Any, dr: Any) -> type:
     """The BSDF class for the current variant (its base class is that variant's ``mi.BSDF``)."""
     jit = _is_jit(mi.variant())
@@ -78,8 +139,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             dr.eval(v)
             if dr.flag(dr.JitFlag.SymbolicScope):
                 raise RuntimeError(
-                    "the pitted BSDF needs Dr.Jit's wavefront mode in JIT variants: "
-                    "call pitted.mitsuba.register() (wavefront=True) or switch "
+                    "the pitted BSDF with \"evaluation\": \"exact\" needs Dr.Jit's wavefront "
+                    "mode in JIT variants: call pitted.mitsuba.register(wavefront=True) or switch "
                     "dr.JitFlag.SymbolicLoops/SymbolicCalls/SymbolicConditionals off"
                 )
             return np.stack([np.asarray(c.numpy(), dtype=np.float64) for c in (v.x, v.y, v.z)], axis=-1)
@@ -110,6 +171,18 @@ def _make_class(mi: Any, dr: Any) -> type:
             return mi.Spectrum(cols[0])
         return mi.Spectrum(*cols)
 
+    textures: Dict[Tuple[float, Tuple[int, int, int]], Any] = {}
+
+    def texture_for(aperture: float) -> Any:
+        key = (aperture, TABLE_SHAPE)
+        tex = textures.get(key)
+        if tex is None:
+            table = geometric_table(aperture).astype(np.float32)
+            tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
+                               filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
+            textures[key] = tex
+        return tex
+
     class PittedBSDF(mi.BSDF):  # type: ignore[misc]
         """A thoroughly pitted surface (exact BRDF, Koenderink et al. 1999)."""
 
@@ -117,8 +190,11 @@ def _make_class(mi: Any, dr: Any) -> type:
             mi.BSDF.__init__(self, props)
             aperture = float(props.get("aperture", 90.0))
             coverage = float(props.get("coverage", 1.0))
+            evaluation = str(props.get("evaluation", "table"))
+            if evaluation not in ("table", "exact"):
+                raise ValueError(f"evaluation must be \"table\" or \"exact\", got {evaluation!r}")
+            self.evaluation = evaluation
             self.aperture = aperture
-            self.coverage = coverage
             self.albedo_value = None  # a float when constant
             self.albedo = None  # a texture otherwise
             has = (lambda k: k in props) if hasattr(type(props), "__contains__") \
@@ -134,22 +210,44 @@ def _make_class(mi: Any, dr: Any) -> type:
             # validate with the library's messages (raises ValueError)
             _pitted.brdf(0.0, 0.0, 0.0, 0.0, aperture=aperture, coverage=coverage,
                          albedo=0.5 if self.albedo_value is None else self.albedo_value)
+            self.coverage_value = coverage
+            # differentiable copies (mi.traverse): constant albedo and coverage
+            self.rho = mi.Float(0.5 if self.albedo_value is None else self.albedo_value)
+            self.coverage = mi.Float(coverage)
+            psi = math.radians(aperture)
+            self.sin2 = math.sin(psi) ** 2
+            self.half_sin2 = math.sin(0.5 * psi) ** 2
+            self.texture = texture_for(aperture) if evaluation == "table" else None
             flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
             self.m_components = [flags]
             self.m_flags = flags
 
         # -- the BRDF -------------------------------------------------------------------------
-        def _brdf(self, si: Any, wo: Any) -> Any:
-            """The BRDF (no cosine) as ``mi.Spectrum``."""
+        def _albedo(self, si: Any, active: Any) -> Any:
+            if self.albedo is None:
+                return mi.Spectrum(self.rho)
+            return dr.clip(self.albedo.eval(si, active), 0.0, 1.0)
+
+        def _brdf_table(self, si: Any, wo: Any, active: Any) -> Any:
+            """The BRDF (no cosine) from the table, in Dr.Jit: ρ and coverage exact."""
+            g = _lookup(mi, dr, self.texture, TABLE_SHAPE, si.wi, wo)
+            rho = self._albedo(si, active)
+            multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
+            pit = rho * g + multiple
+            return self.coverage * pit + (1.0 - self.coverage) * rho * (1.0 / math.pi)
+
+        def _brdf_exact(self, si: Any, wo: Any) -> Any:
+            """The BRDF (no cosine) from the Rust core, as ``mi.Spectrum``."""
             wi_np = to_numpy_vectors(si.wi)
             wo_np = to_numpy_vectors(wo)
             n = max(wi_np.shape[0], wo_np.shape[0])  # Dr.Jit broadcasts width-1 arrays
             wi_np = np.broadcast_to(wi_np, (n, 3))
             wo_np = np.broadcast_to(wo_np, (n, 3))
             aperture = math.radians(self.aperture)
+            coverage = self.coverage_value
             if self.albedo is None:
                 f = _pitted.brdf_local(wi_np, wo_np, aperture=aperture, albedo=self.albedo_value,
-                                       coverage=self.coverage)
+                                       coverage=coverage)
                 channels = 1 if mi.is_monochromatic else (4 if mi.is_spectral else 3)
                 f = np.repeat(np.asarray(f).reshape(n, 1), channels, axis=1)
             else:
@@ -157,18 +255,23 @@ def _make_class(mi: Any, dr: Any) -> type:
                 rho = np.clip(rho, 0.0, 1.0)
                 if rho.shape[1] > 1 and np.all(rho == rho[:, :1]):
                     f = _pitted.brdf_local(wi_np, wo_np, aperture=aperture, albedo=rho[:, 0],
-                                           coverage=self.coverage)
+                                           coverage=coverage)
                     f = np.repeat(np.asarray(f).reshape(n, 1), rho.shape[1], axis=1)
                 else:
                     f = _pitted.brdf_local(wi_np[:, None, :], wo_np[:, None, :], aperture=aperture,
-                                           albedo=rho, coverage=self.coverage)
+                                           albedo=rho, coverage=coverage)
             return numpy_to_spectrum(np.asarray(f).reshape(n, -1))
+
+        def _brdf(self, si: Any, wo: Any, active: Any) -> Any:
+            if self.texture is not None:
+                return self._brdf_table(si, wo, active)
+            return self._brdf_exact(si, wo)
 
         def eval(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
             cos_o = mi.Frame3f.cos_theta(wo)
             cos_i = mi.Frame3f.cos_theta(si.wi)
             ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
-            value = self._brdf(si, wo) * dr.maximum(cos_o, 0.0)
+            value = self._brdf(si, wo, ok) * dr.maximum(cos_o, 0.0)
             return dr.select(ok, value, 0.0)
 
         def pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
@@ -191,13 +294,17 @@ def _make_class(mi: Any, dr: Any) -> type:
             bs.sampled_component = mi.UInt32(0)
             ok = ok & (bs.pdf > 0)
             # weight = f cos / pdf = π f for cosine-weighted sampling
-            weight = self._brdf(si, bs.wo) * math.pi
+            weight = self._brdf(si, bs.wo, ok) * math.pi
             bs.pdf = dr.select(ok, bs.pdf, 0.0)
             return bs, dr.select(ok, weight, 0.0)
 
         def traverse(self, callback: Any) -> None:
             if self.albedo is not None:
-                callback.put("albedo", self.albedo, mi.ParamFlags.NonDifferentiable)
+                callback.put("albedo", self.albedo, mi.ParamFlags.Differentiable)
+            elif self.texture is not None:
+                callback.put("albedo_value", self.rho, mi.ParamFlags.Differentiable)
+            if self.texture is not None:
+                callback.put("coverage", self.coverage, mi.ParamFlags.Differentiable)
 
         def parameters_changed(self, keys: Any = None) -> None:
             pass
@@ -205,10 +312,41 @@ def _make_class(mi: Any, dr: Any) -> type:
         def to_string(self) -> str:
             albedo = self.albedo_value if self.albedo is None else str(self.albedo)
             return (f"PittedBSDF[aperture={self.aperture}°, albedo={albedo}, "
-                    f"coverage={self.coverage}]")
+                    f"coverage={self.coverage_value}, evaluation={self.evaluation}]")
 
     PittedBSDF.__name__ = "PittedBSDF"
     return PittedBSDF
+
+
+def table_accuracy(aperture: float = 90.0, albedo: float = 0.8, n: int = 100_000,
+                   max_theta: float = 89.0, seed: int = 0) -> Dict[str, float]:
+    """Relative error of the table BSDF (current Mitsuba variant, its float precision) against the
+    Rust core on ``n`` random geometries (θi, θo uniform on [0°, ``max_theta``], Δφ on [0°, 180°],
+    coverage 1): ``{"max", "median", "p99"}`` of |f_table − f| / f."""
+    import drjit as dr
+    import mitsuba as mi
+
+    rng = np.random.default_rng(seed)
+    ti = rng.uniform(0.0, max_theta, n)
+    to = rng.uniform(0.0, max_theta, n)
+    dphi = rng.uniform(0.0, 180.0, n)
+    exact = np.asarray(_pitted.brdf(ti, 0.0 * ti, to, dphi, aperture=aperture, albedo=albedo))
+
+    def vec(theta: np.ndarray, phi: np.ndarray) -> Any:
+        t, p = np.radians(theta), np.radians(phi)
+        return mi.Vector3f(*(mi.Float(np.ascontiguousarray(c, dtype=np.float32))
+                             for c in (np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t))))
+
+    table = geometric_table(aperture).astype(np.float32)
+    tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
+                       filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
+    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi)),
+                   dtype=np.float64)
+    psi = math.radians(aperture)
+    multiple = albedo ** 2 * math.sin(psi) ** 2 / (4 * math.pi * (1 - albedo * math.sin(psi / 2) ** 2))
+    rel = np.abs(albedo * g + multiple - exact) / exact
+    return {"max": float(rel.max()), "median": float(np.median(rel)),
+            "p99": float(np.percentile(rel, 99))}
 
 
 # ------------------------------------------------------------------------------------------------
