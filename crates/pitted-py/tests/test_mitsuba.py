@@ -89,10 +89,13 @@ def test_eval_pdf_sample_scalar(g, evaluation):
     cos_o = math.cos(math.radians(to))
     value = np.array(bsdf.eval(ctx, si, wo))
     np.testing.assert_allclose(value, f * cos_o, rtol=rtol)
-    assert bsdf.pdf(ctx, si, wo) == pytest.approx(cos_o / math.pi, rel=1e-6)
+    # cosine sampling with "exact"; the physical sampler's f cos / a with "table"
+    a = float(pitted.albedo(aperture=ap, albedo=rho, coverage=cov))
+    pdf = cos_o / math.pi if evaluation == "exact" else f * cos_o / a
+    assert bsdf.pdf(ctx, si, wo) == pytest.approx(pdf, rel=max(1e-6, rtol))
     v2, p2 = bsdf.eval_pdf(ctx, si, wo)
     np.testing.assert_allclose(np.array(v2), value, rtol=1e-7)
-    assert p2 == pytest.approx(cos_o / math.pi, rel=1e-6)
+    assert p2 == pytest.approx(pdf, rel=max(1e-6, rtol))
     # reciprocity through the plugin
     back = np.array(bsdf.eval(ctx, interaction(sph(to, po)), mi.Vector3f(sph(ti, pi))))
     np.testing.assert_allclose(back / max(math.cos(math.radians(ti)), 1e-30),
@@ -105,7 +108,7 @@ def test_eval_pdf_sample_scalar(g, evaluation):
 def test_sample_weights_are_eval_over_pdf_and_integrate_to_albedo():
     use("scalar_rgb")
     ap, rho = 70.0, 0.8
-    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho})
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "sampling": "cosine"})
     ctx = mi.BSDFContext()
     si = interaction(sph(35.0, 20.0))
     rng = np.random.default_rng(7)
@@ -235,7 +238,8 @@ def test_vectorised_sampling_llvm(llvm_variant):
         w = np.array(w[0])
         estimate, se = w.mean(), w.std(ddof=1) / math.sqrt(n)
         expected = float(pitted.albedo(aperture=ap, albedo=rho))
-        assert abs(estimate - expected) < 4 * se, (estimate, se, expected)
+        # the physical sampler's weights are all the albedo (se ≈ 0): float32 rounding
+        assert abs(estimate - expected) < 4 * se + 1e-5 * expected, (estimate, se, expected)
         # eval on the sampled directions equals weight · pdf
         value = np.array(bsdf.eval(mi.BSDFContext(), si, bs.wo)[0])
         np.testing.assert_allclose(value, w * np.array(bs.pdf), rtol=1e-4, atol=1e-7)
@@ -308,6 +312,80 @@ def test_gradients_match_finite_differences(llvm_variant, key):
         assert grad == pytest.approx(fd, rel=1e-3), (key, grad, fd)
     finally:
         mi.set_variant("scalar_rgb")
+
+
+@pytest.mark.parametrize("ap", [15.0, 45.0, 90.0])
+def test_physical_sampler_passes_mitsuba_chi2(llvm_variant, ap):
+    """Mitsuba's own χ² test of sample() against pdf() at θi ∈ {0°, 45°, 80°}."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+        from mitsuba.chi2 import BSDFAdapter, ChiSquareTest, SphericalDomain
+
+        pitted.mitsuba.register()
+        for ti in (0.0, 45.0, 80.0):
+            xml = f'<float name="aperture" value="{ap}"/><float name="albedo" value="0.7"/>'
+            sample_func, pdf_func = BSDFAdapter("pitted", xml, wi=sph(ti, 0.0))
+            chi2 = ChiSquareTest(domain=SphericalDomain(), sample_func=sample_func,
+                                 pdf_func=pdf_func, sample_dim=3)
+            assert chi2.run(), (ap, ti, chi2.messages)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+@pytest.mark.parametrize("g", [(90.0, 0.8, 1.0, 80.0), (45.0, 0.5, 0.7, 30.0),
+                               (20.0, 0.95, 0.4, 60.0)])
+def test_physical_sampler_weight_is_the_albedo(llvm_variant, g):
+    """Grey albedo: every weight f cos / pdf equals the closed-form directional albedo, the
+    weights average to it, pdf() agrees with the sampled pdf, and no sample is lost."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ap, rho, cov, ti = g
+        bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "coverage": cov})
+        n = 50_000
+        si = dr.zeros(mi.SurfaceInteraction3f, n)
+        si.wi = mi.Vector3f(*[mi.Float(x) for x in sph(ti, 0.0)])
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        u = np.random.default_rng(3).random((3, n)).astype(np.float32)
+        bs, w = bsdf.sample(mi.BSDFContext(), si, mi.Float(u[0]), mi.Point2f(u[1], u[2]))
+        w = np.array(w[0])
+        a = float(pitted.albedo(aperture=ap, albedo=rho, coverage=cov))
+        np.testing.assert_allclose(w, a, rtol=1e-5)
+        pdf = np.array(bsdf.pdf(mi.BSDFContext(), si, bs.wo))
+        np.testing.assert_allclose(np.array(bs.pdf), pdf, rtol=1e-6)
+        # the sampled directions follow f cos / a: the mean of cos θo matches its integral
+        # against the exact BRDF (independent: Rust core, midpoint quadrature here)
+        wo = np.array(bs.wo).reshape(3, -1).T
+        t = (np.arange(90) + 0.5) * math.pi / 180
+        p = (np.arange(180) + 0.5) * math.pi / 180
+        T, P = np.meshgrid(t, p, indexing="ij")
+        f = pitted.brdf(ti, 0.0, np.degrees(T), np.degrees(P), aperture=ap, albedo=rho,
+                        coverage=cov)
+        dw = (math.pi / 180) ** 2 * np.sin(T) * 2  # both halves of Δφ
+        expected = float(np.sum(f * np.cos(T) ** 2 * dw)) / a
+        se = wo[:, 2].std() / math.sqrt(n)
+        assert abs(wo[:, 2].mean() - expected) < 5 * se + 2e-4, (wo[:, 2].mean(), expected, se)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_physical_sampler_scalar_matches_llvm_distribution():
+    """The scalar variant runs the same sampler (a Python loop): weights equal the albedo."""
+    use("scalar_rgb")
+    ap, rho, ti = 60.0, 0.6, 50.0
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho})
+    si = interaction(sph(ti, 0.0))
+    a = float(pitted.albedo(aperture=ap, albedo=rho))
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        u = rng.random(3)
+        bs, w = bsdf.sample(mi.BSDFContext(), si, float(u[0]), mi.Point2f(float(u[1]), float(u[2])))
+        assert bs.wo[2] > 0
+        assert np.array(w)[0] == pytest.approx(a, rel=1e-5)
+        assert bs.pdf == pytest.approx(bsdf.pdf(mi.BSDFContext(), si, bs.wo), rel=1e-5)
 
 
 # -- the example ----------------------------------------------------------------------------------

@@ -39,6 +39,7 @@ not propagate gradients.
 from __future__ import annotations
 
 import math
+import struct
 from typing import Any, Dict, List, Tuple
 
 import numpy as np
@@ -173,6 +174,16 @@ def _make_class(mi: Any, dr: Any) -> type:
 
     textures: Dict[Tuple[float, Tuple[int, int, int]], Any] = {}
 
+    def negate(x: Any) -> Any:
+        """Logical not of a mask (a JIT Bool array or a Python bool)."""
+        return ~x if jit else not x
+
+    def bits(x: Any) -> Any:
+        """The bits of a float32 as an unsigned integer (seeds the sampler's random stream)."""
+        if jit:
+            return dr.reinterpret_array(mi.UInt32, mi.Float(x))
+        return struct.unpack("<I", struct.pack("<f", float(x)))[0]
+
     def texture_for(aperture: float) -> Any:
         key = (aperture, TABLE_SHAPE)
         tex = textures.get(key)
@@ -194,6 +205,12 @@ def _make_class(mi: Any, dr: Any) -> type:
             if evaluation not in ("table", "exact"):
                 raise ValueError(f"evaluation must be \"table\" or \"exact\", got {evaluation!r}")
             self.evaluation = evaluation
+            sampling = str(props.get("sampling", "physical" if evaluation == "table" else "cosine"))
+            if sampling not in ("physical", "cosine"):
+                raise ValueError(f"sampling must be \"physical\" or \"cosine\", got {sampling!r}")
+            if sampling == "physical" and evaluation != "table":
+                raise ValueError("sampling \"physical\" needs evaluation \"table\"")
+            self.sampling = sampling
             self.aperture = aperture
             self.albedo_value = None  # a float when constant
             self.albedo = None  # a texture otherwise
@@ -217,6 +234,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             psi = math.radians(aperture)
             self.sin2 = math.sin(psi) ** 2
             self.half_sin2 = math.sin(0.5 * psi) ** 2
+            self.sin_psi = math.sin(psi)
+            self.cos_psi = 0.0 if aperture == 90.0 else math.cos(psi)
             self.texture = texture_for(aperture) if evaluation == "table" else None
             flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
             self.m_components = [flags]
@@ -274,29 +293,119 @@ def _make_class(mi: Any, dr: Any) -> type:
             value = self._brdf(si, wo, ok) * dr.maximum(cos_o, 0.0)
             return dr.select(ok, value, 0.0)
 
+        # -- sampling -------------------------------------------------------------------------
+        def _grey(self, si: Any, active: Any) -> Any:
+            """The albedo that drives the one sampling density: the mean over channels."""
+            rho = self._albedo(si, active)
+            total = rho[0]
+            for k in range(1, len(rho)):
+                total = total + rho[k]
+            return total / len(rho)
+
+        def _albedos(self, rho: Any) -> Tuple[Any, Any]:
+            """(pit directional albedo, surface directional albedo) for albedo ``rho`` (MATH.md §4)."""
+            pit = rho * (1.0 - self.half_sin2) / (1.0 - rho * self.half_sin2)
+            return pit, self.coverage * pit + (1.0 - self.coverage) * rho
+
+        def _grey_brdf(self, si: Any, wo: Any, rho: Any) -> Any:
+            g = _lookup(mi, dr, self.texture, TABLE_SHAPE, si.wi, wo)
+            multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
+            return self.coverage * (rho * g + multiple) + (1.0 - self.coverage) * rho / math.pi
+
         def pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
             cos_o = mi.Frame3f.cos_theta(wo)
             cos_i = mi.Frame3f.cos_theta(si.wi)
             ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
-            return dr.select(ok, mi.warp.square_to_cosine_hemisphere_pdf(wo), 0.0)
+            if self.sampling == "cosine":
+                return dr.select(ok, mi.warp.square_to_cosine_hemisphere_pdf(wo), 0.0)
+            # the physical sampler's density: f cos θo / a, exactly (a: directional albedo)
+            rho = self._grey(si, ok)
+            _, total = self._albedos(rho)
+            value = self._grey_brdf(si, wo, rho) * cos_o / dr.maximum(total, 1e-30)
+            return dr.select(ok & (total > 0), value, 0.0)
 
         def eval_pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
             return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
+
+        def _sample_pit(self, wi: Any, rho: Any, sample2: Any, rng: Any) -> Tuple[Any, Any]:
+            """The exit direction of light entering the pit from ``wi``, conditioned on escape
+            (MATH.md §2, R = 1, centre c = (0, 0, cos Ψ)): a uniform point of the orifice, the
+            ray along −wi to the wall, cosine-distributed bounces about the inward normal
+            m = c − p, analytic ray–sphere hits (from a wall point the next hit is at
+            t = 2 v·m), exit when the ray crosses the orifice plane. Every escaping path needs
+            its first reflection, so only later reflections are absorbed (probability 1 − ρ) and
+            an absorbed path restarts from a new entry point: the exit density is then
+            f_pit(ρ) cos θo / a_pit(ρ). Returns (direction, valid)."""
+            c = mi.Vector3f(0.0, 0.0, self.cos_psi)
+            r = self.sin_psi
+
+            def first_hit(u: Any) -> Any:
+                d = mi.warp.square_to_uniform_disk_concentric(u) * r
+                p = mi.Vector3f(d.x, d.y, 0.0)
+                oc = p - c
+                b = dr.dot(-wi, oc)
+                t = -b + dr.safe_sqrt(b * b - (dr.squared_norm(oc) - 1.0))
+                return p - wi * t
+
+            q = first_hit(sample2)
+            wo = mi.Vector3f(0.0, 0.0, 1.0)
+            done = mi.Bool(False)
+            steps = mi.UInt32(0)
+
+            def cond(q, wo, done, steps, rng):
+                return negate(done) & (steps < 512)
+
+            def body(q, wo, done, steps, rng):
+                m = dr.normalize(c - q)
+                u = mi.Point2f(rng.next_float32(), rng.next_float32())
+                v = mi.Frame3f(m).to_world(mi.warp.square_to_cosine_hemisphere(u))
+                q_next = q + v * (2.0 * dr.dot(v, m))
+                escaped = q_next.z > 0.0
+                absorbed = negate(escaped) & (rng.next_float32() >= rho)
+                restart = first_hit(mi.Point2f(rng.next_float32(), rng.next_float32()))
+                wo = dr.select(escaped, v, wo)
+                q = dr.select(absorbed, restart, c - dr.normalize(c - q_next))
+                return q, wo, escaped, steps + 1, rng
+
+            q, wo, done, steps, rng = dr.while_loop((q, wo, done, steps, rng), cond, body,
+                                                     labels=("q", "wo", "done", "steps", "rng"),
+                                                     label="pitted_sampler")
+            return wo, done
 
         def sample(self, ctx: Any, si: Any, sample1: Any, sample2: Any, active: Any = True) -> Any:
             cos_i = mi.Frame3f.cos_theta(si.wi)
             ok = active & (cos_i > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
             bs = dr.zeros(mi.BSDFSample3f)
-            bs.wo = mi.warp.square_to_cosine_hemisphere(sample2)
-            bs.pdf = mi.warp.square_to_cosine_hemisphere_pdf(bs.wo)
             bs.eta = 1.0
             bs.sampled_type = mi.UInt32(+mi.BSDFFlags.DiffuseReflection)
             bs.sampled_component = mi.UInt32(0)
-            ok = ok & (bs.pdf > 0)
-            # weight = f cos / pdf = π f for cosine-weighted sampling
-            weight = self._brdf(si, bs.wo, ok) * math.pi
-            bs.pdf = dr.select(ok, bs.pdf, 0.0)
-            return bs, dr.select(ok, weight, 0.0)
+            if self.sampling == "cosine":
+                bs.wo = mi.warp.square_to_cosine_hemisphere(sample2)
+                bs.pdf = mi.warp.square_to_cosine_hemisphere_pdf(bs.wo)
+                ok = ok & (bs.pdf > 0)
+                # weight = f cos / pdf = π f for cosine-weighted sampling
+                weight = self._brdf(si, bs.wo, ok) * math.pi
+                bs.pdf = dr.select(ok, bs.pdf, 0.0)
+                return bs, dr.select(ok, weight, 0.0)
+            rho = self._grey(si, ok)
+            pit, total = self._albedos(rho)
+            # pit or flat part in proportion to their albedos
+            p_pit = dr.select(total > 0, self.coverage * pit / dr.maximum(total, 1e-30), 0.0)
+            in_pit = sample1 < p_pit
+            # a random stream for the bounces, seeded from the three sample numbers
+            seed = (mi.UInt64(bits(sample2.x)) << 32) | mi.UInt64(bits(sample2.y))
+            rng = mi.PCG32(dr.width(sample1), seed, mi.UInt64(bits(sample1)))
+            wo_pit, escaped = self._sample_pit(si.wi, rho, sample2, rng)
+            wo_flat = mi.warp.square_to_cosine_hemisphere(sample2)
+            bs.wo = dr.select(in_pit, wo_pit, wo_flat)
+            ok = ok & (total > 0) & (negate(in_pit) | escaped) & (mi.Frame3f.cos_theta(bs.wo) > 0)
+            f = self._brdf(si, bs.wo, ok)
+            f_grey = self._grey_brdf(si, bs.wo, rho)
+            cos_o = mi.Frame3f.cos_theta(bs.wo)
+            bs.pdf = dr.select(ok, f_grey * cos_o / dr.maximum(total, 1e-30), 0.0)
+            # weight f cos / pdf = a · f / f_grey: exactly a for grey albedo
+            weight = f * (total / dr.maximum(f_grey, 1e-30))
+            return bs, dr.select(ok & (bs.pdf > 0), weight, 0.0)
 
         def traverse(self, callback: Any) -> None:
             if self.albedo is not None:
