@@ -6,7 +6,9 @@ sun, the ``path`` integrator (max_depth 4), 128×128 pixels, 16 spp (issue 13's 
                                  [--json out.json]
 
 For each material the scene is loaded once, rendered once to compile (JIT variants), then timed
-``--repeat`` times (best and all runs printed). The ratio pitted / diffuse is what matters on a
+``--repeat`` times (best and all runs printed). ``--sampling cosine`` times the cosine-weighted
+sampler instead of the physical one; ``--evaluation exact`` the Rust core per wavefront (the plugin
+before issue 13: symbolic loops, calls and conditionals switched off). The ratio pitted / diffuse is what matters on a
 shared machine. Also prints whether any Dr.Jit flag changed across ``register()``.
 """
 
@@ -40,6 +42,9 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--res", type=int, default=128)
     ap.add_argument("--spp", type=int, default=16)
+    ap.add_argument("--sampling", choices=["physical", "cosine"], default="physical")
+    ap.add_argument("--evaluation", choices=["table", "exact"], default="table",
+                    help="exact: the Rust core per wavefront (switches symbolic modes off)")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -53,11 +58,12 @@ def main() -> None:
     flags_before = jit_flags()
     import pitted.mitsuba
 
-    pitted.mitsuba.register()
+    pitted.mitsuba.register(wavefront=args.evaluation == "exact")
     flags_unchanged = jit_flags() == flags_before
     materials = {
         "diffuse": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.6, 0.5, 0.4]}},
-        "pitted": {"type": "pitted", "aperture": 60.0,
+        "pitted": {"type": "pitted", "aperture": 60.0, "evaluation": args.evaluation,
+                   "sampling": args.sampling if args.evaluation == "table" else "cosine",
                    "albedo": {"type": "rgb", "value": [0.6, 0.5, 0.4]}},
     }
     scenes = {}
@@ -78,12 +84,13 @@ def main() -> None:
             dr.sync_thread()
             times[name].append(time.perf_counter() - t0)
     best = {name: min(t) for name, t in times.items()}
-    result = {"variant": args.variant, "res": args.res, "spp": args.spp, "times_s": times,
+    result = {"variant": args.variant, "evaluation": args.evaluation, "sampling": args.sampling, "res": args.res, "spp": args.spp, "times_s": times,
               "best_s": best, "ratio": best["pitted"] / best["diffuse"],
               "flags_unchanged": flags_unchanged}
     for name in scenes:
         print(f"{name:8s} best {best[name]:.3f} s  runs " + " ".join(f"{t:.3f}" for t in times[name]))
-    print(f"pitted / diffuse = {result['ratio']:.2f}  ({args.variant}, {args.res}², {args.spp} spp);"
+    print(f"pitted / diffuse = {result['ratio']:.2f}  ({args.variant}, {args.res}², {args.spp} spp, "
+          f"{args.evaluation}, {args.sampling if args.evaluation == 'table' else 'cosine'});"
           f" Dr.Jit flags unchanged by register(): {flags_unchanged}")
     if args.json:
         with open(args.json, "w") as f:
