@@ -283,33 +283,60 @@ def _eval_local(bsdf, wi, wo, n=1):
     return bsdf.eval(mi.BSDFContext(), si, mi.Vector3f(*[mi.Float(x) for x in wo]))
 
 
-@pytest.mark.parametrize("key", ["albedo_value", "coverage", "albedo.value"])
-def test_gradients_match_finite_differences(llvm_variant, key):
-    """d eval / d(albedo, coverage) by Dr.Jit's AD against central differences of the Rust core
-    (float64), ≤ 1e-3 relative."""
+@pytest.mark.parametrize("key", ["albedo_value", "coverage", "albedo.value", "aperture"])
+@pytest.mark.parametrize("g", [(40.0, 0.0, 25.0, 130.0, 60.0, 0.7, 0.8),
+                               (70.0, 10.0, 50.0, 20.0, 33.0, 0.9, 0.6)])
+def test_gradients_match_finite_differences(llvm_variant, key, g):
+    """d eval, d pdf and d(sample weight) / d(albedo, coverage, aperture) by Dr.Jit's AD against
+    central differences of the Rust core (float64: BRDF and closed-form albedo), ≤ 1e-3
+    relative. The aperture's derivative comes from quadratic interpolation between tables."""
     mi.set_variant(llvm_variant)
     try:
         import pitted.mitsuba
 
         pitted.mitsuba.register()
-        ti, pi, to, po, ap, rho, cov = 40.0, 0.0, 25.0, 130.0, 60.0, 0.7, 0.8
+        ti, pi, to, po, ap, rho, cov = g
         albedo = rho if key != "albedo.value" else {"type": "rgb", "value": [rho] * 3}
-        bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": albedo, "coverage": cov})
+        bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": albedo, "coverage": cov,
+                             "differentiable_aperture": key == "aperture"})
         params = mi.traverse(bsdf)
         x = params[key]
         dr.enable_grad(x)
         params.update()
-        value = _eval_local(bsdf, sph(ti, pi), sph(to, po))
-        dr.backward(value[0])
-        grad = dr.grad(x)
-        grad = float(grad[0][0]) if key == "albedo.value" else float(grad[0])
-        h = 1e-5
-        name = "coverage" if key == "coverage" else "albedo"
+        si = dr.zeros(mi.SurfaceInteraction3f, 1)
+        si.wi = mi.Vector3f(*[mi.Float(c) for c in sph(ti, pi)])
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        wo = mi.Vector3f(*[mi.Float(c) for c in sph(to, po)])
+        ctx = mi.BSDFContext()
+        name = {"coverage": "coverage", "aperture": "aperture"}.get(key, "albedo")
         base = dict(aperture=ap, albedo=rho, coverage=cov)
-        up = pitted.brdf(ti, pi, to, po, **{**base, name: base[name] + h})
-        down = pitted.brdf(ti, pi, to, po, **{**base, name: base[name] - h})
-        fd = (up - down) / (2 * h) * math.cos(math.radians(to))
-        assert grad == pytest.approx(fd, rel=1e-3), (key, grad, fd)
+        h = 1e-3 if key == "aperture" else 1e-5
+        up, down = {**base, name: base[name] + h}, {**base, name: base[name] - h}
+        cos_o = math.cos(math.radians(to))
+
+        def fd(fun):
+            return (fun(up) - fun(down)) / (2 * h)
+
+        def brdf(kw):
+            return float(pitted.brdf(ti, pi, to, po, **kw))
+
+        def alb(kw):
+            return float(pitted.albedo(**kw))
+
+        def grad_of(value):
+            dr.backward(value)
+            gr = dr.grad(x)
+            dr.clear_grad(x)
+            # an RGB albedo: the derivative along grey (all channels), as the differences
+            return sum(float(c[0]) for c in gr) if key == "albedo.value" else float(gr[0])
+
+        value = bsdf.eval(ctx, si, wo)
+        assert grad_of(value[0]) == pytest.approx(fd(brdf) * cos_o, rel=1e-3), "eval"
+        pdf = bsdf.pdf(ctx, si, wo)
+        expected = fd(lambda kw: brdf(kw) * cos_o / alb(kw))
+        assert grad_of(pdf) == pytest.approx(expected, rel=1e-3), "pdf"
+        bs, w = bsdf.sample(ctx, si, mi.Float(0.3), mi.Point2f(0.4, 0.7))
+        assert grad_of(w[0]) == pytest.approx(fd(alb), rel=1e-3), "sample weight"
     finally:
         mi.set_variant("scalar_rgb")
 

@@ -107,9 +107,9 @@ def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) 
     return table
 
 
-def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
-    """G(wi, wo) by trilinear interpolation of :func:`geometric_table` (Dr.Jit, any variant);
-    both directions in the local frame with z > 0."""
+def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
+    """The texture coordinates of (wi, wo) in :func:`geometric_table` and ``cos θmax``; both
+    directions in the local frame with z > 0."""
     nx, ny, nphi = shape
     rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
     rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
@@ -126,8 +126,17 @@ def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any
     pos = mi.Point3f((dphi * ((nphi - 1) / math.pi) + 0.5) / nphi,
                      (y * (ny - 1) + 0.5) / ny,
                      (cos_max * (nx - 1) + 0.5) / nx)
-    value = texture.eval(pos)[0]
-    return value / dr.maximum(cos_max, 1e-7)
+    return pos, dr.maximum(cos_max, 1e-7)
+
+
+def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
+    """G(wi, wo) by trilinear interpolation of :func:`geometric_table` (Dr.Jit, any variant)."""
+    pos, cos_max = _table_position(mi, dr, shape, wi, wo)
+    return texture.eval(pos)[0] / cos_max
+
+
+#: Aperture step (degrees) of the tables a differentiable aperture interpolates between.
+APERTURE_STEP = 2.0
 
 
 def _make_class(mi: Any, dr: Any) -> type:
@@ -211,7 +220,6 @@ def _make_class(mi: Any, dr: Any) -> type:
             if sampling == "physical" and evaluation != "table":
                 raise ValueError("sampling \"physical\" needs evaluation \"table\"")
             self.sampling = sampling
-            self.aperture = aperture
             self.albedo_value = None  # a float when constant
             self.albedo = None  # a texture otherwise
             has = (lambda k: k in props) if hasattr(type(props), "__contains__") \
@@ -232,14 +240,59 @@ def _make_class(mi: Any, dr: Any) -> type:
             self.rho = mi.Float(0.5 if self.albedo_value is None else self.albedo_value)
             self.coverage = mi.Float(coverage)
             psi = math.radians(aperture)
-            self.sin2 = math.sin(psi) ** 2
-            self.half_sin2 = math.sin(0.5 * psi) ** 2
-            self.sin_psi = math.sin(psi)
-            self.cos_psi = 0.0 if aperture == 90.0 else math.cos(psi)
+            self.differentiable_aperture = bool(props.get("differentiable_aperture", False))
+            if self.differentiable_aperture and evaluation != "table":
+                raise ValueError("differentiable_aperture needs evaluation \"table\"")
+            self.psi = mi.Float(aperture)  # degrees; a parameter when differentiable
             self.texture = texture_for(aperture) if evaluation == "table" else None
+            self._set_aperture(aperture)
             flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
             self.m_components = [flags]
             self.m_flags = flags
+
+        # -- the aperture ---------------------------------------------------------------------
+        def _set_aperture(self, aperture: float) -> None:
+            """Trigonometric constants of the aperture (degrees); with a differentiable aperture,
+            the three tables at the nearest nodes of ``APERTURE_STEP`` for quadratic
+            interpolation in Ψ."""
+            if not 0.0 < aperture <= 90.0:
+                raise ValueError(f"aperture must be in (0°, 90°], got {aperture}°")
+            self.aperture = aperture
+            psi = math.radians(aperture)
+            self.sin_psi = math.sin(psi)
+            self.cos_psi = 0.0 if aperture == 90.0 else math.cos(psi)
+            if self.differentiable_aperture:
+                step = APERTURE_STEP
+                centre = min(max(round(aperture / step) * step, 2 * step), 90.0 - step)
+                self.nodes = (centre - step, centre, centre + step)
+                self.node_textures = [texture_for(a) for a in self.nodes]
+            self._sin2 = math.sin(psi) ** 2
+            self._half_sin2 = math.sin(0.5 * psi) ** 2
+
+        # sin²Ψ and sin²(Ψ/2): Dr.Jit expressions of the aperture parameter when it is
+        # differentiable (built at each use, so that every AD pass sees them)
+        @property
+        def sin2(self) -> Any:
+            if self.differentiable_aperture:
+                return dr.square(dr.sin(self.psi * (math.pi / 180.0)))
+            return self._sin2
+
+        @property
+        def half_sin2(self) -> Any:
+            if self.differentiable_aperture:
+                return dr.square(dr.sin(self.psi * (math.pi / 360.0)))
+            return self._half_sin2
+
+        def _g(self, wi: Any, wo: Any) -> Any:
+            """The pit's geometric factor G = f_single / ρ (sr⁻¹)."""
+            if not self.differentiable_aperture:
+                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo)
+            pos, cos_max = _table_position(mi, dr, TABLE_SHAPE, wi, wo)
+            lo, mid, hi = (t.eval(pos)[0] for t in self.node_textures)
+            # Lagrange quadratic through the three nodes, in t = (Ψ − Ψ_mid) / step
+            t = (self.psi - self.nodes[1]) * (1.0 / APERTURE_STEP)
+            value = 0.5 * t * (t - 1.0) * lo + (1.0 - t) * (1.0 + t) * mid + 0.5 * t * (t + 1.0) * hi
+            return value / cos_max
 
         # -- the BRDF -------------------------------------------------------------------------
         def _albedo(self, si: Any, active: Any) -> Any:
@@ -249,7 +302,7 @@ def _make_class(mi: Any, dr: Any) -> type:
 
         def _brdf_table(self, si: Any, wo: Any, active: Any) -> Any:
             """The BRDF (no cosine) from the table, in Dr.Jit: ρ and coverage exact."""
-            g = _lookup(mi, dr, self.texture, TABLE_SHAPE, si.wi, wo)
+            g = self._g(si.wi, wo)
             rho = self._albedo(si, active)
             multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
             pit = rho * g + multiple
@@ -308,7 +361,7 @@ def _make_class(mi: Any, dr: Any) -> type:
             return pit, self.coverage * pit + (1.0 - self.coverage) * rho
 
         def _grey_brdf(self, si: Any, wo: Any, rho: Any) -> Any:
-            g = _lookup(mi, dr, self.texture, TABLE_SHAPE, si.wi, wo)
+            g = self._g(si.wi, wo)
             multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
             return self.coverage * (rho * g + multiple) + (1.0 - self.coverage) * rho / math.pi
 
@@ -414,9 +467,13 @@ def _make_class(mi: Any, dr: Any) -> type:
                 callback.put("albedo_value", self.rho, mi.ParamFlags.Differentiable)
             if self.texture is not None:
                 callback.put("coverage", self.coverage, mi.ParamFlags.Differentiable)
+            if self.differentiable_aperture:
+                callback.put("aperture", self.psi, mi.ParamFlags.Differentiable)
 
         def parameters_changed(self, keys: Any = None) -> None:
-            pass
+            if self.differentiable_aperture:
+                value = float(dr.detach(self.psi)[0]) if jit else float(self.psi)
+                self._set_aperture(min(max(value, 1e-3), 90.0))
 
         def to_string(self) -> str:
             albedo = self.albedo_value if self.albedo is None else str(self.albedo)
