@@ -415,6 +415,31 @@ def test_physical_sampler_scalar_matches_llvm_distribution():
         assert bs.pdf == pytest.approx(bsdf.pdf(mi.BSDFContext(), si, bs.wo), rel=1e-5)
 
 
+def test_cuda_variant_renders_the_table():
+    """CUDA: the same in-kernel table and sampler (skipped where no GPU exists)."""
+    variant = "cuda_ad_rgb"
+    if variant not in mi.variants():
+        pytest.skip(f"{variant} not in this Mitsuba build")
+    try:
+        mi.set_variant(variant)
+        dr.sync_thread()
+    except Exception as e:  # no driver / no device
+        mi.set_variant("scalar_rgb")
+        pytest.skip(f"no CUDA device: {e}")
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ti, pi, to, po, ap, rho, cov = GEOMETRIES[1]
+        img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
+                                          "coverage": cov}, res=16, spp=4)
+        expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)),
+                                   rtol=RTOL["table"])
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
 # -- the example ----------------------------------------------------------------------------------
 
 
