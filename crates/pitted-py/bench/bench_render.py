@@ -45,6 +45,7 @@ def main() -> None:
     ap.add_argument("--sampling", choices=["physical", "cosine"], default="physical")
     ap.add_argument("--evaluation", choices=["table", "exact"], default="table",
                     help="exact: the Rust core per wavefront (switches symbolic modes off)")
+    ap.add_argument("--interpolation", choices=["cubic", "linear"], default="cubic")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -63,6 +64,7 @@ def main() -> None:
     materials = {
         "diffuse": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.6, 0.5, 0.4]}},
         "pitted": {"type": "pitted", "aperture": 60.0, "evaluation": args.evaluation,
+                   "interpolation": args.interpolation,
                    "sampling": args.sampling if args.evaluation == "table" else "cosine",
                    "albedo": {"type": "rgb", "value": [0.6, 0.5, 0.4]}},
     }
@@ -90,7 +92,8 @@ def main() -> None:
     for name in scenes:
         print(f"{name:8s} best {best[name]:.3f} s  runs " + " ".join(f"{t:.3f}" for t in times[name]))
     print(f"pitted / diffuse = {result['ratio']:.2f}  ({args.variant}, {args.res}², {args.spp} spp, "
-          f"{args.evaluation}, {args.sampling if args.evaluation == 'table' else 'cosine'});"
+          f"{args.evaluation}, {args.interpolation}, "
+          f"{args.sampling if args.evaluation == 'table' else 'cosine'});"
           f" Dr.Jit flags unchanged by register(): {flags_unchanged}")
     if args.json:
         with open(args.json, "w") as f:

@@ -14,13 +14,17 @@ Parameters of the plugin:
   evaluated per colour channel (per wavelength in spectral variants), since the BRDF is not
   linear in ρ;
 - ``coverage``: fraction of the surface covered by pit orifices, [0, 1] (default 1);
-- ``evaluation``: ``"table"`` (default) or ``"exact"``.
+- ``evaluation``: ``"table"`` (default) or ``"exact"``;
+- ``interpolation`` of the table: ``"cubic"`` (default) or ``"linear"`` (faster, less accurate);
+- ``sampling``: ``"physical"`` (default with the table) or ``"cosine"``;
+- ``differentiable_aperture``: makes ``aperture`` a differentiable parameter (default false).
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
 ``coverage · (ρ G + ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))) + (1 − coverage) ρ/π``. With ``"table"``
-G comes from a 3-D table filled once per aperture by the Rust core (exact) and interpolated
-trilinearly by Dr.Jit (``Texture3f``) inside the renderer's kernels, so JIT variants trace the BSDF
+G comes from a 3-D table filled once per aperture by the Rust core (exact) and interpolated by
+tricubic B-splines (Dr.Jit ``Texture3f.eval_cubic`` on prefiltered coefficients) inside the
+renderer's kernels, so JIT variants trace the BSDF
 into their symbolic loops with no callback and ``register()`` changes no Dr.Jit flag. ρ and the
 coverage enter exactly and are differentiable (albedo textures, constant albedo and coverage are
 parameters of ``mi.traverse``). Table coordinates: ``cos θmax``, ``θmin / θmax`` (θmax, θmin the
@@ -87,14 +91,14 @@ def _is_jit(variant: str) -> bool:
 def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) -> np.ndarray:
     """The table of ``G cos θmax`` (float64, shape ``shape``) for pits of ``aperture`` degrees,
     G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Axis 0: ``x = cos θmax`` on [0, 1];
-    axis 1: ``y = θmin/θmax`` on [0, 1]; axis 2: Δφ on [0°, 180°]; nodes evenly spaced, ends
-    included. Cached per aperture."""
+    axis 1: ``y = θmin/θmax = 1 − (1 − v)²`` with v evenly spaced on [0, 1] (nodes denser towards
+    θmin = θmax); axis 2: Δφ on [0°, 180°]; ends included. Cached per aperture."""
     key = (float(aperture), tuple(shape))
     table = _tables.get(key)
     if table is None:
         nx, ny, nphi = shape
         x = np.linspace(0.0, 1.0, nx)
-        y = np.linspace(0.0, 1.0, ny)
+        y = 1.0 - (1.0 - np.linspace(0.0, 1.0, ny)) ** 2  # denser towards the ridge y = 1
         dphi = np.linspace(0.0, math.pi, nphi)
         X, Y, D = np.meshgrid(x, y, dphi, indexing="ij")
         theta_max = np.arccos(X)
@@ -119,20 +123,43 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     theta_min = dr.minimum(theta_i, theta_o)
     cos_max = dr.minimum(wi.z, wo.z)
     y = dr.select(theta_max > 0, theta_min / theta_max, 1.0)
+    v = 1.0 - dr.sqrt(dr.maximum(1.0 - y, 0.0))
     cross = wi.x * wo.y - wi.y * wo.x
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
     pos = mi.Point3f((dphi * ((nphi - 1) / math.pi) + 0.5) / nphi,
-                     (y * (ny - 1) + 0.5) / ny,
+                     (v * (ny - 1) + 0.5) / ny,
                      (cos_max * (nx - 1) + 0.5) / nx)
     return pos, dr.maximum(cos_max, 1e-7)
 
 
-def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
-    """G(wi, wo) by trilinear interpolation of :func:`geometric_table` (Dr.Jit, any variant)."""
+def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
+            cubic: bool = True) -> Any:
+    """G(wi, wo) from :func:`geometric_table` (Dr.Jit, any variant): tricubic B-spline
+    interpolation (``texture`` holds the coefficients, :func:`bspline_coefficients`) or, with
+    ``cubic=False``, trilinear (``texture`` holds the table)."""
     pos, cos_max = _table_position(mi, dr, shape, wi, wo)
-    return texture.eval(pos)[0] / cos_max
+    value = texture.eval_cubic(pos)[0] if cubic else texture.eval(pos)[0]
+    return value / cos_max
+
+
+def bspline_coefficients(table: np.ndarray) -> np.ndarray:
+    """Coefficients of the cubic B-spline that interpolates ``table`` at its nodes, with the
+    clamped ends of Dr.Jit's ``Texture.eval_cubic`` (``WrapMode.Clamp``): along each axis the
+    samples are ``(c[k−1] + 4 c[k] + c[k+1]) / 6`` with ``c[−1] = c[0]``, ``c[n] = c[n−1]``,
+    solved exactly (float64)."""
+    out = np.asarray(table, dtype=np.float64)
+    for axis in range(out.ndim):
+        n = out.shape[axis]
+        m = np.zeros((n, n))
+        k = np.arange(n)
+        m[k, k] = 4.0 / 6.0
+        np.add.at(m, (k, np.maximum(k - 1, 0)), 1.0 / 6.0)
+        np.add.at(m, (k, np.minimum(k + 1, n - 1)), 1.0 / 6.0)
+        inv = np.linalg.inv(m)
+        out = np.moveaxis(np.tensordot(inv, np.moveaxis(out, axis, 0), axes=(1, 0)), 0, axis)
+    return out
 
 
 #: Aperture step (degrees) of the tables a differentiable aperture interpolates between.
@@ -193,11 +220,12 @@ def _make_class(mi: Any, dr: Any) -> type:
             return dr.reinterpret_array(mi.UInt32, mi.Float(x))
         return struct.unpack("<I", struct.pack("<f", float(x)))[0]
 
-    def texture_for(aperture: float) -> Any:
-        key = (aperture, TABLE_SHAPE)
+    def texture_for(aperture: float, cubic: bool = True) -> Any:
+        key = (aperture, TABLE_SHAPE, cubic)
         tex = textures.get(key)
         if tex is None:
-            table = geometric_table(aperture).astype(np.float32)
+            table = geometric_table(aperture)
+            table = (bspline_coefficients(table) if cubic else table).astype(np.float32)
             tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
                                filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
             textures[key] = tex
@@ -243,8 +271,12 @@ def _make_class(mi: Any, dr: Any) -> type:
             self.differentiable_aperture = bool(props.get("differentiable_aperture", False))
             if self.differentiable_aperture and evaluation != "table":
                 raise ValueError("differentiable_aperture needs evaluation \"table\"")
+            interpolation = str(props.get("interpolation", "cubic"))
+            if interpolation not in ("cubic", "linear"):
+                raise ValueError(f"interpolation must be \"cubic\" or \"linear\", got {interpolation!r}")
+            self.cubic = interpolation == "cubic"
             self.psi = mi.Float(aperture)  # degrees; a parameter when differentiable
-            self.texture = texture_for(aperture) if evaluation == "table" else None
+            self.texture = texture_for(aperture, self.cubic) if evaluation == "table" else None
             self._set_aperture(aperture)
             flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
             self.m_components = [flags]
@@ -265,7 +297,7 @@ def _make_class(mi: Any, dr: Any) -> type:
                 step = APERTURE_STEP
                 centre = min(max(round(aperture / step) * step, 2 * step), 90.0 - step)
                 self.nodes = (centre - step, centre, centre + step)
-                self.node_textures = [texture_for(a) for a in self.nodes]
+                self.node_textures = [texture_for(a, self.cubic) for a in self.nodes]
             self._sin2 = math.sin(psi) ** 2
             self._half_sin2 = math.sin(0.5 * psi) ** 2
 
@@ -286,9 +318,10 @@ def _make_class(mi: Any, dr: Any) -> type:
         def _g(self, wi: Any, wo: Any) -> Any:
             """The pit's geometric factor G = f_single / ρ (sr⁻¹)."""
             if not self.differentiable_aperture:
-                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo)
+                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo, self.cubic)
             pos, cos_max = _table_position(mi, dr, TABLE_SHAPE, wi, wo)
-            lo, mid, hi = (t.eval(pos)[0] for t in self.node_textures)
+            lo, mid, hi = ((t.eval_cubic(pos) if self.cubic else t.eval(pos))[0]
+                           for t in self.node_textures)
             # Lagrange quadratic through the three nodes, in t = (Ψ − Ψ_mid) / step
             t = (self.psi - self.nodes[1]) * (1.0 / APERTURE_STEP)
             value = 0.5 * t * (t - 1.0) * lo + (1.0 - t) * (1.0 + t) * mid + 0.5 * t * (t + 1.0) * hi
@@ -485,7 +518,8 @@ def _make_class(mi: Any, dr: Any) -> type:
 
 
 def table_accuracy(aperture: float = 90.0, albedo: float = 0.8, n: int = 100_000,
-                   max_theta: float = 89.0, seed: int = 0) -> Dict[str, float]:
+                   max_theta: float = 89.0, seed: int = 0,
+                   interpolation: str = "cubic") -> Dict[str, float]:
     """Relative error of the table BSDF (current Mitsuba variant, its float precision) against the
     Rust core on ``n`` random geometries (θi, θo uniform on [0°, ``max_theta``], Δφ on [0°, 180°],
     coverage 1): ``{"max", "median", "p99"}`` of |f_table − f| / f."""
@@ -503,10 +537,12 @@ def table_accuracy(aperture: float = 90.0, albedo: float = 0.8, n: int = 100_000
         return mi.Vector3f(*(mi.Float(np.ascontiguousarray(c, dtype=np.float32))
                              for c in (np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t))))
 
-    table = geometric_table(aperture).astype(np.float32)
+    cubic = interpolation == "cubic"
+    table = geometric_table(aperture)
+    table = (bspline_coefficients(table) if cubic else table).astype(np.float32)
     tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
                        filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
-    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi)),
+    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi), cubic),
                    dtype=np.float64)
     psi = math.radians(aperture)
     multiple = albedo ** 2 * math.sin(psi) ** 2 / (4 * math.pi * (1 - albedo * math.sin(psi / 2) ** 2))
