@@ -418,6 +418,27 @@ def test_physical_sampler_scalar_matches_llvm_distribution():
         assert bs.pdf == pytest.approx(bsdf.pdf(mi.BSDFContext(), si, bs.wo), rel=1e-5)
 
 
+@pytest.mark.parametrize("variant", ["llvm_ad_mono", "llvm_ad_spectral", "scalar_spectral"])
+def test_mono_and_spectral_variants(llvm_variant, variant):
+    """The table BSDF in monochrome and spectral variants: the plane's image over that of a
+    built-in diffuse plane (ρ = 0.5) equals f / (0.5/π), whatever the colour conversion."""
+    if variant not in mi.variants():
+        pytest.skip(f"{variant} not in this Mitsuba build")
+    mi.set_variant(variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ti, pi, to, po, ap, rho, cov = GEOMETRIES[1]
+        img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
+                                          "coverage": cov}, res=8, spp=2)
+        ref = flat_plane(ti, pi, to, po, {"type": "diffuse", "reflectance": 0.5}, res=8, spp=2)
+        expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+        np.testing.assert_allclose(img / ref, expected / (0.5 / math.pi), rtol=RTOL["table"])
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
 def test_cuda_variant_renders_the_table():
     """CUDA: the same in-kernel table and sampler (skipped where no GPU exists)."""
     variant = "cuda_ad_rgb"
