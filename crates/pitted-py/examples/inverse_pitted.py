@@ -5,7 +5,9 @@
 The target is rendered with the plugin's fixed-aperture table at Ψ = 52°, ρ = 0.62 (256 spp);
 the optimisation starts from Ψ = 30°, ρ = 0.4 and runs Adam on the mean squared image error,
 differentiating through the BSDF (``"differentiable_aperture": True``: dG/dΨ from quadratic
-interpolation between tables 2° apart; ρ enters in closed form). The sphere is seen from +z and
+interpolation between tables 2° apart; ρ enters in closed form). The optimised BSDF uses the
+trilinear table (``--interpolation linear``, the default here: 8 texel fetches per lookup
+against 64 for the tricubic one the target is rendered with). The sphere is seen from +z and
 lit by a directional light 50° off the view axis, so the shading across the disk (limb brightening
 of the pits, the dark terminator) carries Ψ and the overall level carries ρ. Prints the
 parameters per step, the final errors and the time.
@@ -37,7 +39,8 @@ def scene_dict(mi, bsdf, res, spp):
 
 def recover(steps: int = 80, variant: str = "llvm_ad_rgb", res: int = 64, spp: int = 8,
             true_aperture: float = 52.0, true_albedo: float = 0.62, start_aperture: float = 30.0,
-            start_albedo: float = 0.4, lr: float = 0.03, verbose: bool = True):
+            start_albedo: float = 0.4, lr: float = 0.03, verbose: bool = True,
+            interpolation: str = "linear"):
     """Runs the optimisation; returns ``(aperture, albedo, seconds, history)``."""
     import drjit as dr
     import mitsuba as mi
@@ -51,7 +54,7 @@ def recover(steps: int = 80, variant: str = "llvm_ad_rgb", res: int = 64, spp: i
     target = mi.render(target_scene, seed=999)
     scene = mi.load_dict(scene_dict(
         mi, {"type": "pitted", "aperture": start_aperture, "albedo": start_albedo,
-             "differentiable_aperture": True}, res, spp))
+             "differentiable_aperture": True, "interpolation": interpolation}, res, spp))
     params = mi.traverse(scene)
     k_psi, k_rho = "sphere.bsdf.aperture", "sphere.bsdf.albedo_value"
     opt = mi.ad.Adam(lr=lr)
@@ -89,8 +92,10 @@ def main() -> None:
     ap.add_argument("--variant", default="llvm_ad_rgb")
     ap.add_argument("--res", type=int, default=64)
     ap.add_argument("--spp", type=int, default=8)
+    ap.add_argument("--interpolation", choices=["linear", "cubic"], default="linear")
     args = ap.parse_args()
-    psi, rho, seconds, _ = recover(args.steps, args.variant, args.res, args.spp)
+    psi, rho, seconds, _ = recover(args.steps, args.variant, args.res, args.spp,
+                                   interpolation=args.interpolation)
     print(f"recovered Ψ = {psi:.2f}° (true 52°, error {abs(psi - 52.0):.2f}°), "
           f"ρ = {rho:.4f} (true 0.62, error {abs(rho - 0.62):.4f}) in {args.steps} steps, "
           f"{seconds:.1f} s")
