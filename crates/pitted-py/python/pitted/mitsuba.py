@@ -24,8 +24,8 @@ G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.
 ``coverage · (ρ G + ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))) + (1 − coverage) ρ/π``. With ``"table"``
 G comes from a 3-D table filled once per aperture by the Rust core (exact) and interpolated by
 tricubic B-splines (Dr.Jit ``Texture3f.eval_cubic`` on prefiltered coefficients) inside the
-renderer's kernels, so JIT variants trace the BSDF
-into their symbolic loops with no callback and ``register()`` changes no Dr.Jit flag. ρ and the
+renderer's kernels, so JIT variants trace the BSDF into their symbolic loops with no callback
+and ``register()`` changes no Dr.Jit flag. ρ and the
 coverage enter exactly and are differentiable (albedo textures, constant albedo and coverage are
 parameters of ``mi.traverse``). Table coordinates: ``cos θmax``, ``θmin / θmax`` (θmax, θmin the
 larger and smaller of θi, θo: reciprocity folds the table, and the ridge θi = θo of
@@ -37,7 +37,12 @@ Dr.Jit's wavefront mode in JIT variants (switch ``dr.JitFlag.SymbolicLoops``, ``
 ``SymbolicConditionals`` off yourself, or call ``register(wavefront=True)``, which does) and does
 not propagate gradients.
 
-``sample`` draws cosine-weighted directions (``pdf`` is cos θ / π); the weight is π · BRDF.
+**Sampling.** ``"physical"`` follows light into the pit (orifice entry, analytic ray–sphere
+hits, cosine bounces, exit; conditioned on escape, see ``_sample_pit``) and ``pdf`` returns
+``f cos θo / a`` with ``a`` the closed-form directional albedo (MATH.md §4), so every sample's
+weight is ``a`` for a grey albedo; with a coloured albedo one density (that of the channel mean)
+serves all channels. ``"cosine"`` draws cosine-weighted directions (``pdf`` = cos θ / π, weight
+π · BRDF); ``"exact"`` evaluation always samples that way.
 """
 
 from __future__ import annotations
@@ -267,7 +272,6 @@ def _make_class(mi: Any, dr: Any) -> type:
             # differentiable copies (mi.traverse): constant albedo and coverage
             self.rho = mi.Float(0.5 if self.albedo_value is None else self.albedo_value)
             self.coverage = mi.Float(coverage)
-            psi = math.radians(aperture)
             self.differentiable_aperture = bool(props.get("differentiable_aperture", False))
             if self.differentiable_aperture and evaluation != "table":
                 raise ValueError("differentiable_aperture needs evaluation \"table\"")
