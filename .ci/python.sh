@@ -37,7 +37,7 @@ export PATH="$VENV/bin:$PATH"  # maturin's build backend runs `maturin` from PAT
 
 step "pip install maturin numpy pytest mitsuba"
 "$VPY" -m pip install -q --upgrade pip
-"$VPY" -m pip install -q "maturin>=1.5,<2" numpy pytest "mitsuba>=3.5"
+"$VPY" -m pip install -q "maturin>=1.5,<2" numpy pytest "mitsuba>=3.6"
 
 step "pip install ./crates/pitted-py (release build of the extension)"
 # maturin is in the venv already: no build isolation (saves fetching it again).
