@@ -410,12 +410,24 @@ def test_physical_sampler_scalar_matches_llvm_distribution():
     si = interaction(sph(ti, 0.0))
     a = float(pitted.albedo(aperture=ap, albedo=rho))
     rng = np.random.default_rng(5)
-    for _ in range(50):
+    cosines = []
+    for k in range(4000):
         u = rng.random(3)
         bs, w = bsdf.sample(mi.BSDFContext(), si, float(u[0]), mi.Point2f(float(u[1]), float(u[2])))
-        assert bs.wo[2] > 0
-        assert np.array(w)[0] == pytest.approx(a, rel=1e-5)
-        assert bs.pdf == pytest.approx(bsdf.pdf(mi.BSDFContext(), si, bs.wo), rel=1e-5)
+        cosines.append(bs.wo[2])
+        if k < 50:
+            assert bs.wo[2] > 0
+            assert np.array(w)[0] == pytest.approx(a, rel=1e-5)
+            assert bs.pdf == pytest.approx(bsdf.pdf(mi.BSDFContext(), si, bs.wo), rel=1e-5)
+    # the mean of cos θo against its integral over f cos / a (Rust core, midpoint quadrature)
+    t = (np.arange(90) + 0.5) * math.pi / 180
+    p = (np.arange(180) + 0.5) * math.pi / 180
+    T, P = np.meshgrid(t, p, indexing="ij")
+    f = pitted.brdf(ti, 0.0, np.degrees(T), np.degrees(P), aperture=ap, albedo=rho)
+    expected = float(np.sum(f * np.cos(T) ** 2 * np.sin(T) * 2 * (math.pi / 180) ** 2)) / a
+    cosines = np.array(cosines)
+    se = cosines.std() / math.sqrt(len(cosines))
+    assert abs(cosines.mean() - expected) < 5 * se + 2e-4, (cosines.mean(), expected, se)
 
 
 @pytest.mark.parametrize("variant", ["llvm_ad_mono", "llvm_ad_spectral", "scalar_spectral"])

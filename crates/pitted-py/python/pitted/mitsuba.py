@@ -48,6 +48,7 @@ serves all channels. ``"cosine"`` draws cosine-weighted directions (``pdf`` = co
 from __future__ import annotations
 
 import math
+import random
 import struct
 from typing import Any, Dict, List, Tuple
 
@@ -462,6 +463,51 @@ def _make_class(mi: Any, dr: Any) -> type:
                                                      label="pitted_sampler")
             return wo, done
 
+        def _sample_pit_scalar(self, wi: Any, rho: float, sample2: Any,
+                               seed: int) -> Tuple[Any, bool]:
+            """:meth:`_sample_pit` in plain Python floats for the scalar variants (the same
+            process, another random stream: Python's ``random`` seeded from the sample)."""
+            rnd = random.Random(seed)
+            c, r = self.cos_psi, self.sin_psi
+            wx, wy, wz = float(wi[0]), float(wi[1]), float(wi[2])
+
+            def first_hit(u1: float, u2: float) -> Tuple[float, float, float]:
+                radius, phi = r * math.sqrt(u1), 2.0 * math.pi * u2
+                px, py = radius * math.cos(phi), radius * math.sin(phi)
+                b = -(wx * px + wy * py - wz * c)
+                t = -b + math.sqrt(max(b * b - (px * px + py * py + c * c - 1.0), 0.0))
+                return px - wx * t, py - wy * t, -wz * t
+
+            qx, qy, qz = first_hit(float(sample2[0]), float(sample2[1]))
+            for _ in range(512):
+                mx, my, mz = -qx, -qy, c - qz
+                n = math.sqrt(mx * mx + my * my + mz * mz)
+                mx, my, mz = mx / n, my / n, mz / n
+                # an orthonormal frame about m (Duff et al. 2017)
+                sign = math.copysign(1.0, mz)
+                a = -1.0 / (sign + mz)
+                b = mx * my * a
+                sx, sy, sz = 1.0 + sign * mx * mx * a, sign * b, -sign * mx
+                tx, ty, tz = b, sign + my * my * a, -my
+                u1, u2 = rnd.random(), rnd.random()
+                radius, phi = math.sqrt(u1), 2.0 * math.pi * u2
+                lx, ly, lz = radius * math.cos(phi), radius * math.sin(phi), math.sqrt(max(1.0 - u1, 0.0))
+                vx = lx * sx + ly * tx + lz * mx
+                vy = lx * sy + ly * ty + lz * my
+                vz = lx * sz + ly * tz + lz * mz
+                t = 2.0 * (vx * mx + vy * my + vz * mz)
+                nx, ny, nz = qx + t * vx, qy + t * vy, qz + t * vz
+                if nz > 0.0:
+                    return mi.Vector3f(vx, vy, vz), True
+                if rnd.random() >= rho:
+                    qx, qy, qz = first_hit(rnd.random(), rnd.random())
+                else:
+                    # back onto the sphere (rounding)
+                    dx, dy, dz = nx, ny, nz - c
+                    n = math.sqrt(dx * dx + dy * dy + dz * dz)
+                    qx, qy, qz = dx / n, dy / n, c + dz / n
+            return mi.Vector3f(0.0, 0.0, 1.0), False
+
         def sample(self, ctx: Any, si: Any, sample1: Any, sample2: Any, active: Any = True) -> Any:
             cos_i = mi.Frame3f.cos_theta(si.wi)
             ok = active & (cos_i > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
@@ -484,8 +530,12 @@ def _make_class(mi: Any, dr: Any) -> type:
             in_pit = sample1 < p_pit
             # a random stream for the bounces, seeded from the three sample numbers
             seed = (mi.UInt64(bits(sample2.x)) << 32) | mi.UInt64(bits(sample2.y))
-            rng = mi.PCG32(dr.width(sample1), seed, mi.UInt64(bits(sample1)))
-            wo_pit, escaped = self._sample_pit(si.wi, rho, sample2, rng)
+            if jit:
+                rng = mi.PCG32(dr.width(sample1), seed, mi.UInt64(bits(sample1)))
+                wo_pit, escaped = self._sample_pit(si.wi, rho, sample2, rng)
+            else:
+                wo_pit, escaped = self._sample_pit_scalar(si.wi, float(rho), sample2,
+                                                          (int(seed) << 32) | bits(sample1))
             wo_flat = mi.warp.square_to_cosine_hemisphere(sample2)
             bs.wo = dr.select(in_pit, wo_pit, wo_flat)
             ok = ok & (total > 0) & (negate(in_pit) | escaped) & (mi.Frame3f.cos_theta(bs.wo) > 0)
