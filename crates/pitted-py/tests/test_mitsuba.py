@@ -69,26 +69,37 @@ def flat_plane(ti, pi, to, po, bsdf, res=16, spp=4):
 # -- scalar_rgb -----------------------------------------------------------------------------------
 
 
+# Relative tolerance of each evaluation against the Rust core at these geometries: float32 for
+# "exact"; the table's trilinear interpolation error for "table" (measured accuracy: README).
+RTOL = {"exact": 2e-6, "table": 2e-3}
+
+
+@pytest.mark.parametrize("evaluation", ["exact", "table"])
 @pytest.mark.parametrize("g", GEOMETRIES)
-def test_eval_pdf_sample_scalar(g):
+def test_eval_pdf_sample_scalar(g, evaluation):
     use("scalar_rgb")
     ti, pi, to, po, ap, rho, cov = g
-    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "coverage": cov})
+    rtol = RTOL[evaluation]
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "coverage": cov,
+                         "evaluation": evaluation})
     ctx = mi.BSDFContext()
     si = interaction(sph(ti, pi))
     wo = mi.Vector3f(sph(to, po))
     f = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
     cos_o = math.cos(math.radians(to))
     value = np.array(bsdf.eval(ctx, si, wo))
-    np.testing.assert_allclose(value, f * cos_o, rtol=2e-6)
-    assert bsdf.pdf(ctx, si, wo) == pytest.approx(cos_o / math.pi, rel=1e-6)
+    np.testing.assert_allclose(value, f * cos_o, rtol=rtol)
+    # cosine sampling with "exact"; the physical sampler's f cos / a with "table"
+    a = float(pitted.albedo(aperture=ap, albedo=rho, coverage=cov))
+    pdf = cos_o / math.pi if evaluation == "exact" else f * cos_o / a
+    assert bsdf.pdf(ctx, si, wo) == pytest.approx(pdf, rel=max(1e-6, rtol))
     v2, p2 = bsdf.eval_pdf(ctx, si, wo)
     np.testing.assert_allclose(np.array(v2), value, rtol=1e-7)
-    assert p2 == pytest.approx(cos_o / math.pi, rel=1e-6)
+    assert p2 == pytest.approx(pdf, rel=max(1e-6, rtol))
     # reciprocity through the plugin
     back = np.array(bsdf.eval(ctx, interaction(sph(to, po)), mi.Vector3f(sph(ti, pi))))
     np.testing.assert_allclose(back / max(math.cos(math.radians(ti)), 1e-30),
-                               value / cos_o, rtol=2e-6)
+                               value / cos_o, rtol=2e-6 if evaluation == "exact" else 1e-5)
     # below the horizon: zero
     assert np.all(np.array(bsdf.eval(ctx, si, mi.Vector3f(0.0, 0.6, -0.8))) == 0)
     assert bsdf.pdf(ctx, si, mi.Vector3f(0.0, 0.6, -0.8)) == 0
@@ -97,7 +108,7 @@ def test_eval_pdf_sample_scalar(g):
 def test_sample_weights_are_eval_over_pdf_and_integrate_to_albedo():
     use("scalar_rgb")
     ap, rho = 70.0, 0.8
-    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho})
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "sampling": "cosine"})
     ctx = mi.BSDFContext()
     si = interaction(sph(35.0, 20.0))
     rng = np.random.default_rng(7)
@@ -118,17 +129,18 @@ def test_sample_weights_are_eval_over_pdf_and_integrate_to_albedo():
     assert abs(estimate - expected) < 4 * se, (estimate, se, expected)
 
 
+@pytest.mark.parametrize("evaluation", ["exact", "table"])
 @pytest.mark.parametrize("g", GEOMETRIES)
-def test_flat_plane_render_scalar(g):
+def test_flat_plane_render_scalar(g, evaluation):
     """Every pixel of the plane equals BRDF · cos θi (unit irradiance normal to the beam): the
     light is a delta, so there is no noise beyond float32 rounding."""
     use("scalar_rgb")
     ti, pi, to, po, ap, rho, cov = g
     img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
-                                      "coverage": cov})
+                                      "coverage": cov, "evaluation": evaluation})
     expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
     expected = expected * math.cos(math.radians(ti))
-    np.testing.assert_allclose(img, expected, rtol=2e-5)
+    np.testing.assert_allclose(img, expected, rtol=max(2e-5, RTOL[evaluation]))
 
 
 def test_rgb_texture_albedo_is_per_channel():
@@ -139,7 +151,8 @@ def test_rgb_texture_albedo_is_per_channel():
                                       "albedo": {"type": "rgb", "value": rgb}}, res=8, spp=2)
     expected = pitted.brdf(ti, pi, to, po, aperture=80.0, albedo=np.array(rgb))
     expected = expected * math.cos(math.radians(ti))
-    np.testing.assert_allclose(img.reshape(-1, 3), np.broadcast_to(expected, (64, 3)), rtol=2e-5)
+    np.testing.assert_allclose(img.reshape(-1, 3), np.broadcast_to(expected, (64, 3)),
+                               rtol=RTOL["table"])
     # the BRDF is not linear in ρ: per-channel evaluation differs from scaling a grey one
     grey = pitted.brdf(ti, pi, to, po, aperture=80.0, albedo=0.9)
     assert not np.allclose(expected[0] / expected[2], grey * 0.2 / 0.9 / grey, rtol=1e-3)
@@ -155,8 +168,8 @@ def test_checkerboard_texture_albedo():
     lo = pitted.brdf(ti, pi, to, po, albedo=0.3) * cos_i
     hi = pitted.brdf(ti, pi, to, po, albedo=0.9) * cos_i
     values = img[..., 0].ravel()
-    near_lo = np.isclose(values, lo, rtol=2e-5)
-    near_hi = np.isclose(values, hi, rtol=2e-5)
+    near_lo = np.isclose(values, lo, rtol=RTOL["table"])
+    near_hi = np.isclose(values, hi, rtol=RTOL["table"])
     assert np.all(near_lo | near_hi)
     assert near_lo.sum() > 100 and near_hi.sum() > 100
 
@@ -204,7 +217,8 @@ def test_flat_plane_render_llvm(llvm_variant, g):
         img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
                                           "coverage": cov}, res=32, spp=4)
         expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
-        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)), rtol=2e-5)
+        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)),
+                                   rtol=RTOL["table"])
     finally:
         mi.set_variant("scalar_rgb")
 
@@ -224,10 +238,240 @@ def test_vectorised_sampling_llvm(llvm_variant):
         w = np.array(w[0])
         estimate, se = w.mean(), w.std(ddof=1) / math.sqrt(n)
         expected = float(pitted.albedo(aperture=ap, albedo=rho))
-        assert abs(estimate - expected) < 4 * se, (estimate, se, expected)
+        # the physical sampler's weights are all the albedo (se ≈ 0): float32 rounding
+        assert abs(estimate - expected) < 4 * se + 1e-5 * expected, (estimate, se, expected)
         # eval on the sampled directions equals weight · pdf
         value = np.array(bsdf.eval(mi.BSDFContext(), si, bs.wo)[0])
         np.testing.assert_allclose(value, w * np.array(bs.pdf), rtol=1e-4, atol=1e-7)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_register_leaves_jit_flags(llvm_variant):
+    mi.set_variant(llvm_variant)
+    try:
+        before = {f.name: dr.flag(f) for f in dr.JitFlag}
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        assert {f.name: dr.flag(f) for f in dr.JitFlag} == before
+        assert dr.flag(dr.JitFlag.SymbolicLoops) and dr.flag(dr.JitFlag.SymbolicCalls)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_table_accuracy_against_rust_core(llvm_variant):
+    """10⁵ random geometries (θ ≤ 89°), float32, against the Rust core. Measured bounds (README):
+    the issue's median target (1e-5) holds with cubic interpolation; the maximum (target 1e-3)
+    does not: the worst cases lie where a direction grazes and along the shadow kinks."""
+    mi.set_variant(llvm_variant)
+    try:
+        from pitted.mitsuba import table_accuracy
+
+        for ap in (15.0, 45.0, 90.0):
+            acc = table_accuracy(ap, albedo=0.8, n=100_000, max_theta=89.0)
+            assert acc["median"] < 1e-6 and acc["p99"] < 2e-3 and acc["max"] < 3e-2, (ap, acc)
+            acc = table_accuracy(ap, albedo=0.8, n=100_000, max_theta=80.0, seed=1)
+            assert acc["max"] < 1.2e-2, (ap, acc)
+        acc = table_accuracy(90.0, albedo=0.8, n=100_000, interpolation="linear")
+        assert acc["median"] < 5e-5 and acc["p99"] < 2e-3 and acc["max"] < 5e-2, acc
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def _eval_local(bsdf, wi, wo, n=1):
+    si = dr.zeros(mi.SurfaceInteraction3f, n)
+    si.wi = mi.Vector3f(*[mi.Float(x) for x in wi])
+    si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+    return bsdf.eval(mi.BSDFContext(), si, mi.Vector3f(*[mi.Float(x) for x in wo]))
+
+
+@pytest.mark.parametrize("key", ["albedo_value", "coverage", "albedo.value", "aperture"])
+@pytest.mark.parametrize("g", [(40.0, 0.0, 25.0, 130.0, 60.0, 0.7, 0.8),
+                               (70.0, 10.0, 50.0, 20.0, 33.0, 0.9, 0.6)])
+def test_gradients_match_finite_differences(llvm_variant, key, g):
+    """d eval, d pdf and d(sample weight) / d(albedo, coverage, aperture) by Dr.Jit's AD against
+    central differences of the Rust core (float64: BRDF and closed-form albedo), ≤ 1e-3
+    relative. The aperture's derivative comes from quadratic interpolation between tables."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ti, pi, to, po, ap, rho, cov = g
+        albedo = rho if key != "albedo.value" else {"type": "rgb", "value": [rho] * 3}
+        bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": albedo, "coverage": cov,
+                             "differentiable_aperture": key == "aperture"})
+        params = mi.traverse(bsdf)
+        x = params[key]
+        dr.enable_grad(x)
+        params.update()
+        si = dr.zeros(mi.SurfaceInteraction3f, 1)
+        si.wi = mi.Vector3f(*[mi.Float(c) for c in sph(ti, pi)])
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        wo = mi.Vector3f(*[mi.Float(c) for c in sph(to, po)])
+        ctx = mi.BSDFContext()
+        name = {"coverage": "coverage", "aperture": "aperture"}.get(key, "albedo")
+        base = dict(aperture=ap, albedo=rho, coverage=cov)
+        h = 1e-3 if key == "aperture" else 1e-5
+        up, down = {**base, name: base[name] + h}, {**base, name: base[name] - h}
+        cos_o = math.cos(math.radians(to))
+
+        def fd(fun):
+            return (fun(up) - fun(down)) / (2 * h)
+
+        def brdf(kw):
+            return float(pitted.brdf(ti, pi, to, po, **kw))
+
+        def alb(kw):
+            return float(pitted.albedo(**kw))
+
+        def grad_of(value):
+            dr.backward(value)
+            gr = dr.grad(x)
+            dr.clear_grad(x)
+            # an RGB albedo: the derivative along grey (all channels), as the differences
+            return sum(float(c[0]) for c in gr) if key == "albedo.value" else float(gr[0])
+
+        value = bsdf.eval(ctx, si, wo)
+        assert grad_of(value[0]) == pytest.approx(fd(brdf) * cos_o, rel=1e-3), "eval"
+        pdf = bsdf.pdf(ctx, si, wo)
+        expected = fd(lambda kw: brdf(kw) * cos_o / alb(kw))
+        assert grad_of(pdf) == pytest.approx(expected, rel=1e-3), "pdf"
+        bs, w = bsdf.sample(ctx, si, mi.Float(0.3), mi.Point2f(0.4, 0.7))
+        assert grad_of(w[0]) == pytest.approx(fd(alb), rel=1e-3), "sample weight"
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+@pytest.mark.parametrize("ap", [15.0, 45.0, 90.0])
+def test_physical_sampler_passes_mitsuba_chi2(llvm_variant, ap):
+    """Mitsuba's own χ² test of sample() against pdf() at θi ∈ {0°, 45°, 80°}."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+        from mitsuba.chi2 import BSDFAdapter, ChiSquareTest, SphericalDomain
+
+        pitted.mitsuba.register()
+        for ti in (0.0, 45.0, 80.0):
+            xml = f'<float name="aperture" value="{ap}"/><float name="albedo" value="0.7"/>'
+            sample_func, pdf_func = BSDFAdapter("pitted", xml, wi=sph(ti, 0.0))
+            chi2 = ChiSquareTest(domain=SphericalDomain(), sample_func=sample_func,
+                                 pdf_func=pdf_func, sample_dim=3)
+            assert chi2.run(), (ap, ti, chi2.messages)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+@pytest.mark.parametrize("g", [(90.0, 0.8, 1.0, 80.0), (45.0, 0.5, 0.7, 30.0),
+                               (20.0, 0.95, 0.4, 60.0)])
+def test_physical_sampler_weight_is_the_albedo(llvm_variant, g):
+    """Grey albedo: every weight f cos / pdf equals the closed-form directional albedo, the
+    weights average to it, pdf() agrees with the sampled pdf, and no sample is lost."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ap, rho, cov, ti = g
+        bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho, "coverage": cov})
+        n = 50_000
+        si = dr.zeros(mi.SurfaceInteraction3f, n)
+        si.wi = mi.Vector3f(*[mi.Float(x) for x in sph(ti, 0.0)])
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        u = np.random.default_rng(3).random((3, n)).astype(np.float32)
+        bs, w = bsdf.sample(mi.BSDFContext(), si, mi.Float(u[0]), mi.Point2f(u[1], u[2]))
+        w = np.array(w[0])
+        a = float(pitted.albedo(aperture=ap, albedo=rho, coverage=cov))
+        np.testing.assert_allclose(w, a, rtol=1e-5)
+        pdf = np.array(bsdf.pdf(mi.BSDFContext(), si, bs.wo))
+        np.testing.assert_allclose(np.array(bs.pdf), pdf, rtol=1e-6)
+        # the sampled directions follow f cos / a: the mean of cos θo matches its integral
+        # against the exact BRDF (independent: Rust core, midpoint quadrature here)
+        wo = np.array(bs.wo).reshape(3, -1).T
+        t = (np.arange(90) + 0.5) * math.pi / 180
+        p = (np.arange(180) + 0.5) * math.pi / 180
+        T, P = np.meshgrid(t, p, indexing="ij")
+        f = pitted.brdf(ti, 0.0, np.degrees(T), np.degrees(P), aperture=ap, albedo=rho,
+                        coverage=cov)
+        dw = (math.pi / 180) ** 2 * np.sin(T) * 2  # both halves of Δφ
+        expected = float(np.sum(f * np.cos(T) ** 2 * dw)) / a
+        se = wo[:, 2].std() / math.sqrt(n)
+        assert abs(wo[:, 2].mean() - expected) < 5 * se + 2e-4, (wo[:, 2].mean(), expected, se)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_physical_sampler_scalar_matches_llvm_distribution():
+    """The scalar variant runs the same sampler (a Python loop): weights equal the albedo."""
+    use("scalar_rgb")
+    ap, rho, ti = 60.0, 0.6, 50.0
+    bsdf = mi.load_dict({"type": "pitted", "aperture": ap, "albedo": rho})
+    si = interaction(sph(ti, 0.0))
+    a = float(pitted.albedo(aperture=ap, albedo=rho))
+    rng = np.random.default_rng(5)
+    cosines = []
+    for k in range(4000):
+        u = rng.random(3)
+        bs, w = bsdf.sample(mi.BSDFContext(), si, float(u[0]), mi.Point2f(float(u[1]), float(u[2])))
+        cosines.append(bs.wo[2])
+        if k < 50:
+            assert bs.wo[2] > 0
+            assert np.array(w)[0] == pytest.approx(a, rel=1e-5)
+            assert bs.pdf == pytest.approx(bsdf.pdf(mi.BSDFContext(), si, bs.wo), rel=1e-5)
+    # the mean of cos θo against its integral over f cos / a (Rust core, midpoint quadrature)
+    t = (np.arange(90) + 0.5) * math.pi / 180
+    p = (np.arange(180) + 0.5) * math.pi / 180
+    T, P = np.meshgrid(t, p, indexing="ij")
+    f = pitted.brdf(ti, 0.0, np.degrees(T), np.degrees(P), aperture=ap, albedo=rho)
+    expected = float(np.sum(f * np.cos(T) ** 2 * np.sin(T) * 2 * (math.pi / 180) ** 2)) / a
+    cosines = np.array(cosines)
+    se = cosines.std() / math.sqrt(len(cosines))
+    assert abs(cosines.mean() - expected) < 5 * se + 2e-4, (cosines.mean(), expected, se)
+
+
+@pytest.mark.parametrize("variant", ["llvm_ad_mono", "llvm_ad_spectral", "scalar_spectral"])
+def test_mono_and_spectral_variants(llvm_variant, variant):
+    """The table BSDF in monochrome and spectral variants: the plane's image over that of a
+    built-in diffuse plane (ρ = 0.5) equals f / (0.5/π), whatever the colour conversion."""
+    if variant not in mi.variants():
+        pytest.skip(f"{variant} not in this Mitsuba build")
+    mi.set_variant(variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ti, pi, to, po, ap, rho, cov = GEOMETRIES[1]
+        img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
+                                          "coverage": cov}, res=8, spp=2)
+        ref = flat_plane(ti, pi, to, po, {"type": "diffuse", "reflectance": 0.5}, res=8, spp=2)
+        expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+        np.testing.assert_allclose(img / ref, expected / (0.5 / math.pi), rtol=RTOL["table"])
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_cuda_variant_renders_the_table():
+    """CUDA: the same in-kernel table and sampler (skipped where no GPU exists)."""
+    variant = "cuda_ad_rgb"
+    if variant not in mi.variants():
+        pytest.skip(f"{variant} not in this Mitsuba build")
+    try:
+        mi.set_variant(variant)
+        dr.sync_thread()
+    except Exception as e:  # no driver / no device
+        mi.set_variant("scalar_rgb")
+        pytest.skip(f"no CUDA device: {e}")
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ti, pi, to, po, ap, rho, cov = GEOMETRIES[1]
+        img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
+                                          "coverage": cov}, res=16, spp=4)
+        expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)),
+                                   rtol=RTOL["table"])
     finally:
         mi.set_variant("scalar_rgb")
 

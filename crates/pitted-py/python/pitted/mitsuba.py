@@ -1,8 +1,8 @@
 """Mitsuba 3 BSDF plugin ``"pitted"``: a thoroughly pitted surface (spherical pits in a Lambertian
-plane) as a material, evaluated with the exact BRDF of the Rust core.
+plane) as a material.
 
 >>> import mitsuba as mi
->>> mi.set_variant("scalar_rgb")
+>>> mi.set_variant("llvm_ad_rgb")
 >>> import pitted.mitsuba
 >>> pitted.mitsuba.register()
 >>> bsdf = mi.load_dict({"type": "pitted", "aperture": 90.0, "albedo": 0.8})
@@ -13,40 +13,66 @@ Parameters of the plugin:
 - ``albedo``: micro-scale albedo ρ in [0, 1], a float or any Mitsuba texture (default 0.8);
   evaluated per colour channel (per wavelength in spectral variants), since the BRDF is not
   linear in ρ;
-- ``coverage``: fraction of the surface covered by pit orifices, [0, 1] (default 1).
+- ``coverage``: fraction of the surface covered by pit orifices, [0, 1] (default 1);
+- ``evaluation``: ``"table"`` (default) or ``"exact"``;
+- ``interpolation`` of the table: ``"cubic"`` (default) or ``"linear"`` (faster, less accurate);
+- ``sampling``: ``"physical"`` (default with the table) or ``"cosine"``;
+- ``differentiable_aperture``: makes ``aperture`` a differentiable parameter (default false).
 
-``eval`` returns the exact BRDF times cos θ; ``sample`` draws cosine-weighted directions
-(``pdf`` is cos θ / π), so the sample weight is π · BRDF.
+**Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
+G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
+``coverage · (ρ G + ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))) + (1 − coverage) ρ/π``. With ``"table"``
+G comes from a 3-D table filled once per aperture by the Rust core (exact) and interpolated by
+tricubic B-splines (Dr.Jit ``Texture3f.eval_cubic`` on prefiltered coefficients) inside the
+renderer's kernels, so JIT variants trace the BSDF into their symbolic loops with no callback
+and ``register()`` changes no Dr.Jit flag. ρ and the
+coverage enter exactly and are differentiable (albedo textures, constant albedo and coverage are
+parameters of ``mi.traverse``). Table coordinates: ``cos θmax``, ``θmin / θmax`` (θmax, θmin the
+larger and smaller of θi, θo: reciprocity folds the table, and the ridge θi = θo of
+retro-reflection lies on its edge) and Δφ; the table holds ``G cos θmax``, finite up to the horizon.
+Accuracy against the Rust core: see ``table_accuracy`` and the README.
 
-Variants: every ``scalar_*`` variant works as is. In JIT variants (``llvm_ad_rgb``, ``cuda_*``)
-the BSDF leaves Dr.Jit to call the Rust extension on numpy views of the evaluated arrays, which
-needs Dr.Jit's *wavefront* mode: ``register()`` switches the flags ``SymbolicLoops``,
-``SymbolicCalls`` and ``SymbolicConditionals`` off for JIT variants (pass ``wavefront=False`` to
-leave them alone; the BSDF then raises inside symbolic code). Gradients do not flow through the
-BSDF (it is a black box to Dr.Jit).
+``"exact"`` calls the Rust core on numpy views of evaluated arrays (float64, exact): it needs
+Dr.Jit's wavefront mode in JIT variants (switch ``dr.JitFlag.SymbolicLoops``, ``SymbolicCalls``,
+``SymbolicConditionals`` off yourself, or call ``register(wavefront=True)``, which does) and does
+not propagate gradients.
+
+**Sampling.** ``"physical"`` follows light into the pit (orifice entry, analytic ray–sphere
+hits, cosine bounces, exit; conditioned on escape, see ``_sample_pit``) and ``pdf`` returns
+``f cos θo / a`` with ``a`` the closed-form directional albedo (MATH.md §4), so every sample's
+weight is ``a`` for a grey albedo; with a coloured albedo one density (that of the channel mean)
+serves all channels. ``"cosine"`` draws cosine-weighted directions (``pdf`` = cos θ / π, weight
+π · BRDF); ``"exact"`` evaluation always samples that way.
 """
 
 from __future__ import annotations
 
 import math
+import random
+import struct
 from typing import Any, Dict, List, Tuple
 
 import numpy as np
 
 from . import _pitted
 
-__all__ = ["register", "PLUGIN_NAME", "cavity_mesh", "cavity_shapes", "cavity_brdf"]
+__all__ = ["register", "PLUGIN_NAME", "geometric_table", "table_accuracy", "cavity_mesh",
+           "cavity_shapes", "cavity_brdf"]
 
 PLUGIN_NAME = "pitted"
 
+#: Table resolution: nodes in cos θmax, θmin/θmax and Δφ.
+TABLE_SHAPE = (129, 65, 129)
+
 _classes: Dict[str, Any] = {}
+_tables: Dict[Tuple[float, Tuple[int, int, int]], np.ndarray] = {}
 
 
-def register(wavefront: bool = True) -> None:
+def register(wavefront: bool = False) -> None:
     """Registers the BSDF plugin ``"pitted"`` for the current Mitsuba variant (call
-    ``mi.set_variant`` first; call again after switching variants). For JIT variants and
-    ``wavefront=True`` (the default) Dr.Jit's symbolic loops, calls and conditionals are switched
-    off, as the BSDF needs evaluated arrays."""
+    ``mi.set_variant`` first; call again after switching variants). Dr.Jit's flags are left as
+    they are unless ``wavefront=True``, which switches symbolic loops, calls and conditionals off
+    for JIT variants (only ``"evaluation": "exact"`` needs that)."""
     import drjit as dr
     import mitsuba as mi
 
@@ -68,6 +94,84 @@ def _is_jit(variant: str) -> bool:
     return not variant.startswith("scalar")
 
 
+def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) -> np.ndarray:
+    """The table of ``G cos θmax`` (float64, shape ``shape``) for pits of ``aperture`` degrees,
+    G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Axis 0: ``x = cos θmax`` on [0, 1];
+    axis 1: ``y = θmin/θmax = 1 − (1 − v)²`` with v evenly spaced on [0, 1] (nodes denser towards
+    θmin = θmax); axis 2: Δφ on [0°, 180°]; ends included. Cached per aperture."""
+    key = (float(aperture), tuple(shape))
+    table = _tables.get(key)
+    if table is None:
+        nx, ny, nphi = shape
+        x = np.linspace(0.0, 1.0, nx)
+        y = 1.0 - (1.0 - np.linspace(0.0, 1.0, ny)) ** 2  # denser towards the ridge y = 1
+        dphi = np.linspace(0.0, math.pi, nphi)
+        X, Y, D = np.meshgrid(x, y, dphi, indexing="ij")
+        theta_max = np.arccos(X)
+        theta_min = Y * theta_max
+        single, _ = _pitted.brdf_parts(theta_max.ravel(), np.zeros(X.size), theta_min.ravel(),
+                                       D.ravel(), aperture=math.radians(aperture), albedo=1.0,
+                                       coverage=1.0, degrees=False)
+        table = np.asarray(single).reshape(X.shape) * X
+        _tables[key] = table
+    return table
+
+
+def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
+    """The texture coordinates of (wi, wo) in :func:`geometric_table` and ``cos θmax``; both
+    directions in the local frame with z > 0."""
+    nx, ny, nphi = shape
+    rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
+    rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
+    theta_i = dr.atan2(rho_i, wi.z)
+    theta_o = dr.atan2(rho_o, wo.z)
+    theta_max = dr.maximum(theta_i, theta_o)
+    theta_min = dr.minimum(theta_i, theta_o)
+    cos_max = dr.minimum(wi.z, wo.z)
+    y = dr.select(theta_max > 0, theta_min / theta_max, 1.0)
+    v = 1.0 - dr.sqrt(dr.maximum(1.0 - y, 0.0))
+    cross = wi.x * wo.y - wi.y * wo.x
+    dot = wi.x * wo.x + wi.y * wo.y
+    dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
+    # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
+    pos = mi.Point3f((dphi * ((nphi - 1) / math.pi) + 0.5) / nphi,
+                     (v * (ny - 1) + 0.5) / ny,
+                     (cos_max * (nx - 1) + 0.5) / nx)
+    return pos, dr.maximum(cos_max, 1e-7)
+
+
+def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
+            cubic: bool = True) -> Any:
+    """G(wi, wo) from :func:`geometric_table` (Dr.Jit, any variant): tricubic B-spline
+    interpolation (``texture`` holds the coefficients, :func:`bspline_coefficients`) or, with
+    ``cubic=False``, trilinear (``texture`` holds the table)."""
+    pos, cos_max = _table_position(mi, dr, shape, wi, wo)
+    value = texture.eval_cubic(pos)[0] if cubic else texture.eval(pos)[0]
+    return value / cos_max
+
+
+def bspline_coefficients(table: np.ndarray) -> np.ndarray:
+    """Coefficients of the cubic B-spline that interpolates ``table`` at its nodes, with the
+    clamped ends of Dr.Jit's ``Texture.eval_cubic`` (``WrapMode.Clamp``): along each axis the
+    samples are ``(c[k−1] + 4 c[k] + c[k+1]) / 6`` with ``c[−1] = c[0]``, ``c[n] = c[n−1]``,
+    solved exactly (float64)."""
+    out = np.asarray(table, dtype=np.float64)
+    for axis in range(out.ndim):
+        n = out.shape[axis]
+        m = np.zeros((n, n))
+        k = np.arange(n)
+        m[k, k] = 4.0 / 6.0
+        np.add.at(m, (k, np.maximum(k - 1, 0)), 1.0 / 6.0)
+        np.add.at(m, (k, np.minimum(k + 1, n - 1)), 1.0 / 6.0)
+        inv = np.linalg.inv(m)
+        out = np.moveaxis(np.tensordot(inv, np.moveaxis(out, axis, 0), axes=(1, 0)), 0, axis)
+    return out
+
+
+#: Aperture step (degrees) of the tables a differentiable aperture interpolates between.
+APERTURE_STEP = 2.0
+
+
 def _make_class(mi: Any, dr: Any) -> type:
     """The BSDF class for the current variant (its base class is that variant's ``mi.BSDF``)."""
     jit = _is_jit(mi.variant())
@@ -78,8 +182,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             dr.eval(v)
             if dr.flag(dr.JitFlag.SymbolicScope):
                 raise RuntimeError(
-                    "the pitted BSDF needs Dr.Jit's wavefront mode in JIT variants: "
-                    "call pitted.mitsuba.register() (wavefront=True) or switch "
+                    "the pitted BSDF with \"evaluation\": \"exact\" needs Dr.Jit's wavefront "
+                    "mode in JIT variants: call pitted.mitsuba.register(wavefront=True) or switch "
                     "dr.JitFlag.SymbolicLoops/SymbolicCalls/SymbolicConditionals off"
                 )
             return np.stack([np.asarray(c.numpy(), dtype=np.float64) for c in (v.x, v.y, v.z)], axis=-1)
@@ -110,6 +214,29 @@ def _make_class(mi: Any, dr: Any) -> type:
             return mi.Spectrum(cols[0])
         return mi.Spectrum(*cols)
 
+    textures: Dict[Tuple[float, Tuple[int, int, int]], Any] = {}
+
+    def negate(x: Any) -> Any:
+        """Logical not of a mask (a JIT Bool array or a Python bool)."""
+        return ~x if jit else not x
+
+    def bits(x: Any) -> Any:
+        """The bits of a float32 as an unsigned integer (seeds the sampler's random stream)."""
+        if jit:
+            return dr.reinterpret_array(mi.UInt32, mi.Float(x))
+        return struct.unpack("<I", struct.pack("<f", float(x)))[0]
+
+    def texture_for(aperture: float, cubic: bool = True) -> Any:
+        key = (aperture, TABLE_SHAPE, cubic)
+        tex = textures.get(key)
+        if tex is None:
+            table = geometric_table(aperture)
+            table = (bspline_coefficients(table) if cubic else table).astype(np.float32)
+            tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
+                               filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
+            textures[key] = tex
+        return tex
+
     class PittedBSDF(mi.BSDF):  # type: ignore[misc]
         """A thoroughly pitted surface (exact BRDF, Koenderink et al. 1999)."""
 
@@ -117,8 +244,16 @@ def _make_class(mi: Any, dr: Any) -> type:
             mi.BSDF.__init__(self, props)
             aperture = float(props.get("aperture", 90.0))
             coverage = float(props.get("coverage", 1.0))
-            self.aperture = aperture
-            self.coverage = coverage
+            evaluation = str(props.get("evaluation", "table"))
+            if evaluation not in ("table", "exact"):
+                raise ValueError(f"evaluation must be \"table\" or \"exact\", got {evaluation!r}")
+            self.evaluation = evaluation
+            sampling = str(props.get("sampling", "physical" if evaluation == "table" else "cosine"))
+            if sampling not in ("physical", "cosine"):
+                raise ValueError(f"sampling must be \"physical\" or \"cosine\", got {sampling!r}")
+            if sampling == "physical" and evaluation != "table":
+                raise ValueError("sampling \"physical\" needs evaluation \"table\"")
+            self.sampling = sampling
             self.albedo_value = None  # a float when constant
             self.albedo = None  # a texture otherwise
             has = (lambda k: k in props) if hasattr(type(props), "__contains__") \
@@ -134,22 +269,95 @@ def _make_class(mi: Any, dr: Any) -> type:
             # validate with the library's messages (raises ValueError)
             _pitted.brdf(0.0, 0.0, 0.0, 0.0, aperture=aperture, coverage=coverage,
                          albedo=0.5 if self.albedo_value is None else self.albedo_value)
+            self.coverage_value = coverage
+            # differentiable copies (mi.traverse): constant albedo and coverage
+            self.rho = mi.Float(0.5 if self.albedo_value is None else self.albedo_value)
+            self.coverage = mi.Float(coverage)
+            self.differentiable_aperture = bool(props.get("differentiable_aperture", False))
+            if self.differentiable_aperture and evaluation != "table":
+                raise ValueError("differentiable_aperture needs evaluation \"table\"")
+            interpolation = str(props.get("interpolation", "cubic"))
+            if interpolation not in ("cubic", "linear"):
+                raise ValueError(f"interpolation must be \"cubic\" or \"linear\", got {interpolation!r}")
+            self.cubic = interpolation == "cubic"
+            self.psi = mi.Float(aperture)  # degrees; a parameter when differentiable
+            self.texture = texture_for(aperture, self.cubic) if evaluation == "table" else None
+            self._set_aperture(aperture)
             flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
             self.m_components = [flags]
             self.m_flags = flags
 
+        # -- the aperture ---------------------------------------------------------------------
+        def _set_aperture(self, aperture: float) -> None:
+            """Trigonometric constants of the aperture (degrees); with a differentiable aperture,
+            the three tables at the nearest nodes of ``APERTURE_STEP`` for quadratic
+            interpolation in Ψ."""
+            if not 0.0 < aperture <= 90.0:
+                raise ValueError(f"aperture must be in (0°, 90°], got {aperture}°")
+            self.aperture = aperture
+            psi = math.radians(aperture)
+            self.sin_psi = math.sin(psi)
+            self.cos_psi = 0.0 if aperture == 90.0 else math.cos(psi)
+            if self.differentiable_aperture:
+                step = APERTURE_STEP
+                centre = min(max(round(aperture / step) * step, 2 * step), 90.0 - step)
+                self.nodes = (centre - step, centre, centre + step)
+                self.node_textures = [texture_for(a, self.cubic) for a in self.nodes]
+            self._sin2 = math.sin(psi) ** 2
+            self._half_sin2 = math.sin(0.5 * psi) ** 2
+
+        # sin²Ψ and sin²(Ψ/2): Dr.Jit expressions of the aperture parameter when it is
+        # differentiable (built at each use, so that every AD pass sees them)
+        @property
+        def sin2(self) -> Any:
+            if self.differentiable_aperture:
+                return dr.square(dr.sin(self.psi * (math.pi / 180.0)))
+            return self._sin2
+
+        @property
+        def half_sin2(self) -> Any:
+            if self.differentiable_aperture:
+                return dr.square(dr.sin(self.psi * (math.pi / 360.0)))
+            return self._half_sin2
+
+        def _g(self, wi: Any, wo: Any) -> Any:
+            """The pit's geometric factor G = f_single / ρ (sr⁻¹)."""
+            if not self.differentiable_aperture:
+                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo, self.cubic)
+            pos, cos_max = _table_position(mi, dr, TABLE_SHAPE, wi, wo)
+            lo, mid, hi = ((t.eval_cubic(pos) if self.cubic else t.eval(pos))[0]
+                           for t in self.node_textures)
+            # Lagrange quadratic through the three nodes, in t = (Ψ − Ψ_mid) / step
+            t = (self.psi - self.nodes[1]) * (1.0 / APERTURE_STEP)
+            value = 0.5 * t * (t - 1.0) * lo + (1.0 - t) * (1.0 + t) * mid + 0.5 * t * (t + 1.0) * hi
+            return value / cos_max
+
         # -- the BRDF -------------------------------------------------------------------------
-        def _brdf(self, si: Any, wo: Any) -> Any:
-            """The BRDF (no cosine) as ``mi.Spectrum``."""
+        def _albedo(self, si: Any, active: Any) -> Any:
+            if self.albedo is None:
+                return mi.Spectrum(self.rho)
+            return dr.clip(self.albedo.eval(si, active), 0.0, 1.0)
+
+        def _brdf_table(self, si: Any, wo: Any, active: Any) -> Any:
+            """The BRDF (no cosine) from the table, in Dr.Jit: ρ and coverage exact."""
+            g = self._g(si.wi, wo)
+            rho = self._albedo(si, active)
+            multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
+            pit = rho * g + multiple
+            return self.coverage * pit + (1.0 - self.coverage) * rho * (1.0 / math.pi)
+
+        def _brdf_exact(self, si: Any, wo: Any) -> Any:
+            """The BRDF (no cosine) from the Rust core, as ``mi.Spectrum``."""
             wi_np = to_numpy_vectors(si.wi)
             wo_np = to_numpy_vectors(wo)
             n = max(wi_np.shape[0], wo_np.shape[0])  # Dr.Jit broadcasts width-1 arrays
             wi_np = np.broadcast_to(wi_np, (n, 3))
             wo_np = np.broadcast_to(wo_np, (n, 3))
             aperture = math.radians(self.aperture)
+            coverage = self.coverage_value
             if self.albedo is None:
                 f = _pitted.brdf_local(wi_np, wo_np, aperture=aperture, albedo=self.albedo_value,
-                                       coverage=self.coverage)
+                                       coverage=coverage)
                 channels = 1 if mi.is_monochromatic else (4 if mi.is_spectral else 3)
                 f = np.repeat(np.asarray(f).reshape(n, 1), channels, axis=1)
             else:
@@ -157,58 +365,244 @@ def _make_class(mi: Any, dr: Any) -> type:
                 rho = np.clip(rho, 0.0, 1.0)
                 if rho.shape[1] > 1 and np.all(rho == rho[:, :1]):
                     f = _pitted.brdf_local(wi_np, wo_np, aperture=aperture, albedo=rho[:, 0],
-                                           coverage=self.coverage)
+                                           coverage=coverage)
                     f = np.repeat(np.asarray(f).reshape(n, 1), rho.shape[1], axis=1)
                 else:
                     f = _pitted.brdf_local(wi_np[:, None, :], wo_np[:, None, :], aperture=aperture,
-                                           albedo=rho, coverage=self.coverage)
+                                           albedo=rho, coverage=coverage)
             return numpy_to_spectrum(np.asarray(f).reshape(n, -1))
+
+        def _brdf(self, si: Any, wo: Any, active: Any) -> Any:
+            if self.texture is not None:
+                return self._brdf_table(si, wo, active)
+            return self._brdf_exact(si, wo)
 
         def eval(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
             cos_o = mi.Frame3f.cos_theta(wo)
             cos_i = mi.Frame3f.cos_theta(si.wi)
             ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
-            value = self._brdf(si, wo) * dr.maximum(cos_o, 0.0)
+            value = self._brdf(si, wo, ok) * dr.maximum(cos_o, 0.0)
             return dr.select(ok, value, 0.0)
+
+        # -- sampling -------------------------------------------------------------------------
+        def _grey(self, si: Any, active: Any) -> Any:
+            """The albedo that drives the one sampling density: the mean over channels."""
+            rho = self._albedo(si, active)
+            total = rho[0]
+            for k in range(1, len(rho)):
+                total = total + rho[k]
+            return total / len(rho)
+
+        def _albedos(self, rho: Any) -> Tuple[Any, Any]:
+            """(pit directional albedo, surface directional albedo) for albedo ``rho`` (MATH.md §4)."""
+            pit = rho * (1.0 - self.half_sin2) / (1.0 - rho * self.half_sin2)
+            return pit, self.coverage * pit + (1.0 - self.coverage) * rho
+
+        def _grey_brdf(self, si: Any, wo: Any, rho: Any) -> Any:
+            g = self._g(si.wi, wo)
+            multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
+            return self.coverage * (rho * g + multiple) + (1.0 - self.coverage) * rho / math.pi
 
         def pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
             cos_o = mi.Frame3f.cos_theta(wo)
             cos_i = mi.Frame3f.cos_theta(si.wi)
             ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
-            return dr.select(ok, mi.warp.square_to_cosine_hemisphere_pdf(wo), 0.0)
+            if self.sampling == "cosine":
+                return dr.select(ok, mi.warp.square_to_cosine_hemisphere_pdf(wo), 0.0)
+            # the physical sampler's density: f cos θo / a, exactly (a: directional albedo)
+            rho = self._grey(si, ok)
+            _, total = self._albedos(rho)
+            value = self._grey_brdf(si, wo, rho) * cos_o / dr.maximum(total, 1e-30)
+            return dr.select(ok & (total > 0), value, 0.0)
 
         def eval_pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
             return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
+
+        def _sample_pit(self, wi: Any, rho: Any, sample2: Any, rng: Any) -> Tuple[Any, Any]:
+            """The exit direction of light entering the pit from ``wi``, conditioned on escape
+            (MATH.md §2, R = 1, centre c = (0, 0, cos Ψ)): a uniform point of the orifice, the
+            ray along −wi to the wall, cosine-distributed bounces about the inward normal
+            m = c − p, analytic ray–sphere hits (from a wall point the next hit is at
+            t = 2 v·m), exit when the ray crosses the orifice plane. Every escaping path needs
+            its first reflection, so only later reflections are absorbed (probability 1 − ρ) and
+            an absorbed path restarts from a new entry point: the exit density is then
+            f_pit(ρ) cos θo / a_pit(ρ). Returns (direction, valid)."""
+            c = mi.Vector3f(0.0, 0.0, self.cos_psi)
+            r = self.sin_psi
+
+            def first_hit(u: Any) -> Any:
+                d = mi.warp.square_to_uniform_disk_concentric(u) * r
+                p = mi.Vector3f(d.x, d.y, 0.0)
+                oc = p - c
+                b = dr.dot(-wi, oc)
+                t = -b + dr.safe_sqrt(b * b - (dr.squared_norm(oc) - 1.0))
+                return p - wi * t
+
+            q = first_hit(sample2)
+            wo = mi.Vector3f(0.0, 0.0, 1.0)
+            done = mi.Bool(False)
+            steps = mi.UInt32(0)
+
+            def cond(q, wo, done, steps, rng):
+                return negate(done) & (steps < 512)
+
+            def body(q, wo, done, steps, rng):
+                m = dr.normalize(c - q)
+                u = mi.Point2f(rng.next_float32(), rng.next_float32())
+                v = mi.Frame3f(m).to_world(mi.warp.square_to_cosine_hemisphere(u))
+                q_next = q + v * (2.0 * dr.dot(v, m))
+                escaped = q_next.z > 0.0
+                absorbed = negate(escaped) & (rng.next_float32() >= rho)
+                restart = first_hit(mi.Point2f(rng.next_float32(), rng.next_float32()))
+                wo = dr.select(escaped, v, wo)
+                q = dr.select(absorbed, restart, c - dr.normalize(c - q_next))
+                return q, wo, escaped, steps + 1, rng
+
+            q, wo, done, steps, rng = dr.while_loop((q, wo, done, steps, rng), cond, body,
+                                                     labels=("q", "wo", "done", "steps", "rng"),
+                                                     label="pitted_sampler")
+            return wo, done
+
+        def _sample_pit_scalar(self, wi: Any, rho: float, sample2: Any,
+                               seed: int) -> Tuple[Any, bool]:
+            """:meth:`_sample_pit` in plain Python floats for the scalar variants (the same
+            process, another random stream: Python's ``random`` seeded from the sample)."""
+            rnd = random.Random(seed)
+            c, r = self.cos_psi, self.sin_psi
+            wx, wy, wz = float(wi[0]), float(wi[1]), float(wi[2])
+
+            def first_hit(u1: float, u2: float) -> Tuple[float, float, float]:
+                radius, phi = r * math.sqrt(u1), 2.0 * math.pi * u2
+                px, py = radius * math.cos(phi), radius * math.sin(phi)
+                b = -(wx * px + wy * py - wz * c)
+                t = -b + math.sqrt(max(b * b - (px * px + py * py + c * c - 1.0), 0.0))
+                return px - wx * t, py - wy * t, -wz * t
+
+            qx, qy, qz = first_hit(float(sample2[0]), float(sample2[1]))
+            for _ in range(512):
+                mx, my, mz = -qx, -qy, c - qz
+                n = math.sqrt(mx * mx + my * my + mz * mz)
+                mx, my, mz = mx / n, my / n, mz / n
+                # an orthonormal frame about m (Duff et al. 2017)
+                sign = math.copysign(1.0, mz)
+                a = -1.0 / (sign + mz)
+                b = mx * my * a
+                sx, sy, sz = 1.0 + sign * mx * mx * a, sign * b, -sign * mx
+                tx, ty, tz = b, sign + my * my * a, -my
+                u1, u2 = rnd.random(), rnd.random()
+                radius, phi = math.sqrt(u1), 2.0 * math.pi * u2
+                lx, ly, lz = radius * math.cos(phi), radius * math.sin(phi), math.sqrt(max(1.0 - u1, 0.0))
+                vx = lx * sx + ly * tx + lz * mx
+                vy = lx * sy + ly * ty + lz * my
+                vz = lx * sz + ly * tz + lz * mz
+                t = 2.0 * (vx * mx + vy * my + vz * mz)
+                nx, ny, nz = qx + t * vx, qy + t * vy, qz + t * vz
+                if nz > 0.0:
+                    return mi.Vector3f(vx, vy, vz), True
+                if rnd.random() >= rho:
+                    qx, qy, qz = first_hit(rnd.random(), rnd.random())
+                else:
+                    # back onto the sphere (rounding)
+                    dx, dy, dz = nx, ny, nz - c
+                    n = math.sqrt(dx * dx + dy * dy + dz * dz)
+                    qx, qy, qz = dx / n, dy / n, c + dz / n
+            return mi.Vector3f(0.0, 0.0, 1.0), False
 
         def sample(self, ctx: Any, si: Any, sample1: Any, sample2: Any, active: Any = True) -> Any:
             cos_i = mi.Frame3f.cos_theta(si.wi)
             ok = active & (cos_i > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
             bs = dr.zeros(mi.BSDFSample3f)
-            bs.wo = mi.warp.square_to_cosine_hemisphere(sample2)
-            bs.pdf = mi.warp.square_to_cosine_hemisphere_pdf(bs.wo)
             bs.eta = 1.0
             bs.sampled_type = mi.UInt32(+mi.BSDFFlags.DiffuseReflection)
             bs.sampled_component = mi.UInt32(0)
-            ok = ok & (bs.pdf > 0)
-            # weight = f cos / pdf = π f for cosine-weighted sampling
-            weight = self._brdf(si, bs.wo) * math.pi
-            bs.pdf = dr.select(ok, bs.pdf, 0.0)
-            return bs, dr.select(ok, weight, 0.0)
+            if self.sampling == "cosine":
+                bs.wo = mi.warp.square_to_cosine_hemisphere(sample2)
+                bs.pdf = mi.warp.square_to_cosine_hemisphere_pdf(bs.wo)
+                ok = ok & (bs.pdf > 0)
+                # weight = f cos / pdf = π f for cosine-weighted sampling
+                weight = self._brdf(si, bs.wo, ok) * math.pi
+                bs.pdf = dr.select(ok, bs.pdf, 0.0)
+                return bs, dr.select(ok, weight, 0.0)
+            rho = self._grey(si, ok)
+            pit, total = self._albedos(rho)
+            # pit or flat part in proportion to their albedos
+            p_pit = dr.select(total > 0, self.coverage * pit / dr.maximum(total, 1e-30), 0.0)
+            in_pit = sample1 < p_pit
+            # a random stream for the bounces, seeded from the three sample numbers
+            seed = (mi.UInt64(bits(sample2.x)) << 32) | mi.UInt64(bits(sample2.y))
+            if jit:
+                rng = mi.PCG32(dr.width(sample1), seed, mi.UInt64(bits(sample1)))
+                wo_pit, escaped = self._sample_pit(si.wi, rho, sample2, rng)
+            else:
+                wo_pit, escaped = self._sample_pit_scalar(si.wi, float(rho), sample2,
+                                                          (int(seed) << 32) | bits(sample1))
+            wo_flat = mi.warp.square_to_cosine_hemisphere(sample2)
+            bs.wo = dr.select(in_pit, wo_pit, wo_flat)
+            ok = ok & (total > 0) & (negate(in_pit) | escaped) & (mi.Frame3f.cos_theta(bs.wo) > 0)
+            f = self._brdf(si, bs.wo, ok)
+            f_grey = self._grey_brdf(si, bs.wo, rho)
+            cos_o = mi.Frame3f.cos_theta(bs.wo)
+            bs.pdf = dr.select(ok, f_grey * cos_o / dr.maximum(total, 1e-30), 0.0)
+            # weight f cos / pdf = a · f / f_grey: exactly a for grey albedo
+            weight = f * (total / dr.maximum(f_grey, 1e-30))
+            return bs, dr.select(ok & (bs.pdf > 0), weight, 0.0)
 
         def traverse(self, callback: Any) -> None:
             if self.albedo is not None:
-                callback.put("albedo", self.albedo, mi.ParamFlags.NonDifferentiable)
+                callback.put("albedo", self.albedo, mi.ParamFlags.Differentiable)
+            elif self.texture is not None:
+                callback.put("albedo_value", self.rho, mi.ParamFlags.Differentiable)
+            if self.texture is not None:
+                callback.put("coverage", self.coverage, mi.ParamFlags.Differentiable)
+            if self.differentiable_aperture:
+                callback.put("aperture", self.psi, mi.ParamFlags.Differentiable)
 
         def parameters_changed(self, keys: Any = None) -> None:
-            pass
+            if self.differentiable_aperture:
+                value = float(dr.detach(self.psi)[0]) if jit else float(self.psi)
+                self._set_aperture(min(max(value, 1e-3), 90.0))
 
         def to_string(self) -> str:
             albedo = self.albedo_value if self.albedo is None else str(self.albedo)
             return (f"PittedBSDF[aperture={self.aperture}°, albedo={albedo}, "
-                    f"coverage={self.coverage}]")
+                    f"coverage={self.coverage_value}, evaluation={self.evaluation}]")
 
     PittedBSDF.__name__ = "PittedBSDF"
     return PittedBSDF
+
+
+def table_accuracy(aperture: float = 90.0, albedo: float = 0.8, n: int = 100_000,
+                   max_theta: float = 89.0, seed: int = 0,
+                   interpolation: str = "cubic") -> Dict[str, float]:
+    """Relative error of the table BSDF (current Mitsuba variant, its float precision) against the
+    Rust core on ``n`` random geometries (θi, θo uniform on [0°, ``max_theta``], Δφ on [0°, 180°],
+    coverage 1): ``{"max", "median", "p99"}`` of |f_table − f| / f."""
+    import drjit as dr
+    import mitsuba as mi
+
+    rng = np.random.default_rng(seed)
+    ti = rng.uniform(0.0, max_theta, n)
+    to = rng.uniform(0.0, max_theta, n)
+    dphi = rng.uniform(0.0, 180.0, n)
+    exact = np.asarray(_pitted.brdf(ti, 0.0 * ti, to, dphi, aperture=aperture, albedo=albedo))
+
+    def vec(theta: np.ndarray, phi: np.ndarray) -> Any:
+        t, p = np.radians(theta), np.radians(phi)
+        return mi.Vector3f(*(mi.Float(np.ascontiguousarray(c, dtype=np.float32))
+                             for c in (np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t))))
+
+    cubic = interpolation == "cubic"
+    table = geometric_table(aperture)
+    table = (bspline_coefficients(table) if cubic else table).astype(np.float32)
+    tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
+                       filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
+    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi), cubic),
+                   dtype=np.float64)
+    psi = math.radians(aperture)
+    multiple = albedo ** 2 * math.sin(psi) ** 2 / (4 * math.pi * (1 - albedo * math.sin(psi / 2) ** 2))
+    rel = np.abs(albedo * g + multiple - exact) / exact
+    return {"max": float(rel.max()), "median": float(np.median(rel)),
+            "p99": float(np.percentile(rel, 99))}
 
 
 # ------------------------------------------------------------------------------------------------
