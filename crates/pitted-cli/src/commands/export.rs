@@ -5,7 +5,7 @@
 //! from the direction-free interreflection term (MATH.md §2, [`pitted::tabulate`]).
 
 use super::common::SurfaceArgs;
-use crate::output::write_atomic_with;
+use crate::output::{Slot, Transaction};
 use anyhow::{bail, Context, Result};
 use pitted::tabulate::AlbedoSeparable;
 use pitted::{Direction, Vec3};
@@ -64,13 +64,15 @@ pub fn run(args: Args) -> Result<()> {
         args.surface
             .surface_with(args.surface.aperture, albedos[0], args.surface.coverage)?;
     let separable = AlbedoSeparable::new(&surface);
-    if args.output.is_dir() {
-        bail!("--output {} is a directory", args.output.display());
-    }
+    // The output location is checked before the table is computed (a directory, a missing
+    // folder or a file that may not be written fail at once).
+    let mut outputs = Transaction::new();
+    let slot = outputs.add(&args.output)?;
     match args.format {
-        Format::Merl => write_merl(&args, &separable, albedos),
-        Format::Csv => write_csv(&args, &separable, albedos),
+        Format::Merl => write_merl(&args, &separable, albedos, &mut outputs, slot)?,
+        Format::Csv => write_csv(&args, &separable, albedos, &mut outputs, slot)?,
     }
+    outputs.commit()
 }
 
 /// The three channel albedos (equal for a grey surface).
@@ -129,7 +131,13 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
     bar
 }
 
-fn write_merl(args: &Args, separable: &AlbedoSeparable, albedos: [f64; 3]) -> Result<()> {
+fn write_merl(
+    args: &Args,
+    separable: &AlbedoSeparable,
+    albedos: [f64; 3],
+    outputs: &mut Transaction,
+    slot: Slot,
+) -> Result<()> {
     let multiple = [
         separable.multiple(albedos[0])?,
         separable.multiple(albedos[1])?,
@@ -162,7 +170,7 @@ fn write_merl(args: &Args, separable: &AlbedoSeparable, albedos: [f64; 3]) -> Re
             bar.inc(1);
         });
     bar.finish_and_clear();
-    let result = write_atomic_with(&args.output, |w| {
+    let result = outputs.write_with(slot, |w| {
         for n in [MERL_THETA_H, MERL_THETA_D, MERL_PHI_D] {
             w.write_all(&(n as i32).to_le_bytes())?;
         }
@@ -191,7 +199,13 @@ fn grid(step: f64, max: f64, flag: &str) -> Result<Vec<f64>> {
     Ok((0..=n).map(|k| (k as f64 * step).min(max)).collect())
 }
 
-fn write_csv(args: &Args, separable: &AlbedoSeparable, albedos: [f64; 3]) -> Result<()> {
+fn write_csv(
+    args: &Args,
+    separable: &AlbedoSeparable,
+    albedos: [f64; 3],
+    outputs: &mut Transaction,
+    slot: Slot,
+) -> Result<()> {
     let thetas_i = grid(args.theta_i_step, 90.0, "theta-i-step")?;
     let thetas_o = grid(args.theta_o_step, 90.0, "theta-o-step")?;
     let dphis = grid(args.dphi_step, 180.0, "dphi-step")?;
@@ -240,7 +254,7 @@ fn write_csv(args: &Args, separable: &AlbedoSeparable, albedos: [f64; 3]) -> Res
     } else {
         b"theta_i,phi_i,theta_o,phi_o,red,green,blue\n"
     };
-    write_atomic_with(&args.output, |w| {
+    outputs.write_with(slot, |w| {
         w.write_all(header)?;
         for b in &blocks {
             w.write_all(b)?;
