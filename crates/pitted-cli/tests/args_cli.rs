@@ -1,14 +1,11 @@
 //! Arguments, messages, closed pipes, bounded work and the batch CSV reader under hostile input
 //! (issue 11).
 
-use assert_cmd::Command;
+mod common;
+use common::pitted;
 use std::io::Read;
 use std::path::Path;
 use std::process::Stdio;
-
-fn pitted() -> Command {
-    Command::cargo_bin("pitted").unwrap()
-}
 
 /// Runs and expects exit status `code` with exactly one line on stderr containing `needle`.
 fn fails(args: &[&str], code: i32, needle: &str) -> String {

@@ -1,12 +1,9 @@
 //! `pitted brdf` and `pitted albedo` end to end: every option, the batch mode, and the errors.
 
-use assert_cmd::Command;
+mod common;
+use common::{fails_with, pitted};
 use predicates::prelude::*;
 use std::f64::consts::PI;
-
-fn pitted() -> Command {
-    Command::cargo_bin("pitted").unwrap()
-}
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = pitted()
@@ -18,24 +15,6 @@ fn json(args: &[&str]) -> serde_json::Value {
         .stdout
         .clone();
     serde_json::from_slice(&out).unwrap()
-}
-
-/// Runs and expects failure with exactly one non-empty line on stderr containing `needle`.
-fn fails_with(args: &[&str], needle: &str) {
-    let out = pitted().args(args).assert().failure().get_output().clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "expected one line on stderr, got {stderr:?}"
-    );
-    assert!(
-        lines[0].contains(needle),
-        "{:?} does not contain {needle:?}",
-        lines[0]
-    );
-    assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
 #[test]

@@ -2,26 +2,10 @@
 //! the reference reader's half/difference map and index functions) and compared with
 //! `pitted brdf`; the CSV grid; the errors.
 
-use assert_cmd::Command;
+mod common;
+use common::{fails_with, pitted};
 use std::f64::consts::PI;
 use std::path::Path;
-
-fn pitted() -> Command {
-    Command::cargo_bin("pitted").unwrap()
-}
-
-/// Runs and expects failure with exactly one non-empty line on stderr containing `needle`.
-fn fails_with<S: AsRef<std::ffi::OsStr>>(args: &[S], needle: &str) {
-    let out = pitted().args(args).assert().failure().get_output().clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "expected one line on stderr, got {stderr:?}"
-    );
-    assert!(lines[0].contains(needle), "{:?} lacks {needle:?}", lines[0]);
-}
 
 type V = [f64; 3];
 

@@ -5,33 +5,9 @@
 //! `$PITTED_CURET_DIR` / `$PITTED_NIST_FILE`.
 
 use assert_cmd::Command;
+mod common;
+use common::{curet_dir, fails_with, nist_file, pitted};
 use std::path::PathBuf;
-
-fn pitted() -> Command {
-    let mut c = Command::cargo_bin("pitted").unwrap();
-    c.env_remove("PITTED_CURET_DIR");
-    c
-}
-
-fn curet_dir() -> String {
-    std::env::var("PITTED_CURET_DIR").unwrap_or_else(|_| {
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/data/curet-brdf"
-        )
-        .to_string()
-    })
-}
-
-fn nist_file() -> String {
-    std::env::var("PITTED_NIST_FILE").unwrap_or_else(|_| {
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/data/nist-ptfe-brdf/PTFE.data.csv"
-        )
-        .to_string()
-    })
-}
 
 fn stdout_of(args: &[&str]) -> String {
     let out = pitted().args(args).assert().success().get_output().clone();
@@ -42,28 +18,10 @@ fn json_of(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&stdout_of(args)).unwrap()
 }
 
-/// Runs and expects failure with exactly one non-empty line on stderr containing `needle`.
-fn fails_with(args: &[&str], needle: &str) {
-    let out = pitted().args(args).assert().failure().get_output().clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "expected one line on stderr, got {stderr:?}"
-    );
-    assert!(
-        lines[0].contains(needle),
-        "{:?} does not contain {needle:?}",
-        lines[0]
-    );
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(out.stdout.is_empty(), "no output on failure");
-}
-
 #[test]
 fn one_sample_json_has_the_documented_keys() {
-    let dir = curet_dir();
+    let Some(curet) = curet_dir() else { return };
+    let dir = curet.clone();
     let v = json_of(&[
         "fit",
         "--curet-dir",
@@ -117,9 +75,10 @@ fn one_sample_json_has_the_documented_keys() {
 
 #[test]
 fn curet_dir_comes_from_the_environment() {
+    let Some(curet) = curet_dir() else { return };
     let out = Command::cargo_bin("pitted")
         .unwrap()
-        .env("PITTED_CURET_DIR", curet_dir())
+        .env("PITTED_CURET_DIR", curet.clone())
         .args(["fit", "--sample", "11", "--model", "lambert"])
         .assert()
         .success()
@@ -135,7 +94,8 @@ fn curet_dir_comes_from_the_environment() {
 
 #[test]
 fn text_report_names_the_sample_and_the_best_model() {
-    let text = stdout_of(&["fit", "--curet-dir", &curet_dir(), "--sample", "61"]);
+    let Some(curet) = curet_dir() else { return };
+    let text = stdout_of(&["fit", "--curet-dir", &curet, "--sample", "61"]);
     assert!(
         text.starts_with("CUReT sample 61: 165 measurements (40 missing values skipped)"),
         "{text}"
@@ -147,6 +107,7 @@ fn text_report_names_the_sample_and_the_best_model() {
 
 #[test]
 fn user_csv_and_nist_files_are_fitted() {
+    let Some(nist) = nist_file() else { return };
     let dir = tempfile::tempdir().unwrap();
     // A Lambertian ρ = 0.5 measured without noise: every model returns albedo 0.5.
     let mut csv = String::from("theta_i,phi_i,theta_o,phi_o,brdf\n");
@@ -184,7 +145,7 @@ fn user_csv_and_nist_files_are_fitted() {
     let v = json_of(&[
         "fit",
         "--nist",
-        &nist_file(),
+        &nist,
         "--wavelength",
         "0.532",
         "--model",
@@ -197,11 +158,12 @@ fn user_csv_and_nist_files_are_fitted() {
 
 #[test]
 fn all_samples_write_csv_and_markdown() {
+    let Some(curet) = curet_dir() else { return };
     let dir = tempfile::tempdir().unwrap();
     let csv_path = dir.path().join("table.csv");
     let md_path = dir.path().join("table.md");
     let out = pitted()
-        .args(["fit", "--curet-dir", &curet_dir(), "--all", "-o"])
+        .args(["fit", "--curet-dir", &curet, "--all", "-o"])
         .arg(&csv_path)
         .arg("--markdown")
         .arg(&md_path)
@@ -252,7 +214,7 @@ fn all_samples_write_csv_and_markdown() {
     let single = json_of(&[
         "fit",
         "--curet-dir",
-        &curet_dir(),
+        &curet,
         "--sample",
         "11",
         "--model",
@@ -283,13 +245,16 @@ fn all_samples_write_csv_and_markdown() {
 
 #[test]
 fn markdown_goes_to_stdout_by_default() {
-    let text = stdout_of(&["fit", "--curet-dir", &curet_dir(), "--all", "--starts", "1"]);
+    let Some(curet) = curet_dir() else { return };
+    let text = stdout_of(&["fit", "--curet-dir", &curet, "--all", "--starts", "1"]);
     assert!(text.starts_with("| sample |"), "{text}");
 }
 
 #[test]
 fn errors_exit_with_one_line() {
-    let dir = curet_dir();
+    let Some(curet) = curet_dir() else { return };
+    let Some(nist) = nist_file() else { return };
+    let dir = curet.clone();
     fails_with(
         &["fit", "--curet-dir", &dir, "--sample", "99"],
         "99 is not in the database",
@@ -347,7 +312,7 @@ fn errors_exit_with_one_line() {
         &[
             "fit",
             "--nist",
-            &nist_file(),
+            &nist,
             "--wavelength",
             "0.7",
             "--model",
@@ -379,7 +344,8 @@ fn errors_exit_with_one_line() {
 
 #[test]
 fn specular_cone_is_left_out() {
-    let dir = curet_dir();
+    let Some(curet) = curet_dir() else { return };
+    let dir = curet.clone();
     let db = pitted::measured::curet::load(&dir).unwrap();
     let kept = pitted::measured::without_specular(&db.sample(11).unwrap(), 20f64.to_radians());
     let v = json_of(&[

@@ -1,11 +1,8 @@
 //! The glossy wall on the command line (issue 15): validation of --specular/--roughness/--ior, s = 0
 //! reproducing the matte value, and the glossy models in `pitted fit`.
 
-use assert_cmd::Command;
-
-fn pitted() -> Command {
-    Command::cargo_bin("pitted").unwrap()
-}
+mod common;
+use common::pitted;
 
 fn brdf(extra: &[&str]) -> std::process::Output {
     let mut args = vec![

@@ -2,13 +2,10 @@
 //! independently with the `image` and `exr` crates), their statistics against the exact BRDF,
 //! determinism, streaming, and the one-line errors.
 
-use assert_cmd::Command;
+mod common;
+use common::{fails_with, pitted};
 use std::f64::consts::PI;
 use std::path::Path;
-
-fn pitted() -> Command {
-    Command::cargo_bin("pitted").unwrap()
-}
 
 fn run_json(args: &[&str]) -> serde_json::Value {
     let out = pitted()
@@ -25,19 +22,6 @@ fn run_json(args: &[&str]) -> serde_json::Value {
             String::from_utf8_lossy(&out)
         )
     })
-}
-
-/// Runs and expects failure with exactly one non-empty line on stderr containing `needle`.
-fn fails_with(args: &[&str], needle: &str) {
-    let out = pitted().args(args).assert().failure().get_output().clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "expected one line on stderr, got {stderr:?}"
-    );
-    assert!(lines[0].contains(needle), "{:?} lacks {needle:?}", lines[0]);
 }
 
 fn srgb(linear: f64) -> f64 {

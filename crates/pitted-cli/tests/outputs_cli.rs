@@ -2,13 +2,10 @@
 //! stdout, directories, missing folders, and commands with several outputs that must change all
 //! of their files or none.
 
-use assert_cmd::Command;
+mod common;
+use common::{command_fails_with, pitted};
 use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::Path;
-
-fn pitted() -> Command {
-    Command::cargo_bin("pitted").unwrap()
-}
 
 const BATCH: &str = "theta_i,phi_i,theta_o,phi_o\n30,0,20,0\n40,0,10,180\n";
 
@@ -39,15 +36,6 @@ fn names(dir: &Path) -> Vec<String> {
         .collect();
     v.sort();
     v
-}
-
-/// Runs and expects exit status 1 with one line on stderr containing `needle`.
-fn fails_with(cmd: &mut Command, needle: &str) {
-    let out = cmd.assert().code(1).get_output().clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "expected one line, got {stderr:?}");
-    assert!(lines[0].contains(needle), "{stderr:?} lacks {needle:?}");
 }
 
 #[test]
@@ -252,16 +240,16 @@ fn directory_and_missing_folder_are_errors() {
         .arg(&input)
         .arg("-o")
         .arg(&sub);
-    fails_with(&mut cmd, "is a directory");
+    command_fails_with(&mut cmd, 1, "is a directory");
     let mut cmd = pitted();
     cmd.args(["brdf", "--input"])
         .arg(&input)
         .arg("-o")
         .arg(dir.path().join("none/x.csv"));
-    fails_with(&mut cmd, "no folder");
+    command_fails_with(&mut cmd, 1, "no folder");
     let mut cmd = pitted();
     cmd.args(["histogram", "--size", "16", "-o"]).arg(&sub);
-    fails_with(&mut cmd, "is a directory");
+    command_fails_with(&mut cmd, 1, "is a directory");
     assert!(sub.is_dir());
     let socket = dir.path().join("sock");
     let _listener = std::os::unix::net::UnixListener::bind(&socket).unwrap();
@@ -270,7 +258,7 @@ fn directory_and_missing_folder_are_errors() {
         .arg(&input)
         .arg("-o")
         .arg(&socket);
-    fails_with(&mut cmd, "not a regular file, FIFO or character device");
+    command_fails_with(&mut cmd, 1, "not a regular file, FIFO or character device");
     assert!(std::fs::symlink_metadata(&socket)
         .unwrap()
         .file_type()
@@ -317,17 +305,17 @@ fn multi_output_commands_change_all_files_or_none() {
             "--histograms-csv",
             "/nonexistent/x.csv",
         ]);
-    fails_with(&mut cmd, "/nonexistent/x.csv");
+    command_fails_with(&mut cmd, 1, "/nonexistent/x.csv");
 
     let mut cmd = pitted();
     cmd.args(["texton", "--size", "16", "-o", &path("t.png")])
         .args(["--class-map", "/nonexistent/m.png"]);
-    fails_with(&mut cmd, "/nonexistent/m.png");
+    command_fails_with(&mut cmd, 1, "/nonexistent/m.png");
 
     let mut cmd = pitted();
     cmd.args(["histogram", "--size", "16", "-o", &path("h.csv")])
         .args(["--plot", "/nonexistent/p.png"]);
-    fails_with(&mut cmd, "/nonexistent/p.png");
+    command_fails_with(&mut cmd, 1, "/nonexistent/p.png");
 
     // a failure after rendering (the statistics) leaves the image untouched too
     let out = pitted()
@@ -343,7 +331,7 @@ fn multi_output_commands_change_all_files_or_none() {
     let mut cmd = pitted();
     cmd.args(["texton", "--size", "16", "-o", &path("t.png")])
         .args(["--class-map", &path("t.png")]);
-    fails_with(&mut cmd, "same output file");
+    command_fails_with(&mut cmd, 1, "same output file");
 
     unchanged(&old);
     assert_eq!(
@@ -367,13 +355,9 @@ fn multi_output_commands_change_all_files_or_none() {
 
 #[test]
 fn fit_table_into_dev_null_leaves_the_device() {
-    let curet = std::env::var("PITTED_CURET_DIR").unwrap_or_else(|_| {
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/data/curet-brdf"
-        )
-        .to_string()
-    });
+    let Some(curet) = common::curet_dir() else {
+        return;
+    };
     pitted()
         .args(["fit", "--all", "--curet-dir", &curet, "-o", "/dev/null"])
         .args(["--markdown", "/dev/null"])

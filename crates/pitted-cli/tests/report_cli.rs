@@ -1,6 +1,7 @@
 //! `pitted report --quick`: every expected file is written and non-trivial, and the HTML refers
 //! only to files that exist.
 
+mod common;
 use assert_cmd::Command;
 use std::path::Path;
 
@@ -28,14 +29,6 @@ const CHARTS: [&str; 17] = [
 /// Pictures: PNG only.
 const PICTURES: [&str; 3] = ["fig13", "fig16", "colour"];
 
-fn curet_dir() -> String {
-    concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/curet-brdf"
-    )
-    .to_string()
-}
-
 /// Every `src="…"` and `href="…"` of the page that is a local file must exist.
 fn check_references(dir: &Path, html: &str) {
     for attr in ["src=\"", "href=\""] {
@@ -52,13 +45,16 @@ fn check_references(dir: &Path, html: &str) {
 
 #[test]
 fn quick_report_writes_every_figure() {
+    let Some(curet) = common::curet_dir() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("report");
     Command::cargo_bin("pitted")
         .unwrap()
         .args(["report", "--quick", "--out"])
         .arg(&out)
-        .args(["--curet-dir", &curet_dir()])
+        .args(["--curet-dir", &curet])
         .assert()
         .success();
     for stem in CHARTS.iter().chain(&PICTURES) {

@@ -1108,13 +1108,7 @@ impl PyCuret {
 #[pyfunction]
 #[pyo3(signature = (directory=None))]
 fn load_curet(py: Python<'_>, directory: Option<std::path::PathBuf>) -> PyResult<PyCuret> {
-    let dir = match directory {
-        Some(d) => d,
-        None => match std::env::var_os(curet::DIR_ENV) {
-            Some(d) if !d.is_empty() => d.into(),
-            _ => std::path::PathBuf::from("../shared/data/curet-brdf"),
-        },
-    };
+    let dir = directory.unwrap_or_else(curet::default_dir);
     existing(&dir)?;
     let db = py.detach(|| curet::load(&dir)).map_err(value_error)?;
     Ok(PyCuret { db })

@@ -11,37 +11,64 @@ use pitted::{ApertureDistribution, Brdf, Direction, Exact, OrenNayar, Surface};
 use rand::{Rng, SeedableRng};
 use std::path::{Path, PathBuf};
 
-fn curet_dir() -> PathBuf {
-    std::env::var_os(curet::DIR_ENV)
+/// Whether a missing data file fails the test (`PITTED_REQUIRE_DATA=1`, set by `.ci/run`)
+/// instead of skipping it with a note: the data lie outside the project.
+fn present(path: PathBuf, what: &str, env: &str) -> Option<PathBuf> {
+    if path.exists() {
+        return Some(path);
+    }
+    let required = std::env::var("PITTED_REQUIRE_DATA").is_ok_and(|v| v == "1");
+    assert!(
+        !required,
+        "{what} not found at {} (set {env})",
+        path.display()
+    );
+    eprintln!(
+        "skipped: {what} not found at {} (set {env})",
+        path.display()
+    );
+    None
+}
+
+/// The CUReT folder (`$PITTED_CURET_DIR`, else `../shared/data/curet-brdf` beside the checkout),
+/// or `None` when absent.
+fn curet_dir() -> Option<PathBuf> {
+    let dir = std::env::var_os(curet::DIR_ENV)
+        .filter(|d| !d.is_empty())
         .map(PathBuf::from)
         .unwrap_or_else(|| {
             PathBuf::from(concat!(
                 env!("CARGO_MANIFEST_DIR"),
                 "/../../../shared/data/curet-brdf"
             ))
-        })
+        });
+    present(dir.join("abrdf.dat"), "CUReT data", curet::DIR_ENV).map(|_| dir)
 }
 
-fn nist_file() -> PathBuf {
-    std::env::var_os(nist::FILE_ENV)
+/// The NIST PTFE file, or `None` when absent.
+fn nist_file() -> Option<PathBuf> {
+    let file = std::env::var_os(nist::FILE_ENV)
+        .filter(|d| !d.is_empty())
         .map(PathBuf::from)
         .unwrap_or_else(|| {
             PathBuf::from(concat!(
                 env!("CARGO_MANIFEST_DIR"),
                 "/../../../shared/data/nist-ptfe-brdf/PTFE.data.csv"
             ))
-        })
+        });
+    present(file, "NIST PTFE data", nist::FILE_ENV)
 }
 
-fn load_curet() -> curet::CuretDatabase {
-    let dir = curet_dir();
-    curet::load(&dir).unwrap_or_else(|e| {
+/// The CUReT database, or `None` when the data are absent.
+fn load_curet() -> Option<curet::CuretDatabase> {
+    let dir = curet_dir()?;
+    Some(curet::load(&dir).unwrap_or_else(|e| {
         panic!(
             "CUReT data not readable at {} (set {}): {e}",
             dir.display(),
             curet::DIR_ENV
         )
-    })
+    }))
 }
 
 /// A deterministic geometry set independent of any data file: θi, θo ∈ {0°, 15°, …, 75°},
@@ -293,11 +320,11 @@ fn fitted_models_evaluate_to_the_fitted_predictions() {
 
 #[test]
 fn curet_database_is_read_completely() {
-    let db = load_curet();
+    let Some(db) = load_curet() else { return };
     assert_eq!(db.sample_numbers(), (1..=61).collect::<Vec<u32>>());
     assert_eq!(db.geometries().len(), 205);
     // Independent count of the missing (negative) values straight from the text.
-    let text = std::fs::read_to_string(curet_dir().join("abrdf.dat")).unwrap();
+    let text = std::fs::read_to_string(curet_dir().unwrap().join("abrdf.dat")).unwrap();
     let mut total_missing = 0;
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
         let fields: Vec<&str> = line.split_whitespace().collect();
@@ -318,7 +345,7 @@ fn curet_database_is_read_completely() {
 
 #[test]
 fn curet_rough_plaster_pitted_beats_lambert_and_oren_nayar() {
-    let db = load_curet();
+    let Some(db) = load_curet() else { return };
     let data = db.sample(curet::ROUGH_PLASTER).unwrap();
     assert_eq!(data.len(), 205);
     let options = FitOptions::default();
@@ -382,7 +409,7 @@ fn curet_rough_plaster_pitted_beats_lambert_and_oren_nayar() {
 fn multistart_finds_the_same_optimum_from_many_more_starts() {
     // Samples 28 and 36 (without its specular cone) have a flat-surface basin next to a
     // few-deep-pits optimum, which four starts on a coarser coverage grid missed.
-    let db = load_curet();
+    let Some(db) = load_curet() else { return };
     let cases: Vec<(u32, f64)> = vec![
         (10, 0.0),
         (11, 0.0),
@@ -417,7 +444,7 @@ fn multistart_finds_the_same_optimum_from_many_more_starts() {
 
 #[test]
 fn fit_many_agrees_with_fit() {
-    let db = load_curet();
+    let Some(db) = load_curet() else { return };
     let datasets: Vec<Vec<Measurement>> =
         [4, 11, 61].iter().map(|&s| db.sample(s).unwrap()).collect();
     let all = fit_many(&datasets, &ModelKind::ALL, &FitOptions::default());
@@ -435,7 +462,7 @@ fn fit_many_agrees_with_fit() {
 
 #[test]
 fn ptfe_control_is_close_to_lambert() {
-    let path = nist_file();
+    let Some(path) = nist_file() else { return };
     let nist = nist::load(&path).unwrap_or_else(|e| {
         panic!(
             "NIST data not readable at {} (set {}): {e}",
@@ -486,7 +513,8 @@ fn ptfe_control_is_close_to_lambert() {
     );
     assert!(lambert.rel_rms - pitted.rel_rms < 0.01 * lambert.rel_rms);
     assert!(oren_nayar.param("sigma").unwrap() < 5f64.to_radians());
-    let plaster = load_curet().sample(11).unwrap();
+    let Some(db) = load_curet() else { return };
+    let plaster = db.sample(11).unwrap();
     let plaster_fit = fit(&plaster, ModelKind::Pitted, &options).unwrap();
     assert!(deviation(&plaster_fit, &plaster) > 0.2);
 }

@@ -245,7 +245,9 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
         if stochastic {
             out_header.push_field(b"stderr");
         }
-        writer.write_byte_record(&out_header)?;
+        // The header goes out with the first chunk of rows that evaluated, so that a batch whose
+        // first rows fail leaves nothing, on a stream too.
+        let mut header_pending = true;
         let mut chunk: Vec<csv::ByteRecord> = Vec::with_capacity(CHUNK);
         let mut done = false;
         let mut numbers = ryu::Buffer::new();
@@ -274,14 +276,24 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
                 .with_min_len(256)
                 .map(|rec| eval_row(args, &cols, shared_ref, rec))
                 .collect();
+            let values = chunk
+                .iter()
+                .zip(values)
+                .map(|(rec, v)| {
+                    v.with_context(|| {
+                        format!(
+                            "{} line {}",
+                            input.display(),
+                            rec.position().map(|p| p.line()).unwrap_or(0)
+                        )
+                    })
+                })
+                .collect::<Result<Vec<BrdfValue>>>()?;
+            if header_pending {
+                writer.write_byte_record(&out_header)?;
+                header_pending = false;
+            }
             for (rec, v) in chunk.iter().zip(values) {
-                let v = v.with_context(|| {
-                    format!(
-                        "{} line {}",
-                        input.display(),
-                        rec.position().map(|p| p.line()).unwrap_or(0)
-                    )
-                })?;
                 let mut row = rec.clone();
                 row.push_field(numbers.format(v.total).as_bytes());
                 row.push_field(numbers.format(v.single).as_bytes());
@@ -292,6 +304,9 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
                 writer.write_byte_record(&row)?;
             }
             progress.set_position(reader.position().byte());
+        }
+        if header_pending {
+            writer.write_byte_record(&out_header)?;
         }
         writer.flush()?;
         Ok(())
@@ -477,12 +492,20 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
     let mut line_number: u64 = 2;
 
     let mut process = |out: &mut dyn Write| -> Result<()> {
-        out.write_all(&header_line)?;
-        out.write_all(if stochastic {
-            b",brdf,single,multiple,stderr\n"
-        } else {
-            b",brdf,single,multiple\n"
-        })?;
+        // The header goes out with the first block of rows that evaluated, so that a batch whose
+        // first rows fail leaves nothing, on a stream too.
+        let mut header_pending = true;
+        let mut write_header = |out: &mut dyn Write| -> Result<()> {
+            if std::mem::take(&mut header_pending) {
+                out.write_all(&header_line)?;
+                out.write_all(if stochastic {
+                    b",brdf,single,multiple,stderr\n"
+                } else {
+                    b",brdf,single,multiple\n"
+                })?;
+            }
+            Ok(())
+        };
         loop {
             if !eof {
                 let n = file
@@ -545,8 +568,10 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
                         Ok(buf)
                     })
                     .collect();
+                let outputs = outputs.into_iter().collect::<Result<Vec<Vec<u8>>>>()?;
+                write_header(out)?;
                 for o in outputs {
-                    out.write_all(&o?)?;
+                    out.write_all(&o)?;
                 }
                 pending.drain(..usable);
             }
@@ -555,7 +580,7 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
                 break;
             }
         }
-        Ok(())
+        write_header(out)
     };
     let result = write_with(or_stdout(args.output.as_deref()), |w| process(w));
     progress.finish_and_clear();

@@ -254,14 +254,15 @@ fn write_csv(
     } else {
         b"theta_i,phi_i,theta_o,phi_o,red,green,blue\n"
     };
-    outputs.write_with(slot, |w| {
-        w.write_all(header)?;
-        for b in &blocks {
-            w.write_all(b)?;
-        }
-        Ok(())
-    })
-    .with_context(|| format!("cannot write {}", args.output.display()))
+    outputs
+        .write_with(slot, |w| {
+            w.write_all(header)?;
+            for b in &blocks {
+                w.write_all(b)?;
+            }
+            Ok(())
+        })
+        .with_context(|| format!("cannot write {}", args.output.display()))
 }
 
 #[cfg(test)]

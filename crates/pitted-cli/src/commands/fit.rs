@@ -141,10 +141,7 @@ pub fn curet_dir(explicit: Option<&Path>) -> PathBuf {
     if let Some(dir) = explicit {
         return dir.to_path_buf();
     }
-    match std::env::var_os(curet::DIR_ENV) {
-        Some(dir) if !dir.is_empty() => PathBuf::from(dir),
-        _ => PathBuf::from("../shared/data/curet-brdf"),
-    }
+    curet::default_dir()
 }
 
 fn options(args: &Args) -> Result<FitOptions> {
@@ -476,7 +473,11 @@ fn run_all(args: &Args, options: &FitOptions) -> Result<()> {
     // Both outputs are checked before minutes of fitting, and replaced together or not at all.
     let mut outputs = crate::output::Transaction::new();
     let csv_slot = args.output.as_deref().map(|p| outputs.add(p)).transpose()?;
-    let markdown_slot = args.markdown.as_deref().map(|p| outputs.add(p)).transpose()?;
+    let markdown_slot = args
+        .markdown
+        .as_deref()
+        .map(|p| outputs.add(p))
+        .transpose()?;
     let dir = curet_dir(args.curet_dir.as_deref());
     let db = curet::load(&dir)?;
     let numbers = db.sample_numbers();

@@ -23,6 +23,17 @@ use std::path::Path;
 /// The environment variable naming the folder with `abrdf.dat` and `table.txt`.
 pub const DIR_ENV: &str = "PITTED_CURET_DIR";
 
+/// Where the CUReT folder is looked for when no path is given: `$PITTED_CURET_DIR` when set and
+/// not empty, else `../shared/data/curet-brdf` relative to the working directory (where it lies
+/// beside a developer's checkout). The data are not part of the project: get them from their
+/// publisher (Columbia University's CUReT page).
+pub fn default_dir() -> std::path::PathBuf {
+    match std::env::var_os(DIR_ENV) {
+        Some(dir) if !dir.is_empty() => dir.into(),
+        _ => "../shared/data/curet-brdf".into(),
+    }
+}
+
 /// The one CUReT sample the paper names (§4.2.1, fig. 15): number 11, "rough plaster".
 pub const ROUGH_PLASTER: u32 = 11;
 

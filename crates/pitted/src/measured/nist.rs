@@ -29,6 +29,16 @@ use std::path::Path;
 /// The environment variable naming the NIST PTFE file (`PTFE.data.csv`).
 pub const FILE_ENV: &str = "PITTED_NIST_FILE";
 
+/// Where the NIST PTFE file is looked for when no path is given: `$PITTED_NIST_FILE` when set
+/// and not empty, else `../shared/data/nist-ptfe-brdf/PTFE.data.csv` relative to the working
+/// directory. The data are not part of the project: get them from NIST.
+pub fn default_file() -> std::path::PathBuf {
+    match std::env::var_os(FILE_ENV) {
+        Some(file) if !file.is_empty() => file.into(),
+        _ => "../shared/data/nist-ptfe-brdf/PTFE.data.csv".into(),
+    }
+}
+
 /// Which wavelengths of the NIST data to use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Wavelength {

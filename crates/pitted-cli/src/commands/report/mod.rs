@@ -226,8 +226,7 @@ pub fn run(args: Args) -> Result<()> {
     let curet_dir = args
         .curet_dir
         .clone()
-        .or_else(|| std::env::var_os("PITTED_CURET_DIR").map(PathBuf::from))
-        .unwrap_or_else(|| PathBuf::from("../shared/data/curet-brdf"));
+        .unwrap_or_else(pitted::measured::curet::default_dir);
 
     type Job<'a> = Box<dyn Fn(&Quality) -> Result<Section> + 'a>;
     let jobs: Vec<(&str, Job)> = vec![
