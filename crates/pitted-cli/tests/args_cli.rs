@@ -32,8 +32,11 @@ fn negative_numbers_reach_the_range_checks() {
         one.iter().chain(extra).map(|s| s.to_string()).collect()
     };
     for (extra, needle) in [
-        (vec!["--phi-o", "-inf"], "--phi-o"),
-        (vec!["--phi-i", "-nan"], "--phi-i"),
+        (
+            vec!["--phi-o", "-inf"],
+            "phi_o must be a finite number, got -inf",
+        ),
+        (vec!["--phi-i", "-nan"], "phi_i must be a finite number"),
         (vec!["--albedo", "-1"], "albedo"),
         (vec!["--coverage", "-.5"], "coverage"),
         (vec!["--aperture", "-1e3"], "aperture"),
@@ -194,8 +197,16 @@ fn closed_stdout_ends_quietly_for_every_command() {
 #[test]
 fn work_is_bounded() {
     // tolerance floor
-    fails(&["albedo", "--tolerance", "1e-16"], 1, "--tolerance");
-    fails(&["albedo", "--tolerance", "-1"], 1, "--tolerance");
+    fails(
+        &["albedo", "--tolerance", "1e-16"],
+        1,
+        "tolerance must be in [1e-12, 1)",
+    );
+    fails(
+        &["albedo", "--tolerance", "-1"],
+        1,
+        "tolerance must be in [1e-12, 1)",
+    );
     // the largest bin count costs O(samples + bins), not O(bins²) (once ≈ 10¹² operations)
     let csv = pitted()
         .args(["histogram", "--size", "8", "--bins", "1048576", "-o", "-"])

@@ -813,11 +813,7 @@ fn albedo<'py>(
     tolerance: f64,
     degrees: bool,
 ) -> PyResult<Py<PyAny>> {
-    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
-        return Err(PyValueError::new_err(format!(
-            "tolerance must be in (0, 1), got {tolerance}"
-        )));
-    }
+    pitted::brdf::check_albedo_tolerance(tolerance).map_err(value_error)?;
     let spec = spec_from_args(
         &aperture,
         apertures,

@@ -26,9 +26,6 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The smallest relative tolerance: below it the quadrature's own rounding dominates.
-const MIN_TOLERANCE: f64 = 1e-12;
-
 /// The most single-aperture BRDF evaluations one run may spend (some 20 s; an evaluation of an
 /// aperture distribution counts once per aperture): near-grazing light on shallow pits can make a
 /// tight tolerance cost an hour otherwise (the defaults use 10⁵ to 10⁷).
@@ -61,12 +58,7 @@ impl<B: Brdf> Brdf for Budgeted<B> {
 
 /// Runs `pitted albedo`.
 pub fn run(args: Args) -> Result<()> {
-    if !(args.tolerance.is_finite() && args.tolerance >= MIN_TOLERANCE && args.tolerance < 1.0) {
-        bail!(
-            "--tolerance must be in [1e-12, 1), got {} (double precision reaches no further)",
-            format_number(args.tolerance)
-        );
-    }
+    pitted::brdf::check_albedo_tolerance(args.tolerance)?;
     let surface = args.surface.surface()?;
     let i = incident(args.theta_i, 0.0)?;
     let cost = if args.surface.aperture_range.is_some() {

@@ -136,19 +136,6 @@ impl DirectionArgs {
             .theta_o
             .or(default_theta)
             .ok_or_else(|| usage("--theta-o is required"))?;
-        for (flag, name, value) in [
-            ("--theta-i", "theta_i", ti),
-            ("--phi-i", "phi_i", self.phi_i),
-            ("--theta-o", "theta_o", to),
-            ("--phi-o", "phi_o", self.phi_o),
-        ] {
-            if !value.is_finite() {
-                bail!(
-                    "{flag} ({name}) must be a finite number of degrees, got {}",
-                    pitted::error::format_number(value)
-                );
-            }
-        }
         Ok((incident(ti, self.phi_i)?, exitant(to, self.phi_o)?))
     }
 }

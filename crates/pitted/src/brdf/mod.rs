@@ -115,6 +115,24 @@ pub trait Brdf: Send + Sync {
     }
 }
 
+/// The tightest relative tolerance [`directional_albedo_quadrature`] accepts: below it the
+/// quadrature's own rounding dominates.
+pub const MIN_ALBEDO_TOLERANCE: f64 = 1e-12;
+
+/// Checks a relative quadrature tolerance: finite and in `[1e-12, 1)` ([`MIN_ALBEDO_TOLERANCE`]);
+/// the one rule for the CLI, Python and [`directional_albedo_quadrature`].
+pub fn check_albedo_tolerance(tol: f64) -> Result<(), Error> {
+    if tol.is_finite() && (MIN_ALBEDO_TOLERANCE..1.0).contains(&tol) {
+        Ok(())
+    } else {
+        Err(Error::out_of_range(
+            "tolerance",
+            tol,
+            "[1e-12, 1) (double precision reaches no further)",
+        ))
+    }
+}
+
 /// Directional albedo `∫ f(i, e) cos θo dω_e` of any model, by nested adaptive Gauss–Kronrod
 /// quadrature in (sin²θo, Δφ) to relative tolerance `tol`. For the pitted models the closed form
 /// [`crate::Surface::directional_albedo`] is exact; this is its independent check and the tool for
@@ -125,6 +143,7 @@ pub fn directional_albedo_quadrature<B: Brdf + ?Sized>(
     tol: f64,
 ) -> Result<f64, Error> {
     use crate::quadrature::adaptive;
+    check_albedo_tolerance(tol)?;
     let mut failure: Option<Error> = None;
     // s = sin²θo ∈ [0, 1]: cos θo dω = ½ ds dφ; the models are mirror symmetric in Δφ.
     let value = adaptive(
