@@ -16,8 +16,14 @@ use pitted::{ApertureDistribution, Brdf, Direction};
 use rayon::prelude::*;
 use std::path::Path;
 
-/// The models of the all-samples table, one column each (models added to the library go here).
+/// The matte models of the all-samples table, one column each, among which ties are decided.
 const TABLE_MODELS: [ModelKind; 4] = ModelKind::ALL;
+
+/// The diffuse + specular sums (MATH.md §8), columns beside the matte models: the physically
+/// bounded one and the unbounded one practitioners fit. The glossy pit takes seconds per sample
+/// (some 15 min for all 61 on 2 cores, `pitted fit --all --model all`), so the report fits it to
+/// sample 11 only.
+const SUM_MODELS: [ModelKind; 2] = [ModelKind::OrenNayarGlossy, ModelKind::OrenNayarGgx];
 
 /// Fits whose rel_rms agree within this relative tolerance are a tie.
 const TIE: f64 = 1e-9;
@@ -94,7 +100,12 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
     };
     let options = FitOptions::default();
     let data = db.sample(11)?;
-    let fits: Vec<FitResult> = ModelKind::ALL
+    // sample 11: every model, the glossy pit (seconds) only in the full report
+    let sample_models: Vec<ModelKind> = ModelKind::EVERY
+        .into_iter()
+        .filter(|&m| !(q.quick && m == ModelKind::PittedGlossy))
+        .collect();
+    let fits: Vec<FitResult> = sample_models
         .par_iter()
         .map(|&m| fit(&data, m, &options))
         .collect::<Result<_, _>>()?;
@@ -384,6 +395,8 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
     let diffuse_sets: Vec<Vec<Measurement>> =
         datasets.iter().map(|d| without_specular(d, cone)).collect();
     let all = fit_many(&datasets, &TABLE_MODELS, &options);
+    let all_sums = fit_many(&datasets, &SUM_MODELS, &options);
+    let mut sum_wins = 0usize;
     let all_diffuse = fit_many(&diffuse_sets, &[ModelKind::Pitted], &options);
     let mut rows = String::new();
     let mut csv_rows = Vec::new();
@@ -440,14 +453,25 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
             .map(|f| f.rel_rms)
             .unwrap_or(f64::NAN);
         scatter.push((rel(ModelKind::OrenNayar), rel(ModelKind::Pitted)));
-        let cells: String = values.iter().map(|v| format!("<td>{v:.4}</td>")).collect();
+        let sums: Vec<f64> = all_sums[k]
+            .iter()
+            .map(|r| r.as_ref().map(|f| f.rel_rms).unwrap_or(f64::NAN))
+            .collect();
+        if sums[0] < lo {
+            sum_wins += 1;
+        }
+        let cells: String = values
+            .iter()
+            .chain(&sums)
+            .map(|v| format!("<td>{v:.4}</td>"))
+            .collect();
         rows.push_str(&format!(
             "<tr><td style=\"text-align:left\">{}</td>{cells}<td>{best}</td><td>{gloss:.2}{}</td><td>{diffuse_rel:.4}</td></tr>",
             curet::sample_label(*n),
             if is_glossy { " glossy" } else { "" }
         ));
         let mut r = vec![n.to_string(), curet::sample_label(*n)];
-        r.extend(values.iter().map(|&v| num(v)));
+        r.extend(values.iter().chain(&sums).map(|&v| num(v)));
         r.push(best.clone());
         r.push(num(gloss));
         r.push(is_glossy.to_string());
@@ -518,7 +542,12 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
          direction more than {GLOSSY_RATIO} times the mean elsewhere; the database's files name only \
          sample 11), which no diffuse model describes: {}; most of them are Lambert-level ties. The \
          last column refits the pitted model without the measurements within {SPECULAR_CONE}° of \
-         the mirror direction (as `pitted fit --exclude-specular {SPECULAR_CONE}`).",
+         the mirror direction (as `pitted fit --exclude-specular {SPECULAR_CONE}`). The columns \
+         oren-nayar-glossy (Oren–Nayar + s·F(η)·GGX with s ≤ 1, η ≤ 3: the physically bounded \
+         diffuse + specular sum) and oren-nayar-ggx (ks·F(1.5)·GGX with ks free: the unbounded sum \
+         practitioners fit) are outside the tie rule; the bounded sum fits better than every matte \
+         model on {sum_wins} of the {} samples. The glossy pit (pitted-glossy) is fitted to \
+         sample 11 above; for all samples run `pitted fit --all --model all` (README, “Glossy pits”).",
         data.len(),
         numbers.len(),
         ties.len(),
@@ -527,7 +556,8 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
             "none".to_string()
         } else {
             glossy.join(", ")
-        }
+        },
+        numbers.len()
     );
     sec.html(
         "Fits to sample 11",
@@ -597,10 +627,16 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
     );
     let heads: String = TABLE_MODELS
         .iter()
+        .chain(&SUM_MODELS)
         .map(|m| format!("<th>{}</th>", m.name()))
         .collect();
     let mut header: Vec<String> = vec!["sample".into(), "label".into()];
-    header.extend(TABLE_MODELS.iter().map(|m| m.name().to_string()));
+    header.extend(
+        TABLE_MODELS
+            .iter()
+            .chain(&SUM_MODELS)
+            .map(|m| m.name().to_string()),
+    );
     header.extend(
         [
             "best",
