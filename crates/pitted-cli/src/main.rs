@@ -38,8 +38,10 @@ enum Command {
     Texture(commands::texture::Args),
     /// Area-weighted radiance histogram of a texton or texture region (paper fig. 14), as CSV.
     Histogram(commands::histogram::Args),
-    /// Panels of the paper's figs. 13 (textons) and 14 (their histograms).
-    Textons(commands::textons::Args),
+    /// Panels of the paper's figs. 13 (a grid of textons) and 14 (their histograms); the old name
+    /// `textons` still works.
+    #[command(name = "texton-grid", alias = "textons")]
+    TextonGrid(commands::texton_grid::Args),
     /// Tabulate the BRDF for other tools: MERL .binary (BRDF Explorer, renderers) or a CSV grid.
     Export(commands::export::Args),
 }
@@ -54,7 +56,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Texton(args) => commands::texton::run(args),
         Command::Texture(args) => commands::texture::run(args),
         Command::Histogram(args) => commands::histogram::run(args),
-        Command::Textons(args) => commands::textons::run(args),
+        Command::TextonGrid(args) => commands::texton_grid::run(args),
         Command::Export(args) => commands::export::run(args),
     }
 }

@@ -1,70 +1,12 @@
 //! `pitted histogram`: the area-weighted radiance histogram (paper fig. 14) of a texton or of a
 //! texture region, as CSV (and optionally a bar chart PNG).
 
-use super::texton::{LookArgs, SamplingArg};
-use super::texture::{parse_region, LayoutArgs};
+use super::imaging_args::{parse_region, HistogramArgs, LayoutArgs, LookArgs, SamplingArg};
 use crate::images::{write_histogram_csv, Canvas};
 use crate::output::{or_stdout, Transaction};
-use anyhow::{bail, Context, Result};
-use pitted::imaging::{HistogramSpec, PixelRect, TextonRenderer, TextonSettings};
+use anyhow::{bail, Result};
+use pitted::imaging::{PixelRect, TextonRenderer, TextonSettings};
 use std::path::PathBuf;
-
-/// Whether the plane between the pits is counted.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PlaneArg {
-    /// Count plane samples (a spike at ρ/π cos θi).
-    Include,
-    /// Count the cavity only (the paper's fig. 14).
-    Exclude,
-}
-
-/// Histogram options shared by the imaging commands.
-#[derive(clap::Args, Clone, Debug)]
-pub struct HistogramArgs {
-    /// Number of histogram bins.
-    #[arg(long, default_value_t = 64)]
-    pub bins: usize,
-    /// Histogram radiance range "LO:HI" (per unit normal irradiance) [default: 0 to the largest
-    /// sample].
-    #[arg(long, value_name = "LO:HI")]
-    pub range: Option<String>,
-    /// Count the plane between the pits [default: exclude for textons, include for textures].
-    #[arg(long, value_enum)]
-    pub plane: Option<PlaneArg>,
-}
-
-impl HistogramArgs {
-    /// The validated spec; `include_plane_default` applies when --plane is absent.
-    pub fn spec(&self, include_plane_default: bool) -> Result<HistogramSpec> {
-        let range = match &self.range {
-            None => None,
-            Some(text) => {
-                let (lo, hi) = text
-                    .split_once(':')
-                    .with_context(|| format!("--range must be LO:HI, got '{text}'"))?;
-                let lo: f64 = lo
-                    .trim()
-                    .parse()
-                    .with_context(|| format!("--range: '{lo}' is not a number"))?;
-                let hi: f64 = hi
-                    .trim()
-                    .parse()
-                    .with_context(|| format!("--range: '{hi}' is not a number"))?;
-                Some((lo, hi))
-            }
-        };
-        let spec = HistogramSpec {
-            bins: self.bins,
-            range,
-            include_plane: match self.plane {
-                None => include_plane_default,
-                Some(p) => p == PlaneArg::Include,
-            },
-        };
-        spec.validate()?;
-        Ok(spec)
-    }
-}
 
 /// Of what the histogram is taken.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -122,7 +64,8 @@ pub fn run(args: Args) -> Result<()> {
                 bail!("a texton has one pit: use --aperture (--apertures and --aperture-range apply to --of texture)");
             }
             let spec = args.histogram.spec(false)?;
-            let (width, height) = super::texton::parse_size(args.size.as_deref().unwrap_or("256"))?;
+            let (width, height) =
+                super::imaging_args::parse_size(args.size.as_deref().unwrap_or("256"))?;
             let scene = args.look.scene()?;
             let settings = TextonSettings {
                 width,

@@ -1,197 +1,16 @@
 //! `pitted texton`: the image of one pit and the plane around it (paper fig. 13), as PNG or OpenEXR,
-//! with optional statistics as JSON. Also holds the options every imaging command shares.
+//! with optional statistics as JSON.
 
-use super::common::DirectionArgs;
-use super::histogram::HistogramArgs;
+use super::imaging_args::{parse_size, HistogramArgs, ImageOutputArgs, LookArgs, SamplingArg};
 use crate::images::{
     encode_exr, encode_png, histogram_json, radiance_channel_names, BitDepth, Canvas, Exposure,
     ImageFormat, ImageRef, ImageShape,
 };
 use crate::output::{Transaction, WriteSeek};
-use anyhow::{bail, Context, Result};
-use pitted::imaging::{
-    Albedo, AlbedoChannels, PixelClass, Projection, Scene, SpectralAlbedo, Texton, TextonRenderer,
-    TextonSettings,
-};
-use pitted::{Brdf, Direction, Exact, Surface};
+use anyhow::{bail, Result};
+use pitted::imaging::{AlbedoChannels, PixelClass, Scene, Texton, TextonRenderer, TextonSettings};
+use pitted::{Brdf, Exact, Surface};
 use std::path::PathBuf;
-
-/// How image coordinates map onto the surface.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ProjectionArg {
-    /// As the viewer sees it: the plane foreshortened by cos θo, pits as ellipses.
-    View,
-    /// Rectified: image coordinates are surface coordinates (a texture map).
-    Plane,
-}
-
-impl From<ProjectionArg> for Projection {
-    fn from(p: ProjectionArg) -> Projection {
-        match p {
-            ProjectionArg::View => Projection::View,
-            ProjectionArg::Plane => Projection::Plane,
-        }
-    }
-}
-
-/// Where the samples of a pixel lie within its strata.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SamplingArg {
-    /// At the strata centres (deterministic, mirror symmetric).
-    Centred,
-    /// Jittered within the strata, seeded by --seed (less aliasing).
-    Jittered,
-}
-
-/// The look shared by the imaging commands: albedo, directions, sampling and projection.
-#[derive(clap::Args, Clone, Debug)]
-pub struct LookArgs {
-    /// Micro-scale albedo: one value ρ in [0, 1] (grey image), or linear-sRGB "R,G,B" (colour).
-    #[arg(long, default_value = "1")]
-    pub albedo: String,
-    /// Albedo spectrum instead of --albedo: "NM:ALBEDO,..." (e.g. "450:0.2,550:0.5,650:0.9") or a
-    /// CSV file of wavelength_nm,albedo rows; rendered spectrally under D65, shown in linear sRGB.
-    #[arg(long, value_name = "SPECTRUM")]
-    pub albedo_spectrum: Option<String>,
-    #[command(flatten)]
-    pub directions: DirectionArgs,
-    /// Projection: view (as seen from the viewer) or plane (rectified texture map).
-    #[arg(long, value_enum, default_value_t = ProjectionArg::View)]
-    pub projection: ProjectionArg,
-    /// Samples per pixel, a perfect square (1, 4, 9, 16, …, 1024) [default: 16 for textons, 4 for
-    /// textures].
-    #[arg(long)]
-    pub spp: Option<u32>,
-    /// Sample placement within each pixel's strata [default: centred for textons, jittered for
-    /// textures].
-    #[arg(long, value_enum)]
-    pub sampling: Option<SamplingArg>,
-}
-
-impl LookArgs {
-    /// The albedo from --albedo or --albedo-spectrum.
-    pub fn albedo(&self) -> Result<Albedo> {
-        if let Some(spec) = &self.albedo_spectrum {
-            return Ok(Albedo::Spectral(parse_spectrum(spec)?));
-        }
-        parse_albedo(&self.albedo)
-    }
-    /// The scene (directions default to the normal, 0°).
-    pub fn scene(&self) -> Result<Scene> {
-        let (i, e) = self.directions.directions(Some(0.0))?;
-        Ok(Scene::new(i, e, self.albedo()?))
-    }
-    /// Samples per pixel, or the command's default.
-    pub fn spp_or(&self, default: u32) -> u32 {
-        self.spp.unwrap_or(default)
-    }
-    /// The jitter seed: `None` for centred samples.
-    pub fn jitter(&self, default: SamplingArg, seed: u64) -> Option<u64> {
-        match self.sampling.unwrap_or(default) {
-            SamplingArg::Centred => None,
-            SamplingArg::Jittered => Some(seed),
-        }
-    }
-}
-
-/// Parses "ρ" or "R,G,B".
-pub fn parse_albedo(text: &str) -> Result<Albedo> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    let value = |s: &str| -> Result<f64> {
-        s.parse::<f64>()
-            .with_context(|| format!("--albedo must be a number or R,G,B, got '{text}'"))
-    };
-    let albedo = match parts.as_slice() {
-        [a] => Albedo::Grey(value(a)?),
-        [r, g, b] => Albedo::Rgb([value(r)?, value(g)?, value(b)?]),
-        _ => bail!("--albedo must be one value or three (R,G,B), got '{text}'"),
-    };
-    albedo.validate()?;
-    Ok(albedo)
-}
-
-/// Parses "NM:ALBEDO,..." or reads a CSV file of `wavelength_nm,albedo` rows (a header row and
-/// lines starting with # are skipped).
-pub fn parse_spectrum(text: &str) -> Result<SpectralAlbedo> {
-    let owned;
-    let (body, separator, source) = if text.contains(':') {
-        (text, ',', "--albedo-spectrum")
-    } else {
-        owned = std::fs::read_to_string(text)
-            .with_context(|| format!("--albedo-spectrum: cannot read '{text}'"))?;
-        (owned.as_str(), '\n', text)
-    };
-    let mut points = Vec::new();
-    for item in body.split(separator) {
-        let item = item.trim();
-        if item.is_empty() || item.starts_with('#') {
-            continue;
-        }
-        let (w, a) = item
-            .split_once(if separator == ',' { ':' } else { ',' })
-            .with_context(|| format!("{source}: '{item}' is not WAVELENGTH:ALBEDO"))?;
-        let (w, a) = (w.trim(), a.trim());
-        match (w.parse::<f64>(), a.parse::<f64>()) {
-            (Ok(w), Ok(a)) => points.push((w, a)),
-            // a CSV header
-            _ if separator == '\n' && points.is_empty() => continue,
-            _ => bail!("{source}: '{item}' is not a pair of numbers"),
-        }
-    }
-    Ok(SpectralAlbedo::new(points)?)
-}
-
-/// Parses "N" (square) or "WxH".
-pub fn parse_size(text: &str) -> Result<(usize, usize)> {
-    let t = text.trim().to_ascii_lowercase();
-    let parse = |s: &str| -> Result<usize> {
-        s.trim()
-            .parse::<usize>()
-            .with_context(|| format!("--size must be N or WxH in pixels, got '{text}'"))
-    };
-    let (w, h) = match t.split_once('x') {
-        Some((w, h)) => (parse(w)?, parse(h)?),
-        None => {
-            let n = parse(&t)?;
-            (n, n)
-        }
-    };
-    if w == 0 || h == 0 {
-        bail!("--size must be at least 1x1 pixel, got '{text}'");
-    }
-    Ok((w, h))
-}
-
-/// Output image options shared by `texton` and `texture`.
-#[derive(clap::Args, Clone, Debug)]
-pub struct ImageOutputArgs {
-    /// Output image: FILE.png (sRGB, 8 or 16 bits) or FILE.exr (linear float radiance).
-    /// Written completely or not at all.
-    #[arg(long, short = 'o', value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Exposure: "max" (the largest pixel value is white, as in the paper's fig. 13) or the
-    /// radiance shown as white (per unit normal irradiance).
-    #[arg(long, default_value = "max")]
-    pub exposure: String,
-    /// PNG bits per sample.
-    #[arg(long, value_enum, default_value_t = BitDepth::Eight)]
-    pub bit_depth: BitDepth,
-    /// Print statistics as one JSON object on stdout (mean_radiance, model_radiance, coverage,
-    /// histogram, …).
-    #[arg(long)]
-    pub stats: bool,
-}
-
-impl ImageOutputArgs {
-    /// The format of -o, checked before any work.
-    pub fn format(&self) -> Result<Option<ImageFormat>> {
-        match &self.output {
-            None if !self.stats => bail!("nothing to do: give -o FILE.png|FILE.exr or --stats"),
-            None => Ok(None),
-            Some(p) => Ok(Some(ImageFormat::of(p)?)),
-        }
-    }
-}
 
 /// Arguments of `pitted texton`.
 #[derive(clap::Args, Debug)]
@@ -418,12 +237,4 @@ pub fn texton_stats(texton: &Texton, aperture: f64, scene: &Scene) -> Result<ser
         obj["pit_model_radiance_rgb"] = serde_json::json!(&pit_model[..3]);
     }
     Ok(obj)
-}
-
-/// The incident and exitant directions of a paper geometry `(α, β, ε)` in degrees.
-pub fn paper_directions(alpha: f64, beta: f64, epsilon: f64) -> Result<(Direction, Direction)> {
-    Ok((
-        super::common::incident(alpha, 0.0)?,
-        super::common::exitant(beta, epsilon)?,
-    ))
 }

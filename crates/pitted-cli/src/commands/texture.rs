@@ -2,139 +2,19 @@
 //! streamed to the PNG or OpenEXR encoder (memory stays bounded for any size), with a progress bar
 //! and optional statistics as JSON.
 
-use super::common::parse_weighted;
-use super::histogram::HistogramArgs;
-use super::texton::{parse_size, ImageOutputArgs, LookArgs, SamplingArg};
+use super::imaging_args::{
+    parse_size, HistogramArgs, ImageOutputArgs, LayoutArg, LayoutArgs, LookArgs, SamplingArg,
+};
 use crate::images::{
     histogram_json, radiance_channel_names, write_exr_streamed, write_png_streamed, Exposure,
     ImageFormat, ImageShape, EXR_BLOCK_ROWS,
 };
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use pitted::imaging::{
-    texture_domain, DiameterDistribution, Layout, LayoutKind, LayoutSpec, PixelRect,
-    RadianceHistogram, RenderStats, TextureRenderer, TextureSettings,
+    texture_domain, Layout, LayoutKind, LayoutSpec, PixelRect, RadianceHistogram, RenderStats,
+    TextureRenderer, TextureSettings,
 };
-use pitted::ApertureDistribution;
-
-/// How pits are laid out.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LayoutArg {
-    /// Random sequential adsorption (jams near coverage 0.547 for equal pits).
-    Rsa,
-    /// Hexagonal packing (up to coverage 0.9069 for equal pits).
-    Hex,
-    /// Poisson-disk blue noise.
-    Poisson,
-}
-
-impl From<LayoutArg> for LayoutKind {
-    fn from(l: LayoutArg) -> LayoutKind {
-        match l {
-            LayoutArg::Rsa => LayoutKind::RandomSequentialAdsorption,
-            LayoutArg::Hex => LayoutKind::Hexagonal,
-            LayoutArg::Poisson => LayoutKind::PoissonDisk,
-        }
-    }
-}
-
-/// The pits: layout, coverage, diameters and apertures.
-#[derive(clap::Args, Clone, Debug)]
-pub struct LayoutArgs {
-    /// Pit aperture Ψ in degrees, in (0, 90]; 90 is the hemispherical pit.
-    #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
-    pub aperture: f64,
-    /// A weighted list of apertures instead of one: "APERTURE:WEIGHT,..." in degrees, drawn per
-    /// pit with these probabilities (so weighted by orifice area), e.g. "30:1,60:2,90:1".
-    #[arg(long, conflicts_with = "aperture_range")]
-    pub apertures: Option<String>,
-    /// Apertures drawn uniformly from "MIN:MAX" degrees (256 levels).
-    #[arg(long, value_name = "MIN:MAX")]
-    pub aperture_range: Option<String>,
-    /// How pits are laid out.
-    #[arg(long, value_enum, default_value_t = LayoutArg::Rsa)]
-    pub layout: LayoutArg,
-    /// Fraction of the surface covered by pit orifices, in [0, 1).
-    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
-    pub coverage: f64,
-    /// Orifice diameter in pixels: "D", uniform "MIN:MAX", or log-normal "lognormal:MEDIAN:SIGMA"
-    /// (σ of ln d, truncated at ±3σ).
-    #[arg(long, default_value = "16")]
-    pub diameter: String,
-    /// Random seed of the layout (and of the jittered sampling).
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-}
-
-impl LayoutArgs {
-    /// The aperture distribution (radians).
-    pub fn apertures(&self) -> Result<ApertureDistribution> {
-        Ok(if let Some(list) = &self.apertures {
-            ApertureDistribution::Weighted(parse_weighted(list)?)
-        } else if let Some(range) = &self.aperture_range {
-            let (lo, hi) = parse_pair(range, "--aperture-range")?;
-            ApertureDistribution::Uniform {
-                min: lo.to_radians(),
-                max: hi.to_radians(),
-                nodes: 24,
-            }
-        } else {
-            ApertureDistribution::Single(self.aperture.to_radians())
-        })
-    }
-    /// The diameter distribution.
-    pub fn diameters(&self) -> Result<DiameterDistribution> {
-        let t = self.diameter.trim();
-        let number = |s: &str| -> Result<f64> {
-            s.trim().parse::<f64>().with_context(|| {
-                format!("--diameter must be D, MIN:MAX or lognormal:MEDIAN:SIGMA, got '{t}'")
-            })
-        };
-        let parts: Vec<&str> = t.split(':').collect();
-        let d = match parts.as_slice() {
-            [d] => DiameterDistribution::Fixed(number(d)?),
-            [lo, hi] => DiameterDistribution::Uniform {
-                min: number(lo)?,
-                max: number(hi)?,
-            },
-            [kind, m, s] if kind.eq_ignore_ascii_case("lognormal") => {
-                DiameterDistribution::LogNormal {
-                    median: number(m)?,
-                    sigma: number(s)?,
-                }
-            }
-            _ => bail!("--diameter must be D, MIN:MAX or lognormal:MEDIAN:SIGMA, got '{t}'"),
-        };
-        d.validate()?;
-        Ok(d)
-    }
-}
-
-fn parse_pair(text: &str, name: &str) -> Result<(f64, f64)> {
-    let (a, b) = text
-        .split_once(':')
-        .with_context(|| format!("{name} must be MIN:MAX, got '{text}'"))?;
-    let a: f64 = a
-        .trim()
-        .parse()
-        .with_context(|| format!("{name}: '{a}' is not a number"))?;
-    let b: f64 = b
-        .trim()
-        .parse()
-        .with_context(|| format!("{name}: '{b}' is not a number"))?;
-    Ok((a, b))
-}
-
-/// Parses a region "WxH+X+Y" (pixels).
-pub fn parse_region(text: &str) -> Result<PixelRect> {
-    let bad = || format!("--region must be WxH+X+Y in pixels, got '{text}'");
-    let (size, offset) = text.split_once('+').with_context(bad)?;
-    let (x, y) = offset.split_once('+').with_context(bad)?;
-    let (w, h) = parse_size(size).with_context(bad)?;
-    let x: usize = x.trim().parse().with_context(bad)?;
-    let y: usize = y.trim().parse().with_context(bad)?;
-    Ok(PixelRect::new(x, y, w, h))
-}
 
 /// Arguments of `pitted texture`.
 #[derive(clap::Args, Debug)]

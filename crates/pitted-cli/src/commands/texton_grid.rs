@@ -1,9 +1,8 @@
-//! `pitted textons --grid paper`: the paper's fig. 13 panel of textons of the hemispherical pit in its
+//! `pitted texton-grid --grid paper` (alias `textons`): the paper's fig. 13 panel of textons of the hemispherical pit in its
 //! 3 × 5 layout of (α, β, ε), each picture with its maximum as white, and the matching fig. 14 panel
 //! of radiance histograms (and optionally their CSV).
 
-use super::histogram::HistogramArgs;
-use super::texton::{paper_directions, parse_albedo};
+use super::imaging_args::{paper_directions, parse_albedo, HistogramArgs};
 use crate::images::{BitDepth, Canvas, Exposure, ImageRef, ImageShape};
 use crate::output::Transaction;
 use anyhow::{bail, Result};
@@ -23,7 +22,7 @@ pub enum Grid {
     Paper,
 }
 
-/// Arguments of `pitted textons`.
+/// Arguments of `pitted texton-grid`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The grid of geometries.
@@ -103,7 +102,7 @@ fn check_png(path: &Path, what: &str) -> Result<()> {
     }
 }
 
-/// Runs `pitted textons`.
+/// Runs `pitted texton-grid`.
 pub fn run(args: Args) -> Result<()> {
     check_png(&args.output, "-o")?;
     let hist_path = args
