@@ -17,6 +17,12 @@ pub enum Error {
         /// Unit suffix for `value` (`"°"` or empty).
         unit: &'static str,
     },
+    /// The BRDF has no finite value at the requested geometry (MATH.md §9): e.g. both directions at
+    /// the horizon, where it grows like 1/cos θ. Every evaluator reports this same error there.
+    Diverges {
+        /// Where and how it diverges.
+        reason: String,
+    },
     /// Any other invalid input (empty list, malformed file, ...).
     Invalid {
         /// What was invalid.
@@ -61,6 +67,7 @@ impl fmt::Display for Error {
                 }
             }
             Error::Invalid { name, reason } => write!(f, "{name} {reason}"),
+            Error::Diverges { reason } => write!(f, "the BRDF diverges: {reason}"),
         }
     }
 }

@@ -143,6 +143,44 @@ pub fn adaptive(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 
     panels.iter().map(|p| p.2).sum()
 }
 
+/// Adaptive Gauss–Kronrod integration of `f` over consecutive intervals `[breaks[k], breaks[k+1]]`
+/// with one global error budget: the panel with the largest error estimate anywhere is bisected
+/// until the summed estimate is below `tol` times the magnitude of the total. Put the break points
+/// where `f` has kinks or end-point singularities; panels that contribute nothing cost one rule.
+pub fn adaptive_intervals(f: &mut dyn FnMut(f64) -> f64, breaks: &[f64], tol: f64) -> f64 {
+    let mut panels: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(64);
+    let (mut total, mut err) = (0.0, 0.0);
+    for w in breaks.windows(2) {
+        if w[1] > w[0] {
+            let (v, e) = gk15(f, w[0], w[1]);
+            panels.push((w[0], w[1], v, e));
+            total += v;
+            err += e;
+        }
+    }
+    let mut iterations = 0;
+    while err > tol * total.abs() && iterations < 4000 {
+        iterations += 1;
+        let (idx, _) = panels
+            .iter()
+            .enumerate()
+            .max_by(|x, y| x.1 .3.total_cmp(&y.1 .3))
+            .expect("non-empty");
+        let (pa, pb, pv, pe) = panels[idx];
+        let m = 0.5 * (pa + pb);
+        if !(m > pa && m < pb) {
+            break; // the panel cannot be split further in floating point
+        }
+        let (v1, e1) = gk15(f, pa, m);
+        let (v2, e2) = gk15(f, m, pb);
+        total += v1 + v2 - pv;
+        err += e1 + e2 - pe;
+        panels[idx] = (pa, m, v1, e1);
+        panels.push((m, pb, v2, e2));
+    }
+    panels.iter().map(|p| p.2).sum()
+}
+
 #[cfg(test)]
 mod adaptive_tests {
     use super::*;

@@ -5,7 +5,7 @@
 //! closed form ([`crate::spherical_caps`]). `f_multiple` is the direction-free interreflection term.
 //! No Monte Carlo, no fixed-grid quadrature.
 
-use super::{Brdf, BrdfValue, Effects};
+use super::{rings, Brdf, BrdfValue, Effects};
 use crate::error::Error;
 use crate::geometry::{relative_azimuth, Direction, Vec3};
 use crate::pit::Pit;
@@ -49,6 +49,7 @@ impl Brdf for Exact {
         "exact"
     }
     fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        super::check_divergence(&self.surface, incident, exitant, self.effects)?;
         Ok(surface_brdf(&self.surface, incident, exitant, self.effects))
     }
 }
@@ -114,6 +115,9 @@ pub fn single_scattering_factor(
 
 /// The directions reduced to (θi, θo, Δφ), the model being isotropic, as sines and cosines.
 struct Geometry {
+    /// Δφ ∈ [0, π] and θo, radians.
+    dphi: f64,
+    theta_o: f64,
     cos_i: f64,
     sin_i: f64,
     cos_o: f64,
@@ -124,10 +128,13 @@ struct Geometry {
 
 impl Geometry {
     fn new(incident: &Direction, exitant: &Direction) -> Geometry {
-        let (sin_dphi, cos_dphi) = relative_azimuth(incident, exitant).sin_cos();
+        let dphi = relative_azimuth(incident, exitant);
+        let (sin_dphi, cos_dphi) = dphi.sin_cos();
         let (sin_i, cos_i) = incident.theta().sin_cos();
         let (sin_o, cos_o) = exitant.theta().sin_cos();
         Geometry {
+            dphi,
+            theta_o: exitant.theta(),
             cos_i: cos_i.max(0.0),
             sin_i,
             cos_o: cos_o.max(0.0),
@@ -167,23 +174,25 @@ impl ApertureTrig {
 
 fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f64) {
     let trig = ApertureTrig::new(aperture);
-    let s = trig.sin;
-    let reduced = reduced_single(&trig, (g.cos_i, g.sin_i), (g.cos_o, g.sin_o), g, effects);
-    let single = rho * reduced / (PI * PI * s * s);
+    let single = rho * reduced_single(&trig, g, effects) / (PI * PI);
     let multiple = if effects.interreflection {
         let h2 = trig.half_sin2;
-        let d = rho * rho * s * s / (4.0 * PI * (1.0 - rho * h2));
+        // ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2))), the sin²Ψ kept apart so that nothing underflows
+        let d_over_s2 = rho * rho / (4.0 * PI * (1.0 - rho * h2));
         if effects.interposition {
-            d
+            d_over_s2 * trig.sin * trig.sin
+        } else if FRAC_PI_2 - g.theta_o >= aperture {
+            // the whole cavity faces the viewer: its projected area is the orifice's
+            d_over_s2 * trig.sin * trig.sin
         } else {
             // Without interposition every front-facing cavity element is seen: scale by its projected
             // area over the orifice's.
-            let co = g.cos_o.max(f64::MIN_POSITIVE);
+            let co = g.cos_o;
             let e = g.exitant(co, g.sin_o);
             let k = Cap::new(Vec3::Z, aperture);
             let he = Cap::new(e, FRAC_PI_2);
             let proj = intersection_moments(&[k, he]).linear(e);
-            d * proj / (PI * s * s * co)
+            d_over_s2 * proj / (PI * co)
         }
     } else {
         0.0
@@ -191,70 +200,57 @@ fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f
     (single, multiple)
 }
 
-/// Below this cosine the direct evaluation loses digits (a difference of two nearly equal
-/// regions); the value is then interpolated from [`GRAZING_NODES`] where it is accurate. The
-/// function is analytic in cos θ there (the shadow cap approaches K smoothly).
-const GRAZING_COS: f64 = 1e-5;
-const GRAZING_STEP: f64 = 5e-4;
-const GRAZING_NODES: usize = 4;
+/// Below this cosine of either direction (whose shadow circle cuts K) the lit or visible part of
+/// the cap of normals is a crescent along the rim, and inclusion–exclusion would subtract O(1)
+/// numbers to get an O(cos θ) one: the ring evaluation takes over (MATH.md §9).
+const GRAZING_COS: f64 = 2e-3;
+/// Below this aperture (radians) the ring evaluation in scaled variables takes over (the general
+/// routine's areas lose `ε/Ψ²` relative precision).
+const SMALL_APERTURE: f64 = 2e-3;
+/// Within this distance (radians of γ = π − 2θ) of a tangency of a shadow circle with ∂K
+/// (γ = 2Ψ) or with the pole (γ = Ψ), the ring evaluation takes over.
+const TANGENCY: f64 = 1e-5;
 
-/// `∫_Ω (m·i)(m·e) dω / (cos θi cos θo)`, finite and continuous up to θ = 90°. Directions as
-/// (cos θ, sin θ) pairs.
-fn reduced_single(
-    aperture: &ApertureTrig,
-    (ci, si): (f64, f64),
-    (co, so): (f64, f64),
-    g: &Geometry,
-    effects: Effects,
-) -> f64 {
-    let sine = |c: f64| ((1.0 - c) * (1.0 + c)).max(0.0).sqrt();
-    if ci < GRAZING_COS && co < GRAZING_COS {
-        // Both directions within 0.0006° of the horizon: no accurate finite value exists (in
-        // retro-reflection the BRDF diverges like 1/cos θ, the attitude bound); evaluate at the
-        // edge of this box, cos θ = GRAZING_COS, so the result stays finite and continuous.
-        let c = GRAZING_COS;
-        return reduced_single_direct(aperture, (c, sine(c)), (c, sine(c)), g, effects);
+/// `∫_Ω (m·i)(m·e) dω / (sin²Ψ cos θi cos θo)`: by the closed form where it is well conditioned,
+/// by rings of colatitude near the edges of the domain (MATH.md §9). Finite for every geometry
+/// with cos θ > 0 (θ = 90° as a double has cos θ = 6.1e-17).
+fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f64 {
+    let (ci, co) = (g.cos_i, g.cos_o);
+    let psi = aperture.aperture;
+    // γ = π − 2θ for each direction, and whether its circle comes near K or a tangency
+    let edge = |c: f64, s: f64| {
+        let gamma = 2.0 * c.atan2(s);
+        gamma < 2.0 * psi + TANGENCY
+            && (c < GRAZING_COS
+                || (gamma - 2.0 * psi).abs() < TANGENCY
+                || (gamma - psi).abs() < TANGENCY)
+    };
+    let rings = psi < SMALL_APERTURE || edge(ci, g.sin_i) || edge(co, g.sin_o);
+    if rings {
+        let ap = rings::Aperture {
+            psi,
+            sin: aperture.sin,
+            cos: aperture.cos,
+            half_sin2: aperture.half_sin2,
+        };
+        let i = rings::Side {
+            cos: ci,
+            sin: g.sin_i,
+            azimuth: 0.0,
+            shadow: effects.cast_shadow,
+        };
+        let e = rings::Side {
+            cos: co,
+            sin: g.sin_o,
+            azimuth: g.dphi,
+            shadow: effects.interposition,
+        };
+        return rings::reduced_single(&ap, i, e);
     }
-    if ci < GRAZING_COS && effects.cast_shadow {
-        return interpolate_grazing(ci, |c| {
-            reduced_single(aperture, (c, sine(c)), (co, so), g, effects)
-        });
-    }
-    if co < GRAZING_COS && effects.interposition {
-        return interpolate_grazing(co, |c| {
-            reduced_single(aperture, (ci, si), (c, sine(c)), g, effects)
-        });
-    }
-    reduced_single_direct(aperture, (ci, si), (co, so), g, effects)
-}
-
-fn reduced_single_direct(
-    aperture: &ApertureTrig,
-    (ci, si): (f64, f64),
-    (co, so): (f64, f64),
-    g: &Geometry,
-    effects: Effects,
-) -> f64 {
-    let (ci, co) = (ci.max(f64::MIN_POSITIVE), co.max(f64::MIN_POSITIVE));
-    let i = Vec3::new(si, 0.0, ci);
-    let e = g.exitant(co, so);
-    single_integral(aperture, i, e, effects) / (ci * co)
-}
-
-/// Cubic Lagrange interpolation in the cosine from nodes `k · GRAZING_STEP`, k = 1..4.
-fn interpolate_grazing(c: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let nodes: [f64; GRAZING_NODES] = std::array::from_fn(|k| (k + 1) as f64 * GRAZING_STEP);
-    let mut sum = 0.0;
-    for k in 0..GRAZING_NODES {
-        let mut l = 1.0;
-        for j in 0..GRAZING_NODES {
-            if j != k {
-                l *= (c - nodes[j]) / (nodes[k] - nodes[j]);
-            }
-        }
-        sum += l * f(nodes[k]);
-    }
-    sum
+    let i = Vec3::new(g.sin_i, 0.0, ci);
+    let e = g.exitant(co, g.sin_o);
+    let s = aperture.sin;
+    single_integral(aperture, i, e, effects) / (s * s * ci * co)
 }
 
 /// The shadow cap for direction `d`: centre `−u_d = n − 2 (n·d) d`, radius Ψ (MATH.md §2).
@@ -357,5 +353,57 @@ mod tests {
             assert!((v.multiple - m).abs() < 1.01e-8);
             assert!((v.total - t).abs() < 1.01e-8);
         }
+    }
+}
+
+#[cfg(test)]
+mod scratch {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn rings_vs_closed() {
+        let mut worst = 0.0f64;
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n: usize = std::env::var("N").ok().and_then(|s| s.parse().ok()).unwrap_or(2000);
+        for _ in 0..n {
+            let mode = std::env::var("MODE").unwrap_or_default();
+            let mut psi = (0.1 + 1.47 * rnd()).min(FRAC_PI_2);
+            let mut ti = 1.55 * rnd();
+            let mut to = 1.55 * rnd();
+            match mode.as_str() {
+                "graze" => ti = FRAC_PI_2 - (GRAZING_COS * (1.0 + 1.5 * rnd())).asin(),
+                "tangent" => ti = FRAC_PI_2 - psi + TANGENCY * (0.5 + rnd()) * if rnd() < 0.5 { -0.5 } else { 0.5 },
+                "pole" => ti = FRAC_PI_2 - 0.5 * psi + TANGENCY * (0.5 + rnd()) * if rnd() < 0.5 { -0.5 } else { 0.5 },
+                "small" => psi = SMALL_APERTURE * (1.0 + 2.0 * rnd()),
+                "same" => to = ti + 1e-7 * (rnd() - 0.5),
+                _ => {}
+            }
+            if mode == "same" || mode == "small" { to = to.clamp(0.0, 1.55); }
+            let dphi = if std::env::var("MODE").unwrap_or_default() == "same" { 1e-7 * rnd() } else { PI * rnd() };
+            let i = Direction::new(ti, 0.0).unwrap();
+            let e = Direction::new(to, dphi).unwrap();
+            let g = Geometry::new(&i, &e);
+            let trig = ApertureTrig::new(psi);
+            let iv = Vec3::new(g.sin_i, 0.0, g.cos_i);
+            let ev = g.exitant(g.cos_o, g.sin_o);
+            let closed = single_integral(&trig, iv, ev, Effects::default())
+                / (trig.sin * trig.sin * g.cos_i * g.cos_o);
+            let ap = rings::Aperture { psi, sin: trig.sin, cos: trig.cos, half_sin2: trig.half_sin2 };
+            let r = rings::reduced_single(
+                &ap,
+                rings::Side { cos: g.cos_i, sin: g.sin_i, azimuth: 0.0, shadow: true },
+                rings::Side { cos: g.cos_o, sin: g.sin_o, azimuth: g.dphi, shadow: true },
+            );
+            let err = (r - closed).abs() / closed.abs().max(1e-3);
+            if err > worst {
+                worst = err;
+                eprintln!("{err:e} psi={psi} ti={ti} to={to} dphi={dphi}: rings {r} closed {closed}");
+            }
+        }
+        eprintln!("worst {worst:e}");
     }
 }

@@ -12,6 +12,7 @@ mod lambert;
 mod montecarlo;
 mod oren_nayar;
 mod pathtrace;
+mod rings;
 
 pub use closed::{hemisphere_single as closed_single, Closed};
 pub use exact::{general_single_integral, pit_brdf, single_scattering_factor, Exact};
@@ -48,6 +49,46 @@ impl BrdfValue {
             stderr: None,
         }
     }
+}
+
+/// The one behaviour of every evaluator where the pitted BRDF has no finite value (MATH.md §9):
+/// an [`Error::Diverges`]. With all effects modelled that is both directions exactly at the horizon
+/// (θ = 90°) with Δφ < 180°: the lit and the visible crescents of the cap of normals then overlap
+/// along a width ∝ cos θ while the BRDF divides by cos θi cos θo, so it grows like
+/// 1/max(cos θi, cos θo) (fastest in retro-reflection). Without the cast shadow it diverges at
+/// θi = 90° (the attached-shadow walls stay lit as the plane's irradiance vanishes), without
+/// interposition at θo = 90°. A surface without pits (coverage 0) never diverges.
+pub(crate) fn check_divergence(
+    surface: &crate::Surface,
+    incident: &Direction,
+    exitant: &Direction,
+    effects: Effects,
+) -> Result<(), Error> {
+    use std::f64::consts::FRAC_PI_2;
+    if surface.coverage() == 0.0 {
+        return Ok(());
+    }
+    let hi = incident.theta() >= FRAC_PI_2;
+    let ho = exitant.theta() >= FRAC_PI_2;
+    let forward = crate::geometry::relative_azimuth(incident, exitant) >= PI;
+    let reason = if hi && ho && !forward && effects.cast_shadow && effects.interposition {
+        "both directions at the horizon (θi = θo = 90°) with Δφ < 180°, e.g. in retro-reflection \
+         (it grows like 1/cos θ)"
+    } else if hi && !effects.cast_shadow && !(ho && effects.interposition && forward) {
+        "the source at the horizon (θi = 90°) with the cast shadow switched off (it grows like \
+         1/cos θi)"
+    } else if ho
+        && !effects.interposition
+        && (effects.interreflection || !(hi && effects.cast_shadow && forward))
+    {
+        "the viewer at the horizon (θo = 90°) with interposition switched off (it grows like \
+         1/cos θo)"
+    } else {
+        return Ok(());
+    };
+    Err(Error::Diverges {
+        reason: reason.to_string(),
+    })
 }
 
 /// Which of the pit's effects are modelled (the paper's question of relative contributions).
