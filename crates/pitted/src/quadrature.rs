@@ -145,9 +145,17 @@ pub fn adaptive(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 
 
 /// Adaptive Gauss–Kronrod integration of `f` over consecutive intervals `[breaks[k], breaks[k+1]]`
 /// with one global error budget: the panel with the largest error estimate anywhere is bisected
-/// until the summed estimate is below `tol` times the magnitude of the total. Put the break points
-/// where `f` has kinks or end-point singularities; panels that contribute nothing cost one rule.
-pub fn adaptive_intervals(f: &mut dyn FnMut(f64) -> f64, breaks: &[f64], tol: f64) -> f64 {
+/// until the summed estimate is below `tol` times the magnitude of the total or below `floor`, or
+/// after `max_splits` bisections (the error estimate of an integrand that is itself a rounding-level
+/// cancellation cannot fall further). Put the break points where `f` has kinks or end-point
+/// singularities; panels that contribute nothing cost one rule.
+pub fn adaptive_intervals(
+    f: &mut dyn FnMut(f64) -> f64,
+    breaks: &[f64],
+    tol: f64,
+    floor: f64,
+    max_splits: usize,
+) -> f64 {
     let mut panels: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(64);
     let (mut total, mut err) = (0.0, 0.0);
     for w in breaks.windows(2) {
@@ -159,7 +167,7 @@ pub fn adaptive_intervals(f: &mut dyn FnMut(f64) -> f64, breaks: &[f64], tol: f6
         }
     }
     let mut iterations = 0;
-    while err > tol * total.abs() && iterations < 4000 {
+    while err > (tol * total.abs()).max(floor) && iterations < max_splits {
         iterations += 1;
         let (idx, _) = panels
             .iter()

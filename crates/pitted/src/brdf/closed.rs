@@ -66,6 +66,7 @@ impl Brdf for Closed {
     fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
         let dphi = relative_azimuth(incident, exitant);
         let (ti, to) = (incident.theta(), exitant.theta());
+        super::check_divergence(&self.surface, incident, exitant, super::Effects::default())?;
         let in_plane = ti == 0.0 || to == 0.0 || dphi < 1e-9 || (PI - dphi) < 1e-9;
         if !in_plane {
             return Err(Error::invalid(

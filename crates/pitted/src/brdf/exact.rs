@@ -407,3 +407,32 @@ mod scratch {
         eprintln!("worst {worst:e}");
     }
 }
+#[cfg(test)]
+mod scratch2 {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn one() {
+        let v: Vec<f64> = std::env::var("G").unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+        let (psi, ti, to, dphi) = (v[0], v[1], v[2], v[3]);
+        let i = Direction::new(ti, 0.0).unwrap();
+        let e = Direction::new(to, dphi).unwrap();
+        let g = Geometry::new(&i, &e);
+        let trig = ApertureTrig::new(psi);
+        let ap = rings::Aperture { psi, sin: trig.sin, cos: trig.cos, half_sin2: trig.half_sin2 };
+        for tol in [1e-12, 1e-14, 1e-15, 1e-16] {
+            let r = rings::reduced_single_tol(
+                &ap,
+                rings::Side { cos: g.cos_i, sin: g.sin_i, azimuth: 0.0, shadow: true },
+                rings::Side { cos: g.cos_o, sin: g.sin_o, azimuth: g.dphi, shadow: true },
+                tol,
+            );
+            eprintln!("tol {tol:e}: {:.17e}", r / (PI * PI));
+        }
+        let iv = Vec3::new(g.sin_i, 0.0, g.cos_i);
+        let ev = g.exitant(g.cos_o, g.sin_o);
+        let closed = single_integral(&trig, iv, ev, Effects::default())
+            / (trig.sin * trig.sin * g.cos_i * g.cos_o);
+        eprintln!("closed {:.17e}", closed / (PI * PI));
+    }
+}

@@ -80,8 +80,17 @@ impl Brdf for MonteCarlo {
                 "cannot be switched off for method montecarlo (it traces the view ray); use exact",
             ));
         }
+        super::check_divergence(&self.surface, incident, exitant, self.effects)?;
         let rho = self.surface.albedo();
         let cov = self.surface.coverage();
+        // By reciprocity (MATH.md §4) the more grazing direction is made the sampled (view) one:
+        // every sample then lands in its thin visible crescent instead of missing a thin lit one.
+        let (incident, exitant) =
+            if self.effects.cast_shadow && incident.cos_theta() < exitant.cos_theta() {
+                (exitant, incident)
+            } else {
+                (incident, exitant)
+            };
         let (i, e) = frame_vectors(incident, exitant);
         let nodes = self.surface.aperture_nodes();
         let pits: Vec<Pit> = nodes

@@ -89,8 +89,15 @@ impl Brdf for PathTrace {
         "pathtrace"
     }
     fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        super::check_divergence(&self.surface, incident, exitant, super::Effects::default())?;
         let rho = self.surface.albedo();
         let cov = self.surface.coverage();
+        // Reciprocity: sample along the more grazing direction (see MonteCarlo::eval).
+        let (incident, exitant) = if incident.cos_theta() < exitant.cos_theta() {
+            (exitant, incident)
+        } else {
+            (incident, exitant)
+        };
         let (i, e) = frame_vectors(incident, exitant);
         let ci = i.z;
         let nodes = self.surface.aperture_nodes();

@@ -27,6 +27,14 @@ use std::f64::consts::PI;
 /// Relative tolerance of the u-integral (the result is then accurate to a few 1e-14).
 const TOLERANCE: f64 = 1e-14;
 
+/// Absolute error below which the u-integral is not refined: the reduced integral is π for the
+/// flat plane and O(1) wherever it matters against the total BRDF; where it is itself tiny
+/// (forward scattering with both directions near grazing, a sliver where the lit and the visible
+/// crescents' tips overlap) its integrand is a rounding-level cancellation.
+const ABSOLUTE_FLOOR: f64 = 1e-17;
+/// Most bisections of the u-panels (a typical edge evaluation needs 5 to 40).
+const MAX_SPLITS: usize = 300;
+
 /// Below this aperture (radians) `sin(tΨ)/sin Ψ` is evaluated by its series (it is then exact to
 /// rounding and immune to underflow).
 const SERIES_APERTURE: f64 = 1e-4;
@@ -187,6 +195,11 @@ fn crossings(a: &Condition, b: &Condition, ap: &Aperture, out: &mut Vec<f64>) {
 /// `∫_Ω (m·i)(m·e) dω / (sin²Ψ cos θi cos θo)` over the lit (or facing) and seen (or facing) part
 /// of the cap of normals. `i` has azimuth 0, `e` azimuth Δφ ∈ [0, π].
 pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
+    reduced_single_tol(ap, i, e, TOLERANCE)
+}
+
+/// [`reduced_single`] to relative tolerance `tol` of the u-integral.
+pub(crate) fn reduced_single_tol(ap: &Aperture, i: Side, e: Side, tol: f64) -> f64 {
     let (ci, si) = (i.cos, i.sin);
     let (co, so) = (e.cos, e.sin);
     let dphi = e.azimuth;
@@ -264,7 +277,7 @@ pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
         inner(u) * width * PI * sh * ch
     };
     let xs: Vec<f64> = (0..=n).map(|k| k as f64).collect();
-    let integral = adaptive_intervals(&mut integrand, &xs, TOLERANCE);
+    let integral = adaptive_intervals(&mut integrand, &xs, tol, ABSOLUTE_FLOOR, MAX_SPLITS);
     ap.psi / ap.sin * integral
 }
 
