@@ -195,11 +195,6 @@ fn crossings(a: &Condition, b: &Condition, ap: &Aperture, out: &mut Vec<f64>) {
 /// `∫_Ω (m·i)(m·e) dω / (sin²Ψ cos θi cos θo)` over the lit (or facing) and seen (or facing) part
 /// of the cap of normals. `i` has azimuth 0, `e` azimuth Δφ ∈ [0, π].
 pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
-    reduced_single_tol(ap, i, e, TOLERANCE)
-}
-
-/// [`reduced_single`] to relative tolerance `tol` of the u-integral.
-pub(crate) fn reduced_single_tol(ap: &Aperture, i: Side, e: Side, tol: f64) -> f64 {
     let (ci, si) = (i.cos, i.sin);
     let (co, so) = (e.cos, e.sin);
     let dphi = e.azimuth;
@@ -277,7 +272,7 @@ pub(crate) fn reduced_single_tol(ap: &Aperture, i: Side, e: Side, tol: f64) -> f
         inner(u) * width * PI * sh * ch
     };
     let xs: Vec<f64> = (0..=n).map(|k| k as f64).collect();
-    let integral = adaptive_intervals(&mut integrand, &xs, tol, ABSOLUTE_FLOOR, MAX_SPLITS);
+    let integral = adaptive_intervals(&mut integrand, &xs, TOLERANCE, ABSOLUTE_FLOOR, MAX_SPLITS);
     ap.psi / ap.sin * integral
 }
 
