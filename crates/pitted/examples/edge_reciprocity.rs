@@ -17,7 +17,7 @@ fn geometry(rng: &mut Pcg64Mcg) -> (f64, f64, f64, f64) {
         2 => 0.1 * (1.0 + [-1e-9, 0.0, 1e-9][rng.random_range(0..3)]),
         _ => rng.random_range(1.0..90.0f64).to_radians(),
     };
-    let offsets = [0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6];
+    let offsets: [f64; 7] = [0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6];
     let theta = |rng: &mut Pcg64Mcg| -> f64 {
         let t = match rng.random_range(0..6) {
             0 => FRAC_PI_2 - psi + offsets[rng.random_range(0..offsets.len())].to_radians(),
@@ -30,7 +30,7 @@ fn geometry(rng: &mut Pcg64Mcg) -> (f64, f64, f64, f64) {
     };
     let ti = theta(rng);
     let to = match rng.random_range(0..4) {
-        0 => (ti + [0.0, 1e-12, 1e-9][rng.random_range(0..3)].to_radians()).min(FRAC_PI_2),
+        0 => (ti + [0.0f64, 1e-12, 1e-9][rng.random_range(0..3)].to_radians()).min(FRAC_PI_2),
         _ => theta(rng),
     };
     let dphi = match rng.random_range(0..5) {
@@ -69,9 +69,17 @@ fn run(seed: u64, n: u64) -> Stats {
         let i = Direction::new(ti, 0.0).expect("valid");
         let e = Direction::new(to, dphi).expect("valid");
         let f = pit_brdf(&pit, &i, &e, Effects::default());
-        let g = pit_brdf(&pit, &e.with_phi(0.0), &i.with_phi(dphi), Effects::default());
+        let g = pit_brdf(
+            &pit,
+            &e.with_phi(0.0),
+            &i.with_phi(dphi),
+            Effects::default(),
+        );
         if f.single < 0.0 || f.multiple < 0.0 || !f.total.is_finite() {
             s.negative += 1;
+            if s.negative <= 3 && std::env::var("SHOW").is_ok() {
+                eprintln!("negative: {f:?} at Ψ={psi:e} θi={ti} θo={to} Δφ={dphi}");
+            }
         }
         let rel = (f.total - g.total).abs() / f.total.max(1e-300);
         if rel > 1e-10 {
@@ -87,7 +95,10 @@ fn run(seed: u64, n: u64) -> Stats {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let n: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(10_000_000);
+    let n: u64 = args
+        .get(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(10_000_000);
     let threads: u64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(2);
     let start = std::time::Instant::now();
     let handles: Vec<_> = (0..threads)

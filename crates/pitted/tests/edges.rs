@@ -121,7 +121,9 @@ impl Reference {
             return 0.0;
         }
         let (ti, te) = (self.i.s / self.i.c, self.e.s / self.e.c);
-        let f = |b: f64| (ct + st * ti * (b - self.i.phi).cos()) * (ct + st * te * (b - self.e.phi).cos());
+        let f = |b: f64| {
+            (ct + st * ti * (b - self.i.phi).cos()) * (ct + st * te * (b - self.e.phi).cos())
+        };
         // arcs as intervals on [−π, π) about φi = 0 and φe
         let inside = |b: f64, d: &Dir, half: f64| {
             let x = (b - d.phi + PI).rem_euclid(2.0 * PI) - PI;
@@ -151,7 +153,12 @@ impl Reference {
             for p in 0..pieces {
                 let (lo, hi) = (a + p as f64 * h, a + (p + 1) as f64 * h);
                 let (cm, hw) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-                sum += hw * self.nodes.iter().map(|&(x, wt)| wt * f(cm + hw * x)).sum::<f64>();
+                sum += hw
+                    * self
+                        .nodes
+                        .iter()
+                        .map(|&(x, wt)| wt * f(cm + hw * x))
+                        .sum::<f64>();
             }
         }
         sum * st
@@ -213,7 +220,12 @@ impl Reference {
             &|a, b| a + b - (2.0 * PI - dphi),
         ];
         for g in eqs {
-            let h = |w: f64| g(self.i.half_width(self.psi, w), self.e.half_width(self.psi, w));
+            let h = |w: f64| {
+                g(
+                    self.i.half_width(self.psi, w),
+                    self.e.half_width(self.psi, w),
+                )
+            };
             let n = 400;
             let mut prev = (0.0, h(0.0));
             for k in 1..=n {
@@ -267,12 +279,7 @@ impl Reference {
 fn reference_single(psi: f64, rho: f64, ti: f64, to: f64, dphi: f64, effects: Effects) -> f64 {
     let dir = |t: f64, phi: f64, shadow: bool| {
         let (s, c) = t.sin_cos();
-        Dir {
-            c,
-            s,
-            phi,
-            shadow,
-        }
+        Dir { c, s, phi, shadow }
     };
     let r = Reference {
         psi,
@@ -341,18 +348,8 @@ fn edge_geometries_match_independent_quadrature() {
             continue;
         }
         n += 1;
-        let t0 = std::time::Instant::now();
-        if std::env::var("TRACE").is_ok() {
-            eprintln!("start {n} psi={psi} ti={ti} to={to} dphi={dphi}");
-        }
         let v = exact(psi, 1.0, ti, to, dphi);
-        if std::env::var("TRACE").is_ok() {
-            eprintln!("exact {:?}", t0.elapsed());
-        }
         let reference = reference_single(psi, 1.0, ti, to, dphi, Effects::default());
-        if std::env::var("TRACE").is_ok() {
-            eprintln!("{n} {:?} psi={psi} ti={ti} to={to} dphi={dphi}", t0.elapsed());
-        }
         let err = (v.single - reference).abs() / v.total;
         let what = format!(
             "Ψ={:e}° θi=90°−{:e}° θo=90°−{:e}° Δφ={}°: exact {} reference {reference} (rel {err:e})",
@@ -362,7 +359,10 @@ fn edge_geometries_match_independent_quadrature() {
             dphi.to_degrees(),
             v.single
         );
-        assert!(v.single >= 0.0 && v.multiple >= 0.0 && err <= 1e-10, "{what}");
+        assert!(
+            v.single >= 0.0 && v.multiple >= 0.0 && err <= 1e-10,
+            "{what}"
+        );
         if err > worst.0 {
             worst = (err, what);
         }
@@ -379,11 +379,22 @@ fn issue_examples_are_right() {
     let g = exact(psi, 1.0, b, a, deg(150.0)).total;
     let reference = reference_single(psi, 1.0, a, b, deg(150.0), Effects::default())
         + Pit::new(psi, 1.0).unwrap().multiple_scattering_brdf();
-    assert!((f - reference).abs() <= 1e-10 * reference, "{f} vs {reference}");
-    assert!((g - reference).abs() <= 1e-10 * reference, "{g} vs {reference}");
+    assert!(
+        (f - reference).abs() <= 1e-10 * reference,
+        "{f} vs {reference}"
+    );
+    assert!(
+        (g - reference).abs() <= 1e-10 * reference,
+        "{g} vs {reference}"
+    );
     assert!((reference - 0.0847546).abs() < 1e-6);
     // near the horizon with a partly covered surface (item 3): the quadrature gives 5.66878
-    let s = Surface::new(0.515009, 0.877943, ApertureDistribution::Single(deg(39.006501))).unwrap();
+    let s = Surface::new(
+        0.515009,
+        0.877943,
+        ApertureDistribution::Single(deg(39.006501)),
+    )
+    .unwrap();
     let i = Direction::new(deg(89.99971352110244), deg(241.106602)).unwrap();
     let e = Direction::new(deg(89.955191), deg(2.560212)).unwrap();
     let v = Exact::new(s.clone()).eval(&i, &e).unwrap().total;
@@ -400,9 +411,26 @@ fn issue_examples_are_right() {
         .total;
     assert!((below - above).abs() < 1e-6 * below, "{below} vs {above}");
     // Ψ = 0.1 rad, θi just past tangency, θo near grazing (item 1, general routine)
-    let r = reference_single(0.1, 1.0, FRAC_PI_2 - 0.1 + deg(1e-7), deg(89.999), deg(180.039), Effects::default());
-    let x = exact(0.1, 1.0, FRAC_PI_2 - 0.1 + deg(1e-7), deg(89.999), deg(180.039));
-    assert!((x.single - r).abs() <= 1e-10 * x.total, "{} vs {r}", x.single);
+    let r = reference_single(
+        0.1,
+        1.0,
+        FRAC_PI_2 - 0.1 + deg(1e-7),
+        deg(89.999),
+        deg(180.039),
+        Effects::default(),
+    );
+    let x = exact(
+        0.1,
+        1.0,
+        FRAC_PI_2 - 0.1 + deg(1e-7),
+        deg(89.999),
+        deg(180.039),
+    );
+    assert!(
+        (x.single - r).abs() <= 1e-10 * x.total,
+        "{} vs {r}",
+        x.single
+    );
 }
 
 #[test]
@@ -455,12 +483,12 @@ fn reciprocal_and_continuous_at_the_edges() {
             g.total
         );
     }
-    // across every switch of the implementation: the ring evaluation below cos θ = 2e-3, below
+    // across every switch of the implementation: the ring evaluation below cos θ = 2e-2, below
     // Ψ = 2e-3 rad and within 1e-5 of the tangencies; equal caps / general routine at Ψ = 0.1
     let step = |x: f64| x * 1e-13 + 1e-16;
     let cases: Vec<(f64, f64, f64, f64)> = vec![
-        (0.7, (2e-3f64).acos(), 1.0, 2.0),
-        (1.3, (2e-3f64).acos(), 1.4, 0.3),
+        (0.7, (2e-2f64).acos(), 1.0, 2.0),
+        (1.3, (2e-2f64).acos(), 1.4, 0.3),
         (2e-3, 1.0, 0.5, 1.0),
         (2e-3, 1.5707, 1.5, 0.0),
         (0.1, 1.2, 1.45, 2.5),
@@ -473,7 +501,10 @@ fn reciprocal_and_continuous_at_the_edges() {
         for (p, t) in [(psi, ti), (psi * (1.0 + 1e-13), ti), (psi, ti + step(ti))] {
             let a = exact(p, 0.9, t, to, dphi).total;
             let b = exact(p * (1.0 - 1e-13), 0.9, t - step(t), to, dphi).total;
-            assert!((a - b).abs() <= 1e-10 * a, "jump at Ψ={p} θi={t}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 1e-10 * a,
+                "jump at Ψ={p} θi={t}: {a} vs {b}"
+            );
         }
     }
 }
@@ -497,7 +528,11 @@ fn tiny_apertures_reach_the_flat_limit() {
             let ti = (k * psi).acos();
             let v = exact(psi, 1.0, ti, ti, 0.4);
             let r = reference_single(psi, 1.0, ti, ti, 0.4, Effects::default());
-            assert!((v.single - r).abs() <= 1e-10 * v.total, "{} vs {r}", v.single);
+            assert!(
+                (v.single - r).abs() <= 1e-10 * v.total,
+                "{} vs {r}",
+                v.single
+            );
         }
     }
     // surfaces: a weighted list and a uniform range containing tiny apertures
@@ -585,23 +620,18 @@ fn stochastic_methods_at_grazing_agree_within_standard_errors() {
     }
     // the closed forms at grazing, hemisphere in the plane of incidence
     let h = Surface::single(0.7, FRAC_PI_2).unwrap();
-    for (ti, to, dphi) in [(FRAC_PI_2, 0.4, 0.0), ((1e-9f64).acos(), (1e-12f64).acos(), 0.0), (FRAC_PI_2, FRAC_PI_2, PI)] {
+    for (ti, to, dphi) in [
+        (FRAC_PI_2, 0.4, 0.0),
+        ((1e-9f64).acos(), (1e-12f64).acos(), 0.0),
+        (FRAC_PI_2, FRAC_PI_2, PI),
+    ] {
         let i = Direction::new(ti, 0.0).unwrap();
         let e = Direction::new(to, dphi).unwrap();
         let c = Closed::new(h.clone()).unwrap().eval(&i, &e).unwrap().total;
         let x = Exact::new(h.clone()).eval(&i, &e).unwrap().total;
-        assert!((c - x).abs() <= 1e-10 * x, "θi={ti} θo={to}: closed {c} exact {x}");
-    }
-}
-
-#[test]
-#[ignore]
-fn probe() {
-    let v: Vec<f64> = std::env::var("G").unwrap().split(',').map(|x| x.parse().unwrap()).collect();
-    let (psi, ti, to, dphi) = (v[0], v[1], v[2], v[3]);
-    for ti in [ti] {
-        let x = exact(psi, 1.0, ti, to, dphi).single;
-        let r = reference_single(psi, 1.0, ti, to, dphi, Effects::default());
-        eprintln!("ti={ti}: exact {x:.16e} reference {r:.16e} rel {:e}", (x - r) / x);
+        assert!(
+            (c - x).abs() <= 1e-10 * x,
+            "θi={ti} θo={to}: closed {c} exact {x}"
+        );
     }
 }

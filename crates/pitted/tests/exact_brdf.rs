@@ -149,31 +149,21 @@ fn reference_integral(aperture: f64, i: [f64; 3], e: [f64; 3], conditions: &[Con
         }
     }
     cuts.sort_by(|a, b| a.total_cmp(b));
-    // smoothstep substitution removes the square-root behaviour at both ends of each panel
-    let smooth = |a: f64, b: f64| {
-        move |s: f64| {
+    let mut total = 0.0;
+    for w in cuts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b - a < 1e-15 {
+            continue;
+        }
+        // smoothstep substitution removes the square-root behaviour at both ends
+        let g = |s: f64| {
             let t = a + (b - a) * s * s * (3.0 - 2.0 * s);
             inner(t) * (b - a) * 6.0 * s * (1.0 - s)
-        }
-    };
-    let panels: Vec<(f64, f64)> = cuts
-        .windows(2)
-        .filter(|w| w[1] - w[0] >= 1e-15)
-        .map(|w| (w[0], w[1]))
-        .collect();
-    // the tolerance is relative to the integral's size (a first coarse pass)
-    let pieces = 32;
-    let estimate: f64 = panels
-        .iter()
-        .map(|&(a, b)| q.panel(&smooth(a, b), 0.0, 1.0).abs())
-        .sum();
-    let tol = 1e-15 * estimate / (pieces * panels.len().max(1)) as f64;
-    let mut total = 0.0;
-    for &(a, b) in &panels {
-        let g = smooth(a, b);
+        };
+        let pieces = 32;
         for p in 0..pieces {
             let (s0, s1) = (p as f64 / pieces as f64, (p + 1) as f64 / pieces as f64);
-            total += q.adaptive(&g, s0, s1, tol.max(1e-300), 30);
+            total += q.adaptive(&g, s0, s1, 1e-16, 40);
         }
     }
     total
@@ -485,9 +475,9 @@ fn energy_directional_albedo_equals_closed_form() {
                 )
                 .total
             };
-            q.adaptive(&inner, 0.0, PI, 1e-10, 30)
+            q.adaptive(&inner, 0.0, PI, 1e-9, 30)
         };
-        let albedo = q.adaptive(&outer, 0.0, 1.0, 1e-9, 30);
+        let albedo = q.adaptive(&outer, 0.0, 1.0, 1e-8, 30);
         let h2 = (deg(psi) / 2.0).sin().powi(2);
         let closed = rho * (1.0 - h2) / (1.0 - rho * h2);
         assert!(

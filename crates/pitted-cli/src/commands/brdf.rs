@@ -111,6 +111,20 @@ fn parse_field(raw: &[u8], name: &str) -> Result<f64> {
     })
 }
 
+/// A batch row where the BRDF diverges (both directions at the horizon, MATH.md §9) gets `inf`
+/// in every value column instead of stopping the batch; a single evaluation there is an error.
+fn batch_value(v: Result<BrdfValue, pitted::Error>) -> Result<BrdfValue> {
+    match v {
+        Err(pitted::Error::Diverges { .. }) => Ok(BrdfValue {
+            total: f64::INFINITY,
+            single: f64::INFINITY,
+            multiple: f64::INFINITY,
+            stderr: Some(f64::INFINITY),
+        }),
+        other => Ok(other?),
+    }
+}
+
 /// Evaluates one row given an accessor for its fields by column index.
 fn eval_fields<'a>(
     args: &Args,
@@ -122,7 +136,7 @@ fn eval_fields<'a>(
     let i = incident(field(cols.theta_i, "theta_i")?, field(cols.phi_i, "phi_i")?)?;
     let e = exitant(field(cols.theta_o, "theta_o")?, field(cols.phi_o, "phi_o")?)?;
     if let Some(model) = shared {
-        return Ok(model.eval(&i, &e)?);
+        return batch_value(model.eval(&i, &e));
     }
     let s = &args.surface;
     let aperture = cols
@@ -143,7 +157,7 @@ fn eval_fields<'a>(
     let model = args
         .model
         .model(s.surface_with(aperture, albedo, coverage)?)?;
-    Ok(model.eval(&i, &e)?)
+    batch_value(model.eval(&i, &e))
 }
 
 fn eval_row(

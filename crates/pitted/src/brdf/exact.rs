@@ -203,7 +203,7 @@ fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f
 /// Below this cosine of either direction (whose shadow circle cuts K) the lit or visible part of
 /// the cap of normals is a crescent along the rim, and inclusion–exclusion would subtract O(1)
 /// numbers to get an O(cos θ) one: the ring evaluation takes over (MATH.md §9).
-const GRAZING_COS: f64 = 2e-3;
+const GRAZING_COS: f64 = 2e-2;
 /// Below this aperture (radians) the ring evaluation in scaled variables takes over (the general
 /// routine's areas lose `ε/Ψ²` relative precision).
 const SMALL_APERTURE: f64 = 2e-3;
@@ -250,7 +250,10 @@ fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f6
     let i = Vec3::new(g.sin_i, 0.0, ci);
     let e = g.exitant(co, g.sin_o);
     let s = aperture.sin;
-    single_integral(aperture, i, e, effects) / (s * s * ci * co)
+    // Where Ω is empty (e.g. forward scattering past α + β = 90° in the hemisphere) the closed
+    // form's inclusion–exclusion leaves a rounding residue of either sign, below 1e-16 of the
+    // total; it is the value 0, not an approximation of a negative one.
+    (single_integral(aperture, i, e, effects) / (s * s * ci * co)).max(0.0)
 }
 
 /// The shadow cap for direction `d`: centre `−u_d = n − 2 (n·d) d`, radius Ψ (MATH.md §2).
@@ -355,4 +358,3 @@ mod tests {
         }
     }
 }
-

@@ -25,7 +25,7 @@ use crate::Vec3;
 use std::f64::consts::PI;
 
 /// Relative tolerance of the u-integral (the result is then accurate to a few 1e-14).
-const TOLERANCE: f64 = 1e-14;
+const TOLERANCE: f64 = 1e-13;
 
 /// Absolute error below which the u-integral is not refined: the reduced integral is π for the
 /// flat plane and O(1) wherever it matters against the total BRDF; where it is itself tiny
@@ -135,6 +135,9 @@ impl Condition {
             0.0
         } else if y <= -1.0 {
             PI
+        } else if y.is_nan() {
+            // 0/0 only at a point where the boundary circle meets the pole: measure zero
+            0.5 * PI
         } else {
             y.acos()
         }
@@ -227,6 +230,9 @@ pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
             sr_mid: ap.sr(1.0 - 0.5 * u),
             sr_half: ap.sr(0.5 * u),
         };
+        if ring.sr_alpha == 0.0 {
+            return 0.0; // the pole: a ring of no length (and 0/0 in Y for a circle through it)
+        }
         let ai = cond_i.as_ref().map_or(PI, |c| c.half_width(&ring));
         let ae = cond_e.as_ref().map_or(PI, |c| c.half_width(&ring));
         if ai == 0.0 || ae == 0.0 {

@@ -1,0 +1,109 @@
+//! The CLI at the edges of the domain (issue 10): tiny apertures in every front end give the flat
+//! limit, the divergence at the horizon is one error (exit 1, one line), and a batch row there
+//! gets `inf` in its value columns.
+
+use assert_cmd::Command;
+use std::f64::consts::PI;
+
+fn pitted() -> Command {
+    Command::cargo_bin("pitted").unwrap()
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = pitted()
+        .args(args)
+        .arg("--json")
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    serde_json::from_slice(&out).unwrap()
+}
+
+#[test]
+fn tiny_apertures_give_the_flat_limit() {
+    let flat = 0.6 / PI;
+    for extra in [
+        vec!["--aperture", "1e-170"],
+        vec!["--aperture", "1e-160"],
+        vec!["--apertures", "1e-300:1"],
+        vec!["--aperture-range", "1e-300:1e-200"],
+    ] {
+        let mut args = vec![
+            "brdf",
+            "--albedo",
+            "0.6",
+            "--theta-i",
+            "30",
+            "--theta-o",
+            "50",
+        ];
+        args.extend(extra.iter().copied());
+        let v = json(&args);
+        let f = v["brdf"].as_f64().unwrap_or(f64::NAN);
+        assert!((f - flat).abs() <= 1e-12 * flat, "{extra:?}: {v}");
+    }
+}
+
+#[test]
+fn divergence_is_an_error_and_a_batch_row_of_inf() {
+    let out = pitted()
+        .args([
+            "brdf",
+            "--aperture",
+            "40",
+            "--theta-i",
+            "90",
+            "--theta-o",
+            "90",
+        ])
+        .assert()
+        .code(1)
+        .get_output()
+        .clone();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("the BRDF diverges"), "{stderr}");
+    for method in ["closed", "montecarlo", "pathtrace"] {
+        let out = pitted()
+            .args([
+                "brdf",
+                "--theta-i",
+                "90",
+                "--theta-o",
+                "90",
+                "--method",
+                method,
+            ])
+            .assert()
+            .code(1)
+            .get_output()
+            .clone();
+        assert!(
+            String::from_utf8(out.stderr).unwrap().contains("diverges"),
+            "{method}"
+        );
+    }
+    let dir = std::env::temp_dir().join(format!("pitted-edges-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("rows.csv");
+    std::fs::write(
+        &input,
+        "theta_i,phi_i,theta_o,phi_o,aperture\n90,0,90,0,40\n90,0,60,0,1e-170\n",
+    )
+    .unwrap();
+    let out = pitted()
+        .args(["brdf", "--input", input.to_str().unwrap()])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(rows[1].ends_with(",inf,inf,inf"), "{text}");
+    let last: f64 = rows[2].split(',').nth(5).unwrap().parse().unwrap();
+    assert!((last - 1.0 / PI).abs() <= 1e-12, "{text}");
+    std::fs::remove_dir_all(&dir).ok();
+}
