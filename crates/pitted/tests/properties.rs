@@ -68,3 +68,55 @@ proptest! {
         );
     }
 }
+
+/// Edge classes of issue 10: tangency (θ = 90° − Ψ), the pole crossing (θ = 90° − Ψ/2), the
+/// horizon (cos θ down to 1e-12 and θ = 90°), tiny apertures, i ≈ e.
+fn edge_theta(aperture: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        (-1e-6..1e-6f64)
+            .prop_map(move |d| (FRAC_PI_2 - aperture + d.to_radians()).clamp(0.0, FRAC_PI_2)),
+        (-1e-6..1e-6f64)
+            .prop_map(move |d| (FRAC_PI_2 - 0.5 * aperture + d.to_radians()).clamp(0.0, FRAC_PI_2)),
+        (-12.0..-3.0f64).prop_map(|k| 10f64.powf(k).acos()),
+        Just(FRAC_PI_2),
+        0.0..FRAC_PI_2,
+    ]
+}
+
+fn edge_case() -> impl Strategy<Value = (f64, f64, f64, f64, f64)> {
+    prop_oneof![
+        (-11.0..-1.0f64).prop_map(|k| 10f64.powf(k)),
+        0.01..FRAC_PI_2,
+        Just(FRAC_PI_2),
+    ]
+    .prop_flat_map(|a| {
+        (
+            Just(a),
+            edge_theta(a),
+            edge_theta(a),
+            prop_oneof![Just(0.0), Just(PI), Just(1e-9f64.to_radians()), 0.0..PI],
+            prop_oneof![Just(0.0), Just(1e-12), 0.0..1e-6f64],
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn edges_reciprocal_positive_continuous((aperture, ti, to, dphi, near) in edge_case(), albedo in 0.0..=1.0f64) {
+        let to = if near > 0.0 { (ti + near).min(FRAC_PI_2) } else { to };
+        prop_assume!(!(ti >= FRAC_PI_2 && to >= FRAC_PI_2 && dphi < PI));
+        let pit = Pit::new(aperture, albedo).unwrap();
+        let i = Direction::new(ti, 0.0).unwrap();
+        let e = Direction::new(to, dphi).unwrap();
+        let f = pit_brdf(&pit, &i, &e, Effects::default());
+        prop_assert!(f.total.is_finite() && f.single >= 0.0 && f.multiple >= 0.0, "{f:?}");
+        let g = pit_brdf(&pit, &e.with_phi(0.0), &i.with_phi(dphi), Effects::default());
+        prop_assert!((f.total - g.total).abs() <= 1e-10 * f.total, "{} vs {}", f.total, g.total);
+        // no jump: a step in θi small against cos θi and against the tangency scale
+        let t2 = (ti - 1e-9 * ti.cos().max(1e-16)).max(0.0);
+        let h = pit_brdf(&pit, &Direction::new(t2, 0.0).unwrap(), &e, Effects::default());
+        prop_assert!((h.total - f.total).abs() <= 1e-7 * f.total, "{} vs {}", f.total, h.total);
+    }
+}
