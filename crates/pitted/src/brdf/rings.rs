@@ -156,8 +156,8 @@ struct Ring {
 /// `∫ (P + Q cos β)(P' + Q' cos(β − Δφ)) dβ` over `[b0, b1]`, written without differences of
 /// nearly equal sines.
 #[inline]
-fn piece(b0: f64, b1: f64, p: f64, q: f64, q2: f64, dphi: (f64, f64, f64)) -> f64 {
-    let (dphi, cos_dphi, _) = dphi;
+fn piece(b0: f64, b1: f64, p: f64, q: f64, q2: f64, dphi: (f64, f64)) -> f64 {
+    let (dphi, cos_dphi) = dphi;
     let d = b1 - b0;
     if d <= 0.0 {
         return 0.0;
@@ -241,7 +241,7 @@ pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
         let p = ring.cos_alpha;
         let q = ring.sr_alpha * si / ki;
         let q2 = ring.sr_alpha * so / ko;
-        let d = (dphi, cos_dphi, 0.0);
+        let d = (dphi, cos_dphi);
         let f = if ai >= PI && ae >= PI {
             2.0 * PI * p * p + PI * q * q2 * cos_dphi
         } else if ai >= PI {
