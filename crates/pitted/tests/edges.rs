@@ -483,12 +483,12 @@ fn reciprocal_and_continuous_at_the_edges() {
             g.total
         );
     }
-    // across every switch of the implementation: the ring evaluation below cos θ = 2e-2, below
+    // across every switch of the implementation: the ring evaluation below cos θ = 1e-2, below
     // Ψ = 2e-3 rad and within 1e-5 of the tangencies; equal caps / general routine at Ψ = 0.1
     let step = |x: f64| x * 1e-13 + 1e-16;
     let cases: Vec<(f64, f64, f64, f64)> = vec![
-        (0.7, (2e-2f64).acos(), 1.0, 2.0),
-        (1.3, (2e-2f64).acos(), 1.4, 0.3),
+        (0.7, (1e-2f64).acos(), 1.0, 2.0),
+        (1.3, (1e-2f64).acos(), 1.4, 0.3),
         (2e-3, 1.0, 0.5, 1.0),
         (2e-3, 1.5, 1.4, 0.0),
         (0.1, 1.2, 1.45, 2.5),

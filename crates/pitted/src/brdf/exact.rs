@@ -203,12 +203,12 @@ fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f
 /// Below this cosine of either direction (whose shadow circle cuts K) the lit or visible part of
 /// the cap of normals is a crescent along the rim, and inclusion–exclusion would subtract O(1)
 /// numbers to get an O(cos θ) one: the ring evaluation takes over (MATH.md §9).
-const GRAZING_COS: f64 = 2e-2;
+const GRAZING_COS: f64 = 1e-2;
 /// Below this aperture (radians) the ring evaluation in scaled variables takes over (the general
 /// routine's areas lose `ε/Ψ²` relative precision).
 const SMALL_APERTURE: f64 = 2e-3;
-/// Within this distance (radians of γ = π − 2θ) of a tangency of a shadow circle with ∂K
-/// (γ = 2Ψ) or with the pole (γ = Ψ), the ring evaluation takes over.
+/// Within this distance in cos θ of a tangency of a shadow circle with ∂K (γ = 2Ψ, cos θ = sin Ψ)
+/// or with the pole (γ = Ψ, cos θ = sin(Ψ/2)), the ring evaluation takes over.
 const TANGENCY: f64 = 1e-5;
 
 /// `∫_Ω (m·i)(m·e) dω / (sin²Ψ cos θi cos θo)`: by the closed form where it is well conditioned,
@@ -217,15 +217,17 @@ const TANGENCY: f64 = 1e-5;
 fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f64 {
     let (ci, co) = (g.cos_i, g.cos_o);
     let psi = aperture.aperture;
-    // γ = π − 2θ for each direction, and whether its circle comes near K or a tangency
-    let edge = |c: f64, s: f64| {
-        let gamma = 2.0 * c.atan2(s);
-        gamma < 2.0 * psi + TANGENCY
+    // In cos θ = sin(γ/2): the shadow circle reaches K iff cos θ < sin Ψ, it is tangent to ∂K at
+    // cos θ = sin Ψ and passes through the pole at cos θ = sin(Ψ/2). No inverse trigonometric
+    // function here: ordinary geometries must not pay for the edges.
+    let (sin_psi, sin_half) = (aperture.sin, aperture.half_sin2.sqrt());
+    let edge = |c: f64| {
+        c < sin_psi + TANGENCY
             && (c < GRAZING_COS
-                || (gamma - 2.0 * psi).abs() < TANGENCY
-                || (gamma - psi).abs() < TANGENCY)
+                || (c - sin_psi).abs() < TANGENCY
+                || (c - sin_half).abs() < TANGENCY)
     };
-    let rings = psi < SMALL_APERTURE || edge(ci, g.sin_i) || edge(co, g.sin_o);
+    let rings = psi < SMALL_APERTURE || edge(ci) || edge(co);
     if rings {
         let ap = rings::Aperture {
             psi,
