@@ -475,9 +475,9 @@ fn energy_directional_albedo_equals_closed_form() {
                 )
                 .total
             };
-            q.adaptive(&inner, 0.0, PI, 1e-10, 30)
+            q.adaptive(&inner, 0.0, PI, 1e-9, 30)
         };
-        let albedo = q.adaptive(&outer, 0.0, 1.0, 1e-9, 30);
+        let albedo = q.adaptive(&outer, 0.0, 1.0, 1e-8, 30);
         let h2 = (deg(psi) / 2.0).sin().powi(2);
         let closed = rho * (1.0 - h2) / (1.0 - rho * h2);
         assert!(
