@@ -324,8 +324,14 @@ pub(crate) fn fit_mixture(data: &FitData, apertures: &[f64]) -> Result<MixtureFi
         }
     }
     let rho = best.0;
-    let weights = tables.solve(rho)?.x;
-    let coverage: f64 = weights.iter().sum();
+    let mut weights = tables.solve(rho)?.x;
+    // Σ w ≤ 1 holds to rounding in the solver (1 + 1 ulp where it is active); the coverage is a
+    // fraction, so make it hold exactly.
+    let sum: f64 = weights.iter().sum();
+    if sum > 1.0 {
+        weights.iter_mut().for_each(|w| *w /= sum);
+    }
+    let coverage: f64 = weights.iter().sum::<f64>().min(1.0);
     let sum_active = coverage >= 1.0 - 1e-9;
 
     // Predictions and the Jacobian of (ρ, positive weights) for the standard errors.
