@@ -2,12 +2,9 @@
 //! limit, the divergence at the horizon is one error (exit 1, one line), and a batch row there
 //! gets `inf` in its value columns.
 
-use assert_cmd::Command;
+mod common;
+use common::pitted;
 use std::f64::consts::PI;
-
-fn pitted() -> Command {
-    Command::cargo_bin("pitted").unwrap()
-}
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = pitted()
@@ -106,4 +103,45 @@ fn divergence_is_an_error_and_a_batch_row_of_inf() {
     let last: f64 = rows[2].split(',').nth(5).unwrap().parse().unwrap();
     assert!((last - 1.0 / PI).abs() <= 1e-12, "{text}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Regression: `texton --stats` with Ψ = 1e-170 rad reported the coverage as NaN (the orifice's
+/// area r² and the image's w·h underflowed to 0/0); the image mean must be the flat plane's
+/// ρ cos θi / π, the flat limit, computed here.
+#[test]
+fn tiny_aperture_textons_and_textures_have_the_flat_mean() {
+    let dir = tempfile::tempdir().unwrap();
+    let flat = 0.8 * 30f64.to_radians().cos() / PI;
+    for (command, extra) in [
+        ("texton", vec!["--size", "64"]),
+        (
+            "texture",
+            vec!["--size", "96", "--diameter", "16", "--coverage", "0.4"],
+        ),
+    ] {
+        for aperture in ["1e-170", "1e-20"] {
+            let out = dir.path().join(format!("{command}-{aperture}.png"));
+            let stdout = pitted()
+                .args([command, "--aperture", aperture, "--albedo", "0.8"])
+                .args(["--theta-i", "30", "--theta-o", "20", "--stats", "-o"])
+                .arg(&out)
+                .args(&extra)
+                .assert()
+                .success()
+                .get_output()
+                .stdout
+                .clone();
+            let v: serde_json::Value = serde_json::from_slice(&stdout).unwrap();
+            let coverage = v["coverage"].as_f64().unwrap();
+            assert!(
+                coverage.is_finite() && coverage > 0.0,
+                "{command} {aperture}: {v}"
+            );
+            let mean = v["mean_radiance"].as_f64().unwrap();
+            assert!(
+                (mean - flat).abs() < 1e-9 * flat,
+                "{command} {aperture}: mean {mean} against {flat}"
+            );
+        }
+    }
 }

@@ -427,7 +427,8 @@ impl Texton {
             self.height as f64 * self.pixel_size,
         );
         if 2.0 * r <= w * (1.0 + 1e-12) && 2.0 * r / self.vertical_scale <= h * (1.0 + 1e-12) {
-            std::f64::consts::PI * r * r / self.vertical_scale / (w * h)
+            // as a product of ratios: r² and w·h underflow for tiny apertures (Ψ = 1e-170 rad)
+            std::f64::consts::PI * (r / w) * (r / h) / self.vertical_scale
         } else {
             self.sampled_orifice_fraction()
         }
