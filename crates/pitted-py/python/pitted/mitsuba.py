@@ -107,6 +107,10 @@ def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) 
         y = 1.0 - (1.0 - np.linspace(0.0, 1.0, ny)) ** 2  # denser towards the ridge y = 1
         dphi = np.linspace(0.0, math.pi, nphi)
         X, Y, D = np.meshgrid(x, y, dphi, indexing="ij")
+        # The row cos θmax = 0 holds the limit of G cos θmax: 0 off the ridge, finite on it, where
+        # G itself diverges (both directions at the horizon, Δφ < 180°: the core raises there);
+        # cos θmax = 1e-9 gives that limit to O(1e-9).
+        X = np.maximum(X, 1e-9)
         theta_max = np.arccos(X)
         theta_min = Y * theta_max
         single, _ = _pitted.brdf_parts(theta_max.ravel(), np.zeros(X.size), theta_min.ravel(),
