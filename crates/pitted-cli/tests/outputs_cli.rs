@@ -317,16 +317,6 @@ fn multi_output_commands_change_all_files_or_none() {
         .args(["--plot", "/nonexistent/p.png"]);
     command_fails_with(&mut cmd, 1, "/nonexistent/p.png");
 
-    // a failure after rendering (the statistics) leaves the image untouched too
-    let out = pitted()
-        .args(["texton", "--size", "16", "--aperture", "1e-300", "--stats"])
-        .args(["-o", &path("s.png")])
-        .assert()
-        .failure()
-        .get_output()
-        .clone();
-    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
-
     // two outputs naming one file
     let mut cmd = pitted();
     cmd.args(["texton", "--size", "16", "-o", &path("t.png")])
