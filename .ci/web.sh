@@ -7,7 +7,7 @@
 #      the crate's version is at hand anyway, it rebuilds web/pkg completely, installing that CLI
 #      first if missing (cargo install --locked from crates.io: about 4 minutes on 2 cores, so it
 #      is done only when needed); a stale web/pkg is reported and the fresh build is what is
-#      tested (PITTED_WEB_STRICT=1, the default when CI is set: fail at once instead);
+#      tested (PITTED_WEB_STRICT=1: fail at once instead);
 #   3. runs the wasm crate's host tests;
 #   4. builds the CLI, starts `pitted serve --port 0` (a free port on 127.0.0.1), runs the browser
 #      test (node --test, headless Chromium driven by playwright-core), stops the server.
@@ -47,9 +47,11 @@ source_hash=$(crates/pitted-wasm/build-web.sh --source-hash 2> "$work/hash.log")
 committed_hash=$(cat web/pkg/source.sha256 2>/dev/null || echo none)
 want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' crates/pitted-wasm/Cargo.lock)
 have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
-# In CI a stale web/pkg fails at once (PITTED_WEB_STRICT defaults to 1 when CI is set): rebuilding
-# it here would need the wasm-bindgen CLI (minutes to install) and would test what is not committed.
-strict=${PITTED_WEB_STRICT:-$([ -n "${CI:-}" ] && echo 1 || echo 0)}
+# PITTED_WEB_STRICT=1 fails at once on a stale web/pkg. It is not the default: the wasm build is
+# not byte-reproducible across checkout locations (measured: three clones, three SHA-256s, despite
+# the path remapping), so a hash mismatch alone does not prove a stale web/pkg; the rebuild below
+# decides, and CI tests the fresh build.
+strict=${PITTED_WEB_STRICT:-0}
 if [ "$source_hash" != "$committed_hash" ] && [ "$strict" = 1 ]; then
   echo "web.sh: web/pkg is stale (wasm sha256 $source_hash, committed $committed_hash): run crates/pitted-wasm/build-web.sh and commit web/pkg" >&2
   exit 1
