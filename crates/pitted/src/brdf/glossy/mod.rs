@@ -1,12 +1,14 @@
 //! Pits with glossy walls (MATH.md §8): the wall model, its exact single scattering, a path tracer,
 //! and the full model used for fitting.
 
+mod chords;
 mod multiple;
 mod pathtrace;
 mod single;
 mod sum;
 mod wall;
 
+pub use chords::mirror_pit_chains;
 pub use multiple::LobeAlbedo;
 pub(crate) use multiple::{lobe_averages, multiple_from_albedos};
 pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
