@@ -141,6 +141,13 @@ impl Brdf for Glossy {
                 }
             }
         }
+        if multiple.is_infinite() {
+            return Err(Error::Diverges {
+                reason: "a mirror pit focuses its two-or-more-bounce chords on the \
+                         retro-reflection direction (exitant = incident)"
+                    .into(),
+            });
+        }
         Ok(BrdfValue::from_parts(single, cov * multiple))
     }
 }

@@ -152,6 +152,22 @@ pub(crate) fn multiple_from_albedos(
     r1 * re * sin2 / (4.0 * PI * (1.0 - rbar * h2))
 }
 
+/// The part of [`multiple_from_albedos`] carried by paths with at least one diffuse (body) bounce:
+/// the closure minus its pure-lobe terms `(s lit)(s visible) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`. With
+/// a mirror lobe the pure-lobe chains are known exactly ([`super::chords`]) and replace those terms.
+pub(crate) fn mixed_from_albedos(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    (lit, visible, hemispherical): (f64, f64, f64),
+) -> f64 {
+    let sin2 = aperture.sin().powi(2);
+    let h2 = (0.5 * aperture).sin().powi(2);
+    let all = multiple_from_albedos(aperture, body, s, (lit, visible, hemispherical));
+    let lobe = s * lit * s * visible * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h2));
+    (all - lobe).max(0.0)
+}
+
 /// The multiple-scattering BRDF of one glossy pit (module docs), sr⁻¹; `i`, `e` unit vectors in the
 /// mega-scale frame, `lobe` the table for the wall's roughness and index.
 pub(crate) fn pit_multiple(aperture: f64, wall: &Wall, lobe: &LobeAlbedo, i: Vec3, e: Vec3) -> f64 {
@@ -162,5 +178,11 @@ pub(crate) fn pit_multiple(aperture: f64, wall: &Wall, lobe: &LobeAlbedo, i: Vec
     } else {
         lobe_averages(aperture, lobe, i, e)
     };
-    multiple_from_albedos(aperture, body, s, (lit, vis, lobe.hemispherical()))
+    let albedos = (lit, vis, lobe.hemispherical());
+    if wall.is_mirror() && s > 0.0 {
+        // mirror walls: the pure-specular chains exactly, the closure for the rest
+        return mixed_from_albedos(aperture, body, s, albedos)
+            + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
+    }
+    multiple_from_albedos(aperture, body, s, albedos)
 }
