@@ -26,9 +26,11 @@ use std::rc::Rc;
 pub(crate) const PIT_IOR: f64 = 1.5;
 /// The smallest roughness fitted (a sharper lobe than the CUReT angular sampling can resolve).
 const MIN_ROUGHNESS: f64 = 0.01;
-/// The lobe's cubature during fits: fixed Gauss–Legendre rules (smooth in Ψ and α, so that finite
-/// differences are clean); agrees with the adaptive cubature to ~1e-5 relative (tests/glossy.rs).
-pub(crate) const FIT_RULE: Rule = Rule::Fixed(10, 12);
+/// The lobe's cubature during fits: fixed Gauss–Legendre rules, 8 nodes per q segment and 8 per φ
+/// arc (continuous in Ψ and α: the segments' ends move continuously, so finite differences are
+/// clean). Against the adaptive cubature on 3000 geometries (α 0.01–0.8, Ψ 10°–90°; the scan in
+/// `brdf/glossy/single.rs`): worst 2.4e-4, 99th percentile 2.8e-5, median 5e-7 of max(integral, 0.01).
+pub(crate) const FIT_RULE: Rule = Rule::Fixed(8, 8);
 
 /// Forward/backward/central finite-difference step for parameter k of a model with bounds.
 fn fd_columns<M: ParametricModel + Len>(

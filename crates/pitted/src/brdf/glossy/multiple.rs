@@ -19,7 +19,7 @@
 //! (towards the orifice or the walls); its error against path tracing is measured in
 //! `tests/glossy.rs` and reported in the README.
 
-use super::single::{arcs_on_circle, omega_caps, Half};
+use super::single::{omega_caps, CapsAbout, Half};
 use super::wall::{fresnel_dielectric, smith_g1, Wall};
 use crate::geometry::Vec3;
 use crate::quadrature::gauss_legendre;
@@ -108,11 +108,12 @@ impl LobeAlbedo {
     /// arcs on the circle m·d = μ. 0 for an empty region.
     pub(crate) fn region_average(&self, caps: &[Half], d: Vec3) -> f64 {
         let (b, c) = d.orthonormal_pair();
-        let mut arcs = Vec::with_capacity(4);
+        let about = CapsAbout::new(caps, d, b, c);
+        let mut arcs = Vec::with_capacity(12);
         let (mut num, mut den) = (0.0, 0.0);
         for (&(mu, w), a) in self.nodes.iter().zip(&self.values) {
             let st = ((1.0 - mu) * (1.0 + mu)).sqrt();
-            arcs_on_circle(caps, d, b, c, mu, st, &mut arcs);
+            about.arcs(mu, st, &mut arcs);
             let len: f64 = arcs.iter().map(|(p0, p1)| p1 - p0).sum();
             num += w * mu * len * a;
             den += w * mu * len;

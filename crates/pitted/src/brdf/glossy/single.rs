@@ -44,66 +44,84 @@ pub(crate) fn omega_caps(aperture: f64, i: Vec3, e: Vec3) -> [Half; 5] {
     ]
 }
 
-/// The arcs (φ intervals, sorted, disjoint, within [0, 2π)) of the circle
-/// `m(φ) = cos θ h + sin θ (cos φ b + sin φ c)` that lie in every cap of `caps`.
-pub(crate) fn arcs_on_circle(
-    caps: &[Half],
-    h: Vec3,
-    b: Vec3,
-    c: Vec3,
-    cos_t: f64,
-    sin_t: f64,
-    out: &mut Vec<(f64, f64)>,
-) {
-    out.clear();
-    out.push((0.0, 2.0 * PI));
-    let mut next: Vec<(f64, f64)> = Vec::with_capacity(4);
-    for cap in caps {
-        let (ab, ac) = (cap.a.dot(b), cap.a.dot(c));
-        let amp = sin_t * ab.hypot(ac);
-        let base = cos_t * cap.a.dot(h);
-        // m·a = base + amp cos(φ − φa) ≥ c
-        if amp <= 1e-300 {
-            if base >= cap.c {
+/// The most caps [`CapsAbout`] intersects.
+const MAX_CAPS: usize = 5;
+
+/// Caps seen from the frame (h, b, c), for the arcs (φ intervals, sorted, disjoint, within [0, 2π))
+/// of the circles `m(φ) = cos θ h + sin θ (cos φ b + sin φ c)` that lie in every cap; what does not
+/// depend on the circle's radius is computed once for all the circles about h.
+pub(crate) struct CapsAbout {
+    /// Per cap: `(a·h, |a − (a·h) h|, azimuth of a about h, c)`.
+    caps: [(f64, f64, f64, f64); MAX_CAPS],
+    len: usize,
+}
+
+impl CapsAbout {
+    pub(crate) fn new(caps: &[Half], h: Vec3, b: Vec3, c: Vec3) -> CapsAbout {
+        let mut out = CapsAbout {
+            caps: [(0.0, 0.0, 0.0, 0.0); MAX_CAPS],
+            len: caps.len().min(MAX_CAPS),
+        };
+        for (slot, cap) in out.caps.iter_mut().zip(caps) {
+            let (ab, ac) = (cap.a.dot(b), cap.a.dot(c));
+            *slot = (cap.a.dot(h), ab.hypot(ac), ac.atan2(ab), cap.c);
+        }
+        out
+    }
+
+    /// The arcs of the circle at angle θ from h (given by its cosine and sine) inside every cap.
+    pub(crate) fn arcs(&self, cos_t: f64, sin_t: f64, out: &mut Vec<(f64, f64)>) {
+        out.clear();
+        out.push((0.0, 2.0 * PI));
+        // n arcs of one circle intersect in at most n pieces, one more where [0, 2π) cuts one
+        let mut next = [(0.0, 0.0); 2 * MAX_CAPS + 2];
+        for &(ah, perp, center, cc) in &self.caps[..self.len] {
+            let amp = sin_t * perp;
+            let base = cos_t * ah;
+            // m·a = base + amp cos(φ − φa) ≥ c
+            if amp <= 1e-300 {
+                if base >= cc {
+                    continue; // the whole circle
+                }
+                out.clear();
+                return;
+            }
+            let k = (cc - base) / amp;
+            if k <= -1.0 {
                 continue; // the whole circle
             }
-            out.clear();
-            return;
-        }
-        let k = (cap.c - base) / amp;
-        if k <= -1.0 {
-            continue; // the whole circle
-        }
-        if k >= 1.0 {
-            out.clear();
-            return;
-        }
-        let w = k.acos();
-        let center = ac.atan2(ab);
-        let mut lo = (center - w).rem_euclid(2.0 * PI);
-        let hi0 = lo + 2.0 * w;
-        if lo >= 2.0 * PI {
-            lo = 0.0;
-        }
-        // the arc as up to two pieces of [0, 2π)
-        let pieces: [(f64, f64); 2] = if hi0 <= 2.0 * PI {
-            [(lo, hi0), (0.0, 0.0)]
-        } else {
-            [(lo, 2.0 * PI), (0.0, hi0 - 2.0 * PI)]
-        };
-        next.clear();
-        for &(x0, x1) in out.iter() {
-            for &(p0, p1) in &pieces {
-                let (l, r) = (x0.max(p0), x1.min(p1));
-                if r > l {
-                    next.push((l, r));
+            if k >= 1.0 {
+                out.clear();
+                return;
+            }
+            let w = k.acos();
+            let mut lo = (center - w).rem_euclid(2.0 * PI);
+            let hi0 = lo + 2.0 * w;
+            if lo >= 2.0 * PI {
+                lo = 0.0;
+            }
+            // the arc as up to two pieces of [0, 2π)
+            let pieces: [(f64, f64); 2] = if hi0 <= 2.0 * PI {
+                [(lo, hi0), (0.0, 0.0)]
+            } else {
+                [(lo, 2.0 * PI), (0.0, hi0 - 2.0 * PI)]
+            };
+            let mut n = 0;
+            for &(x0, x1) in out.iter() {
+                for &(p0, p1) in &pieces {
+                    let (l, r) = (x0.max(p0), x1.min(p1));
+                    if r > l && n < next.len() {
+                        next[n] = (l, r);
+                        n += 1;
+                    }
                 }
             }
-        }
-        next.sort_by(|x, y| x.0.total_cmp(&y.0));
-        std::mem::swap(out, &mut next);
-        if out.is_empty() {
-            return;
+            next[..n].sort_by(|x, y| x.0.total_cmp(&y.0));
+            out.clear();
+            out.extend_from_slice(&next[..n]);
+            if out.is_empty() {
+                return;
+            }
         }
     }
 }
@@ -130,43 +148,76 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
         };
     }
     let (b, c) = h.orthonormal_pair();
-    // breakpoints: angles θ from h at which a cap's boundary circle touches the circle about h
+    // breakpoints: angles θ from h at which a cap's boundary circle touches the circle about h at a
+    // point of ∂Ω (square-root behaviour of the arc length; tangencies outside the other caps
+    // change nothing), and where the circle about h passes a corner of Ω (two cap circles crossing
+    // inside every other cap: the arc's end point moves from one circle to the other, a kink)
     let mut breaks: Vec<f64> = vec![0.0, FRAC_PI_2];
-    for k in caps {
-        let d = h.angle_to(k.a);
-        let r = k.c.clamp(-1.0, 1.0).acos();
-        for t in [(d - r).abs(), d + r, 2.0 * PI - d - r] {
-            if t > 0.0 && t < FRAC_PI_2 {
-                // θ → q with tan θ = α tan q
-                breaks.push((t.tan() / alpha).atan());
+    let mut push = |t: f64| {
+        if t > 0.0 && t < FRAC_PI_2 {
+            // θ → q with tan θ = α tan q
+            breaks.push((t.tan() / alpha).atan());
+        }
+    };
+    for (k, cap) in caps.iter().enumerate() {
+        let d = h.angle_to(cap.a);
+        let r = cap.c.clamp(-1.0, 1.0).acos();
+        let towards = cap.a - h * cap.a.dot(h);
+        let len = towards.norm();
+        if len < 1e-12 {
+            push((d - r).abs()); // concentric: the whole circle enters or leaves at once
+            continue;
+        }
+        let u = towards * (1.0 / len);
+        for sigma in [d - r, d + r] {
+            let m = h * sigma.cos() + u * sigma.sin();
+            if inside_others(caps, m, k, k) {
+                push(h.angle_to(m));
             }
         }
+    }
+    for (x, y) in corner_points(caps) {
+        push(h.angle_to(x));
+        push(h.angle_to(y));
     }
     breaks.sort_by(f64::total_cmp);
     breaks.dedup_by(|x, y| (*x - *y).abs() < 1e-15);
     let a2 = alpha * alpha;
-    let mut arcs = Vec::with_capacity(4);
+    let mut arcs = Vec::with_capacity(2 * MAX_CAPS + 2);
+    // the fixed rule's nodes, fetched once (the cache takes a lock)
+    let (q_nodes, phi_nodes) = match rule {
+        Rule::Fixed(n, m) => (fixed_nodes(n), fixed_nodes(m)),
+        Rule::Adaptive(_) => (Nodes::default(), Nodes::default()),
+    };
+    let about = CapsAbout::new(caps, h, b, c);
+    let (proj_i, proj_e) = (
+        [h.dot(i), b.dot(i), c.dot(i)],
+        [h.dot(e), b.dot(e), c.dot(e)],
+    );
     let mut outer = |q: f64| -> f64 {
         let (sq, cq) = q.sin_cos();
         // θ from tan θ = α tan q, as (cos θ, sin θ) without the tangent's overflow near q = π/2
         let norm = (cq * cq + a2 * sq * sq).sqrt();
         let (cos_t, sin_t) = (cq / norm, alpha * sq / norm);
-        arcs_on_circle(caps, h, b, c, cos_t, sin_t, &mut arcs);
+        about.arcs(cos_t, sin_t, &mut arcs);
         if arcs.is_empty() {
             return 0.0;
         }
         let mut inner_sum = 0.0;
+        let (hi, he) = (cos_t * proj_i[0], cos_t * proj_e[0]);
         let mut g = |phi: f64| {
             let (sp, cp) = phi.sin_cos();
-            let m = h * cos_t + (b * cp + c * sp) * sin_t;
-            smith_g1(m.dot(i), alpha) * smith_g1(m.dot(e), alpha)
+            // m = cos θ h + sin θ (cos φ b + sin φ c), dotted with i and e
+            let (x, y) = (sin_t * cp, sin_t * sp);
+            smith_g1(hi + x * proj_i[1] + y * proj_i[2], alpha)
+                * smith_g1(he + x * proj_e[1] + y * proj_e[2], alpha)
         };
         for &(p0, p1) in arcs.iter() {
             inner_sum += match rule {
                 Rule::Adaptive(tol) => adaptive(&mut g, p0, p1, tol * 0.1),
-                Rule::Fixed(_, n) => {
+                Rule::Fixed(..) => {
                     let (mid, half) = (0.5 * (p0 + p1), 0.5 * (p1 - p0));
-                    fixed_nodes(n)
+                    phi_nodes
                         .iter()
                         .map(|&(x, w)| w * g(mid + half * x))
                         .sum::<f64>()
@@ -182,10 +233,10 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
         if w[1] > w[0] {
             total += match rule {
                 Rule::Adaptive(tol) => adaptive(&mut outer, w[0], w[1], tol),
-                Rule::Fixed(n, _) => {
+                Rule::Fixed(..) => {
                     // q = a + (b − a) u(t), u = t²(3 − 2t): smooths the square roots at both ends
                     let (a, len) = (w[0], w[1] - w[0]);
-                    fixed_nodes(n)
+                    q_nodes
                         .iter()
                         .map(|&(x, wt)| {
                             let t = 0.5 * (x + 1.0);
@@ -199,6 +250,48 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
         }
     }
     total
+}
+
+/// Whether `m` lies in every cap of `caps` other than those numbered `p` and `q` (to 1e-12).
+fn inside_others(caps: &[Half], m: Vec3, p: usize, q: usize) -> bool {
+    caps.iter()
+        .enumerate()
+        .all(|(k, cap)| k == p || k == q || m.dot(cap.a) >= cap.c - 1e-12)
+}
+
+/// The crossing points of the boundary circles of every pair of `caps` that lie in all the other
+/// caps (the corners of their intersection), in pairs (a point repeated when only one is a corner).
+fn corner_points(caps: &[Half]) -> Vec<(Vec3, Vec3)> {
+    let mut out = Vec::new();
+    for p in 0..caps.len() {
+        for q in p + 1..caps.len() {
+            let (a1, a2) = (caps[p].a, caps[q].a);
+            let (c1, c2) = (caps[p].c, caps[q].c);
+            let g = a1.dot(a2);
+            let n = a1.cross(a2);
+            let n2 = n.dot(n);
+            if n2 < 1e-24 {
+                continue; // the same or opposite poles: circles nested or apart, no crossing
+            }
+            // m = x a1 + y a2 + z n with m·a1 = c1, m·a2 = c2, |m| = 1
+            let x = (c1 - c2 * g) / n2;
+            let y = (c2 - c1 * g) / n2;
+            let base = a1 * x + a2 * y;
+            let z2 = (1.0 - base.dot(base)) / n2;
+            if z2 < 0.0 {
+                continue;
+            }
+            let z = z2.sqrt();
+            let (m1, m2) = (base + n * z, base - n * z);
+            match (inside_others(caps, m1, p, q), inside_others(caps, m2, p, q)) {
+                (true, true) => out.push((m1, m2)),
+                (true, false) => out.push((m1, m1)),
+                (false, true) => out.push((m2, m2)),
+                (false, false) => {}
+            }
+        }
+    }
+    out
 }
 
 /// Shared Gauss–Legendre nodes and weights.
@@ -228,7 +321,8 @@ pub(crate) fn pit_lobe_single(aperture: f64, wall: &Wall, i: Vec3, e: Vec3, rule
     let h = (i + e).normalized();
     let f = fresnel_dielectric(i.dot(h), wall.ior());
     let s = aperture.sin();
-    f * lobe_integral(&caps, i, e, wall.roughness(), rule) / (4.0 * PI * s * s * ci * co)
+    // the attached-shadow hemispheres (caps 3, 4) are implied by the others
+    f * lobe_integral(&caps[..3], i, e, wall.roughness(), rule) / (4.0 * PI * s * s * ci * co)
 }
 
 /// Exact single-scattering BRDF of one glossy pit (its orifice as the mega-scale element), sr⁻¹, for
@@ -314,14 +408,86 @@ mod tests {
                     let e = Vec3::new(to.sin() * dp.cos(), to.sin() * dp.sin(), to.cos());
                     let caps = omega_caps(psi.to_radians(), i, e);
                     let a = lobe_integral(&caps, i, e, alpha, Rule::Adaptive(1e-11));
-                    let f = lobe_integral(&caps, i, e, alpha, Rule::Fixed(10, 12));
+                    let f = lobe_integral(&caps[..3], i, e, alpha, crate::fitting::FIT_RULE);
                     if a > 1e-12 {
                         worst = worst.max(((f - a) / a).abs());
                     }
                 }
             }
         }
-        assert!(worst < 1e-3, "worst relative difference {worst:.2e}");
+        assert!(worst < 3e-4, "worst relative difference {worst:.2e}");
         eprintln!("fixed rule: worst relative difference {worst:.2e}");
+    }
+}
+
+#[cfg(test)]
+mod scan {
+    use super::*;
+
+    /// The fixed rules against the adaptive cubature on 3000 geometries (5 roughnesses × 5 apertures
+    /// × 120 direction pairs); errors relative to max(integral, 0.01), since the lobe integral is at
+    /// most ~1 and tiny values are a negligible part of any BRDF. Release only (about 20 s):
+    /// `PITTED_RULE_SCAN=1 cargo test --release -p pitted --lib rule_scan -- --nocapture`
+    /// (`RULES="10,12 8,8"` picks the rules).
+    #[test]
+    fn rule_scan() {
+        if std::env::var_os("PITTED_RULE_SCAN").is_none() {
+            return;
+        }
+        let mut cases = Vec::new();
+        for &alpha in &[0.01, 0.03, 0.1, 0.3, 0.8] {
+            for &psi in &[10f64, 30.0, 50.0, 70.0, 90.0] {
+                for a in 0..6 {
+                    for b in 0..6 {
+                        for c in 0..4 {
+                            let (ti, to, dp) = (
+                                (3.0 + 15.0 * a as f64).to_radians(),
+                                (5.0 + 15.0 * b as f64).to_radians(),
+                                (10.0 + 50.0 * c as f64).to_radians(),
+                            );
+                            let i = Vec3::new(ti.sin(), 0.0, ti.cos());
+                            let e = Vec3::new(to.sin() * dp.cos(), to.sin() * dp.sin(), to.cos());
+                            let caps = omega_caps(psi.to_radians(), i, e);
+                            let ad = lobe_integral(&caps, i, e, alpha, Rule::Adaptive(1e-11));
+                            cases.push((alpha, psi, a, b, c, i, e, caps, ad));
+                        }
+                    }
+                }
+            }
+        }
+        let rules: Vec<(usize, usize)> = std::env::var("RULES")
+            .unwrap_or("10,12 8,8 6,6".into())
+            .split(' ')
+            .map(|x| {
+                let v: Vec<usize> = x.split(',').map(|y| y.parse().unwrap()).collect();
+                (v[0], v[1])
+            })
+            .collect();
+        for &(n, m) in &rules {
+            let mut worst: f64 = 0.0;
+            let mut at = String::new();
+            let mut errs = Vec::new();
+            let t0 = std::time::Instant::now();
+            for (alpha, psi, a, b, c, i, e, caps, ad) in &cases {
+                let f = lobe_integral(&caps[..3], *i, *e, *alpha, Rule::Fixed(n, m));
+                let r = ((f - ad) / ad.max(0.01)).abs();
+                errs.push(r);
+                if r > worst {
+                    worst = r;
+                    at = format!("a{alpha} psi{psi} {a} {b} {c}: {ad:.3e} {f:.3e}");
+                }
+            }
+            let dt = t0.elapsed().as_secs_f64() / cases.len() as f64;
+            errs.sort_by(f64::total_cmp);
+            if (n, m) == (8, 8) {
+                assert!(worst < 3e-4, "{worst}");
+            }
+            eprintln!(
+                "({n},{m}): worst {worst:.2e} at {at}; p99 {:.1e} median {:.1e}; {:.2} us/eval",
+                errs[errs.len() * 99 / 100],
+                errs[errs.len() / 2],
+                dt * 1e6
+            );
+        }
     }
 }
