@@ -82,7 +82,10 @@ impl GlossySurface {
 }
 
 /// The full model of a glossy pitted surface: exact single scattering (cubature to relative
-/// tolerance 1e-10) plus the effective-albedo multiple scattering of [`LobeAlbedo`]'s module.
+/// tolerance 1e-10) plus the effective-albedo multiple scattering of [`LobeAlbedo`]'s module; for
+/// mirror walls (α = 0) the pure-specular chains of every order exactly by the chord geometry
+/// ([`mirror_pit_chains`]), the closure only for paths with a diffuse bounce (MATH.md §8). `eval`
+/// returns [`Error::Diverges`] on a mirror pit's retro-reflection caustic.
 #[derive(Clone, Debug)]
 pub struct Glossy {
     surface: GlossySurface,
@@ -102,8 +105,8 @@ impl Glossy {
             fixed: false,
         }
     }
-    /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: ~3e-4
-    /// relative in the lobe's single scattering, and much faster).
+    /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: within
+    /// 2.4e-4 of the adaptive cubature in the lobe's single scattering, and much faster).
     pub fn with_fixed_rule(mut self) -> Glossy {
         self.fixed = true;
         self

@@ -16,8 +16,9 @@
 //!
 //! `f_multiple ≈ ρ₁(i) ρ_e(e) sin²Ψ / (4π (1 − ρ̄ sin²(Ψ/2)))`. It is exact for s = 0, reciprocal, and
 //! conserves energy (every factor is an albedo ≤ 1). It neglects where the lobe sends its light
-//! (towards the orifice or the walls); its error against path tracing is measured in
-//! `tests/glossy.rs` and reported in the README.
+//! (towards the orifice or the walls); its error against path tracing is measured by
+//! `examples/glossy_accuracy.rs` and reported in the README. For mirror walls (α = 0) its pure-lobe
+//! terms are replaced by the exact chord sum of [`super::chords`] (MATH.md §8).
 
 use super::single::{omega_caps, CapsAbout, Half};
 use super::wall::{fresnel_dielectric, smith_g1, Wall};
