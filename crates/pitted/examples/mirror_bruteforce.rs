@@ -69,10 +69,10 @@ fn main() {
             }
             let dd = Direction::from_vector(d).unwrap();
             let wgt = th.sin() * (cone / nr as f64) * (2.0 * PI / na as f64) * d.z / e.z / omega;
-            for k in 1..7 {
+            for (k, slot) in avg.iter_mut().enumerate().take(7).skip(1) {
                 let fk = mirror_pit_chains(psi, &wall, &inc, &dd, k as u32)
                     - mirror_pit_chains(psi, &wall, &inc, &dd, k as u32 + 1);
-                avg[k] += fk * wgt;
+                *slot += fk * wgt;
             }
             avg[7] += mirror_pit_chains(psi, &wall, &inc, &dd, 7) * wgt;
         }
