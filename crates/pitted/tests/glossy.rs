@@ -282,3 +282,29 @@ fn path_tracer_is_reciprocal_and_loses_energy() {
     let albedo = PI * sum / n as f64;
     assert!(albedo < 1.0 && albedo > 0.3, "{albedo}");
 }
+
+#[test]
+fn multiple_scattering_closure_holds_its_stated_accuracy_where_the_body_dominates() {
+    // The effective-albedo closure (α > 0) is not exact: against path tracing with 2·10⁶ paths it is
+    // within 0.1–3.4 % of the total for ρ = 0.8, s = 0.5, α = 0.2 (README). Guard that level here,
+    // in units of the path tracer's standard error on top of 4 %.
+    use pitted::brdf::glossy::Glossy;
+    let g = glossy(0.8, 90.0, 1.0, 0.5, 0.2);
+    let model = Glossy::new(g.clone()).with_fixed_rule();
+    let pt = GlossyPathTrace::new(g, 40_000, 31).unwrap();
+    for &(ti, pi, to, po) in &[
+        (0.0, 0.0, 0.0, 0.0),
+        (30.0, 0.0, 30.0, 180.0),
+        (60.0, 0.0, 60.0, 0.0),
+    ] {
+        let (i, e) = (dir(ti, pi), dir(to, po));
+        let v = model.eval(&i, &e).unwrap().total;
+        let est = pt.estimate(&i, &e);
+        let t = est.single + est.multiple;
+        assert!(
+            (v - t).abs() < 0.04 * t + 4.0 * est.total_stderr,
+            "({ti},{pi})→({to},{po}): model {v} path tracing {t} ± {}",
+            est.total_stderr
+        );
+    }
+}
