@@ -141,21 +141,26 @@ fn mirror_model_reduces_to_matte_and_diverges_only_on_the_caustic() {
         .unwrap()
         .multiple;
     assert!(f1.is_finite() && (f2 / f1 - 2.0).abs() < 0.05, "{f1} {f2}");
-    // reciprocal: the chord families of (i, e) and (e, i) are each other's reversal
-    for &(ti, pi, to, po) in &[
-        (20.0, 0.0, 50.0, 130.0),
-        (60.0, 10.0, 35.0, 200.0),
-        (5.0, 0.0, 70.0, 0.0),
+    // reciprocal: the chord families of (i, e) and (e, i) are each other's reversal (geometries
+    // with interreflected chords, checked to be non-zero)
+    let wall = Wall::new(0.0, 1.0, 0.0, 1.5).unwrap();
+    for &(psi, ti, pi, to, po) in &[
+        (60.0f64, 10.0, 0.0, 20.0, 30.0),
+        (90.0, 45.0, 0.0, 30.0, 90.0),
+        (90.0, 0.0, 0.0, 10.0, 0.0),
+        (60.0, 30.0, 0.0, 25.0, 170.0),
     ] {
         let (i, e) = (
             Direction::from_degrees(ti, pi).unwrap(),
             Direction::from_degrees(to, po).unwrap(),
         );
-        let wall = Wall::new(0.0, 1.0, 0.0, 1.5).unwrap();
         let (a, b) = (
-            mirror_pit_chains(1.3, &wall, &i, &e, 2),
-            mirror_pit_chains(1.3, &wall, &e, &i, 2),
+            mirror_pit_chains(psi.to_radians(), &wall, &i, &e, 2),
+            mirror_pit_chains(psi.to_radians(), &wall, &e, &i, 2),
         );
-        assert!((a - b).abs() <= 1e-12 * a.max(1e-300), "{a} vs {b}");
+        assert!(
+            a > 0.0 && (a - b).abs() <= 1e-12 * a,
+            "Ψ {psi} ({ti},{pi})→({to},{po}): {a} vs {b}"
+        );
     }
 }
