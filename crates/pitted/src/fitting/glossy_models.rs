@@ -78,6 +78,8 @@ pub(crate) struct PittedGlossyModel<'a> {
     vectors: Vec<(Vec3, Vec3)>,
     recent: RefCell<Vec<ColumnEntry>>,
     flat: RefCell<Vec<(u64, Rc<Vec<f64>>)>>,
+    /// The lobe's albedo tables by the bits of α (they do not depend on Ψ).
+    albedos: RefCell<Vec<(u64, Rc<LobeAlbedo>)>>,
 }
 
 impl<'a> PittedGlossyModel<'a> {
@@ -87,6 +89,7 @@ impl<'a> PittedGlossyModel<'a> {
             vectors: geometries.iter().map(|(i, e)| frame(i, e)).collect(),
             recent: RefCell::new(Vec::new()),
             flat: RefCell::new(Vec::new()),
+            albedos: RefCell::new(Vec::new()),
         }
     }
 
@@ -96,7 +99,7 @@ impl<'a> PittedGlossyModel<'a> {
             return Ok(c.clone());
         }
         let wall = Wall::new(1.0, 1.0, alpha, PIT_IOR)?;
-        let table = LobeAlbedo::new(alpha, PIT_IOR);
+        let table = self.albedo_table(alpha);
         let body = single_factor_column(aperture, self.geometries);
         let mut lobe = Vec::with_capacity(self.vectors.len());
         let mut lit = Vec::with_capacity(self.vectors.len());
@@ -120,6 +123,20 @@ impl<'a> PittedGlossyModel<'a> {
         }
         recent.push((key, c.clone()));
         Ok(c)
+    }
+
+    fn albedo_table(&self, alpha: f64) -> Rc<LobeAlbedo> {
+        let key = alpha.to_bits();
+        if let Some((_, t)) = self.albedos.borrow().iter().find(|(k, _)| *k == key) {
+            return t.clone();
+        }
+        let t = Rc::new(LobeAlbedo::new(alpha, PIT_IOR));
+        let mut albedos = self.albedos.borrow_mut();
+        if albedos.len() >= 12 {
+            albedos.remove(0);
+        }
+        albedos.push((key, t.clone()));
+        t
     }
 
     fn flat_lobe(&self, alpha: f64) -> Rc<Vec<f64>> {

@@ -68,7 +68,9 @@ impl LobeAlbedo {
                     let norm = (cq * cq + alpha * alpha * sq * sq).sqrt();
                     let (ct, st) = (cq / norm, alpha * sq / norm);
                     let mut ring = 0.0;
-                    for k in 0..PHI_NODES {
+                    // i lies in the xz-plane: the ring is symmetric in φ ↔ 2π − φ, so half of the
+                    // (symmetric) midpoint nodes, counted twice
+                    for k in 0..PHI_NODES / 2 {
                         let phi = 2.0 * PI * (k as f64 + 0.5) / PHI_NODES as f64;
                         let h = Vec3::new(st * phi.cos(), st * phi.sin(), ct);
                         let ih = i.dot(h);
@@ -79,7 +81,7 @@ impl LobeAlbedo {
                         if oz <= 0.0 {
                             continue;
                         }
-                        ring += fresnel_dielectric(ih, ior) * smith_g1(oz, alpha) * ih;
+                        ring += 2.0 * fresnel_dielectric(ih, ior) * smith_g1(oz, alpha) * ih;
                     }
                     // D dω_h = sin q · norm / π dq dφ; dω_o = 4 (i·h) dω_h cancels the 1/4
                     sum += wq * sq * norm / PI * ring * (2.0 * PI / PHI_NODES as f64);
