@@ -1,5 +1,7 @@
 //! The mirror pit's interreflections by the chord geometry against path tracing at small roughness
-//! (release only; prints a table). `cargo run --release -p pitted --example glossy_mirror [paths]`.
+//! (release only; prints a table). `cargo run --release -p pitted --example glossy_mirror [paths]`
+//! compares the pure-specular chains (s = 1, black body) for α = 0.01…0.2; `[paths] full` compares
+//! the whole mirror model (s < 1 included) with path tracing at α = 0.01.
 
 use pitted::brdf::glossy::{mirror_pit_chains, Glossy, GlossyPathTrace, GlossySurface};
 use pitted::{Brdf, Direction, Surface};
