@@ -66,7 +66,7 @@ pub fn run(args: Args) -> Result<()> {
             let spec = args.histogram.spec(false)?;
             let (width, height) =
                 super::imaging_args::parse_size(args.size.as_deref().unwrap_or("256"))?;
-            let scene = args.look.scene()?;
+            let scene = args.look.scene(args.layout.seed)?;
             let settings = TextonSettings {
                 width,
                 height,

@@ -62,6 +62,8 @@ pub struct LookArgs {
     /// textures].
     #[arg(long, value_enum)]
     pub sampling: Option<SamplingArg>,
+    #[command(flatten)]
+    pub walls: super::wall_args::ImageWallArgs,
 }
 
 impl LookArgs {
@@ -72,10 +74,15 @@ impl LookArgs {
         }
         parse_albedo(&self.albedo)
     }
-    /// The scene (directions default to the normal, 0°).
-    pub fn scene(&self) -> Result<Scene> {
+    /// The scene (directions default to the normal, 0°), with glossy walls whose interreflection
+    /// paths are seeded by `seed` when --specular is positive.
+    pub fn scene(&self, seed: u64) -> Result<Scene> {
         let (i, e) = self.directions.directions(Some(0.0))?;
-        Ok(Scene::new(i, e, self.albedo()?))
+        let scene = Scene::new(i, e, self.albedo()?);
+        Ok(match self.walls.walls(seed)? {
+            Some(w) => scene.with_walls(w),
+            None => scene,
+        })
     }
     /// Samples per pixel, or the command's default.
     pub fn spp_or(&self, default: u32) -> u32 {

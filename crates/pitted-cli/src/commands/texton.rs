@@ -8,6 +8,7 @@ use crate::images::{
 };
 use crate::output::{Transaction, WriteSeek};
 use anyhow::{bail, Result};
+use pitted::brdf::glossy::{Glossy, GlossySurface};
 use pitted::imaging::{AlbedoChannels, PixelClass, Scene, Texton, TextonRenderer, TextonSettings};
 use pitted::{Brdf, Exact, Surface};
 use std::path::PathBuf;
@@ -53,7 +54,7 @@ impl Args {
         };
         Ok(TextonRenderer::new(
             self.aperture.to_radians(),
-            &self.look.scene()?,
+            &self.look.scene(self.seed)?,
             &settings,
         )?)
     }
@@ -86,7 +87,7 @@ pub fn run(args: Args) -> Result<()> {
     let renderer = args.renderer()?;
     let texton = renderer.render();
     let stats = if args.image.stats {
-        let scene = args.look.scene()?;
+        let scene = args.look.scene(args.seed)?;
         let hist = renderer.histogram(&hist_spec)?;
         let mut obj = texton_stats(&texton, args.aperture.to_radians(), &scene)?;
         obj["histogram"] = histogram_json(&hist);
@@ -183,21 +184,37 @@ fn channel_value(values: &[f64], channels: &AlbedoChannels) -> f64 {
 }
 
 /// The surface model of a texton image: the image is a surface whose coverage is the orifice's
-/// share of the image; its mean is `f_surface cos θi` per channel.
+/// share of the image; its mean is `f_surface cos θi` per channel. Returns (image, pit, pit single
+/// scattering), each `f cos θi`; glossy walls use the core's glossy model (exact single
+/// scattering, its own interreflection approximation).
 fn texton_models(
     aperture: f64,
     coverage: f64,
     scene: &Scene,
     channels: &AlbedoChannels,
-) -> Result<([f64; 3], [f64; 3])> {
+) -> Result<([f64; 3], [f64; 3], [f64; 3])> {
     let cos_i = scene.incident.cos_theta();
-    let eval = |rho: f64, cov: f64| -> Result<f64, pitted::Error> {
+    let eval = |rho: f64, cov: f64| -> Result<(f64, f64), pitted::Error> {
         let s = Surface::new(rho, cov, pitted::ApertureDistribution::Single(aperture))?;
-        Ok(Exact::new(s).eval(&scene.incident, &scene.exitant)?.total * cos_i)
+        let f = match &scene.walls {
+            Some(w) if w.specular() > 0.0 => {
+                let g = GlossySurface::new(s, w.specular(), w.roughness(), w.ior())?;
+                Glossy::new(g).eval(&scene.incident, &scene.exitant)?
+            }
+            _ => Exact::new(s).eval(&scene.incident, &scene.exitant)?,
+        };
+        Ok((f.total * cos_i, f.single * cos_i))
     };
-    let image = channels.try_combine(|rho| eval(rho, coverage))?;
-    let pit = channels.try_combine(|rho| eval(rho, 1.0))?;
-    Ok((image, pit))
+    let image = channels.try_combine(|rho| Ok(eval(rho, coverage)?.0))?;
+    let (mut pit, mut pit_single) = ([0.0; 3], [0.0; 3]);
+    for &(rho, w) in channels.samples() {
+        let (t, s1) = eval(rho, 1.0)?;
+        for c in 0..channels.channel_count() {
+            pit[c] += w[c] * t;
+            pit_single[c] += w[c] * s1;
+        }
+    }
+    Ok((image, pit, pit_single))
 }
 
 /// The statistics object of a texton (without the histogram).
@@ -205,7 +222,7 @@ pub fn texton_stats(texton: &Texton, aperture: f64, scene: &Scene) -> Result<ser
     let channels = scene.albedo.channels()?;
     let nc = texton.channels();
     let coverage = texton.orifice_fraction();
-    let (image_model, pit_model) = texton_models(aperture, coverage, scene, &channels)?;
+    let (image_model, pit_model, pit_single) = texton_models(aperture, coverage, scene, &channels)?;
     let mean = texton.mean_radiance();
     let orifice = texton
         .orifice_mean_radiance()
@@ -223,6 +240,8 @@ pub fn texton_stats(texton: &Texton, aperture: f64, scene: &Scene) -> Result<ser
         "pit_model_radiance": lum(&pit_model[..nc]),
         "orifice_single_radiance": lum(&single),
         "orifice_multiple_radiance": lum(&multiple),
+        "orifice_multiple_stderr": texton.orifice_multiple_stderr(),
+        "pit_single_model_radiance": lum(&pit_single[..nc]),
         "plane_radiance": lum(&texton.plane_radiance()),
         "max_radiance": texton.max_pixel(),
         "width": texton.width(),

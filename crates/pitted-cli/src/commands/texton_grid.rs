@@ -61,6 +61,11 @@ pub struct Args {
     pub histograms_csv: Option<PathBuf>,
     #[command(flatten)]
     pub histogram: HistogramArgs,
+    #[command(flatten)]
+    pub walls: super::wall_args::ImageWallArgs,
+    /// Seed of the paths tracing the interreflection of glossy walls.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// PNG bits per sample.
     #[arg(long, value_enum, default_value_t = BitDepth::Eight)]
     pub bit_depth: BitDepth,
@@ -143,6 +148,7 @@ pub fn run(args: Args) -> Result<()> {
         .filter_map(|(r, c)| paper_fig13_geometry(r, c).map(|g| (r, c, g)))
         .collect();
     let aperture = args.aperture.to_radians();
+    let walls = args.walls.walls(args.seed)?;
     // up to 13 × 1024² pixels × 1024 samples: show the textons done and the time left
     let bar = indicatif::ProgressBar::new(places.len() as u64);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -154,12 +160,19 @@ pub fn run(args: Args) -> Result<()> {
         .par_iter()
         .map(|&(row, column, (alpha, beta, eps))| {
             let (i, e) = paper_directions(alpha, beta, eps)?;
-            let scene = Scene::new(i, e, albedo.clone());
+            let mut scene = Scene::new(i, e, albedo.clone());
+            if let Some(w) = walls {
+                scene = scene.with_walls(w);
+            }
             let renderer = TextonRenderer::new(aperture, &scene, &settings)?;
             let channels = albedo.channels()?;
-            let plane = channels
-                .luminance(&channels.combine(|rho| rho / std::f64::consts::PI * i.cos_theta()));
             let texton = renderer.render();
+            // the plane's radiance (glossy walls: with the plane's own lobe)
+            let mut p = [0.0; 3];
+            for (c, v) in texton.plane_radiance().iter().enumerate() {
+                p[c] = *v;
+            }
+            let plane = channels.luminance(&p);
             bar.inc(1);
             Ok(Rendered {
                 row,

@@ -43,7 +43,7 @@ pub fn build(
     size: &str,
 ) -> Result<(TextureRenderer, Layout)> {
     let (width, height) = parse_size(size)?;
-    let scene = look.scene()?;
+    let scene = look.scene(layout.seed)?;
     let projection = look.projection.into();
     let settings = TextureSettings {
         width,
@@ -177,6 +177,7 @@ pub fn run(args: Args) -> Result<()> {
             "mean_radiance": mean_l,
             "model_radiance": model_l,
             "relative_difference": if model_l != 0.0 { (mean_l - model_l) / model_l } else { 0.0 },
+            "traced_stderr": stats.traced_stderr(),
             "coverage": layout.coverage(),
             "sampled_coverage": stats.cavity_fraction(),
             "requested_coverage": args.layout.coverage,

@@ -4,6 +4,7 @@
 use super::common::{Method, ModelArgs};
 use anyhow::{bail, Result};
 use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface};
+use pitted::imaging::GlossyWalls;
 use pitted::{Brdf, Surface};
 
 /// The wall material: `f_wall = (1 − s) ρ/π + s · F(η) GGX(α)` (MATH.md §8); s = 0 is matte.
@@ -82,5 +83,40 @@ impl WallArgs {
             Method::Pathtrace => Box::new(GlossyPathTrace::new(glossy, model.samples, model.seed)?),
             _ => bail!("--specular needs --method exact or pathtrace"),
         }))
+    }
+}
+
+/// The glossy walls of the imaging commands: the wall of [`WallArgs`] and the path tracing of the
+/// light interreflected inside the pits (`pitted::imaging::glossy`).
+#[derive(clap::Args, Clone, Debug)]
+pub struct ImageWallArgs {
+    #[command(flatten)]
+    pub wall: WallArgs,
+    /// Paths per sample tracing the light interreflected by glossy walls, in [1, 4096] (more: less
+    /// noise; the statistics report its standard error). Unused for matte walls (exact).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub glossy_paths: u32,
+}
+
+impl ImageWallArgs {
+    /// The walls for an image with the path seed `seed`; `None` for matte walls (s = 0).
+    pub fn walls(&self, seed: u64) -> Result<Option<GlossyWalls>> {
+        if !self.wall.is_glossy()? {
+            return Ok(None);
+        }
+        if self.wall.roughness == 0.0 {
+            bail!("--roughness must be in (0, 1] for images with --specular (a mirror's highlight under a point source has no area), got 0");
+        }
+        if self.glossy_paths == 0 || self.glossy_paths > pitted::imaging::glossy::MAX_GLOSSY_PATHS {
+            bail!(
+                "--glossy-paths must be in [1, 4096], got {}",
+                self.glossy_paths
+            );
+        }
+        Ok(Some(
+            GlossyWalls::new(self.wall.specular, self.wall.roughness, self.wall.ior)?
+                .with_paths(self.glossy_paths)?
+                .with_seed(seed),
+        ))
     }
 }

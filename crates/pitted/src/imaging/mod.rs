@@ -28,6 +28,7 @@
 //! the same image area, so histograms of samples are area-weighted.
 
 pub mod colour;
+pub mod glossy;
 pub mod histogram;
 pub mod layout;
 pub mod normal_histogram;
@@ -36,6 +37,7 @@ pub mod texton;
 pub mod texture;
 
 pub use colour::{Albedo, AlbedoChannels, SpectralAlbedo};
+pub use glossy::GlossyWalls;
 pub use histogram::{HistogramSpec, RadianceHistogram};
 pub use layout::{DiameterDistribution, Layout, LayoutKind, LayoutSpec, PlacedPit};
 pub use texton::{
@@ -153,6 +155,8 @@ pub struct Scene {
     pub exitant: Direction,
     /// Micro-scale albedo (grey, RGB or spectral).
     pub albedo: Albedo,
+    /// Glossy walls (MATH.md §8; `None` or s = 0: the paper's matte walls).
+    pub walls: Option<GlossyWalls>,
 }
 
 impl Scene {
@@ -162,7 +166,13 @@ impl Scene {
             incident,
             exitant,
             albedo,
+            walls: None,
         }
+    }
+    /// The same scene with glossy walls (and plane between the pits).
+    pub fn with_walls(mut self, walls: GlossyWalls) -> Scene {
+        self.walls = Some(walls);
+        self
     }
 }
 

@@ -2,6 +2,7 @@
 //! and the cavity hit (MATH.md §2 and §5). Kept free of threads so that it runs anywhere.
 
 use super::colour::AlbedoChannels;
+use super::glossy::GlossyShade;
 use super::histogram::RadianceHistogram;
 use super::{PixelClass, Projection, Scene, Strata};
 use crate::error::Error;
@@ -22,7 +23,7 @@ pub(crate) struct ViewFrame {
     /// Unit vector towards the viewer, `(0, −sin θo, cos θo)`.
     pub(crate) exitant: Vec3,
     /// `u_i = 2 (n·i) i − n`, the axis of the cast-shadow test `m·u_i ≥ −cos Ψ`.
-    shadow_axis: Vec3,
+    pub(crate) shadow_axis: Vec3,
     /// Plane units per image unit along the vertical image axis (`1/cos θo` for the view projection).
     pub(crate) vertical_scale: f64,
 }
@@ -70,7 +71,7 @@ impl ViewFrame {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ApertureShade {
     /// cos Ψ (the sphere's centre is at height cos Ψ for unit radius).
-    cos_psi: f64,
+    pub(crate) cos_psi: f64,
     /// sin²Ψ, the squared orifice radius for unit sphere radius.
     pub(crate) orifice_r2: f64,
     /// Multiply scattered radiance per channel, `Σ_k w_ck (ρ_k/π) H_diff(ρ_k, Ψ)` (paper eq. 11).
@@ -87,6 +88,9 @@ pub(crate) struct Shader {
     /// Per channel plane radiance `Σ_k w_ck ρ_k/π · cos θi`.
     pub(crate) plane: [f64; 3],
     pub(crate) apertures: Vec<ApertureShade>,
+    /// Glossy walls (s > 0): the direct lobe and the path-traced interreflection
+    /// (`imaging::glossy`); `None` for matte walls, which keep the uniform field of eq. 11.
+    pub(crate) gloss: Option<GlossyShade>,
 }
 
 impl Shader {
@@ -100,7 +104,23 @@ impl Shader {
         let channels = scene.albedo.channels()?;
         let ci = frame.cos_theta_i();
         let single_factor = channels.combine(|rho| rho / PI);
-        let plane = single_factor.map(|a| a * ci);
+        let gloss = match &scene.walls {
+            Some(w) if w.specular() > 0.0 => Some(GlossyShade::new(w, &channels)?),
+            _ => None,
+        };
+        let plane = match &gloss {
+            None => single_factor.map(|a| a * ci),
+            // the plane between the pits is the same glossy wall (MATH.md §8), normal n = z
+            Some(g) => {
+                let s = scene.walls.as_ref().map_or(0.0, |w| w.specular());
+                let lobe = g.weighted_lobe(Vec3::Z, frame.incident, frame.exitant);
+                std::array::from_fn(|c| ((1.0 - s) * single_factor[c] + lobe * g.white[c]) * ci)
+            }
+        };
+        let single_factor = match &scene.walls {
+            Some(w) if gloss.is_some() => single_factor.map(|a| (1.0 - w.specular()) * a),
+            _ => single_factor,
+        };
         let apertures = apertures
             .iter()
             .map(|&psi| {
@@ -120,6 +140,7 @@ impl Shader {
             single_factor,
             plane,
             apertures,
+            gloss,
         })
     }
 
@@ -135,6 +156,19 @@ impl Shader {
     /// [`Pit::cavity_hit`] and [`Pit::is_lit`], with the aperture's trigonometry precomputed.
     #[inline]
     pub(crate) fn cavity(&self, shade: &ApertureShade, lx: f64, ly: f64) -> (bool, f64) {
+        let (lit, mi, _) = self.cavity_normal(shade, lx, ly);
+        (lit, mi)
+    }
+
+    /// [`Shader::cavity`] with the inward wall normal `m` of the hit (the hit point is `−m`
+    /// relative to the sphere's centre).
+    #[inline]
+    pub(crate) fn cavity_normal(
+        &self,
+        shade: &ApertureShade,
+        lx: f64,
+        ly: f64,
+    ) -> (bool, f64, Vec3) {
         let e = self.frame.exitant;
         // ray start relative to the centre (0, 0, cos Ψ), direction d = −e; far root of |o + t d| = 1
         let oz = -shade.cos_psi;
@@ -145,7 +179,7 @@ impl Shader {
         let mi = m.dot(self.frame.incident);
         // cast shadow (MATH.md §2): lit iff m·i ≥ 0 and m·u_i ≥ −cos Ψ
         let lit = mi >= 0.0 && m.dot(self.frame.shadow_axis) >= -shade.cos_psi;
-        (lit, if lit { mi } else { 0.0 })
+        (lit, if lit { mi } else { 0.0 }, m)
     }
 
     /// Radiance and its singly scattered part per channel, and the class, of a cavity sample of
@@ -166,6 +200,50 @@ impl Shader {
             PixelClass::ShadowedCavity
         };
         (total, single, class)
+    }
+}
+
+impl Shader {
+    /// A cavity sample of glossy walls: `(total, interreflected, single, class)` per channel. The
+    /// single part is the wall's exact response to the source, `((1 − s) ρ/π + s·lobe(m; i, e))
+    /// (m·i)` where lit; the interreflected part is path traced (`imaging::glossy`).
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn glossy_cavity_radiance(
+        &self,
+        g: &GlossyShade,
+        aperture: usize,
+        lx: f64,
+        ly: f64,
+        pixel: u64,
+        sample: u32,
+    ) -> ([f64; 3], [f64; 3], [f64; 3], PixelClass) {
+        let shade = &self.apertures[aperture];
+        let f = &self.frame;
+        let (lit, primary, m) = self.cavity_normal(shade, lx, ly);
+        let lobe = if lit {
+            g.weighted_lobe(m, f.incident, f.exitant)
+        } else {
+            0.0
+        };
+        let single: [f64; 3] =
+            std::array::from_fn(|c| (self.single_factor[c] + lobe * g.white[c]) * primary);
+        let traced = g.interreflected(
+            shade.cos_psi,
+            f.incident,
+            f.shadow_axis,
+            m,
+            f.exitant,
+            pixel,
+            sample,
+        );
+        let total = std::array::from_fn(|c| single[c] + traced[c]);
+        let class = if lit {
+            PixelClass::LitCavity
+        } else {
+            PixelClass::ShadowedCavity
+        };
+        (total, traced, single, class)
     }
 }
 
@@ -198,6 +276,10 @@ pub(crate) struct PixelSums {
     pub(crate) classes: [u32; 3],
     /// Largest luminance of a cavity sample (0 when none).
     pub(crate) max_cavity_luminance: f64,
+    /// Σ and Σ² of the luminance of the path-traced interreflected radiance over the cavity
+    /// samples (glossy walls only), for its standard error.
+    pub(crate) traced: f64,
+    pub(crate) traced_sq: f64,
 }
 
 impl PixelSums {
@@ -246,8 +328,26 @@ pub(crate) fn shade_pixel<L: Locate>(
                     }
                 }
                 Some((aperture, lx, ly)) => {
-                    let (lit, primary) = shader.cavity(&shader.apertures[aperture], lx, ly);
-                    let (total, single, class) = shader.cavity_radiance(aperture, lit, primary);
+                    let (total, single, class) = match &shader.gloss {
+                        None => {
+                            let (lit, primary) = shader.cavity(&shader.apertures[aperture], lx, ly);
+                            shader.cavity_radiance(aperture, lit, primary)
+                        }
+                        Some(g) => {
+                            let r = shader.glossy_cavity_radiance(
+                                g,
+                                aperture,
+                                lx,
+                                ly,
+                                pixel,
+                                sy * k + sx,
+                            );
+                            let lum = shader.channels.luminance(&r.1);
+                            sums.traced += lum;
+                            sums.traced_sq += lum * lum;
+                            (r.0, r.2, r.3)
+                        }
+                    };
                     for c in 0..3 {
                         sums.cavity_radiance[c] += total[c];
                         sums.cavity_single[c] += single[c];

@@ -180,6 +180,8 @@ impl TextonRenderer {
                     stats.cavity_sum[c] += p.cavity_radiance[c];
                     stats.cavity_single[c] += p.cavity_single[c];
                 }
+                stats.traced += p.traced;
+                stats.traced_sq += p.traced_sq;
                 for (total, n) in stats.classes.iter_mut().zip(p.classes) {
                     *total += n as u64;
                 }
@@ -302,6 +304,9 @@ struct TextonStats {
     max_cavity_sample: f64,
     /// Largest pixel luminance.
     max_pixel_luminance: f64,
+    /// Σ and Σ² of the traced interreflected luminance over the orifice samples (glossy walls).
+    traced: f64,
+    traced_sq: f64,
 }
 
 /// A rendered texton: linear radiance (per unit normal irradiance) per pixel and channel, its singly
@@ -413,6 +418,18 @@ impl Texton {
             .collect();
         let multiple = total.iter().zip(&single).map(|(t, s)| t - s).collect();
         Some((single, multiple))
+    }
+    /// Standard error of the mean interreflected radiance (luminance) over the orifice: 0 for
+    /// matte walls (exact), from the spread of the path-traced samples for glossy walls
+    /// (conservative: the spread includes the field's variation over the cavity).
+    pub fn orifice_multiple_stderr(&self) -> f64 {
+        let n = self.cavity_samples() as f64;
+        if n < 2.0 {
+            return 0.0;
+        }
+        let mean = self.stats.traced / n;
+        let var = ((self.stats.traced_sq / n - mean * mean) * n / (n - 1.0)).max(0.0);
+        (var / n).sqrt()
     }
     /// Fraction of the samples inside the orifice (the realised pit coverage of the image).
     pub fn sampled_orifice_fraction(&self) -> f64 {

@@ -241,6 +241,11 @@ pub struct RenderStats {
     pub max_channel: f64,
     /// Largest luminance of a cavity sample (0 when none).
     pub max_cavity_sample: f64,
+    /// Σ of the luminance of the path-traced interreflected radiance over the cavity samples
+    /// (glossy walls; 0 for matte walls, whose interreflection is exact).
+    pub traced_sum: f64,
+    /// Σ of its square.
+    pub traced_sq: f64,
 }
 
 impl RenderStats {
@@ -253,6 +258,20 @@ impl RenderStats {
         }
         self.max_channel = self.max_channel.max(other.max_channel);
         self.max_cavity_sample = self.max_cavity_sample.max(other.max_cavity_sample);
+        self.traced_sum += other.traced_sum;
+        self.traced_sq += other.traced_sq;
+    }
+    /// Standard error of the image's mean radiance (luminance) due to the path-traced
+    /// interreflection (glossy walls; 0 for matte walls): from the spread of the cavity samples'
+    /// traced values, conservative since the spread includes the field's variation.
+    pub fn traced_stderr(&self) -> f64 {
+        let n = (self.class_samples[1] + self.class_samples[2]) as f64;
+        if n < 2.0 || self.samples == 0 {
+            return 0.0;
+        }
+        let mean = self.traced_sum / n;
+        let var = ((self.traced_sq / n - mean * mean) * n / (n - 1.0)).max(0.0);
+        (n * var).sqrt() / self.samples as f64
     }
     /// Mean sample radiance for each of `channels` channels.
     pub fn mean_radiance(&self, channels: usize) -> Vec<f64> {
@@ -313,8 +332,16 @@ impl TextureRenderer {
         let shader = Shader::new(scene, settings.projection, &apertures)?;
         let cos_i = shader.frame.cos_theta_i();
         let model = shader.channels.try_combine(|rho| {
-            let f = Exact::new(layout.surface(rho)?).eval(&scene.incident, &scene.exitant)?;
-            Ok(f.total * cos_i)
+            let surface = layout.surface(rho)?;
+            let f = match (&scene.walls, &shader.gloss) {
+                (Some(w), Some(_)) => super::glossy::model_brdf(surface, w, scene)?,
+                _ => {
+                    Exact::new(surface)
+                        .eval(&scene.incident, &scene.exitant)?
+                        .total
+                }
+            };
+            Ok(f * cos_i)
         })?;
         let vs = shader.frame.vertical_scale;
         let mapping = ImageMapping {
@@ -360,7 +387,10 @@ impl TextureRenderer {
         self.coverage
     }
     /// The model's mean radiance per channel: the realised surface's exact BRDF times cos θi
-    /// (MATH.md §4–5), which the mean of a texture showing the patch once must equal.
+    /// (MATH.md §4–5), which the mean of a texture showing the patch once must equal. For glossy
+    /// walls it is the core's glossy model ([`crate::brdf::glossy::Glossy`]: exact single
+    /// scattering, its own approximation of the interreflection), which the path-traced image
+    /// checks rather than reproduces.
     pub fn model_radiance(&self) -> Vec<f64> {
         self.model[..self.channels()].to_vec()
     }
@@ -526,6 +556,8 @@ impl TextureRenderer {
                 *total += n as u64;
             }
             stats.max_cavity_sample = stats.max_cavity_sample.max(p.max_cavity_luminance);
+            stats.traced_sum += p.traced;
+            stats.traced_sq += p.traced_sq;
         }
         stats.samples = rect.width as u64 * spp as u64;
         RowResult {
