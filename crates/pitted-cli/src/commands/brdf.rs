@@ -24,7 +24,8 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Batch mode: CSV with header columns theta_i,phi_i,theta_o,phi_o (degrees); optional columns
-    /// aperture,albedo,coverage override the options row by row; other columns pass through.
+    /// aperture,albedo,coverage,specular,roughness,ior override the options row by row; other
+    /// columns pass through.
     #[arg(long, value_name = "FILE.csv")]
     pub input: Option<PathBuf>,
     /// Batch output file, `-` for stdout (the default). A regular file is written completely or
@@ -47,11 +48,7 @@ pub fn run(args: Args) -> Result<()> {
                  directions from its columns",
             ));
         }
-        if args.wall.is_glossy()? {
-            return Err(usage(
-                "--specular is not available with --input; evaluate glossy walls one at a time",
-            ));
-        }
+        args.wall.validate()?;
         return run_batch(&args, input);
     }
     if args.output.is_some() {
@@ -99,6 +96,9 @@ struct Columns {
     aperture: Option<usize>,
     albedo: Option<usize>,
     coverage: Option<usize>,
+    specular: Option<usize>,
+    roughness: Option<usize>,
+    ior: Option<usize>,
 }
 
 impl Columns {
@@ -126,10 +126,18 @@ impl Columns {
             aperture: find("aperture"),
             albedo: find("albedo"),
             coverage: find("coverage"),
+            specular: find("specular"),
+            roughness: find("roughness"),
+            ior: find("ior"),
         })
     }
     fn overrides(&self) -> bool {
-        self.aperture.is_some() || self.albedo.is_some() || self.coverage.is_some()
+        self.aperture.is_some()
+            || self.albedo.is_some()
+            || self.coverage.is_some()
+            || self.specular.is_some()
+            || self.roughness.is_some()
+            || self.ior.is_some()
     }
 }
 
@@ -186,10 +194,66 @@ fn eval_fields<'a>(
         .map(|c| field(c, "coverage"))
         .transpose()?
         .unwrap_or(s.coverage);
-    let model = args
-        .model
-        .model(s.surface_with(aperture, albedo, coverage)?)?;
+    let wall = super::wall_args::WallArgs {
+        specular: wall_field(
+            cols.specular,
+            "specular",
+            args.wall.specular,
+            0.0,
+            1.0,
+            &field,
+        )?,
+        roughness: wall_field(
+            cols.roughness,
+            "roughness",
+            args.wall.roughness,
+            0.0,
+            1.0,
+            &field,
+        )?,
+        ior: wall_field(cols.ior, "ior", args.wall.ior, 1.0, 3.0, &field)?,
+    };
+    let model = batch_model(args, &wall, s.surface_with(aperture, albedo, coverage)?)?;
     batch_value(model.eval(&i, &e))
+}
+
+/// A wall parameter of a row: its column (checked to lie in `[lo, hi]`, `(lo, hi]` for the index)
+/// or the option's value.
+fn wall_field(
+    col: Option<usize>,
+    name: &str,
+    default: f64,
+    lo: f64,
+    hi: f64,
+    field: &dyn Fn(usize, &str) -> Result<f64>,
+) -> Result<f64> {
+    let Some(c) = col else {
+        return Ok(default);
+    };
+    let v = field(c, name)?;
+    let open = name == "ior";
+    let ok = v.is_finite() && v <= hi && if open { v > lo } else { v >= lo };
+    if !ok {
+        let range = if open {
+            format!("({lo}, {hi}]")
+        } else {
+            format!("[{lo}, {hi}]")
+        };
+        bail!("column {name}: must be in {range}, got {v}");
+    }
+    Ok(v)
+}
+
+/// The model of a batch: the glossy one when the walls are glossy (s > 0), else --method's.
+fn batch_model(
+    args: &Args,
+    wall: &super::wall_args::WallArgs,
+    surface: pitted::Surface,
+) -> Result<Box<dyn Brdf>> {
+    Ok(match wall.model(&surface, &args.model)? {
+        Some(m) => m,
+        None => args.model.model(surface)?,
+    })
 }
 
 fn eval_row(
@@ -242,7 +306,7 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
     let shared: Option<Box<dyn Brdf>> = if cols.overrides() {
         None
     } else {
-        Some(args.model.model(args.surface.surface()?)?)
+        Some(batch_model(args, &args.wall, args.surface.surface()?)?)
     };
     let stochastic = args.model.method.is_stochastic();
 
@@ -499,7 +563,7 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
     let shared: Option<Box<dyn Brdf>> = if cols.overrides() {
         None
     } else {
-        Some(args.model.model(args.surface.surface()?)?)
+        Some(batch_model(args, &args.wall, args.surface.surface()?)?)
     };
     let shared_ref = shared.as_deref();
     pending.drain(..(header_end + 1).min(pending.len()));
