@@ -115,14 +115,17 @@ fn glossy_texture_mean_is_near_the_model_and_reports_its_noise() {
     args.extend(WALL);
     let t = run_json(&args);
     let rel = t["relative_difference"].as_f64().unwrap();
-    let se = t["traced_stderr"].as_f64().unwrap();
+    let se = t["interreflection_stderr"].as_f64().unwrap();
     assert!(se > 0.0, "{t}");
     // the model's interreflection is the core's closure (a few % of the interreflection)
     assert!(rel.abs() < 0.03, "{t}");
     // matte texture: nothing is traced
     let mut args = vec!["texture", "--size", "64", "--stats"];
     args.extend(GEOMETRY);
-    assert_eq!(run_json(&args)["traced_stderr"].as_f64(), Some(0.0));
+    assert_eq!(
+        run_json(&args)["interreflection_stderr"].as_f64(),
+        Some(0.0)
+    );
 }
 
 #[test]

@@ -6,7 +6,7 @@ use assert_cmd::Command;
 use std::path::Path;
 
 /// Charts: PNG and vector SVG.
-const CHARTS: [&str; 17] = [
+const CHARTS: [&str; 18] = [
     "fig04",
     "fig05",
     "fig07",
@@ -24,10 +24,17 @@ const CHARTS: [&str; 17] = [
     "schematic_section",
     "schematic_normals",
     "schematic_sawtooth",
+    "glossy_linear",
 ];
 
 /// Pictures: PNG only.
-const PICTURES: [&str; 3] = ["fig13", "fig16", "colour"];
+const PICTURES: [&str; 5] = [
+    "fig13",
+    "fig16",
+    "colour",
+    "glossy_textons",
+    "glossy_texture",
+];
 
 /// Every `src="…"` and `href="…"` of the page that is a local file must exist.
 fn check_references(dir: &Path, html: &str) {

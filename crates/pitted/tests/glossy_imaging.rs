@@ -28,7 +28,9 @@ fn settings(side: usize, spp: u32) -> TextonSettings {
 
 /// `(Ψ°, ρ, s, α, θi, φi, θo, φo)`: backward, forward (near the mirror direction), off the plane of
 /// incidence, a shallow pit, a dark wall, a sharp lobe.
-const CASES: [(f64, f64, f64, f64, f64, f64, f64, f64); 6] = [
+/// `(Ψ°, ρ, s, α, θi, φi, θo, φo)`.
+type Case = (f64, f64, f64, f64, f64, f64, f64, f64);
+const CASES: [Case; 6] = [
     (90.0, 0.8, 0.5, 0.3, 30.0, 0.0, 20.0, 0.0),
     (90.0, 0.6, 0.8, 0.2, 40.0, 0.0, 35.0, 180.0),
     (60.0, 0.9, 0.3, 0.4, 45.0, 10.0, 30.0, 100.0),
@@ -207,7 +209,9 @@ fn glossy_texture_mean_matches_the_glossy_surface() {
         .estimate(&i, &e);
     let reference = single + pt.multiple * ci;
     // the pixel grid's discretisation of the single part, and the two tracers' noise
-    let se = band.stats.traced_stderr().hypot(pt.total_stderr * ci);
+    let se = r
+        .interreflection_stderr(&band.stats)
+        .hypot(pt.total_stderr * ci);
     let tol = 4.0 * se + 3e-3 * single;
     eprintln!(
         "texture mean {mean:.6} vs {reference:.6} (single {single:.6}, s.e. {se:.1e}); model {:.6}",

@@ -177,7 +177,7 @@ pub fn run(args: Args) -> Result<()> {
             "mean_radiance": mean_l,
             "model_radiance": model_l,
             "relative_difference": if model_l != 0.0 { (mean_l - model_l) / model_l } else { 0.0 },
-            "traced_stderr": stats.traced_stderr(),
+            "interreflection_stderr": renderer.interreflection_stderr(&stats),
             "coverage": layout.coverage(),
             "sampled_coverage": stats.cavity_fraction(),
             "requested_coverage": args.layout.coverage,

@@ -1,35 +1,52 @@
 //! Images of pits with glossy walls (MATH.md §8's wall, §5's images): the radiance of a cavity point
-//! is the wall's response to the source at that point (exact, shadowed) plus its response to the
-//! light interreflected inside the cavity.
+//! is the wall's response to the source at that point, `((1 − s) ρ/π + s·lobe(m; i, e)) (m·i)` where
+//! lit (exact, with the shadow test of §2), plus its response to the light interreflected inside
+//! the cavity. The plane between the pits is the same wall with normal n.
 //!
 //! # The interreflected light
 //!
 //! With matte walls every interreflection irradiates the cavity uniformly (the sphere property,
-//! MATH.md §2), so the interreflected radiance is one number per pit. A glossy lobe breaks this:
-//! what a wall point receives from the others depends on where the lobes of the other points send
-//! their light, and the lobe at the point itself picks a direction out of that field (a shadowed
-//! wall shows the glossy reflection of the lit one). No per-point closed form exists, and the core's
-//! BRDF closure averages over the cavity, so it cannot say how the field varies from point to point.
-//! Here the interreflected radiance of every sample is **path traced**: from the cavity point, in the
-//! pit's unit sphere, directions are drawn from the one-sample mixture of the body (cosine) and the
-//! lobe (GGX visible normals, Heitz 2018), chords are followed analytically to the next wall point,
-//! the source is connected at every wall point (next-event estimation, exact shadow test), and
-//! Russian roulette ends paths after three bounces. It is unbiased for every order.
+//! MATH.md §2), so the interreflected radiance is one number per pit. With glossy walls the
+//! **body's share keeps that property exactly**: light that the Lambertian body scatters, from
+//! wherever it came, irradiates every cavity point equally (étendue `da₁ da₂ / 4R²`). So the field
+//! of body-scattered light is one irradiance per pit,
+//!
+//! `E_B = (1 − s)ρ / (4π) · (Φ_dir + 4π sin²(Ψ/2) E_B + Φ_S)`,
+//!
+//! with `Φ_dir = π sin²Ψ cos θi` the flux entering the orifice and `Φ_S` the flux that the lobes
+//! send onto the walls (R = 1). Only `Φ_S` needs simulation: 2¹⁵ light particles per aperture
+//! (fixed seed; its standard error is carried into the statistics). At s = 0 `E_B` is eq. 11.
+//!
+//! What the lobes do is not uniform (a shadowed wall shows the glossy reflection of the lit one),
+//! and no per-point closed form exists, so the rest is **path traced per sample**: the body's
+//! response to lobe-scattered light, and the lobe's response to all interreflected light. From
+//! the cavity point, directions are drawn from the body (cosine) or the lobe (GGX visible
+//! normals, Heitz 2018), chords are followed analytically in the pit's unit sphere, and at every
+//! later wall point the source (exact shadow test), the lobe towards the source and the uniform
+//! field are added exactly; only light that a lobe scattered is followed further. Russian
+//! roulette ends paths after three bounces. The estimator is unbiased for every order, and its
+//! noise scales with the lobe's share (`s·F`), not with the whole interreflection.
 //!
 //! - Seeds are fixed: every sample's generator starts from a hash of the seed, the pixel and the
 //!   sample, so images do not depend on threads, tiles or band sizes.
 //! - Noise: `paths` paths per sample (default 1); the statistics report the standard error of the
-//!   mean interreflected radiance over the orifice or the image, from the spread of the samples
-//!   (conservative: that spread also holds the field's variation across the cavity).
+//!   mean interreflected radiance over the orifice or the image (the traced part from the spread
+//!   of its samples, conservative since that includes the field's variation over the cavity; the
+//!   body field's from its particles).
 //! - With s = 0 nothing is traced: the matte renderer runs unchanged (the uniform field of eq. 11).
 //! - Colour: s and η are grey, ρ per albedo sample; one path carries a throughput per albedo sample.
 //! - A mirror (α = 0) is refused: under a point source its highlight has no area, so no sample of
 //!   an image can show it.
+//!
+//! Why not the core's BRDF closure for the lobe's share: it is an average over the cavity, so it
+//! says nothing about how the field varies from point to point, and its accuracy is what the
+//! glossy BRDF work is still improving; the path tracer is exact in expectation, and the images'
+//! means then test the core's glossy BRDF rather than reproduce it.
 
 use super::colour::AlbedoChannels;
 use super::Scene;
 use crate::brdf::glossy::{
-    ggx_distribution, sample_visible_normal, smith_g1, Glossy, GlossySurface, Wall,
+    fresnel_dielectric, sample_visible_normal, smith_g1, Glossy, GlossySurface, Wall,
 };
 use crate::brdf::Brdf;
 use crate::error::Error;
@@ -130,28 +147,49 @@ pub(crate) fn model_brdf(
 /// Albedo samples one path can carry (the spectral table's length).
 const MAX_ALBEDO_SAMPLES: usize = super::colour::TABLE_LEN;
 
+/// Light particles traced per aperture for the flux that the lobes send onto the walls (the only
+/// stochastic input of the uniform body field).
+const FIELD_PARTICLES: u32 = 1 << 15;
+
+/// The uniform irradiance of one aperture from the light the body scatters (module docs).
+#[derive(Clone, Debug)]
+pub(crate) struct BodyField {
+    /// `(1 − s) ρ_k/π · E_B,k`: the interreflected radiance the body sends towards any direction
+    /// from the uniform field, per albedo sample.
+    radiance: Vec<f64>,
+    /// Its standard error per channel (from the particles).
+    pub(crate) stderr: [f64; 3],
+}
+
 /// The glossy part of a shader: the wall's constants and the albedo samples.
 #[derive(Clone, Debug)]
 pub(crate) struct GlossyShade {
     s: f64,
+    ior: f64,
     /// The wall with albedo 0: its `lobe` is the specular lobe without the weight.
     wall: Wall,
-    /// `(1 − s) ρ_k / π` per albedo sample.
-    body: Vec<f64>,
+    /// `(1 − s) ρ_k` per albedo sample.
+    body_albedo: Vec<f64>,
     /// Channel weights per albedo sample.
     weights: Vec<[f64; 3]>,
     /// `Σ_k w_ck`: the channel value of an albedo-independent quantity.
     pub(crate) white: [f64; 3],
-    /// Probability of sampling the lobe rather than the body.
-    p_lobe: f64,
+    /// Probability of following the body rather than the lobe.
+    p_body: f64,
     paths: u32,
     key: u64,
+    /// Per aperture (the shader's order).
+    pub(crate) fields: Vec<BodyField>,
 }
 
 impl GlossyShade {
+    /// The glossy constants for the albedo samples of `channels`, and the uniform body field of
+    /// every aperture (radians, validated) under the source `i`.
     pub(crate) fn new(
         walls: &GlossyWalls,
         channels: &AlbedoChannels,
+        apertures: &[f64],
+        i: Vec3,
     ) -> Result<GlossyShade, Error> {
         let samples = channels.samples();
         if samples.len() > MAX_ALBEDO_SAMPLES {
@@ -161,40 +199,192 @@ impl GlossyShade {
             ));
         }
         let s = walls.specular;
-        let rho_max = samples.iter().fold(0.0f64, |m, &(r, _)| m.max(r));
-        let body_max = (1.0 - s) * rho_max;
-        let p_lobe = if body_max == 0.0 {
-            1.0
+        let body_max = samples
+            .iter()
+            .fold(0.0f64, |m, &(r, _)| m.max((1.0 - s) * r));
+        let p_body = if body_max == 0.0 {
+            0.0
         } else {
-            (s / (s + body_max)).clamp(0.05, 0.95)
+            (body_max / (body_max + s)).clamp(0.05, 0.95)
         };
-        Ok(GlossyShade {
+        let mut g = GlossyShade {
             s,
+            ior: walls.ior,
             wall: walls.wall(0.0)?,
-            body: samples.iter().map(|&(r, _)| (1.0 - s) * r / PI).collect(),
+            body_albedo: samples.iter().map(|&(r, _)| (1.0 - s) * r).collect(),
             weights: samples.iter().map(|&(_, w)| w).collect(),
             white: channels.combine(|_| 1.0),
-            p_lobe,
+            p_body,
             paths: walls.paths,
             key: super::mix64(walls.seed ^ 0x6a09_e667_f3bc_c908),
-        })
+            fields: Vec::new(),
+        };
+        g.fields = apertures
+            .iter()
+            .enumerate()
+            .map(|(a, &psi)| g.body_field(a as u64, psi, i))
+            .collect();
+        Ok(g)
     }
 
     /// `s · lobe(m; i, o)`, sr⁻¹.
     #[inline]
     pub(crate) fn weighted_lobe(&self, m: Vec3, i: Vec3, o: Vec3) -> f64 {
-        if self.s == 0.0 {
-            0.0
-        } else {
-            self.s * self.wall.lobe(m, i, o)
+        self.s * self.wall.lobe(m, i, o)
+    }
+
+    /// A direction from the lobe at a wall point with inward normal `m` for the outgoing `wo`
+    /// (GGX visible normals) and the weight `s · lobe · cos / pdf = s F(wo·h) G1(wi)`; `None`
+    /// below the wall's horizon.
+    #[inline]
+    fn sample_lobe(&self, rng: &mut SplitMix, m: Vec3, wo: Vec3) -> Option<(Vec3, f64)> {
+        let (b, c) = m.orthonormal_pair();
+        let lo = Vec3::new(wo.dot(b), wo.dot(c), wo.dot(m));
+        if lo.z <= 0.0 {
+            return None;
+        }
+        let alpha = self.wall.roughness();
+        let hl = sample_visible_normal(lo, alpha, [rng.next(), rng.next()]);
+        let h = b * hl.x + c * hl.y + m * hl.z;
+        let oh = wo.dot(h);
+        let wi = h * (2.0 * oh) - wo;
+        let cwi = m.dot(wi);
+        if cwi <= 0.0 {
+            return None;
+        }
+        Some((
+            wi,
+            self.s * fresnel_dielectric(oh, self.ior) * smith_g1(cwi, alpha),
+        ))
+    }
+
+    /// A cosine-distributed direction about `m`.
+    #[inline]
+    fn sample_cosine(rng: &mut SplitMix, m: Vec3) -> Vec3 {
+        let (b, c) = m.orthonormal_pair();
+        let r = rng.next().sqrt();
+        let phi = 2.0 * PI * rng.next();
+        b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt()
+    }
+
+    /// The uniform body field of a pit of aperture `psi` (module docs): `E_B = (1 − s)ρ/(4π)
+    /// (Φ_dir + 4π sin²(Ψ/2) E_B + Φ_S)`, with Φ_dir = π sin²Ψ cos θi the flux entering the
+    /// orifice and Φ_S the flux the lobes send onto the walls, estimated by light particles.
+    fn body_field(&self, aperture: u64, psi: f64, i: Vec3) -> BodyField {
+        let n = self.body_albedo.len();
+        let cos_psi = psi.cos();
+        let sin2 = psi.sin().powi(2);
+        let h2 = (0.5 * psi).sin().powi(2);
+        let phi_dir = PI * sin2 * i.z.max(0.0);
+        let (mut sum, mut sq) = ([0.0f64; MAX_ALBEDO_SAMPLES], [0.0f64; MAX_ALBEDO_SAMPLES]);
+        if self.s > 0.0 && i.z > 0.0 {
+            let mut rng = SplitMix(super::mix64(self.key ^ 0xbb67_ae85_84ca_a73b ^ aperture));
+            let r = sin2.sqrt();
+            for _ in 0..FIELD_PARTICLES {
+                let mut landed = [0.0f64; MAX_ALBEDO_SAMPLES];
+                self.particle(&mut rng, r, cos_psi, i, &mut landed[..n]);
+                for k in 0..n {
+                    sum[k] += landed[k];
+                    sq[k] += landed[k] * landed[k];
+                }
+            }
+        }
+        let np = FIELD_PARTICLES as f64;
+        let mut radiance = Vec::with_capacity(n);
+        let mut stderr = [0.0; 3];
+        for k in 0..n {
+            let b = self.body_albedo[k];
+            // Φ_S in units of Φ_dir: the mean landed weight per particle
+            let mean = sum[k] / np;
+            let var = ((sq[k] / np - mean * mean) * np / (np - 1.0)).max(0.0);
+            let scale = b / (4.0 * PI * (1.0 - b * h2)) * phi_dir;
+            let e_b = scale * (1.0 + mean);
+            radiance.push(b / PI * e_b);
+            let se = b / PI * scale * (var / np).sqrt();
+            for (out, w) in stderr.iter_mut().zip(self.weights[k]) {
+                *out += w * se;
+            }
+        }
+        BodyField { radiance, stderr }
+    }
+
+    /// One light particle entering the orifice (radius `r`) along −i: adds to `landed`, per albedo
+    /// sample, its weight each time it lands on the wall right after a lobe scattering.
+    fn particle(&self, rng: &mut SplitMix, r: f64, cos_psi: f64, i: Vec3, landed: &mut [f64]) {
+        let n = landed.len();
+        let rad = r * rng.next().sqrt();
+        let phi = 2.0 * PI * rng.next();
+        // relative to the sphere's centre the orifice plane is z = −cos Ψ
+        let p0 = Vec3::new(rad * phi.cos(), rad * phi.sin(), -cos_psi);
+        let d = -i;
+        let b = p0.dot(d);
+        let t = -b + (b * b - (p0.dot(p0) - 1.0)).max(0.0).sqrt();
+        let mut m = -(p0 + d * t);
+        let mut u = i; // towards where the light came from
+        let mut w = [1.0f64; MAX_ALBEDO_SAMPLES];
+        let mut depth = 0u32;
+        loop {
+            let (o, by_lobe) = if rng.next() < self.p_body {
+                let o = Self::sample_cosine(rng, m);
+                for (x, b) in w[..n].iter_mut().zip(&self.body_albedo) {
+                    *x *= b / self.p_body;
+                }
+                (o, false)
+            } else {
+                // the lobe is reciprocal: sample it as seen from u
+                let Some((o, weight)) = self.sample_lobe(rng, m, u) else {
+                    return;
+                };
+                for x in w[..n].iter_mut() {
+                    *x *= weight / (1.0 - self.p_body);
+                }
+                (o, true)
+            };
+            let next = o * (2.0 * m.dot(o)) - m;
+            if next.z > -cos_psi {
+                return; // out through the orifice
+            }
+            if by_lobe {
+                for k in 0..n {
+                    landed[k] += w[k];
+                }
+            }
+            m = -next;
+            u = -o;
+            depth += 1;
+            if !self.roulette(rng, depth, &mut w[..n]) {
+                return;
+            }
         }
     }
 
+    /// Russian roulette after three bounces on the largest weight; false ends the path.
+    #[inline]
+    fn roulette(&self, rng: &mut SplitMix, depth: u32, w: &mut [f64]) -> bool {
+        if depth > 100_000 {
+            return false;
+        }
+        if depth < 3 {
+            return true;
+        }
+        let q = w.iter().fold(0.0f64, |a, &b| a.max(b)).min(1.0);
+        if q <= 0.0 || rng.next() >= q {
+            return false;
+        }
+        for x in w.iter_mut() {
+            *x /= q;
+        }
+        true
+    }
+
     /// The interreflected radiance per channel towards `e` of the cavity point with inward normal
-    /// `m` of a pit with `cos Ψ = cos_psi`, source `i` and shadow axis `u_i` (lit iff `m·i ≥ 0`
-    /// and `m·u_i ≥ −cos Ψ`), averaged over `paths` paths seeded by `(pixel, sample)`.
+    /// `m` of aperture `aperture` (`cos Ψ = cos_psi`), source `i` and shadow axis `u_i`: the uniform
+    /// body field plus the path-traced rest, averaged over `paths` paths seeded by
+    /// `(pixel, sample)`. Returns (total, its traced part).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn interreflected(
         &self,
+        aperture: usize,
         cos_psi: f64,
         i: Vec3,
         shadow_axis: Vec3,
@@ -202,32 +392,45 @@ impl GlossyShade {
         e: Vec3,
         pixel: u64,
         sample: u32,
-    ) -> [f64; 3] {
-        let n = self.body.len();
+    ) -> ([f64; 3], [f64; 3]) {
+        let n = self.body_albedo.len();
+        let field = &self.fields[aperture];
         let mut acc = [0.0f64; MAX_ALBEDO_SAMPLES];
         let mut rng = SplitMix(super::mix64(
             self.key ^ pixel.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ ((sample as u64) << 40),
         ));
         for _ in 0..self.paths {
-            self.trace(&mut rng, cos_psi, i, shadow_axis, m, e, &mut acc[..n]);
+            self.trace(
+                &mut rng,
+                field,
+                cos_psi,
+                i,
+                shadow_axis,
+                m,
+                e,
+                &mut acc[..n],
+            );
         }
         let inv = 1.0 / self.paths as f64;
-        let mut out = [0.0; 3];
-        for (a, w) in acc[..n].iter().zip(&self.weights) {
+        let (mut total, mut traced) = ([0.0; 3], [0.0; 3]);
+        for ((a, w), f) in acc[..n].iter().zip(&self.weights).zip(&field.radiance) {
             for c in 0..3 {
-                out[c] += w[c] * a * inv;
+                traced[c] += w[c] * a * inv;
+                total[c] += w[c] * (a * inv + f);
             }
         }
-        out
+        (total, traced)
     }
 
-    /// One path from the wall point `−m` (relative to the sphere's centre, unit radius) leaving
-    /// towards `e`: adds, per albedo sample, the source's contributions at the second and later
-    /// wall points to `acc`.
+    /// One path estimating, at the wall point `−m` seen from `e`, what the uniform body field
+    /// leaves out: the body's response to the light the lobes send there, and the lobe's response
+    /// to all interreflected light. At later wall points the source, the lobe towards the source
+    /// and the uniform field are added exactly; only light that a lobe scattered is followed.
     #[allow(clippy::too_many_arguments)]
     fn trace(
         &self,
         rng: &mut SplitMix,
+        field: &BodyField,
         cos_psi: f64,
         i: Vec3,
         shadow_axis: Vec3,
@@ -237,70 +440,58 @@ impl GlossyShade {
     ) {
         let n = acc.len();
         let mut beta = [1.0f64; MAX_ALBEDO_SAMPLES];
-        let alpha = self.wall.roughness();
         let (mut m, mut wo) = (m0, e);
-        let mut depth = 1u32;
+        // `full`: the radiance leaving the point is wanted whole; else only what its lobe
+        // scatters (the body's part of it is in the uniform field already)
+        let mut full = true;
+        let mut depth = 0u32;
         loop {
-            // the next direction from the mixture of the body and the lobe, in the wall's frame
-            let (b, c) = m.orthonormal_pair();
-            let wi = if self.s > 0.0 && rng.next() < self.p_lobe {
-                let lo = Vec3::new(wo.dot(b), wo.dot(c), wo.dot(m));
-                if lo.z <= 0.0 {
-                    return;
+            let (wi, towards_lobe_light) = if full && rng.next() < self.p_body {
+                // the body's response to lobe-scattered light: (1 − s)ρ/π ∫ L_S cos dω, cosine
+                // sampled; at the next point only its lobe-scattered radiance counts
+                let wi = Self::sample_cosine(rng, m);
+                for (x, b) in beta[..n].iter_mut().zip(&self.body_albedo) {
+                    *x *= b / self.p_body;
                 }
-                let hl = sample_visible_normal(lo, alpha, [rng.next(), rng.next()]);
-                let h = b * hl.x + c * hl.y + m * hl.z;
-                h * (2.0 * wo.dot(h)) - wo
+                (wi, true)
             } else {
-                let r = rng.next().sqrt();
-                let phi = 2.0 * PI * rng.next();
-                b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt()
+                let Some((wi, weight)) = self.sample_lobe(rng, m, wo) else {
+                    return;
+                };
+                let p = if full { 1.0 - self.p_body } else { 1.0 };
+                for b in beta[..n].iter_mut() {
+                    *b *= weight / p;
+                }
+                (wi, false)
             };
-            let (cwi, cwo) = (m.dot(wi), m.dot(wo));
-            if cwi <= 0.0 || cwo <= 0.0 {
-                return;
-            }
-            let mut pdf = (1.0 - self.p_lobe) * cwi / PI;
-            if self.s > 0.0 {
-                let h = (wi + wo).normalized();
-                pdf += self.p_lobe * smith_g1(cwo, alpha) * ggx_distribution(m.dot(h), alpha)
-                    / (4.0 * cwo);
-            }
-            if pdf <= 0.0 {
-                return;
-            }
-            let lobe = self.weighted_lobe(m, wi, wo);
-            let mut largest = 0.0f64;
-            for k in 0..n {
-                beta[k] *= (self.body[k] + lobe) * cwi / pdf;
-                largest = largest.max(beta[k]);
-            }
-            // the chord from the wall point −m along wi ends at −m + 2 (m·wi) wi
-            let next = wi * (2.0 * cwi) - m;
+            let next = wi * (2.0 * m.dot(wi)) - m;
             if next.z > -cos_psi {
-                return; // it crossed the orifice plane: the path left the pit
+                return; // the ray leaves through the orifice: nothing comes from there
             }
             m = -next;
             wo = -wi;
-            depth += 1;
-            // the source at the new wall point
+            full = !towards_lobe_light;
             let mi = m.dot(i);
-            if mi >= 0.0 && m.dot(shadow_axis) >= -cos_psi {
-                let lobe = self.weighted_lobe(m, i, wo);
-                for k in 0..n {
-                    acc[k] += beta[k] * (self.body[k] + lobe) * mi;
+            let lit = mi >= 0.0 && m.dot(shadow_axis) >= -cos_psi;
+            let lobe_direct = if lit {
+                self.weighted_lobe(m, i, wo) * mi
+            } else {
+                0.0
+            };
+            for k in 0..n {
+                let mut add = lobe_direct;
+                if full {
+                    let direct = if lit {
+                        self.body_albedo[k] / PI * mi
+                    } else {
+                        0.0
+                    };
+                    add += direct + field.radiance[k];
                 }
+                acc[k] += beta[k] * add;
             }
-            if depth >= 3 {
-                let q = largest.min(1.0);
-                if q <= 0.0 || rng.next() >= q {
-                    return;
-                }
-                for b in beta[..n].iter_mut() {
-                    *b /= q;
-                }
-            }
-            if depth > 100_000 {
+            depth += 1;
+            if !self.roulette(rng, depth, &mut beta[..n]) {
                 return;
             }
         }

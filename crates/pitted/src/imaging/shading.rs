@@ -102,10 +102,15 @@ impl Shader {
     ) -> Result<Shader, Error> {
         let frame = ViewFrame::new(scene, projection)?;
         let channels = scene.albedo.channels()?;
+        for &psi in apertures {
+            Pit::new(psi, 0.5)?;
+        }
         let ci = frame.cos_theta_i();
         let single_factor = channels.combine(|rho| rho / PI);
         let gloss = match &scene.walls {
-            Some(w) if w.specular() > 0.0 => Some(GlossyShade::new(w, &channels)?),
+            Some(w) if w.specular() > 0.0 => {
+                Some(GlossyShade::new(w, &channels, apertures, frame.incident)?)
+            }
             _ => None,
         };
         let plane = match &gloss {
@@ -141,6 +146,17 @@ impl Shader {
             plane,
             apertures,
             gloss,
+        })
+    }
+
+    /// The largest standard error (luminance) of the apertures' uniform body fields (glossy
+    /// walls; 0 for matte walls, whose field is exact).
+    pub(crate) fn field_stderr(&self) -> f64 {
+        self.gloss.as_ref().map_or(0.0, |g| {
+            g.fields
+                .iter()
+                .map(|f| self.channels.luminance(&f.stderr))
+                .fold(0.0, f64::max)
         })
     }
 
@@ -204,9 +220,10 @@ impl Shader {
 }
 
 impl Shader {
-    /// A cavity sample of glossy walls: `(total, interreflected, single, class)` per channel. The
-    /// single part is the wall's exact response to the source, `((1 − s) ρ/π + s·lobe(m; i, e))
-    /// (m·i)` where lit; the interreflected part is path traced (`imaging::glossy`).
+    /// A cavity sample of glossy walls: `(total, traced, single, class)` per channel. The single
+    /// part is the wall's exact response to the source, `((1 − s) ρ/π + s·lobe(m; i, e)) (m·i)`
+    /// where lit; the interreflected part is the uniform body field plus a path-traced rest
+    /// (`traced`, `imaging::glossy`).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn glossy_cavity_radiance(
@@ -228,7 +245,8 @@ impl Shader {
         };
         let single: [f64; 3] =
             std::array::from_fn(|c| (self.single_factor[c] + lobe * g.white[c]) * primary);
-        let traced = g.interreflected(
+        let (interreflected, traced) = g.interreflected(
+            aperture,
             shade.cos_psi,
             f.incident,
             f.shadow_axis,
@@ -237,7 +255,7 @@ impl Shader {
             pixel,
             sample,
         );
-        let total = std::array::from_fn(|c| single[c] + traced[c]);
+        let total = std::array::from_fn(|c| single[c] + interreflected[c]);
         let class = if lit {
             PixelClass::LitCavity
         } else {

@@ -203,6 +203,7 @@ impl TextonRenderer {
             pixel_size: self.mapping.sx,
             vertical_scale: self.shader.frame.vertical_scale,
             orifice_radius: self.pit.orifice_radius(),
+            field_stderr: self.shader.field_stderr(),
         }
     }
 
@@ -326,6 +327,8 @@ pub struct Texton {
     pixel_size: f64,
     vertical_scale: f64,
     orifice_radius: f64,
+    /// Standard error of the uniform body field (glossy walls).
+    field_stderr: f64,
 }
 
 impl Texton {
@@ -420,16 +423,17 @@ impl Texton {
         Some((single, multiple))
     }
     /// Standard error of the mean interreflected radiance (luminance) over the orifice: 0 for
-    /// matte walls (exact), from the spread of the path-traced samples for glossy walls
-    /// (conservative: the spread includes the field's variation over the cavity).
+    /// matte walls (exact); for glossy walls the path-traced part's, from the spread of its
+    /// samples (conservative: the spread includes the field's variation over the cavity), and
+    /// the uniform body field's, in quadrature.
     pub fn orifice_multiple_stderr(&self) -> f64 {
         let n = self.cavity_samples() as f64;
         if n < 2.0 {
-            return 0.0;
+            return self.field_stderr;
         }
         let mean = self.stats.traced / n;
         let var = ((self.stats.traced_sq / n - mean * mean) * n / (n - 1.0)).max(0.0);
-        (var / n).sqrt()
+        (var / n).sqrt().hypot(self.field_stderr)
     }
     /// Fraction of the samples inside the orifice (the realised pit coverage of the image).
     pub fn sampled_orifice_fraction(&self) -> f64 {

@@ -394,6 +394,15 @@ impl TextureRenderer {
     pub fn model_radiance(&self) -> Vec<f64> {
         self.model[..self.channels()].to_vec()
     }
+    /// Standard error (luminance) of the mean radiance of a region with `stats` due to the
+    /// interreflection of glossy walls: the traced part's ([`RenderStats::traced_stderr`]) and,
+    /// in quadrature, the largest uniform body field's times the cavity fraction. 0 for matte
+    /// walls (exact).
+    pub fn interreflection_stderr(&self, stats: &RenderStats) -> f64 {
+        stats
+            .traced_stderr()
+            .hypot(self.shader.field_stderr() * stats.cavity_fraction())
+    }
     /// The plane radiance `ρ/π cos θi` per channel.
     pub fn plane_radiance(&self) -> Vec<f64> {
         self.shader.plane[..self.channels()].to_vec()

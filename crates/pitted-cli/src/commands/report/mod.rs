@@ -4,6 +4,7 @@
 
 mod brdf_figures;
 mod claims;
+mod glossy_figures;
 mod html;
 mod imaging_figures;
 mod measured_figures;
@@ -257,6 +258,7 @@ pub fn run(args: Args) -> Result<()> {
             Box::new(brdf_figures::directional_albedo),
         ),
         ("colour", Box::new(imaging_figures::colour)),
+        ("glossy walls", Box::new(glossy_figures::glossy)),
     ];
     let progress = indicatif::ProgressBar::new(jobs.len() as u64);
     progress.set_style(
