@@ -34,7 +34,8 @@
   const status = $('status');
 
   // ---------- controls ----------
-  const SLIDERS = ['theta_i', 'phi_i', 'theta_o', 'phi_o', 'aperture', 'albedo', 'coverage', 'sigma', 'meridian'];
+  const SLIDERS = ['theta_i', 'phi_i', 'theta_o', 'phi_o', 'aperture', 'albedo', 'coverage', 'sigma', 'meridian',
+    'specular', 'roughness', 'ior'];
 
   function readState() {
     const v = (id) => parseFloat($(id + '-num').value);
@@ -42,6 +43,7 @@
       ti: v('theta_i'), pi: v('phi_i'), to: v('theta_o'), po: v('phi_o'),
       psi: v('aperture'), rho: v('albedo'), cov: v('coverage'), sigma: v('sigma'),
       meridian: v('meridian'), cmp: $('cmp').value,
+      spec: v('specular'), alpha: v('roughness'), eta: v('ior'),
     };
   }
 
@@ -104,12 +106,20 @@
   // ---------- models (rebuilt only when their parameters change) ----------
   let cache = { key: null, pitted: null, cmp: null, lambert: null };
   function models(s) {
-    const key = [s.rho, s.psi, s.cov, s.cmp, s.sigma].join(',');
+    const key = [s.rho, s.psi, s.cov, s.cmp, s.sigma, s.spec, s.alpha, s.eta].join(',');
     if (cache.key !== key) {
-      for (const m of [cache.pitted, cache.cmp, cache.lambert]) if (m) m.free();
+      for (const m of [cache.pitted, cache.readout, cache.cmp, cache.lambert]) if (m) m.free();
+      const glossy = s.spec > 0;
       cache = {
         key,
-        pitted: W.Model.pitted(s.rho, s.psi, s.cov),
+        // glossy walls: the fits' fixed cubature for the curves and maps, tolerance 1e-10 for
+        // the read-outs
+        pitted: glossy
+          ? W.Model.pitted_glossy(s.rho, s.psi, s.cov, s.spec, s.alpha, s.eta, true)
+          : W.Model.pitted(s.rho, s.psi, s.cov),
+        readout: glossy
+          ? W.Model.pitted_glossy(s.rho, s.psi, s.cov, s.spec, s.alpha, s.eta, false)
+          : null,
         cmp: s.cmp === 'lambert' ? W.Model.lambert(s.rho) : W.Model.oren_nayar(s.rho, s.sigma),
         lambert: W.Model.lambert(s.rho),
       };
@@ -380,9 +390,12 @@
   // ---------- texton and histogram ----------
   function drawTexton(s) {
     const dphi = ((s.po - s.pi) % 360 + 360) % 360;
-    const tx = cached('texton', [s.psi, s.rho, s.ti, s.to, dphi].join(','), () => {
+    const tx = cached('texton', [s.psi, s.rho, s.ti, s.to, dphi, s.spec, s.alpha, s.eta].join(','), () => {
       // the texton depends on φo − φi only up to a rotation of the scene: render with φi = 0
-      const t = new W.Texton(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin);
+      const t = s.spec > 0
+        ? W.Texton.glossy(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin,
+          s.spec, s.alpha, s.eta, 1)
+        : new W.Texton(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin);
       try {
         const plane = t.plane_radiance();
         const hi = Math.max(t.max_cavity_radiance(), plane) * 1.0001 || 1; // 1 where all is black (ρ = 0)
@@ -396,7 +409,8 @@
     putImage(g, tx.rgba, size, (c.width - size * scale) / 2, 20, scale);
     g.fillStyle = COL.axis; g.textAlign = 'left'; g.textBaseline = 'top';
     g.font = 'bold 12px system-ui, "DejaVu Sans", sans-serif';
-    g.fillText(`Texton: Ψ ${s.psi}°, θi ${s.ti}°, θo ${s.to}°, Δφ ${Math.round(dphi)}°`, 4, 2);
+    const gloss = s.spec > 0 ? `, s ${s.spec}, α ${s.alpha}, η ${s.eta}` : '';
+    g.fillText(`Texton: Ψ ${s.psi}°, θi ${s.ti}°, θo ${s.to}°, Δφ ${Math.round(dphi)}°${gloss}`, 4, 2);
     drawHistogram(tx.hist, tx.max, tx.plane, tx.mean);
     api.values.texton = { max: tx.max, plane: tx.plane, mean: tx.mean };
   }
@@ -501,7 +515,7 @@
     try {
       const m = models(s);
       // read-outs
-      const v = m.pitted.eval(s.ti, s.pi, s.to, s.po);
+      const v = (m.readout || m.pitted).eval(s.ti, s.pi, s.to, s.po);
       const vc = m.cmp.eval(s.ti, s.pi, s.to, s.po);
       const alb = m.pitted.directional_albedo();
       $('out-brdf').textContent = fmt(v[0]);

@@ -9,7 +9,10 @@
 //! Angles at this boundary are in **degrees**, as on the command line; BRDFs in sr⁻¹; radiances per
 //! unit normal irradiance. The same functions run on the host (the tests in `views.rs`).
 
-use pitted::imaging::{Albedo, HistogramSpec, Projection, Scene, TextonRenderer, TextonSettings};
+use pitted::brdf::glossy::{Glossy, GlossySurface};
+use pitted::imaging::{
+    Albedo, GlossyWalls, HistogramSpec, Projection, Scene, TextonRenderer, TextonSettings,
+};
 use pitted::{
     ApertureDistribution, Brdf, Direction, Exact, Lambert, OrenNayar, OrenNayarVariant, Pit,
     Surface,
@@ -52,6 +55,44 @@ impl Model {
             inner: Box::new(Exact::new(surface)),
             directional_albedo,
             multiple,
+        })
+    }
+
+    /// A pitted surface with glossy walls (MATH.md §8): as [`Model::pitted`] plus the specular
+    /// weight s ∈ [0, 1], GGX roughness α ∈ [0, 1] and index η ∈ (1, 3]. s = 0 is
+    /// [`Model::pitted`]. `fast`: the fixed cubature the fits use (~3e-4 relative in the lobe's
+    /// single scattering) for the curves and maps; else tolerance 1e-10 (the read-outs). The
+    /// directional albedo and the multiple part are NaN (no closed form, the latter depends on
+    /// the directions).
+    pub fn pitted_glossy(
+        albedo: f64,
+        aperture_deg: f64,
+        coverage: f64,
+        specular: f64,
+        roughness: f64,
+        ior: f64,
+        fast: bool,
+    ) -> Result<Model, JsError> {
+        let surface = Surface::new(
+            albedo,
+            coverage,
+            ApertureDistribution::Single(rad(aperture_deg)),
+        )
+        .map_err(js_err)?;
+        let glossy =
+            GlossySurface::new(surface, specular, roughness, ior).map_err(js_err)?;
+        if specular == 0.0 {
+            return Model::pitted(albedo, aperture_deg, coverage);
+        }
+        let model = Glossy::new(glossy);
+        Ok(Model {
+            inner: if fast {
+                Box::new(model.with_fixed_rule())
+            } else {
+                Box::new(model)
+            },
+            directional_albedo: f64::NAN,
+            multiple: f64::NAN,
         })
     }
 
@@ -200,6 +241,47 @@ impl Texton {
         let image = renderer.render();
         Ok(Texton { renderer, image })
     }
+    /// As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX
+    /// roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of the
+    /// lobes is path traced with `paths` paths per sample (fixed seeds; `pitted::imaging::glossy`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn glossy(
+        aperture_deg: f64,
+        albedo: f64,
+        theta_i: f64,
+        phi_i: f64,
+        theta_o: f64,
+        phi_o: f64,
+        size: usize,
+        samples: u32,
+        margin: f64,
+        specular: f64,
+        roughness: f64,
+        ior: f64,
+        paths: u32,
+    ) -> Result<Texton, JsError> {
+        let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
+        let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
+        let walls = GlossyWalls::new(specular, roughness, ior)
+            .and_then(|w| w.with_paths(paths))
+            .map_err(js_err)?;
+        let scene = Scene::new(i, e, Albedo::Grey(albedo)).with_walls(walls);
+        let settings = TextonSettings {
+            width: size,
+            height: size,
+            samples_per_pixel: samples,
+            margin,
+            projection: Projection::View,
+            jitter_seed: None,
+        };
+        let renderer = TextonRenderer::new(rad(aperture_deg), &scene, &settings).map_err(js_err)?;
+        let image = renderer.render();
+        Ok(Texton { renderer, image })
+    }
+    /// Standard error of [`Texton::pit_mean`]'s interreflected part (0 for matte walls).
+    pub fn pit_mean_stderr(&self) -> f64 {
+        self.image.orifice_multiple_stderr()
+    }
     /// Grey-level RGBA image, the brightest pixel white (as in the paper's fig. 13).
     pub fn rgba(&self) -> Vec<u8> {
         let max = self.image.max_pixel();
@@ -283,5 +365,30 @@ mod tests {
                 (t.plane_radiance() - 0.9 / std::f64::consts::PI * i.cos_theta()).abs() < 1e-12
             );
         }
+    }
+
+    #[test]
+    fn glossy_texton_and_model_agree_and_zero_specular_is_matte() {
+        // the orifice mean of a glossy texton: the glossy pit's exact single scattering plus an
+        // interreflection that the core's model approximates within a few per cent
+        let (psi, ti, to, po) = (80.0, 30.0, 20.0, 180.0);
+        let t = Texton::glossy(psi, 0.8, ti, 0.0, to, po, 96, 4, 0.2, 0.5, 0.3, 1.5, 1).unwrap();
+        let exact = Model::pitted_glossy(0.8, psi, 1.0, 0.5, 0.3, 1.5, false).unwrap();
+        let fast = Model::pitted_glossy(0.8, psi, 1.0, 0.5, 0.3, 1.5, true).unwrap();
+        let v = exact.eval(ti, 0.0, to, po).unwrap();
+        let w = fast.eval(ti, 0.0, to, po).unwrap();
+        assert!((v[0] - w[0]).abs() < 1e-3 * v[0], "{v:?} vs {w:?}");
+        let want = v[0] * rad(ti).cos();
+        assert!((t.pit_mean() - want).abs() < 0.03 * want, "{} vs {want}", t.pit_mean());
+        assert!(t.pit_mean_stderr() > 0.0);
+        assert!(exact.directional_albedo().is_nan());
+        // s = 0: the matte model and texton
+        let m0 = Model::pitted_glossy(0.8, psi, 1.0, 0.0, 0.3, 1.5, true).unwrap();
+        let m = Model::pitted(0.8, psi, 1.0).unwrap();
+        assert_eq!(m0.eval(ti, 0.0, to, po).unwrap(), m.eval(ti, 0.0, to, po).unwrap());
+        let t0 = Texton::glossy(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2, 0.0, 0.0, 1.5, 1).unwrap();
+        let tm = Texton::new(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2).unwrap();
+        assert_eq!(t0.radiance(), tm.radiance());
+        assert!(Texton::glossy(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2, 0.5, 0.0, 1.5, 1).is_err());
     }
 }
