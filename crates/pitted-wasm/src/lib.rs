@@ -79,8 +79,7 @@ impl Model {
             ApertureDistribution::Single(rad(aperture_deg)),
         )
         .map_err(js_err)?;
-        let glossy =
-            GlossySurface::new(surface, specular, roughness, ior).map_err(js_err)?;
+        let glossy = GlossySurface::new(surface, specular, roughness, ior).map_err(js_err)?;
         if specular == 0.0 {
             return Model::pitted(albedo, aperture_deg, coverage);
         }
@@ -379,16 +378,24 @@ mod tests {
         let w = fast.eval(ti, 0.0, to, po).unwrap();
         assert!((v[0] - w[0]).abs() < 1e-3 * v[0], "{v:?} vs {w:?}");
         let want = v[0] * rad(ti).cos();
-        assert!((t.pit_mean() - want).abs() < 0.03 * want, "{} vs {want}", t.pit_mean());
+        assert!(
+            (t.pit_mean() - want).abs() < 0.03 * want,
+            "{} vs {want}",
+            t.pit_mean()
+        );
         assert!(t.pit_mean_stderr() > 0.0);
         assert!(exact.directional_albedo().is_nan());
         // s = 0: the matte model and texton
         let m0 = Model::pitted_glossy(0.8, psi, 1.0, 0.0, 0.3, 1.5, true).unwrap();
         let m = Model::pitted(0.8, psi, 1.0).unwrap();
-        assert_eq!(m0.eval(ti, 0.0, to, po).unwrap(), m.eval(ti, 0.0, to, po).unwrap());
+        assert_eq!(
+            m0.eval(ti, 0.0, to, po).unwrap(),
+            m.eval(ti, 0.0, to, po).unwrap()
+        );
         let t0 = Texton::glossy(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2, 0.0, 0.0, 1.5, 1).unwrap();
         let tm = Texton::new(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2).unwrap();
         assert_eq!(t0.radiance(), tm.radiance());
-        assert!(Texton::glossy(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2, 0.5, 0.0, 1.5, 1).is_err());
+        // (the refusal of α = 0 with s > 0 is a JsError, which cannot be built off wasm; the core's
+        // tests/glossy_imaging.rs checks it)
     }
 }

@@ -232,9 +232,11 @@ fn picture(title: String, width: usize, height: usize, values: &[f32], white: f6
 /// The glossy walls of the pictures.
 const PICTURE_S: f64 = 0.5;
 const PICTURE_ALPHA: f64 = 0.15;
+/// Interreflection paths per sample of the pictures.
+const PICTURE_PATHS: u32 = 4;
 
 fn pictures(q: &Quality, sec: &mut Section) -> Result<()> {
-    let walls = GlossyWalls::new(PICTURE_S, PICTURE_ALPHA, IOR)?.with_paths(2)?;
+    let walls = GlossyWalls::new(PICTURE_S, PICTURE_ALPHA, IOR)?.with_paths(PICTURE_PATHS)?;
     let settings = TextonSettings {
         width: q.texton_px,
         height: q.texton_px,
@@ -286,8 +288,10 @@ fn pictures(q: &Quality, sec: &mut Section) -> Result<()> {
              {PICTURE_S}, α = {PICTURE_ALPHA}, η = {IOR}. Panels (θi, θo, φo), φi = 0; {0}×{0} \
              pixels, {1} samples per pixel; each picture's maximum is white. The highlight sits \
              where the wall's normal bisects the source and view directions; the rest of the \
-             cavity shows the body and the glossy reflection of the lit wall (interreflection path \
-             traced per sample, 2 paths, fixed seeds).",
+             cavity shows the body and the glossy reflection of the lit wall. The interreflection is \
+             the body's exact uniform field plus the lobes' share, path traced per sample \
+             ({PICTURE_PATHS} paths, fixed seeds); the isolated bright specks are caustics, the \
+             source reflected by one wall's lobe onto the body of another.",
             q.texton_px, q.texton_spp
         ),
         vec![],
