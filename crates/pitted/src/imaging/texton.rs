@@ -180,6 +180,8 @@ impl TextonRenderer {
                     stats.cavity_sum[c] += p.cavity_radiance[c];
                     stats.cavity_single[c] += p.cavity_single[c];
                 }
+                stats.traced += p.traced;
+                stats.traced_sq += p.traced_sq;
                 for (total, n) in stats.classes.iter_mut().zip(p.classes) {
                     *total += n as u64;
                 }
@@ -201,6 +203,7 @@ impl TextonRenderer {
             pixel_size: self.mapping.sx,
             vertical_scale: self.shader.frame.vertical_scale,
             orifice_radius: self.pit.orifice_radius(),
+            field_stderr: self.shader.field_stderr(),
         }
     }
 
@@ -302,6 +305,9 @@ struct TextonStats {
     max_cavity_sample: f64,
     /// Largest pixel luminance.
     max_pixel_luminance: f64,
+    /// Σ and Σ² of the traced interreflected luminance over the orifice samples (glossy walls).
+    traced: f64,
+    traced_sq: f64,
 }
 
 /// A rendered texton: linear radiance (per unit normal irradiance) per pixel and channel, its singly
@@ -321,6 +327,8 @@ pub struct Texton {
     pixel_size: f64,
     vertical_scale: f64,
     orifice_radius: f64,
+    /// Standard error of the uniform body field (glossy walls).
+    field_stderr: f64,
 }
 
 impl Texton {
@@ -413,6 +421,19 @@ impl Texton {
             .collect();
         let multiple = total.iter().zip(&single).map(|(t, s)| t - s).collect();
         Some((single, multiple))
+    }
+    /// Standard error of the mean interreflected radiance (luminance) over the orifice: 0 for
+    /// matte walls (exact); for glossy walls the path-traced part's, from the spread of its
+    /// samples (conservative: the spread includes the field's variation over the cavity), and
+    /// the uniform body field's, in quadrature.
+    pub fn orifice_multiple_stderr(&self) -> f64 {
+        let n = self.cavity_samples() as f64;
+        if n < 2.0 {
+            return self.field_stderr;
+        }
+        let mean = self.stats.traced / n;
+        let var = ((self.stats.traced_sq / n - mean * mean) * n / (n - 1.0)).max(0.0);
+        (var / n).sqrt().hypot(self.field_stderr)
     }
     /// Fraction of the samples inside the orifice (the realised pit coverage of the image).
     pub fn sampled_orifice_fraction(&self) -> f64 {
