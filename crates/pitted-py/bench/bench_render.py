@@ -9,7 +9,7 @@ For each material the scene is loaded once, rendered once to compile (JIT varian
 ``--repeat`` times (best and all runs printed). ``--sampling cosine`` times the cosine-weighted
 sampler instead of the physical one; ``--evaluation exact`` the Rust core per wavefront (the plugin
 before issue 13: symbolic loops, calls and conditionals switched off). The ratio pitted / diffuse is what matters on a
-shared machine. Also prints whether any Dr.Jit flag changed across ``register()``.
+shared machine; the process CPU time (all threads) is printed too, a steadier ratio under load. Also prints whether any Dr.Jit flag changed across ``register()``.
 """
 
 from __future__ import annotations
@@ -75,19 +75,23 @@ def main() -> None:
         d["sensor"]["sampler"]["sample_count"] = args.spp
         scenes[name] = mi.load_dict(d)
     times = {name: [] for name in scenes}
+    cpu = {name: [] for name in scenes}
     for name, scene in scenes.items():  # warm-up (kernel compilation)
         dr.eval(mi.render(scene, seed=0))
         dr.sync_thread()
     for k in range(args.repeat):
         for name, scene in scenes.items():  # interleaved
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             img = mi.render(scene, seed=k + 1)
             dr.eval(img)
             dr.sync_thread()
             times[name].append(time.perf_counter() - t0)
+            cpu[name].append(time.process_time() - c0)
     best = {name: min(t) for name, t in times.items()}
+    best_cpu = {name: min(t) for name, t in cpu.items()}
     result = {"variant": args.variant, "evaluation": args.evaluation, "sampling": args.sampling, "res": args.res, "spp": args.spp, "times_s": times,
-              "best_s": best, "ratio": best["pitted"] / best["diffuse"],
+              "best_s": best, "ratio": best["pitted"] / best["diffuse"], "cpu_s": cpu,
+              "cpu_ratio": best_cpu["pitted"] / best_cpu["diffuse"],
               "flags_unchanged": flags_unchanged}
     for name in scenes:
         print(f"{name:8s} best {best[name]:.3f} s  runs " + " ".join(f"{t:.3f}" for t in times[name]))
@@ -95,6 +99,8 @@ def main() -> None:
           f"{args.evaluation}, {args.interpolation}, "
           f"{args.sampling if args.evaluation == 'table' else 'cosine'});"
           f" Dr.Jit flags unchanged by register(): {flags_unchanged}")
+    print(f"CPU time (all threads, best): diffuse {best_cpu['diffuse']:.3f} s, pitted "
+          f"{best_cpu['pitted']:.3f} s, ratio {result['cpu_ratio']:.2f}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=1)

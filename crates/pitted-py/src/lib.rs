@@ -6,6 +6,8 @@
 //! `ValueError` with the library's message, the text the `pitted` CLI prints after `error: `; for
 //! arrays it is the message of the first offending element in C order.
 
+mod mitsuba_tables;
+
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike};
 use pitted::brdf::directional_albedo_quadrature;
@@ -1974,5 +1976,6 @@ fn _pitted(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(layout, m)?)?;
     m.add_function(wrap_pyfunction!(texture_domain, m)?)?;
     m.add_function(wrap_pyfunction!(texture_renderer, m)?)?;
+    mitsuba_tables::register(m)?;
     Ok(())
 }

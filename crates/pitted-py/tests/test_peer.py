@@ -66,3 +66,59 @@ def test_cavity_path_tracing_agrees_with_exact_brdf(geometry):
             fh.write(json.dumps(record) + "\n")
     assert se < 2e-3 * ref, record  # the check is sharp
     assert abs(f - ref) < 3 * se, record
+
+
+# -- glossy walls (issue 15): the cavity with Mitsuba's blendbsdf wall --------------------------
+#
+# The wall of MATH.md §8 is exactly Mitsuba's ``blendbsdf`` (weight s) of ``diffuse`` (ρ) and
+# ``roughconductor`` (GGX α, eta η, k 0): :func:`pitted.mitsuba.wall_bsdf`. The cavity mesh has the
+# sphere's exact normals at its vertices (shading normals; flat facets would tilt the lobe by up to
+# half the polar step). Every order (unlimited depth) is compared with the core's glossy path
+# tracer, and single scattering (max_depth 2: camera → wall → light) with the core's exact
+# single-scattering cubature, each within 3.5 combined standard errors.
+
+# (aperture Ψ, albedo ρ, s, α, θi, θo, Δφ) in degrees
+GLOSSY_GEOMETRIES = [
+    (60.0, 0.6, 0.5, 0.3, 30.0, 30.0, 180.0),  # the mirror direction
+    (60.0, 0.6, 0.5, 0.3, 30.0, 38.0, 165.0),  # near it, off the plane of incidence
+    (90.0, 0.8, 0.3, 0.2, 45.0, 30.0, 90.0),  # hemisphere, off the plane
+    (45.0, 0.5, 0.8, 0.4, 60.0, 20.0, 0.0),  # backscatter, mostly lobe
+    (30.0, 0.7, 0.5, 0.3, 50.0, 50.0, 150.0),  # shallow pit, forward, off the plane
+]
+GLOSSY_PT_SAMPLES = 2_000_000
+
+
+def _glossy_id(g):
+    return f"psi{g[0]:g}-s{g[2]:g}-ti{g[4]:g}-to{g[5]:g}-dphi{g[6]:g}"
+
+
+@pytest.mark.parametrize("geometry", GLOSSY_GEOMETRIES, ids=[_glossy_id(g) for g in GLOSSY_GEOMETRIES])
+def test_glossy_cavity_path_tracing_agrees_with_the_core(geometry):
+    import math
+
+    from pitted import _pitted
+    from pitted.mitsuba import cavity_brdf
+
+    aperture, albedo, s, alpha, ti, to, dphi = geometry
+    wall = dict(aperture=math.radians(aperture), albedo=albedo, coverage=1.0, specular=s,
+                roughness=alpha, ior=1.5)
+    angles = [math.radians(x) for x in (ti, 0.0, to, dphi)]
+    f, se = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=N_PHI, n_theta=N_THETA, res=RES,
+                        spp=SPP, renders=RENDERS, specular=s, roughness=alpha, ior=1.5)
+    ref, ref_se = _pitted.glossy_pathtrace(*angles, **wall, samples=GLOSSY_PT_SAMPLES, seed=11)
+    f1, se1 = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=N_PHI, n_theta=N_THETA, res=RES,
+                          spp=SPP, renders=RENDERS, specular=s, roughness=alpha, ior=1.5,
+                          max_depth=2)
+    _, single, _ = _pitted.glossy_brdf(*angles, **wall)
+    z = (f - ref) / math.hypot(se, ref_se)
+    z1 = (f1 - single) / se1
+    record = dict(aperture=aperture, albedo=albedo, specular=s, roughness=alpha, theta_i=ti,
+                  theta_o=to, dphi=dphi, mitsuba=f, stderr=se, pathtrace=ref,
+                  pathtrace_stderr=ref_se, z=z, mitsuba_single=f1, single_stderr=se1,
+                  single=single, z_single=z1)
+    out = os.environ.get("PITTED_PEER_JSON")
+    if out:
+        with open(out, "a") as fh:
+            fh.write(json.dumps(record) + "\n")
+    assert se < 5e-3 * ref and se1 < 5e-3 * single, record  # the check is sharp
+    assert abs(z) < 3.5 and abs(z1) < 3.5, record

@@ -292,3 +292,46 @@ def texture_renderer(
     jitter_seed: Optional[int] = 1,
     degrees: bool = True,
 ) -> TextureRenderer: ...
+
+# Glossy walls for the Mitsuba plugin and its peer tests (src/mitsuba_tables.rs); radians.
+def glossy_lobe_single(
+    theta_i: Float64Array,
+    theta_o: Float64Array,
+    dphi: Float64Array,
+    *,
+    aperture: float,
+    roughness: float,
+    ior: float,
+    tol: Optional[float] = None,
+) -> Float64Array: ...
+def glossy_lobe_albedos(
+    theta: Float64Array, *, aperture: float, roughness: float, ior: float
+) -> Tuple[Float64Array, float]: ...
+def glossy_brdf(
+    theta_i: float,
+    phi_i: float,
+    theta_o: float,
+    phi_o: float,
+    *,
+    aperture: float,
+    albedo: float,
+    coverage: float,
+    specular: float,
+    roughness: float,
+    ior: float,
+) -> Tuple[float, float, float]: ...
+def glossy_pathtrace(
+    theta_i: float,
+    phi_i: float,
+    theta_o: float,
+    phi_o: float,
+    *,
+    aperture: float,
+    albedo: float,
+    coverage: float,
+    specular: float,
+    roughness: float,
+    ior: float,
+    samples: int,
+    seed: int = 0,
+) -> Tuple[float, float]: ...

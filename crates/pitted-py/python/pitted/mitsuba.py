@@ -56,13 +56,13 @@ import numpy as np
 
 from . import _pitted
 
-__all__ = ["register", "PLUGIN_NAME", "geometric_table", "table_accuracy", "cavity_mesh",
-           "cavity_shapes", "cavity_brdf"]
+__all__ = ["register", "PLUGIN_NAME", "geometric_table", "lobe_table", "lobe_albedos",
+           "table_accuracy", "cavity_mesh", "cavity_shapes", "cavity_brdf", "wall_bsdf"]
 
 PLUGIN_NAME = "pitted"
 
-#: Table resolution: nodes in cos θmax, θmin/θmax and Δφ.
-TABLE_SHAPE = (129, 65, 129)
+#: Table resolution: nodes in θmax, θmin/θmax and Δφ (the maps ``_*_of_node`` below).
+TABLE_SHAPE = (257, 193, 65)
 
 _classes: Dict[str, Any] = {}
 _tables: Dict[Tuple[float, Tuple[int, int, int]], np.ndarray] = {}
@@ -94,19 +94,54 @@ def _is_jit(variant: str) -> bool:
     return not variant.startswith("scalar")
 
 
+# Table coordinates: each axis has evenly spaced nodes t ∈ [0, 1] and a map from t to the
+# geometry (numpy, for filling) with its inverse (Dr.Jit, for the lookup).
+
+
+def _cos_of_node(t: np.ndarray) -> np.ndarray:
+    """cos θmax at node coordinate t: θmax = (π/2)(1 − t²) (nodes dense towards the horizon,
+    where cos θmax ≈ (π/2) t², and evenly spaced in θ towards the normal)."""
+    return np.sin(0.5 * math.pi * t * t)
+
+
+def _node_of_theta(dr: Any, theta: Any) -> Any:
+    return dr.sqrt(dr.maximum(1.0 - theta * (2.0 / math.pi), 0.0))
+
+
+def _ratio_of_node(t: np.ndarray) -> np.ndarray:
+    """θmin/θmax at node coordinate t: ``2t²`` for t ≤ ½, ``1 − 2(1 − t)²`` above (dense towards
+    θmin = 0 and towards the ridge θmin = θmax of retro-reflection; one square root to invert)."""
+    return np.where(t <= 0.5, 2.0 * t * t, 1.0 - 2.0 * (1.0 - t) ** 2)
+
+
+def _node_of_ratio(dr: Any, y: Any) -> Any:
+    y = dr.clip(y, 0.0, 1.0)
+    low = y <= 0.5
+    return dr.select(low, 0.0, 1.0) + dr.sqrt(0.5 * dr.select(low, y, 1.0 - y)) \
+        * dr.select(low, 1.0, -1.0)
+
+
+def _dphi_of_node(t: np.ndarray) -> np.ndarray:
+    """Δφ (radians) at node coordinate t: ``π t``."""
+    return math.pi * t
+
+
+def _node_of_dphi(dr: Any, d: Any) -> Any:
+    return d * (1.0 / math.pi)
+
+
 def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) -> np.ndarray:
     """The table of ``G cos θmax`` (float64, shape ``shape``) for pits of ``aperture`` degrees,
-    G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Axis 0: ``x = cos θmax`` on [0, 1];
-    axis 1: ``y = θmin/θmax = 1 − (1 − v)²`` with v evenly spaced on [0, 1] (nodes denser towards
-    θmin = θmax); axis 2: Δφ on [0°, 180°]; ends included. Cached per aperture."""
+    G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Each axis has evenly spaced nodes
+    t ∈ [0, 1], ends included: axis 0 θmax = (π/2)(1 − t²) (t = 0 at the horizon); axis 1
+    θmin/θmax = sin²(πt/2); axis 2 Δφ = πt. Cached per aperture."""
     key = (float(aperture), tuple(shape))
     table = _tables.get(key)
     if table is None:
         nx, ny, nphi = shape
-        x = np.linspace(0.0, 1.0, nx)
-        y = 1.0 - (1.0 - np.linspace(0.0, 1.0, ny)) ** 2  # denser towards the ridge y = 1
-        dphi = np.linspace(0.0, math.pi, nphi)
-        X, Y, D = np.meshgrid(x, y, dphi, indexing="ij")
+        X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+                              _ratio_of_node(np.linspace(0.0, 1.0, ny)),
+                              _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
         # The row cos θmax = 0 holds the limit of G cos θmax: 0 off the ridge, finite on it, where
         # G itself diverges (both directions at the horizon, Δφ < 180°: the core raises there);
         # cos θmax = 1e-9 gives that limit to O(1e-9).
@@ -121,6 +156,61 @@ def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) 
     return table
 
 
+#: Resolution of the glossy lobe's table (same coordinates as :func:`geometric_table`): the
+#: core's adaptive cubature costs far more per value than the matte closed form.
+GLOSSY_SHAPE = (65, 49, 33)
+
+#: Nodes of the lobe-albedo table A(θ), evenly spaced in θ on [0°, ``GLOSSY_THETA_MAX``].
+GLOSSY_ALBEDO_NODES = 181
+GLOSSY_THETA_MAX = 89.9
+
+_glossy_tables: Dict[Tuple[float, float, float, Tuple[int, int, int]], np.ndarray] = {}
+_glossy_albedos: Dict[Tuple[float, float, float], Tuple[np.ndarray, float]] = {}
+
+
+def lobe_table(aperture: float, roughness: float, ior: float,
+               shape: Tuple[int, int, int] = GLOSSY_SHAPE) -> np.ndarray:
+    """The table of ``f_lobe cos θmax`` (float64, shape ``shape``, the coordinates of
+    :func:`geometric_table`) for pits of ``aperture`` degrees whose walls are the GGX lobe
+    alone (MATH.md §8 at s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from
+    the Rust core's fixed Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
+    key = (float(aperture), float(roughness), float(ior), tuple(shape))
+    table = _glossy_tables.get(key)
+    if table is None:
+        nx, ny, nphi = shape
+        X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+                              _ratio_of_node(np.linspace(0.0, 1.0, ny)),
+                              _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+        X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
+        theta_max = np.arccos(X)
+        theta_min = Y * theta_max
+        f = _pitted.glossy_lobe_single(np.ascontiguousarray(theta_max.ravel()),
+                                       np.ascontiguousarray(theta_min.ravel()),
+                                       np.ascontiguousarray(D.ravel()),
+                                       aperture=math.radians(aperture), roughness=roughness,
+                                       ior=ior)
+        table = np.asarray(f).reshape(X.shape) * X
+        if not np.all(np.isfinite(table)):
+            raise ValueError(f"the glossy lobe table has non-finite values (aperture {aperture}°, "
+                             f"roughness {roughness}, ior {ior})")
+        _glossy_tables[key] = table
+    return table
+
+
+def lobe_albedos(aperture: float, roughness: float, ior: float) -> Tuple[np.ndarray, float]:
+    """``(A at the nodes θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1), Ā)``: the lobe
+    albedos of the core's interreflection closure (MATH.md §8, ``glossy_lobe_albedos``). Cached."""
+    key = (float(aperture), float(roughness), float(ior))
+    out = _glossy_albedos.get(key)
+    if out is None:
+        theta = np.radians(np.linspace(0.0, GLOSSY_THETA_MAX, GLOSSY_ALBEDO_NODES))
+        a, hemispherical = _pitted.glossy_lobe_albedos(theta, aperture=math.radians(aperture),
+                                                       roughness=roughness, ior=ior)
+        out = (np.asarray(a), float(hemispherical))
+        _glossy_albedos[key] = out
+    return out
+
+
 def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
     """The texture coordinates of (wi, wo) in :func:`geometric_table` and ``cos θmax``; both
     directions in the local frame with z > 0."""
@@ -133,14 +223,13 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     theta_min = dr.minimum(theta_i, theta_o)
     cos_max = dr.minimum(wi.z, wo.z)
     y = dr.select(theta_max > 0, theta_min / theta_max, 1.0)
-    v = 1.0 - dr.sqrt(dr.maximum(1.0 - y, 0.0))
     cross = wi.x * wo.y - wi.y * wo.x
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
-    pos = mi.Point3f((dphi * ((nphi - 1) / math.pi) + 0.5) / nphi,
-                     (v * (ny - 1) + 0.5) / ny,
-                     (cos_max * (nx - 1) + 0.5) / nx)
+    pos = mi.Point3f((_node_of_dphi(dr, dphi) * (nphi - 1) + 0.5) / nphi,
+                     (_node_of_ratio(dr, y) * (ny - 1) + 0.5) / ny,
+                     (_node_of_theta(dr, theta_max) * (nx - 1) + 0.5) / nx)
     return pos, dr.maximum(cos_max, 1e-7)
 
 
@@ -241,6 +330,27 @@ def _make_class(mi: Any, dr: Any) -> type:
             textures[key] = tex
         return tex
 
+    def lobe_texture_for(aperture: float, roughness: float, ior: float) -> Any:
+        key = ("lobe", aperture, roughness, ior, GLOSSY_SHAPE)
+        tex = textures.get(key)
+        if tex is None:
+            table = bspline_coefficients(lobe_table(aperture, roughness, ior)).astype(np.float32)
+            tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
+                               filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
+            textures[key] = tex
+        return tex
+
+    def lobe_albedo_texture_for(aperture: float, roughness: float, ior: float) -> Any:
+        key = ("albedo", aperture, roughness, ior)
+        tex = textures.get(key)
+        if tex is None:
+            a, hemispherical = lobe_albedos(aperture, roughness, ior)
+            tex = (mi.Texture1f(mi.TensorXf(a.astype(np.float32)[:, None]), use_accel=False,
+                                filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp),
+                   hemispherical)
+            textures[key] = tex
+        return tex
+
     class PittedBSDF(mi.BSDF):  # type: ignore[misc]
         """A thoroughly pitted surface (exact BRDF, Koenderink et al. 1999)."""
 
@@ -287,9 +397,45 @@ def _make_class(mi: Any, dr: Any) -> type:
             self.psi = mi.Float(aperture)  # degrees; a parameter when differentiable
             self.texture = texture_for(aperture, self.cubic) if evaluation == "table" else None
             self._set_aperture(aperture)
+            self._init_wall(props, aperture, coverage)
             flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
             self.m_components = [flags]
+            if self.glossy:
+                self.m_components.append(mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide)
+                flags = flags | mi.BSDFFlags.GlossyReflection
             self.m_flags = flags
+
+        def _init_wall(self, props: Any, aperture: float, coverage: float) -> None:
+            """The glossy wall of MATH.md §8 (``specular`` s, ``roughness`` α, ``ior`` η): with
+            s = 0 (the default) nothing is set up and the matte path is untouched."""
+            specular = float(props.get("specular", 0.0))
+            roughness = float(props.get("roughness", 0.1))
+            ior = float(props.get("ior", 1.5))
+            # the library's messages for s ∈ [0, 1], α ∈ [0, 1], η ∈ (1, 3] (raises ValueError)
+            _pitted.glossy_brdf(0.1, 0.0, 0.1, 0.0, aperture=math.radians(aperture), albedo=0.5,
+                                coverage=coverage, specular=specular, roughness=roughness,
+                                ior=ior)
+            self.glossy = specular > 0.0
+            self.specular_value, self.roughness, self.ior = specular, roughness, ior
+            self.specular = mi.Float(specular)
+            if not self.glossy:
+                return
+            if roughness <= 0.0:
+                raise ValueError("roughness must be in (0, 1] for glossy walls in Mitsuba "
+                                 "(α = 0, the mirror, has no microfacet lobe to sample)")
+            if self.texture is None:
+                raise ValueError("specular > 0 needs evaluation \"table\"")
+            if self.differentiable_aperture:
+                raise ValueError("specular > 0 cannot be combined with differentiable_aperture")
+            if self.sampling == "cosine":
+                raise ValueError("specular > 0 samples the pit and the lobe: use sampling "
+                                 "\"physical\"")
+            self.lobe_texture = lobe_texture_for(aperture, roughness, ior)
+            self.lobe_albedo, self.lobe_hemispherical = lobe_albedo_texture_for(
+                aperture, roughness, ior)
+            # the flat wall's lobe (and the lobe sampler): Mitsuba's own roughconductor, k = 0
+            self.flat_lobe = mi.load_dict({"type": "roughconductor", "distribution": "ggx",
+                                           "alpha": roughness, "eta": ior, "k": 0.0})
 
         # -- the aperture ---------------------------------------------------------------------
         def _set_aperture(self, aperture: float) -> None:
@@ -342,13 +488,47 @@ def _make_class(mi: Any, dr: Any) -> type:
                 return mi.Spectrum(self.rho)
             return dr.clip(self.albedo.eval(si, active), 0.0, 1.0)
 
-        def _brdf_table(self, si: Any, wo: Any, active: Any) -> Any:
-            """The BRDF (no cosine) from the table, in Dr.Jit: ρ and coverage exact."""
-            g = self._g(si.wi, wo)
+        def _brdf_table(self, si: Any, wo: Any, active: Any, g: Any = None) -> Any:
+            """The BRDF (no cosine) from the table, in Dr.Jit: ρ and coverage exact; ``g`` the
+            geometric factor when the caller has it already."""
+            if g is None:
+                g = self._g(si.wi, wo)
             rho = self._albedo(si, active)
+            if self.glossy:
+                return self._glossy_brdf(si, wo, rho, g, active)
             multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
             pit = rho * g + multiple
             return self.coverage * pit + (1.0 - self.coverage) * rho * (1.0 / math.pi)
+
+        def _lobe_albedo_at(self, w: Any) -> Any:
+            """A(θ) of the lobe-albedo table at the polar angle of ``w`` (linear in θ)."""
+            theta = dr.atan2(dr.sqrt(dr.fma(w.x, w.x, w.y * w.y)), w.z)
+            t = theta * (180.0 / math.pi / GLOSSY_THETA_MAX)
+            n = GLOSSY_ALBEDO_NODES
+            return self.lobe_albedo.eval(mi.Point1f((t * (n - 1) + 0.5) / n))[0]
+
+        def _flat_lobe(self, si: Any, wo: Any, active: Any) -> Any:
+            """The GGX lobe of the flat wall (no cosine), from Mitsuba's roughconductor."""
+            ctx = mi.BSDFContext()
+            value = self.flat_lobe.eval(ctx, si, wo, active)
+            return value / dr.maximum(mi.Frame3f.cos_theta(wo), 1e-30)
+
+        def _glossy_brdf(self, si: Any, wo: Any, rho: Any, g: Any, active: Any) -> Any:
+            """The BRDF (no cosine) with glossy walls (MATH.md §8): exact single scattering
+            ``(1 − s) ρ G + s f_lobe`` (two tables), the core's effective-albedo interreflection
+            ``(b + s A(θi)) (b + s A(θo)) sin²Ψ / (4π (1 − (b + s Ā) sin²(Ψ/2)))`` with
+            b = (1 − s) ρ, and the flat part ``(1 − s) ρ/π + s f_GGX``."""
+            s = self.specular
+            body = (1.0 - s) * rho
+            pos, cos_max = _table_position(mi, dr, GLOSSY_SHAPE, si.wi, wo)
+            lobe = self.lobe_texture.eval_cubic(pos)[0] / cos_max
+            a_i = self._lobe_albedo_at(si.wi)
+            a_o = self._lobe_albedo_at(wo)
+            multiple = (body + s * a_i) * (body + s * a_o) * (self.sin2 / (4.0 * math.pi)) \
+                / (1.0 - (body + s * self.lobe_hemispherical) * self.half_sin2)
+            pit = body * g + s * lobe + multiple
+            flat = body * (1.0 / math.pi) + s * self._flat_lobe(si, wo, active)
+            return self.coverage * pit + (1.0 - self.coverage) * flat
 
         def _brdf_exact(self, si: Any, wo: Any) -> Any:
             """The BRDF (no cosine) from the Rust core, as ``mi.Spectrum``."""
@@ -402,8 +582,9 @@ def _make_class(mi: Any, dr: Any) -> type:
             pit = rho * (1.0 - self.half_sin2) / (1.0 - rho * self.half_sin2)
             return pit, self.coverage * pit + (1.0 - self.coverage) * rho
 
-        def _grey_brdf(self, si: Any, wo: Any, rho: Any) -> Any:
-            g = self._g(si.wi, wo)
+        def _grey_brdf(self, si: Any, wo: Any, rho: Any, g: Any = None) -> Any:
+            if g is None:
+                g = self._g(si.wi, wo)
             multiple = rho * rho * (self.sin2 / (4.0 * math.pi)) / (1.0 - rho * self.half_sin2)
             return self.coverage * (rho * g + multiple) + (1.0 - self.coverage) * rho / math.pi
 
@@ -413,14 +594,32 @@ def _make_class(mi: Any, dr: Any) -> type:
             ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
             if self.sampling == "cosine":
                 return dr.select(ok, mi.warp.square_to_cosine_hemisphere_pdf(wo), 0.0)
-            # the physical sampler's density: f cos θo / a, exactly (a: directional albedo)
+            return self._density(si, wo, self._g(si.wi, wo), ok, cos_o)
+
+        def _density(self, si: Any, wo: Any, g: Any, ok: Any, cos_o: Any) -> Any:
+            """The density of :meth:`sample` (solid angle) at ``wo``: the physical sampler's
+            ``f_matte cos θo / a`` (a: the matte directional albedo, MATH.md §4) for matte walls;
+            with glossy walls the mixture ``(1 − s) · that + s · p_GGX`` of :meth:`sample`."""
             rho = self._grey(si, ok)
             _, total = self._albedos(rho)
-            value = self._grey_brdf(si, wo, rho) * cos_o / dr.maximum(total, 1e-30)
-            return dr.select(ok & (total > 0), value, 0.0)
+            matte = dr.select(total > 0, self._grey_brdf(si, wo, rho, g) * cos_o
+                              / dr.maximum(total, 1e-30), 0.0)
+            if not self.glossy:
+                return dr.select(ok, matte, 0.0)
+            s = self.specular
+            lobe = self.flat_lobe.pdf(mi.BSDFContext(), si, wo, ok)
+            return dr.select(ok, (1.0 - s) * matte + s * lobe, 0.0)
 
         def eval_pdf(self, ctx: Any, si: Any, wo: Any, active: Any = True) -> Any:
-            return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
+            if self.texture is None or self.sampling == "cosine":
+                return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
+            # one table lookup serves the value and the density
+            cos_o = mi.Frame3f.cos_theta(wo)
+            cos_i = mi.Frame3f.cos_theta(si.wi)
+            ok = active & (cos_i > 0) & (cos_o > 0) & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
+            g = self._g(si.wi, wo)
+            value = dr.select(ok, self._brdf_table(si, wo, ok, g) * dr.maximum(cos_o, 0.0), 0.0)
+            return value, self._density(si, wo, g, ok, cos_o)
 
         def _sample_pit(self, wi: Any, rho: Any, sample2: Any, rng: Any) -> Tuple[Any, Any]:
             """The exit direction of light entering the pit from ``wi``, conditioned on escape
@@ -527,6 +726,12 @@ def _make_class(mi: Any, dr: Any) -> type:
                 weight = self._brdf(si, bs.wo, ok) * math.pi
                 bs.pdf = dr.select(ok, bs.pdf, 0.0)
                 return bs, dr.select(ok, weight, 0.0)
+            if self.glossy:
+                # the lobe with probability s, the matte walls' physical sampler otherwise
+                s = self.specular
+                lobe_chosen = sample1 < s
+                sample1 = dr.select(lobe_chosen, sample1 / dr.maximum(s, 1e-30),
+                                    (sample1 - s) / dr.maximum(1.0 - s, 1e-30))
             rho = self._grey(si, ok)
             pit, total = self._albedos(rho)
             # pit or flat part in proportion to their albedos
@@ -542,9 +747,25 @@ def _make_class(mi: Any, dr: Any) -> type:
                                                           (int(seed) << 32) | bits(sample1))
             wo_flat = mi.warp.square_to_cosine_hemisphere(sample2)
             bs.wo = dr.select(in_pit, wo_pit, wo_flat)
-            ok = ok & (total > 0) & (negate(in_pit) | escaped) & (mi.Frame3f.cos_theta(bs.wo) > 0)
-            f = self._brdf(si, bs.wo, ok)
-            f_grey = self._grey_brdf(si, bs.wo, rho)
+            ok_matte = (total > 0) & (negate(in_pit) | escaped)
+            if self.glossy:
+                lobe_bs, _ = self.flat_lobe.sample(mi.BSDFContext(), si, sample1, sample2, ok)
+                bs.wo = dr.select(lobe_chosen, lobe_bs.wo, bs.wo)
+                ok = ok & dr.select(lobe_chosen, lobe_bs.pdf > 0, ok_matte) \
+                    & (mi.Frame3f.cos_theta(bs.wo) > 0)
+                bs.sampled_type = dr.select(lobe_chosen, mi.UInt32(+mi.BSDFFlags.GlossyReflection),
+                                            bs.sampled_type)
+                bs.sampled_component = dr.select(lobe_chosen, mi.UInt32(1), mi.UInt32(0))
+                cos_o = mi.Frame3f.cos_theta(bs.wo)
+                g = self._g(si.wi, bs.wo)
+                f = self._brdf_table(si, bs.wo, ok, g)
+                bs.pdf = self._density(si, bs.wo, g, ok, cos_o)
+                weight = f * (cos_o / dr.maximum(bs.pdf, 1e-30))
+                return bs, dr.select(ok & (bs.pdf > 0), weight, 0.0)
+            ok = ok & ok_matte & (mi.Frame3f.cos_theta(bs.wo) > 0)
+            g = self._g(si.wi, bs.wo)  # one lookup for the value and the density
+            f = self._brdf_table(si, bs.wo, ok, g)
+            f_grey = self._grey_brdf(si, bs.wo, rho, g)
             cos_o = mi.Frame3f.cos_theta(bs.wo)
             bs.pdf = dr.select(ok, f_grey * cos_o / dr.maximum(total, 1e-30), 0.0)
             # weight f cos / pdf = a · f / f_grey: exactly a for grey albedo
@@ -558,6 +779,8 @@ def _make_class(mi: Any, dr: Any) -> type:
                 callback.put("albedo_value", self.rho, mi.ParamFlags.Differentiable)
             if self.texture is not None:
                 callback.put("coverage", self.coverage, mi.ParamFlags.Differentiable)
+            if self.glossy:
+                callback.put("specular", self.specular, mi.ParamFlags.Differentiable)
             if self.differentiable_aperture:
                 callback.put("aperture", self.psi, mi.ParamFlags.Differentiable)
 
@@ -569,7 +792,8 @@ def _make_class(mi: Any, dr: Any) -> type:
         def to_string(self) -> str:
             albedo = self.albedo_value if self.albedo is None else str(self.albedo)
             return (f"PittedBSDF[aperture={self.aperture}°, albedo={albedo}, "
-                    f"coverage={self.coverage_value}, evaluation={self.evaluation}]")
+                    f"coverage={self.coverage_value}, specular={self.specular_value}, "
+                    f"roughness={self.roughness}, ior={self.ior}, evaluation={self.evaluation}]")
 
     PittedBSDF.__name__ = "PittedBSDF"
     return PittedBSDF
@@ -670,31 +894,53 @@ def cavity_mesh(aperture: float = 90.0, *, n_phi: int = 512, n_theta: int = 128,
     return vertices, faces, n_cavity
 
 
+def wall_bsdf(reflectance: float, specular: float = 0.0, roughness: float = 0.1,
+              ior: float = 1.5) -> Dict[str, Any]:
+    """The wall material of MATH.md §8 as a Mitsuba scene dictionary: ``diffuse`` of
+    ``reflectance`` for s = 0, else Mitsuba's ``blendbsdf`` (weight s) of that ``diffuse`` and a
+    ``roughconductor`` (GGX, α = ``roughness``, eta η = ``ior``, k = 0)."""
+    diffuse = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [reflectance] * 3}}
+    if specular == 0.0:
+        return diffuse
+    return {"type": "blendbsdf", "weight": specular, "diffuse": diffuse,
+            "lobe": {"type": "roughconductor", "distribution": "ggx", "alpha": roughness,
+                     "eta": ior, "k": 0.0}}
+
+
 def cavity_shapes(aperture: float = 90.0, reflectance: float = 0.8, *,
-                  rim_reflectance: float = 0.0, **mesh_args: Any) -> Dict[str, Any]:
+                  rim_reflectance: float = 0.0, specular: float = 0.0, roughness: float = 0.1,
+                  ior: float = 1.5, **mesh_args: Any) -> Dict[str, Any]:
     """The cavity of :func:`cavity_mesh` as two Mitsuba meshes (current variant), ``"cavity"``
-    with a diffuse BSDF of ``reflectance`` and ``"annulus"`` with a diffuse BSDF of
-    ``rim_reflectance`` (black by default: then the image outside the orifice is zero), ready to
-    be put into a ``mi.load_dict`` scene dictionary. Flat face normals (no smoothing)."""
+    with the wall of :func:`wall_bsdf` (diffuse ``reflectance``; glossy for ``specular`` > 0)
+    and ``"annulus"`` with a diffuse BSDF of ``rim_reflectance`` (black by default: then the
+    image outside the orifice is zero), ready to be put into a ``mi.load_dict`` scene
+    dictionary. Flat face normals for matte walls; with glossy walls the cavity has the sphere's
+    exact normals at its vertices (shading normals: a faceted mirror-like wall would otherwise
+    scatter its lobe by the facets' tilt)."""
     import mitsuba as mi
 
     vertices, faces, n_cavity = cavity_mesh(aperture, **mesh_args)
+    centre = np.array([0.0, 0.0, math.cos(math.radians(aperture))])
 
-    def mesh(name: str, f: np.ndarray, rho: float) -> Any:
+    def mesh(name: str, f: np.ndarray, bsdf: Dict[str, Any], normals: bool) -> Any:
         m = mi.Mesh(name, vertex_count=len(vertices), face_count=len(f),
-                    has_vertex_normals=False, has_vertex_texcoords=False)
+                    has_vertex_normals=normals, has_vertex_texcoords=False)
         params = mi.traverse(m)
         positions = params["vertex_positions"]
         indices = params["faces"]
         params["vertex_positions"] = type(positions)(vertices.astype(np.float32).ravel())
         params["faces"] = type(indices)(f.astype(np.uint32).ravel())
+        if normals:
+            n = centre - vertices
+            n /= np.linalg.norm(n, axis=1, keepdims=True)
+            params["vertex_normals"] = type(positions)(n.astype(np.float32).ravel())
         params.update()
-        m.set_bsdf(mi.load_dict({"type": "diffuse",
-                                 "reflectance": {"type": "rgb", "value": [rho] * 3}}))
+        m.set_bsdf(mi.load_dict(bsdf))
         return m
 
-    return {"cavity": mesh("cavity", faces[:n_cavity], reflectance),
-            "annulus": mesh("annulus", faces[n_cavity:], rim_reflectance)}
+    return {"cavity": mesh("cavity", faces[:n_cavity],
+                           wall_bsdf(reflectance, specular, roughness, ior), specular > 0.0),
+            "annulus": mesh("annulus", faces[n_cavity:], wall_bsdf(rim_reflectance), False)}
 
 
 def _direction(theta: float, phi: float) -> List[float]:
@@ -704,13 +950,15 @@ def _direction(theta: float, phi: float) -> List[float]:
 
 def cavity_brdf(aperture: float, albedo: float, theta_i: float, theta_o: float, dphi: float, *,
                 n_phi: int = 512, n_theta: int = 128, res: int = 96, spp: int = 32,
-                renders: int = 8, seed: int = 0,
-                variant: str = "scalar_rgb") -> Tuple[float, float]:
+                renders: int = 8, seed: int = 0, variant: str = "scalar_rgb",
+                specular: float = 0.0, roughness: float = 0.1, ior: float = 1.5,
+                max_depth: int = -1) -> Tuple[float, float]:
     """A peer estimate of the pit BRDF (sr⁻¹, angles in degrees) by Mitsuba path tracing an
     explicit cavity: :func:`cavity_shapes` (diffuse reflectance ``albedo``, black annulus), a
     directional light of unit irradiance from (θi, 0), an orthographic camera from (θo, Δφ) whose
     square film (box filter, ``res``² pixels, ``spp`` samples each) covers the orifice, the path
-    integrator with unlimited depth (Russian roulette from depth 10). The BRDF is
+    integrator with unlimited depth (Russian roulette from depth 10; ``max_depth`` 2 keeps single
+    scattering only). Walls glossy for ``specular`` > 0 (:func:`wall_bsdf`). The BRDF is
     ``mean over the film · film area / (rim polygon area · cos θo · cos θi)``.
 
     Returns ``(estimate, standard error)``. The standard error comes from ``renders`` independent
@@ -719,7 +967,8 @@ def cavity_brdf(aperture: float, albedo: float, theta_i: float, theta_o: float, 
     import mitsuba as mi
 
     mi.set_variant(variant)
-    shapes = cavity_shapes(aperture, albedo, n_phi=n_phi, n_theta=n_theta)
+    shapes = cavity_shapes(aperture, albedo, n_phi=n_phi, n_theta=n_theta, specular=specular,
+                           roughness=roughness, ior=ior)
     i, e = _direction(theta_i, 0.0), _direction(theta_o, dphi)
     rim = math.sin(math.radians(aperture))
     half = 1.02 * rim
@@ -729,7 +978,7 @@ def cavity_brdf(aperture: float, albedo: float, theta_i: float, theta_o: float, 
     for k in range(renders):
         scene = mi.load_dict({
             "type": "scene",
-            "integrator": {"type": "path", "max_depth": -1, "rr_depth": 10},
+            "integrator": {"type": "path", "max_depth": max_depth, "rr_depth": 10},
             "sensor": {"type": "orthographic",
                        "to_world": T().look_at(origin=[4 * x for x in e], target=[0, 0, 0],
                                                up=up) @ T().scale([half, half, 1]),

@@ -1,0 +1,177 @@
+//! The Rust core's glossy-wall pit (MATH.md §8) for the Mitsuba plugin's tables and its peer tests:
+//! the lobe's exact single scattering on arrays of directions, the lobe albedos of the
+//! effective-albedo interreflection closure, and single evaluations of the full model and of the
+//! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
+
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pitted::brdf::glossy::{Glossy, LobeAlbedo};
+use pitted::{ApertureDistribution, Brdf, Direction, GlossyPathTrace, GlossySurface, Surface};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+fn value_error(e: pitted::Error) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// The glossy surface of one aperture (radians) with these wall parameters.
+fn glossy_surface(
+    aperture: f64,
+    albedo: f64,
+    coverage: f64,
+    specular: f64,
+    roughness: f64,
+    ior: f64,
+) -> PyResult<GlossySurface> {
+    let surface = Surface::new(albedo, coverage, ApertureDistribution::Single(aperture))
+        .map_err(value_error)?;
+    GlossySurface::new(surface, specular, roughness, ior).map_err(value_error)
+}
+
+/// `f_lobe(θi, θo, Δφ)`: the single scattering of one pit whose walls are the GGX lobe alone
+/// (s = 1: `F D G1 G1 / (4 cos cos)`, MATH.md §8), sr⁻¹, by the core's adaptive cubature to relative
+/// tolerance `tol`, or with `tol = None` by the fixed Gauss–Legendre rule of the fits (about 3e-4
+/// relative, MATH.md §8, and tens of times faster); 1-D arrays of equal length in radians,
+/// evaluated in parallel.
+#[pyfunction]
+#[pyo3(signature = (theta_i, theta_o, dphi, *, aperture, roughness, ior, tol = None))]
+#[allow(clippy::too_many_arguments)]
+fn glossy_lobe_single<'py>(
+    py: Python<'py>,
+    theta_i: PyReadonlyArray1<'py, f64>,
+    theta_o: PyReadonlyArray1<'py, f64>,
+    dphi: PyReadonlyArray1<'py, f64>,
+    aperture: f64,
+    roughness: f64,
+    ior: f64,
+    tol: Option<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let surface = glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?;
+    // with s = 1 the model's single-scattering part is the lobe's alone
+    let fixed = Glossy::new(surface.clone()).with_fixed_rule();
+    let (ti, to, dp) = (theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?);
+    if ti.len() != to.len() || ti.len() != dp.len() {
+        return Err(PyValueError::new_err(
+            "theta_i, theta_o and dphi must have the same length",
+        ));
+    }
+    let pairs: Vec<(Direction, Direction)> = ti
+        .iter()
+        .zip(to)
+        .zip(dp)
+        .map(|((&a, &b), &c)| Ok((Direction::new(a, 0.0)?, Direction::new(b, c)?)))
+        .collect::<Result<_, pitted::Error>>()
+        .map_err(value_error)?;
+    let out: Vec<f64> = py.detach(|| {
+        pairs
+            .par_iter()
+            .map(|(i, e)| match tol {
+                Some(tol) => surface.single_scattering(i, e, tol),
+                None => fixed.eval(i, e).map(|v| v.single).unwrap_or(f64::NAN),
+            })
+            .collect()
+    });
+    Ok(out.into_pyarray(py))
+}
+
+/// The lobe albedos of the core's interreflection closure (MATH.md §8, `brdf/glossy/multiple.rs`):
+/// `(A(θ) for each θ, Ā)`, where A(θ) is the lobe's directional albedo averaged over the part of a
+/// pit lit from polar angle θ (weighted by the irradiance; by reciprocity the same function serves
+/// the visible part for the view) and Ā the lobe's albedo under uniform incidence. A(θ) is read
+/// off the core's model at s = 1, θi = θo = θ, where its interreflection term is
+/// `A(θ)² sin²Ψ / (4π (1 − Ā sin²(Ψ/2)))`.
+#[pyfunction]
+#[pyo3(signature = (theta, *, aperture, roughness, ior))]
+fn glossy_lobe_albedos<'py>(
+    py: Python<'py>,
+    theta: PyReadonlyArray1<'py, f64>,
+    aperture: f64,
+    roughness: f64,
+    ior: f64,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, f64)> {
+    let model = Glossy::new(glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?)
+        .with_tolerance(1e-6);
+    let hemispherical = LobeAlbedo::new(roughness, ior).hemispherical();
+    let denominator = aperture.sin().powi(2)
+        / (4.0 * std::f64::consts::PI * (1.0 - hemispherical * (0.5 * aperture).sin().powi(2)));
+    let dirs: Vec<Direction> = theta
+        .as_slice()?
+        .iter()
+        .map(|&t| Direction::new(t, 0.0))
+        .collect::<Result<_, _>>()
+        .map_err(value_error)?;
+    let out: Vec<f64> = py.detach(|| {
+        dirs.par_iter()
+            .map(|d| {
+                model
+                    .eval(d, d)
+                    .map(|v| (v.multiple / denominator).max(0.0).sqrt())
+                    .unwrap_or(f64::NAN)
+            })
+            .collect()
+    });
+    Ok((out.into_pyarray(py), hemispherical))
+}
+
+/// The core's glossy model at one pair of directions (radians): `(total, single, multiple)`, sr⁻¹
+/// (exact single scattering, effective-albedo interreflection).
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
+                    roughness, ior))]
+#[allow(clippy::too_many_arguments)]
+fn glossy_brdf(
+    theta_i: f64,
+    phi_i: f64,
+    theta_o: f64,
+    phi_o: f64,
+    aperture: f64,
+    albedo: f64,
+    coverage: f64,
+    specular: f64,
+    roughness: f64,
+    ior: f64,
+) -> PyResult<(f64, f64, f64)> {
+    let surface = glossy_surface(aperture, albedo, coverage, specular, roughness, ior)?;
+    let i = Direction::new(theta_i, phi_i).map_err(value_error)?;
+    let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
+    let v = Glossy::new(surface).eval(&i, &e).map_err(value_error)?;
+    Ok((v.total, v.single, v.multiple))
+}
+
+/// The core's glossy path tracer (every order) at one pair of directions (radians), `samples`
+/// paths from `seed`: `(estimate, standard error)`, sr⁻¹.
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
+                    roughness, ior, samples, seed = 0))]
+#[allow(clippy::too_many_arguments)]
+fn glossy_pathtrace(
+    py: Python<'_>,
+    theta_i: f64,
+    phi_i: f64,
+    theta_o: f64,
+    phi_o: f64,
+    aperture: f64,
+    albedo: f64,
+    coverage: f64,
+    specular: f64,
+    roughness: f64,
+    ior: f64,
+    samples: u64,
+    seed: u64,
+) -> PyResult<(f64, f64)> {
+    let surface = glossy_surface(aperture, albedo, coverage, specular, roughness, ior)?;
+    let i = Direction::new(theta_i, phi_i).map_err(value_error)?;
+    let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
+    let tracer = GlossyPathTrace::new(surface, samples, seed).map_err(value_error)?;
+    let est = py.detach(|| tracer.estimate(&i, &e));
+    Ok((est.single + est.multiple, est.total_stderr))
+}
+
+/// Registers this module's functions on the extension module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(glossy_lobe_single, m)?)?;
+    m.add_function(wrap_pyfunction!(glossy_lobe_albedos, m)?)?;
+    m.add_function(wrap_pyfunction!(glossy_brdf, m)?)?;
+    m.add_function(wrap_pyfunction!(glossy_pathtrace, m)?)?;
+    Ok(())
+}
