@@ -33,6 +33,7 @@ def main() -> None:
     ap.add_argument("--spp", type=int, default=16)
     ap.add_argument("--ref-spp", type=int, default=4096)
     ap.add_argument("--out", default="bench_sampling_out")
+    ap.add_argument("--moon-only", action="store_true", help="skip the weight statistics")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -64,6 +65,15 @@ def main() -> None:
         return float(w.std() / w.mean()) if w.mean() > 0 else float("nan")
 
     rows = []
+    if not args.moon_only:
+        weight_statistics(mi, args, draw, cv, rows)
+    moon_scene(args, rows)
+
+
+def weight_statistics(mi, args, draw, cv, rows) -> None:
+    """Part 1 of the module docs: the sample-weight CVs."""
+    import pitted
+
     print("Ψ    θi   albedo           escape  white   cosine  (CV of f cos / pdf)  escape µs/sample")
     for psi in (45.0, 90.0):
         for ti in (0.0, 45.0, 80.0):
@@ -96,7 +106,10 @@ def main() -> None:
                       f"{fmt(row['white_cv'])}  {fmt(row['cosine_cv'])}  "
                       f"{row['escape_us_per_sample']:.2f}")
 
-    # the moon scene
+
+
+def moon_scene(args, rows) -> None:
+    """Part 2 of the module docs: the moon scene's RMSE against the reference."""
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples"))
     import render_moon
 

@@ -89,8 +89,8 @@ fn glossy_lobe_albedos<'py>(
     roughness: f64,
     ior: f64,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64)> {
-    let model = Glossy::new(glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?)
-        .with_tolerance(1e-6);
+    let model =
+        Glossy::new(glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?).with_tolerance(1e-6);
     let hemispherical = LobeAlbedo::new(roughness, ior).hemispherical();
     let denominator = aperture.sin().powi(2)
         / (4.0 * std::f64::consts::PI * (1.0 - hemispherical * (0.5 * aperture).sin().powi(2)));

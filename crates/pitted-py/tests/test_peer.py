@@ -86,6 +86,11 @@ GLOSSY_GEOMETRIES = [
     (30.0, 0.7, 0.5, 0.3, 50.0, 50.0, 150.0),  # shallow pit, forward, off the plane
 ]
 GLOSSY_PT_SAMPLES = 2_000_000
+# a quarter of the matte checks' film samples (each geometry renders twice) and a quarter of their
+# mesh (its bias, ~n_phi⁻², stays far below these standard errors of 2e-4 to 8e-4 relative); the
+# heavier version is bench/peer_glossy.py
+GLOSSY_RES, GLOSSY_SPP = 48, 32
+GLOSSY_N_PHI, GLOSSY_N_THETA = 256, 64
 
 
 def _glossy_id(g):
@@ -103,12 +108,13 @@ def test_glossy_cavity_path_tracing_agrees_with_the_core(geometry):
     wall = dict(aperture=math.radians(aperture), albedo=albedo, coverage=1.0, specular=s,
                 roughness=alpha, ior=1.5)
     angles = [math.radians(x) for x in (ti, 0.0, to, dphi)]
-    f, se = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=N_PHI, n_theta=N_THETA, res=RES,
-                        spp=SPP, renders=RENDERS, specular=s, roughness=alpha, ior=1.5)
+    f, se = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=GLOSSY_N_PHI,
+                        n_theta=GLOSSY_N_THETA, res=GLOSSY_RES, spp=GLOSSY_SPP, renders=RENDERS, specular=s,
+                        roughness=alpha, ior=1.5)
     ref, ref_se = _pitted.glossy_pathtrace(*angles, **wall, samples=GLOSSY_PT_SAMPLES, seed=11)
-    f1, se1 = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=N_PHI, n_theta=N_THETA, res=RES,
-                          spp=SPP, renders=RENDERS, specular=s, roughness=alpha, ior=1.5,
-                          max_depth=2)
+    f1, se1 = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=GLOSSY_N_PHI,
+                          n_theta=GLOSSY_N_THETA, res=GLOSSY_RES, spp=GLOSSY_SPP, renders=RENDERS, specular=s,
+                          roughness=alpha, ior=1.5, max_depth=2)
     _, single, _ = _pitted.glossy_brdf(*angles, **wall)
     z = (f - ref) / math.hypot(se, ref_se)
     z1 = (f1 - single) / se1

@@ -48,8 +48,10 @@ serves all channels. ``"cosine"`` draws cosine-weighted directions (``pdf`` = co
 from __future__ import annotations
 
 import math
+import os
 import random
 import struct
+import tempfile
 from typing import Any, Dict, List, Tuple
 
 import numpy as np
@@ -130,30 +132,76 @@ def _node_of_dphi(dr: Any, d: Any) -> Any:
     return d * (1.0 / math.pi)
 
 
+#: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
+#: files in the disk cache are never read.
+TABLE_VERSION = 2
+
+
+def _cache_dir() -> str | None:
+    """Where filled tables are kept between processes: ``$PITTED_CACHE_DIR``, else
+    ``$XDG_CACHE_HOME/pitted`` or ``~/.cache/pitted``; ``PITTED_CACHE_DIR=""`` switches it off."""
+    env = os.environ.get("PITTED_CACHE_DIR")
+    if env is not None:
+        return env or None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "pitted")
+
+
+def _disk_cached(name: str, fill: Any) -> np.ndarray:
+    """``fill()`` (a float64 array) through the disk cache under ``name``: read when present, else
+    computed and written atomically (a temporary file renamed into place; a cache that cannot be
+    written is skipped)."""
+    folder = _cache_dir()
+    path = None if folder is None else os.path.join(folder, f"{name}-v{TABLE_VERSION}.npy")
+    if path is not None and os.path.isfile(path):
+        try:
+            return np.load(path)
+        except (OSError, ValueError):
+            pass  # unreadable or truncated by another process: fill it again
+    table = fill()
+    if path is not None:
+        try:
+            os.makedirs(folder, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=folder, suffix=".npy.tmp")
+            with os.fdopen(fd, "wb") as fh:
+                np.save(fh, table)
+            os.replace(tmp, path)
+        except OSError:
+            pass
+    return table
+
+
 def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) -> np.ndarray:
     """The table of ``G cos θmax`` (float64, shape ``shape``) for pits of ``aperture`` degrees,
     G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Each axis has evenly spaced nodes
     t ∈ [0, 1], ends included: axis 0 θmax = (π/2)(1 − t²) (t = 0 at the horizon); axis 1
-    θmin/θmax = sin²(πt/2); axis 2 Δφ = πt. Cached per aperture."""
+    θmin/θmax as :func:`_ratio_of_node`; axis 2 Δφ = πt. Cached per aperture, in the process and
+    on disk (:func:`_disk_cached`)."""
     key = (float(aperture), tuple(shape))
     table = _tables.get(key)
     if table is None:
-        nx, ny, nphi = shape
-        X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
-                              _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                              _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
-        # The row cos θmax = 0 holds the limit of G cos θmax: 0 off the ridge, finite on it, where
-        # G itself diverges (both directions at the horizon, Δφ < 180°: the core raises there);
-        # cos θmax = 1e-9 gives that limit to O(1e-9).
-        X = np.maximum(X, 1e-9)
-        theta_max = np.arccos(X)
-        theta_min = Y * theta_max
-        single, _ = _pitted.brdf_parts(theta_max.ravel(), np.zeros(X.size), theta_min.ravel(),
-                                       D.ravel(), aperture=math.radians(aperture), albedo=1.0,
-                                       coverage=1.0, degrees=False)
-        table = np.asarray(single).reshape(X.shape) * X
+        table = _disk_cached(f"matte-{float(aperture)!r}-{'x'.join(map(str, shape))}",
+                             lambda: _fill_geometric_table(aperture, shape))
         _tables[key] = table
     return table
+
+
+def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.ndarray:
+    """The values of :func:`geometric_table`, computed by the Rust core."""
+    nx, ny, nphi = shape
+    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+    # The row cos θmax = 0 holds the limit of G cos θmax: 0 off the ridge, finite on it, where
+    # G itself diverges (both directions at the horizon, Δφ < 180°: the core raises there);
+    # cos θmax = 1e-9 gives that limit to O(1e-9).
+    X = np.maximum(X, 1e-9)
+    theta_max = np.arccos(X)
+    theta_min = Y * theta_max
+    single, _ = _pitted.brdf_parts(theta_max.ravel(), np.zeros(X.size), theta_min.ravel(),
+                                   D.ravel(), aperture=math.radians(aperture), albedo=1.0,
+                                   coverage=1.0, degrees=False)
+    return np.asarray(single).reshape(X.shape) * X
 
 
 #: Resolution of the glossy lobe's table (same coordinates as :func:`geometric_table`): the
@@ -177,23 +225,31 @@ def lobe_table(aperture: float, roughness: float, ior: float,
     key = (float(aperture), float(roughness), float(ior), tuple(shape))
     table = _glossy_tables.get(key)
     if table is None:
-        nx, ny, nphi = shape
-        X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
-                              _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                              _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
-        X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
-        theta_max = np.arccos(X)
-        theta_min = Y * theta_max
-        f = _pitted.glossy_lobe_single(np.ascontiguousarray(theta_max.ravel()),
-                                       np.ascontiguousarray(theta_min.ravel()),
-                                       np.ascontiguousarray(D.ravel()),
-                                       aperture=math.radians(aperture), roughness=roughness,
-                                       ior=ior)
-        table = np.asarray(f).reshape(X.shape) * X
-        if not np.all(np.isfinite(table)):
-            raise ValueError(f"the glossy lobe table has non-finite values (aperture {aperture}°, "
-                             f"roughness {roughness}, ior {ior})")
+        name = (f"lobe-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
+                f"{'x'.join(map(str, shape))}")
+        table = _disk_cached(name, lambda: _fill_lobe_table(aperture, roughness, ior, shape))
         _glossy_tables[key] = table
+    return table
+
+
+def _fill_lobe_table(aperture: float, roughness: float, ior: float,
+                     shape: Tuple[int, int, int]) -> np.ndarray:
+    """The values of :func:`lobe_table`, computed by the Rust core."""
+    nx, ny, nphi = shape
+    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+    X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
+    theta_max = np.arccos(X)
+    theta_min = Y * theta_max
+    f = _pitted.glossy_lobe_single(np.ascontiguousarray(theta_max.ravel()),
+                                   np.ascontiguousarray(theta_min.ravel()),
+                                   np.ascontiguousarray(D.ravel()),
+                                   aperture=math.radians(aperture), roughness=roughness, ior=ior)
+    table = np.asarray(f).reshape(X.shape) * X
+    if not np.all(np.isfinite(table)):
+        raise ValueError(f"the glossy lobe table has non-finite values (aperture {aperture}°, "
+                         f"roughness {roughness}, ior {ior})")
     return table
 
 
