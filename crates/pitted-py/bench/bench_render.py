@@ -3,7 +3,7 @@ process: a sphere on a plane, both with the material, a constant environment plu
 sun, the ``path`` integrator (max_depth 4), 128×128 pixels, 16 spp (issue 13's scene).
 
     python bench/bench_render.py [--variant llvm_ad_rgb] [--repeat 3] [--res 128] [--spp 16]
-                                 [--json out.json]
+                                 [--specular S] [--json out.json]
 
 For each material the scene is loaded once, rendered once to compile (JIT variants), then timed
 ``--repeat`` times (best and all runs printed). ``--sampling cosine`` times the cosine-weighted
@@ -46,6 +46,8 @@ def main() -> None:
     ap.add_argument("--evaluation", choices=["table", "exact"], default="table",
                     help="exact: the Rust core per wavefront (switches symbolic modes off)")
     ap.add_argument("--interpolation", choices=["cubic", "linear"], default="cubic")
+    ap.add_argument("--specular", type=float, default=0.0,
+                    help="glossy walls: s (with roughness 0.3, ior 1.5)")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -68,6 +70,8 @@ def main() -> None:
                    "sampling": args.sampling if args.evaluation == "table" else "cosine",
                    "albedo": {"type": "rgb", "value": [0.6, 0.5, 0.4]}},
     }
+    if args.specular > 0:
+        materials["pitted"].update(specular=args.specular, roughness=0.3, ior=1.5)
     scenes = {}
     for name, bsdf in materials.items():
         d = scene_dict(mi, bsdf)
@@ -96,7 +100,7 @@ def main() -> None:
     for name in scenes:
         print(f"{name:8s} best {best[name]:.3f} s  runs " + " ".join(f"{t:.3f}" for t in times[name]))
     print(f"pitted / diffuse = {result['ratio']:.2f}  ({args.variant}, {args.res}², {args.spp} spp, "
-          f"{args.evaluation}, {args.interpolation}, "
+          f"{args.evaluation}, {args.interpolation}, specular {args.specular}, "
           f"{args.sampling if args.evaluation == 'table' else 'cosine'});"
           f" Dr.Jit flags unchanged by register(): {flags_unchanged}")
     print(f"CPU time (all threads, best): diffuse {best_cpu['diffuse']:.3f} s, pitted "

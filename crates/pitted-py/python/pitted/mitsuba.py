@@ -17,7 +17,11 @@ Parameters of the plugin:
 - ``evaluation``: ``"table"`` (default) or ``"exact"``;
 - ``interpolation`` of the table: ``"cubic"`` (default) or ``"linear"`` (faster, less accurate);
 - ``sampling``: ``"physical"`` (default with the table) or ``"cosine"``;
-- ``differentiable_aperture``: makes ``aperture`` a differentiable parameter (default false).
+- ``differentiable_aperture``: makes ``aperture`` a differentiable parameter (default false);
+- ``specular`` s ∈ [0, 1] (default 0), ``roughness`` α ∈ (0, 1] (default 0.1), ``ior`` η ∈ (1, 3]
+  (default 1.5): glossy walls (MATH.md §8), the wall ``(1 − s) ρ/π + s · GGX`` of Mitsuba's
+  ``blendbsdf`` of ``diffuse`` and ``roughconductor`` (ggx, eta η, k 0); s = 0 is the matte
+  model, unchanged.
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
@@ -27,10 +31,18 @@ tricubic B-splines (Dr.Jit ``Texture3f.eval_cubic`` on prefiltered coefficients)
 renderer's kernels, so JIT variants trace the BSDF into their symbolic loops with no callback
 and ``register()`` changes no Dr.Jit flag. ρ and the
 coverage enter exactly and are differentiable (albedo textures, constant albedo and coverage are
-parameters of ``mi.traverse``). Table coordinates: ``cos θmax``, ``θmin / θmax`` (θmax, θmin the
-larger and smaller of θi, θo: reciprocity folds the table, and the ridge θi = θo of
-retro-reflection lies on its edge) and Δφ; the table holds ``G cos θmax``, finite up to the horizon.
-Accuracy against the Rust core: see ``table_accuracy`` and the README.
+parameters of ``mi.traverse``). Table coordinates (evenly spaced nodes t, maps ``_*_of_node``):
+θmax = (π/2)(1 − t²), ``θmin / θmax`` dense towards 0 and 1 (θmax, θmin the larger and smaller of
+θi, θo: reciprocity folds the table, and the ridge θi = θo of retro-reflection lies on its edge)
+and Δφ; the table holds ``G cos θmax``, finite up to the horizon. Accuracy against the Rust core:
+see ``table_accuracy`` and the README.
+
+**Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
+((1 − s) ρ/π + s f_GGX)`` with the lobe's exact single scattering ``f_lobe`` from a second table
+(:func:`lobe_table`), the Rust core's effective-albedo interreflection ``f_multiple`` (lobe
+albedos from :func:`lobe_albedos`) and Mitsuba's ``roughconductor`` for the flat part. Sampling:
+the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
+``pdf`` is that mixture's density.
 
 ``"exact"`` calls the Rust core on numpy views of evaluated arrays (float64, exact): it needs
 Dr.Jit's wavefront mode in JIT variants (switch ``dr.JitFlag.SymbolicLoops``, ``SymbolicCalls``,
