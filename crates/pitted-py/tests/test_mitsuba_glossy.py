@@ -54,8 +54,8 @@ def test_zero_specular_is_the_matte_plugin(llvm_variant):
         pitted.mitsuba.register()
         rng = np.random.default_rng(3)
         ti, to, dphi = rng.uniform(0, 85, 500), rng.uniform(0, 85, 500), rng.uniform(0, 180, 500)
-        matte = mi.load_dict({"type": "pitted", "aperture": 50.0, "albedo": 0.7})
-        zero = mi.load_dict({"type": "pitted", "aperture": 50.0, "albedo": 0.7, "specular": 0.0,
+        matte = mi.load_dict({"type": "pitted", "aperture": 60.0, "albedo": 0.7})
+        zero = mi.load_dict({"type": "pitted", "aperture": 60.0, "albedo": 0.7, "specular": 0.0,
                              "roughness": 0.3, "ior": 2.0})
         assert not zero.glossy
         np.testing.assert_array_equal(_eval(zero, ti, to, dphi), _eval(matte, ti, to, dphi))
