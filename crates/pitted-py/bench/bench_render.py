@@ -3,13 +3,13 @@ process: a sphere on a plane, both with the material, a constant environment plu
 sun, the ``path`` integrator (max_depth 4), 128×128 pixels, 16 spp (issue 13's scene).
 
     python bench/bench_render.py [--variant llvm_ad_rgb] [--repeat 3] [--res 128] [--spp 16]
-                                 [--json out.json]
+                                 [--specular S] [--json out.json]
 
 For each material the scene is loaded once, rendered once to compile (JIT variants), then timed
 ``--repeat`` times (best and all runs printed). ``--sampling cosine`` times the cosine-weighted
 sampler instead of the physical one; ``--evaluation exact`` the Rust core per wavefront (the plugin
 before issue 13: symbolic loops, calls and conditionals switched off). The ratio pitted / diffuse is what matters on a
-shared machine. Also prints whether any Dr.Jit flag changed across ``register()``.
+shared machine; the process CPU time (all threads) is printed too, a steadier ratio under load. Also prints whether any Dr.Jit flag changed across ``register()``.
 """
 
 from __future__ import annotations
@@ -46,6 +46,8 @@ def main() -> None:
     ap.add_argument("--evaluation", choices=["table", "exact"], default="table",
                     help="exact: the Rust core per wavefront (switches symbolic modes off)")
     ap.add_argument("--interpolation", choices=["cubic", "linear"], default="cubic")
+    ap.add_argument("--specular", type=float, default=0.0,
+                    help="glossy walls: s (with roughness 0.3, ior 1.5)")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -68,6 +70,8 @@ def main() -> None:
                    "sampling": args.sampling if args.evaluation == "table" else "cosine",
                    "albedo": {"type": "rgb", "value": [0.6, 0.5, 0.4]}},
     }
+    if args.specular > 0:
+        materials["pitted"].update(specular=args.specular, roughness=0.3, ior=1.5)
     scenes = {}
     for name, bsdf in materials.items():
         d = scene_dict(mi, bsdf)
@@ -75,26 +79,32 @@ def main() -> None:
         d["sensor"]["sampler"]["sample_count"] = args.spp
         scenes[name] = mi.load_dict(d)
     times = {name: [] for name in scenes}
+    cpu = {name: [] for name in scenes}
     for name, scene in scenes.items():  # warm-up (kernel compilation)
         dr.eval(mi.render(scene, seed=0))
         dr.sync_thread()
     for k in range(args.repeat):
         for name, scene in scenes.items():  # interleaved
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             img = mi.render(scene, seed=k + 1)
             dr.eval(img)
             dr.sync_thread()
             times[name].append(time.perf_counter() - t0)
+            cpu[name].append(time.process_time() - c0)
     best = {name: min(t) for name, t in times.items()}
+    best_cpu = {name: min(t) for name, t in cpu.items()}
     result = {"variant": args.variant, "evaluation": args.evaluation, "sampling": args.sampling, "res": args.res, "spp": args.spp, "times_s": times,
-              "best_s": best, "ratio": best["pitted"] / best["diffuse"],
+              "best_s": best, "ratio": best["pitted"] / best["diffuse"], "cpu_s": cpu,
+              "cpu_ratio": best_cpu["pitted"] / best_cpu["diffuse"],
               "flags_unchanged": flags_unchanged}
     for name in scenes:
         print(f"{name:8s} best {best[name]:.3f} s  runs " + " ".join(f"{t:.3f}" for t in times[name]))
     print(f"pitted / diffuse = {result['ratio']:.2f}  ({args.variant}, {args.res}², {args.spp} spp, "
-          f"{args.evaluation}, {args.interpolation}, "
+          f"{args.evaluation}, {args.interpolation}, specular {args.specular}, "
           f"{args.sampling if args.evaluation == 'table' else 'cosine'});"
           f" Dr.Jit flags unchanged by register(): {flags_unchanged}")
+    print(f"CPU time (all threads, best): diffuse {best_cpu['diffuse']:.3f} s, pitted "
+          f"{best_cpu['pitted']:.3f} s, ratio {result['cpu_ratio']:.2f}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=1)
