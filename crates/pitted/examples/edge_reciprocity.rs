@@ -48,6 +48,39 @@ struct Stats {
     worst_case: (f64, f64, f64, f64),
     above: u64,
     negative: u64,
+    /// The geometries above 1e-10 (at most 20 kept per thread), with their gap.
+    failures: Vec<(f64, (f64, f64, f64, f64))>,
+    /// Counts above 1e-10 per class: [Ψ class][min cos θ decade 0..=12][Δφ class].
+    classes: std::collections::BTreeMap<String, u64>,
+}
+
+/// A short name of the geometry's class, for the histogram of failures.
+fn class(psi: f64, ti: f64, to: f64, dphi: f64) -> String {
+    let c = ti.cos().max(to.cos());
+    let decade = if c <= 0.0 {
+        17
+    } else {
+        (-c.log10()).floor() as i32
+    };
+    let psi_class = if psi == FRAC_PI_2 {
+        "psi=90".to_string()
+    } else if psi < 1e-3 {
+        "psi<1e-3".to_string()
+    } else if (psi - 0.1).abs() < 1e-6 {
+        "psi=0.1".to_string()
+    } else {
+        "psi ordinary".to_string()
+    };
+    let d = if dphi == 0.0 {
+        "dphi=0"
+    } else if dphi == PI {
+        "dphi=180"
+    } else if dphi < 1e-6 {
+        "dphi~0"
+    } else {
+        "dphi random"
+    };
+    format!("{psi_class}, larger cos θ ~1e-{decade}, {d}")
 }
 
 fn run(seed: u64, n: u64) -> Stats {
@@ -58,6 +91,8 @@ fn run(seed: u64, n: u64) -> Stats {
         worst_case: (0.0, 0.0, 0.0, 0.0),
         above: 0,
         negative: 0,
+        failures: Vec::new(),
+        classes: Default::default(),
     };
     while s.n < n {
         let (psi, ti, to, dphi) = geometry(&mut rng);
@@ -84,6 +119,10 @@ fn run(seed: u64, n: u64) -> Stats {
         let rel = (f.total - g.total).abs() / f.total.max(1e-300);
         if rel > 1e-10 {
             s.above += 1;
+            *s.classes.entry(class(psi, ti, to, dphi)).or_insert(0) += 1;
+            if s.failures.len() < 20 {
+                s.failures.push((rel, (psi, ti, to, dphi)));
+            }
         }
         if rel > s.worst {
             s.worst = rel;
@@ -116,6 +155,23 @@ fn main() {
         .max_by(|a, b| a.worst.total_cmp(&b.worst))
         .expect("threads");
     let (psi, ti, to, dphi) = w.worst_case;
+    let mut classes = std::collections::BTreeMap::new();
+    let mut failures: Vec<_> = all
+        .iter()
+        .flat_map(|s| s.failures.iter().copied())
+        .collect();
+    for s in &all {
+        for (k, v) in &s.classes {
+            *classes.entry(k.clone()).or_insert(0) += v;
+        }
+    }
+    failures.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (rel, (psi, ti, to, dphi)) in failures.iter().take(20) {
+        println!("  {rel:.3e}: Ψ = {psi:e}, θi = {ti:e}, θo = {to:e}, Δφ = {dphi:e}");
+    }
+    for (k, v) in &classes {
+        println!("  {v:8} {k}");
+    }
     println!(
         "{total} edge geometries in {:.1} s: worst reciprocity |f(i,e) − f(e,i)|/f = {:e} \
          (Ψ = {psi:e} rad, θi = {ti}, θo = {to}, Δφ = {dphi}); {above} above 1e-10; \

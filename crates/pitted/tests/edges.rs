@@ -226,10 +226,24 @@ impl Reference {
                     self.e.half_width(self.psi, w),
                 )
             };
+            // a uniform scan, and a geometric one about the rim and the tangent rings, where
+            // the arcs of a crescent thin as cos θ (down to 1e-17 of the aperture)
             let n = 400;
+            let mut scan: Vec<f64> = (1..=n).map(|k| self.psi * k as f64 / n as f64).collect();
+            let mut centres = vec![0.0];
+            for d in [&self.i, &self.e] {
+                centres.push(d.tangent_w(self.psi));
+            }
+            for c in centres {
+                for k in 0..=72 {
+                    let d = self.psi * 10f64.powf(-(k as f64) / 4.0);
+                    scan.extend([c - d, c + d]);
+                }
+            }
+            scan.retain(|w| *w > 0.0 && *w <= self.psi);
+            scan.sort_by(f64::total_cmp);
             let mut prev = (0.0, h(0.0));
-            for k in 1..=n {
-                let w = self.psi * k as f64 / n as f64;
+            for &w in &scan {
                 let v = h(w);
                 if prev.1.signum() != v.signum() {
                     let (mut lo, mut hi) = (prev.0, w);
@@ -270,7 +284,10 @@ impl Reference {
             .map(|c| (c[0], c[1], self.panel(c[0], c[1])))
             .collect();
         let estimate: f64 = panels.iter().map(|p| p.2.abs()).sum();
-        let tol = (1e-14 * estimate).max(1e-18);
+        // relative to the integral, with a floor far below the interreflection term (whose
+        // reduced size is π sin²Ψ ρ / 4): here the integral is the reduced one times sin²Ψ
+        let s2 = self.psi.sin().powi(2);
+        let tol = (1e-14 * estimate).max(1e-18 * s2 * s2);
         let total = self.adaptive(panels, tol);
         total / self.psi.sin().powi(2)
     }
@@ -632,6 +649,107 @@ fn stochastic_methods_at_grazing_agree_within_standard_errors() {
         assert!(
             (c - x).abs() <= 1e-10 * x,
             "θi={ti} θo={to}: closed {c} exact {x}"
+        );
+    }
+}
+
+/// The classes the 10⁶-geometry reciprocity sweep found above 1e-10 (issue 10's residual gap): one
+/// direction exactly at the horizon in forward scattering (the crossing of the two arcs in the
+/// crescent of width 1e-16 was lost to rounding), both near grazing past the tangency at
+/// Ψ ≈ 0.1 rad (the closed form, where Ω is the overlap of two crescents' tips), and tiny apertures
+/// with the tips overlapping in a sliver of width ~κi·κo (a cancellation in the arc integral).
+#[test]
+fn sweep_failures_match_independent_quadrature_in_both_orders() {
+    let cases: [(f64, f64, f64, f64); 11] = [
+        (
+            9.585256899111361e-1,
+            1.091533481856782,
+            FRAC_PI_2,
+            3.0633994108998936,
+        ),
+        (
+            7.190440302785518e-1,
+            1.211274294202328,
+            FRAC_PI_2,
+            3.0599206321252495,
+        ),
+        (
+            8.99745702443728e-1,
+            FRAC_PI_2,
+            1.120923475590486,
+            2.395618422418519,
+        ),
+        (
+            1e-1,
+            1.5597597384614843,
+            1.5597597384615018,
+            2.972254340064457,
+        ),
+        (
+            1e-1,
+            1.55267554535268,
+            1.5526755453701333,
+            2.5471414681382814,
+        ),
+        (
+            2.848073147067011e-1,
+            1.5607439819882083,
+            1.5607439819882258,
+            PI,
+        ),
+        (2.3378116733037437e-8, 1.5707963267936917, FRAC_PI_2, PI),
+        (7.607839623596331e-7, 1.5707963267442744, FRAC_PI_2, PI),
+        (6.527383116937474e-5, 1.5707963256838497, FRAC_PI_2, PI),
+        (1.1962799194419991e-4, 1.570796325326471, FRAC_PI_2, PI),
+        (6.609805534985006e-4, 1.5707963092533794, FRAC_PI_2, PI),
+    ];
+    for (psi, ti, to, dphi) in cases {
+        let f = exact(psi, 1.0, ti, to, dphi);
+        let g = exact(psi, 1.0, to, ti, dphi);
+        let r = reference_single(psi, 1.0, ti, to, dphi, Effects::default());
+        for v in [f, g] {
+            assert!(
+                v.single >= 0.0 && (v.single - r).abs() <= 1e-10 * v.total,
+                "Ψ={psi:e} θi={ti} θo={to} Δφ={dphi}: {} vs {r}",
+                v.single
+            );
+        }
+        assert!((f.total - g.total).abs() <= 1e-10 * f.total);
+    }
+}
+
+/// One direction exactly at θ = 90° (cos θ = 6.1e-17 as a double; the MERL export's cells below
+/// the horizon), the other anywhere: the horizon limit (a line along the rim, MATH.md §9) where it
+/// applies, the rings elsewhere.
+#[test]
+fn one_direction_at_the_horizon_matches_independent_quadrature() {
+    let mut rng = Pcg64Mcg::seed_from_u64(14);
+    for _ in 0..60 {
+        let psi = match rng.random_range(0..3) {
+            0 => FRAC_PI_2,
+            1 => deg(rng.random_range(3.6..90.0)),
+            _ => 10f64.powf(rng.random_range(-8.0..0.0)),
+        };
+        let other = match rng.random_range(0..3) {
+            0 => 10f64.powf(rng.random_range(-9.0..-1.0)).acos(),
+            _ => deg(rng.random_range(0.0..89.0)),
+        };
+        let dphi = match rng.random_range(0..3) {
+            0 => PI,
+            1 => 0.0,
+            _ => rng.random_range(0.0..PI),
+        };
+        let (ti, to) = if rng.random_bool(0.5) {
+            (FRAC_PI_2, other)
+        } else {
+            (other, FRAC_PI_2)
+        };
+        let f = exact(psi, 1.0, ti, to, dphi);
+        let r = reference_single(psi, 1.0, ti, to, dphi, Effects::default());
+        assert!(
+            (f.single - r).abs() <= 1e-10 * f.total,
+            "Ψ={psi:e} θi={ti} θo={to} Δφ={dphi}: {} vs {r}",
+            f.single
         );
     }
 }

@@ -204,6 +204,8 @@ fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f
 /// the cap of normals is a crescent along the rim, and inclusion–exclusion would subtract O(1)
 /// numbers to get an O(cos θ) one: the ring evaluation takes over (MATH.md §9).
 const GRAZING_COS: f64 = 1e-2;
+/// Below this product cos θi cos θo (both shadow circles cutting K) the ring evaluation takes over.
+const GRAZING_PRODUCT: f64 = 2e-3;
 /// Below this aperture (radians) the ring evaluation in scaled variables takes over (the general
 /// routine's areas lose `ε/Ψ²` relative precision).
 const SMALL_APERTURE: f64 = 2e-3;
@@ -227,7 +229,10 @@ fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f6
                 || (c - sin_psi).abs() < TANGENCY
                 || (c - sin_half).abs() < TANGENCY)
     };
-    let rings = psi < SMALL_APERTURE || edge(ci) || edge(co);
+    // Both shadows reaching K near grazing: in forward scattering Ω is the small overlap of the
+    // two crescents' tips, and the closed form's error relative to it grows like (cos θi cos θo)^-3.
+    let both_grazing = ci * co < GRAZING_PRODUCT && ci < sin_psi && co < sin_psi;
+    let rings = psi < SMALL_APERTURE || edge(ci) || edge(co) || both_grazing;
     if rings {
         let ap = rings::Aperture {
             psi,

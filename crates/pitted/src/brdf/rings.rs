@@ -27,10 +27,12 @@ use std::f64::consts::PI;
 /// Relative tolerance of the u-integral (the result is then accurate to a few 1e-14).
 const TOLERANCE: f64 = 1e-13;
 
-/// Absolute error below which the u-integral is not refined: the reduced integral is π for the
-/// flat plane and O(1) wherever it matters against the total BRDF; where it is itself tiny
-/// (forward scattering with both directions near grazing, a sliver where the lit and the visible
-/// crescents' tips overlap) its integrand is a rounding-level cancellation.
+/// Absolute error, in units of sin²Ψ, below which the u-integral is not refined. The total BRDF is
+/// at least the interreflection term `ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))`, i.e. `π sin²Ψ ρ / 4` in
+/// the units of the reduced integral, so this floor is ~1e-17 of the total (for ρ ≳ 1e-4; below,
+/// the single part dominates and the relative tolerance governs). It matters only where the
+/// reduced integral is itself tiny (forward scattering with both directions near grazing, a
+/// sliver where the lit and the visible crescents' tips overlap).
 const ABSOLUTE_FLOOR: f64 = 1e-17;
 /// Most bisections of the u-panels (a typical edge evaluation needs 5 to 40).
 const MAX_SPLITS: usize = 300;
@@ -153,23 +155,79 @@ struct Ring {
     sr_half: f64,
 }
 
-/// `∫ (P + Q cos β)(P' + Q' cos(β − Δφ)) dβ` over `[b0, b1]`, written without differences of
-/// nearly equal sines.
+/// `∫ (P + Q cos β)(P + Q' cos(β − Δφ)) dβ` over `[b0, b1]`, without cancellation even where both
+/// factors vanish at the ends (the overlap of two crescents' tips, where the value is ~d³ times
+/// terms ~d): with β = mid + x, `L(β) = L_m − c_L (1 − cos x) − s_L sin x` (likewise M), so
+/// `∫_{−h}^{h} L M dx = 2h L_m M_m − (L_m c_M + M_m c_L) I₁ + c_L c_M I₂ + s_L s_M I₃` with
+/// `I₁ = ∫(1 − cos x)`, `I₂ = ∫(1 − cos x)²`, `I₃ = ∫ sin²x`, each by its series where small.
 #[inline]
 fn piece(b0: f64, b1: f64, p: f64, q: f64, q2: f64, dphi: (f64, f64)) -> f64 {
-    let (dphi, cos_dphi) = dphi;
+    let (dphi, _) = dphi;
     let d = b1 - b0;
     if d <= 0.0 {
         return 0.0;
     }
+    let h = 0.5 * d;
     let mid = 0.5 * (b0 + b1);
-    let sh = (0.5 * d).sin();
-    p * p * d
-        + 2.0 * sh * p * (q2 * (mid - dphi).cos() + q * mid.cos())
-        + q * q2 * 0.5 * (cos_dphi * d + (2.0 * mid - dphi).cos() * d.sin())
+    let (sm, cm) = mid.sin_cos();
+    let (sm2, cm2) = (mid - dphi).sin_cos();
+    let (cl, sl) = (q * cm, q * sm);
+    let (cmm, smm) = (q2 * cm2, q2 * sm2);
+    let (lm, mm) = (p + cl, p + cmm);
+    let i1 = 2.0 * x_minus_sin(h);
+    let i3 = 0.5 * x_minus_sin(d);
+    let i2 = one_minus_cos_squared(h);
+    2.0 * h * lm * mm - (lm * cmm + mm * cl) * i1 + cl * cmm * i2 + sl * smm * i3
+}
+
+/// `x − sin x`, by its series below 1.5 (no cancellation).
+fn x_minus_sin(x: f64) -> f64 {
+    if x.abs() >= 1.5 {
+        return x - x.sin();
+    }
+    let x2 = x * x;
+    let mut term = x * x2 / 6.0;
+    let mut sum = term;
+    let mut k = 3.0;
+    while term.abs() > 1e-17 * sum.abs() {
+        term *= -x2 / ((k + 1.0) * (k + 2.0));
+        sum += term;
+        k += 2.0;
+    }
+    sum
+}
+
+/// `∫_{−h}^{h} (1 − cos x)² dx = 3h − 4 sin h + sin(2h)/2 = Σ_{n≥2} (−1)ⁿ (4ⁿ − 4) h^{2n+1}/(2n+1)!`,
+/// by the series below h = 1.5.
+fn one_minus_cos_squared(h: f64) -> f64 {
+    if h >= 1.5 {
+        return 3.0 * h - 4.0 * h.sin() + 0.5 * (2.0 * h).sin();
+    }
+    let h2 = h * h;
+    // t = (−1)ⁿ h^{2n+1}/(2n+1)!, from n = 2
+    let mut t = h * h2 * h2 / 120.0;
+    let mut four = 16.0;
+    let mut sum = t * (four - 4.0);
+    let mut n = 2.0;
+    loop {
+        t *= -h2 / ((2.0 * n + 2.0) * (2.0 * n + 3.0));
+        four *= 4.0;
+        n += 1.0;
+        let term = t * (four - 4.0);
+        sum += term;
+        if term.abs() <= 1e-17 * sum.abs() {
+            break;
+        }
+    }
+    sum
 }
 
 /// Points where the boundary circles of two conditions cross, as values of u inside (0, 1).
+///
+/// The crossing points on the sphere locate them only to ~1e-16/Ψ in u, which is the whole width
+/// of a crescent at cos θ ~ 1e-16 (or of its tip): each is then refined by bisection on the
+/// arc-end equation `φa + sa·Aa(u) ≡ φb + sb·Ab(u) (mod 2π)`, whose half-widths are computed from u
+/// without cancellation (the signs sa, sb say which ends meet there).
 fn crossings(a: &Condition, b: &Condition, ap: &Aperture, out: &mut Vec<f64>) {
     let c12 = a.pole.dot(b.pole);
     let n = a.pole.cross(b.pole);
@@ -189,9 +247,137 @@ fn crossings(a: &Condition, b: &Condition, ap: &Aperture, out: &mut Vec<f64>) {
     for m in [base + n * l, base - n * l] {
         let alpha = m.x.hypot(m.y).atan2(m.z);
         let u = 1.0 - alpha / ap.psi;
-        if u > 0.0 && u < 1.0 {
-            out.push(u);
+        let slack = 1e-6;
+        if u > -slack && u < 1.0 + slack {
+            let beta = m.y.atan2(m.x);
+            let side = |c: &Condition| {
+                if wrap(beta - c.side.azimuth) >= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                }
+            };
+            let (sa, sb) = (side(a), side(b));
+            let h = |u: f64| {
+                let r = ring(ap, u);
+                wrap(
+                    a.side.azimuth + sa * a.half_width(&r) - b.side.azimuth - sb * b.half_width(&r),
+                )
+            };
+            let u = refine(&h, u.clamp(0.0, 1.0), ap.psi);
+            if u > 0.0 && u < 1.0 {
+                out.push(u);
+            }
         }
+    }
+}
+
+/// Crossings that hug an end of a panel, closer than a quadrature node would come: where two
+/// thin crescents (or a crescent's tip and a boundary) overlap in a sliver of width ~κi·κo in u,
+/// the crossing points on the sphere are lost to rounding. The arc-end equations are scanned at
+/// geometrically spaced points towards both ends of every panel and each sign change bisected.
+fn thin_crossings(a: &Condition, b: &Condition, ap: &Aperture, breaks: &mut Vec<f64>) {
+    let panels: Vec<(f64, f64)> = breaks.windows(2).map(|w| (w[0], w[1])).collect();
+    let widths = |u: f64| {
+        let r = ring(ap, u);
+        (a.half_width(&r), b.half_width(&r))
+    };
+    let ends = |sa: f64, sb: f64, (wa, wb): (f64, f64)| {
+        wrap(a.side.azimuth + sa * wa - b.side.azimuth - sb * wb)
+    };
+    for (lo, hi) in panels {
+        let w = hi - lo;
+        if w <= 0.0 {
+            continue;
+        }
+        let mut scan: Vec<f64> = Vec::with_capacity(40);
+        for k in 1..=18 {
+            let d = w * 10f64.powi(-k);
+            scan.push(lo + d);
+            scan.push(hi - d);
+        }
+        scan.push(lo + 0.5 * w);
+        scan.retain(|u| *u > lo && *u < hi);
+        scan.sort_by(f64::total_cmp);
+        let values: Vec<(f64, f64)> = scan.iter().map(|&u| widths(u)).collect();
+        for (sa, sb) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+            for k in 1..scan.len() {
+                let (h0, h1) = (ends(sa, sb, values[k - 1]), ends(sa, sb, values[k]));
+                if h0.signum() == h1.signum() || (h0 - h1).abs() > 1.0 || h0 == 0.0 {
+                    continue;
+                }
+                let (mut l, mut r) = (scan[k - 1], scan[k]);
+                for _ in 0..200 {
+                    let mid = 0.5 * (l + r);
+                    if mid <= l || mid >= r {
+                        break;
+                    }
+                    if ends(sa, sb, widths(mid)).signum() == h0.signum() {
+                        l = mid;
+                    } else {
+                        r = mid;
+                    }
+                }
+                breaks.push(0.5 * (l + r));
+            }
+        }
+    }
+}
+
+/// An angle wrapped to (−π, π].
+#[inline]
+fn wrap(x: f64) -> f64 {
+    let y = (x + PI).rem_euclid(2.0 * PI) - PI;
+    if y == -PI {
+        PI
+    } else {
+        y
+    }
+}
+
+/// A zero of `h` near `u0` (within [0, 1]): a bracket grown geometrically from the precision of
+/// `u0`, then bisection to the last bit; `u0` itself when no sign change is found within 1e-2.
+fn refine(h: &dyn Fn(f64) -> f64, u0: f64, psi: f64) -> f64 {
+    let h0 = h(u0);
+    if h0 == 0.0 {
+        return u0;
+    }
+    let mut delta = 1e-15 * (1.0 / psi).max(1.0);
+    while delta < 1e-2 {
+        for other in [u0 - delta, u0 + delta] {
+            let other = other.clamp(0.0, 1.0);
+            let ho = h(other);
+            if ho.signum() != h0.signum() && ho.abs() < 1.0 {
+                // ends of arcs meet, not a jump of the wrapped difference across ±π
+                let (mut lo, mut hi) = if other < u0 { (other, u0) } else { (u0, other) };
+                let s_lo = h(lo).signum();
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if mid <= lo || mid >= hi {
+                        break;
+                    }
+                    if h(mid).signum() == s_lo {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                return 0.5 * (lo + hi);
+            }
+        }
+        delta *= 4.0;
+    }
+    u0
+}
+
+/// The ring at distance `u` (in units of Ψ) from the rim.
+#[inline]
+fn ring(ap: &Aperture, u: f64) -> Ring {
+    Ring {
+        cos_alpha: (ap.psi * (1.0 - u)).cos(),
+        sr_alpha: ap.sr(1.0 - u),
+        sr_mid: ap.sr(1.0 - 0.5 * u),
+        sr_half: ap.sr(0.5 * u),
     }
 }
 
@@ -209,6 +395,11 @@ pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
     if conditions.is_empty() {
         return full_cap(ap, ci, si, co, so, cos_dphi);
     }
+    // A direction at the horizon (to rounding): its crescent is a line along the rim (MATH.md §9,
+    // "The horizon limit").
+    if let Some(v) = horizon_limit(ap, i, e).or_else(|| horizon_limit(ap, e, i)) {
+        return v;
+    }
     let (ki, ko) = (ci / ap.sin, co / ap.sin);
     let cond_i = Condition::new(i, ap);
     let cond_e = Condition::new(e, ap);
@@ -220,16 +411,14 @@ pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
     }
     if let (Some(a), Some(b)) = (&cond_i, &cond_e) {
         crossings(a, b, ap, &mut breaks);
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        thin_crossings(a, b, ap, &mut breaks);
     }
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
     let inner = |u: f64| -> f64 {
-        let ring = Ring {
-            cos_alpha: (ap.psi * (1.0 - u)).cos(),
-            sr_alpha: ap.sr(1.0 - u),
-            sr_mid: ap.sr(1.0 - 0.5 * u),
-            sr_half: ap.sr(0.5 * u),
-        };
+        let ring = ring(ap, u);
         if ring.sr_alpha == 0.0 {
             return 0.0; // the pole: a ring of no length (and 0/0 in Y for a circle through it)
         }
@@ -278,7 +467,13 @@ pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
         inner(u) * width * PI * sh * ch
     };
     let xs: Vec<f64> = (0..=n).map(|k| k as f64).collect();
-    let integral = adaptive_intervals(&mut integrand, &xs, TOLERANCE, ABSOLUTE_FLOOR, MAX_SPLITS);
+    let integral = adaptive_intervals(
+        &mut integrand,
+        &xs,
+        TOLERANCE,
+        ABSOLUTE_FLOOR * ap.sin * ap.sin,
+        MAX_SPLITS,
+    );
     ap.psi / ap.sin * integral
 }
 
@@ -290,4 +485,67 @@ fn full_cap(ap: &Aperture, ci: f64, si: f64, co: f64, so: f64, cos_dphi: f64) ->
     let z = 2.0 * PI * (1.0 + c + c * c) / (3.0 * (1.0 + c));
     let x = 2.0 * PI * ap.half_sin2 * (2.0 + c) / (3.0 * (1.0 + c));
     z + x * (si / ci) * (so / co) * cos_dphi
+}
+
+/// Below this κ = cos θ / sin Ψ of a shadowed direction its lit (or visible) crescent is
+/// treated as its limit, a line along the rim: the neglected terms are of relative order κ.
+const HORIZON_KAPPA: f64 = 1e-13;
+/// … provided the other direction's cosine is larger by this factor (the visible arc across the
+/// crescent moves by O(cos θh / cos θo), and enters to second order, since m·e vanishes at its ends).
+const HORIZON_RATIO: f64 = 1e-12;
+
+/// The reduced integral in the limit where direction `h` (shadow modelled) reaches the horizon,
+/// `cos θh → 0`, the other direction `o` fixed (MATH.md §9, "The horizon limit"):
+///
+/// ```text
+/// 2 ∫ cos²(β − φh) (cos Ψ cos θo + sin Ψ sin θo cos(β − φo)) / cos θo dβ
+/// ```
+///
+/// over the rim azimuths with `cos(β − φh) > 0` that `o` sees (`m·o ≥ 0` on the rim). `None` when
+/// `h` is not that close to the horizon.
+fn horizon_limit(ap: &Aperture, h: Side, o: Side) -> Option<f64> {
+    if !h.shadow || h.cos > HORIZON_KAPPA * ap.sin || !(h.cos < HORIZON_RATIO * o.cos) {
+        return None;
+    }
+    let delta = (o.azimuth - h.azimuth).abs();
+    // relative azimuth of o in [0, π]
+    let delta = if delta > PI { 2.0 * PI - delta } else { delta };
+    let (co, so) = (o.cos, o.sin);
+    // on the rim, m·o = sin Ψ sin θo cos(β − φo) + cos Ψ cos θo ≥ 0: |β − φo| ≤ A
+    let y = -(ap.cos * co) / (ap.sin * so);
+    let (p, q) = (ap.cos, ap.sin * so / co);
+    let lit = 0.5 * PI;
+    let sum = if y <= -1.0 {
+        // the whole rim faces o: ∫_{−π/2}^{π/2} cos²β (p + q cos(β − Δ)) dβ
+        0.5 * PI * p + 4.0 / 3.0 * q * delta.cos()
+    } else if y >= 1.0 {
+        0.0
+    } else {
+        let a = y.acos();
+        horizon_piece((-lit).max(delta - a), lit.min(delta + a), p, q, delta)
+            + horizon_piece(
+                (-lit).max(delta - 2.0 * PI - a),
+                lit.min(delta - 2.0 * PI + a),
+                p,
+                q,
+                delta,
+            )
+    };
+    Some(2.0 * sum.max(0.0))
+}
+
+/// `∫ cos²β (p + q cos(β − Δ)) dβ` over `[b0, b1]`, written with half-widths and mid-points:
+/// `cos²β cos(β − Δ) = ½ cos(β − Δ) + ¼ (cos(3β − Δ) + cos(β + Δ))`.
+fn horizon_piece(b0: f64, b1: f64, p: f64, q: f64, delta: f64) -> f64 {
+    let d = b1 - b0;
+    if d <= 0.0 {
+        return 0.0;
+    }
+    let mid = 0.5 * (b0 + b1);
+    let sh = (0.5 * d).sin();
+    let square = 0.5 * d + 0.5 * (2.0 * mid).cos() * d.sin();
+    let cubic = sh * (mid - delta).cos()
+        + 0.5 * (3.0 * mid - delta).cos() * (1.5 * d).sin() / 3.0
+        + 0.5 * (mid + delta).cos() * sh;
+    p * square + q * cubic
 }
