@@ -180,46 +180,60 @@ fn piece(b0: f64, b1: f64, p: f64, q: f64, q2: f64, dphi: (f64, f64)) -> f64 {
     2.0 * h * lm * mm - (lm * cmm + mm * cl) * i1 + cl * cmm * i2 + sl * smm * i3
 }
 
-/// `x − sin x`, by its series below 1.5 (no cancellation).
+/// Taylor coefficients of `(x − sin x)/x³` in x²: `(−1)^k/(2k+3)!`.
+const X_MINUS_SIN: [f64; 10] = [
+    0.16666666666666666,
+    -0.008333333333333333,
+    0.0001984126984126984,
+    -2.7557319223985893e-06,
+    2.505210838544172e-08,
+    -1.6059043836821613e-10,
+    7.647163731819816e-13,
+    -2.8114572543455206e-15,
+    8.22063524662433e-18,
+    -1.9572941063391263e-20,
+];
+/// Taylor coefficients of `(3h − 4 sin h + sin(2h)/2)/h⁵` in h²: `(−1)^k (4^{k+2} − 4)/(2k+5)!`.
+const ONE_MINUS_COS_SQUARED: [f64; 11] = [
+    0.1,
+    -0.011904761904761904,
+    0.0006944444444444445,
+    -2.5553150553150554e-05,
+    6.571360738027404e-07,
+    -1.252605419272086e-08,
+    1.8424041679177067e-10,
+    -2.154957323550102e-12,
+    2.05236379567223e-14,
+    -1.6224266146676277e-16,
+    1.081618516745786e-18,
+];
+
+/// A polynomial in `y` by Horner's rule.
+#[inline]
+fn horner(c: &[f64], y: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &k| acc * y + k)
+}
+
+/// `x − sin x`, by its series below |x| = 1 (no cancellation; the series' truncation is below
+/// 1e-19 relative there, and above it the difference loses at most a factor 6/x²).
+#[inline]
 fn x_minus_sin(x: f64) -> f64 {
-    if x.abs() >= 1.5 {
+    if x.abs() >= 1.0 {
         return x - x.sin();
     }
     let x2 = x * x;
-    let mut term = x * x2 / 6.0;
-    let mut sum = term;
-    let mut k = 3.0;
-    while term.abs() > 1e-17 * sum.abs() {
-        term *= -x2 / ((k + 1.0) * (k + 2.0));
-        sum += term;
-        k += 2.0;
-    }
-    sum
+    x * x2 * horner(&X_MINUS_SIN, x2)
 }
 
 /// `∫_{−h}^{h} (1 − cos x)² dx = 3h − 4 sin h + sin(2h)/2 = Σ_{n≥2} (−1)ⁿ (4ⁿ − 4) h^{2n+1}/(2n+1)!`,
-/// by the series below h = 1.5.
+/// by the series below h = 1.
+#[inline]
 fn one_minus_cos_squared(h: f64) -> f64 {
-    if h >= 1.5 {
+    if h >= 1.0 {
         return 3.0 * h - 4.0 * h.sin() + 0.5 * (2.0 * h).sin();
     }
     let h2 = h * h;
-    // t = (−1)ⁿ h^{2n+1}/(2n+1)!, from n = 2
-    let mut t = h * h2 * h2 / 120.0;
-    let mut four = 16.0;
-    let mut sum = t * (four - 4.0);
-    let mut n = 2.0;
-    loop {
-        t *= -h2 / ((2.0 * n + 2.0) * (2.0 * n + 3.0));
-        four *= 4.0;
-        n += 1.0;
-        let term = t * (four - 4.0);
-        sum += term;
-        if term.abs() <= 1e-17 * sum.abs() {
-            break;
-        }
-    }
-    sum
+    h * h2 * h2 * horner(&ONE_MINUS_COS_SQUARED, h2)
 }
 
 /// Points where the boundary circles of two conditions cross, as values of u inside (0, 1).
