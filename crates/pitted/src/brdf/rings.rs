@@ -462,7 +462,9 @@ pub(crate) fn reduced_single(ap: &Aperture, i: Side, e: Side) -> f64 {
                     d,
                 )
         };
-        ring.sr_alpha * f
+        // (m·i)(m·e) ≥ 0 on lit, seen points (MATH.md §2): a negative arc integral is the
+        // rounding residue of an empty or vanishing overlap (~1e-65 in forward scattering)
+        ring.sr_alpha * f.max(0.0)
     };
     // Interval k of the breaks is mapped from x ∈ [k, k + 1] by u = u0 + (u1 − u0) sin²(πs/2):
     // square-root behaviour at either end becomes analytic.
