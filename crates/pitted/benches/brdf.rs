@@ -80,6 +80,36 @@ fn bench(c: &mut Criterion) {
             black_box(s)
         })
     });
+
+    // near-grazing geometries the ring evaluation takes (MATH.md §9): the larger of the two
+    // cosines below 0.01 (neither exactly at the horizon), random apertures and azimuths
+    let mut rng = Pcg64Mcg::seed_from_u64(8);
+    let grazing: Vec<(Exact, Direction, Direction)> = (0..64)
+        .map(|_| {
+            let ci = 10f64.powf(rng.random_range(-6.0..-2.0));
+            let to = if rng.random_bool(0.5) {
+                10f64.powf(rng.random_range(-6.0..-2.0)).acos()
+            } else {
+                rng.random::<f64>() * 89f64.to_radians()
+            };
+            let aperture = (1.0 + 89.0 * rng.random::<f64>()).to_radians();
+            (
+                Exact::new(Surface::single(0.8, aperture).unwrap()),
+                Direction::new(ci.acos(), 0.0).unwrap(),
+                Direction::new(to, rng.random::<f64>() * std::f64::consts::TAU).unwrap(),
+            )
+        })
+        .collect();
+    g.throughput(Throughput::Elements(grazing.len() as u64));
+    g.bench_function("exact_grazing", |b| {
+        b.iter(|| {
+            let mut s = 0.0;
+            for (m, i, e) in &grazing {
+                s += m.eval(i, e).unwrap().total;
+            }
+            black_box(s)
+        })
+    });
     g.finish();
 
     // One Monte Carlo estimate with 1e-3 relative standard error (sample count found first).

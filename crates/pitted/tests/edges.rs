@@ -718,6 +718,26 @@ fn sweep_failures_match_independent_quadrature_in_both_orders() {
     }
 }
 
+/// Near grazing incidence with the viewer anywhere (moved here from tests/exact_brdf.rs, whose
+/// quadrature is not accurate this close to the rim).
+#[test]
+fn near_grazing_incidence_matches_independent_quadrature() {
+    for (psi, ti, to, dphi) in [
+        (20.0, 89.9, 10.0, 45.0),
+        (70.0, 89.999, 60.0, 120.0),
+        (50.0, 89.9995, 40.0, 10.0),
+    ] {
+        let (psi, ti, to, dphi) = (deg(psi), deg(ti), deg(to), deg(dphi));
+        let v = exact(psi, 0.7, ti, to, dphi);
+        let r = reference_single(psi, 0.7, ti, to, dphi, Effects::default());
+        assert!(
+            (v.single - r).abs() <= 1e-10 * v.total,
+            "Ψ={psi} θi={ti}: {} vs {r}",
+            v.single
+        );
+    }
+}
+
 /// One direction exactly at θ = 90° (cos θ = 6.1e-17 as a double; the MERL export's cells below
 /// the horizon), the other anywhere: the horizon limit (a line along the rim, MATH.md §9) where it
 /// applies, the rings elsewhere.

@@ -273,9 +273,7 @@ fn degenerate_configurations_match_quadrature() {
             180.0,
             "hemisphere forward, α + β just below 90°",
         ),
-        (20.0, 89.9, 10.0, 45.0, "near grazing incidence"),
-        (70.0, 89.999, 60.0, 120.0, "very near grazing incidence"),
-        (50.0, 89.9995, 40.0, 10.0, "grazing, interpolated branch"),
+        // near grazing incidence: tests/edges.rs, against its quadrature in distance from the rim
         (5.0, 80.0, 80.0, 180.0, "small aperture, oblique forward"),
         (0.2, 30.0, 40.0, 90.0, "tiny aperture"),
     ];
@@ -335,7 +333,7 @@ fn finite_and_continuous_at_grazing() {
             previous = gap;
         }
         assert!(previous <= 1e-9 * at90, "θi → 90°: {previous:e}");
-        // both directions grazing: finite (held at cos θ = 1e-5, see Exact's docs), continuous
+        // both directions at the horizon: finite here (the divergence is Exact::eval's error, tests/edges.rs)
         let both = exact_parts(deg(psi), 0.8, FRAC_PI_2, FRAC_PI_2, deg(dphi)).total;
         let near = exact_parts(deg(psi), 0.8, FRAC_PI_2 - 2e-5, FRAC_PI_2 - 2e-5, deg(dphi)).total;
         assert!(both.is_finite() && both >= 0.0 && near.is_finite());
