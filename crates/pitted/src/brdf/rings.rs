@@ -520,7 +520,7 @@ const HORIZON_RATIO: f64 = 1e-12;
 /// over the rim azimuths with `cos(β − φh) > 0` that `o` sees (`m·o ≥ 0` on the rim). `None` when
 /// `h` is not that close to the horizon.
 fn horizon_limit(ap: &Aperture, h: Side, o: Side) -> Option<f64> {
-    if !h.shadow || h.cos > HORIZON_KAPPA * ap.sin || !(h.cos < HORIZON_RATIO * o.cos) {
+    if !h.shadow || h.cos > HORIZON_KAPPA * ap.sin || h.cos >= HORIZON_RATIO * o.cos {
         return None;
     }
     let delta = (o.azimuth - h.azimuth).abs();
