@@ -81,8 +81,8 @@ fn bench(c: &mut Criterion) {
         })
     });
 
-    // near-grazing geometries the ring evaluation takes (MATH.md §9): the larger of the two
-    // cosines below 0.01 (neither exactly at the horizon), random apertures and azimuths
+    // near-grazing geometries the ring evaluation takes (MATH.md §9): cos θi from 1e-6 to 1e-2,
+    // the viewer as grazing or anywhere (neither exactly at the horizon), random apertures
     let mut rng = Pcg64Mcg::seed_from_u64(8);
     let grazing: Vec<(Exact, Direction, Direction)> = (0..64)
         .map(|_| {
