@@ -1,0 +1,93 @@
+//! The directional albedo, closed form or by quadrature of the exact BRDF.
+
+use numpy::ndarray::{ArrayD, IxDyn};
+use pitted::brdf::directional_albedo_quadrature;
+use pitted::{ApertureDistribution, Direction, Exact, Surface};
+use pyo3::prelude::*;
+
+use crate::array::*;
+use crate::brdf::{spec_from_args, Apertures};
+
+/// The directional albedo `∫ f(i, e) cos θo dω_e` of a pitted surface: the closed form
+/// `coverage · Σ w ρ cos²(Ψ/2)/(1 − ρ sin²(Ψ/2)) + (1 − coverage) ρ` (independent of theta_i), or
+/// with `integrate=True` the exact BRDF integrated by adaptive quadrature to relative `tolerance`
+/// (as `pitted albedo` prints). Arrays `theta_i`, `aperture`, `albedo`, `coverage` broadcast;
+/// angles in degrees unless `degrees=False`.
+#[pyfunction]
+#[pyo3(signature = (theta_i=None, *, aperture=None, albedo=None, coverage=None, apertures=None,
+    aperture_range=None, integrate=false, tolerance=1e-9, degrees=true),
+    text_signature = "(theta_i=0.0, *, aperture=90.0, albedo=1.0, coverage=1.0, apertures=None, \
+    aperture_range=None, integrate=False, tolerance=1e-09, degrees=True)")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn albedo<'py>(
+    py: Python<'py>,
+    theta_i: Option<ArrayArg<'py>>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    integrate: bool,
+    tolerance: f64,
+    degrees: bool,
+) -> PyResult<Py<PyAny>> {
+    pitted::brdf::check_albedo_tolerance(tolerance).map_err(value_error)?;
+    let spec = spec_from_args(
+        &aperture,
+        apertures,
+        aperture_range,
+        "exact",
+        degrees,
+        true,
+        true,
+        true,
+        0,
+        0,
+    )?;
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let zero = ArrayD::from_elem(IxDyn(&[]), 0.0);
+    let default_aperture = ArrayD::from_elem(IxDyn(&[]), angle_default(90.0, degrees));
+    let views = vec![
+        match &theta_i {
+            Some(t) => t.as_array(),
+            None => zero.view(),
+        },
+        match &aperture {
+            Some(a) => a.as_array(),
+            None => default_aperture.view(),
+        },
+        albedo.as_array(),
+        coverage.as_array(),
+    ];
+    let names = ["theta_i", "aperture", "albedo", "coverage"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let out = py.detach(|| {
+        evaluate(
+            n,
+            1,
+            || (),
+            |_, j, slot| {
+                let dist = match &spec.apertures {
+                    Apertures::Single => ApertureDistribution::Single(angle(ops[1].at(j), degrees)),
+                    Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
+                    Apertures::Range(min, max) => ApertureDistribution::Uniform {
+                        min: *min,
+                        max: *max,
+                        nodes: 24,
+                    },
+                };
+                let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
+                let closed = surface.directional_albedo();
+                let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;
+                slot[0] = if integrate {
+                    directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?
+                } else {
+                    closed
+                };
+                Ok(())
+            },
+        )
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}

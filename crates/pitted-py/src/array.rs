@@ -1,0 +1,227 @@
+//! Broadcasting numpy arguments against each other, parallel evaluation, and the conversion of
+//! results and errors back to Python.
+
+use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike};
+use pitted::Direction;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Four float64 arrays `(theta_i, phi_i, theta_o, phi_o)`.
+pub(crate) type Angles4 = (Py<PyAny>, Py<PyAny>, Py<PyAny>, Py<PyAny>);
+
+/// Any array-like argument, converted to float64 (numpy's `asarray(x, dtype=float64)`).
+pub(crate) type ArrayArg<'py> = PyArrayLike<'py, f64, IxDyn, AllowTypeChange>;
+
+/// Elements per work item; arrays from [`PARALLEL_MIN`] elements up are evaluated in parallel.
+pub(crate) const CHUNK: usize = 1024;
+pub(crate) const PARALLEL_MIN: usize = 4096;
+
+pub(crate) fn value_error(e: pitted::Error) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// One operand, broadcast to the common shape and read by flat (C-order) index.
+pub(crate) enum Operand<'a> {
+    Const(f64),
+    Slice(&'a [f64]),
+    Owned(Vec<f64>),
+}
+
+impl Operand<'_> {
+    #[inline]
+    pub(crate) fn at(&self, k: usize) -> f64 {
+        match self {
+            Operand::Const(v) => *v,
+            Operand::Slice(s) => s[k],
+            Operand::Owned(v) => v[k],
+        }
+    }
+    pub(crate) fn constant(&self) -> Option<f64> {
+        match self {
+            Operand::Const(v) => Some(*v),
+            _ => None,
+        }
+    }
+}
+
+/// numpy's broadcasting rule; the error names the operands (0-d ones left out) and their shapes.
+pub(crate) fn broadcast_shape(shapes: &[&[usize]], names: &[&str]) -> PyResult<Vec<usize>> {
+    let ndim = shapes.iter().map(|s| s.len()).max().unwrap_or(0);
+    let mut out = vec![1usize; ndim];
+    for s in shapes {
+        for (k, &d) in s.iter().rev().enumerate() {
+            let slot = &mut out[ndim - 1 - k];
+            if *slot == 1 {
+                *slot = d;
+            } else if d != 1 && d != *slot {
+                let text: Vec<String> = shapes
+                    .iter()
+                    .zip(names)
+                    .filter(|(s, _)| !s.is_empty())
+                    .map(|(s, name)| {
+                        let dims: Vec<String> = s.iter().map(|d| d.to_string()).collect();
+                        if dims.len() == 1 {
+                            format!("{name} ({},)", dims[0])
+                        } else {
+                            format!("{name} ({})", dims.join(", "))
+                        }
+                    })
+                    .collect();
+                return Err(PyValueError::new_err(format!(
+                    "operands could not be broadcast together: {}",
+                    text.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(out)
+}
+
+pub(crate) fn operand<'a>(view: &'a ArrayViewD<'a, f64>, shape: &[usize]) -> Operand<'a> {
+    if view.len() == 1 {
+        return Operand::Const(*view.iter().next().expect("one element"));
+    }
+    if view.shape() == shape {
+        if let Some(s) = view.as_slice() {
+            return Operand::Slice(s);
+        }
+    }
+    let b = view.broadcast(IxDyn(shape)).expect("shape checked");
+    Operand::Owned(b.iter().copied().collect())
+}
+
+/// Broadcasts the views (named for errors); returns the common shape and the operands.
+pub(crate) fn broadcast<'a>(
+    views: &'a [ArrayViewD<'a, f64>],
+    names: &[&str],
+) -> PyResult<(Vec<usize>, Vec<Operand<'a>>)> {
+    let shapes: Vec<&[usize]> = views.iter().map(|v| v.shape()).collect();
+    let shape = broadcast_shape(&shapes, names)?;
+    let ops = views.iter().map(|v| operand(v, &shape)).collect();
+    Ok((shape, ops))
+}
+
+/// Evaluates `f(state, index, out)` for every index in `0..n`, `k` outputs each, in parallel for
+/// large `n`; one `state` (a model cache) per work item. Returns the outputs interleaved, or the
+/// error of the smallest failing index (deterministic, whatever the scheduling).
+pub(crate) fn evaluate<S, M, F>(
+    n: usize,
+    k: usize,
+    make: M,
+    f: F,
+) -> Result<Vec<f64>, pitted::Error>
+where
+    M: Fn() -> S + Sync,
+    F: Fn(&mut S, usize, &mut [f64]) -> Result<(), pitted::Error> + Sync,
+{
+    let mut out = vec![0.0; n * k];
+    if k == 0 || n == 0 {
+        return Ok(out);
+    }
+    let failed = AtomicUsize::new(usize::MAX);
+    let run = |c: usize, chunk: &mut [f64]| {
+        let start = c * CHUNK;
+        if failed.load(Ordering::Relaxed) < start {
+            return;
+        }
+        let mut state = make();
+        for (j, slot) in chunk.chunks_mut(k).enumerate() {
+            if f(&mut state, start + j, slot).is_err() {
+                failed.fetch_min(start + j, Ordering::Relaxed);
+                return;
+            }
+        }
+    };
+    if n >= PARALLEL_MIN && rayon::current_num_threads() > 1 {
+        out.par_chunks_mut(CHUNK * k)
+            .enumerate()
+            .for_each(|(c, chunk)| run(c, chunk));
+    } else {
+        out.chunks_mut(CHUNK * k)
+            .enumerate()
+            .for_each(|(c, chunk)| run(c, chunk));
+    }
+    let bad = failed.into_inner();
+    if bad != usize::MAX {
+        let mut state = make();
+        let mut tmp = vec![0.0; k];
+        return Err(match f(&mut state, bad, &mut tmp) {
+            Err(e) => e,
+            Ok(()) => pitted::Error::invalid("evaluation", "failed"),
+        });
+    }
+    Ok(out)
+}
+
+/// A float64 array of `shape` from a flat C-order vector; a numpy float64 scalar for shape `()`,
+/// as numpy's ufuncs return for scalar inputs.
+pub(crate) fn to_numpy(py: Python<'_>, shape: &[usize], data: Vec<f64>) -> PyResult<Py<PyAny>> {
+    let arr = ArrayD::from_shape_vec(IxDyn(shape), data)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?
+        .into_pyarray(py);
+    if shape.is_empty() {
+        Ok(arr.as_any().get_item(PyTuple::empty(py))?.unbind())
+    } else {
+        Ok(arr.into_any().unbind())
+    }
+}
+
+/// Splits `k` interleaved outputs into `k` arrays.
+pub(crate) fn split(
+    py: Python<'_>,
+    shape: &[usize],
+    k: usize,
+    data: Vec<f64>,
+) -> PyResult<Vec<Py<PyAny>>> {
+    (0..k)
+        .map(|j| to_numpy(py, shape, data.iter().skip(j).step_by(k).copied().collect()))
+        .collect()
+}
+
+pub(crate) fn angle(x: f64, degrees: bool) -> f64 {
+    if degrees {
+        x.to_radians()
+    } else {
+        x
+    }
+}
+
+/// The default 1.0 for an omitted array argument.
+pub(crate) fn or_one<'py>(py: Python<'py>, a: Option<ArrayArg<'py>>) -> PyResult<ArrayArg<'py>> {
+    match a {
+        Some(a) => Ok(a),
+        None => 1.0f64.into_pyobject(py)?.as_any().extract(),
+    }
+}
+
+pub(crate) fn angle_default(deg: f64, degrees: bool) -> f64 {
+    if degrees {
+        deg
+    } else {
+        deg.to_radians()
+    }
+}
+
+pub(crate) fn directions(
+    ops: &[Operand<'_>],
+    j: usize,
+    degrees: bool,
+) -> Result<(Direction, Direction), pitted::Error> {
+    let i = Direction::named(
+        angle(ops[0].at(j), degrees),
+        angle(ops[1].at(j), degrees),
+        "theta_i",
+        "phi_i",
+    )?;
+    let e = Direction::named(
+        angle(ops[2].at(j), degrees),
+        angle(ops[3].at(j), degrees),
+        "theta_o",
+        "phi_o",
+    )?;
+    Ok((i, e))
+}

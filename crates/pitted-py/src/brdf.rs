@@ -1,0 +1,457 @@
+//! The pitted models: `brdf`, `brdf_parts` and `brdf_local`, with the per-thread model cache.
+
+use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
+use pitted::{
+    ApertureDistribution, Brdf, Closed, Direction, Effects, Exact, MonteCarlo, PathTrace, Surface,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::f64::consts::PI;
+
+use crate::array::*;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Method {
+    Exact,
+    Closed,
+    MonteCarlo,
+    PathTrace,
+}
+
+impl Method {
+    fn parse(name: &str) -> PyResult<Method> {
+        Ok(match name.to_ascii_lowercase().replace('_', "-").as_str() {
+            "exact" => Method::Exact,
+            "closed" => Method::Closed,
+            "montecarlo" | "monte-carlo" => Method::MonteCarlo,
+            "pathtrace" | "path-trace" => Method::PathTrace,
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                "method must be one of 'exact', 'closed', 'montecarlo', 'pathtrace', got '{name}'"
+            )))
+            }
+        })
+    }
+}
+
+/// How the apertures are given (radians).
+#[derive(Clone, Debug)]
+pub(crate) enum Apertures {
+    /// One aperture per element (the `aperture` operand).
+    Single,
+    /// `apertures=[(aperture, weight), ...]`.
+    Weighted(Vec<(f64, f64)>),
+    /// `aperture_range=(min, max)`, 24-point Gauss–Legendre like the CLI.
+    Range(f64, f64),
+}
+
+/// Everything but the per-element operands.
+#[derive(Clone, Debug)]
+pub(crate) struct ModelSpec {
+    pub(crate) apertures: Apertures,
+    pub(crate) method: Method,
+    pub(crate) effects: Effects,
+    pub(crate) samples: u64,
+    pub(crate) seed: u64,
+}
+
+impl ModelSpec {
+    /// The model for one element, validated in the CLI's order (surface, then model).
+    fn model(
+        &self,
+        aperture: f64,
+        albedo: f64,
+        coverage: f64,
+    ) -> Result<Box<dyn Brdf>, pitted::Error> {
+        let dist = match &self.apertures {
+            Apertures::Single => ApertureDistribution::Single(aperture),
+            Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
+            Apertures::Range(min, max) => ApertureDistribution::Uniform {
+                min: *min,
+                max: *max,
+                nodes: 24,
+            },
+        };
+        let surface = Surface::new(albedo, coverage, dist)?;
+        Ok(match self.method {
+            Method::Exact => Box::new(Exact::new(surface).with_effects(self.effects)),
+            Method::Closed => Box::new(Closed::new(surface)?),
+            Method::MonteCarlo => Box::new(
+                MonteCarlo::new(surface, self.samples, self.seed)?.with_effects(self.effects),
+            ),
+            Method::PathTrace => Box::new(PathTrace::new(surface, self.samples, self.seed)?),
+        })
+    }
+}
+
+/// The last model built by a work item, reused while the parameters repeat.
+pub(crate) struct ModelCache {
+    pub(crate) key: [u64; 3],
+    pub(crate) model: Option<Box<dyn Brdf>>,
+}
+
+impl ModelCache {
+    fn new() -> Self {
+        ModelCache {
+            key: [0; 3],
+            model: None,
+        }
+    }
+    fn get(
+        &mut self,
+        spec: &ModelSpec,
+        a: f64,
+        r: f64,
+        c: f64,
+    ) -> Result<&dyn Brdf, pitted::Error> {
+        let key = [a.to_bits(), r.to_bits(), c.to_bits()];
+        if self.model.is_none() || self.key != key {
+            self.model = Some(spec.model(a, r, c)?);
+            self.key = key;
+        }
+        Ok(self.model.as_deref().expect("just set"))
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn spec_from_args(
+    aperture: &Option<ArrayArg<'_>>,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    method: &str,
+    degrees: bool,
+    interreflection: bool,
+    cast_shadow: bool,
+    interposition: bool,
+    samples: u64,
+    seed: u64,
+) -> PyResult<ModelSpec> {
+    let given = [
+        aperture.is_some(),
+        apertures.is_some(),
+        aperture_range.is_some(),
+    ];
+    if given.iter().filter(|&&g| g).count() > 1 {
+        return Err(PyValueError::new_err(
+            "give at most one of aperture, apertures and aperture_range",
+        ));
+    }
+    let apertures = if let Some(list) = apertures {
+        Apertures::Weighted(
+            list.into_iter()
+                .map(|(a, w)| (angle(a, degrees), w))
+                .collect(),
+        )
+    } else if let Some((lo, hi)) = aperture_range {
+        Apertures::Range(angle(lo, degrees), angle(hi, degrees))
+    } else {
+        Apertures::Single
+    };
+    let method = Method::parse(method)?;
+    let effects = Effects {
+        interreflection,
+        cast_shadow,
+        interposition,
+    };
+    if effects != Effects::default() && !matches!(method, Method::Exact | Method::MonteCarlo) {
+        return Err(PyValueError::new_err(
+            "interreflection, cast_shadow and interposition can be switched off only with method 'exact' or 'montecarlo'",
+        ));
+    }
+    Ok(ModelSpec {
+        apertures,
+        method,
+        effects,
+        samples,
+        seed,
+    })
+}
+
+/// Shared body of `brdf` and `brdf_parts`: `k = 1` gives the total, `k = 2` (single, multiple).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn brdf_impl(
+    py: Python<'_>,
+    k: usize,
+    theta_i: ArrayArg<'_>,
+    phi_i: ArrayArg<'_>,
+    theta_o: ArrayArg<'_>,
+    phi_o: ArrayArg<'_>,
+    aperture: Option<ArrayArg<'_>>,
+    albedo: ArrayArg<'_>,
+    coverage: ArrayArg<'_>,
+    spec: ModelSpec,
+    degrees: bool,
+) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    let default_aperture = ArrayD::from_elem(IxDyn(&[]), if degrees { 90.0 } else { PI / 2.0 });
+    let mut views = vec![
+        theta_i.as_array(),
+        phi_i.as_array(),
+        theta_o.as_array(),
+        phi_o.as_array(),
+        albedo.as_array(),
+        coverage.as_array(),
+    ];
+    views.push(match &aperture {
+        Some(a) => a.as_array(),
+        None => default_aperture.view(),
+    });
+    let names = [
+        "theta_i", "phi_i", "theta_o", "phi_o", "albedo", "coverage", "aperture",
+    ];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let [ti, pi, to, po, rho, cov, ap] = &ops[..] else {
+        unreachable!()
+    };
+    // One model for all elements when the surface parameters are scalars (validated first, as the
+    // CLI validates the surface before the directions).
+    let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {
+        (Some(a), Some(r), Some(c)) => {
+            Some(spec.model(angle(a, degrees), r, c).map_err(value_error)?)
+        }
+        _ => None,
+    };
+    let out = py.detach(|| {
+        evaluate(
+            n,
+            k,
+            ModelCache::new,
+            |cache: &mut ModelCache, j: usize, slot: &mut [f64]| {
+                let model: &dyn Brdf = match &shared {
+                    Some(m) => m.as_ref(),
+                    None => cache.get(&spec, angle(ap.at(j), degrees), rho.at(j), cov.at(j))?,
+                };
+                let i = Direction::named(
+                    angle(ti.at(j), degrees),
+                    angle(pi.at(j), degrees),
+                    "theta_i",
+                    "phi_i",
+                )?;
+                let e = Direction::named(
+                    angle(to.at(j), degrees),
+                    angle(po.at(j), degrees),
+                    "theta_o",
+                    "phi_o",
+                )?;
+                let v = model.eval(&i, &e)?;
+                if k == 1 {
+                    slot[0] = v.total;
+                } else {
+                    slot[0] = v.single;
+                    slot[1] = v.multiple;
+                }
+                Ok(())
+            },
+        )
+    });
+    Ok((shape, out.map_err(value_error)?))
+}
+
+/// The BRDF of a thoroughly pitted surface, sr⁻¹, for light from (theta_i, phi_i) seen from
+/// (theta_o, phi_o).
+///
+/// All array arguments broadcast against each other like a numpy ufunc: the four angles and the
+/// surface parameters `aperture`, `albedo`, `coverage`. Angles (including `aperture` and
+/// `aperture_range`/`apertures`) are in degrees, or radians with `degrees=False`. Returns float64
+/// (a numpy scalar for scalar inputs).
+///
+/// - `aperture`: pit aperture Ψ in (0°, 90°] (default 90°, hemispherical pits); or instead
+///   `apertures=[(aperture, weight), ...]` (orifice-area weights) or `aperture_range=(min, max)`
+///   (uniform, 24-point Gauss–Legendre), like the CLI's `--apertures` and `--aperture-range`.
+/// - `albedo`: micro-scale albedo ρ in [0, 1]; `coverage`: fraction of the area covered by pit
+///   orifices, in [0, 1].
+/// - `method`: `"exact"` (closed form, any geometry), `"closed"` (the paper's eqs. 26–29:
+///   hemispherical pits, plane of incidence), `"montecarlo"` or `"pathtrace"` (seeded, `samples`
+///   per evaluation).
+/// - `interreflection`, `cast_shadow`, `interposition`: switch effects off (exact, montecarlo).
+///
+/// Invalid arguments raise `ValueError` with the library's message (the CLI's text after
+/// `error: `).
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
+    method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
+    cast_shadow=true, interposition=true, samples=100_000, seed=1),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
+    method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
+    cast_shadow=True, interposition=True, samples=100000, seed=1)")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn brdf<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+    method: &str,
+    degrees: bool,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    interreflection: bool,
+    cast_shadow: bool,
+    interposition: bool,
+    samples: u64,
+    seed: u64,
+) -> PyResult<Py<PyAny>> {
+    let spec = spec_from_args(
+        &aperture,
+        apertures,
+        aperture_range,
+        method,
+        degrees,
+        interreflection,
+        cast_shadow,
+        interposition,
+        samples,
+        seed,
+    )?;
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let (shape, out) = brdf_impl(
+        py, 1, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
+    )?;
+    to_numpy(py, &shape, out)
+}
+
+/// The BRDF split into its singly and multiply scattered parts: returns `(single, multiple)`,
+/// float64, with `single + multiple == brdf(...)`. For a partly covered surface `single` includes
+/// the flat plane. Arguments as `brdf`.
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
+    method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
+    cast_shadow=true, interposition=true, samples=100_000, seed=1),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
+    method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
+    cast_shadow=True, interposition=True, samples=100000, seed=1)")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn brdf_parts<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+    method: &str,
+    degrees: bool,
+    apertures: Option<Vec<(f64, f64)>>,
+    aperture_range: Option<(f64, f64)>,
+    interreflection: bool,
+    cast_shadow: bool,
+    interposition: bool,
+    samples: u64,
+    seed: u64,
+) -> PyResult<(Py<PyAny>, Py<PyAny>)> {
+    let spec = spec_from_args(
+        &aperture,
+        apertures,
+        aperture_range,
+        method,
+        degrees,
+        interreflection,
+        cast_shadow,
+        interposition,
+        samples,
+        seed,
+    )?;
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let (shape, out) = brdf_impl(
+        py, 2, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
+    )?;
+    let mut parts = split(py, &shape, 2, out)?;
+    let multiple = parts.pop().expect("two parts");
+    let single = parts.pop().expect("two parts");
+    Ok((single, multiple))
+}
+
+/// The exact BRDF for unit vectors in the local frame (normal +z), sr⁻¹: the kernel of the Mitsuba
+/// plugin. `wi` (towards the source) and `wo` (towards the viewer) have shape `(..., 3)` and need
+/// not be normalised; their leading shapes broadcast with `aperture` (radians), `albedo` and
+/// `coverage`. Returns 0 where either vector is at or below the horizon (z ≤ 0) or not finite,
+/// instead of raising.
+#[pyfunction]
+#[pyo3(signature = (wi, wo, *, aperture=None, albedo=None, coverage=None),
+    text_signature = "(wi, wo, *, aperture=1.5707963267948966, albedo=1.0, coverage=1.0)")]
+pub(crate) fn brdf_local<'py>(
+    py: Python<'py>,
+    wi: ArrayArg<'py>,
+    wo: ArrayArg<'py>,
+    aperture: Option<ArrayArg<'py>>,
+    albedo: Option<ArrayArg<'py>>,
+    coverage: Option<ArrayArg<'py>>,
+) -> PyResult<Py<PyAny>> {
+    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
+    let (wi_arr, wo_arr) = (wi.as_array(), wo.as_array());
+    let (wi, wo) = (&wi_arr, &wo_arr);
+    for (name, w) in [("wi", wi), ("wo", wo)] {
+        if w.ndim() == 0 || *w.shape().last().expect("ndim > 0") != 3 {
+            return Err(PyValueError::new_err(format!(
+                "{name} must have shape (..., 3), got {:?}",
+                w.shape()
+            )));
+        }
+    }
+    fn split3<'a>(w: &ArrayViewD<'a, f64>) -> [ArrayViewD<'a, f64>; 3] {
+        let last = w.ndim() - 1;
+        std::array::from_fn(|c| w.clone().index_axis_move(numpy::ndarray::Axis(last), c))
+    }
+    let [ix, iy, iz] = split3(wi);
+    let [ox, oy, oz] = split3(wo);
+    let default_aperture = ArrayD::from_elem(IxDyn(&[]), PI / 2.0);
+    let views = vec![
+        ix,
+        iy,
+        iz,
+        ox,
+        oy,
+        oz,
+        match &aperture {
+            Some(a) => a.as_array(),
+            None => default_aperture.view(),
+        },
+        albedo.as_array(),
+        coverage.as_array(),
+    ];
+    let names = [
+        "wi", "wi", "wi", "wo", "wo", "wo", "aperture", "albedo", "coverage",
+    ];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let spec = ModelSpec {
+        apertures: Apertures::Single,
+        method: Method::Exact,
+        effects: Effects::default(),
+        samples: 0,
+        seed: 0,
+    };
+    let (ap, rho, cov) = (&ops[6], &ops[7], &ops[8]);
+    let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {
+        (Some(a), Some(r), Some(c)) => Some(spec.model(a, r, c).map_err(value_error)?),
+        _ => None,
+    };
+    let direction = |x: f64, y: f64, z: f64| -> Option<Direction> {
+        if !(z > 0.0 && x.is_finite() && y.is_finite() && z.is_finite()) {
+            return None;
+        }
+        Direction::new(x.hypot(y).atan2(z), y.atan2(x)).ok()
+    };
+    let out = py.detach(|| {
+        evaluate(n, 1, ModelCache::new, |cache: &mut ModelCache, j, slot| {
+            let (Some(i), Some(e)) = (
+                direction(ops[0].at(j), ops[1].at(j), ops[2].at(j)),
+                direction(ops[3].at(j), ops[4].at(j), ops[5].at(j)),
+            ) else {
+                slot[0] = 0.0;
+                return Ok(());
+            };
+            let model: &dyn Brdf = match &shared {
+                Some(m) => m.as_ref(),
+                None => cache.get(&spec, ap.at(j), rho.at(j), cov.at(j))?,
+            };
+            slot[0] = model.eval(&i, &e)?.total;
+            Ok(())
+        })
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}

@@ -1,0 +1,240 @@
+//! Fitting: the native fit result and the fit entry points behind `pitted.fit`.
+
+use pitted::fitting::{self, is_angle_parameter, FitOptions, FitResult, ModelKind};
+use pitted::measured::Measurement;
+use pitted::OrenNayarVariant;
+use pyo3::prelude::*;
+
+use crate::array::*;
+use crate::measured::PyMeasurements;
+
+/// A fit as returned by the library (wrapped by the Python `FitResult` dataclass).
+#[pyclass(name = "NativeFit", module = "pitted._pitted", frozen)]
+pub(crate) struct NativeFit {
+    pub(crate) fit: FitResult,
+}
+
+#[pymethods]
+impl NativeFit {
+    /// The model's name: pitted, pitted-mixture, oren-nayar or lambert.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.fit.model.name()
+    }
+    /// `[(name, value)]`, angles (`aperture`, `sigma`) in degrees or radians.
+    #[pyo3(signature = (*, degrees=true))]
+    fn params(&self, degrees: bool) -> Vec<(String, f64)> {
+        convert_params(&self.fit.params, degrees)
+    }
+    /// `[(name, standard error)]`, like `params`.
+    #[pyo3(signature = (*, degrees=true))]
+    fn stderr(&self, degrees: bool) -> Vec<(String, f64)> {
+        convert_params(&self.fit.stderr, degrees)
+    }
+    #[getter]
+    fn at_bound(&self) -> Vec<String> {
+        self.fit.at_bound.clone()
+    }
+    #[getter]
+    fn rms(&self) -> f64 {
+        self.fit.rms
+    }
+    #[getter]
+    fn rel_rms(&self) -> f64 {
+        self.fit.rel_rms
+    }
+    #[getter]
+    fn n(&self) -> usize {
+        self.fit.n
+    }
+    #[getter]
+    fn free_parameters(&self) -> usize {
+        self.fit.free_parameters
+    }
+    #[getter]
+    fn bic(&self) -> f64 {
+        self.fit.bic
+    }
+    #[getter]
+    fn converged(&self) -> bool {
+        self.fit.converged
+    }
+    #[getter]
+    fn residuals(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let v = self.fit.residuals.clone();
+        to_numpy(py, &[v.len()], v)
+    }
+    /// The fitted model's BRDF at the given directions (broadcast like `brdf`).
+    #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, degrees=true))]
+    fn predict<'py>(
+        &self,
+        py: Python<'py>,
+        theta_i: ArrayArg<'py>,
+        phi_i: ArrayArg<'py>,
+        theta_o: ArrayArg<'py>,
+        phi_o: ArrayArg<'py>,
+        degrees: bool,
+    ) -> PyResult<Py<PyAny>> {
+        let model = self.fit.model().map_err(value_error)?;
+        let views = vec![
+            theta_i.as_array(),
+            phi_i.as_array(),
+            theta_o.as_array(),
+            phi_o.as_array(),
+        ];
+        let names = ["theta_i", "phi_i", "theta_o", "phi_o"];
+        let (shape, ops) = broadcast(&views, &names)?;
+        let n: usize = shape.iter().product();
+        let out = py.detach(|| {
+            evaluate(
+                n,
+                1,
+                || (),
+                |_, j, slot| {
+                    let (i, e) = directions(&ops, j, degrees)?;
+                    slot[0] = model.eval(&i, &e)?.total;
+                    Ok(())
+                },
+            )
+        });
+        to_numpy(py, &shape, out.map_err(value_error)?)
+    }
+}
+
+pub(crate) fn convert_params(list: &[(String, f64)], degrees: bool) -> Vec<(String, f64)> {
+    list.iter()
+        .map(|(name, v)| {
+            let v = if degrees && is_angle_parameter(name) {
+                v.to_degrees()
+            } else {
+                *v
+            };
+            (name.clone(), v)
+        })
+        .collect()
+}
+
+pub(crate) fn fit_options(
+    use_weights: bool,
+    max_iterations: Option<usize>,
+    starts: Option<usize>,
+    mixture_apertures: Option<Vec<f64>>,
+    qualitative: bool,
+    degrees: bool,
+) -> FitOptions {
+    let mut o = FitOptions {
+        use_weights,
+        ..FitOptions::default()
+    };
+    if let Some(m) = max_iterations {
+        o.max_iterations = m;
+    }
+    if let Some(k) = starts {
+        o.starts = k;
+    }
+    if let Some(list) = mixture_apertures {
+        o.mixture_apertures = list.into_iter().map(|a| angle(a, degrees)).collect();
+    }
+    if qualitative {
+        o.oren_nayar_variant = OrenNayarVariant::Qualitative;
+    }
+    o
+}
+
+pub(crate) fn model_kind(name: &str) -> PyResult<ModelKind> {
+    name.parse::<ModelKind>().map_err(value_error)
+}
+
+/// Fits a reflectance model to measurements by weighted least squares (bounded
+/// Levenberg–Marquardt from a grid of starts; non-negative least squares for the mixture).
+/// `model`: "pitted" (albedo, aperture, coverage), "pitted-mixture" (albedo, coverage, one
+/// orifice-area weight per grid aperture), "oren-nayar" (sigma, albedo; `qualitative=True` for
+/// the qualitative model) or "lambert" (albedo). Returns the native result that
+/// `pitted.FitResult` wraps. Angles in degrees unless `degrees=False` (`mixture_apertures` too,
+/// default 5°, 10°, ..., 90°). `max_iterations` (per start) and `starts` (Levenberg–Marquardt
+/// starts from the best grid candidates) default to the library's settings; `use_weights=False`
+/// weighs every measurement equally.
+#[pyfunction]
+#[pyo3(signature = (data, model="pitted", *, use_weights=true, max_iterations=None, starts=None,
+    mixture_apertures=None, qualitative=false, degrees=true))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fit_native(
+    py: Python<'_>,
+    data: &PyMeasurements,
+    model: &str,
+    use_weights: bool,
+    max_iterations: Option<usize>,
+    starts: Option<usize>,
+    mixture_apertures: Option<Vec<f64>>,
+    qualitative: bool,
+    degrees: bool,
+) -> PyResult<NativeFit> {
+    let kind = model_kind(model)?;
+    let options = fit_options(
+        use_weights,
+        max_iterations,
+        starts,
+        mixture_apertures,
+        qualitative,
+        degrees,
+    );
+    let fit = py
+        .detach(|| fitting::fit(&data.data, kind, &options))
+        .map_err(value_error)?;
+    Ok(NativeFit { fit })
+}
+
+/// Fits every model in `models` to every data set, in parallel: a list (per data set) of lists
+/// (per model) of native results or `ValueError`s. Options as `fit`.
+#[pyfunction]
+#[pyo3(signature = (datasets, models, *, use_weights=true, max_iterations=None, starts=None,
+    mixture_apertures=None, qualitative=false, degrees=true))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fit_many_native(
+    py: Python<'_>,
+    datasets: Vec<PyRef<'_, PyMeasurements>>,
+    models: Vec<String>,
+    use_weights: bool,
+    max_iterations: Option<usize>,
+    starts: Option<usize>,
+    mixture_apertures: Option<Vec<f64>>,
+    qualitative: bool,
+    degrees: bool,
+) -> PyResult<Vec<Vec<Py<PyAny>>>> {
+    let kinds = models
+        .iter()
+        .map(|m| model_kind(m))
+        .collect::<PyResult<Vec<_>>>()?;
+    let options = fit_options(
+        use_weights,
+        max_iterations,
+        starts,
+        mixture_apertures,
+        qualitative,
+        degrees,
+    );
+    let sets: Vec<Vec<Measurement>> = datasets.iter().map(|d| d.data.clone()).collect();
+    let results = py.detach(|| fitting::fit_many(&sets, &kinds, &options));
+    results
+        .into_iter()
+        .map(|row| {
+            row.into_iter()
+                .map(|r| match r {
+                    Ok(fit) => Ok(Py::new(py, NativeFit { fit })?.into_any()),
+                    Err(e) => Ok(value_error(e).into_value(py).into_any()),
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The best of several fits to the same data (index into `fits`): models from simple to complex,
+/// a more complex one wins only when its rel_rms is lower by more than the fraction `tolerance`.
+/// None for no fits.
+#[pyfunction]
+#[pyo3(signature = (fits, tolerance=0.01))]
+pub(crate) fn best_fit_index(fits: Vec<PyRef<'_, NativeFit>>, tolerance: f64) -> Option<usize> {
+    let list: Vec<FitResult> = fits.iter().map(|f| f.fit.clone()).collect();
+    let best = fitting::best_fit(&list, tolerance)?;
+    list.iter().position(|f| std::ptr::eq(f, best))
+}

@@ -1,0 +1,105 @@
+//! The reference models: Oren–Nayar and Lambert.
+
+use numpy::ndarray::{ArrayD, IxDyn};
+use pitted::{Brdf, Lambert, OrenNayar, OrenNayarVariant};
+use pyo3::prelude::*;
+
+use crate::array::*;
+
+/// The Oren–Nayar BRDF (MATH.md §6), sr⁻¹: the full model with its interreflection term, or the
+/// qualitative model with `qualitative=True`. `albedo` ρ in [0, 1], roughness `sigma` in
+/// [0°, 90°] (radians with `degrees=False`); arrays broadcast like `brdf`.
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, albedo=None, sigma=None, qualitative=false,
+    degrees=true),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, albedo=1.0, sigma=30.0, qualitative=False, degrees=True)")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn oren_nayar<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    albedo: Option<ArrayArg<'py>>,
+    sigma: Option<ArrayArg<'py>>,
+    qualitative: bool,
+    degrees: bool,
+) -> PyResult<Py<PyAny>> {
+    let albedo = or_one(py, albedo)?;
+    let default_sigma = ArrayD::from_elem(IxDyn(&[]), angle_default(30.0, degrees));
+    let views = vec![
+        theta_i.as_array(),
+        phi_i.as_array(),
+        theta_o.as_array(),
+        phi_o.as_array(),
+        albedo.as_array(),
+        match &sigma {
+            Some(s) => s.as_array(),
+            None => default_sigma.view(),
+        },
+    ];
+    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo", "sigma"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let variant = if qualitative {
+        OrenNayarVariant::Qualitative
+    } else {
+        OrenNayarVariant::Full
+    };
+    let out = py.detach(|| {
+        evaluate(
+            n,
+            1,
+            || (),
+            |_, j, slot| {
+                let model = OrenNayar::new(ops[4].at(j), angle(ops[5].at(j), degrees), variant)?;
+                let (i, e) = directions(&ops, j, degrees)?;
+                slot[0] = model.eval(&i, &e)?.total;
+                Ok(())
+            },
+        )
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}
+
+/// The Lambertian BRDF ρ/π, sr⁻¹, broadcast over the directions (which are validated) and
+/// `albedo` in [0, 1].
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, albedo=None, degrees=true),
+    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, albedo=1.0, degrees=True)")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn lambert<'py>(
+    py: Python<'py>,
+    theta_i: ArrayArg<'py>,
+    phi_i: ArrayArg<'py>,
+    theta_o: ArrayArg<'py>,
+    phi_o: ArrayArg<'py>,
+    albedo: Option<ArrayArg<'py>>,
+    degrees: bool,
+) -> PyResult<Py<PyAny>> {
+    let albedo = or_one(py, albedo)?;
+    let views = vec![
+        theta_i.as_array(),
+        phi_i.as_array(),
+        theta_o.as_array(),
+        phi_o.as_array(),
+        albedo.as_array(),
+    ];
+    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo"];
+    let (shape, ops) = broadcast(&views, &names)?;
+    let n: usize = shape.iter().product();
+    let out = py.detach(|| {
+        evaluate(
+            n,
+            1,
+            || (),
+            |_, j, slot| {
+                let model = Lambert::new(ops[4].at(j))?;
+                let (i, e) = directions(&ops, j, degrees)?;
+                slot[0] = model.eval(&i, &e)?.total;
+                Ok(())
+            },
+        )
+    });
+    to_numpy(py, &shape, out.map_err(value_error)?)
+}
