@@ -71,11 +71,7 @@ pub(crate) fn albedo<'py>(
                 let dist = match &spec.apertures {
                     Apertures::Single => ApertureDistribution::Single(angle(ops[1].at(j), degrees)),
                     Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
-                    Apertures::Range(min, max) => ApertureDistribution::Uniform {
-                        min: *min,
-                        max: *max,
-                        nodes: 24,
-                    },
+                    Apertures::Range(min, max) => ApertureDistribution::uniform(*min, *max),
                 };
                 let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
                 let closed = surface.directional_albedo();

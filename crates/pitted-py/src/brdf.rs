@@ -1,36 +1,33 @@
 //! The pitted models: `brdf`, `brdf_parts` and `brdf_local`, with the per-thread model cache.
 
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
-use pitted::{
-    ApertureDistribution, Brdf, Closed, Direction, Effects, Exact, MonteCarlo, PathTrace, Surface,
-};
+use pitted::brdf::{Method, ModelOptions};
+use pitted::{ApertureDistribution, Brdf, Direction, Effects, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::f64::consts::PI;
 
 use crate::array::*;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Method {
-    Exact,
-    Closed,
-    MonteCarlo,
-    PathTrace,
-}
+/// The methods `brdf` and `brdf_parts` accept (the references have their own functions).
+const PITTED_METHODS: [Method; 4] = [
+    Method::Exact,
+    Method::Closed,
+    Method::MonteCarlo,
+    Method::PathTrace,
+];
 
-impl Method {
-    fn parse(name: &str) -> PyResult<Method> {
-        Ok(match name.to_ascii_lowercase().replace('_', "-").as_str() {
-            "exact" => Method::Exact,
-            "closed" => Method::Closed,
-            "montecarlo" | "monte-carlo" => Method::MonteCarlo,
-            "pathtrace" | "path-trace" => Method::PathTrace,
-            _ => {
-                return Err(PyValueError::new_err(format!(
-                "method must be one of 'exact', 'closed', 'montecarlo', 'pathtrace', got '{name}'"
+/// A method of the pitted models by name (the core's parser; the references are refused).
+fn parse_method(name: &str) -> PyResult<Method> {
+    match name.parse::<Method>() {
+        Ok(m) if PITTED_METHODS.contains(&m) => Ok(m),
+        _ => {
+            let names: Vec<String> = PITTED_METHODS.iter().map(|m| format!("'{m}'")).collect();
+            Err(PyValueError::new_err(format!(
+                "method must be one of {}, got '{name}'",
+                names.join(", ")
             )))
-            }
-        })
+        }
     }
 }
 
@@ -66,21 +63,16 @@ impl ModelSpec {
         let dist = match &self.apertures {
             Apertures::Single => ApertureDistribution::Single(aperture),
             Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
-            Apertures::Range(min, max) => ApertureDistribution::Uniform {
-                min: *min,
-                max: *max,
-                nodes: 24,
-            },
+            Apertures::Range(min, max) => ApertureDistribution::uniform(*min, *max),
         };
         let surface = Surface::new(albedo, coverage, dist)?;
-        Ok(match self.method {
-            Method::Exact => Box::new(Exact::new(surface).with_effects(self.effects)),
-            Method::Closed => Box::new(Closed::new(surface)?),
-            Method::MonteCarlo => Box::new(
-                MonteCarlo::new(surface, self.samples, self.seed)?.with_effects(self.effects),
-            ),
-            Method::PathTrace => Box::new(PathTrace::new(surface, self.samples, self.seed)?),
-        })
+        let options = ModelOptions {
+            effects: self.effects,
+            samples: self.samples,
+            seed: self.seed,
+            sigma: 0.0,
+        };
+        self.method.build(surface, &options)
     }
 }
 
@@ -147,17 +139,13 @@ pub(crate) fn spec_from_args(
     } else {
         Apertures::Single
     };
-    let method = Method::parse(method)?;
+    let method = parse_method(method)?;
     let effects = Effects {
         interreflection,
         cast_shadow,
         interposition,
     };
-    if effects != Effects::default() && !matches!(method, Method::Exact | Method::MonteCarlo) {
-        return Err(PyValueError::new_err(
-            "interreflection, cast_shadow and interposition can be switched off only with method 'exact' or 'montecarlo'",
-        ));
-    }
+    method.check_effects(effects).map_err(value_error)?;
     Ok(ModelSpec {
         apertures,
         method,
@@ -233,7 +221,7 @@ pub(crate) fn brdf_impl(
                     "theta_o",
                     "phi_o",
                 )?;
-                let v = model.eval(&i, &e)?;
+                let v = model.checked_eval(&i, &e)?;
                 if k == 1 {
                     slot[0] = v.total;
                 } else {
@@ -449,7 +437,7 @@ pub(crate) fn brdf_local<'py>(
                 Some(m) => m.as_ref(),
                 None => cache.get(&spec, ap.at(j), rho.at(j), cov.at(j))?,
             };
-            slot[0] = model.eval(&i, &e)?.total;
+            slot[0] = model.checked_eval(&i, &e)?.total;
             Ok(())
         })
     });

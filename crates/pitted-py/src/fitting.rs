@@ -92,7 +92,7 @@ impl NativeFit {
                 || (),
                 |_, j, slot| {
                     let (i, e) = directions(&ops, j, degrees)?;
-                    slot[0] = model.eval(&i, &e)?.total;
+                    slot[0] = model.checked_eval(&i, &e)?.total;
                     Ok(())
                 },
             )

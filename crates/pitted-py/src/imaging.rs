@@ -398,11 +398,7 @@ pub(crate) fn layout(
                 .collect(),
         )
     } else if let Some((lo, hi)) = aperture_range {
-        ApertureDistribution::Uniform {
-            min: angle(lo, degrees),
-            max: angle(hi, degrees),
-            nodes: 24,
-        }
+        ApertureDistribution::uniform(angle(lo, degrees), angle(hi, degrees))
     } else {
         ApertureDistribution::Single(angle(
             aperture.unwrap_or(angle_default(90.0, degrees)),

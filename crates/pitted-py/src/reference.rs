@@ -54,7 +54,7 @@ pub(crate) fn oren_nayar<'py>(
             |_, j, slot| {
                 let model = OrenNayar::new(ops[4].at(j), angle(ops[5].at(j), degrees), variant)?;
                 let (i, e) = directions(&ops, j, degrees)?;
-                slot[0] = model.eval(&i, &e)?.total;
+                slot[0] = model.checked_eval(&i, &e)?.total;
                 Ok(())
             },
         )
@@ -96,7 +96,7 @@ pub(crate) fn lambert<'py>(
             |_, j, slot| {
                 let model = Lambert::new(ops[4].at(j))?;
                 let (i, e) = directions(&ops, j, degrees)?;
-                slot[0] = model.eval(&i, &e)?.total;
+                slot[0] = model.checked_eval(&i, &e)?.total;
                 Ok(())
             },
         )

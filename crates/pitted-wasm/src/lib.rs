@@ -90,7 +90,7 @@ impl Model {
     ) -> Result<Vec<f64>, JsError> {
         let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
         let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
-        let v = self.inner.eval(&i, &e).map_err(js_err)?;
+        let v = self.inner.checked_eval(&i, &e).map_err(js_err)?;
         Ok(vec![v.total, v.single, v.multiple])
     }
 

@@ -22,7 +22,7 @@ pub fn dir(theta: f64, phi: f64) -> Direction {
 
 /// The BRDF's total, or NaN where a model fails or is not finite.
 pub fn total(model: &dyn Brdf, i: &Direction, e: &Direction) -> f64 {
-    match model.eval(i, e) {
+    match model.checked_eval(i, e) {
         Ok(v) if v.total.is_finite() => v.total,
         _ => f64::NAN,
     }
@@ -425,7 +425,7 @@ mod tests {
         let m = exact(0.9, 60.0);
         let g = hemisphere_grid(&m, 45f64.to_radians(), 11, 13);
         let i = dir(45f64.to_radians(), 0.0);
-        let want = m.eval(&i, &dir(0.5f64.asin(), PI / 2.0)).unwrap().total;
+        let want = m.eval(&i, &dir(0.5f64.asin(), PI / 2.0)).total;
         assert!((g[5 * 13 + 6] - want).abs() < 1e-14);
         assert!((polar_lookup(&g, 11, 13, 0.5, PI / 2.0) - want).abs() < 1e-14);
         let img = hemisphere_rgba(&g, 11, 13, 64, 0.0, 0.5);

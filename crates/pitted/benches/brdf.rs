@@ -40,7 +40,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut s = 0.0;
             for (m, (i, e, _)) in models.iter().zip(&dirs) {
-                s += m.eval(i, e).unwrap().total;
+                s += m.eval(i, e).total;
             }
             black_box(s)
         })
@@ -64,7 +64,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut s = 0.0;
             for (i, e) in &plane {
-                s += closed.eval(i, e).unwrap().total;
+                s += closed.eval(i, e).total;
             }
             black_box(s)
         })
@@ -75,7 +75,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut s = 0.0;
             for (i, e, _) in &dirs {
-                s += on.eval(i, e).unwrap().total;
+                s += on.eval(i, e).total;
             }
             black_box(s)
         })
@@ -88,15 +88,14 @@ fn bench(c: &mut Criterion) {
     let e = Direction::new(30f64.to_radians(), 2.0).unwrap();
     let probe = MonteCarlo::new(surface.clone(), 10_000, 1)
         .unwrap()
-        .eval(&i, &e)
-        .unwrap();
+        .eval(&i, &e);
     let rel = probe.stderr.unwrap() / probe.total;
     let samples = ((rel / 1e-3).powi(2) * 10_000.0).ceil() as u64;
     let mc = MonteCarlo::new(surface, samples, 1).unwrap();
     let mut g = c.benchmark_group("brdf");
     g.sample_size(10);
     g.bench_function("montecarlo_1e-3", |b| {
-        b.iter(|| black_box(mc.eval(&i, &e).unwrap().total))
+        b.iter(|| black_box(mc.eval(&i, &e).total))
     });
     g.finish();
 }

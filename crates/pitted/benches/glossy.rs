@@ -34,24 +34,16 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3))
         .sample_size(20);
     group.bench_function("matte exact (baseline)", |b| {
-        b.iter(|| {
-            g.iter()
-                .map(|(i, e)| exact.eval(i, e).unwrap().total)
-                .sum::<f64>()
-        })
+        b.iter(|| g.iter().map(|(i, e)| exact.eval(i, e).total).sum::<f64>())
     });
     group.bench_function("glossy fixed rule (fits)", |b| {
-        b.iter(|| {
-            g.iter()
-                .map(|(i, e)| fixed.eval(i, e).unwrap().total)
-                .sum::<f64>()
-        })
+        b.iter(|| g.iter().map(|(i, e)| fixed.eval(i, e).total).sum::<f64>())
     });
     group.bench_function("glossy adaptive 1e-10", |b| {
         b.iter(|| {
             black_box(
                 g.iter()
-                    .map(|(i, e)| adaptive.eval(i, e).unwrap().total)
+                    .map(|(i, e)| adaptive.eval(i, e).total)
                     .sum::<f64>(),
             )
         })

@@ -34,7 +34,7 @@ fn main() {
         for &(ti, pi, to, po) in &geometries {
             let i = Direction::new(f64::to_radians(ti), f64::to_radians(pi)).unwrap();
             let e = Direction::new(f64::to_radians(to), f64::to_radians(po)).unwrap();
-            let v = model.eval(&i, &e).unwrap();
+            let v = model.eval(&i, &e);
             let est = pt.estimate(&i, &e);
             let t = est.single + est.multiple;
             let rel = (v.total - t) / t;

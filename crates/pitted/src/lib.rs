@@ -13,7 +13,7 @@
 //! let model = Exact::new(surface);
 //! let i = Direction::new(30f64.to_radians(), 0.0).unwrap();
 //! let e = Direction::new(20f64.to_radians(), 0.0).unwrap();
-//! let f = model.eval(&i, &e).unwrap();
+//! let f = model.eval(&i, &e);
 //! assert!((f.total - 0.27847463).abs() < 1e-8);
 //! ```
 

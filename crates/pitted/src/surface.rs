@@ -25,6 +25,23 @@ pub enum ApertureDistribution {
     },
 }
 
+impl ApertureDistribution {
+    /// The Gauss–Legendre points [`ApertureDistribution::uniform`] integrates a range with: the one
+    /// integration rule of the CLI's, Python's and the explorer's aperture ranges (the BRDF is
+    /// smooth in the aperture, MATH.md §4).
+    pub const UNIFORM_NODES: usize = 24;
+
+    /// Apertures uniform over `[min, max]` radians, integrated with
+    /// [`ApertureDistribution::UNIFORM_NODES`] points (validated when a [`Surface`] is built).
+    pub fn uniform(min: f64, max: f64) -> ApertureDistribution {
+        ApertureDistribution::Uniform {
+            min,
+            max,
+            nodes: Self::UNIFORM_NODES,
+        }
+    }
+}
+
 /// A pitted surface: micro-scale albedo, coverage fraction of the mega-scale area by orifices, and
 /// the aperture distribution. Pits never occlude one another, so the surface BRDF is
 /// `coverage · Σ w_k f_pit(Ψ_k) + (1 − coverage) ρ/π`.

@@ -95,7 +95,6 @@ mod tests {
             for rho in [0.0, 0.1, 0.5, 0.93, 1.0] {
                 let exact = Exact::new(surface.with_albedo(rho).unwrap())
                     .eval(&i, &e)
-                    .unwrap()
                     .total;
                 let got = sep.brdf(g, rho).unwrap();
                 assert!(

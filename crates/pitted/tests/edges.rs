@@ -397,17 +397,15 @@ fn issue_examples_are_right() {
     .unwrap();
     let i = Direction::new(deg(89.99971352110244), deg(241.106602)).unwrap();
     let e = Direction::new(deg(89.955191), deg(2.560212)).unwrap();
-    let v = Exact::new(s.clone()).eval(&i, &e).unwrap().total;
+    let v = Exact::new(s.clone()).eval(&i, &e).total;
     assert!((v - 5.66878).abs() < 1e-4, "{v}");
     // continuity across the old interpolation boundary θ = 89.99942704° ± 1e-9°
     let t0 = deg(89.99942704);
     let below = Exact::new(s.clone())
         .eval(&Direction::new(t0 - deg(1e-9), 0.0).unwrap(), &e)
-        .unwrap()
         .total;
     let above = Exact::new(s)
         .eval(&Direction::new(t0 + deg(1e-9), 0.0).unwrap(), &e)
-        .unwrap()
         .total;
     assert!((below - above).abs() < 1e-6 * below, "{below} vs {above}");
     // Ψ = 0.1 rad, θi just past tangency, θo near grazing (item 1, general routine)
@@ -547,7 +545,7 @@ fn tiny_apertures_reach_the_flat_limit() {
         },
     ] {
         let s = Surface::new(0.7, 0.6, d).unwrap();
-        let v = Exact::new(s.clone()).eval(&i, &e).unwrap();
+        let v = Exact::new(s.clone()).eval(&i, &e);
         let mut want = 0.0;
         for &(a, w) in s.aperture_nodes() {
             want += w * exact(a, 0.7, 1.0, 0.4, 2.0).total;
@@ -568,26 +566,26 @@ fn divergence_is_one_error_for_every_method() {
         Box::new(PathTrace::new(h.clone(), 1000, 1).unwrap()),
     ];
     for m in &models {
-        let err = m.eval(&horizon, &horizon).unwrap_err();
+        let err = m.checked_eval(&horizon, &horizon).unwrap_err();
         assert!(matches!(err, Error::Diverges { .. }), "{}: {err}", m.name());
         assert!(err.to_string().starts_with("the BRDF diverges"), "{err}");
     }
     // with Δφ < 180° it diverges too (the crescents overlap), at Δφ = 180° it is finite
     let ex = Exact::new(Surface::single(0.8, deg(40.0)).unwrap());
-    assert!(ex.eval(&horizon, &horizon.with_phi(1.0)).is_err());
-    let fwd = ex.eval(&horizon, &horizon.with_phi(PI)).unwrap();
+    assert!(ex.checked_eval(&horizon, &horizon.with_phi(1.0)).is_err());
+    let fwd = ex.eval(&horizon, &horizon.with_phi(PI));
     let d = Pit::new(deg(40.0), 0.8).unwrap().multiple_scattering_brdf();
     assert!((fwd.total - d).abs() <= 1e-12 * d, "{}", fwd.total);
     // the growth it stands for: f·cos θ tends to a constant in retro-reflection (cos θ of the
     // double θ, which near 90° is not the c it was made from)
     let at = |c: f64| {
         let d = Direction::new(c.acos(), 0.0).unwrap();
-        ex.eval(&d, &d).unwrap().single * d.theta().cos()
+        ex.eval(&d, &d).single * d.theta().cos()
     };
     assert!((at(1e-10) - at(1e-12)).abs() < 1e-9 * at(1e-10));
     // without pits nothing diverges
     let flat = Exact::new(Surface::new(0.8, 0.0, ApertureDistribution::Single(1.0)).unwrap());
-    assert!(flat.eval(&horizon, &horizon).is_ok());
+    assert!(flat.checked_eval(&horizon, &horizon).is_ok());
 }
 
 #[test]
@@ -602,12 +600,12 @@ fn stochastic_methods_at_grazing_agree_within_standard_errors() {
         let s = Surface::single(0.9, psi).unwrap();
         let i = Direction::new(ti, 0.0).unwrap();
         let e = Direction::new(to, dphi).unwrap();
-        let want = Exact::new(s.clone()).eval(&i, &e).unwrap().total;
+        let want = Exact::new(s.clone()).eval(&i, &e).total;
         for m in [
             Box::new(MonteCarlo::new(s.clone(), 20_000, 3).unwrap()) as Box<dyn Brdf>,
             Box::new(PathTrace::new(s.clone(), 20_000, 3).unwrap()),
         ] {
-            let v = m.eval(&i, &e).unwrap();
+            let v = m.eval(&i, &e);
             let se = v.stderr.unwrap();
             assert!(v.total.is_finite() && se > 0.0, "{}: {v:?}", m.name());
             assert!(
@@ -627,8 +625,8 @@ fn stochastic_methods_at_grazing_agree_within_standard_errors() {
     ] {
         let i = Direction::new(ti, 0.0).unwrap();
         let e = Direction::new(to, dphi).unwrap();
-        let c = Closed::new(h.clone()).unwrap().eval(&i, &e).unwrap().total;
-        let x = Exact::new(h.clone()).eval(&i, &e).unwrap().total;
+        let c = Closed::new(h.clone()).unwrap().eval(&i, &e).total;
+        let x = Exact::new(h.clone()).eval(&i, &e).total;
         assert!(
             (c - x).abs() <= 1e-10 * x,
             "θi={ti} θo={to}: closed {c} exact {x}"

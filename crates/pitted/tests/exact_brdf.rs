@@ -356,8 +356,8 @@ fn exact_matches_paper_closed_forms_in_plane_of_incidence() {
                 for side in [0.0, PI] {
                     let i = Direction::new(deg(a as f64 * 2.0 + 0.5), 0.0).unwrap();
                     let e = Direction::new(deg(b as f64 * 2.0 + 0.25), side).unwrap();
-                    let c = closed.eval(&i, &e).unwrap().total;
-                    let x = exact.eval(&i, &e).unwrap().total;
+                    let c = closed.eval(&i, &e).total;
+                    let x = exact.eval(&i, &e).total;
                     worst = worst.max((c - x).abs() / c);
                 }
             }
@@ -378,8 +378,8 @@ fn closed_forms_near_grazing() {
             for side in [0.0, PI] {
                 let i = Direction::new(deg(a), 0.0).unwrap();
                 let e = Direction::new(deg(b), side).unwrap();
-                let c = closed.eval(&i, &e).unwrap().total;
-                let x = exact.eval(&i, &e).unwrap().total;
+                let c = closed.eval(&i, &e).total;
+                let x = exact.eval(&i, &e).total;
                 // absolute rounding of the cap integrals (~1e-16), divided by cos θi cos θo
                 let tol =
                     1e-12 * c + 5e-16 * 0.5 / (i.cos_theta().max(1e-5) * e.cos_theta().max(1e-5));
@@ -527,7 +527,7 @@ fn surfaces_combine_coverage_and_aperture_mix() {
         ApertureDistribution::Weighted(vec![(deg(30.0), 1.0), (deg(80.0), 3.0)]),
     )
     .unwrap();
-    let v = Exact::new(mix).eval(&i, &e).unwrap().total;
+    let v = Exact::new(mix).eval(&i, &e).total;
     let want = 0.4 * (0.25 * f(30.0) + 0.75 * f(80.0)) + 0.6 * rho / PI;
     assert!((v - want).abs() < 1e-14 * want);
     // a uniform range integrates by quadrature: compare with a fine midpoint sum
@@ -541,7 +541,7 @@ fn surfaces_combine_coverage_and_aperture_mix() {
         },
     )
     .unwrap();
-    let v = Exact::new(range).eval(&i, &e).unwrap().total;
+    let v = Exact::new(range).eval(&i, &e).total;
     let n = 4000;
     let mid: f64 = (0..n)
         .map(|k| f(40.0 + 40.0 * (k as f64 + 0.5) / n as f64))
@@ -623,7 +623,7 @@ fn monte_carlo_and_path_tracing_agree_within_four_standard_errors() {
             2.0 * PI * rng.random::<f64>(),
         )
         .unwrap();
-        let exact = Exact::new(surface.clone()).eval(&i, &e).unwrap().total;
+        let exact = Exact::new(surface.clone()).eval(&i, &e).total;
         for (name, model) in [
             (
                 "montecarlo",
@@ -635,7 +635,7 @@ fn monte_carlo_and_path_tracing_agree_within_four_standard_errors() {
                 Box::new(PathTrace::new(surface.clone(), 20_000, 200 + k).unwrap()),
             ),
         ] {
-            let v = model.eval(&i, &e).unwrap();
+            let v = model.eval(&i, &e);
             let se = v.stderr.unwrap();
             let z = (v.total - exact) / se;
             zs.push(z);
@@ -656,25 +656,13 @@ fn stochastic_methods_are_reproducible_by_seed() {
     let s = Surface::single(0.8, deg(60.0)).unwrap();
     let i = Direction::new(deg(30.0), 0.0).unwrap();
     let e = Direction::new(deg(20.0), 1.0).unwrap();
-    let a = MonteCarlo::new(s.clone(), 1000, 9)
-        .unwrap()
-        .eval(&i, &e)
-        .unwrap();
-    let b = MonteCarlo::new(s.clone(), 1000, 9)
-        .unwrap()
-        .eval(&i, &e)
-        .unwrap();
-    let c = MonteCarlo::new(s.clone(), 1000, 10)
-        .unwrap()
-        .eval(&i, &e)
-        .unwrap();
+    let a = MonteCarlo::new(s.clone(), 1000, 9).unwrap().eval(&i, &e);
+    let b = MonteCarlo::new(s.clone(), 1000, 9).unwrap().eval(&i, &e);
+    let c = MonteCarlo::new(s.clone(), 1000, 10).unwrap().eval(&i, &e);
     assert_eq!(a, b);
     assert_ne!(a.total, c.total);
-    let a = PathTrace::new(s.clone(), 1000, 9)
-        .unwrap()
-        .eval(&i, &e)
-        .unwrap();
-    let b = PathTrace::new(s, 1000, 9).unwrap().eval(&i, &e).unwrap();
+    let a = PathTrace::new(s.clone(), 1000, 9).unwrap().eval(&i, &e);
+    let b = PathTrace::new(s, 1000, 9).unwrap().eval(&i, &e);
     assert_eq!(a, b);
 }
 
@@ -684,10 +672,7 @@ fn path_tracing_scattering_orders_match_interreflection_term() {
     let surface = Surface::single(0.9, deg(80.0)).unwrap();
     let i = Direction::new(deg(20.0), 0.0).unwrap();
     let e = Direction::new(deg(40.0), 3.0).unwrap();
-    let v = PathTrace::new(surface, 200_000, 3)
-        .unwrap()
-        .eval(&i, &e)
-        .unwrap();
+    let v = PathTrace::new(surface, 200_000, 3).unwrap().eval(&i, &e);
     let d = Pit::new(deg(80.0), 0.9).unwrap().multiple_scattering_brdf();
     // the multiple part's own standard error is below the total's
     assert!(
@@ -705,26 +690,26 @@ fn oren_nayar_reference_values() {
     for variant in [OrenNayarVariant::Full, OrenNayarVariant::Qualitative] {
         let on = OrenNayar::new(0.6, 0.0, variant).unwrap();
         let l = Lambert::new(0.6).unwrap();
-        assert!((on.eval(&i, &e).unwrap().total - l.eval(&i, &e).unwrap().total).abs() < 1e-16);
+        assert!((on.eval(&i, &e).total - l.eval(&i, &e).total).abs() < 1e-16);
     }
     // normal view (β = 0): f = ρ/π (1 − 0.5 σ²/(σ² + 0.33)) + 0.17 ρ²/π σ²/(σ² + 0.13);
     // σ = 0.5 rad, ρ = 1: (1 − 0.125/0.58 + 0.17·0.25/0.38)/π
     let on = OrenNayar::full(1.0, 0.5).unwrap();
     let normal = Direction::new(0.0, 0.0).unwrap();
     let want = (1.0 - 0.125 / 0.58 + 0.0425 / 0.38) / PI;
-    assert!((on.eval(&i, &normal).unwrap().total - want).abs() < 1e-15);
+    assert!((on.eval(&i, &normal).total - want).abs() < 1e-15);
     // Δφ = 90°: cos Δφ = 0 so the C2 term drops; α = 60°, β = 30°, σ² = 0.25:
     // C1 = 1 − 0.125/0.58, C3 = 0.125·0.25/0.34·(4·(π/3)(π/6)/π²)² = 0.125·0.25/0.34·(2/9)²,
     // f1 = ρ/π (C1 + C3 tan 45°), f2 = 0.17 ρ²/π · 0.25/0.38
     let e90 = Direction::new(deg(60.0), deg(90.0)).unwrap();
     let c3 = 0.125 * 0.25 / 0.34 * (2.0f64 / 9.0).powi(2);
     let want = ((1.0 - 0.125 / 0.58) + c3 * 1.0 + 0.17 * 0.25 / 0.38) / PI;
-    let got = on.eval(&i, &e90).unwrap().total;
+    let got = on.eval(&i, &e90).total;
     assert!((got - want).abs() < 1e-14, "{got} vs {want}");
     // qualitative, backscatter (Δφ = 0): ρ/π (A + B sin α tan β), A = 1 − 0.125/0.58, B = 0.45·0.25/0.34
     let q = OrenNayar::new(1.0, 0.5, OrenNayarVariant::Qualitative).unwrap();
     let want = (1.0 - 0.125 / 0.58 + 0.45 * 0.25 / 0.34 * deg(60.0).sin() * deg(30.0).tan()) / PI;
-    assert!((q.eval(&i, &e).unwrap().total - want).abs() < 1e-15);
+    assert!((q.eval(&i, &e).total - want).abs() < 1e-15);
 }
 
 #[test]
@@ -735,7 +720,7 @@ fn closed_form_rejects_what_it_does_not_cover() {
     let i = Direction::new(deg(30.0), 0.0).unwrap();
     let e = Direction::new(deg(30.0), deg(45.0)).unwrap();
     assert!(c
-        .eval(&i, &e)
+        .checked_eval(&i, &e)
         .unwrap_err()
         .to_string()
         .contains("plane of incidence"));

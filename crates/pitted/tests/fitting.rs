@@ -111,7 +111,7 @@ fn synthetic(
     geometries
         .iter()
         .map(|(i, e)| {
-            let f = truth.eval(i, e).unwrap().total;
+            let f = truth.eval(i, e).total;
             Measurement::new(*i, *e, f + noise * gaussian(&mut rng), 1.0).unwrap()
         })
         .collect()
@@ -204,7 +204,7 @@ fn weights_are_honoured_and_zero_weights_ignored() {
     let mut csv = String::from("theta_i,phi_i,theta_o,phi_o,brdf,weight\n");
     for (k, (i, e)) in g.iter().enumerate() {
         let sd = 0.002 + 0.01 * e.theta().sin();
-        let mut f = truth.eval(i, e).unwrap().total + sd * gaussian(&mut rng);
+        let mut f = truth.eval(i, e).total + sd * gaussian(&mut rng);
         let mut w = 1.0 / (sd * sd);
         if k % 60 == 5 {
             f += 5.0;
@@ -271,7 +271,7 @@ fn mixture_recovers_a_known_mixture() {
     let fitted = r.model().unwrap();
     let worst = g
         .iter()
-        .map(|(i, e)| (fitted.eval(i, e).unwrap().total - truth.eval(i, e).unwrap().total).abs())
+        .map(|(i, e)| (fitted.eval(i, e).total - truth.eval(i, e).total).abs())
         .fold(0.0, f64::max);
     assert!(worst < 2.0 * noise, "worst deviation {worst}");
     assert!((r.rms / noise - 1.0).abs() < 0.2);

@@ -55,11 +55,7 @@ fn library_errors_use_it() {
     let e = pitted::Surface::new(
         1.0,
         1.0,
-        pitted::ApertureDistribution::Uniform {
-            min: 60f64.to_radians(),
-            max: 30f64.to_radians(),
-            nodes: 24,
-        },
+        pitted::ApertureDistribution::uniform(60f64.to_radians(), 30f64.to_radians()),
     )
     .unwrap_err()
     .to_string();

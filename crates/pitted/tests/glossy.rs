@@ -38,7 +38,7 @@ fn matte_wall_reproduces_exact_to_1e12() {
         for &(ti, pi, to, po) in &GEOMETRIES {
             let (i, e) = (dir(ti, pi), dir(to, po));
             let single = g.single_scattering(&i, &e, 1e-10);
-            let want = exact.eval(&i, &e).unwrap().single;
+            let want = exact.eval(&i, &e).single;
             assert!(
                 (single - want).abs() <= 1e-12 * want.abs(),
                 "{psi} {ti} {to}: {single} vs {want}"
@@ -106,7 +106,7 @@ fn path_tracer_with_matte_walls_matches_exact() {
     let pt = GlossyPathTrace::new(g, 40_000, 5).unwrap();
     for &(ti, pi, to, po) in &GEOMETRIES {
         let (i, e) = (dir(ti, pi), dir(to, po));
-        let want = exact.eval(&i, &e).unwrap().total;
+        let want = exact.eval(&i, &e).total;
         let est = pt.estimate(&i, &e);
         let z = (est.single + est.multiple - want) / est.total_stderr;
         assert!(z.abs() < 4.5, "({ti},{to}): {want} vs {est:?}");
@@ -221,7 +221,7 @@ fn glossy_fit_recovers_synthetic_parameters() {
         for b in 0..5 {
             let i = dir(10.0 + 12.0 * a as f64, 0.0);
             let e = dir(5.0 + 13.0 * b as f64, 30.0 * (a + b) as f64);
-            let f = truth.eval(&i, &e).unwrap().total;
+            let f = truth.eval(&i, &e).total;
             data.push(Measurement::new(i, e, f, 1.0).unwrap());
         }
     }
@@ -253,8 +253,8 @@ fn full_model_is_reciprocal_and_conserves_energy() {
     // reciprocal to the cubature's tolerance (the cubature runs about h = (i + e)/|i + e|)
     let m = Glossy::new(glossy(1.0, 70.0, 1.0, 0.7, 0.3)).with_tolerance(1e-11);
     for &(ti, pi, to, po) in &GEOMETRIES[1..] {
-        let a = m.eval(&dir(ti, pi), &dir(to, po)).unwrap().total;
-        let b = m.eval(&dir(to, po), &dir(ti, pi)).unwrap().total;
+        let a = m.eval(&dir(ti, pi), &dir(to, po)).total;
+        let b = m.eval(&dir(to, po), &dir(ti, pi)).total;
         assert!((a - b).abs() <= 1e-9 * a, "{ti} {to}: {a} vs {b}");
     }
 }

@@ -141,7 +141,7 @@ fn texton_image_mean_is_the_surface_model_for_its_coverage() {
         .unwrap();
         let i = Direction::new(deg(ti), deg(pi)).unwrap();
         let e = Direction::new(deg(to), deg(po)).unwrap();
-        let model = Exact::new(surface).eval(&i, &e).unwrap().total * i.cos_theta();
+        let model = Exact::new(surface).eval(&i, &e).total * i.cos_theta();
         let mean = t.mean_radiance()[0];
         assert!(
             (mean - model).abs() < 1e-3 * model,
@@ -900,11 +900,8 @@ fn texture_mean_is_the_surface_brdf_times_cos_theta_i() {
         let mean = band.stats.mean_radiance(1)[0];
         // the model, computed here independently from the realised pits
         let surface = layout.surface(0.8).unwrap();
-        let model = Exact::new(surface)
-            .eval(&s.incident, &s.exitant)
-            .unwrap()
-            .total
-            * s.incident.cos_theta();
+        let model =
+            Exact::new(surface).eval(&s.incident, &s.exitant).total * s.incident.cos_theta();
         assert!((model - r.model_radiance()[0]).abs() < 1e-14);
         let rel = (mean - model) / model;
         assert!(

@@ -44,10 +44,9 @@ proptest! {
     ) {
         let i = Direction::new(ti, pi).unwrap();
         let e = Direction::new(to, po).unwrap();
-        let full = Exact::new(Surface::single(albedo, aperture).unwrap()).eval(&i, &e).unwrap().total;
+        let full = Exact::new(Surface::single(albedo, aperture).unwrap()).eval(&i, &e).total;
         let part = Exact::new(Surface::new(albedo, coverage, ApertureDistribution::Single(aperture)).unwrap())
             .eval(&i, &e)
-            .unwrap()
             .total;
         let want = coverage * full + (1.0 - coverage) * albedo / PI;
         prop_assert!((part - want).abs() <= 1e-13 * want.max(1e-300) + 1e-16);

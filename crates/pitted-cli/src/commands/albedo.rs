@@ -31,8 +31,8 @@ pub struct Args {
 /// tight tolerance cost an hour otherwise (the defaults use 10⁵ to 10⁷).
 const MAX_EVALUATIONS: u64 = 20_000_000;
 
-/// The exact model with an evaluation budget: once spent, every evaluation fails at once, which
-/// ends the (nested, adaptive) quadrature quickly.
+/// The exact model with an evaluation budget: once spent, every checked evaluation (the one the
+/// quadrature makes) fails at once, which ends the (nested, adaptive) quadrature quickly.
 struct Budgeted<B: Brdf> {
     model: B,
     /// Single-aperture evaluations per evaluation of the model.
@@ -44,7 +44,17 @@ impl<B: Brdf> Brdf for Budgeted<B> {
     fn name(&self) -> &'static str {
         self.model.name()
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, pitted::Error> {
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+        self.model.eval(incident, exitant)
+    }
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), pitted::Error> {
+        self.model.domain(incident, exitant)
+    }
+    fn checked_eval(
+        &self,
+        incident: &Direction,
+        exitant: &Direction,
+    ) -> Result<BrdfValue, pitted::Error> {
         // one thread evaluates: a plain load and store suffice
         let left = self.left.load(Ordering::Relaxed);
         if left == 0 {
@@ -52,7 +62,7 @@ impl<B: Brdf> Brdf for Budgeted<B> {
         }
         self.left
             .store(left.saturating_sub(self.cost), Ordering::Relaxed);
-        self.model.eval(incident, exitant)
+        self.model.checked_eval(incident, exitant)
     }
 }
 

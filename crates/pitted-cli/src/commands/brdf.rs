@@ -65,7 +65,7 @@ pub fn run(args: Args) -> Result<()> {
         None => args.model.model(surface)?,
     };
     let (i, e) = args.directions.directions(None)?;
-    let v = model.eval(&i, &e)?;
+    let v = model.checked_eval(&i, &e)?;
     let stochastic = args.model.method.is_stochastic();
     if args.json {
         let mut obj = serde_json::json!({
@@ -168,7 +168,7 @@ fn eval_fields<'a>(
     let i = incident(field(cols.theta_i, "theta_i")?, field(cols.phi_i, "phi_i")?)?;
     let e = exitant(field(cols.theta_o, "theta_o")?, field(cols.phi_o, "phi_o")?)?;
     if let Some(model) = shared {
-        return batch_value(model.eval(&i, &e));
+        return batch_value(model.checked_eval(&i, &e));
     }
     let s = &args.surface;
     let aperture = cols
@@ -189,7 +189,7 @@ fn eval_fields<'a>(
     let model = args
         .model
         .model(s.surface_with(aperture, albedo, coverage)?)?;
-    batch_value(model.eval(&i, &e))
+    batch_value(model.checked_eval(&i, &e))
 }
 
 fn eval_row(

@@ -2,10 +2,8 @@
 //! and the choice of reflectance model. Degrees on the command line, radians in the library.
 
 use anyhow::{bail, Context, Result};
-use pitted::{
-    ApertureDistribution, Brdf, Closed, Direction, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
-    OrenNayarVariant, PathTrace, Surface,
-};
+use pitted::brdf::ModelOptions;
+use pitted::{ApertureDistribution, Brdf, Direction, Effects, Surface};
 
 /// A usage error found after parsing (a required option missing, options that do not go
 /// together): the program exits with status 2, as for the errors clap finds.
@@ -59,11 +57,7 @@ impl SurfaceArgs {
             ApertureDistribution::Weighted(parse_weighted(list)?)
         } else if let Some(range) = &self.aperture_range {
             let (lo, hi) = parse_pair(range, "aperture-range")?;
-            ApertureDistribution::Uniform {
-                min: lo.to_radians(),
-                max: hi.to_radians(),
-                nodes: 24,
-            }
+            ApertureDistribution::uniform(lo.to_radians(), hi.to_radians())
         } else {
             ApertureDistribution::Single(aperture.to_radians())
         };
@@ -180,9 +174,23 @@ pub enum Method {
 }
 
 impl Method {
+    /// The core's method of this name (where models are built and the effect-switch rule lives).
+    pub fn core(self) -> pitted::brdf::Method {
+        use pitted::brdf::Method as M;
+        match self {
+            Method::Exact => M::Exact,
+            Method::Closed => M::Closed,
+            Method::Montecarlo => M::MonteCarlo,
+            Method::Pathtrace => M::PathTrace,
+            Method::OrenNayar => M::OrenNayar,
+            Method::OrenNayarQualitative => M::OrenNayarQualitative,
+            Method::Lambert => M::Lambert,
+        }
+    }
+
     /// Whether the method reports a standard error.
     pub fn is_stochastic(self) -> bool {
-        matches!(self, Method::Montecarlo | Method::Pathtrace)
+        self.core().is_stochastic()
     }
 }
 
@@ -234,26 +242,12 @@ impl ModelArgs {
                 self.samples
             );
         }
-        let effects = self.effects();
-        let rho = surface.albedo();
-        let sigma = self.sigma.to_radians();
-        if effects != Effects::default()
-            && !matches!(self.method, Method::Exact | Method::Montecarlo)
-        {
-            bail!("--no-interreflection, --no-cast-shadow and --no-interposition need --method exact or montecarlo");
-        }
-        Ok(match self.method {
-            Method::Exact => Box::new(Exact::new(surface).with_effects(effects)),
-            Method::Closed => Box::new(Closed::new(surface)?),
-            Method::Montecarlo => {
-                Box::new(MonteCarlo::new(surface, self.samples, self.seed)?.with_effects(effects))
-            }
-            Method::Pathtrace => Box::new(PathTrace::new(surface, self.samples, self.seed)?),
-            Method::OrenNayar => Box::new(OrenNayar::new(rho, sigma, OrenNayarVariant::Full)?),
-            Method::OrenNayarQualitative => {
-                Box::new(OrenNayar::new(rho, sigma, OrenNayarVariant::Qualitative)?)
-            }
-            Method::Lambert => Box::new(Lambert::new(rho)?),
-        })
+        let options = ModelOptions {
+            effects: self.effects(),
+            samples: self.samples,
+            seed: self.seed,
+            sigma: self.sigma.to_radians(),
+        };
+        Ok(self.method.core().build(surface, &options)?)
     }
 }

@@ -253,11 +253,7 @@ impl LayoutArgs {
             ApertureDistribution::Weighted(parse_weighted(list)?)
         } else if let Some(range) = &self.aperture_range {
             let (lo, hi) = parse_pair(range, "--aperture-range")?;
-            ApertureDistribution::Uniform {
-                min: lo.to_radians(),
-                max: hi.to_radians(),
-                nodes: 24,
-            }
+            ApertureDistribution::uniform(lo.to_radians(), hi.to_radians())
         } else {
             ApertureDistribution::Single(self.aperture.to_radians())
         })

@@ -193,7 +193,10 @@ fn texton_models(
     let cos_i = scene.incident.cos_theta();
     let eval = |rho: f64, cov: f64| -> Result<f64, pitted::Error> {
         let s = Surface::new(rho, cov, pitted::ApertureDistribution::Single(aperture))?;
-        Ok(Exact::new(s).eval(&scene.incident, &scene.exitant)?.total * cos_i)
+        Ok(Exact::new(s)
+            .checked_eval(&scene.incident, &scene.exitant)?
+            .total
+            * cos_i)
     };
     let image = channels.try_combine(|rho| eval(rho, coverage))?;
     let pit = channels.try_combine(|rho| eval(rho, 1.0))?;

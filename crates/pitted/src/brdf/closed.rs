@@ -59,16 +59,39 @@ pub fn hemisphere_single(rho: f64, alpha: f64, beta: f64, backward: bool) -> f64
     }
 }
 
+/// Whether the closed forms cover the pair: both directions in the plane of incidence (Δφ = 0° or
+/// 180°), or either along the normal.
+fn in_plane(incident: &Direction, exitant: &Direction) -> bool {
+    let dphi = relative_azimuth(incident, exitant);
+    incident.theta() == 0.0 || exitant.theta() == 0.0 || dphi < 1e-9 || (PI - dphi) < 1e-9
+}
+
 impl Brdf for Closed {
     fn name(&self) -> &'static str {
         "closed"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+        if super::check_divergence(&self.surface, incident, exitant, super::Effects::default())
+            .is_err()
+        {
+            return BrdfValue::diverging();
+        }
+        if !in_plane(incident, exitant) {
+            return BrdfValue::undefined();
+        }
         let dphi = relative_azimuth(incident, exitant);
         let (ti, to) = (incident.theta(), exitant.theta());
+        let rho = self.surface.albedo();
+        let cov = self.surface.coverage();
+        let backward = dphi < FRAC_PI_2;
+        let single = hemisphere_single(rho, ti, to, backward);
+        let multiple = rho * rho / (2.0 * PI * (2.0 - rho));
+        BrdfValue::from_parts(cov * single + (1.0 - cov) * rho / PI, cov * multiple)
+    }
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
         super::check_divergence(&self.surface, incident, exitant, super::Effects::default())?;
-        let in_plane = ti == 0.0 || to == 0.0 || dphi < 1e-9 || (PI - dphi) < 1e-9;
-        if !in_plane {
+        if !in_plane(incident, exitant) {
+            let dphi = relative_azimuth(incident, exitant);
             return Err(Error::invalid(
                 "phi_o",
                 format!(
@@ -78,14 +101,6 @@ impl Brdf for Closed {
                 ),
             ));
         }
-        let rho = self.surface.albedo();
-        let cov = self.surface.coverage();
-        let backward = dphi < FRAC_PI_2;
-        let single = hemisphere_single(rho, ti, to, backward);
-        let multiple = rho * rho / (2.0 * PI * (2.0 - rho));
-        Ok(BrdfValue::from_parts(
-            cov * single + (1.0 - cov) * rho / PI,
-            cov * multiple,
-        ))
+        Ok(())
     }
 }

@@ -48,9 +48,14 @@ impl Brdf for Exact {
     fn name(&self) -> &'static str {
         "exact"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
-        super::check_divergence(&self.surface, incident, exitant, self.effects)?;
-        Ok(surface_brdf(&self.surface, incident, exitant, self.effects))
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+        if self.domain(incident, exitant).is_err() {
+            return BrdfValue::diverging();
+        }
+        surface_brdf(&self.surface, incident, exitant, self.effects)
+    }
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+        super::check_divergence(&self.surface, incident, exitant, self.effects)
     }
 }
 

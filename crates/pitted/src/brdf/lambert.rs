@@ -27,7 +27,7 @@ impl Brdf for Lambert {
     fn name(&self) -> &'static str {
         "lambert"
     }
-    fn eval(&self, _incident: &Direction, _exitant: &Direction) -> Result<BrdfValue, Error> {
-        Ok(BrdfValue::from_parts(self.albedo / PI, 0.0))
+    fn eval(&self, _incident: &Direction, _exitant: &Direction) -> BrdfValue {
+        BrdfValue::from_parts(self.albedo / PI, 0.0)
     }
 }

@@ -10,6 +10,7 @@ mod closed;
 mod exact;
 pub mod glossy;
 mod lambert;
+mod method;
 mod montecarlo;
 mod oren_nayar;
 mod pathtrace;
@@ -19,6 +20,7 @@ pub use closed::{hemisphere_single as closed_single, Closed};
 pub use exact::{general_single_integral, pit_brdf, single_scattering_factor, Exact};
 pub use glossy::{GlossyPathTrace, GlossySurface, Wall};
 pub use lambert::Lambert;
+pub use method::{Method, ModelOptions};
 pub use montecarlo::MonteCarlo;
 pub use oren_nayar::{OrenNayar, OrenNayarVariant};
 pub use pathtrace::PathTrace;
@@ -50,6 +52,16 @@ impl BrdfValue {
             multiple,
             stderr: None,
         }
+    }
+
+    /// The value where the BRDF diverges (MATH.md §9): `+∞` in every part.
+    pub fn diverging() -> Self {
+        BrdfValue::from_parts(f64::INFINITY, f64::INFINITY)
+    }
+
+    /// The value outside a model's domain: NaN in every part (no value exists there).
+    pub fn undefined() -> Self {
+        BrdfValue::from_parts(f64::NAN, f64::NAN)
     }
 }
 
@@ -126,17 +138,55 @@ pub struct BrdfSample {
 }
 
 /// A reflectance model: every model in the crate answers the same questions.
+///
+/// Everything a model needs is validated when it is built (its constructor returns `Result`), so
+/// [`Brdf::eval`] cannot fail. Where the BRDF has no finite value `eval` says so in the value
+/// itself: `+∞` where it diverges (MATH.md §9), NaN where a model does not cover the geometry (the
+/// paper's closed forms hold in the plane of incidence only). [`Brdf::checked_eval`] is the one
+/// place that turns those into an [`Error`] naming the reason; the CLI, Python and wasm report
+/// values through it.
+///
+/// ```
+/// use pitted::{Brdf, Direction, Exact, Surface};
+/// let model = Exact::new(Surface::single(0.8, 90f64.to_radians())?);
+/// let i = Direction::from_degrees(30.0, 0.0)?;
+/// let e = Direction::from_degrees(45.0, 180.0)?;
+/// let f = model.eval(&i, &e);
+/// assert!(f.total > 0.0 && (f.total - (f.single + f.multiple)).abs() < 1e-15);
+/// // reciprocity
+/// assert!((model.eval(&e, &i).total - f.total).abs() < 1e-12 * f.total);
+/// // both directions at the horizon in retro-reflection: the BRDF diverges
+/// let h = Direction::from_degrees(90.0, 0.0)?;
+/// assert_eq!(model.eval(&h, &h).total, f64::INFINITY);
+/// assert!(model.checked_eval(&h, &h).is_err());
+/// # Ok::<(), pitted::Error>(())
+/// ```
 pub trait Brdf: Send + Sync {
     /// A short name, e.g. `"exact"`.
     fn name(&self) -> &'static str;
 
-    /// The BRDF f(i, e) in sr⁻¹, for light arriving from `incident` and leaving towards `exitant`.
-    /// Errors only where a model does not cover the geometry (the paper's closed forms hold in the
-    /// plane of incidence only).
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error>;
+    /// The BRDF f(i, e) in sr⁻¹, for light arriving from `incident` and leaving towards `exitant`:
+    /// `+∞` in every part where it diverges, NaN outside the model's domain (see
+    /// [`Brdf::domain`]).
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue;
+
+    /// `Ok` where [`Brdf::eval`] has a finite value; otherwise the error that names why not
+    /// ([`Error::Diverges`], or the parameter outside the model's domain).
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+        let _ = (incident, exitant);
+        Ok(())
+    }
+
+    /// [`Brdf::eval`] where [`Brdf::domain`] admits the directions, its error otherwise: the one
+    /// function the front ends use to report a value.
+    fn checked_eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+        self.domain(incident, exitant)?;
+        Ok(self.eval(incident, exitant))
+    }
 
     /// Samples an incident direction for a given exitant one from `u ∈ [0,1)²`. The default is
-    /// cosine-weighted hemisphere sampling, adequate for all these diffuse-like models.
+    /// cosine-weighted hemisphere sampling, adequate for all these diffuse-like models; its density
+    /// is [`Brdf::pdf`].
     fn sample(&self, exitant: &Direction, u: [f64; 2]) -> Option<BrdfSample> {
         let _ = exitant;
         let r = u[0].sqrt();
@@ -149,8 +199,9 @@ pub trait Brdf: Send + Sync {
         })
     }
 
-    /// Density of [`Brdf::sample`] for `incident` given `exitant`, sr⁻¹.
-    fn pdf(&self, exitant: &Direction, incident: &Direction) -> f64 {
+    /// Density of [`Brdf::sample`] for `incident` given `exitant`, sr⁻¹ (the arguments in
+    /// [`Brdf::eval`]'s order).
+    fn pdf(&self, incident: &Direction, exitant: &Direction) -> f64 {
         let _ = exitant;
         incident.cos_theta() / PI
     }
@@ -192,7 +243,7 @@ pub fn directional_albedo_quadrature<B: Brdf + ?Sized>(
             let theta = s.clamp(0.0, 1.0).sqrt().asin();
             adaptive(
                 &mut |dphi: f64| match Direction::new(theta, incident.phi() + dphi)
-                    .and_then(|e| model.eval(incident, &e))
+                    .and_then(|e| model.checked_eval(incident, &e))
                 {
                     Ok(v) => v.total,
                     Err(e) => {

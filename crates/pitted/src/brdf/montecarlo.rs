@@ -15,6 +15,8 @@ use std::f64::consts::PI;
 #[derive(Clone, Debug)]
 pub struct MonteCarlo {
     surface: Surface,
+    /// One pit per aperture node of `surface`, built (and validated) once.
+    pits: Vec<Pit>,
     samples: u64,
     seed: u64,
     effects: Effects,
@@ -26,18 +28,31 @@ impl MonteCarlo {
         if samples < 2 {
             return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
         }
+        let rho = surface.albedo();
+        let pits = surface
+            .aperture_nodes()
+            .iter()
+            .map(|&(a, _)| Pit::new(a, rho))
+            .collect::<Result<_, _>>()?;
         Ok(MonteCarlo {
             surface,
+            pits,
             samples,
             seed,
             effects: Effects::default(),
         })
     }
     /// Switch effects off. Interposition cannot be switched off here (the method traces the view
-    /// ray), which is reported as an error at evaluation.
-    pub fn with_effects(mut self, effects: Effects) -> MonteCarlo {
+    /// ray): that is an error naming `interposition`.
+    pub fn with_effects(mut self, effects: Effects) -> Result<MonteCarlo, Error> {
+        if !effects.interposition {
+            return Err(Error::invalid(
+                "interposition",
+                "cannot be switched off for method montecarlo (it traces the view ray); use exact",
+            ));
+        }
         self.effects = effects;
-        self
+        Ok(self)
     }
 }
 
@@ -73,14 +88,10 @@ impl Brdf for MonteCarlo {
     fn name(&self) -> &'static str {
         "montecarlo"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
-        if !self.effects.interposition {
-            return Err(Error::invalid(
-                "interposition",
-                "cannot be switched off for method montecarlo (it traces the view ray); use exact",
-            ));
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+        if self.domain(incident, exitant).is_err() {
+            return BrdfValue::diverging();
         }
-        super::check_divergence(&self.surface, incident, exitant, self.effects)?;
         let rho = self.surface.albedo();
         let cov = self.surface.coverage();
         // By reciprocity (MATH.md §4) the more grazing direction is made the sampled (view) one:
@@ -93,10 +104,7 @@ impl Brdf for MonteCarlo {
             };
         let (i, e) = frame_vectors(incident, exitant);
         let nodes = self.surface.aperture_nodes();
-        let pits: Vec<Pit> = nodes
-            .iter()
-            .map(|&(a, _)| Pit::new(a, rho))
-            .collect::<Result<_, _>>()?;
+        let pits = &self.pits;
         let ci = i.z;
         let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
         let (mut sum, mut sum2) = (0.0, 0.0);
@@ -123,7 +131,7 @@ impl Brdf for MonteCarlo {
         let multiple: f64 = if self.effects.interreflection {
             nodes
                 .iter()
-                .zip(&pits)
+                .zip(pits)
                 .map(|(nd, p)| nd.1 * p.multiple_scattering_brdf())
                 .sum()
         } else {
@@ -132,6 +140,9 @@ impl Brdf for MonteCarlo {
         let single = cov * mean + (1.0 - cov) * rho / PI;
         let mut v = BrdfValue::from_parts(single, cov * multiple);
         v.stderr = Some(cov * (var / n).sqrt());
-        Ok(v)
+        v
+    }
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+        super::check_divergence(&self.surface, incident, exitant, self.effects)
     }
 }

@@ -102,11 +102,11 @@ impl Brdf for OrenNayar {
             OrenNayarVariant::Qualitative => "oren-nayar-qualitative",
         }
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
-        Ok(self.value(
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+        self.value(
             incident.theta(),
             exitant.theta(),
             relative_azimuth(incident, exitant),
-        ))
+        )
     }
 }

@@ -88,8 +88,10 @@ impl Brdf for PathTrace {
     fn name(&self) -> &'static str {
         "pathtrace"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
-        super::check_divergence(&self.surface, incident, exitant, super::Effects::default())?;
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+        if self.domain(incident, exitant).is_err() {
+            return BrdfValue::diverging();
+        }
         let rho = self.surface.albedo();
         let cov = self.surface.coverage();
         // Reciprocity: sample along the more grazing direction (see MonteCarlo::eval).
@@ -123,6 +125,9 @@ impl Brdf for PathTrace {
         let _ = s2;
         let mut v = BrdfValue::from_parts(cov * ms + (1.0 - cov) * rho / PI, cov * mm);
         v.stderr = Some(cov * (var / n).sqrt());
-        Ok(v)
+        v
+    }
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+        super::check_divergence(&self.surface, incident, exitant, super::Effects::default())
     }
 }

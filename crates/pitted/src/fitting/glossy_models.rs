@@ -286,7 +286,7 @@ impl ParametricModel for OrenNayarLobeModel<'_> {
         for (j, o) in out.iter_mut().enumerate() {
             let (i, e) = &self.geometries[j];
             let (iv, ev) = self.vectors[j];
-            *o = diffuse.eval(i, e)?.total + p[2] * flat_lobe_vectors(p[3], ior, iv, ev);
+            *o = diffuse.eval(i, e).total + p[2] * flat_lobe_vectors(p[3], ior, iv, ev);
         }
         Ok(())
     }

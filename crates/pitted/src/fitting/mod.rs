@@ -395,7 +395,7 @@ impl FitResult {
     pub fn predict(&self, data: &[Measurement]) -> Result<Vec<f64>, Error> {
         let model = self.model()?;
         data.iter()
-            .map(|m| model.eval(&m.incident, &m.exitant).map(|v| v.total))
+            .map(|m| model.checked_eval(&m.incident, &m.exitant).map(|v| v.total))
             .collect()
     }
 }

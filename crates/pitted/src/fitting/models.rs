@@ -228,10 +228,14 @@ impl<'a> OrenNayarModel<'a> {
     /// `(f1, f2)` at ρ = 1 for every geometry.
     fn parts(&self, sigma: f64) -> Result<Vec<(f64, f64)>, Error> {
         let model = OrenNayar::new(1.0, sigma, self.variant)?;
-        self.geometries
+        Ok(self
+            .geometries
             .iter()
-            .map(|(i, e)| model.eval(i, e).map(|v| (v.single, v.multiple)))
-            .collect()
+            .map(|(i, e)| {
+                let v = model.eval(i, e);
+                (v.single, v.multiple)
+            })
+            .collect())
     }
 }
 
@@ -378,7 +382,7 @@ mod tests {
             crate::Surface::new(0.7, 0.6, crate::ApertureDistribution::Single(0.9)).unwrap();
         let exact = crate::Exact::new(surface);
         for (j, (i, e)) in g.iter().enumerate() {
-            let v = exact.eval(i, e).unwrap().total;
+            let v = exact.eval(i, e).total;
             assert!((f[j] - v).abs() < 1e-13, "{} vs {v}", f[j]);
         }
     }

@@ -313,7 +313,8 @@ impl TextureRenderer {
         let shader = Shader::new(scene, settings.projection, &apertures)?;
         let cos_i = shader.frame.cos_theta_i();
         let model = shader.channels.try_combine(|rho| {
-            let f = Exact::new(layout.surface(rho)?).eval(&scene.incident, &scene.exitant)?;
+            let f =
+                Exact::new(layout.surface(rho)?).checked_eval(&scene.incident, &scene.exitant)?;
             Ok(f.total * cos_i)
         })?;
         let vs = shader.frame.vertical_scale;

@@ -43,7 +43,10 @@ pub fn meridian(
             };
             (
                 beta,
-                model.eval(&i, &e).map(|v| v.total).unwrap_or(f64::NAN),
+                model
+                    .checked_eval(&i, &e)
+                    .map(|v| v.total)
+                    .unwrap_or(f64::NAN),
             )
         })
         .collect()
@@ -218,9 +221,7 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
     let exact_pts: Vec<(f64, f64)> = (0..=10)
         .map(|k| k as f64 / 10.0)
         .map(|r| {
-            let v = Exact::new(hemisphere(r))
-                .eval(&dir(60.0, 0.0), &dir(60.0, 180.0))
-                .expect("eval");
+            let v = Exact::new(hemisphere(r)).eval(&dir(60.0, 0.0), &dir(60.0, 180.0));
             (r, v.total)
         })
         .collect();
@@ -353,7 +354,7 @@ fn hemisphere_map(model: &dyn Brdf, ti: f64, n: usize) -> (Vec<Vec<f64>>, Vec<Ve
                     let r = x.hypot(y).min(89.9);
                     let az = y.atan2(x).to_degrees();
                     let v = model
-                        .eval(&i, &dir(r, az))
+                        .checked_eval(&i, &dir(r, az))
                         .map(|v| v.total)
                         .unwrap_or(f64::NAN);
                     (v, Some([ti, r, az, v]))
@@ -724,15 +725,15 @@ pub fn validation(q: &Quality) -> Result<Section> {
         .map(|(k, &(psi, rho, ti, to, dphi))| -> Result<String> {
             let surface = Surface::single(rho, psi.to_radians())?;
             let (i, e) = (dir(ti, 0.0), dir(to, dphi));
-            let exact = Exact::new(surface.clone()).eval(&i, &e)?;
+            let exact = Exact::new(surface.clone()).checked_eval(&i, &e)?;
             let closed = if psi == 90.0 && (dphi == 0.0 || dphi == 180.0 || ti == 0.0 || to == 0.0) {
-                let c = Closed::new(surface.clone())?.eval(&i, &e)?.total;
+                let c = Closed::new(surface.clone())?.checked_eval(&i, &e)?.total;
                 format!("{c:.10}")
             } else {
                 "—".into()
             };
-            let mc = MonteCarlo::new(surface.clone(), q.samples, 1000 + k as u64)?.eval(&i, &e)?;
-            let pt = PathTrace::new(surface, q.samples, 2000 + k as u64)?.eval(&i, &e)?;
+            let mc = MonteCarlo::new(surface.clone(), q.samples, 1000 + k as u64)?.checked_eval(&i, &e)?;
+            let pt = PathTrace::new(surface, q.samples, 2000 + k as u64)?.checked_eval(&i, &e)?;
             let z = |v: &pitted::BrdfValue| (v.total - exact.total) / v.stderr.unwrap_or(f64::NAN);
             Ok(format!(
                 "<tr><td>{psi}</td><td>{rho}</td><td>{ti}</td><td>{to}</td><td>{dphi}</td><td>{:.10}</td><td>{closed}</td>\

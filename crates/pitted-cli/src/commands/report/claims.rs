@@ -34,7 +34,7 @@ fn plane(model: &dyn Brdf, ti: f64, beta: f64) -> f64 {
         dir(-beta, 180.0)
     };
     model
-        .eval(&dir(ti, 0.0), &e)
+        .checked_eval(&dir(ti, 0.0), &e)
         .map(|v| v.total)
         .unwrap_or(f64::NAN)
 }

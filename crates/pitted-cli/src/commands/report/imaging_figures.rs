@@ -228,14 +228,14 @@ pub fn colour(_q: &Quality) -> Result<Section> {
         vec![("plane (Lambert ρ/π)".into(), rgb.map(|r| r / PI))];
     let pit_normal = rgb.map(|r| {
         Exact::new(Surface::single(r, FRAC_PI_2).expect("s"))
-            .eval(&i, &e)
+            .checked_eval(&i, &e)
             .map(|v| v.total)
             .unwrap_or(f64::NAN)
     });
     entries.push(("pits, normal incidence and view".into(), pit_normal));
     let pit_forward = rgb.map(|r| {
         Exact::new(Surface::single(r, FRAC_PI_2).expect("s"))
-            .eval(&forward.0, &forward.1)
+            .checked_eval(&forward.0, &forward.1)
             .map(|v| v.total)
             .unwrap_or(f64::NAN)
     });

@@ -129,7 +129,7 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
                 (
                     b,
                     model
-                        .eval(&dir(ti, 0.0), &e)
+                        .checked_eval(&dir(ti, 0.0), &e)
                         .map(|v| v.total)
                         .unwrap_or(f64::NAN),
                 )

@@ -121,7 +121,7 @@ impl Brdf for Glossy {
     fn name(&self) -> &'static str {
         "glossy"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
         let single = if self.fixed {
             self.surface
                 .single_scattering_rule(incident, exitant, crate::fitting::FIT_RULE)
@@ -139,7 +139,7 @@ impl Brdf for Glossy {
                 }
             }
         }
-        Ok(BrdfValue::from_parts(single, cov * multiple))
+        BrdfValue::from_parts(single, cov * multiple)
     }
 }
 
@@ -177,7 +177,7 @@ pub fn linear_combination(
     )?;
     let p = GlossyPathTrace::new(spec, samples, seed ^ 0x9e37_79b9_7f4a_7c15)?
         .estimate(incident, exitant);
-    let matte = crate::brdf::Exact::new(surface.surface.clone()).eval(incident, exitant)?;
+    let matte = crate::brdf::Exact::new(surface.surface.clone()).checked_eval(incident, exitant)?;
     Ok(LinearCombination {
         glossy: g.single + g.multiple,
         combination: (1.0 - s) * matte.total + s * (p.single + p.multiple),

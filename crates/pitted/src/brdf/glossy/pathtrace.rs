@@ -201,10 +201,10 @@ impl Brdf for GlossyPathTrace {
     fn name(&self) -> &'static str {
         "glossy-pathtrace"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
         let est = self.estimate(incident, exitant);
         let mut v = BrdfValue::from_parts(est.single, est.multiple);
         v.stderr = Some(est.total_stderr);
-        Ok(v)
+        v
     }
 }

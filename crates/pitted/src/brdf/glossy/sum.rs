@@ -70,9 +70,9 @@ impl Brdf for OrenNayarLobe {
     fn name(&self) -> &'static str {
         "oren-nayar-glossy"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
-        let d = self.diffuse.eval(incident, exitant)?;
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+        let d = self.diffuse.eval(incident, exitant);
         let lobe = self.weight * flat_lobe(self.roughness, self.ior, incident, exitant);
-        Ok(BrdfValue::from_parts(d.single + lobe, d.multiple))
+        BrdfValue::from_parts(d.single + lobe, d.multiple)
     }
 }
