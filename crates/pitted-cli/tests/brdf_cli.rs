@@ -253,7 +253,7 @@ fn effect_switches_and_aperture_distributions() {
     assert!(r > lo.min(hi) && r < lo.max(hi));
     fails_with(
         &[&base[..], &["--no-cast-shadow", "--method", "closed"]].concat(),
-        "--method exact",
+        "need method exact or montecarlo, got method closed",
     );
 }
 
