@@ -2,7 +2,10 @@
 
 use numpy::ndarray::{ArrayD, IxDyn};
 use pitted::brdf::directional_albedo_quadrature;
+use pitted::brdf::glossy::Glossy;
+use pitted::GlossySurface;
 use pitted::{ApertureDistribution, Direction, Exact, Surface};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::array::*;
@@ -12,12 +15,15 @@ use crate::brdf::{spec_from_args, Apertures};
 /// `coverage · Σ w ρ cos²(Ψ/2)/(1 − ρ sin²(Ψ/2)) + (1 − coverage) ρ` (independent of theta_i), or
 /// with `integrate=True` the exact BRDF integrated by adaptive quadrature to relative `tolerance`
 /// (as `pitted albedo` prints). Arrays `theta_i`, `aperture`, `albedo`, `coverage` broadcast;
-/// angles in degrees unless `degrees=False`.
+/// angles in degrees unless `degrees=False`. Glossy walls (`specular` > 0, with `roughness` and
+/// `ior` as for `brdf`) have no closed form: they need `integrate=True`.
 #[pyfunction]
 #[pyo3(signature = (theta_i=None, *, aperture=None, albedo=None, coverage=None, apertures=None,
-    aperture_range=None, integrate=false, tolerance=1e-9, degrees=true),
+    aperture_range=None, integrate=false, tolerance=1e-9, degrees=true, specular=0.0, roughness=0.2,
+    ior=1.5),
     text_signature = "(theta_i=0.0, *, aperture=90.0, albedo=1.0, coverage=1.0, apertures=None, \
-    aperture_range=None, integrate=False, tolerance=1e-09, degrees=True)")]
+    aperture_range=None, integrate=False, tolerance=1e-09, degrees=True, specular=0.0, \
+    roughness=0.2, ior=1.5)")]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn albedo<'py>(
     py: Python<'py>,
@@ -30,6 +36,9 @@ pub(crate) fn albedo<'py>(
     integrate: bool,
     tolerance: f64,
     degrees: bool,
+    specular: f64,
+    roughness: f64,
+    ior: f64,
 ) -> PyResult<Py<PyAny>> {
     pitted::brdf::check_albedo_tolerance(tolerance).map_err(value_error)?;
     let spec = spec_from_args(
@@ -43,7 +52,13 @@ pub(crate) fn albedo<'py>(
         true,
         0,
         0,
+        (specular, roughness, ior),
     )?;
+    if spec.wall.is_some() && !integrate {
+        return Err(PyValueError::new_err(
+            "integrate must be True with specular > 0 (glossy walls have no closed-form albedo)",
+        ));
+    }
     let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
     let zero = ArrayD::from_elem(IxDyn(&[]), 0.0);
     let default_aperture = ArrayD::from_elem(IxDyn(&[]), angle_default(90.0, degrees));
@@ -76,7 +91,12 @@ pub(crate) fn albedo<'py>(
                 let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
                 let closed = surface.directional_albedo();
                 let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;
-                slot[0] = if integrate {
+                slot[0] = if let Some((specular, roughness, ior)) = spec.wall {
+                    let glossy = GlossySurface::new(surface, specular, roughness, ior)?;
+                    // the lobe's cubature a decade tighter than the quadrature, as the CLI does
+                    let model = Glossy::new(glossy).with_tolerance(tolerance * 0.1);
+                    directional_albedo_quadrature(&model, &i, tolerance)?
+                } else if integrate {
                     directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?
                 } else {
                     closed

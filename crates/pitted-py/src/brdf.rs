@@ -1,7 +1,7 @@
 //! The pitted models: `brdf`, `brdf_parts` and `brdf_local`, with the per-thread model cache.
 
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
-use pitted::brdf::{Method, ModelOptions};
+use pitted::brdf::{GlossySurface, Method, ModelOptions};
 use pitted::{ApertureDistribution, Brdf, Direction, Effects, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -50,6 +50,8 @@ pub(crate) struct ModelSpec {
     pub(crate) effects: Effects,
     pub(crate) samples: u64,
     pub(crate) seed: u64,
+    /// Glossy walls `(specular, roughness, ior)` (MATH.md §8), `None` for matte ones (s = 0).
+    pub(crate) wall: Option<(f64, f64, f64)>,
 }
 
 impl ModelSpec {
@@ -72,7 +74,13 @@ impl ModelSpec {
             seed: self.seed,
             sigma: 0.0,
         };
-        self.method.build(surface, &options)
+        match self.wall {
+            Some((specular, roughness, ior)) => self.method.build_glossy(
+                GlossySurface::new(surface, specular, roughness, ior)?,
+                &options,
+            ),
+            None => self.method.build(surface, &options),
+        }
     }
 }
 
@@ -117,6 +125,7 @@ pub(crate) fn spec_from_args(
     interposition: bool,
     samples: u64,
     seed: u64,
+    wall: (f64, f64, f64),
 ) -> PyResult<ModelSpec> {
     let given = [
         aperture.is_some(),
@@ -146,13 +155,31 @@ pub(crate) fn spec_from_args(
         interposition,
     };
     method.check_effects(effects).map_err(value_error)?;
-    Ok(ModelSpec {
+    let (specular, roughness, ior) = wall;
+    // the wall's ranges and the glossy method rule, checked once before any element (the body
+    // albedo is each element's; 0.5 stands in for it here)
+    pitted::Wall::new(0.5, specular, roughness, ior).map_err(value_error)?;
+    let wall = (specular > 0.0).then_some(wall);
+    let spec = ModelSpec {
         apertures,
         method,
         effects,
         samples,
         seed,
-    })
+        wall,
+    };
+    if let Some((specular, roughness, ior)) = wall {
+        let probe = Surface::single(0.5, 1.0).map_err(value_error)?;
+        let glossy = GlossySurface::new(probe, specular, roughness, ior).map_err(value_error)?;
+        let options = ModelOptions {
+            effects,
+            samples,
+            seed,
+            sigma: 0.0,
+        };
+        method.build_glossy(glossy, &options).map_err(value_error)?;
+    }
+    Ok(spec)
 }
 
 /// Shared body of `brdf` and `brdf_parts`: `k = 1` gives the total, `k = 2` (single, multiple).
@@ -252,16 +279,21 @@ pub(crate) fn brdf_impl(
 ///   hemispherical pits, plane of incidence), `"montecarlo"` or `"pathtrace"` (seeded, `samples`
 ///   per evaluation).
 /// - `interreflection`, `cast_shadow`, `interposition`: switch effects off (exact, montecarlo).
+/// - `specular` s in [0, 1], `roughness` α in [0, 1], `ior` η in (1, 3]: glossy walls
+///   `f_wall = (1 − s) ρ/π + s F(η) GGX(α)` (MATH.md §8), like the CLI's `--specular`,
+///   `--roughness`, `--ior`; s > 0 needs method `"exact"` or `"pathtrace"` and all effects on.
 ///
 /// Invalid arguments raise `ValueError` with the library's message (the CLI's text after
 /// `error: `).
 #[pyfunction]
 #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
     method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
-    cast_shadow=true, interposition=true, samples=100_000, seed=1),
+    cast_shadow=true, interposition=true, samples=100_000, seed=1, specular=0.0, roughness=0.2,
+    ior=1.5),
     text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
     method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
-    cast_shadow=True, interposition=True, samples=100000, seed=1)")]
+    cast_shadow=True, interposition=True, samples=100000, seed=1, specular=0.0, roughness=0.2, \
+    ior=1.5)")]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn brdf<'py>(
     py: Python<'py>,
@@ -281,6 +313,9 @@ pub(crate) fn brdf<'py>(
     interposition: bool,
     samples: u64,
     seed: u64,
+    specular: f64,
+    roughness: f64,
+    ior: f64,
 ) -> PyResult<Py<PyAny>> {
     let spec = spec_from_args(
         &aperture,
@@ -293,6 +328,7 @@ pub(crate) fn brdf<'py>(
         interposition,
         samples,
         seed,
+        (specular, roughness, ior),
     )?;
     let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
     let (shape, out) = brdf_impl(
@@ -307,10 +343,12 @@ pub(crate) fn brdf<'py>(
 #[pyfunction]
 #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
     method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
-    cast_shadow=true, interposition=true, samples=100_000, seed=1),
+    cast_shadow=true, interposition=true, samples=100_000, seed=1, specular=0.0, roughness=0.2,
+    ior=1.5),
     text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
     method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
-    cast_shadow=True, interposition=True, samples=100000, seed=1)")]
+    cast_shadow=True, interposition=True, samples=100000, seed=1, specular=0.0, roughness=0.2, \
+    ior=1.5)")]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn brdf_parts<'py>(
     py: Python<'py>,
@@ -330,6 +368,9 @@ pub(crate) fn brdf_parts<'py>(
     interposition: bool,
     samples: u64,
     seed: u64,
+    specular: f64,
+    roughness: f64,
+    ior: f64,
 ) -> PyResult<(Py<PyAny>, Py<PyAny>)> {
     let spec = spec_from_args(
         &aperture,
@@ -342,6 +383,7 @@ pub(crate) fn brdf_parts<'py>(
         interposition,
         samples,
         seed,
+        (specular, roughness, ior),
     )?;
     let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
     let (shape, out) = brdf_impl(
@@ -412,6 +454,7 @@ pub(crate) fn brdf_local<'py>(
         effects: Effects::default(),
         samples: 0,
         seed: 0,
+        wall: None,
     };
     let (ap, rho, cov) = (&ops[6], &ops[7], &ops[8]);
     let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {

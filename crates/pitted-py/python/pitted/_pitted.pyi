@@ -32,6 +32,9 @@ def brdf(
     interposition: bool = True,
     samples: int = 100000,
     seed: int = 1,
+    specular: float = 0.0,
+    roughness: float = 0.2,
+    ior: float = 1.5,
 ) -> Result: ...
 def brdf_parts(
     theta_i: ArrayLike,
@@ -51,6 +54,9 @@ def brdf_parts(
     interposition: bool = True,
     samples: int = 100000,
     seed: int = 1,
+    specular: float = 0.0,
+    roughness: float = 0.2,
+    ior: float = 1.5,
 ) -> Tuple[Result, Result]: ...
 def brdf_local(
     wi: ArrayLike,
@@ -91,6 +97,9 @@ def albedo(
     integrate: bool = False,
     tolerance: float = 1e-9,
     degrees: bool = True,
+    specular: float = 0.0,
+    roughness: float = 0.2,
+    ior: float = 1.5,
 ) -> Result: ...
 
 Angles4 = Tuple[Float64Array, Float64Array, Float64Array, Float64Array]

@@ -2,6 +2,7 @@
 //! where the rule that effect switches need `exact` or `montecarlo` lives (used by the CLI,
 //! Python and the explorer).
 
+use super::glossy::{Glossy, GlossyPathTrace, GlossySurface};
 use super::{
     Brdf, Closed, Effects, Exact, Lambert, MonteCarlo, OrenNayar, OrenNayarVariant, PathTrace,
 };
@@ -116,6 +117,40 @@ impl Method {
                 OrenNayarVariant::Qualitative,
             )?),
             Method::Lambert => Box::new(Lambert::new(rho)?),
+        })
+    }
+}
+
+impl Method {
+    /// The model of a surface with glossy walls (MATH.md §8) evaluated this way: `exact` (exact
+    /// single scattering, effective-albedo interreflection) or `pathtrace`; the pit's effects
+    /// cannot be switched off with glossy walls.
+    pub fn build_glossy(
+        self,
+        surface: GlossySurface,
+        options: &ModelOptions,
+    ) -> Result<Box<dyn Brdf>, Error> {
+        if options.effects != Effects::default() {
+            return Err(Error::invalid(
+                "effects",
+                "cannot be switched off with glossy walls (specular > 0)",
+            ));
+        }
+        Ok(match self {
+            Method::Exact => Box::new(Glossy::new(surface)),
+            Method::PathTrace => Box::new(GlossyPathTrace::new(
+                surface,
+                options.samples,
+                options.seed,
+            )?),
+            _ => {
+                return Err(Error::invalid(
+                    "method",
+                    format!(
+                        "must be exact or pathtrace for glossy walls (specular > 0), got {self}"
+                    ),
+                ))
+            }
         })
     }
 }

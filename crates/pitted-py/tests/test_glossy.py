@@ -1,0 +1,79 @@
+"""Glossy walls from Python (issue 15): ``specular``, ``roughness`` and ``ior`` of ``brdf``,
+``brdf_parts`` and ``albedo``, checked against identities and the path tracer (in units of its
+standard error, estimated here from independent seeds), not against the CLI."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import pitted
+
+GEOMETRIES = [(30.0, 0.0, 50.0, 180.0), (60.0, 0.0, 40.0, 90.0), (10.0, 0.0, 75.0, 0.0)]
+
+
+def test_specular_zero_is_matte_whatever_the_lobe():
+    ti, pi, to, po = np.array(GEOMETRIES).T
+    matte = pitted.brdf(ti, pi, to, po, aperture=70, albedo=0.6, coverage=0.8)
+    for roughness, ior in [(0.0, 1.1), (0.5, 2.0), (1.0, 3.0)]:
+        zero = pitted.brdf(
+            ti, pi, to, po, aperture=70, albedo=0.6, coverage=0.8,
+            specular=0.0, roughness=roughness, ior=ior,
+        )
+        np.testing.assert_allclose(zero, matte, rtol=1e-12, atol=0)
+    assert pitted.albedo(aperture=70, albedo=0.6, specular=0.0, roughness=0.7) == pytest.approx(
+        pitted.albedo(aperture=70, albedo=0.6), rel=1e-12
+    )
+
+
+def test_parts_sum_to_the_total_and_reciprocity():
+    ti, pi, to, po = np.array(GEOMETRIES).T
+    kw = dict(aperture=60, albedo=0.5, specular=0.4, roughness=0.3, ior=1.5)
+    total = pitted.brdf(ti, pi, to, po, **kw)
+    single, multiple = pitted.brdf_parts(ti, pi, to, po, **kw)
+    np.testing.assert_allclose(single + multiple, total, rtol=1e-14)
+    assert np.all(single > 0) and np.all(multiple > 0)
+    swapped = pitted.brdf(to, po, ti, pi, **kw)
+    # reciprocity holds to the lobe cubature's tolerance
+    np.testing.assert_allclose(swapped, total, rtol=1e-6)
+    # the glossy walls differ from the matte ones (the keywords reach the model)
+    matte = pitted.brdf(ti, pi, to, po, aperture=60, albedo=0.5)
+    assert np.all(np.abs(total - matte) > 1e-4 * matte)
+
+
+def test_exact_glossy_agrees_with_the_path_tracer_in_standard_errors():
+    kw = dict(aperture=60, albedo=0.5, specular=0.5, roughness=0.3, ior=1.5)
+    for ti, pi, to, po in GEOMETRIES:
+        exact = float(pitted.brdf(ti, pi, to, po, **kw))
+        runs = np.array([
+            float(pitted.brdf(ti, pi, to, po, method="pathtrace", samples=20000, seed=s, **kw))
+            for s in range(1, 17)
+        ])
+        se = runs.std(ddof=1) / np.sqrt(len(runs))
+        assert abs(runs.mean() - exact) < 4.5 * se, (ti, to, po, exact, runs.mean(), se)
+
+
+def test_glossy_albedo_integrates_and_stays_below_one():
+    a = pitted.albedo(30.0, aperture=60, albedo=0.5, specular=0.5, roughness=0.3,
+                      integrate=True, tolerance=1e-6)
+    matte = pitted.albedo(30.0, aperture=60, albedo=0.5)
+    assert 0.0 < a < 1.0 and a != pytest.approx(matte, rel=1e-3)
+    with pytest.raises(ValueError, match="integrate must be True"):
+        pitted.albedo(aperture=60, specular=0.5)
+
+
+@pytest.mark.parametrize(
+    "kw, needle",
+    [
+        (dict(specular=1.5), "specular must be in [0, 1], got 1.5"),
+        (dict(specular=float("nan")), "specular must be a finite number"),
+        (dict(specular=0.5, roughness=-0.1), "roughness must be in [0, 1]"),
+        (dict(specular=0.5, ior=1.0), "ior must be in (1, 3], got 1"),
+        (dict(specular=0.5, method="closed"), "must be exact or pathtrace for glossy walls"),
+        (dict(specular=0.5, cast_shadow=False), "cannot be switched off with glossy walls"),
+    ],
+)
+def test_bad_wall_arguments_raise_naming_them(kw, needle):
+    with pytest.raises(ValueError) as e:
+        pitted.brdf(30, 0, 20, 0, **kw)
+    assert needle in str(e.value)
