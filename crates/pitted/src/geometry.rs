@@ -105,6 +105,15 @@ impl Neg for Vec3 {
 
 /// A direction in the upper hemisphere, given by co-elevation θ ∈ [0, π/2] from the normal and
 /// azimuth φ (radians). Directions point away from the surface (towards the source or the viewer).
+///
+/// ```
+/// use pitted::Direction;
+/// let d = Direction::from_degrees(60.0, 90.0)?;
+/// let v = d.vector(); // (sin θ cos φ, sin θ sin φ, cos θ)
+/// assert!(v.x.abs() < 1e-15 && (v.y - 0.75f64.sqrt()).abs() < 1e-15 && (v.z - 0.5).abs() < 1e-15);
+/// assert!(Direction::from_degrees(91.0, 0.0).is_err()); // below the horizon
+/// # Ok::<(), pitted::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Direction {
     theta: f64,

@@ -17,16 +17,22 @@
 //! assert!((f.total - 0.27847463).abs() < 1e-8);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod brdf;
-pub mod equal_caps;
+// Private to the crate (issue 12); a few of their helpers are reached only by their own unit
+// tests, and their bodies are being edited on another branch: prune those after that merge.
+#[allow(dead_code)]
+pub(crate) mod equal_caps;
 pub mod error;
 pub mod fitting;
 pub mod geometry;
 pub mod imaging;
 pub mod measured;
 pub mod pit;
-pub mod quadrature;
-pub mod spherical_caps;
+pub(crate) mod quadrature;
+#[allow(dead_code)]
+pub(crate) mod spherical_caps;
 pub mod surface;
 pub mod tabulate;
 

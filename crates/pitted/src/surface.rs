@@ -45,6 +45,19 @@ impl ApertureDistribution {
 /// A pitted surface: micro-scale albedo, coverage fraction of the mega-scale area by orifices, and
 /// the aperture distribution. Pits never occlude one another, so the surface BRDF is
 /// `coverage · Σ w_k f_pit(Ψ_k) + (1 − coverage) ρ/π`.
+///
+/// ```
+/// use pitted::{ApertureDistribution, Surface};
+/// use std::f64::consts::FRAC_PI_2;
+/// // hemispherical pits everywhere: albedo ρ cos²(Ψ/2) / (1 − ρ sin²(Ψ/2)) = 0.4 / 0.6
+/// let s = Surface::single(0.8, FRAC_PI_2)?;
+/// assert!((s.directional_albedo() - 2.0 / 3.0).abs() < 1e-15);
+/// // no pits: the Lambertian plane
+/// let flat = Surface::new(0.8, 0.0, ApertureDistribution::Single(FRAC_PI_2))?;
+/// assert_eq!(flat.directional_albedo(), 0.8);
+/// assert!(Surface::single(1.5, FRAC_PI_2).is_err()); // albedo outside [0, 1]
+/// # Ok::<(), pitted::Error>(())
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Surface {
     albedo: f64,

@@ -15,6 +15,17 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The exact evaluator for a [`Surface`] (any coverage and aperture distribution), with optional
 /// effect switches.
+///
+/// ```
+/// use pitted::{Brdf, Closed, Direction, Exact, Surface};
+/// // hemispherical pits in the plane of incidence: the paper's closed forms (eqs. 26–29)
+/// let s = Surface::single(0.8, 90f64.to_radians())?;
+/// let (i, e) = (Direction::from_degrees(30.0, 0.0)?, Direction::from_degrees(50.0, 180.0)?);
+/// let exact = Exact::new(s.clone()).eval(&i, &e).total;
+/// let closed = Closed::new(s)?.eval(&i, &e).total;
+/// assert!((exact - closed).abs() < 1e-12 * closed);
+/// # Ok::<(), pitted::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Exact {
     surface: Surface,

@@ -16,8 +16,8 @@ mod oren_nayar;
 mod pathtrace;
 mod rings;
 
-pub use closed::{hemisphere_single as closed_single, Closed};
-pub use exact::{general_single_integral, pit_brdf, single_scattering_factor, Exact};
+pub use closed::Closed;
+pub use exact::{pit_brdf, single_scattering_factor, Exact};
 pub use glossy::{GlossyPathTrace, GlossySurface, Wall};
 pub use lambert::Lambert;
 pub use method::{Method, ModelOptions};
