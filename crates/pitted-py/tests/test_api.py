@@ -408,7 +408,7 @@ def test_other_argument_errors():
         pitted.brdf(30, 0, 20, 0, method="nonsense")
     with pytest.raises(ValueError, match="at most one of"):
         pitted.brdf(30, 0, 20, 0, aperture=40, apertures=[(30, 1)])
-    with pytest.raises(ValueError, match="only with method"):
+    with pytest.raises(ValueError, match="need method exact or montecarlo"):
         pitted.brdf(30, 0, 20, 0, method="closed", interreflection=False)
     with pytest.raises((ValueError, TypeError)):
         pitted.brdf("abc", 0, 20, 0)

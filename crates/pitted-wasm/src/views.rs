@@ -96,32 +96,9 @@ pub fn polar_lookup(grid: &[f64], n_r: usize, n_phi: usize, r: f64, dphi: f64) -
     lo * (1.0 - tr) + hi * tr
 }
 
-/// A colour map from dark blue through green to yellow (perceptually ordered), `t ∈ [0, 1]`.
+/// The colour map of the views: the core's viridis (the report's too), `t ∈ [0, 1]`.
 pub fn colormap(t: f64) -> [u8; 3] {
-    // control points (sRGB), evenly spaced
-    const STOPS: [[f64; 3]; 7] = [
-        [0.05, 0.03, 0.28],
-        [0.23, 0.12, 0.50],
-        [0.16, 0.36, 0.56],
-        [0.12, 0.56, 0.55],
-        [0.30, 0.74, 0.40],
-        [0.72, 0.86, 0.18],
-        [0.99, 0.91, 0.15],
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = t * (STOPS.len() - 1) as f64;
-    let k = (x.floor() as usize).min(STOPS.len() - 2);
-    let u = x - k as f64;
-    let mut out = [0u8; 3];
-    for c in 0..3 {
-        let v = STOPS[k][c] * (1.0 - u) + STOPS[k + 1][c] * u;
-        out[c] = (v * 255.0 + 0.5) as u8;
-    }
-    out
+    pitted::imaging::colour::viridis(t)
 }
 
 /// The hemisphere map as an RGBA image of `size × size` pixels (orthographic view from above:
@@ -208,19 +185,9 @@ fn with_polar_layout<R>(
     })
 }
 
-/// sRGB encoding of a linear value in [0, 1].
+/// sRGB encoding of a linear value in [0, 1] as 8 bits: the core's encoder.
 pub fn srgb(v: f64) -> u8 {
-    let v = if v.is_finite() {
-        v.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let s = if v <= 0.0031308 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    };
-    (s * 255.0 + 0.5) as u8
+    pitted::imaging::colour::srgb8(v)
 }
 
 /// A sphere rendered in orthographic projection, seen along −z (the viewer at +z), lit by a

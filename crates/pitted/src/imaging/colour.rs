@@ -137,6 +137,32 @@ pub fn linear_to_srgb(linear: f64) -> f64 {
     }
 }
 
+/// A linear value encoded as an 8-bit sRGB code value: [`linear_to_srgb`] rounded to 0–255
+/// (inputs outside [0, 1] clamped, NaN → 0). The one 8-bit encoder of the report and the explorer.
+#[inline]
+pub fn srgb8(linear: f64) -> u8 {
+    let v = if linear.is_nan() { 0.0 } else { linear };
+    (linear_to_srgb(v) * 255.0 + 0.5) as u8
+}
+
+/// The viridis colour map (matplotlib's, perceptually uniform) on `t ∈ [0, 1]` as 8-bit sRGB:
+/// linear interpolation between its values at t = 0, ¼, ½, ¾, 1 (`t` clamped, NaN → 0). The one
+/// colour map of the report's figures and the explorer.
+pub fn viridis(t: f64) -> [u8; 3] {
+    const STOPS: [[f64; 3]; 5] = [
+        [68.0, 1.0, 84.0],
+        [59.0, 82.0, 139.0],
+        [33.0, 145.0, 140.0],
+        [94.0, 201.0, 98.0],
+        [253.0, 231.0, 37.0],
+    ];
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let x = t * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - k as f64;
+    std::array::from_fn(|c| (STOPS[k][c] + (STOPS[k + 1][c] - STOPS[k][c]) * f).round() as u8)
+}
+
 /// The inverse sRGB transfer function: encoded value in [0, 1] → linear value in [0, 1].
 #[inline]
 pub fn srgb_to_linear(encoded: f64) -> f64 {
@@ -408,6 +434,22 @@ mod tests {
         for c in rgb {
             assert!((c - 1.0).abs() < 0.01, "{rgb:?}");
         }
+    }
+
+    #[test]
+    fn viridis_ends_and_stops_and_srgb8() {
+        assert_eq!(viridis(0.0), [68, 1, 84]);
+        assert_eq!(viridis(0.5), [33, 145, 140]);
+        assert_eq!(viridis(1.0), [253, 231, 37]);
+        assert_eq!(viridis(f64::NAN), viridis(0.0));
+        assert_eq!(viridis(7.0), viridis(1.0));
+        // halfway between the first two stops
+        assert_eq!(viridis(0.125), [64, 42, 112]);
+        assert_eq!(srgb8(0.0), 0);
+        assert_eq!(srgb8(1.0), 255);
+        assert_eq!(srgb8(f64::NAN), 0);
+        // 0.5 linear is 0.735357 encoded: 187.5 → 188
+        assert_eq!(srgb8(0.5), 188);
     }
 
     #[test]

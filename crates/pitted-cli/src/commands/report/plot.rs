@@ -900,25 +900,10 @@ pub fn nice_step(raw: f64) -> f64 {
     n * e
 }
 
-/// Viridis-like colour map on [0, 1].
+/// The core's viridis colour map on [0, 1] as a plotters colour.
 pub fn colormap(t: f64) -> RGBColor {
-    let t = t.clamp(0.0, 1.0);
-    let stops = [
-        (0.0, (68.0, 1.0, 84.0)),
-        (0.25, (59.0, 82.0, 139.0)),
-        (0.5, (33.0, 145.0, 140.0)),
-        (0.75, (94.0, 201.0, 98.0)),
-        (1.0, (253.0, 231.0, 37.0)),
-    ];
-    for w in stops.windows(2) {
-        let ((t0, c0), (t1, c1)) = (w[0], w[1]);
-        if t <= t1 {
-            let f = (t - t0) / (t1 - t0);
-            let mix = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
-            return RGBColor(mix(c0.0, c1.0), mix(c0.1, c1.1), mix(c0.2, c1.2));
-        }
-    }
-    RGBColor(253, 231, 37)
+    let [r, g, b] = pitted::imaging::colour::viridis(t);
+    RGBColor(r, g, b)
 }
 
 /// The colour of the map at a point (degrees) of the azimuthal-equidistant disc, `None` outside.
