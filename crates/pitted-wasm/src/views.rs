@@ -36,13 +36,12 @@ pub fn plane_curve(model: &dyn Brdf, theta_i: f64, phi_i: f64, azimuth: f64, n: 
     let i = dir(theta_i, phi_i);
     (0..n)
         .map(|k| {
-            let s = signed_angle(k, n);
-            let e = if s >= 0.0 {
-                dir(s, phi_i + azimuth)
+            let v = pitted::brdf::meridian(model, &i, phi_i + azimuth, signed_angle(k, n));
+            if v.is_finite() {
+                v
             } else {
-                dir(-s, phi_i + azimuth + PI)
-            };
-            total(model, &i, &e)
+                f64::NAN
+            }
         })
         .collect()
 }

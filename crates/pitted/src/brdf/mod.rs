@@ -265,3 +265,20 @@ pub fn directional_albedo_quadrature<B: Brdf + ?Sized>(
         None => Ok(value),
     }
 }
+
+/// The BRDF's total (sr⁻¹) along a signed meridian: light from `incident`, the viewer in the plane
+/// through the normal at absolute azimuth `azimuth` (radians), at signed co-elevation `beta`
+/// (radians, |β| ≤ π/2): β ≥ 0 on the `azimuth` side, β < 0 on the opposite one. With `azimuth`
+/// = φi that is the plane of incidence, β > 0 backward and β < 0 forward (the paper's fig. 4).
+/// NaN where [`Brdf::checked_eval`] has no value (the divergence, outside a model's domain): the one
+/// curve of the report's figures and the explorer's plane view.
+pub fn meridian<B: Brdf + ?Sized>(model: &B, incident: &Direction, azimuth: f64, beta: f64) -> f64 {
+    let (theta, phi) = if beta >= 0.0 {
+        (beta, azimuth)
+    } else {
+        (-beta, azimuth + PI)
+    };
+    Direction::new(theta, phi)
+        .and_then(|e| model.checked_eval(incident, &e))
+        .map_or(f64::NAN, |v| v.total)
+}

@@ -36,18 +36,8 @@ pub fn meridian(
         .into_par_iter()
         .map(|k| {
             let beta = -limit + k as f64 * h;
-            let e = if beta >= 0.0 {
-                dir(beta, phi)
-            } else {
-                dir(-beta, phi + 180.0)
-            };
-            (
-                beta,
-                model
-                    .checked_eval(&i, &e)
-                    .map(|v| v.total)
-                    .unwrap_or(f64::NAN),
-            )
+            let v = pitted::brdf::meridian(model, &i, phi.to_radians(), beta.to_radians());
+            (beta, v)
         })
         .collect()
 }

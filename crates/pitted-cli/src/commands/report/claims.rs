@@ -28,15 +28,7 @@ fn dir(theta_deg: f64, phi_deg: f64) -> Direction {
 
 /// BRDF in the plane of incidence at signed view co-elevation β (forward negative).
 fn plane(model: &dyn Brdf, ti: f64, beta: f64) -> f64 {
-    let e = if beta >= 0.0 {
-        dir(beta, 0.0)
-    } else {
-        dir(-beta, 180.0)
-    };
-    model
-        .checked_eval(&dir(ti, 0.0), &e)
-        .map(|v| v.total)
-        .unwrap_or(f64::NAN)
+    pitted::brdf::meridian(model, &dir(ti, 0.0), 0.0, beta.to_radians())
 }
 
 /// Paper eqs. 26–29 (MATH.md §4), hemispherical pits, plane of incidence; α, β in degrees.

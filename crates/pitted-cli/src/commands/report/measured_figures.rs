@@ -4,6 +4,7 @@
 use super::plot::{render, Figure, Legend, LineChart, Panel, Picture, Series, Stroke, PALETTE};
 use super::{csv_file, csv_numbers, num, Quality, Section};
 use anyhow::Result;
+use pitted::brdf::meridian;
 use pitted::fitting::{best_fit, fit, fit_many, FitOptions, FitResult, ModelKind};
 use pitted::geometry::relative_azimuth;
 use pitted::imaging::colour::linear_to_srgb;
@@ -121,18 +122,7 @@ pub fn curet(q: &Quality, dir_path: &Path) -> Result<Section> {
         (-89..=89)
             .map(|b| {
                 let b = b as f64;
-                let e = if b >= 0.0 {
-                    dir(b, 0.0)
-                } else {
-                    dir(-b, 180.0)
-                };
-                (
-                    b,
-                    model
-                        .checked_eval(&dir(ti, 0.0), &e)
-                        .map(|v| v.total)
-                        .unwrap_or(f64::NAN),
-                )
+                (b, meridian(model, &dir(ti, 0.0), 0.0, b.to_radians()))
             })
             .collect()
     };
