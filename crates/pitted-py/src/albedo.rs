@@ -4,12 +4,12 @@ use numpy::ndarray::{ArrayD, IxDyn};
 use pitted::brdf::directional_albedo_quadrature;
 use pitted::brdf::glossy::Glossy;
 use pitted::GlossySurface;
-use pitted::{ApertureDistribution, Direction, Exact, Surface};
+use pitted::{Direction, Exact, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::array::*;
-use crate::brdf::{spec_from_args, Apertures};
+use crate::brdf::spec_from_args;
 
 /// The directional albedo `∫ f(i, e) cos θo dω_e` of a pitted surface: the closed form
 /// `coverage · Σ w ρ cos²(Ψ/2)/(1 − ρ sin²(Ψ/2)) + (1 − coverage) ρ` (independent of theta_i), or
@@ -83,11 +83,7 @@ pub(crate) fn albedo<'py>(
             1,
             || (),
             |_, j, slot| {
-                let dist = match &spec.apertures {
-                    Apertures::Single => ApertureDistribution::Single(angle(ops[1].at(j), degrees)),
-                    Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
-                    Apertures::Range(min, max) => ApertureDistribution::uniform(*min, *max),
-                };
+                let dist = spec.apertures.distribution(angle(ops[1].at(j), degrees));
                 let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
                 let closed = surface.directional_albedo();
                 let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;

@@ -42,6 +42,48 @@ pub(crate) enum Apertures {
     Range(f64, f64),
 }
 
+impl Apertures {
+    /// The choice among `aperture`, `apertures` and `aperture_range` (at most one given), angles
+    /// converted to radians.
+    pub(crate) fn from_args(
+        aperture_given: bool,
+        apertures: Option<Vec<(f64, f64)>>,
+        aperture_range: Option<(f64, f64)>,
+        degrees: bool,
+    ) -> PyResult<Apertures> {
+        let given = [
+            aperture_given,
+            apertures.is_some(),
+            aperture_range.is_some(),
+        ];
+        if given.iter().filter(|&&g| g).count() > 1 {
+            return Err(PyValueError::new_err(
+                "give at most one of aperture, apertures and aperture_range",
+            ));
+        }
+        Ok(if let Some(list) = apertures {
+            Apertures::Weighted(
+                list.into_iter()
+                    .map(|(a, w)| (angle(a, degrees), w))
+                    .collect(),
+            )
+        } else if let Some((lo, hi)) = aperture_range {
+            Apertures::Range(angle(lo, degrees), angle(hi, degrees))
+        } else {
+            Apertures::Single
+        })
+    }
+
+    /// The distribution, with `aperture` (radians) for [`Apertures::Single`].
+    pub(crate) fn distribution(&self, aperture: f64) -> ApertureDistribution {
+        match self {
+            Apertures::Single => ApertureDistribution::Single(aperture),
+            Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
+            Apertures::Range(min, max) => ApertureDistribution::uniform(*min, *max),
+        }
+    }
+}
+
 /// Everything but the per-element operands.
 #[derive(Clone, Debug)]
 pub(crate) struct ModelSpec {
@@ -62,12 +104,7 @@ impl ModelSpec {
         albedo: f64,
         coverage: f64,
     ) -> Result<Box<dyn Brdf>, pitted::Error> {
-        let dist = match &self.apertures {
-            Apertures::Single => ApertureDistribution::Single(aperture),
-            Apertures::Weighted(list) => ApertureDistribution::Weighted(list.clone()),
-            Apertures::Range(min, max) => ApertureDistribution::uniform(*min, *max),
-        };
-        let surface = Surface::new(albedo, coverage, dist)?;
+        let surface = Surface::new(albedo, coverage, self.apertures.distribution(aperture))?;
         let options = ModelOptions {
             effects: self.effects,
             samples: self.samples,
@@ -127,27 +164,7 @@ pub(crate) fn spec_from_args(
     seed: u64,
     wall: (f64, f64, f64),
 ) -> PyResult<ModelSpec> {
-    let given = [
-        aperture.is_some(),
-        apertures.is_some(),
-        aperture_range.is_some(),
-    ];
-    if given.iter().filter(|&&g| g).count() > 1 {
-        return Err(PyValueError::new_err(
-            "give at most one of aperture, apertures and aperture_range",
-        ));
-    }
-    let apertures = if let Some(list) = apertures {
-        Apertures::Weighted(
-            list.into_iter()
-                .map(|(a, w)| (angle(a, degrees), w))
-                .collect(),
-        )
-    } else if let Some((lo, hi)) = aperture_range {
-        Apertures::Range(angle(lo, degrees), angle(hi, degrees))
-    } else {
-        Apertures::Single
-    };
+    let apertures = Apertures::from_args(aperture.is_some(), apertures, aperture_range, degrees)?;
     let method = parse_method(method)?;
     let effects = Effects {
         interreflection,

@@ -7,12 +7,13 @@ use pitted::imaging::{
     PlacedPit, Projection, RadianceHistogram, Scene, SpectralAlbedo, TextonRenderer,
     TextonSettings, TextureRenderer, TextureSettings,
 };
-use pitted::{ApertureDistribution, Direction};
+use pitted::Direction;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::array::*;
+use crate::brdf::Apertures;
 
 /// The albedo of an image: a float (grey), three floats (linear sRGB) or, with `spectrum`, a
 /// reflectance spectrum `[(nm, albedo), ...]` (rendered under D65, shown in linear sRGB).
@@ -381,30 +382,10 @@ pub(crate) fn layout(
             ))
         }
     };
-    let given = [
-        aperture.is_some(),
-        apertures.is_some(),
-        aperture_range.is_some(),
-    ];
-    if given.iter().filter(|&&g| g).count() > 1 {
-        return Err(PyValueError::new_err(
-            "give at most one of aperture, apertures and aperture_range",
-        ));
-    }
-    let apertures = if let Some(list) = apertures {
-        ApertureDistribution::Weighted(
-            list.into_iter()
-                .map(|(a, w)| (angle(a, degrees), w))
-                .collect(),
-        )
-    } else if let Some((lo, hi)) = aperture_range {
-        ApertureDistribution::uniform(angle(lo, degrees), angle(hi, degrees))
-    } else {
-        ApertureDistribution::Single(angle(
-            aperture.unwrap_or(angle_default(90.0, degrees)),
-            degrees,
-        ))
-    };
+    let apertures =
+        Apertures::from_args(aperture.is_some(), apertures, aperture_range, degrees)?.distribution(
+            angle(aperture.unwrap_or(angle_default(90.0, degrees)), degrees),
+        );
     let kind = match kind {
         "rsa" => LayoutKind::RandomSequentialAdsorption,
         "hex" => LayoutKind::Hexagonal,
