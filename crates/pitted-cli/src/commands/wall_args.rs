@@ -1,9 +1,9 @@
 //! `--specular/--roughness/--ior`: the glossy wall of MATH.md §8, shared by the commands that
 //! evaluate a pitted surface.
 
-use super::common::{Method, ModelArgs};
+use super::common::ModelArgs;
 use anyhow::{bail, Result};
-use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface};
+use pitted::brdf::glossy::GlossySurface;
 use pitted::{Brdf, Surface};
 
 /// The wall material: `f_wall = (1 − s) ρ/π + s · F(η) GGX(α)` (MATH.md §8); s = 0 is matte.
@@ -74,13 +74,12 @@ impl WallArgs {
             return Ok(None);
         }
         let glossy = self.glossy_surface(surface.clone())?;
-        if model.effects() != pitted::Effects::default() {
-            bail!("--specular cannot be combined with --no-interreflection, --no-cast-shadow or --no-interposition");
-        }
-        Ok(Some(match model.method {
-            Method::Exact => Box::new(Glossy::new(glossy)),
-            Method::Pathtrace => Box::new(GlossyPathTrace::new(glossy, model.samples, model.seed)?),
-            _ => bail!("--specular needs --method exact or pathtrace"),
-        }))
+        let options = pitted::brdf::ModelOptions {
+            effects: model.effects(),
+            samples: model.samples,
+            seed: model.seed,
+            sigma: model.sigma.to_radians(),
+        };
+        Ok(Some(model.method.core().build_glossy(glossy, &options)?))
     }
 }
