@@ -279,6 +279,66 @@ pub(crate) fn brdf_impl(
     Ok((shape, out.map_err(value_error)?))
 }
 
+/// `brdf` and `brdf_parts` share every argument: one declaration, two functions that differ in
+/// the number of outputs `$k` and how they are returned.
+macro_rules! brdf_function {
+    ($(#[$doc:meta])* $name:ident, $k:literal, $ret:ty, |$py:ident, $shape:ident, $out:ident| $finish:expr) => {
+        $(#[$doc])*
+        #[pyfunction]
+        #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
+            method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
+            cast_shadow=true, interposition=true, samples=100_000, seed=1, specular=0.0, roughness=0.2,
+            ior=1.5),
+            text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
+            method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
+            cast_shadow=True, interposition=True, samples=100000, seed=1, specular=0.0, roughness=0.2, \
+            ior=1.5)")]
+        #[allow(clippy::too_many_arguments)]
+        pub(crate) fn $name<'py>(
+            $py: Python<'py>,
+            theta_i: ArrayArg<'py>,
+            phi_i: ArrayArg<'py>,
+            theta_o: ArrayArg<'py>,
+            phi_o: ArrayArg<'py>,
+            aperture: Option<ArrayArg<'py>>,
+            albedo: Option<ArrayArg<'py>>,
+            coverage: Option<ArrayArg<'py>>,
+            method: &str,
+            degrees: bool,
+            apertures: Option<Vec<(f64, f64)>>,
+            aperture_range: Option<(f64, f64)>,
+            interreflection: bool,
+            cast_shadow: bool,
+            interposition: bool,
+            samples: u64,
+            seed: u64,
+            specular: f64,
+            roughness: f64,
+            ior: f64,
+        ) -> PyResult<$ret> {
+            let spec = spec_from_args(
+                &aperture,
+                apertures,
+                aperture_range,
+                method,
+                degrees,
+                interreflection,
+                cast_shadow,
+                interposition,
+                samples,
+                seed,
+                (specular, roughness, ior),
+            )?;
+            let (albedo, coverage) = (or_one($py, albedo)?, or_one($py, coverage)?);
+            let ($shape, $out) = brdf_impl(
+                $py, $k, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
+            )?;
+            $finish
+        }
+    };
+}
+
+brdf_function!(
 /// The BRDF of a thoroughly pitted surface, sr⁻¹, for light from (theta_i, phi_i) seen from
 /// (theta_o, phi_o).
 ///
@@ -302,115 +362,26 @@ pub(crate) fn brdf_impl(
 ///
 /// Invalid arguments raise `ValueError` with the library's message (the CLI's text after
 /// `error: `).
-#[pyfunction]
-#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
-    method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
-    cast_shadow=true, interposition=true, samples=100_000, seed=1, specular=0.0, roughness=0.2,
-    ior=1.5),
-    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
-    method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
-    cast_shadow=True, interposition=True, samples=100000, seed=1, specular=0.0, roughness=0.2, \
-    ior=1.5)")]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn brdf<'py>(
-    py: Python<'py>,
-    theta_i: ArrayArg<'py>,
-    phi_i: ArrayArg<'py>,
-    theta_o: ArrayArg<'py>,
-    phi_o: ArrayArg<'py>,
-    aperture: Option<ArrayArg<'py>>,
-    albedo: Option<ArrayArg<'py>>,
-    coverage: Option<ArrayArg<'py>>,
-    method: &str,
-    degrees: bool,
-    apertures: Option<Vec<(f64, f64)>>,
-    aperture_range: Option<(f64, f64)>,
-    interreflection: bool,
-    cast_shadow: bool,
-    interposition: bool,
-    samples: u64,
-    seed: u64,
-    specular: f64,
-    roughness: f64,
-    ior: f64,
-) -> PyResult<Py<PyAny>> {
-    let spec = spec_from_args(
-        &aperture,
-        apertures,
-        aperture_range,
-        method,
-        degrees,
-        interreflection,
-        cast_shadow,
-        interposition,
-        samples,
-        seed,
-        (specular, roughness, ior),
-    )?;
-    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
-    let (shape, out) = brdf_impl(
-        py, 1, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
-    )?;
-    to_numpy(py, &shape, out)
-}
+    brdf,
+    1,
+    Py<PyAny>,
+    |py, shape, out| to_numpy(py, &shape, out)
+);
 
+brdf_function!(
 /// The BRDF split into its singly and multiply scattered parts: returns `(single, multiple)`,
 /// float64, with `single + multiple == brdf(...)`. For a partly covered surface `single` includes
 /// the flat plane. Arguments as `brdf`.
-#[pyfunction]
-#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
-    method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
-    cast_shadow=true, interposition=true, samples=100_000, seed=1, specular=0.0, roughness=0.2,
-    ior=1.5),
-    text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
-    method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
-    cast_shadow=True, interposition=True, samples=100000, seed=1, specular=0.0, roughness=0.2, \
-    ior=1.5)")]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn brdf_parts<'py>(
-    py: Python<'py>,
-    theta_i: ArrayArg<'py>,
-    phi_i: ArrayArg<'py>,
-    theta_o: ArrayArg<'py>,
-    phi_o: ArrayArg<'py>,
-    aperture: Option<ArrayArg<'py>>,
-    albedo: Option<ArrayArg<'py>>,
-    coverage: Option<ArrayArg<'py>>,
-    method: &str,
-    degrees: bool,
-    apertures: Option<Vec<(f64, f64)>>,
-    aperture_range: Option<(f64, f64)>,
-    interreflection: bool,
-    cast_shadow: bool,
-    interposition: bool,
-    samples: u64,
-    seed: u64,
-    specular: f64,
-    roughness: f64,
-    ior: f64,
-) -> PyResult<(Py<PyAny>, Py<PyAny>)> {
-    let spec = spec_from_args(
-        &aperture,
-        apertures,
-        aperture_range,
-        method,
-        degrees,
-        interreflection,
-        cast_shadow,
-        interposition,
-        samples,
-        seed,
-        (specular, roughness, ior),
-    )?;
-    let (albedo, coverage) = (or_one(py, albedo)?, or_one(py, coverage)?);
-    let (shape, out) = brdf_impl(
-        py, 2, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
-    )?;
-    let mut parts = split(py, &shape, 2, out)?;
-    let multiple = parts.pop().expect("two parts");
-    let single = parts.pop().expect("two parts");
-    Ok((single, multiple))
-}
+    brdf_parts,
+    2,
+    (Py<PyAny>, Py<PyAny>),
+    |py, shape, out| {
+        let mut parts = split(py, &shape, 2, out)?;
+        let multiple = parts.pop().expect("two parts");
+        let single = parts.pop().expect("two parts");
+        Ok((single, multiple))
+    }
+);
 
 /// The exact BRDF for unit vectors in the local frame (normal +z), sr⁻¹: the kernel of the Mitsuba
 /// plugin. `wi` (towards the source) and `wo` (towards the viewer) have shape `(..., 3)` and need
