@@ -76,30 +76,20 @@ pub(crate) fn albedo<'py>(
     ];
     let names = ["theta_i", "aperture", "albedo", "coverage"];
     let (shape, ops) = broadcast(&views, &names)?;
-    let n: usize = shape.iter().product();
-    let out = py.detach(|| {
-        evaluate(
-            n,
-            1,
-            || (),
-            |_, j, slot| {
-                let dist = spec.apertures.distribution(angle(ops[1].at(j), degrees));
-                let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
-                let closed = surface.directional_albedo();
-                let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;
-                slot[0] = if let Some((specular, roughness, ior)) = spec.wall {
-                    let glossy = GlossySurface::new(surface, specular, roughness, ior)?;
-                    // the lobe's cubature a decade tighter than the quadrature, as the CLI does
-                    let model = Glossy::new(glossy).with_tolerance(tolerance * 0.1);
-                    directional_albedo_quadrature(&model, &i, tolerance)?
-                } else if integrate {
-                    directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?
-                } else {
-                    closed
-                };
-                Ok(())
-            },
-        )
-    });
-    to_numpy(py, &shape, out.map_err(value_error)?)
+    map_elements(py, &shape, |j| {
+        let dist = spec.apertures.distribution(angle(ops[1].at(j), degrees));
+        let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
+        let closed = surface.directional_albedo();
+        let i = Direction::named(angle(ops[0].at(j), degrees), 0.0, "theta_i", "phi_i")?;
+        Ok(if let Some((specular, roughness, ior)) = spec.wall {
+            let glossy = GlossySurface::new(surface, specular, roughness, ior)?;
+            // the lobe's cubature a decade tighter than the quadrature, as the CLI does
+            let model = Glossy::new(glossy).with_tolerance(tolerance * 0.1);
+            directional_albedo_quadrature(&model, &i, tolerance)?
+        } else if integrate {
+            directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?
+        } else {
+            closed
+        })
+    })
 }

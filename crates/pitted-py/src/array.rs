@@ -225,3 +225,25 @@ pub(crate) fn directions(
     )?;
     Ok((i, e))
 }
+
+/// `f(j)` for every element `j` of the broadcast `shape` (C order), in parallel for large arrays
+/// with the GIL released, as a float64 array (the error of the first failing element otherwise):
+/// the body of every function with one value per element.
+pub(crate) fn map_elements<F>(py: Python<'_>, shape: &[usize], f: F) -> PyResult<Py<PyAny>>
+where
+    F: Fn(usize) -> Result<f64, pitted::Error> + Sync,
+{
+    let n: usize = shape.iter().product();
+    let out = py.detach(|| {
+        evaluate(
+            n,
+            1,
+            || (),
+            |_, j, slot| {
+                slot[0] = f(j)?;
+                Ok(())
+            },
+        )
+    });
+    to_numpy(py, shape, out.map_err(value_error)?)
+}

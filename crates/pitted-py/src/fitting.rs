@@ -84,20 +84,10 @@ impl NativeFit {
         ];
         let names = ["theta_i", "phi_i", "theta_o", "phi_o"];
         let (shape, ops) = broadcast(&views, &names)?;
-        let n: usize = shape.iter().product();
-        let out = py.detach(|| {
-            evaluate(
-                n,
-                1,
-                || (),
-                |_, j, slot| {
-                    let (i, e) = directions(&ops, j, degrees)?;
-                    slot[0] = model.checked_eval(&i, &e)?.total;
-                    Ok(())
-                },
-            )
-        });
-        to_numpy(py, &shape, out.map_err(value_error)?)
+        map_elements(py, &shape, |j| {
+            let (i, e) = directions(&ops, j, degrees)?;
+            Ok(model.checked_eval(&i, &e)?.total)
+        })
     }
 }
 

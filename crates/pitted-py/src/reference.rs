@@ -87,19 +87,9 @@ pub(crate) fn lambert<'py>(
     ];
     let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo"];
     let (shape, ops) = broadcast(&views, &names)?;
-    let n: usize = shape.iter().product();
-    let out = py.detach(|| {
-        evaluate(
-            n,
-            1,
-            || (),
-            |_, j, slot| {
-                let model = Lambert::new(ops[4].at(j))?;
-                let (i, e) = directions(&ops, j, degrees)?;
-                slot[0] = model.checked_eval(&i, &e)?.total;
-                Ok(())
-            },
-        )
-    });
-    to_numpy(py, &shape, out.map_err(value_error)?)
+    map_elements(py, &shape, |j| {
+        let model = Lambert::new(ops[4].at(j))?;
+        let (i, e) = directions(&ops, j, degrees)?;
+        Ok(model.checked_eval(&i, &e)?.total)
+    })
 }
