@@ -10,9 +10,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-fn value_error(e: pitted::Error) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
+use crate::array::value_error;
 
 /// The glossy surface of one aperture (radians) with these wall parameters.
 fn glossy_surface(
@@ -67,7 +65,10 @@ fn glossy_lobe_single<'py>(
             .par_iter()
             .map(|(i, e)| match tol {
                 Some(tol) => surface.single_scattering(i, e, tol),
-                None => fixed.eval(i, e).map(|v| v.single).unwrap_or(f64::NAN),
+                None => fixed
+                    .checked_eval(i, e)
+                    .map(|v| v.single)
+                    .unwrap_or(f64::NAN),
             })
             .collect()
     });
@@ -104,7 +105,7 @@ fn glossy_lobe_albedos<'py>(
         dirs.par_iter()
             .map(|d| {
                 model
-                    .eval(d, d)
+                    .checked_eval(d, d)
                     .map(|v| (v.multiple / denominator).max(0.0).sqrt())
                     .unwrap_or(f64::NAN)
             })
@@ -134,7 +135,9 @@ fn glossy_brdf(
     let surface = glossy_surface(aperture, albedo, coverage, specular, roughness, ior)?;
     let i = Direction::new(theta_i, phi_i).map_err(value_error)?;
     let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
-    let v = Glossy::new(surface).eval(&i, &e).map_err(value_error)?;
+    let v = Glossy::new(surface)
+        .checked_eval(&i, &e)
+        .map_err(value_error)?;
     Ok((v.total, v.single, v.multiple))
 }
 

@@ -63,7 +63,7 @@ fn full(paths: u64, geometries: &[(f64, f64, f64, f64)]) {
         for &(ti, pi, to, po) in geometries {
             let i = Direction::from_degrees(ti, pi).unwrap();
             let e = Direction::from_degrees(to, po).unwrap();
-            let v = model.eval(&i, &e).unwrap().total;
+            let v = model.eval(&i, &e).total;
             let est = pt.estimate(&i, &e);
             let t = est.single + est.multiple;
             println!(

@@ -13,20 +13,26 @@
 //! let model = Exact::new(surface);
 //! let i = Direction::new(30f64.to_radians(), 0.0).unwrap();
 //! let e = Direction::new(20f64.to_radians(), 0.0).unwrap();
-//! let f = model.eval(&i, &e).unwrap();
+//! let f = model.eval(&i, &e);
 //! assert!((f.total - 0.27847463).abs() < 1e-8);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod brdf;
-pub mod equal_caps;
+// Private to the crate (issue 12); a few of their helpers are reached only by their own unit
+// tests, and their bodies are being edited on another branch: prune those after that merge.
+#[allow(dead_code)]
+pub(crate) mod equal_caps;
 pub mod error;
 pub mod fitting;
 pub mod geometry;
 pub mod imaging;
 pub mod measured;
 pub mod pit;
-pub mod quadrature;
-pub mod spherical_caps;
+pub(crate) mod quadrature;
+#[allow(dead_code)]
+pub(crate) mod spherical_caps;
 pub mod surface;
 pub mod tabulate;
 

@@ -100,7 +100,7 @@ fn mirror_model_matches_path_tracing_at_small_roughness() {
             Direction::from_degrees(ti, 0.0).unwrap(),
             Direction::from_degrees(to, po).unwrap(),
         );
-        let v = mirror.eval(&i, &e).unwrap();
+        let v = mirror.eval(&i, &e);
         let est = pt.estimate(&i, &e);
         let z = (v.total - est.single - est.multiple) / est.total_stderr;
         assert!(
@@ -121,24 +121,23 @@ fn mirror_model_reduces_to_matte_and_diverges_only_on_the_caustic() {
         Direction::from_degrees(30.0, 0.0).unwrap(),
         Direction::from_degrees(40.0, 120.0).unwrap(),
     );
-    let (a, b) = (
-        m0.eval(&i, &e).unwrap().total,
-        matte.eval(&i, &e).unwrap().total,
-    );
+    let (a, b) = (m0.eval(&i, &e).total, matte.eval(&i, &e).total);
     assert!((a - b).abs() <= 1e-12 * b, "{a} vs {b}");
     // a hemispherical mirror focuses its two-bounce ring on retro-reflection at normal incidence
     let hemi = Surface::single(0.5, 90f64.to_radians()).unwrap();
     let m = Glossy::new(GlossySurface::new(hemi, 1.0, 0.0, 1.5).unwrap());
     let n = Direction::from_degrees(0.0, 0.0).unwrap();
-    assert!(matches!(m.eval(&n, &n), Err(Error::Diverges { .. })));
+    assert!(matches!(
+        m.checked_eval(&n, &n),
+        Err(Error::Diverges { .. })
+    ));
+    assert!(m.eval(&n, &n).total.is_infinite());
     // next to it the value is finite and grows like 1/θo
     let f1 = m
         .eval(&n, &Direction::from_degrees(1.0, 0.0).unwrap())
-        .unwrap()
         .multiple;
     let f2 = m
         .eval(&n, &Direction::from_degrees(0.5, 0.0).unwrap())
-        .unwrap()
         .multiple;
     assert!(f1.is_finite() && (f2 / f1 - 2.0).abs() < 0.05, "{f1} {f2}");
     // reciprocal: the chord families of (i, e) and (e, i) are each other's reversal (geometries

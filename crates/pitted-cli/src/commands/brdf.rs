@@ -62,7 +62,7 @@ pub fn run(args: Args) -> Result<()> {
         None => args.model.model(surface)?,
     };
     let (i, e) = args.directions.directions(None)?;
-    let v = model.eval(&i, &e)?;
+    let v = model.checked_eval(&i, &e)?;
     let stochastic = args.model.method.is_stochastic();
     if args.json {
         let mut obj = serde_json::json!({
@@ -176,7 +176,7 @@ fn eval_fields<'a>(
     let i = incident(field(cols.theta_i, "theta_i")?, field(cols.phi_i, "phi_i")?)?;
     let e = exitant(field(cols.theta_o, "theta_o")?, field(cols.phi_o, "phi_o")?)?;
     if let Some(model) = shared {
-        return batch_value(model.eval(&i, &e));
+        return batch_value(model.checked_eval(&i, &e));
     }
     let s = &args.surface;
     let aperture = cols
@@ -214,7 +214,7 @@ fn eval_fields<'a>(
         ior: wall_field(cols.ior, "ior", args.wall.ior, 1.0, 3.0, &field)?,
     };
     let model = batch_model(args, &wall, s.surface_with(aperture, albedo, coverage)?)?;
-    batch_value(model.eval(&i, &e))
+    batch_value(model.checked_eval(&i, &e))
 }
 
 /// A wall parameter of a row: its column (checked to lie in `[lo, hi]`, `(lo, hi]` for the index)

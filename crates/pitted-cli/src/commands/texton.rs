@@ -199,9 +199,9 @@ fn texton_models(
         let f = match &scene.walls {
             Some(w) if w.specular() > 0.0 => {
                 let g = GlossySurface::new(s, w.specular(), w.roughness(), w.ior())?;
-                Glossy::new(g).eval(&scene.incident, &scene.exitant)?
+                Glossy::new(g).checked_eval(&scene.incident, &scene.exitant)?
             }
-            _ => Exact::new(s).eval(&scene.incident, &scene.exitant)?,
+            _ => Exact::new(s).checked_eval(&scene.incident, &scene.exitant)?,
         };
         Ok((f.total * cos_i, f.single * cos_i))
     };

@@ -141,7 +141,9 @@ pub(crate) fn model_brdf(
     scene: &Scene,
 ) -> Result<f64, Error> {
     let g = GlossySurface::new(surface, walls.specular, walls.roughness, walls.ior)?;
-    Ok(Glossy::new(g).eval(&scene.incident, &scene.exitant)?.total)
+    Ok(Glossy::new(g)
+        .checked_eval(&scene.incident, &scene.exitant)?
+        .total)
 }
 
 /// Albedo samples one path can carry (the spectral table's length).

@@ -337,7 +337,7 @@ impl TextureRenderer {
                 (Some(w), Some(_)) => super::glossy::model_brdf(surface, w, scene)?,
                 _ => {
                     Exact::new(surface)
-                        .eval(&scene.incident, &scene.exitant)?
+                        .checked_eval(&scene.incident, &scene.exitant)?
                         .total
                 }
             };

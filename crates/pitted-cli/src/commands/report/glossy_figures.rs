@@ -71,7 +71,7 @@ fn linear_combination(q: &Quality, sec: &mut Section) -> Result<()> {
         .enumerate()
         .map(|(k, &t)| -> Result<Row> {
             let e = view(t);
-            let matte = Exact::new(surface.clone()).eval(&i, &e)?;
+            let matte = Exact::new(surface.clone()).checked_eval(&i, &e)?;
             let pt = |g: &GlossySurface, seed: u64| -> Result<(f64, f64)> {
                 let est = GlossyPathTrace::new(g.clone(), samples, seed)?.estimate(&i, &e);
                 Ok((est.multiple, est.total_stderr))

@@ -126,13 +126,36 @@ impl Brdf for Glossy {
     fn name(&self) -> &'static str {
         "glossy"
     }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
+    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
         let single = if self.fixed {
             self.surface
                 .single_scattering_rule(incident, exitant, crate::fitting::FIT_RULE)
         } else {
             self.surface.single_scattering(incident, exitant, self.tol)
         };
+        let multiple = self.multiple(incident, exitant);
+        BrdfValue::from_parts(single, multiple)
+    }
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+        // Only a mirror wall focuses: its chord families meet on the retro-reflection caustic.
+        let wall = &self.surface.wall;
+        if wall.roughness() == 0.0
+            && wall.specular() > 0.0
+            && self.multiple(incident, exitant).is_infinite()
+        {
+            return Err(Error::Diverges {
+                reason: "a mirror pit focuses its two-or-more-bounce chords on the \
+                         retro-reflection direction (exitant = incident)"
+                    .into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Glossy {
+    /// The multiple-scattering part of the surface, sr⁻¹ (coverage times the aperture average).
+    fn multiple(&self, incident: &Direction, exitant: &Direction) -> f64 {
         let cov = self.surface.surface.coverage();
         let mut multiple = 0.0;
         if cov > 0.0 {
@@ -144,14 +167,7 @@ impl Brdf for Glossy {
                 }
             }
         }
-        if multiple.is_infinite() {
-            return Err(Error::Diverges {
-                reason: "a mirror pit focuses its two-or-more-bounce chords on the \
-                         retro-reflection direction (exitant = incident)"
-                    .into(),
-            });
-        }
-        Ok(BrdfValue::from_parts(single, cov * multiple))
+        cov * multiple
     }
 }
 
@@ -189,7 +205,7 @@ pub fn linear_combination(
     )?;
     let p = GlossyPathTrace::new(spec, samples, seed ^ 0x9e37_79b9_7f4a_7c15)?
         .estimate(incident, exitant);
-    let matte = crate::brdf::Exact::new(surface.surface.clone()).eval(incident, exitant)?;
+    let matte = crate::brdf::Exact::new(surface.surface.clone()).checked_eval(incident, exitant)?;
     Ok(LinearCombination {
         glossy: g.single + g.multiple,
         combination: (1.0 - s) * matte.total + s * (p.single + p.multiple),
