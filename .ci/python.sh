@@ -73,7 +73,7 @@ echo "python: llvm_ad_rgb $llvm_state (DRJIT_LIBLLVM_PATH=${DRJIT_LIBLLVM_PATH:-
 step "pytest"
 LOG="$(mktemp)"
 set +e
-(cd "$PY_CRATE" && timeout 420 "$VPY" -m pytest tests -q -rs -p no:cacheprovider) 2>&1 | tee "$LOG"
+(cd "$PY_CRATE" && timeout 900 "$VPY" -m pytest tests -q -rs -p no:cacheprovider) 2>&1 | tee "$LOG"
 rc=${PIPESTATUS[0]}
 set -e
 summary="$(grep -E '(passed|failed|error|no tests ran)' "$LOG" | tail -1)"

@@ -172,6 +172,37 @@ let wasm_bindgen = (function(exports) {
             }
         }
         /**
+         * A pitted surface with glossy walls (MATH.md §8): as [`Model::pitted`] plus the specular
+         * weight s ∈ [0, 1], GGX roughness α ∈ [0, 1] and index η ∈ (1, 3]. s = 0 is
+         * [`Model::pitted`]. `fast`: the fixed cubature the fits use (~3e-4 relative in the lobe's
+         * single scattering) for the curves and maps; else tolerance 1e-10 (the read-outs). The
+         * directional albedo and the multiple part are NaN (no closed form, the latter depends on
+         * the directions).
+         * @param {number} albedo
+         * @param {number} aperture_deg
+         * @param {number} coverage
+         * @param {number} specular
+         * @param {number} roughness
+         * @param {number} ior
+         * @param {boolean} fast
+         * @returns {Model}
+         */
+        static pitted_glossy(albedo, aperture_deg, coverage, specular, roughness, ior, fast) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.model_pitted_glossy(retptr, albedo, aperture_deg, coverage, specular, roughness, ior, fast);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                if (r2) {
+                    throw takeObject(r1);
+                }
+                return Model.__wrap(r0);
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
+        }
+        /**
          * The BRDF in the meridional plane at `azimuth` degrees from the plane of incidence, at `n`
          * signed view co-elevations from −90° to 90° (positive on the `azimuth` side: backward in the
          * plane of incidence). NaN where the model is not finite.
@@ -228,6 +259,12 @@ let wasm_bindgen = (function(exports) {
      * projection: the viewer's side of the pit at the bottom of the image).
      */
     class Texton {
+        static __wrap(ptr) {
+            const obj = Object.create(Texton.prototype);
+            obj.__wbg_ptr = ptr;
+            TextonFinalization.register(obj, obj.__wbg_ptr, obj);
+            return obj;
+        }
         __destroy_into_raw() {
             const ptr = this.__wbg_ptr;
             this.__wbg_ptr = 0;
@@ -237,6 +274,40 @@ let wasm_bindgen = (function(exports) {
         free() {
             const ptr = this.__destroy_into_raw();
             wasm.__wbg_texton_free(ptr, 0);
+        }
+        /**
+         * As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX
+         * roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of the
+         * lobes is path traced with `paths` paths per sample (fixed seeds; `pitted::imaging::glossy`).
+         * @param {number} aperture_deg
+         * @param {number} albedo
+         * @param {number} theta_i
+         * @param {number} phi_i
+         * @param {number} theta_o
+         * @param {number} phi_o
+         * @param {number} size
+         * @param {number} samples
+         * @param {number} margin
+         * @param {number} specular
+         * @param {number} roughness
+         * @param {number} ior
+         * @param {number} paths
+         * @returns {Texton}
+         */
+        static glossy(aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin, specular, roughness, ior, paths) {
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.texton_glossy(retptr, aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin, specular, roughness, ior, paths);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+                var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+                if (r2) {
+                    throw takeObject(r1);
+                }
+                return Texton.__wrap(r0);
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
         }
         /**
          * Area-weighted radiance histogram of the pit (plane excluded), `bins` bins over `[0, hi]`,
@@ -317,6 +388,14 @@ let wasm_bindgen = (function(exports) {
          */
         pit_mean() {
             const ret = wasm.texton_pit_mean(this.__wbg_ptr);
+            return ret;
+        }
+        /**
+         * Standard error of [`Texton::pit_mean`]'s interreflected part (0 for matte walls).
+         * @returns {number}
+         */
+        pit_mean_stderr() {
+            const ret = wasm.texton_pit_mean_stderr(this.__wbg_ptr);
             return ret;
         }
         /**

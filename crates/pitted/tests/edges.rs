@@ -716,6 +716,33 @@ fn sweep_failures_match_independent_quadrature_in_both_orders() {
     }
 }
 
+/// Regression (the last failure of the 10⁷ sweep): an ordinary forward geometry of the
+/// hemisphere where Ω is a nearly empty tip (f_single/ρ ≈ 6.5e-7 sr⁻¹). The closed form's
+/// inclusion–exclusion leaves a residue of ~1e-15 of its O(1) terms, 1e-9 of this single part, which
+/// is the whole BRDF when ρ is small enough that the interreflections (∝ ρ²) vanish.
+#[test]
+fn nearly_empty_region_is_exact_at_tiny_albedo() {
+    let (psi, ti, to, dphi) = (
+        FRAC_PI_2,
+        1.370060011178624,
+        1.1947781682134722,
+        3.0791941485912395,
+    );
+    for albedo in [1.5e-5, 1.0] {
+        let f = exact(psi, albedo, ti, to, dphi);
+        let g = exact(psi, albedo, to, ti, dphi);
+        let r = reference_single(psi, albedo, ti, to, dphi, Effects::default());
+        for v in [f, g] {
+            assert!(
+                v.single >= 0.0 && (v.single - r).abs() <= 1e-10 * v.total,
+                "ρ={albedo}: {} vs {r}",
+                v.single
+            );
+        }
+        assert!((f.total - g.total).abs() <= 1e-10 * f.total);
+    }
+}
+
 /// Near grazing incidence with the viewer anywhere (moved here from tests/exact_brdf.rs, whose
 /// quadrature is not accurate this close to the rim).
 #[test]

@@ -479,8 +479,9 @@ def _make_class(mi: Any, dr: Any) -> type:
             specular = float(props.get("specular", 0.0))
             roughness = float(props.get("roughness", 0.1))
             ior = float(props.get("ior", 1.5))
-            # the library's messages for s ∈ [0, 1], α ∈ [0, 1], η ∈ (1, 3] (raises ValueError)
-            _pitted.glossy_brdf(0.1, 0.0, 0.1, 0.0, aperture=math.radians(aperture), albedo=0.5,
+            # the library's messages for s ∈ [0, 1], α ∈ [0, 1], η ∈ (1, 3] (raises ValueError);
+            # off retro-reflection, where a mirror wall (α = 0) focuses and the value diverges
+            _pitted.glossy_brdf(0.1, 0.0, 0.2, 1.0, aperture=math.radians(aperture), albedo=0.5,
                                 coverage=coverage, specular=specular, roughness=roughness,
                                 ior=ior)
             self.glossy = specular > 0.0

@@ -228,6 +228,9 @@ const SMALL_APERTURE: f64 = 2e-3;
 /// Within this distance in cos θ of a tangency of a shadow circle with ∂K (γ = 2Ψ, cos θ = sin Ψ)
 /// or with the pole (γ = Ψ, cos θ = sin(Ψ/2)), the ring evaluation takes over.
 const TANGENCY: f64 = 1e-5;
+/// Below this value of the reduced integral times cos θi cos θo (Ω a nearly empty tip), the ring
+/// evaluation takes over from the closed form (whose residue is ~1e-16 in these units).
+const NEAR_EMPTY: f64 = 1e-5;
 
 /// `∫_Ω (m·i)(m·e) dω / (sin²Ψ cos θi cos θo)`: by the closed form where it is well conditioned,
 /// by rings of colatitude near the edges of the domain (MATH.md §9). Finite for every geometry
@@ -250,25 +253,7 @@ fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f6
     let both_grazing = ci * co < GRAZING_PRODUCT && ci < sin_psi && co < sin_psi;
     let rings = psi < SMALL_APERTURE || edge(ci) || edge(co) || both_grazing;
     if rings {
-        let ap = rings::Aperture {
-            psi,
-            sin: aperture.sin,
-            cos: aperture.cos,
-            half_sin2: aperture.half_sin2,
-        };
-        let i = rings::Side {
-            cos: ci,
-            sin: g.sin_i,
-            azimuth: 0.0,
-            shadow: effects.cast_shadow,
-        };
-        let e = rings::Side {
-            cos: co,
-            sin: g.sin_o,
-            azimuth: g.dphi,
-            shadow: effects.interposition,
-        };
-        return rings::reduced_single(&ap, i, e);
+        return rings_single(aperture, g, effects);
     }
     let i = Vec3::new(g.sin_i, 0.0, ci);
     let e = g.exitant(co, g.sin_o);
@@ -276,7 +261,37 @@ fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f6
     // Where Ω is empty (e.g. forward scattering past α + β = 90° in the hemisphere) the closed
     // form's inclusion–exclusion leaves a rounding residue of either sign, below 1e-16 of the
     // total; it is the value 0, not an approximation of a negative one.
-    (single_integral(aperture, i, e, effects) / (s * s * ci * co)).max(0.0)
+    let v = single_integral(aperture, i, e, effects) / (s * s * ci * co);
+    // Where Ω is a nearly empty tip the inclusion–exclusion's residue (~1e-16 of its O(1) terms,
+    // i.e. ~1e-16/(cos θi cos θo) here) is no longer small against the value: the rings, which
+    // integrate the tip itself, take over (MATH.md §9).
+    if v > 0.0 && v * ci * co < NEAR_EMPTY {
+        return rings_single(aperture, g, effects);
+    }
+    v.max(0.0)
+}
+
+/// The reduced single-scattering integral of [`reduced_single`] by rings of colatitude (MATH.md §9).
+fn rings_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f64 {
+    let ap = rings::Aperture {
+        psi: aperture.aperture,
+        sin: aperture.sin,
+        cos: aperture.cos,
+        half_sin2: aperture.half_sin2,
+    };
+    let i = rings::Side {
+        cos: g.cos_i,
+        sin: g.sin_i,
+        azimuth: 0.0,
+        shadow: effects.cast_shadow,
+    };
+    let e = rings::Side {
+        cos: g.cos_o,
+        sin: g.sin_o,
+        azimuth: g.dphi,
+        shadow: effects.interposition,
+    };
+    rings::reduced_single(&ap, i, e)
 }
 
 /// The shadow cap for direction `d`: centre `−u_d = n − 2 (n·d) d`, radius Ψ (MATH.md §2).
