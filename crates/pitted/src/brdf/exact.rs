@@ -190,7 +190,6 @@ impl ApertureTrig {
 
 fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f64) {
     let trig = ApertureTrig::new(aperture);
-    let single = rho * reduced_single(&trig, g, effects) / (PI * PI);
     let multiple = if effects.interreflection {
         let h2 = trig.half_sin2;
         // ρ² sin²Ψ / (4π (1 − ρ sin²(Ψ/2))), the sin²Ψ kept apart so that nothing underflows
@@ -213,6 +212,14 @@ fn pit_parts(aperture: f64, rho: f64, g: &Geometry, effects: Effects) -> (f64, f
     } else {
         0.0
     };
+    // The interreflections in the reduced units of the single part: the closed form's residue
+    // there only matters against single + multiple (each part is accurate relative to the total).
+    let floor = if rho > 0.0 {
+        multiple * (PI * PI) / rho
+    } else {
+        f64::INFINITY
+    };
+    let single = rho * reduced_single(&trig, g, effects, floor) / (PI * PI);
     (single, multiple)
 }
 
@@ -228,14 +235,16 @@ const SMALL_APERTURE: f64 = 2e-3;
 /// Within this distance in cos θ of a tangency of a shadow circle with ∂K (γ = 2Ψ, cos θ = sin Ψ)
 /// or with the pole (γ = Ψ, cos θ = sin(Ψ/2)), the ring evaluation takes over.
 const TANGENCY: f64 = 1e-5;
-/// Below this value of the reduced integral times cos θi cos θo (Ω a nearly empty tip), the ring
-/// evaluation takes over from the closed form (whose residue is ~1e-16 in these units).
+/// Below this value of (the reduced integral + the interreflections in its units) × cos θi cos θo
+/// (Ω a nearly empty tip and nothing else to measure it against), the ring evaluation takes over
+/// from the closed form, whose residue is ~1e-16 in these units.
 const NEAR_EMPTY: f64 = 1e-5;
 
 /// `∫_Ω (m·i)(m·e) dω / (sin²Ψ cos θi cos θo)`: by the closed form where it is well conditioned,
 /// by rings of colatitude near the edges of the domain (MATH.md §9). Finite for every geometry
-/// with cos θ > 0 (θ = 90° as a double has cos θ = 6.1e-17).
-fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f64 {
+/// with cos θ > 0 (θ = 90° as a double has cos θ = 6.1e-17). `floor` is the rest of the BRDF (the
+/// interreflections) in the same units, against which the closed form's residue is measured.
+fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects, floor: f64) -> f64 {
     let (ci, co) = (g.cos_i, g.cos_o);
     let psi = aperture.aperture;
     // In cos θ = sin(γ/2): the shadow circle reaches K iff cos θ < sin Ψ, it is tangent to ∂K at
@@ -265,7 +274,7 @@ fn reduced_single(aperture: &ApertureTrig, g: &Geometry, effects: Effects) -> f6
     // Where Ω is a nearly empty tip the inclusion–exclusion's residue (~1e-16 of its O(1) terms,
     // i.e. ~1e-16/(cos θi cos θo) here) is no longer small against the value: the rings, which
     // integrate the tip itself, take over (MATH.md §9).
-    if v > 0.0 && v * ci * co < NEAR_EMPTY {
+    if v > 0.0 && (v + floor) * ci * co < NEAR_EMPTY {
         return rings_single(aperture, g, effects);
     }
     v.max(0.0)

@@ -84,6 +84,9 @@ pub(crate) fn check_divergence(
     }
     let hi = incident.theta() >= FRAC_PI_2;
     let ho = exitant.theta() >= FRAC_PI_2;
+    if !hi && !ho {
+        return Ok(()); // the common case, without the azimuth
+    }
     let forward = crate::geometry::relative_azimuth(incident, exitant) >= PI;
     let reason = if hi && ho && !forward && effects.cast_shadow && effects.interposition {
         "both directions at the horizon (θi = θo = 90°) with Δφ < 180°, e.g. in retro-reflection \
