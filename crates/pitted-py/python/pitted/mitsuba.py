@@ -172,6 +172,7 @@ def _disk_cached(name: str, fill: Any) -> np.ndarray:
             pass  # unreadable or truncated by another process: fill it again
     table = fill()
     if path is not None:
+        tmp = None
         try:
             os.makedirs(folder, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=folder, suffix=".npy.tmp")
@@ -179,7 +180,8 @@ def _disk_cached(name: str, fill: Any) -> np.ndarray:
                 np.save(fh, table)
             os.replace(tmp, path)
         except OSError:
-            pass
+            if tmp is not None and os.path.exists(tmp):
+                os.remove(tmp)  # a full disk leaves no partial file behind
     return table
 
 
