@@ -180,8 +180,11 @@ def _disk_cached(name: str, fill: Any) -> np.ndarray:
                 np.save(fh, table)
             os.replace(tmp, path)
         except OSError:
-            if tmp is not None and os.path.exists(tmp):
-                os.remove(tmp)  # a full disk leaves no partial file behind
+            if tmp is not None:
+                try:
+                    os.remove(tmp)  # a full disk leaves no partial file behind
+                except OSError:
+                    pass
     return table
 
 
