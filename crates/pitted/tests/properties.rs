@@ -113,9 +113,18 @@ proptest! {
         prop_assert!(f.total.is_finite() && f.single >= 0.0 && f.multiple >= 0.0, "{f:?}");
         let g = pit_brdf(&pit, &e.with_phi(0.0), &i.with_phi(dphi), Effects::default());
         prop_assert!((f.total - g.total).abs() <= 1e-10 * f.total, "{} vs {}", f.total, g.total);
-        // no jump: a step in θi small against cos θi and against the tangency scale
-        let t2 = (ti - 1e-9 * ti.cos().max(1e-16)).max(0.0);
+        // no jump: a step in θi small against every scale on which the BRDF varies smoothly:
+        // cos θi and the tangency, and cos θo (regression: θi = 1.2e-8, cos θo = 1.1e-7, Ψ = 90°:
+        // on the thin visible crescent m·i ~ sin θi, so the single part doubles over
+        // θi ~ cos θo; a step of 1e-9 rad changed it by 0.8 %, as the independent quadrature of
+        // tests/edges.rs confirms, which is a slope, not a jump)
+        let t2 = (ti - 1e-9 * ti.cos().min(to.cos()).max(1e-16)).max(0.0);
         let h = pit_brdf(&pit, &Direction::new(t2, 0.0).unwrap(), &e, Effects::default());
-        prop_assert!((h.total - f.total).abs() <= 1e-7 * f.total, "{} vs {}", f.total, h.total);
+        // A slope is allowed, a jump is not: f_single = ρ J/π² with |∂J/∂θi| of order
+        // 1/(cos θi cos θo), which matters where the total is small (ρ → 0: at the kink where Ω
+        // empties, e.g. Ψ = 90°, θi = θo = 45° forward, f_single grows linearly from 0, confirmed
+        // by the independent quadrature of tests/edges.rs).
+        let slope = 10.0 * albedo * (ti - t2) / (ti.cos() * to.cos()).max(1e-300);
+        prop_assert!((h.total - f.total).abs() <= 1e-7 * f.total + slope, "{} vs {}", f.total, h.total);
     }
 }
