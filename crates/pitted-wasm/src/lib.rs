@@ -49,7 +49,7 @@ impl Model {
         )
         .map_err(js_err)?;
         let directional_albedo = surface.directional_albedo();
-        let pit = Pit::new(rad(aperture_deg), albedo).map_err(js_err)?;
+        let pit = Pit::new(albedo, rad(aperture_deg)).map_err(js_err)?;
         let multiple = coverage * pit.multiple_scattering_brdf();
         Ok(Model {
             inner: Box::new(Exact::new(surface)),
@@ -347,7 +347,7 @@ mod tests {
             (30.0, 0.0, 60.0, 180.0),
         ] {
             let t = Texton::new(psi, 0.9, ti, 0.0, to, po, 200, 4, 0.3).unwrap();
-            let pit = Pit::new(rad(psi), 0.9).unwrap();
+            let pit = Pit::new(0.9, rad(psi)).unwrap();
             let i = Direction::new(rad(ti), 0.0).unwrap();
             let e = Direction::new(rad(to), rad(po)).unwrap();
             let want =

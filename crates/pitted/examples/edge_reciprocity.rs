@@ -100,7 +100,7 @@ fn run(seed: u64, n: u64) -> Stats {
             continue; // the divergence: an error, tested elsewhere
         }
         s.n += 1;
-        let pit = Pit::new(psi, rng.random::<f64>()).expect("valid pit");
+        let pit = Pit::new(rng.random::<f64>(), psi).expect("valid pit");
         let i = Direction::new(ti, 0.0).expect("valid");
         let e = Direction::new(to, dphi).expect("valid");
         let f = pit_brdf(&pit, &i, &e, Effects::default());

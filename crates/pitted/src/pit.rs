@@ -9,8 +9,19 @@ use crate::error::{check_angle, check_unit_range, Error};
 use crate::geometry::Vec3;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// A spherical pit: aperture Ψ ∈ (0, π/2] (radians; π/2 is the hemispherical pit) and micro-scale
-/// Lambertian albedo ρ ∈ [0, 1].
+/// A spherical pit: micro-scale Lambertian albedo ρ ∈ [0, 1] and aperture Ψ ∈ (0, π/2] (radians;
+/// π/2 is the hemispherical pit).
+///
+/// Argument order, here and in every constructor of the crate: the albedo first, then the geometry
+/// (`Pit::new(albedo, aperture)`, as [`Surface::new`](crate::Surface::new)`(albedo, coverage,
+/// apertures)` and [`Surface::single`](crate::Surface::single)`(albedo, aperture)`).
+///
+/// ```
+/// use pitted::Pit;
+/// let pit = Pit::new(0.8, 30f64.to_radians())?;
+/// assert_eq!((pit.albedo(), pit.aperture()), (0.8, 30f64.to_radians()));
+/// # Ok::<(), pitted::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pit {
     aperture: f64,
@@ -18,10 +29,10 @@ pub struct Pit {
 }
 
 impl Pit {
-    /// A validated pit. `aperture` in radians, (0, π/2]; `albedo` in [0, 1].
-    pub fn new(aperture: f64, albedo: f64) -> Result<Pit, Error> {
-        check_angle("aperture", aperture, 0.0, FRAC_PI_2, false, "(0°, 90°]")?;
+    /// A validated pit: `albedo` in [0, 1], then `aperture` in radians, (0, π/2].
+    pub fn new(albedo: f64, aperture: f64) -> Result<Pit, Error> {
         check_unit_range("albedo", albedo, 0.0, 1.0)?;
+        check_angle("aperture", aperture, 0.0, FRAC_PI_2, false, "(0°, 90°]")?;
         Ok(Pit {
             aperture: aperture.min(FRAC_PI_2),
             albedo,
@@ -29,7 +40,7 @@ impl Pit {
     }
     /// The hemispherical pit (Ψ = 90°) with the given albedo.
     pub fn hemispherical(albedo: f64) -> Result<Pit, Error> {
-        Pit::new(FRAC_PI_2, albedo)
+        Pit::new(albedo, FRAC_PI_2)
     }
     /// Aperture Ψ, radians.
     #[inline]
@@ -43,7 +54,7 @@ impl Pit {
     }
     /// The same aperture with another albedo (validated).
     pub fn with_albedo(&self, albedo: f64) -> Result<Pit, Error> {
-        Pit::new(self.aperture, albedo)
+        Pit::new(albedo, self.aperture)
     }
     /// Orifice radius `sin Ψ` for a sphere of unit radius.
     #[inline]
@@ -189,23 +200,23 @@ mod tests {
 
     #[test]
     fn validation() {
-        assert!(Pit::new(0.0, 0.5).is_err());
-        assert!(Pit::new(-0.1, 0.5).is_err());
-        assert!(Pit::new(1.6, 0.5).is_err());
-        assert!(Pit::new(f64::NAN, 0.5).is_err());
-        assert!(Pit::new(1.0, 1.01).is_err());
-        assert!(Pit::new(1.0, f64::INFINITY).is_err());
-        let e = Pit::new(2.0, 0.5).unwrap_err().to_string();
+        assert!(Pit::new(0.5, 0.0).is_err());
+        assert!(Pit::new(0.5, -0.1).is_err());
+        assert!(Pit::new(0.5, 1.6).is_err());
+        assert!(Pit::new(0.5, f64::NAN).is_err());
+        assert!(Pit::new(1.01, 1.0).is_err());
+        assert!(Pit::new(f64::INFINITY, 1.0).is_err());
+        let e = Pit::new(0.5, 2.0).unwrap_err().to_string();
         assert!(e.contains("aperture") && e.contains("(0°, 90°]"), "{e}");
-        let e = Pit::new(1.0, -0.5).unwrap_err().to_string();
+        let e = Pit::new(-0.5, 1.0).unwrap_err().to_string();
         assert!(e.contains("albedo") && e.contains("[0, 1]"), "{e}");
-        assert!(Pit::new(90f64.to_radians(), 1.0).is_ok());
+        assert!(Pit::new(1.0, 90f64.to_radians()).is_ok());
     }
 
     #[test]
     fn scattering_orders_sum_to_multiple_term() {
         for (psi, rho) in [(0.3, 0.9), (1.0, 1.0), (FRAC_PI_2, 0.7)] {
-            let pit = Pit::new(psi, rho).unwrap();
+            let pit = Pit::new(rho, psi).unwrap();
             let sum: f64 = (2..400)
                 .map(|k| pit.scattering_order_brdf(k).unwrap())
                 .sum();
@@ -223,7 +234,7 @@ mod tests {
     fn shadow_test_matches_ray_through_orifice() {
         // independent check: march the ray from the cavity point towards the source and see whether
         // it crosses z = 0 inside the orifice before leaving the ball.
-        let pit = Pit::new(1.1, 0.5).unwrap();
+        let pit = Pit::new(0.5, 1.1).unwrap();
         let c = pit.sphere_center();
         let s = pit.orifice_radius();
         let mut agree = 0;

@@ -46,6 +46,9 @@ impl ApertureDistribution {
 /// the aperture distribution. Pits never occlude one another, so the surface BRDF is
 /// `coverage · Σ w_k f_pit(Ψ_k) + (1 − coverage) ρ/π`.
 ///
+/// Argument order, as for [`Pit::new`](crate::Pit::new)`(albedo, aperture)`: the albedo first, then
+/// the geometry (`coverage`, then the apertures).
+///
 /// ```
 /// use pitted::{ApertureDistribution, Surface};
 /// use std::f64::consts::FRAC_PI_2;

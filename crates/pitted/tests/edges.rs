@@ -308,7 +308,7 @@ fn reference_single(psi: f64, rho: f64, ti: f64, to: f64, dphi: f64, effects: Ef
 }
 
 fn exact(psi: f64, rho: f64, ti: f64, to: f64, dphi: f64) -> pitted::BrdfValue {
-    let pit = Pit::new(psi, rho).unwrap();
+    let pit = Pit::new(rho, psi).unwrap();
     let i = Direction::new(ti, 0.0).unwrap();
     let e = Direction::new(to, dphi).unwrap();
     pit_brdf(&pit, &i, &e, Effects::default())
@@ -395,7 +395,7 @@ fn issue_examples_are_right() {
     let f = exact(psi, 1.0, a, b, deg(150.0)).total;
     let g = exact(psi, 1.0, b, a, deg(150.0)).total;
     let reference = reference_single(psi, 1.0, a, b, deg(150.0), Effects::default())
-        + Pit::new(psi, 1.0).unwrap().multiple_scattering_brdf();
+        + Pit::new(1.0, psi).unwrap().multiple_scattering_brdf();
     assert!(
         (f - reference).abs() <= 1e-10 * reference,
         "{f} vs {reference}"
@@ -463,7 +463,7 @@ fn effect_switches_at_the_edges_match_quadrature() {
             continue;
         }
         n += 1;
-        let pit = Pit::new(psi, 0.9).unwrap();
+        let pit = Pit::new(0.9, psi).unwrap();
         let v = pit_brdf(
             &pit,
             &Direction::new(ti, 0.0).unwrap(),
@@ -591,7 +591,7 @@ fn divergence_is_one_error_for_every_method() {
     let ex = Exact::new(Surface::single(0.8, deg(40.0)).unwrap());
     assert!(ex.checked_eval(&horizon, &horizon.with_phi(1.0)).is_err());
     let fwd = ex.eval(&horizon, &horizon.with_phi(PI));
-    let d = Pit::new(deg(40.0), 0.8).unwrap().multiple_scattering_brdf();
+    let d = Pit::new(0.8, deg(40.0)).unwrap().multiple_scattering_brdf();
     assert!((fwd.total - d).abs() <= 1e-12 * d, "{}", fwd.total);
     // the growth it stands for: f·cos θ tends to a constant in retro-reflection (cos θ of the
     // double θ, which near 90° is not the c it was made from)

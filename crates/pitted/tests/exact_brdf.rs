@@ -205,7 +205,7 @@ fn reference_single(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> 
 }
 
 fn exact_parts(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> pitted::BrdfValue {
-    let pit = Pit::new(aperture, albedo).unwrap();
+    let pit = Pit::new(albedo, aperture).unwrap();
     let i = Direction::new(ti, 0.0).unwrap();
     let e = Direction::new(to, dphi).unwrap();
     pit_brdf(&pit, &i, &e, Effects::default())
@@ -421,7 +421,7 @@ fn reciprocity_on_random_pairs() {
     let mut rng = Pcg64Mcg::seed_from_u64(11);
     for _ in 0..10_000 {
         let aperture = deg(0.5 + 89.5 * rng.random::<f64>());
-        let pit = Pit::new(aperture, rng.random()).unwrap();
+        let pit = Pit::new(rng.random(), aperture).unwrap();
         let i = Direction::new(
             deg(89.9 * rng.random::<f64>()),
             2.0 * PI * rng.random::<f64>(),
@@ -459,7 +459,7 @@ fn energy_directional_albedo_equals_closed_form() {
         (20.0, 0.5, 70.0),
         (70.0, 1.0, 80.0),
     ] {
-        let pit = Pit::new(deg(psi), rho).unwrap();
+        let pit = Pit::new(rho, deg(psi)).unwrap();
         let i = Direction::new(deg(ti), 0.0).unwrap();
         // ∫ f cos θo dω = ∫_0^1 ds ∫_0^π dΔφ f, s = sin²θo (mirror symmetry in Δφ)
         let outer = |s: f64| {
@@ -495,7 +495,7 @@ fn flat_limit() {
     let rho = 0.7;
     let mut deviations = vec![];
     for psi in [1e-1, 1e-2, 1e-3, 1e-4] {
-        let f = pit_brdf(&Pit::new(psi, rho).unwrap(), &i, &e, Effects::default()).total;
+        let f = pit_brdf(&Pit::new(rho, psi).unwrap(), &i, &e, Effects::default()).total;
         deviations.push((f - rho / PI).abs());
     }
     // the deviation vanishes like Ψ (first order: the shadows' share of the orifice)
@@ -512,7 +512,7 @@ fn surfaces_combine_coverage_and_aperture_mix() {
     let rho = 0.6;
     let f = |psi: f64| {
         pit_brdf(
-            &Pit::new(deg(psi), rho).unwrap(),
+            &Pit::new(rho, deg(psi)).unwrap(),
             &i,
             &e,
             Effects::default(),
@@ -561,7 +561,7 @@ fn effect_switches_against_quadrature() {
         ]
     };
     let scale = rho / (PI * PI * psi.sin().powi(2) * ti.cos() * to.cos());
-    let pit = Pit::new(psi, rho).unwrap();
+    let pit = Pit::new(rho, psi).unwrap();
     let (di, de) = (
         Direction::new(ti, 0.0).unwrap(),
         Direction::new(to, dphi).unwrap(),
@@ -671,7 +671,7 @@ fn path_tracing_scattering_orders_match_interreflection_term() {
     let i = Direction::new(deg(20.0), 0.0).unwrap();
     let e = Direction::new(deg(40.0), 3.0).unwrap();
     let v = PathTrace::new(surface, 200_000, 3).unwrap().eval(&i, &e);
-    let d = Pit::new(deg(80.0), 0.9).unwrap().multiple_scattering_brdf();
+    let d = Pit::new(0.9, deg(80.0)).unwrap().multiple_scattering_brdf();
     // the multiple part's own standard error is below the total's
     assert!(
         (v.multiple - d).abs() < 4.0 * v.stderr.unwrap(),

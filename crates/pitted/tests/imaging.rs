@@ -41,7 +41,7 @@ const GEOMETRIES: [(f64, f64, f64, f64, f64, f64); 10] = [
 fn texton(g: (f64, f64, f64, f64, f64, f64), settings: &TextonSettings) -> (Texton, f64, Pit) {
     let (psi, rho, ti, pi, to, po) = g;
     let s = scene(ti, pi, to, po, Albedo::Grey(rho));
-    let pit = Pit::new(deg(psi), rho).unwrap();
+    let pit = Pit::new(rho, deg(psi)).unwrap();
     let t = render_texton(deg(psi), &s, settings).unwrap();
     (t, s.incident.cos_theta(), pit)
 }

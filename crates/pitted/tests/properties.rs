@@ -20,7 +20,7 @@ proptest! {
         (ti, pi, to, po) in dirs(),
         rotation in -7.0..7.0f64,
     ) {
-        let pit = Pit::new(aperture, albedo).unwrap();
+        let pit = Pit::new(albedo, aperture).unwrap();
         let i = Direction::new(ti, pi).unwrap();
         let e = Direction::new(to, po).unwrap();
         let f = pit_brdf(&pit, &i, &e, Effects::default());
@@ -57,8 +57,8 @@ proptest! {
         // angles may exceed 90° by rounding of a degree conversion (4 ulp), no more
         let top = FRAC_PI_2 * (1.0 + 4.0 * f64::EPSILON);
         let ok_aperture = x > 0.0 && x <= top;
-        prop_assert_eq!(Pit::new(x, 0.5).is_ok(), ok_aperture);
-        prop_assert_eq!(Pit::new(1.0, x).is_ok(), (0.0..=1.0).contains(&x));
+        prop_assert_eq!(Pit::new(0.5, x).is_ok(), ok_aperture);
+        prop_assert_eq!(Pit::new(x, 1.0).is_ok(), (0.0..=1.0).contains(&x));
         prop_assert_eq!(Direction::new(x, 0.0).is_ok(), (0.0..=top).contains(&x));
         prop_assert_eq!(Direction::new(0.5, x).is_ok(), x.is_finite());
         prop_assert_eq!(
@@ -106,7 +106,7 @@ proptest! {
     fn edges_reciprocal_positive_continuous((aperture, ti, to, dphi, near) in edge_case(), albedo in 0.0..=1.0f64) {
         let to = if near > 0.0 { (ti + near).min(FRAC_PI_2) } else { to };
         prop_assume!(!(ti >= FRAC_PI_2 && to >= FRAC_PI_2 && dphi < PI));
-        let pit = Pit::new(aperture, albedo).unwrap();
+        let pit = Pit::new(albedo, aperture).unwrap();
         let i = Direction::new(ti, 0.0).unwrap();
         let e = Direction::new(to, dphi).unwrap();
         let f = pit_brdf(&pit, &i, &e, Effects::default());

@@ -367,7 +367,7 @@ mod tests {
     use super::*;
 
     fn value(rho: f64, psi_deg: f64, ti: f64, to: f64, dphi: f64) -> BrdfValue {
-        let pit = Pit::new(psi_deg.to_radians(), rho).unwrap();
+        let pit = Pit::new(rho, psi_deg.to_radians()).unwrap();
         let i = Direction::new(ti.to_radians(), 0.0).unwrap();
         let e = Direction::new(to.to_radians(), dphi.to_radians()).unwrap();
         pit_brdf(&pit, &i, &e, Effects::default())

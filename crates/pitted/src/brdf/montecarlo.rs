@@ -32,7 +32,7 @@ impl MonteCarlo {
         let pits = surface
             .aperture_nodes()
             .iter()
-            .map(|&(a, _)| Pit::new(a, rho))
+            .map(|&(a, _)| Pit::new(rho, a))
             .collect::<Result<_, _>>()?;
         Ok(MonteCarlo {
             surface,

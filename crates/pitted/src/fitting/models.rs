@@ -366,7 +366,7 @@ mod tests {
     fn interreflection_term_matches_pit() {
         for (rho, psi) in [(0.3, 0.2), (0.9, 1.2), (1.0, FRAC_PI_2)] {
             let (d, _, _) = interreflection_term(rho, psi);
-            let pit = Pit::new(psi, rho).unwrap();
+            let pit = Pit::new(rho, psi).unwrap();
             assert!((d - pit.multiple_scattering_brdf()).abs() < 1e-15);
         }
     }

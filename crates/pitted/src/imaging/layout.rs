@@ -335,7 +335,7 @@ impl Layout {
             if !(p.diameter.is_finite() && p.diameter > 0.0) {
                 return Err(Error::out_of_range("pit diameter", p.diameter, "(0, ∞)"));
             }
-            crate::pit::Pit::new(p.aperture, 0.5)?;
+            crate::pit::Pit::new(0.5, p.aperture)?;
             d_max = d_max.max(p.diameter);
             out.push(PlacedPit {
                 x: p.x.rem_euclid(width).min(width * (1.0 - f64::EPSILON)),

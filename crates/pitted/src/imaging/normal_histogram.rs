@@ -79,7 +79,7 @@ mod tests {
     fn integrates_to_one_and_matches_its_fraction() {
         for (psi, rho) in [(90f64, 1.0), (45.0, 0.5), (20.0, 0.9)] {
             let h =
-                NormalIncidenceHistogram::new(Pit::new(psi.to_radians(), rho).unwrap()).unwrap();
+                NormalIncidenceHistogram::new(Pit::new(rho, psi.to_radians()).unwrap()).unwrap();
             let (lo, hi) = h.range();
             assert!((h.fraction(lo, hi) - 1.0).abs() < 1e-12);
             // midpoint rule on the density, independent of the closed-form fraction
@@ -95,7 +95,7 @@ mod tests {
     #[test]
     fn agrees_with_a_rendered_texton() {
         // the texton renderer traces rays into the cavity: an independent route to the same areas
-        let pit = Pit::new(70f64.to_radians(), 0.8).unwrap();
+        let pit = Pit::new(0.8, 70f64.to_radians()).unwrap();
         let h = NormalIncidenceHistogram::new(pit).unwrap();
         let (lo, hi) = h.range();
         let spec = HistogramSpec {

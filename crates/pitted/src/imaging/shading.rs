@@ -103,7 +103,7 @@ impl Shader {
         let frame = ViewFrame::new(scene, projection)?;
         let channels = scene.albedo.channels()?;
         for &psi in apertures {
-            Pit::new(psi, 0.5)?;
+            Pit::new(0.5, psi)?;
         }
         let ci = frame.cos_theta_i();
         let single_factor = channels.combine(|rho| rho / PI);
@@ -129,9 +129,9 @@ impl Shader {
         let apertures = apertures
             .iter()
             .map(|&psi| {
-                Pit::new(psi, 0.5)?;
+                Pit::new(0.5, psi)?;
                 let diffuse = channels
-                    .try_combine(|rho| Ok(rho / PI * Pit::new(psi, rho)?.diffuse_irradiance(ci)))?;
+                    .try_combine(|rho| Ok(rho / PI * Pit::new(rho, psi)?.diffuse_irradiance(ci)))?;
                 Ok(ApertureShade {
                     cos_psi: psi.cos(),
                     orifice_r2: psi.sin().powi(2),
@@ -413,7 +413,7 @@ mod tests {
                 Albedo::Grey(rho),
             );
             let shader = Shader::new(&scene, Projection::View, &[psi]).unwrap();
-            let pit = Pit::new(psi, rho).unwrap();
+            let pit = Pit::new(rho, psi).unwrap();
             let f = shader.frame;
             for _ in 0..50 {
                 let r = psi.sin() * next().sqrt();

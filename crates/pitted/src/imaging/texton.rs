@@ -104,7 +104,7 @@ impl TextonRenderer {
         scene: &Scene,
         settings: &TextonSettings,
     ) -> Result<TextonRenderer, Error> {
-        let pit = Pit::new(aperture, 0.5)?;
+        let pit = Pit::new(0.5, aperture)?;
         check_side("texton width", settings.width)?;
         check_side("texton height", settings.height)?;
         if settings.width * settings.height > MAX_TEXTON_PIXELS {

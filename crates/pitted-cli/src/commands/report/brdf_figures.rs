@@ -763,7 +763,7 @@ pub fn validation(q: &Quality) -> Result<Section> {
 /// Scattering orders and the effect switches.
 pub fn orders_and_effects(q: &Quality) -> Result<Section> {
     let (psi, rho, ti) = (FRAC_PI_2, 0.9, 45.0);
-    let pit = Pit::new(psi, rho)?;
+    let pit = Pit::new(rho, psi)?;
     let exact = Exact::new(Surface::single(rho, psi)?);
     let single: Vec<(f64, f64)> = meridian(
         &exact.clone().with_effects(Effects {
@@ -924,7 +924,7 @@ pub fn directional_albedo(q: &Quality) -> Result<Section> {
                 let psi = a as f64;
                 (
                     psi,
-                    Pit::new(psi.to_radians(), rho)
+                    Pit::new(rho, psi.to_radians())
                         .map(|p| p.directional_albedo())
                         .unwrap_or(f64::NAN),
                 )
@@ -954,7 +954,7 @@ pub fn directional_albedo(q: &Quality) -> Result<Section> {
         .map(|&(ti, psi)| {
             let model = Exact::new(Surface::single(0.8, f64::to_radians(psi)).expect("surface"));
             let v = directional_albedo_quadrature(&model, &dir(ti, 0.0), tol).unwrap_or(f64::NAN);
-            let c = Pit::new(f64::to_radians(psi), 0.8)
+            let c = Pit::new(0.8, f64::to_radians(psi))
                 .map(|p| p.directional_albedo())
                 .unwrap_or(f64::NAN);
             (ti, psi, v, c)

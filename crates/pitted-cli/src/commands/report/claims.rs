@@ -279,7 +279,7 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
     let shallow: Vec<(f64, f64)> = [15.0, 30.0, 45.0, 60.0, 75.0, 90.0]
         .iter()
         .map(|&psi: &f64| {
-            let p = Pit::new(psi.to_radians(), 1.0).expect("pit");
+            let p = Pit::new(1.0, psi.to_radians()).expect("pit");
             (psi, p.multiple_scattering_brdf() / lambert)
         })
         .collect();
@@ -405,7 +405,7 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
             )
         })
         .collect();
-    let p = Pit::new(60f64.to_radians(), 0.7)?;
+    let p = Pit::new(0.7, 60f64.to_radians())?;
     let grey = directional_albedo_quadrature(
         &Exact::new(Surface::single(0.7, 60f64.to_radians())?),
         &dir(30.0, 0.0),
@@ -427,7 +427,7 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
     });
 
     // 14. eq. 13: the orders of scattering sum to the multiple-scattering BRDF
-    let p = Pit::new(50f64.to_radians(), 0.9)?;
+    let p = Pit::new(0.9, 50f64.to_radians())?;
     let sum: f64 = (2..400)
         .map(|k| p.scattering_order_brdf(k).unwrap_or(0.0))
         .sum();

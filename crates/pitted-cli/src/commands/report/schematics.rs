@@ -50,7 +50,7 @@ fn arrow(from: (f64, f64), to: (f64, f64), color: RGBColor, stroke: Stroke) -> V
 /// (positive on the source's side).
 fn cross_section(psi_deg: f64, alpha: f64, beta: f64) -> Result<(Diagram, Vec<Vec<f64>>)> {
     let psi = psi_deg.to_radians();
-    let pit = Pit::new(psi, 1.0)?;
+    let pit = Pit::new(1.0, psi)?;
     let (r, c) = (psi.sin(), psi.cos());
     let i = in_plane(alpha);
     let e = in_plane(beta);
