@@ -393,9 +393,9 @@
     const tx = cached('texton', [s.psi, s.rho, s.ti, s.to, dphi, s.spec, s.alpha, s.eta].join(','), () => {
       // the texton depends on φo − φi only up to a rotation of the scene: render with φi = 0
       const t = s.spec > 0
-        ? W.Texton.glossy(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin,
+        ? W.Texton.glossy(s.rho, s.psi, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin,
           s.spec, s.alpha, s.eta, 1)
-        : new W.Texton(s.psi, s.rho, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin);
+        : new W.Texton(s.rho, s.psi, s.ti, 0, s.to, dphi, RES.texton, RES.textonSamples, RES.textonMargin);
       try {
         const plane = t.plane_radiance();
         const hi = Math.max(t.max_cavity_radiance(), plane) * 1.0001 || 1; // 1 where all is black (ρ = 0)
@@ -462,38 +462,24 @@
 
   // ---------- measured data ----------
   let measured = [];
-  // The fitting's plain CSV (pitted::measured::generic): theta_i,phi_i,theta_o,phi_o,brdf[,weight]
-  // in degrees, header optional (columns then by name, any order), `#` comments and blank lines
-  // skipped. Without a header the first five columns are taken in that order.
-  function parseCsv(text) {
-    const lines = text.split(/\r?\n/).filter((l) => l.trim() && !l.trim().startsWith('#'));
-    if (!lines.length) throw new Error('no data');
-    const first = lines[0].split(',').map((h) => h.trim().toLowerCase());
-    const header = !Number.isFinite(parseFloat(first[0]));
-    let c = { ti: 0, pi: 1, to: 2, po: 3, f: 4 };
-    if (header) {
-      const col = (names) => { for (const n of names) { const k = first.indexOf(n); if (k >= 0) return k; } return -1; };
-      c = { ti: col(['theta_i']), pi: col(['phi_i']), to: col(['theta_o']), po: col(['phi_o']), f: col(['brdf']) };
-      const names = { ti: 'theta_i', pi: 'phi_i', to: 'theta_o', po: 'phi_o', f: 'brdf' };
-      for (const [k, v] of Object.entries(c)) if (v < 0) throw new Error(`the header has no column '${names[k]}' (expected theta_i,phi_i,theta_o,phi_o,brdf)`);
-    }
+  // The fitting's CSV (theta_i,phi_i,theta_o,phi_o,brdf[,weight], degrees), read by the core's
+  // parser (pitted::measured::generic, through the wasm): the same files as `pitted fit --data`,
+  // and the same errors, naming the file, the line and the column.
+  function parseCsv(text, name) {
+    const v = W.parse_fitting_csv(text, name);
     const out = [];
-    for (const line of header ? lines.slice(1) : lines) {
-      const f = line.split(',').map((x) => parseFloat(x));
-      const p = { ti: f[c.ti], pi: f[c.pi], to: f[c.to], po: f[c.po], f: f[c.f] };
-      if ([p.ti, p.pi, p.to, p.po, p.f].every(Number.isFinite)) out.push(p);
-    }
+    for (let k = 0; k + 4 < v.length; k += 5) out.push({ ti: v[k], pi: v[k + 1], to: v[k + 2], po: v[k + 3], f: v[k + 4] });
     return out;
   }
   function readCsvFile(file) {
     file.text().then((text) => {
-      try { measured = parseCsv(text); $('csv-info').textContent = `${file.name}: ${measured.length} points`; }
-      catch (e) { measured = []; $('csv-info').textContent = `${file.name}: ${e.message}`; }
+      try { measured = parseCsv(text, file.name); $('csv-info').textContent = `${file.name}: ${measured.length} points`; }
+      catch (e) { measured = []; $('csv-info').textContent = e.message; } // the core's message names the file
       api.measuredCount = measured.length;
       schedule();
     });
   }
-  api.loadCsvText = (text, name) => { measured = parseCsv(text); api.measuredCount = measured.length; $('csv-info').textContent = `${name || 'data'}: ${measured.length} points`; schedule(); };
+  api.loadCsvText = (text, name) => { measured = parseCsv(text, name || 'data'); api.measuredCount = measured.length; $('csv-info').textContent = `${name || 'data'}: ${measured.length} points`; schedule(); };
 
   // Points with θi within 2.5° of the source, projected onto a meridional plane (within 5°).
   function pointsInPlane(s, azimuth) {

@@ -320,6 +320,11 @@ check('a measured CSV is read and overlaid', async () => {
   await page.setInputFiles('#csv-file', path.join(dir, 'bare.csv'));
   await page.waitForFunction(() => self.pitted.measuredCount === 2);
   await page.screenshot({ path: path.join(OUT, 'explorer-csv.png'), fullPage: true });
+  // a malformed row: the core's parser (through the wasm) names the file, the line and the column
+  writeFileSync(path.join(dir, 'bad.csv'), 'theta_i,phi_i,theta_o,phi_o,brdf\n30,0,10,0,0.25\n30,0,abc,180,0.1\n');
+  await page.setInputFiles('#csv-file', path.join(dir, 'bad.csv'));
+  await page.waitForFunction(() => self.pitted.measuredCount === 0);
+  assert.equal(await page.textContent('#csv-info'), "bad.csv line 3, column 6: theta_o 'abc' is not a number");
   rmSync(dir, { recursive: true, force: true });
   await page.close();
 });

@@ -209,14 +209,15 @@ pub struct Texton {
 
 #[wasm_bindgen]
 impl Texton {
-    /// Renders a `size × size` texton of a pit of aperture Ψ (degrees) and albedo ρ, source
+    /// Renders a `size × size` texton of a pit of albedo ρ and aperture Ψ (degrees; albedo first,
+    /// then geometry, as [`Model::pitted`] and the core's `Pit::new`), source
     /// (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …; stratified)
     /// and `margin` orifice radii of plane around the orifice.
     #[wasm_bindgen(constructor)]
     #[allow(clippy::too_many_arguments)]
     pub fn new(
-        aperture_deg: f64,
         albedo: f64,
+        aperture_deg: f64,
         theta_i: f64,
         phi_i: f64,
         theta_o: f64,
@@ -245,8 +246,8 @@ impl Texton {
     /// lobes is path traced with `paths` paths per sample (fixed seeds; `pitted::imaging::glossy`).
     #[allow(clippy::too_many_arguments)]
     pub fn glossy(
-        aperture_deg: f64,
         albedo: f64,
+        aperture_deg: f64,
         theta_i: f64,
         phi_i: f64,
         theta_o: f64,
@@ -328,6 +329,35 @@ impl Texton {
     }
 }
 
+/// The fitting's measurement CSV (`theta_i,phi_i,theta_o,phi_o,brdf[,weight]`, degrees and
+/// sr⁻¹, header optional), parsed by the core's `pitted::measured::generic` so that the page and
+/// `pitted fit --data` read the same files the same way. Returns five numbers per measurement,
+/// flat: θi, φi, θo, φo (degrees) and the BRDF (sr⁻¹); the weight is not returned. A malformed
+/// file is a JS error with the core's message, `NAME line L, column C: ...`.
+#[wasm_bindgen]
+pub fn parse_fitting_csv(text: &str, name: &str) -> Result<Vec<f64>, JsError> {
+    fitting_csv(text, name).map_err(js_err)
+}
+
+/// [`parse_fitting_csv`] with the core's error (testable off wasm, where a `JsError` cannot be
+/// built).
+fn fitting_csv(text: &str, name: &str) -> Result<Vec<f64>, pitted::Error> {
+    let data = pitted::measured::generic::from_reader(name, text.as_bytes())?;
+    Ok(data
+        .iter()
+        .flat_map(|m| {
+            let (i, e) = (m.incident, m.exitant);
+            [
+                i.theta().to_degrees(),
+                i.phi().to_degrees(),
+                e.theta().to_degrees(),
+                e.phi().to_degrees(),
+                m.brdf,
+            ]
+        })
+        .collect())
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {
@@ -339,6 +369,47 @@ mod tests {
     use super::*;
 
     #[test]
+    fn fitting_csv_is_read_by_the_core_with_errors_naming_the_line() {
+        // by name in any order (extra columns ignored), then headerless with a weight, comments
+        let v = fitting_csv(
+            "\u{feff}phi_o,theta_o,brdf,theta_i,phi_i,note\n180,40,0.25,30,0,x\n\n0,10,0.5,20,90,y\n",
+            "a.csv",
+        )
+        .unwrap();
+        let want = [30.0, 0.0, 40.0, 180.0, 0.25, 20.0, 90.0, 10.0, 0.0, 0.5];
+        assert_eq!(v.len(), want.len());
+        for (x, w) in v.iter().zip(want) {
+            assert!((x - w).abs() <= 1e-13 * w.max(1.0), "{v:?}");
+        }
+        let v = fitting_csv("# a comment\n30,0,10,0,0.25,2\n30,0,40,180,0.1\n", "b.csv").unwrap();
+        assert_eq!(v.len(), 10);
+        assert_eq!((v[4], v[9]), (0.25, 0.1));
+        let e = fitting_csv("# only a comment\n", "empty.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("empty.csv") && e.contains("no measurements"),
+            "{e}"
+        );
+        // a malformed third line: its line and the column where the bad field starts
+        let e = fitting_csv(
+            "theta_i,phi_i,theta_o,phi_o,brdf\n30,0,10,0,0.25\n30,0,abc,0,0.1\n",
+            "bad.csv",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("bad.csv line 3, column 6:"), "{e}");
+        assert!(e.contains("theta_o"), "{e}");
+        let e = fitting_csv("30,0,10,0\n", "short.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("short.csv line 1, column 10:") && e.contains("found 4"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn texton_mean_is_the_pit_brdf_times_cos() {
         // MATH.md §5: the mean radiance over the orifice is f_pit cos θi
         for (psi, ti, to, po) in [
@@ -346,7 +417,7 @@ mod tests {
             (60.0, 45.0, 30.0, 90.0),
             (30.0, 0.0, 60.0, 180.0),
         ] {
-            let t = Texton::new(psi, 0.9, ti, 0.0, to, po, 200, 4, 0.3).unwrap();
+            let t = Texton::new(0.9, psi, ti, 0.0, to, po, 200, 4, 0.3).unwrap();
             let pit = Pit::new(0.9, rad(psi)).unwrap();
             let i = Direction::new(rad(ti), 0.0).unwrap();
             let e = Direction::new(rad(to), rad(po)).unwrap();
@@ -371,7 +442,7 @@ mod tests {
         // the orifice mean of a glossy texton: the glossy pit's exact single scattering plus an
         // interreflection that the core's model approximates within a few per cent
         let (psi, ti, to, po) = (80.0, 30.0, 20.0, 180.0);
-        let t = Texton::glossy(psi, 0.8, ti, 0.0, to, po, 96, 4, 0.2, 0.5, 0.3, 1.5, 1).unwrap();
+        let t = Texton::glossy(0.8, psi, ti, 0.0, to, po, 96, 4, 0.2, 0.5, 0.3, 1.5, 1).unwrap();
         let exact = Model::pitted_glossy(0.8, psi, 1.0, 0.5, 0.3, 1.5, false).unwrap();
         let fast = Model::pitted_glossy(0.8, psi, 1.0, 0.5, 0.3, 1.5, true).unwrap();
         let v = exact.eval(ti, 0.0, to, po).unwrap();
@@ -392,8 +463,8 @@ mod tests {
             m0.eval(ti, 0.0, to, po).unwrap(),
             m.eval(ti, 0.0, to, po).unwrap()
         );
-        let t0 = Texton::glossy(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2, 0.0, 0.0, 1.5, 1).unwrap();
-        let tm = Texton::new(psi, 0.8, ti, 0.0, to, po, 32, 4, 0.2).unwrap();
+        let t0 = Texton::glossy(0.8, psi, ti, 0.0, to, po, 32, 4, 0.2, 0.0, 0.0, 1.5, 1).unwrap();
+        let tm = Texton::new(0.8, psi, ti, 0.0, to, po, 32, 4, 0.2).unwrap();
         assert_eq!(t0.radiance(), tm.radiance());
         // (the refusal of α = 0 with s > 0 is a JsError, which cannot be built off wasm; the core's
         // tests/glossy_imaging.rs checks it)
