@@ -279,8 +279,8 @@ let wasm_bindgen = (function(exports) {
          * As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX
          * roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of the
          * lobes is path traced with `paths` paths per sample (fixed seeds; `pitted::imaging::glossy`).
-         * @param {number} aperture_deg
          * @param {number} albedo
+         * @param {number} aperture_deg
          * @param {number} theta_i
          * @param {number} phi_i
          * @param {number} theta_o
@@ -294,10 +294,10 @@ let wasm_bindgen = (function(exports) {
          * @param {number} paths
          * @returns {Texton}
          */
-        static glossy(aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin, specular, roughness, ior, paths) {
+        static glossy(albedo, aperture_deg, theta_i, phi_i, theta_o, phi_o, size, samples, margin, specular, roughness, ior, paths) {
             try {
                 const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
-                wasm.texton_glossy(retptr, aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin, specular, roughness, ior, paths);
+                wasm.texton_glossy(retptr, albedo, aperture_deg, theta_i, phi_i, theta_o, phi_o, size, samples, margin, specular, roughness, ior, paths);
                 var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
                 var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
                 var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
@@ -352,11 +352,12 @@ let wasm_bindgen = (function(exports) {
             return ret;
         }
         /**
-         * Renders a `size × size` texton of a pit of aperture Ψ (degrees) and albedo ρ, source
+         * Renders a `size × size` texton of a pit of albedo ρ and aperture Ψ (degrees; albedo first,
+         * then geometry, as [`Model::pitted`] and the core's `Pit::new`), source
          * (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …; stratified)
          * and `margin` orifice radii of plane around the orifice.
-         * @param {number} aperture_deg
          * @param {number} albedo
+         * @param {number} aperture_deg
          * @param {number} theta_i
          * @param {number} phi_i
          * @param {number} theta_o
@@ -365,10 +366,10 @@ let wasm_bindgen = (function(exports) {
          * @param {number} samples
          * @param {number} margin
          */
-        constructor(aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin) {
+        constructor(albedo, aperture_deg, theta_i, phi_i, theta_o, phi_o, size, samples, margin) {
             try {
                 const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
-                wasm.texton_new(retptr, aperture_deg, albedo, theta_i, phi_i, theta_o, phi_o, size, samples, margin);
+                wasm.texton_new(retptr, albedo, aperture_deg, theta_i, phi_i, theta_o, phi_o, size, samples, margin);
                 var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
                 var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
                 var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
@@ -498,6 +499,40 @@ let wasm_bindgen = (function(exports) {
     exports.hemisphere_rgba = hemisphere_rgba;
 
     /**
+     * The fitting's measurement CSV (`theta_i,phi_i,theta_o,phi_o,brdf[,weight]`, degrees and
+     * sr⁻¹, header optional), parsed by the core's `pitted::measured::generic` so that the page and
+     * `pitted fit --data` read the same files the same way. Returns five numbers per measurement,
+     * flat: θi, φi, θo, φo (degrees) and the BRDF (sr⁻¹); the weight is not returned. A malformed
+     * file is a JS error with the core's message, `NAME line L, column C: ...`.
+     * @param {string} text
+     * @param {string} name
+     * @returns {Float64Array}
+     */
+    function parse_fitting_csv(text, name) {
+        try {
+            const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+            const ptr0 = passStringToWasm0(text, wasm.__wbindgen_export2, wasm.__wbindgen_export3);
+            const len0 = WASM_VECTOR_LEN;
+            const ptr1 = passStringToWasm0(name, wasm.__wbindgen_export2, wasm.__wbindgen_export3);
+            const len1 = WASM_VECTOR_LEN;
+            wasm.parse_fitting_csv(retptr, ptr0, len0, ptr1, len1);
+            var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+            var r1 = getDataViewMemory0().getInt32(retptr + 4 * 1, true);
+            var r2 = getDataViewMemory0().getInt32(retptr + 4 * 2, true);
+            var r3 = getDataViewMemory0().getInt32(retptr + 4 * 3, true);
+            if (r3) {
+                throw takeObject(r2);
+            }
+            var v3 = getArrayF64FromWasm0(r0, r1).slice();
+            wasm.__wbindgen_export(r0, r1 * 8, 8);
+            return v3;
+        } finally {
+            wasm.__wbindgen_add_to_stack_pointer(16);
+        }
+    }
+    exports.parse_fitting_csv = parse_fitting_csv;
+
+    /**
      * The crate version.
      * @returns {string}
      */
@@ -622,6 +657,43 @@ let wasm_bindgen = (function(exports) {
         return ptr;
     }
 
+    function passStringToWasm0(arg, malloc, realloc) {
+        if (realloc === undefined) {
+            const buf = cachedTextEncoder.encode(arg);
+            const ptr = malloc(buf.length, 1) >>> 0;
+            getUint8ArrayMemory0().subarray(ptr, ptr + buf.length).set(buf);
+            WASM_VECTOR_LEN = buf.length;
+            return ptr;
+        }
+
+        let len = arg.length;
+        let ptr = malloc(len, 1) >>> 0;
+
+        const mem = getUint8ArrayMemory0();
+
+        let offset = 0;
+
+        for (; offset < len; offset++) {
+            const code = arg.charCodeAt(offset);
+            if (code > 0x7F) break;
+            mem[ptr + offset] = code;
+        }
+        if (offset !== len) {
+            if (offset !== 0) {
+                arg = arg.slice(offset);
+            }
+            ptr = realloc(ptr, len, len = offset + arg.length * 3, 1) >>> 0;
+            const view = getUint8ArrayMemory0().subarray(ptr + offset, ptr + len);
+            const ret = cachedTextEncoder.encodeInto(arg, view);
+
+            offset += ret.written;
+            ptr = realloc(ptr, len, offset, 1) >>> 0;
+        }
+
+        WASM_VECTOR_LEN = offset;
+        return ptr;
+    }
+
     function takeObject(idx) {
         const ret = getObject(idx);
         dropObject(idx);
@@ -632,6 +704,19 @@ let wasm_bindgen = (function(exports) {
     cachedTextDecoder.decode();
     function decodeText(ptr, len) {
         return cachedTextDecoder.decode(getUint8ArrayMemory0().subarray(ptr, ptr + len));
+    }
+
+    const cachedTextEncoder = new TextEncoder();
+
+    if (!('encodeInto' in cachedTextEncoder)) {
+        cachedTextEncoder.encodeInto = function (arg, view) {
+            const buf = cachedTextEncoder.encode(arg);
+            view.set(buf);
+            return {
+                read: arg.length,
+                written: buf.length
+            };
+        };
     }
 
     let WASM_VECTOR_LEN = 0;
