@@ -9,7 +9,7 @@
 
 use crate::output::{write_seekable, write_with, WriteSeek};
 use anyhow::{bail, Context, Result};
-use pitted::imaging::colour::linear_to_srgb;
+use pitted::imaging::linear_to_srgb;
 use pitted::imaging::{PixelClass, RadianceHistogram};
 use rayon::prelude::*;
 use std::io::Write;

@@ -3,7 +3,7 @@
 use numpy::ndarray::{ArrayD, IxDyn};
 use pitted::brdf::directional_albedo_quadrature;
 use pitted::brdf::glossy::Glossy;
-use pitted::GlossySurface;
+use pitted::brdf::glossy::GlossySurface;
 use pitted::{Direction, Exact, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

@@ -1,7 +1,8 @@
 //! The pitted models: `brdf`, `brdf_parts` and `brdf_local`, with the per-thread model cache.
 
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
-use pitted::brdf::{GlossySurface, Method, ModelOptions};
+use pitted::brdf::glossy::GlossySurface;
+use pitted::brdf::{Method, ModelOptions};
 use pitted::{ApertureDistribution, Brdf, Direction, Effects, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -175,7 +176,7 @@ pub(crate) fn spec_from_args(
     let (specular, roughness, ior) = wall;
     // the wall's ranges and the glossy method rule, checked once before any element (the body
     // albedo is each element's; 0.5 stands in for it here)
-    pitted::Wall::new(0.5, specular, roughness, ior).map_err(value_error)?;
+    pitted::brdf::glossy::Wall::new(0.5, specular, roughness, ior).map_err(value_error)?;
     let wall = (specular > 0.0).then_some(wall);
     let spec = ModelSpec {
         apertures,

@@ -5,7 +5,8 @@
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pitted::brdf::glossy::{Glossy, LobeAlbedo};
-use pitted::{ApertureDistribution, Brdf, Direction, GlossyPathTrace, GlossySurface, Surface};
+use pitted::brdf::glossy::{GlossyPathTrace, GlossySurface};
+use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;

@@ -97,7 +97,7 @@ pub fn polar_lookup(grid: &[f64], n_r: usize, n_phi: usize, r: f64, dphi: f64) -
 
 /// The colour map of the views: the core's viridis (the report's too), `t ∈ [0, 1]`.
 pub fn colormap(t: f64) -> [u8; 3] {
-    pitted::imaging::colour::viridis(t)
+    pitted::imaging::viridis(t)
 }
 
 /// The hemisphere map as an RGBA image of `size × size` pixels (orthographic view from above:
@@ -186,7 +186,7 @@ fn with_polar_layout<R>(
 
 /// sRGB encoding of a linear value in [0, 1] as 8 bits: the core's encoder.
 pub fn srgb(v: f64) -> u8 {
-    pitted::imaging::colour::srgb8(v)
+    pitted::imaging::srgb8(v)
 }
 
 /// A sphere rendered in orthographic projection, seen along −z (the viewer at +z), lit by a

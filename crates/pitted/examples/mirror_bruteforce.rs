@@ -4,8 +4,8 @@
 //! `cargo run --release -p pitted --example mirror_bruteforce -- PSI TI PHI_I TO PHI_O [RAYS_SQRT] [CONE_DEG]`.
 
 use pitted::brdf::glossy::{fresnel_dielectric, mirror_pit_chains, Wall};
-use pitted::geometry::Vec3;
 use pitted::Direction;
+use pitted::Vec3;
 use std::f64::consts::PI;
 
 fn main() {

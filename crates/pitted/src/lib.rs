@@ -24,24 +24,28 @@ pub mod brdf;
 // tests, and their bodies are being edited on another branch: prune those after that merge.
 #[allow(dead_code)]
 pub(crate) mod equal_caps;
-pub mod error;
+mod error;
 pub mod fitting;
-pub mod geometry;
+mod geometry;
 pub mod imaging;
 pub mod measured;
-pub mod pit;
+mod pit;
 pub(crate) mod quadrature;
 #[allow(dead_code)]
 pub(crate) mod spherical_caps;
-pub mod surface;
+mod surface;
 pub mod tabulate;
 
-pub use brdf::{
-    Brdf, BrdfSample, BrdfValue, Closed, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
-    OrenNayarVariant, PathTrace,
-};
-pub use brdf::{GlossyPathTrace, GlossySurface, Wall};
-pub use error::Error;
-pub use geometry::{Direction, Vec3};
+// One path per public item: the main types at the root (their modules are private), everything
+// else in its public module (`brdf`, `brdf::glossy`, `fitting`, `imaging`, `measured`, `tabulate`).
+pub use brdf::closed::Closed;
+pub use brdf::exact::Exact;
+pub use brdf::lambert::Lambert;
+pub use brdf::model::{Brdf, BrdfSample, BrdfValue, Effects};
+pub use brdf::montecarlo::MonteCarlo;
+pub use brdf::oren_nayar::{OrenNayar, OrenNayarVariant};
+pub use brdf::pathtrace::PathTrace;
+pub use error::{format_number, Error};
+pub use geometry::{relative_azimuth, Direction, Vec3};
 pub use pit::Pit;
 pub use surface::{ApertureDistribution, Surface};

@@ -5,8 +5,8 @@
 //! project); `PITTED_CURET_DIR` and `PITTED_NIST_FILE` override the locations.
 
 use pitted::fitting::{best_fit, fit, fit_many, FitOptions, FitResult, ModelKind};
-use pitted::geometry::relative_azimuth;
 use pitted::measured::{curet, generic, nist, Measurement};
+use pitted::relative_azimuth;
 use pitted::{ApertureDistribution, Brdf, Direction, Exact, OrenNayar, Surface};
 use rand::{Rng, SeedableRng};
 use std::path::{Path, PathBuf};

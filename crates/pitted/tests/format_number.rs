@@ -1,6 +1,6 @@
-//! `pitted::error::format_number`: at most 10 significant digits in messages (issue 11).
+//! `pitted::format_number`: at most 10 significant digits in messages (issue 11).
 
-use pitted::error::format_number;
+use pitted::format_number;
 
 #[test]
 fn rounding_noise_from_degree_conversions_disappears() {

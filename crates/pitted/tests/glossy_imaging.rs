@@ -4,11 +4,11 @@
 //! renderer (s = 0), and the geometry of the highlight (the wall normal bisecting i and e).
 
 use pitted::brdf::glossy::{GlossyPathTrace, GlossySurface};
-use pitted::geometry::Vec3;
 use pitted::imaging::{
     render_texton, texture_domain, Albedo, GlossyWalls, Layout, LayoutKind, LayoutSpec, Projection,
     Scene, TextonSettings, TextureRenderer, TextureSettings,
 };
+use pitted::Vec3;
 use pitted::{ApertureDistribution, Direction, Surface};
 
 fn dir(theta_deg: f64, phi_deg: f64) -> Direction {

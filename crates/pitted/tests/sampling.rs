@@ -4,11 +4,11 @@
 //! cell, with the p-value from a regularised incomplete gamma function written here.
 
 use pitted::brdf::glossy::{Glossy, OrenNayarLobe};
+use pitted::brdf::glossy::{GlossyPathTrace, GlossySurface};
 use pitted::{
     Brdf, Closed, Direction, Exact, Lambert, MonteCarlo, OrenNayar, OrenNayarVariant, PathTrace,
     Surface,
 };
-use pitted::{GlossyPathTrace, GlossySurface};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 fn models() -> Vec<Box<dyn Brdf>> {

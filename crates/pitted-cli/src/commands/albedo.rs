@@ -3,7 +3,7 @@
 use super::common::{incident, SurfaceArgs};
 use anyhow::{bail, Result};
 use pitted::brdf::directional_albedo_quadrature;
-use pitted::error::format_number;
+use pitted::format_number;
 use pitted::{Brdf, BrdfValue, Direction, Exact};
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -106,7 +106,7 @@ impl ImageWallArgs {
         if self.wall.roughness == 0.0 {
             bail!("--roughness must be in (0, 1] for images with --specular (a mirror's highlight under a point source has no area), got 0");
         }
-        if self.glossy_paths == 0 || self.glossy_paths > pitted::imaging::glossy::MAX_GLOSSY_PATHS {
+        if self.glossy_paths == 0 || self.glossy_paths > pitted::imaging::MAX_GLOSSY_PATHS {
             bail!(
                 "--glossy-paths must be in [1, 4096], got {}",
                 self.glossy_paths

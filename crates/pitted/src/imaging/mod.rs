@@ -27,24 +27,35 @@
 //! pixel and stratum, so results do not depend on threads or tiling). Every sample of an image covers
 //! the same image area, so histograms of samples are area-weighted.
 
-pub mod colour;
-pub mod glossy;
-pub mod histogram;
-pub mod layout;
+// One path per public item: the submodules are private and everything public in them is here,
+// `pitted::imaging::X` (normal_histogram, whose one type is not re-exported, stays a public module).
+mod colour;
+mod glossy;
+mod histogram;
+mod layout;
 pub mod normal_histogram;
 pub(crate) mod shading;
-pub mod texton;
-pub mod texture;
+mod texton;
+mod texture;
 
-pub use colour::{Albedo, AlbedoChannels, SpectralAlbedo};
-pub use glossy::GlossyWalls;
-pub use histogram::{HistogramSpec, RadianceHistogram};
-pub use layout::{DiameterDistribution, Layout, LayoutKind, LayoutSpec, PlacedPit};
+pub use colour::{
+    cie_1931_xyz, d65, d65_white_xyz, linear_to_srgb, srgb8, srgb_to_linear, table_wavelength,
+    viridis, xyz_to_linear_srgb, Albedo, AlbedoChannels, SpectralAlbedo, LUMINANCE_WEIGHTS,
+    TABLE_LEN, TABLE_START_NM, TABLE_STEP_NM,
+};
+pub use glossy::{GlossyWalls, MAX_GLOSSY_PATHS};
+pub use histogram::{HistogramSpec, RadianceHistogram, MAX_BINS};
+pub use layout::{
+    DiameterDistribution, Layout, LayoutKind, LayoutSpec, PlacedPit, LOG_NORMAL_TRUNCATION,
+    MAX_PITS, RSA_TRIES_PER_PIT, UNIFORM_APERTURE_LEVELS,
+};
 pub use texton::{
     paper_fig13_geometry, render_texton, texton_histogram, Texton, TextonRenderer, TextonSettings,
-    PAPER_FIG13_COLUMNS, PAPER_FIG13_ROWS,
+    MAX_TEXTON_PIXELS, MAX_TEXTON_SIDE, PAPER_FIG13_COLUMNS, PAPER_FIG13_ROWS,
 };
-pub use texture::{texture_domain, Band, RenderStats, TextureRenderer, TextureSettings};
+pub use texture::{
+    texture_domain, Band, RenderStats, TextureRenderer, TextureSettings, MAX_TEXTURE_SIDE,
+};
 
 use crate::error::Error;
 use crate::geometry::Direction;

@@ -5,8 +5,8 @@ use super::brdf_figures::{aperture_curves, best_linear_combination, meridian};
 use super::{csv_file, Quality, Section};
 use anyhow::Result;
 use pitted::brdf::directional_albedo_quadrature;
-use pitted::imaging::histogram::HistogramSpec;
-use pitted::imaging::texton::{texton_histogram, TextonSettings};
+use pitted::imaging::HistogramSpec;
+use pitted::imaging::{texton_histogram, TextonSettings};
 use pitted::imaging::{Albedo, PixelClass, Scene};
 use pitted::{Brdf, Direction, Exact, Pit, Surface};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -540,7 +540,7 @@ pub fn compute(q: &Quality) -> Result<Vec<Claim>> {
         for b in 0..n_grid {
             let t = FRAC_PI_2 * a as f64 / n_grid as f64;
             let p = 2.0 * PI * b as f64 / n_grid as f64;
-            let m = pitted::geometry::Vec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
+            let m = pitted::Vec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
             if pit30.is_lit(m, iv) {
                 least = least.min(m.dot(iv).max(0.0));
             }

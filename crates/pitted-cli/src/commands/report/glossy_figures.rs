@@ -5,8 +5,8 @@ use super::plot::{render, Figure, Legend, LineChart, Panel, Picture, Series, Str
 use super::{csv_numbers, Quality, Section};
 use anyhow::Result;
 use pitted::brdf::glossy::{GlossyPathTrace, GlossySurface};
-use pitted::imaging::colour::linear_to_srgb;
-use pitted::imaging::texton::{render_texton, TextonSettings};
+use pitted::imaging::linear_to_srgb;
+use pitted::imaging::{render_texton, TextonSettings};
 use pitted::imaging::{
     texture_domain, Albedo, DiameterDistribution, GlossyWalls, Layout, LayoutKind, LayoutSpec,
     Projection, Scene, TextureRenderer, TextureSettings,

@@ -3,10 +3,10 @@
 use super::plot::{render, Figure, Legend, LineChart, Panel, Picture, Series, Stroke, PALETTE};
 use super::{csv_numbers, Quality, Section};
 use anyhow::Result;
-use pitted::imaging::colour::linear_to_srgb;
-use pitted::imaging::histogram::HistogramSpec;
+use pitted::imaging::linear_to_srgb;
 use pitted::imaging::normal_histogram::NormalIncidenceHistogram;
-use pitted::imaging::texton::{
+use pitted::imaging::HistogramSpec;
+use pitted::imaging::{
     paper_fig13_geometry, render_texton, texton_histogram, TextonSettings, PAPER_FIG13_COLUMNS,
     PAPER_FIG13_ROWS,
 };
@@ -35,7 +35,7 @@ pub fn textons(q: &Quality) -> Result<Section> {
         .collect();
     // first the textons, then the histograms on one radiance axis for the whole panel (as the
     // paper's fig. 14)
-    type Entry = Option<(String, Scene, pitted::imaging::texton::Texton)>;
+    type Entry = Option<(String, Scene, pitted::imaging::Texton)>;
     let textons: Vec<Entry> = cells
         .par_iter()
         .map(|&(r, c)| -> Result<Entry> {

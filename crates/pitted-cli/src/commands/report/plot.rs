@@ -902,7 +902,7 @@ pub fn nice_step(raw: f64) -> f64 {
 
 /// The core's viridis colour map on [0, 1] as a plotters colour.
 pub fn colormap(t: f64) -> RGBColor {
-    let [r, g, b] = pitted::imaging::colour::viridis(t);
+    let [r, g, b] = pitted::imaging::viridis(t);
     RGBColor(r, g, b)
 }
 

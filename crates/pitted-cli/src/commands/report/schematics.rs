@@ -8,7 +8,7 @@ use super::plot::{
 };
 use super::{csv_numbers, Quality, Section};
 use anyhow::Result;
-use pitted::geometry::Vec3;
+use pitted::Vec3;
 use pitted::{Exact, Pit, Surface};
 use plotters::style::RGBColor;
 use std::f64::consts::{FRAC_PI_2, PI};
