@@ -20,6 +20,15 @@
 //! the requested value; a layout that cannot reach the coverage is an error that states the coverage
 //! it reached. Overlap means centre distance below the mean of the two diameters (touching is fine).
 
+// One file per algorithm (rsa, hexagonal, poisson_disk) over the shared overlap grid (grid);
+// this file holds the types, the validation and the thinning to the coverage they share.
+mod grid;
+mod hexagonal;
+mod poisson_disk;
+mod rsa;
+
+use grid::OverlapGrid;
+
 use crate::error::Error;
 use crate::surface::{ApertureDistribution, Surface};
 use rand::{Rng, SeedableRng};
@@ -473,85 +482,6 @@ pub(crate) fn wrap_delta(d: f64, period: f64) -> f64 {
     }
 }
 
-/// Up to three distinct cell indices `i − 1, i, i + 1` modulo `n`.
-#[inline]
-fn neighbours(i: usize, n: usize, reach: usize) -> impl Iterator<Item = usize> {
-    let span = (2 * reach + 1).min(n);
-    let start = (i + n * (reach / n + 1) - reach) % n;
-    (0..span).map(move |k| (start + k) % n)
-}
-
-/// A uniform grid of linked lists over the periodic patch, cells at least `cell` wide; discs
-/// "overlap" when their centres are closer than `spacing` times the mean of their diameters.
-struct OverlapGrid {
-    spacing: f64,
-    nx: usize,
-    ny: usize,
-    cw: f64,
-    ch: f64,
-    head: Vec<u32>,
-    next: Vec<u32>,
-    width: f64,
-    height: f64,
-}
-
-const EMPTY: u32 = u32::MAX;
-
-impl OverlapGrid {
-    fn new(width: f64, height: f64, cell: f64, spacing: f64) -> OverlapGrid {
-        // at most 2²⁵ cells (128 MiB of list heads)
-        let cell = cell.max((width * height / (1u64 << 25) as f64).sqrt());
-        let nx = ((width / cell).floor() as usize).max(1);
-        let ny = ((height / cell).floor() as usize).max(1);
-        OverlapGrid {
-            spacing,
-            nx,
-            ny,
-            cw: width / nx as f64,
-            ch: height / ny as f64,
-            head: vec![EMPTY; nx * ny],
-            next: Vec::new(),
-            width,
-            height,
-        }
-    }
-    #[inline]
-    fn cell(&self, x: f64, y: f64) -> (usize, usize) {
-        (
-            ((x / self.cw) as usize).min(self.nx - 1),
-            ((y / self.ch) as usize).min(self.ny - 1),
-        )
-    }
-    fn insert(&mut self, index: usize, x: f64, y: f64) {
-        let (i, j) = self.cell(x, y);
-        if self.next.len() <= index {
-            self.next.resize(index + 1, EMPTY);
-        }
-        self.next[index] = self.head[j * self.nx + i];
-        self.head[j * self.nx + i] = index as u32;
-    }
-    /// An earlier pit that a disc of diameter `d` at `(x, y)` would overlap.
-    fn overlapping(&self, pits: &[PlacedPit], x: f64, y: f64, d: f64) -> Option<usize> {
-        let (i, j) = self.cell(x, y);
-        for jj in neighbours(j, self.ny, 1) {
-            for ii in neighbours(i, self.nx, 1) {
-                let mut k = self.head[jj * self.nx + ii];
-                while k != EMPTY {
-                    let p = &pits[k as usize];
-                    let dx = wrap_delta(x - p.x, self.width);
-                    let dy = wrap_delta(y - p.y, self.height);
-                    let s = 0.5 * self.spacing * (d + p.diameter);
-                    if dx * dx + dy * dy < s * s * (1.0 - 1e-12) {
-                        return Some(k as usize);
-                    }
-                    k = self.next[k as usize];
-                }
-            }
-        }
-        None
-    }
-}
-
 struct Generator<'a> {
     spec: &'a LayoutSpec,
     apertures: ApertureSampler,
@@ -569,66 +499,6 @@ impl Generator<'_> {
                 self.spec.kind.name(),
             ),
         )
-    }
-
-    /// Draws pits (diameter, aperture) until their area meets the coverage.
-    fn draw_pits(&mut self) -> Vec<(f64, f64)> {
-        let mut drawn = Vec::new();
-        let mut total = 0.0;
-        while total < self.target_area {
-            let diameter = self.spec.diameters.sample(self.rng);
-            let aperture = self.apertures.sample(self.rng);
-            let area = PI / 4.0 * diameter * diameter;
-            if !closer_with(total, area, self.target_area) {
-                break;
-            }
-            drawn.push((diameter, aperture));
-            total += area;
-        }
-        drawn
-    }
-
-    /// Random sequential adsorption: the pits are drawn first and placed largest first, each at
-    /// uniformly random positions until it overlaps no earlier pit (so the realised diameters are
-    /// exactly the drawn ones, and large pits are not left without room at the end).
-    fn rsa(&mut self) -> Result<Vec<PlacedPit>, Error> {
-        let (w, h) = (self.spec.width, self.spec.height);
-        let (_, d_max) = self.spec.diameters.bounds();
-        let mut drawn = self.draw_pits();
-        drawn.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut grid = OverlapGrid::new(w, h, d_max, 1.0);
-        let mut pits: Vec<PlacedPit> = Vec::with_capacity(drawn.len());
-        let mut placed = 0.0;
-        for (diameter, aperture) in drawn {
-            let mut tries = 0;
-            loop {
-                let x = self.rng.random::<f64>() * w;
-                let y = self.rng.random::<f64>() * h;
-                if grid.overlapping(&pits, x, y, diameter).is_none() {
-                    grid.insert(pits.len(), x, y);
-                    pits.push(PlacedPit {
-                        x,
-                        y,
-                        diameter,
-                        aperture,
-                    });
-                    placed += PI / 4.0 * diameter * diameter;
-                    break;
-                }
-                tries += 1;
-                if tries >= RSA_TRIES_PER_PIT {
-                    return Err(self.unreachable(
-                        placed / (w * h),
-                        &format!(
-                            "no free place for a pit in {RSA_TRIES_PER_PIT} tries; random sequential \
-                             adsorption of equal discs jams near 0.547: use a lower coverage or the \
-                             hex layout"
-                        ),
-                    ));
-                }
-            }
-        }
-        Ok(pits)
     }
 
     /// Keeps a random subset of `sites` (each gets a diameter and an aperture) whose area meets the
@@ -649,93 +519,6 @@ impl Generator<'_> {
             return Err(self.unreachable(capacity / (self.spec.width * self.spec.height), why));
         }
         Ok(self.keep_random_subset(pits))
-    }
-
-    /// A hexagonal lattice fitted to the periodic patch.
-    fn hexagonal(&mut self) -> Result<Vec<PlacedPit>, Error> {
-        let (w, h) = (self.spec.width, self.spec.height);
-        let (_, d_max) = self.spec.diameters.bounds();
-        let fixed = matches!(self.spec.diameters, DiameterDistribution::Fixed(_));
-        let margin = if fixed { 1.0 } else { 1.02 };
-        let needed = (self.target_area * margin / self.spec.diameters.mean_area()).ceil();
-        let mut best: Option<(f64, usize, usize)> = None;
-        let mut densest = 0usize;
-        let nx_max = (w / d_max).floor() as usize;
-        for nx in 1..=nx_max {
-            let ax = w / nx as f64;
-            // row spacing: two rows apart (same x) and the diagonal neighbour must be ≥ d_max away
-            let ay_min = (0.5 * d_max).max((d_max * d_max - 0.25 * ax * ax).max(0.0).sqrt());
-            let ny_max = 2 * ((h / ay_min * (1.0 + 1e-12)).floor() as usize / 2);
-            if ny_max < 2 {
-                continue;
-            }
-            densest = densest.max(nx * ny_max);
-            let ny = (2 * ((needed / nx as f64 / 2.0).ceil() as usize)).max(2);
-            if ny > ny_max {
-                continue;
-            }
-            let ay = h / ny as f64;
-            let regularity = ((ay / ax) / (0.75f64).sqrt()).ln().abs();
-            let excess = (nx * ny) as f64 / needed.max(1.0) - 1.0;
-            let score = regularity + 2.0 * excess;
-            match best {
-                Some((s, _, _)) if s <= score => {}
-                _ => best = Some((score, nx, ny)),
-            }
-        }
-        let Some((_, nx, ny)) = best else {
-            let reached = densest as f64 * self.spec.diameters.mean_area() / (w * h);
-            return Err(self.unreachable(
-                reached.min(self.spec.coverage),
-                &format!(
-                    "the densest hexagonal lattice that fits the patch with diameters up to {d_max} \
-                     covers {reached:.4}"
-                ),
-            ));
-        };
-        let (ax, ay) = (w / nx as f64, h / ny as f64);
-        let mut sites = Vec::with_capacity(nx * ny);
-        for j in 0..ny {
-            for i in 0..nx {
-                let x = (i as f64 + 0.5 + 0.5 * (j % 2) as f64) * ax;
-                sites.push((x.rem_euclid(w), (j as f64 + 0.5) * ay));
-            }
-        }
-        self.thin(&sites, "the hexagonal lattice has too few sites")
-    }
-
-    /// Poisson-disk sampling with a spacing factor calibrated for the coverage, then thinned.
-    fn poisson_disk(&mut self) -> Result<Vec<PlacedPit>, Error> {
-        let (w, h) = (self.spec.width, self.spec.height);
-        let (_, d_max) = self.spec.diameters.bounds();
-        if self.target_area == 0.0 {
-            return Ok(Vec::new());
-        }
-        let target = self.spec.coverage;
-        // The maximal sets' coverage scales as 1/s²: calibrate on a small periodic patch.
-        let d_mean = (4.0 / PI * self.spec.diameters.mean_area()).sqrt();
-        let mut s: f64 = 1.2;
-        let patch = (30.0 * d_mean).max(4.0 * d_max) * s;
-        let calibration = self.poisson_pits(patch, patch, s);
-        let covered = calibration.iter().map(PlacedPit::area).sum::<f64>() / (patch * patch);
-        s = (s * (covered / (target * 1.03)).sqrt()).max(1.0);
-        let mut reached = 0.0;
-        for _ in 0..8 {
-            let pits = self.poisson_pits(w, h, s);
-            let area: f64 = pits.iter().map(PlacedPit::area).sum();
-            reached = area / (w * h);
-            if area >= self.target_area * 1.005 {
-                return Ok(self.keep_random_subset(pits));
-            }
-            if s == 1.0 {
-                break;
-            }
-            s = (s * (area / (self.target_area * 1.03)).sqrt().min(0.99)).max(1.0);
-        }
-        Err(self.unreachable(
-            reached.min(target),
-            "even touching Poisson-disk pits cover no more; use the hex layout",
-        ))
     }
 
     /// Keeps a random subset of `pits` whose area meets the coverage, in their order.
@@ -762,136 +545,10 @@ impl Generator<'_> {
         });
         pits
     }
-
-    /// Bridson's maximal Poisson-disk sampling on the periodic patch `[0, w) × [0, h)`, for discs of
-    /// random diameters: centres at least `s (d₁ + d₂)/2` apart (`s ≥ 1`). Each drawn pit is tried at
-    /// 30 random places in the annulus `[r, 2r]`, `r = s (d_active + d)/2`, around random active pits
-    /// until it fits; a pit that does not fit around an active pit retires that pit and is tried
-    /// around the next, so the realised diameters are the drawn ones in order.
-    fn poisson_pits(&mut self, w: f64, h: f64, s: f64) -> Vec<PlacedPit> {
-        const CANDIDATES: usize = 30;
-        let (_, d_max) = self.spec.diameters.bounds();
-        let mut grid = OverlapGrid::new(w, h, s * d_max, s);
-        let draw = |g: &mut Self| PlacedPit {
-            x: 0.0,
-            y: 0.0,
-            diameter: g.spec.diameters.sample(g.rng),
-            aperture: g.apertures.sample(g.rng),
-        };
-        let mut pending = draw(self);
-        let first = PlacedPit {
-            x: self.rng.random::<f64>() * w,
-            y: self.rng.random::<f64>() * h,
-            ..pending
-        };
-        let mut pits = vec![first];
-        grid.insert(0, first.x, first.y);
-        let mut active: Vec<u32> = vec![0];
-        pending = draw(self);
-        while !active.is_empty() {
-            let a = self.rng.random_range(0..active.len());
-            let around = pits[active[a] as usize];
-            let r0 = 0.5 * s * (around.diameter + pending.diameter);
-            let mut found = false;
-            for _ in 0..CANDIDATES {
-                let r = r0 * (1.0 + 3.0 * self.rng.random::<f64>()).sqrt();
-                let t = 2.0 * PI * self.rng.random::<f64>();
-                let x = (around.x + r * t.cos())
-                    .rem_euclid(w)
-                    .min(w * (1.0 - f64::EPSILON));
-                let y = (around.y + r * t.sin())
-                    .rem_euclid(h)
-                    .min(h * (1.0 - f64::EPSILON));
-                if grid.overlapping(&pits, x, y, pending.diameter).is_none() {
-                    grid.insert(pits.len(), x, y);
-                    active.push(pits.len() as u32);
-                    pits.push(PlacedPit { x, y, ..pending });
-                    pending = draw(self);
-                    found = true;
-                    break;
-                }
-            }
-            if !found {
-                active.swap_remove(a);
-            }
-        }
-        pits
-    }
 }
 
 /// Whether adding `area` to `placed` lands closer to `target` than stopping at `placed`.
 #[inline]
 fn closer_with(placed: f64, area: f64, target: f64) -> bool {
     placed + area - target <= target - placed
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn neighbour_cells_are_distinct() {
-        let v: Vec<usize> = neighbours(0, 5, 1).collect();
-        assert_eq!(v, vec![4, 0, 1]);
-        let v: Vec<usize> = neighbours(1, 2, 1).collect();
-        assert_eq!(v.len(), 2);
-        let v: Vec<usize> = neighbours(0, 1, 2).collect();
-        assert_eq!(v, vec![0]);
-        let v: Vec<usize> = neighbours(6, 7, 2).collect();
-        assert_eq!(v, vec![4, 5, 6, 0, 1]);
-    }
-
-    #[test]
-    fn poisson_pits_keep_their_spacing() {
-        let spec = LayoutSpec {
-            kind: LayoutKind::PoissonDisk,
-            width: 60.0,
-            height: 40.0,
-            coverage: 0.3,
-            diameters: DiameterDistribution::Uniform { min: 1.0, max: 3.0 },
-            apertures: ApertureDistribution::Single(1.0),
-            seed: 3,
-        };
-        let mut rng = Pcg64Mcg::seed_from_u64(3);
-        let mut g = Generator {
-            spec: &spec,
-            apertures: ApertureSampler::new(&spec.apertures).unwrap(),
-            rng: &mut rng,
-            target_area: 0.3 * 2400.0,
-        };
-        let s = 1.4;
-        let p = g.poisson_pits(60.0, 40.0, s);
-        for a in 0..p.len() {
-            for b in 0..a {
-                let dx = wrap_delta(p[a].x - p[b].x, 60.0);
-                let dy = wrap_delta(p[a].y - p[b].y, 40.0);
-                let min = 0.5 * s * (p[a].diameter + p[b].diameter);
-                assert!(dx * dx + dy * dy >= min * min * (1.0 - 1e-9));
-            }
-        }
-        // equal pits: maximal, hardly any room left for another
-        let fixed = LayoutSpec {
-            diameters: DiameterDistribution::Fixed(2.0),
-            ..spec.clone()
-        };
-        let mut rng = Pcg64Mcg::seed_from_u64(4);
-        let mut g = Generator {
-            spec: &fixed,
-            apertures: ApertureSampler::new(&spec.apertures).unwrap(),
-            rng: &mut rng,
-            target_area: 0.3 * 2400.0,
-        };
-        let p = g.poisson_pits(60.0, 40.0, s);
-        let mut free = 0;
-        for k in 0..2000 {
-            let (x, y) = ((k % 50) as f64 * 1.2, (k / 50) as f64 * 1.0);
-            let fits = p.iter().all(|q| {
-                let dx = wrap_delta(x - q.x, 60.0);
-                let dy = wrap_delta(y - q.y, 40.0);
-                (dx * dx + dy * dy).sqrt() >= s * 2.0
-            });
-            free += fits as usize;
-        }
-        assert!(free < 20, "{free}");
-    }
 }
