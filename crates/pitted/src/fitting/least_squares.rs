@@ -218,35 +218,152 @@ pub fn levenberg_marquardt<P: LeastSquaresProblem + ?Sized>(
     let scale: Vec<f64> = (0..p)
         .map(|k| parameter_scale(lo[k], hi[k], start[k]))
         .collect();
-    let mut x = start.to_vec();
-    clamp_into(&mut x, &lo, &hi);
-    let mut r = vec![0.0; n];
-    problem.residuals(&x, &mut r)?;
-    let mut cost = 0.5 * sum_squares(&r);
-    if !cost.is_finite() {
-        return Err(Error::invalid(
-            "least-squares start",
-            "gives a non-finite cost",
-        ));
+    let mut at = Iterate::start(problem, start, lo, hi)?;
+    let mut damping = Damping::new();
+    let mut trial = vec![0.0; p];
+    let mut r_trial = vec![0.0; n];
+    let mut iterations = 0;
+    let termination = loop {
+        if iterations >= options.max_iterations {
+            break Termination::MaxIterations;
+        }
+        let free = at.free_parameters();
+        if free.is_empty() || at.gradient_is_small(&free, options.gtol) || at.cost == 0.0 {
+            break Termination::SmallGradient;
+        }
+        iterations += 1;
+        let Some(step) = at.damped_step(&free, damping.lambda) else {
+            if damping.reject() {
+                break Termination::NoDescent;
+            }
+            continue;
+        };
+        let delta = at.projected_trial(&free, &step, &mut trial);
+        let step_size = (0..p)
+            .map(|k| delta[k].abs() / scale[k])
+            .fold(0.0, f64::max);
+        if step_size <= options.xtol {
+            break Termination::SmallStep;
+        }
+        let predicted = at.predicted_decrease(&delta);
+        problem.residuals(&trial, &mut r_trial)?;
+        let cost_trial = 0.5 * sum_squares(&r_trial);
+        let gain = if predicted > 0.0 && cost_trial.is_finite() {
+            (at.cost - cost_trial) / predicted
+        } else {
+            -1.0
+        };
+        if gain > 0.0 && cost_trial < at.cost {
+            let previous = at.cost;
+            let reduction = previous - cost_trial;
+            damping.accept(gain);
+            at.accept(&mut trial, &mut r_trial, cost_trial)?;
+            if reduction <= options.ftol * previous {
+                break Termination::SmallCostReduction;
+            }
+        } else if damping.reject() {
+            break Termination::NoDescent;
+        }
+    };
+    Ok(LmSolution {
+        params: at.x,
+        residuals: at.r,
+        cost: at.cost,
+        iterations,
+        termination,
+    })
+}
+
+/// Marquardt's damping λ with Nielsen's update (module documentation, **Damping**).
+struct Damping {
+    lambda: f64,
+    /// The factor of the next rejection.
+    nu: f64,
+}
+
+impl Damping {
+    fn new() -> Damping {
+        Damping {
+            lambda: 1e-3,
+            nu: 2.0,
+        }
     }
-    let mut jac = vec![0.0; n * p];
-    let mut normal = vec![0.0; p * p];
-    let mut grad = vec![0.0; p];
-    let mut column_norm = vec![0.0; p];
-    let refresh = |x: &[f64],
-                   r: &[f64],
-                   jac: &mut [f64],
-                   normal: &mut [f64],
-                   grad: &mut [f64],
-                   column_norm: &mut [f64]|
-     -> Result<(), Error> {
-        problem.jacobian(x, r, jac)?;
+    /// An accepted step with gain ratio `gain` > 0: `λ ← λ · max(1/3, 1 − (2ϱ − 1)³)`, `ν ← 2`.
+    fn accept(&mut self, gain: f64) {
+        self.lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * gain - 1.0).powi(3));
+        self.nu = 2.0;
+    }
+    /// A rejected (or unsolvable) step: `λ ← λ ν`, `ν ← 2ν`. True when λ passed 10²⁰: no
+    /// descent is left at working precision.
+    fn reject(&mut self) -> bool {
+        self.lambda *= self.nu;
+        self.nu *= 2.0;
+        self.lambda > 1e20
+    }
+}
+
+/// The current point of [`levenberg_marquardt`] with its residuals, cost and the linear model
+/// there: Jacobian `J` (n × p, row-major), normal matrix `A = JᵀJ`, gradient `g = Jᵀr` and the
+/// column norms `‖J_k‖`.
+struct Iterate<'a, P: ?Sized> {
+    problem: &'a P,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    x: Vec<f64>,
+    r: Vec<f64>,
+    cost: f64,
+    jac: Vec<f64>,
+    normal: Vec<f64>,
+    grad: Vec<f64>,
+    column_norm: Vec<f64>,
+}
+
+impl<'a, P: LeastSquaresProblem + ?Sized> Iterate<'a, P> {
+    /// The start projected on the box, with a finite cost, linearised.
+    fn start(
+        problem: &'a P,
+        start: &[f64],
+        lo: Vec<f64>,
+        hi: Vec<f64>,
+    ) -> Result<Iterate<'a, P>, Error> {
+        let (n, p) = (problem.residual_count(), problem.parameter_count());
+        let mut x = start.to_vec();
+        clamp_into(&mut x, &lo, &hi);
+        let mut r = vec![0.0; n];
+        problem.residuals(&x, &mut r)?;
+        let cost = 0.5 * sum_squares(&r);
+        if !cost.is_finite() {
+            return Err(Error::invalid(
+                "least-squares start",
+                "gives a non-finite cost",
+            ));
+        }
+        let mut at = Iterate {
+            problem,
+            lo,
+            hi,
+            x,
+            r,
+            cost,
+            jac: vec![0.0; n * p],
+            normal: vec![0.0; p * p],
+            grad: vec![0.0; p],
+            column_norm: vec![0.0; p],
+        };
+        at.linearise()?;
+        Ok(at)
+    }
+
+    /// The Jacobian at `x` and from it `A`, `g` and the column norms.
+    fn linearise(&mut self) -> Result<(), Error> {
+        let p = self.x.len();
+        self.problem.jacobian(&self.x, &self.r, &mut self.jac)?;
+        let (normal, grad) = (&mut self.normal, &mut self.grad);
         normal.iter_mut().for_each(|v| *v = 0.0);
         grad.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..n {
-            let row = &jac[j * p..(j + 1) * p];
+        for (j, row) in self.jac.chunks_exact(p).enumerate() {
             for a in 0..p {
-                grad[a] += row[a] * r[j];
+                grad[a] += row[a] * self.r[j];
                 for b in a..p {
                     normal[a * p + b] += row[a] * row[b];
                 }
@@ -256,7 +373,7 @@ pub fn levenberg_marquardt<P: LeastSquaresProblem + ?Sized>(
             for b in 0..a {
                 normal[a * p + b] = normal[b * p + a];
             }
-            column_norm[a] = normal[a * p + a].sqrt();
+            self.column_norm[a] = normal[a * p + a].sqrt();
         }
         if normal.iter().chain(grad.iter()).any(|v| !v.is_finite()) {
             return Err(Error::invalid(
@@ -265,30 +382,31 @@ pub fn levenberg_marquardt<P: LeastSquaresProblem + ?Sized>(
             ));
         }
         Ok(())
-    };
-    refresh(&x, &r, &mut jac, &mut normal, &mut grad, &mut column_norm)?;
-    let mut lambda = 1e-3;
-    let mut nu = 2.0;
-    let mut trial = vec![0.0; p];
-    let mut r_trial = vec![0.0; n];
-    let mut iterations = 0;
-    let termination = loop {
-        if iterations >= options.max_iterations {
-            break Termination::MaxIterations;
-        }
-        // Free parameters: not held at a bound by an outward gradient.
-        let free: Vec<usize> = (0..p)
-            .filter(|&k| !((x[k] <= lo[k] && grad[k] > 0.0) || (x[k] >= hi[k] && grad[k] < 0.0)))
-            .collect();
-        let r_norm = (2.0 * cost).sqrt();
-        let gradient_small = free
-            .iter()
-            .all(|&k| grad[k] == 0.0 || grad[k].abs() <= options.gtol * column_norm[k] * r_norm);
-        if free.is_empty() || gradient_small || cost == 0.0 {
-            break Termination::SmallGradient;
-        }
-        // Solve (A + λ diag A) δ = −g on the free set.
-        let m = free.len();
+    }
+
+    /// The parameters not held at a bound by an outward gradient.
+    fn free_parameters(&self) -> Vec<usize> {
+        let (x, g) = (&self.x, &self.grad);
+        (0..x.len())
+            .filter(|&k| {
+                !((x[k] <= self.lo[k] && g[k] > 0.0) || (x[k] >= self.hi[k] && g[k] < 0.0))
+            })
+            .collect()
+    }
+
+    /// Whether every free gradient component's cosine `|g_k| / (‖J_k‖ ‖r‖)` is at most `gtol`.
+    fn gradient_is_small(&self, free: &[usize], gtol: f64) -> bool {
+        let r_norm = (2.0 * self.cost).sqrt();
+        free.iter().all(|&k| {
+            self.grad[k] == 0.0 || self.grad[k].abs() <= gtol * self.column_norm[k] * r_norm
+        })
+    }
+
+    /// The step δ on the free set solving `(A + λ diag A) δ = −g` (`None` where the system is
+    /// singular).
+    fn damped_step(&self, free: &[usize], lambda: f64) -> Option<Vec<f64>> {
+        let (p, m) = (self.x.len(), free.len());
+        let normal = &self.normal;
         let max_diag = free.iter().map(|&k| normal[k * p + k]).fold(0.0, f64::max);
         let mut system = vec![0.0; m * m];
         let mut rhs = vec![0.0; m];
@@ -300,71 +418,46 @@ pub fn levenberg_marquardt<P: LeastSquaresProblem + ?Sized>(
                 .max(1e-12 * max_diag)
                 .max(f64::MIN_POSITIVE);
             system[a * m + a] += lambda * d;
-            rhs[a] = -grad[ka];
+            rhs[a] = -self.grad[ka];
         }
-        iterations += 1;
-        let Some(step) = solve_symmetric(&system, m, &rhs) else {
-            lambda *= nu;
-            nu *= 2.0;
-            if lambda > 1e20 {
-                break Termination::NoDescent;
-            }
-            continue;
-        };
-        trial.copy_from_slice(&x);
+        solve_symmetric(&system, m, &rhs)
+    }
+
+    /// The trial point `clamp(x + δ)` into `trial`; returns the projected step `trial − x`.
+    fn projected_trial(&self, free: &[usize], step: &[f64], trial: &mut [f64]) -> Vec<f64> {
+        trial.copy_from_slice(&self.x);
         for (a, &k) in free.iter().enumerate() {
             trial[k] += step[a];
         }
-        clamp_into(&mut trial, &lo, &hi);
-        let delta: Vec<f64> = (0..p).map(|k| trial[k] - x[k]).collect();
-        let step_size = (0..p)
-            .map(|k| delta[k].abs() / scale[k])
-            .fold(0.0, f64::max);
-        if step_size <= options.xtol {
-            break Termination::SmallStep;
-        }
-        // Predicted decrease of the linear model for the projected step.
+        clamp_into(trial, &self.lo, &self.hi);
+        trial.iter().zip(&self.x).map(|(t, x)| t - x).collect()
+    }
+
+    /// The linear model's decrease for the projected step δ, `L(0) − L(δ) = −gᵀδ − ½ δᵀAδ`.
+    fn predicted_decrease(&self, delta: &[f64]) -> f64 {
+        let p = delta.len();
         let mut quad = 0.0;
         for a in 0..p {
             for b in 0..p {
-                quad += delta[a] * normal[a * p + b] * delta[b];
+                quad += delta[a] * self.normal[a * p + b] * delta[b];
             }
         }
-        let predicted = -(0..p).map(|k| grad[k] * delta[k]).sum::<f64>() - 0.5 * quad;
-        problem.residuals(&trial, &mut r_trial)?;
-        let cost_trial = 0.5 * sum_squares(&r_trial);
-        let gain = if predicted > 0.0 && cost_trial.is_finite() {
-            (cost - cost_trial) / predicted
-        } else {
-            -1.0
-        };
-        if gain > 0.0 && cost_trial < cost {
-            let reduction = cost - cost_trial;
-            std::mem::swap(&mut x, &mut trial);
-            std::mem::swap(&mut r, &mut r_trial);
-            let previous = cost;
-            cost = cost_trial;
-            lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * gain - 1.0).powi(3));
-            nu = 2.0;
-            refresh(&x, &r, &mut jac, &mut normal, &mut grad, &mut column_norm)?;
-            if reduction <= options.ftol * previous {
-                break Termination::SmallCostReduction;
-            }
-        } else {
-            lambda *= nu;
-            nu *= 2.0;
-            if lambda > 1e20 {
-                break Termination::NoDescent;
-            }
-        }
-    };
-    Ok(LmSolution {
-        params: x,
-        residuals: r,
-        cost,
-        iterations,
-        termination,
-    })
+        -(0..p).map(|k| self.grad[k] * delta[k]).sum::<f64>() - 0.5 * quad
+    }
+
+    /// Moves to the trial point (its residuals and cost), swapping the buffers, and linearises
+    /// there.
+    fn accept(
+        &mut self,
+        trial: &mut Vec<f64>,
+        r_trial: &mut Vec<f64>,
+        cost: f64,
+    ) -> Result<(), Error> {
+        std::mem::swap(&mut self.x, trial);
+        std::mem::swap(&mut self.r, r_trial);
+        self.cost = cost;
+        self.linearise()
+    }
 }
 
 /// The result of [`multistart`]: the best run and how the runs agreed.

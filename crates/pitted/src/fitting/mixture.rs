@@ -246,6 +246,167 @@ impl Tables<'_> {
         let (columns, rhs) = self.system(rho);
         nnls_sum_at_most_one(&columns, &rhs)
     }
+
+    /// The albedo of the least residual: a scan of 21 values, then golden-section refinement
+    /// around each of the three best local minima of the scan (and the ends of their brackets,
+    /// where the minimum may be a bound of ρ).
+    fn best_albedo(&self) -> Result<f64, Error> {
+        let cost = |rho: f64| -> Result<f64, Error> { Ok(self.solve(rho)?.residual_norm) };
+        let scan: Vec<(f64, f64)> = (0..=20)
+            .map(|k| {
+                let rho = k as f64 / 20.0;
+                cost(rho).map(|c| (rho, c))
+            })
+            .collect::<Result<_, _>>()?;
+        let mut minima: Vec<usize> = (0..scan.len())
+            .filter(|&k| {
+                (k == 0 || scan[k].1 <= scan[k - 1].1)
+                    && (k + 1 == scan.len() || scan[k].1 <= scan[k + 1].1)
+            })
+            .collect();
+        minima.sort_by(|&a, &b| scan[a].1.total_cmp(&scan[b].1));
+        minima.truncate(3);
+        let mut best = (scan[minima[0]].0, scan[minima[0]].1);
+        for &k in &minima {
+            let lo = if k == 0 { 0.0 } else { scan[k - 1].0 };
+            let hi = if k + 1 == scan.len() {
+                1.0
+            } else {
+                scan[k + 1].0
+            };
+            let (rho, c) = golden_section(lo, hi, 1e-7, &cost)?;
+            if c < best.1 {
+                best = (rho, c);
+            }
+            for end in [lo, hi] {
+                let ce = cost(end)?;
+                if ce < best.1 {
+                    best = (end, ce);
+                }
+            }
+        }
+        Ok(best.0)
+    }
+
+    /// The weights at albedo `rho`, with `Σ w ≤ 1` exact: the solver holds it to rounding (1 + 1
+    /// ulp where it is active), and the coverage is a fraction.
+    fn weights(&self, rho: f64) -> Result<Vec<f64>, Error> {
+        let mut weights = self.solve(rho)?.x;
+        let sum: f64 = weights.iter().sum();
+        if sum > 1.0 {
+            weights.iter_mut().for_each(|w| *w /= sum);
+        }
+        Ok(weights)
+    }
+
+    /// The predictions at (ρ, w) and the weighted Jacobian of the residuals in (ρ, the positive
+    /// weights), for the standard errors.
+    fn linearise(&self, rho: f64, weights: &[f64]) -> Linearisation {
+        let n = self.data.measured.len();
+        let flat = rho / PI;
+        let mut predicted = vec![flat; n];
+        let mut d_rho = vec![1.0 / PI; n];
+        let mut basis: Vec<Vec<f64>> = Vec::new();
+        for (k, &a) in self.apertures.iter().enumerate() {
+            let (d, dd, _) = interreflection_term(rho, a);
+            let s = &self.single[k];
+            let column: Vec<f64> = s.iter().map(|s| rho * s + d - flat).collect();
+            for j in 0..n {
+                predicted[j] += weights[k] * column[j];
+                d_rho[j] += weights[k] * (s[j] + dd - 1.0 / PI);
+            }
+            if weights[k] > 0.0 {
+                basis.push(column);
+            }
+        }
+        let p = 1 + basis.len();
+        let mut jac = vec![0.0; n * p];
+        for j in 0..n {
+            let w = self.data.sqrt_weight[j];
+            jac[j * p] = w * d_rho[j];
+            for (k, col) in basis.iter().enumerate() {
+                jac[j * p + 1 + k] = w * col[j];
+            }
+        }
+        Linearisation { predicted, jac, p }
+    }
+}
+
+/// The mixture's predictions and the weighted Jacobian (n × p, row-major) in (ρ, the positive
+/// weights).
+struct Linearisation {
+    predicted: Vec<f64>,
+    jac: Vec<f64>,
+    /// 1 + the number of positive weights.
+    p: usize,
+}
+
+/// The covariance of (ρ, the positive weights), conditioned on `Σ w = 1` where that constraint
+/// is active.
+struct MixtureCovariance {
+    matrix: Vec<f64>,
+    identifiable: Vec<bool>,
+    p: usize,
+}
+
+impl MixtureCovariance {
+    fn new(model: &Linearisation, data: &FitData, sum_active: bool) -> MixtureCovariance {
+        let (n, p) = (data.measured.len(), model.p);
+        let rss: f64 = (0..n)
+            .map(|j| (data.sqrt_weight[j] * (model.predicted[j] - data.measured[j])).powi(2))
+            .sum();
+        let cov =
+            covariance_from_jacobian(&model.jac, n, p, rss, data.used + usize::from(sum_active));
+        let mut matrix = cov.matrix;
+        if sum_active && cov.identifiable.iter().all(|&b| b) {
+            // Condition on Σ w = 1: C ← C − (C a)(aᵀ C)/(aᵀ C a) with a = (0, 1, …, 1).
+            let a: Vec<f64> = (0..p).map(|k| if k == 0 { 0.0 } else { 1.0 }).collect();
+            let ca: Vec<f64> = (0..p)
+                .map(|r| (0..p).map(|c| matrix[r * p + c] * a[c]).sum())
+                .collect();
+            let aca: f64 = (0..p).map(|k| a[k] * ca[k]).sum();
+            if aca > 0.0 && aca.is_finite() {
+                for r in 0..p {
+                    for c in 0..p {
+                        matrix[r * p + c] -= ca[r] * ca[c] / aca;
+                    }
+                }
+            }
+        }
+        MixtureCovariance {
+            matrix,
+            identifiable: cov.identifiable,
+            p,
+        }
+    }
+
+    /// The standard error of parameter `k` (0: ρ, then the positive weights); `+∞` where the
+    /// data cannot determine it.
+    fn stderr(&self, k: usize) -> f64 {
+        if self.identifiable[k] {
+            self.matrix[k * self.p + k].max(0.0).sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The standard error of the coverage `Σ w` over the positive weights (NaN where the
+    /// coverage sits at a bound: all weights zero or `Σ w = 1`).
+    fn coverage_stderr(&self, at_bound: bool) -> f64 {
+        let p = self.p;
+        if at_bound {
+            f64::NAN
+        } else if self.identifiable[1..].iter().all(|&b| b) {
+            (1..p)
+                .flat_map(|r| (1..p).map(move |c| (r, c)))
+                .map(|(r, c)| self.matrix[r * p + c])
+                .sum::<f64>()
+                .max(0.0)
+                .sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
 }
 
 /// Golden-section minimisation of `f` on `[a, b]` to an interval below `tol`.
@@ -277,7 +438,8 @@ fn golden_section(
     Ok(if fc <= fd { (c, fc) } else { (d, fd) })
 }
 
-/// Fits the mixture: albedo by the outer search, weights by [`nnls_sum_at_most_one`].
+/// Fits the mixture: albedo by the outer search, weights by [`nnls_sum_at_most_one`], standard
+/// errors from the Jacobian in (ρ, the positive weights).
 pub(crate) fn fit_mixture(data: &FitData, apertures: &[f64]) -> Result<MixtureFit, Error> {
     let tables = Tables {
         data,
@@ -287,129 +449,23 @@ pub(crate) fn fit_mixture(data: &FitData, apertures: &[f64]) -> Result<MixtureFi
             .map(|&a| single_factor_column(a, &data.geometries))
             .collect(),
     };
-    let cost = |rho: f64| -> Result<f64, Error> { Ok(tables.solve(rho)?.residual_norm) };
-    // Scan, then refine around the best local minima of the scan.
-    let scan: Vec<(f64, f64)> = (0..=20)
-        .map(|k| {
-            let rho = k as f64 / 20.0;
-            cost(rho).map(|c| (rho, c))
-        })
-        .collect::<Result<_, _>>()?;
-    let mut minima: Vec<usize> = (0..scan.len())
-        .filter(|&k| {
-            (k == 0 || scan[k].1 <= scan[k - 1].1)
-                && (k + 1 == scan.len() || scan[k].1 <= scan[k + 1].1)
-        })
-        .collect();
-    minima.sort_by(|&a, &b| scan[a].1.total_cmp(&scan[b].1));
-    minima.truncate(3);
-    let mut best = (scan[minima[0]].0, scan[minima[0]].1);
-    for &k in &minima {
-        let lo = if k == 0 { 0.0 } else { scan[k - 1].0 };
-        let hi = if k + 1 == scan.len() {
-            1.0
-        } else {
-            scan[k + 1].0
-        };
-        let (rho, c) = golden_section(lo, hi, 1e-7, &cost)?;
-        if c < best.1 {
-            best = (rho, c);
-        }
-        // the end points of the bracket may be the minimum (a bound of ρ)
-        for end in [lo, hi] {
-            let ce = cost(end)?;
-            if ce < best.1 {
-                best = (end, ce);
-            }
-        }
-    }
-    let rho = best.0;
-    let mut weights = tables.solve(rho)?.x;
-    // Σ w ≤ 1 holds to rounding in the solver (1 + 1 ulp where it is active); the coverage is a
-    // fraction, so make it hold exactly.
-    let sum: f64 = weights.iter().sum();
-    if sum > 1.0 {
-        weights.iter_mut().for_each(|w| *w /= sum);
-    }
+    let rho = tables.best_albedo()?;
+    let weights = tables.weights(rho)?;
     let coverage: f64 = weights.iter().sum::<f64>().min(1.0);
     let sum_active = coverage >= 1.0 - 1e-9;
+    let model = tables.linearise(rho, &weights);
+    let free_parameters = model.p - usize::from(sum_active);
+    let cov = MixtureCovariance::new(&model, data, sum_active);
+    let coverage_at_bound = sum_active || model.p == 1;
 
-    // Predictions and the Jacobian of (ρ, positive weights) for the standard errors.
-    let n = data.measured.len();
-    let flat = rho / PI;
-    let mut predicted = vec![flat; n];
-    let mut d_rho = vec![1.0 / PI; n];
-    let positive: Vec<usize> = (0..apertures.len()).filter(|&k| weights[k] > 0.0).collect();
-    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(positive.len());
-    for (k, &a) in apertures.iter().enumerate() {
-        let (d, dd, _) = interreflection_term(rho, a);
-        let s = &tables.single[k];
-        let column: Vec<f64> = s.iter().map(|s| rho * s + d - flat).collect();
-        for j in 0..n {
-            predicted[j] += weights[k] * column[j];
-            d_rho[j] += weights[k] * (s[j] + dd - 1.0 / PI);
-        }
-        if weights[k] > 0.0 {
-            basis.push(column);
-        }
-    }
-    let p = 1 + basis.len();
-    let mut jac = vec![0.0; n * p];
-    for j in 0..n {
-        let w = data.sqrt_weight[j];
-        jac[j * p] = w * d_rho[j];
-        for (k, col) in basis.iter().enumerate() {
-            jac[j * p + 1 + k] = w * col[j];
-        }
-    }
-    let rss: f64 = (0..n)
-        .map(|j| (data.sqrt_weight[j] * (predicted[j] - data.measured[j])).powi(2))
-        .sum();
-    let free_parameters = p - usize::from(sum_active);
-    let cov = covariance_from_jacobian(&jac, n, p, rss, data.used + usize::from(sum_active));
-    let mut matrix = cov.matrix.clone();
-    if sum_active && cov.identifiable.iter().all(|&b| b) {
-        // Condition on Σ w = 1: C ← C − (C a)(aᵀ C)/(aᵀ C a) with a = (0, 1, …, 1).
-        let a: Vec<f64> = (0..p).map(|k| if k == 0 { 0.0 } else { 1.0 }).collect();
-        let ca: Vec<f64> = (0..p)
-            .map(|r| (0..p).map(|c| matrix[r * p + c] * a[c]).sum())
-            .collect();
-        let aca: f64 = (0..p).map(|k| a[k] * ca[k]).sum();
-        if aca > 0.0 && aca.is_finite() {
-            for r in 0..p {
-                for c in 0..p {
-                    matrix[r * p + c] -= ca[r] * ca[c] / aca;
-                }
-            }
-        }
-    }
-    let se = |k: usize| -> f64 {
-        if cov.identifiable[k] {
-            matrix[k * p + k].max(0.0).sqrt()
-        } else {
-            f64::INFINITY
-        }
-    };
-    let coverage_se = if sum_active || basis.is_empty() {
-        f64::NAN
-    } else if cov.identifiable[1..].iter().all(|&b| b) {
-        (1..p)
-            .flat_map(|r| (1..p).map(move |c| (r, c)))
-            .map(|(r, c)| matrix[r * p + c])
-            .sum::<f64>()
-            .max(0.0)
-            .sqrt()
-    } else {
-        f64::INFINITY
-    };
     let mut names = vec!["albedo".to_string(), "coverage".to_string()];
     let mut values = vec![rho, coverage];
-    let mut stderr = vec![se(0), coverage_se];
+    let mut stderr = vec![cov.stderr(0), cov.coverage_stderr(coverage_at_bound)];
     let mut at_bound = Vec::new();
     if rho <= 0.0 || rho >= 1.0 {
         at_bound.push("albedo".to_string());
     }
-    if sum_active || basis.is_empty() {
+    if coverage_at_bound {
         at_bound.push("coverage".to_string());
     }
     let mut slot = 1;
@@ -417,7 +473,7 @@ pub(crate) fn fit_mixture(data: &FitData, apertures: &[f64]) -> Result<MixtureFi
         let name = weight_name(a);
         values.push(weights[k]);
         if weights[k] > 0.0 {
-            stderr.push(se(slot));
+            stderr.push(cov.stderr(slot));
             slot += 1;
         } else {
             stderr.push(f64::NAN);
@@ -430,7 +486,7 @@ pub(crate) fn fit_mixture(data: &FitData, apertures: &[f64]) -> Result<MixtureFi
         values,
         stderr,
         at_bound,
-        predicted,
+        predicted: model.predicted,
         free_parameters,
         fitted: FittedBrdf::Mixture {
             albedo: rho,
