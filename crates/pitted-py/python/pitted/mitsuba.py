@@ -135,9 +135,89 @@ def _node_of_ratio(dr: Any, y: Any) -> Any:
         * dr.select(low, 1.0, -1.0)
 
 
+#: The kink warp of the ratio axis (matte table): strength A and half-width w (in θmin/θmax) of
+#: the band of dense nodes around the kink line, see :func:`_kink_warp`.
+KINK_STRENGTH = 2.0
+KINK_WIDTH = 0.05
+KINK_CLIP = -1.0
+
+
+def _kink_ratio(xp: Any, theta_max: Any, kink: float) -> Any:
+    """θmin/θmax on the kink line θi + θo = ``kink`` (= π − Ψ) at this θmax, clipped to [−1, 2]
+    (the warp is flat outside the table there)."""
+    return xp.clip((kink - theta_max) / xp.maximum(theta_max, 1e-6), KINK_CLIP, 1.0 - KINK_CLIP)
+
+
+def _kink_warp(xp: Any, y: Any, y_kink: Any) -> Any:
+    """The warped ratio z ∈ [0, 1] of y = θmin/θmax ∈ [0, 1]: ``φ(y) = y + A w tanh((y − y_k)/w)``
+    normalised by its values at 0 and 1, so that the nodes, even in z, are about (1 + A)/(1 + 2Aw)
+    times denser across the line y = y_k. Why: G is not smooth there. Its second derivative
+    diverges like η^(−1/2), where η = 2Ψ − γ and γ is the angle between the centres of the two
+    shadow caps (cos γ = u_i·u_e, u = the mirror of the normal about the direction, MATH.md §2).
+    The caps touch at γ = 2Ψ; where the touching point lies in K (cos²θi + cos²θo ≤ sin²Ψ), a
+    lens K∩S_i∩S_e of area ∝ η^(3/2) enters Ω. Near forward scattering this locus is close to
+    θi + θo = π − Ψ, exactly that line at Δφ = π. For Ψ = 90° it is the line (θi + θo = 90°,
+    Δφ = π), where three great circles meet and G has a conical kink. A cubic spline's error
+    there falls only like the node spacing, so the nodes are made dense across the kink.
+    ``xp`` is numpy or drjit."""
+    a, w = KINK_STRENGTH, KINK_WIDTH
+    lo = a * w * xp.tanh(-y_kink * (1.0 / w))
+    hi = 1.0 + a * w * xp.tanh((1.0 - y_kink) * (1.0 / w))
+    return (y + a * w * xp.tanh((y - y_kink) * (1.0 / w)) - lo) / (hi - lo)
+
+
+def _kink(aperture: float) -> float:
+    """The kink line's θi + θo = π − Ψ (radians) of ``aperture`` degrees."""
+    return math.pi - math.radians(aperture)
+
+
+def _ridge_kink(aperture: float) -> float:
+    """``r = √(1 − 2θ/π)`` (the θmax axis's unwarped node coordinate) at θ = (π − Ψ)/2, where the
+    kink line θi + θo = π − Ψ crosses the ridge θi = θo: the θmax axis is dense about it (with
+    Ψ = 90° both shadow circles coincide there, at Δφ = 180°, with the cone of :func:`_kink_warp`)."""
+    return math.sqrt(1.0 - _kink(aperture) / math.pi)
+
+
+def _unwarp(z: np.ndarray, y_kink: np.ndarray) -> np.ndarray:
+    """The inverse of :func:`_kink_warp` (numpy, float64): bisection, 60 halvings (to rounding)."""
+    lo = np.zeros(np.broadcast(z, y_kink).shape)
+    hi = np.ones_like(lo)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        below = _kink_warp(np, mid, y_kink) < z
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
+
+
 def _dphi_of_node(t: np.ndarray) -> np.ndarray:
     """Δφ (radians) at node coordinate t: ``π t``."""
     return math.pi * t
+
+
+#: Node density of the matte table's Δφ axis at Δφ = 0 and 180° is ``1 + 2 DPHI_ENDS``, and
+#: ``1 − DPHI_ENDS`` at 90° (:func:`_node_of_dphi_matte`).
+DPHI_ENDS = 0.5
+
+
+def _node_of_dphi_matte(xp: Any, d: Any) -> Any:
+    """The matte table's Δφ node coordinate ``t = (1 − α) u + (α/2) ((2u − 1)³ + 1)``, u = Δφ/π,
+    α = ``DPHI_ENDS``: denser at Δφ = 180°, where the conical kink of Ψ = 90° and the grazing
+    forward peak of shallow pits lie, and at the backscatter ridge Δφ = 0 (a cubic: cheap in the
+    lookup, inverted by bisection for filling). ``xp`` is numpy or drjit."""
+    u = d * (1.0 / math.pi)
+    v = 2.0 * u - 1.0
+    return (1.0 - DPHI_ENDS) * u + (0.5 * DPHI_ENDS) * (v * v * v + 1.0)
+
+
+def _dphi_of_node_matte(t: np.ndarray) -> np.ndarray:
+    """The inverse of :func:`_node_of_dphi_matte` (numpy, float64, bisection to rounding)."""
+    lo, hi = np.zeros_like(t), np.full_like(t, math.pi)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        below = _node_of_dphi_matte(np, mid) < t
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
 
 
 def _node_of_dphi(dr: Any, d: Any) -> Any:
@@ -146,7 +226,7 @@ def _node_of_dphi(dr: Any, d: Any) -> Any:
 
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
 #: files in the disk cache are never read.
-TABLE_VERSION = 2
+TABLE_VERSION = 3
 
 
 def _cache_dir() -> str | None:
@@ -206,9 +286,16 @@ def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) 
 def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.ndarray:
     """The values of :func:`geometric_table`, computed by the Rust core."""
     nx, ny, nphi = shape
-    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
-                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+    # axis 0: nodes even in the warped r = √(1 − 2θmax/π) (:func:`_kink_warp` about the kink
+    # line's crossing of the ridge θi = θo, :func:`_ridge_kink`)
+    r = _unwarp(np.linspace(0.0, 1.0, nx), np.float64(_ridge_kink(aperture)))
+    # axis 1: nodes even in the warped ratio z (:func:`_kink_warp` about the kink line at each
+    # θmax: the lookup warps with its own θmax)
+    y_kink = _kink_ratio(np, 0.5 * math.pi * (1.0 - r * r), _kink(aperture))
+    ratio = _unwarp(_ratio_of_node(np.linspace(0.0, 1.0, ny))[None, :], y_kink[:, None])
+    X, _, D = np.meshgrid(_cos_of_node(r), np.zeros(ny),
+                          _dphi_of_node_matte(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+    Y = np.broadcast_to(ratio[:, :, None], X.shape)
     # The row cos θmax = 0 holds the limit of G cos θmax: 0 off the ridge, finite on it, where
     # G itself diverges (both directions at the horizon, Δφ < 180°: the core raises there);
     # cos θmax = 1e-9 gives that limit to O(1e-9).
@@ -284,9 +371,11 @@ def lobe_albedos(aperture: float, roughness: float, ior: float) -> Tuple[np.ndar
     return out
 
 
-def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
-    """The texture coordinates of (wi, wo) in :func:`geometric_table` and ``cos θmax``; both
-    directions in the local frame with z > 0."""
+def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
+                    kink: Any = None) -> Any:
+    """The texture coordinates of (wi, wo) in :func:`geometric_table` (``kink`` = π − Ψ, the
+    ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``), and
+    ``cos θmax``; both directions in the local frame with z > 0."""
     nx, ny, nphi = shape
     rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
     rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
@@ -296,22 +385,28 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     theta_min = dr.minimum(theta_i, theta_o)
     cos_max = dr.minimum(wi.z, wo.z)
     y = dr.select(theta_max > 0, theta_min / theta_max, 1.0)
+    if kink is not None:
+        y = _kink_warp(dr, y, _kink_ratio(dr, theta_max, kink))
     cross = wi.x * wo.y - wi.y * wo.x
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
-    pos = mi.Point3f((_node_of_dphi(dr, dphi) * (nphi - 1) + 0.5) / nphi,
+    t_dphi = _node_of_dphi(dr, dphi) if kink is None else _node_of_dphi_matte(dr, dphi)
+    t_theta = _node_of_theta(dr, theta_max)
+    if kink is not None:
+        t_theta = _kink_warp(dr, t_theta, math.sqrt(1.0 - kink / math.pi))
+    pos = mi.Point3f((t_dphi * (nphi - 1) + 0.5) / nphi,
                      (_node_of_ratio(dr, y) * (ny - 1) + 0.5) / ny,
-                     (_node_of_theta(dr, theta_max) * (nx - 1) + 0.5) / nx)
+                     (t_theta * (nx - 1) + 0.5) / nx)
     return pos, dr.maximum(cos_max, 1e-7)
 
 
 def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
-            cubic: bool = True) -> Any:
+            cubic: bool = True, kink: Any = None) -> Any:
     """G(wi, wo) from :func:`geometric_table` (Dr.Jit, any variant): tricubic B-spline
     interpolation (``texture`` holds the coefficients, :func:`bspline_coefficients`) or, with
     ``cubic=False``, trilinear (``texture`` holds the table)."""
-    pos, cos_max = _table_position(mi, dr, shape, wi, wo)
+    pos, cos_max = _table_position(mi, dr, shape, wi, wo, kink)
     value = texture.eval_cubic(pos)[0] if cubic else texture.eval(pos)[0]
     return value / cos_max
 
@@ -547,14 +642,14 @@ def _make_class(mi: Any, dr: Any) -> type:
         def _g(self, wi: Any, wo: Any) -> Any:
             """The pit's geometric factor G = f_single / ρ (sr⁻¹)."""
             if not self.differentiable_aperture:
-                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo, self.cubic)
-            pos, cos_max = _table_position(mi, dr, TABLE_SHAPE, wi, wo)
-            lo, mid, hi = ((t.eval_cubic(pos) if self.cubic else t.eval(pos))[0]
-                           for t in self.node_textures)
+                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo, self.cubic,
+                               _kink(self.aperture))
+            # each node's table has its own kink warp: one position per node
+            lo, mid, hi = (_lookup(mi, dr, t, TABLE_SHAPE, wi, wo, self.cubic, _kink(a))
+                           for t, a in zip(self.node_textures, self.nodes))
             # Lagrange quadratic through the three nodes, in t = (Ψ − Ψ_mid) / step
             t = (self.psi - self.nodes[1]) * (1.0 / APERTURE_STEP)
-            value = 0.5 * t * (t - 1.0) * lo + (1.0 - t) * (1.0 + t) * mid + 0.5 * t * (t + 1.0) * hi
-            return value / cos_max
+            return 0.5 * t * (t - 1.0) * lo + (1.0 - t) * (1.0 + t) * mid + 0.5 * t * (t + 1.0) * hi
 
         # -- the BRDF -------------------------------------------------------------------------
         def _albedo(self, si: Any, active: Any) -> Any:
@@ -898,8 +993,8 @@ def table_accuracy(aperture: float = 90.0, albedo: float = 0.8, n: int = 100_000
     table = (bspline_coefficients(table) if cubic else table).astype(np.float32)
     tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
                        filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
-    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi), cubic),
-                   dtype=np.float64)
+    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi), cubic,
+                           _kink(aperture)), dtype=np.float64)
     psi = math.radians(aperture)
     multiple = albedo ** 2 * math.sin(psi) ** 2 / (4 * math.pi * (1 - albedo * math.sin(psi / 2) ** 2))
     rel = np.abs(albedo * g + multiple - exact) / exact
