@@ -48,6 +48,9 @@ def main() -> None:
     ap.add_argument("--interpolation", choices=["cubic", "linear"], default="cubic")
     ap.add_argument("--specular", type=float, default=0.0,
                     help="glossy walls: s (with roughness 0.3, ior 1.5)")
+    ap.add_argument("--threads", type=int, default=0,
+                    help="Dr.Jit worker threads (0: its default); 1 makes the CPU time a steady "
+                         "measure of the work on a loaded machine")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -55,6 +58,8 @@ def main() -> None:
     import mitsuba as mi
 
     mi.set_variant(args.variant)
+    if args.threads > 0:
+        dr.set_thread_count(args.threads)
     def jit_flags():
         return {f.name: dr.flag(f) for f in dr.JitFlag if f.name not in ("Default",)}
 

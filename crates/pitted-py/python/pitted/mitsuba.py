@@ -792,93 +792,59 @@ def _make_class(mi: Any, dr: Any) -> type:
 
         def _sample_pit(self, wi: Any, rho: Any, sample2: Any, rng: Any) -> Tuple[Any, Any]:
             """The exit direction of light entering the pit from ``wi``, conditioned on escape
-            (MATH.md §2, R = 1, centre c = (0, 0, cos Ψ)): a uniform point of the orifice, the
-            ray along −wi to the wall, cosine-distributed bounces about the inward normal
-            m = c − p, analytic ray–sphere hits (from a wall point the next hit is at
-            t = 2 v·m), exit when the ray crosses the orifice plane. Every escaping path needs
-            its first reflection, so only later reflections are absorbed (probability 1 − ρ) and
-            an absorbed path restarts from a new entry point: the exit density is then
-            f_pit(ρ) cos θo / a_pit(ρ). Returns (direction, valid)."""
+            (MATH.md §2, R = 1, centre c = (0, 0, cos Ψ)), drawn without a loop. The light
+            enters at a uniform point of the orifice (``sample2``) and first hits the wall at q1
+            (along −wi). Why no bounce loop is needed: from a point of a sphere, a
+            cosine-distributed direction hits the sphere again at a uniformly distributed point.
+            Each bounce thus escapes with probability s = cos²(Ψ/2) (the area of the sphere
+            above the orifice plane), whatever the point, and the later hit points are uniform,
+            independent of q1. Given escape, the path escapes at its first reflection with
+            probability 1 − ρ sin²(Ψ/2) (single scattering: the direction from q1 to a uniform
+            point of the sphere's part above the orifice plane). Otherwise it escapes from a
+            later, uniform wall point, and that exit is cosine-distributed (f_multiple is the
+            same for every direction, MATH.md §2). The exit density is f_pit(ρ) cos θo / a_pit(ρ),
+            as with the bounce-by-bounce walk it replaces. Returns (direction, valid)."""
             c = mi.Vector3f(0.0, 0.0, self.cos_psi)
-            r = self.sin_psi
-
-            def first_hit(u: Any) -> Any:
-                d = mi.warp.square_to_uniform_disk_concentric(u) * r
-                p = mi.Vector3f(d.x, d.y, 0.0)
-                oc = p - c
-                b = dr.dot(-wi, oc)
-                t = -b + dr.safe_sqrt(b * b - (dr.squared_norm(oc) - 1.0))
-                return p - wi * t
-
-            q = first_hit(sample2)
-            wo = mi.Vector3f(0.0, 0.0, 1.0)
-            done = mi.Bool(False)
-            steps = mi.UInt32(0)
-
-            def cond(q, wo, done, steps, rng):
-                return negate(done) & (steps < 512)
-
-            def body(q, wo, done, steps, rng):
-                m = dr.normalize(c - q)
-                u = mi.Point2f(rng.next_float32(), rng.next_float32())
-                v = mi.Frame3f(m).to_world(mi.warp.square_to_cosine_hemisphere(u))
-                q_next = q + v * (2.0 * dr.dot(v, m))
-                escaped = q_next.z > 0.0
-                absorbed = negate(escaped) & (rng.next_float32() >= rho)
-                restart = first_hit(mi.Point2f(rng.next_float32(), rng.next_float32()))
-                wo = dr.select(escaped, v, wo)
-                q = dr.select(absorbed, restart, c - dr.normalize(c - q_next))
-                return q, wo, escaped, steps + 1, rng
-
-            q, wo, done, steps, rng = dr.while_loop((q, wo, done, steps, rng), cond, body,
-                                                     labels=("q", "wo", "done", "steps", "rng"),
-                                                     label="pitted_sampler")
-            return wo, done
+            d = mi.warp.square_to_uniform_disk_concentric(sample2) * self.sin_psi
+            oc = mi.Vector3f(d.x, d.y, -self.cos_psi)  # entry point p = (d, 0) minus c
+            b = -dr.dot(wi, oc)
+            t = -b + dr.safe_sqrt(b * b - (dr.squared_norm(oc) - 1.0))
+            q1 = mi.Vector3f(d.x, d.y, 0.0) - wi * t
+            u = mi.Point2f(rng.next_float32(), rng.next_float32())
+            multiple = rng.next_float32() < rho * self.half_sin2
+            # single scattering: a uniform point of the cap above the orifice plane (its height
+            # uniform in [−cos Ψ, 1] about c, Archimedes), seen from q1
+            z = dr.fma(u.x, 1.0 + self.cos_psi, -self.cos_psi)
+            rad = dr.safe_sqrt(dr.fma(-z, z, 1.0))
+            sin_phi, cos_phi = dr.sincos(2.0 * math.pi * u.y)
+            single = dr.normalize(c + mi.Vector3f(rad * cos_phi, rad * sin_phi, z) - q1)
+            wo = dr.select(multiple, mi.warp.square_to_cosine_hemisphere(u), single)
+            return wo, wo.z > 0.0
 
         def _sample_pit_scalar(self, wi: Any, rho: float, sample2: Any,
                                seed: int) -> Tuple[Any, bool]:
             """:meth:`_sample_pit` in plain Python floats for the scalar variants (the same
-            process, another random stream: Python's ``random`` seeded from the sample)."""
+            construction, another random stream: Python's ``random`` seeded from the sample)."""
             rnd = random.Random(seed)
             c, r = self.cos_psi, self.sin_psi
             wx, wy, wz = float(wi[0]), float(wi[1]), float(wi[2])
-
-            def first_hit(u1: float, u2: float) -> Tuple[float, float, float]:
-                radius, phi = r * math.sqrt(u1), 2.0 * math.pi * u2
-                px, py = radius * math.cos(phi), radius * math.sin(phi)
-                b = -(wx * px + wy * py - wz * c)
-                t = -b + math.sqrt(max(b * b - (px * px + py * py + c * c - 1.0), 0.0))
-                return px - wx * t, py - wy * t, -wz * t
-
-            qx, qy, qz = first_hit(float(sample2[0]), float(sample2[1]))
-            for _ in range(512):
-                mx, my, mz = -qx, -qy, c - qz
-                n = math.sqrt(mx * mx + my * my + mz * mz)
-                mx, my, mz = mx / n, my / n, mz / n
-                # an orthonormal frame about m (Duff et al. 2017)
-                sign = math.copysign(1.0, mz)
-                a = -1.0 / (sign + mz)
-                b = mx * my * a
-                sx, sy, sz = 1.0 + sign * mx * mx * a, sign * b, -sign * mx
-                tx, ty, tz = b, sign + my * my * a, -my
-                u1, u2 = rnd.random(), rnd.random()
+            radius, phi = r * math.sqrt(float(sample2[0])), 2.0 * math.pi * float(sample2[1])
+            px, py = radius * math.cos(phi), radius * math.sin(phi)
+            b = -(wx * px + wy * py - wz * c)
+            t = -b + math.sqrt(max(b * b - (px * px + py * py + c * c - 1.0), 0.0))
+            qx, qy, qz = px - wx * t, py - wy * t, -wz * t
+            u1, u2 = rnd.random(), rnd.random()
+            if rnd.random() < rho * self._half_sin2:
                 radius, phi = math.sqrt(u1), 2.0 * math.pi * u2
-                lx, ly, lz = radius * math.cos(phi), radius * math.sin(phi), math.sqrt(max(1.0 - u1, 0.0))
-                vx = lx * sx + ly * tx + lz * mx
-                vy = lx * sy + ly * ty + lz * my
-                vz = lx * sz + ly * tz + lz * mz
-                t = 2.0 * (vx * mx + vy * my + vz * mz)
-                nx, ny, nz = qx + t * vx, qy + t * vy, qz + t * vz
-                if nz > 0.0:
-                    return mi.Vector3f(vx, vy, vz), True
-                if rnd.random() >= rho:
-                    qx, qy, qz = first_hit(rnd.random(), rnd.random())
-                else:
-                    # back onto the sphere (rounding)
-                    dx, dy, dz = nx, ny, nz - c
-                    n = math.sqrt(dx * dx + dy * dy + dz * dz)
-                    qx, qy, qz = dx / n, dy / n, c + dz / n
-            return mi.Vector3f(0.0, 0.0, 1.0), False
+                v = (radius * math.cos(phi), radius * math.sin(phi), math.sqrt(max(1.0 - u1, 0.0)))
+            else:
+                z = -c + (1.0 + c) * u1
+                rad, phi = math.sqrt(max(1.0 - z * z, 0.0)), 2.0 * math.pi * u2
+                v = (rad * math.cos(phi) - qx, rad * math.sin(phi) - qy, c + z - qz)
+            n = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            if not (n > 0.0 and v[2] > 0.0):
+                return mi.Vector3f(0.0, 0.0, 1.0), False
+            return mi.Vector3f(v[0] / n, v[1] / n, v[2] / n), True
 
         def sample(self, ctx: Any, si: Any, sample1: Any, sample2: Any, active: Any = True) -> Any:
             cos_i = mi.Frame3f.cos_theta(si.wi)
