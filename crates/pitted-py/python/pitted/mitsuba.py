@@ -34,7 +34,9 @@ coverage enter exactly and are differentiable (albedo textures, constant albedo 
 parameters of ``mi.traverse``). Table coordinates (evenly spaced nodes t, maps ``_*_of_node``):
 θmax = (π/2)(1 − t²), ``θmin / θmax`` dense towards 0 and 1 (θmax, θmin the larger and smaller of
 θi, θo: reciprocity folds the table, and the ridge θi = θo of retro-reflection lies on its edge)
-and Δφ; the table holds ``G cos θmax``, finite up to the horizon. Accuracy against the Rust core:
+and Δφ (denser at 0° and 180°); the first two warped so that nodes are dense across the kink of G
+where the two shadow caps touch, near θi + θo = 180° − Ψ (:func:`_kink_warp`); the table holds
+``G cos θmax``, finite up to the horizon. Accuracy against the Rust core:
 see ``table_accuracy`` and the README.
 
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
@@ -49,8 +51,10 @@ Dr.Jit's wavefront mode in JIT variants (switch ``dr.JitFlag.SymbolicLoops``, ``
 ``SymbolicConditionals`` off yourself, or call ``register(wavefront=True)``, which does) and does
 not propagate gradients.
 
-**Sampling.** ``"physical"`` follows light into the pit (orifice entry, analytic ray–sphere
-hits, cosine bounces, exit; conditioned on escape, see ``_sample_pit``) and ``pdf`` returns
+**Sampling.** ``"physical"`` follows light into the pit, conditioned on escape and without a
+bounce loop (orifice entry, first wall hit, then the single-scattering exit towards a uniform point
+of the sphere above the orifice or the cosine-distributed multiple-scattering exit, see
+``_sample_pit``) and ``pdf`` returns
 ``f cos θo / a`` with ``a`` the closed-form directional albedo (MATH.md §4), so every sample's
 weight is ``a`` for a grey albedo; with a coloured albedo one density (that of the channel mean)
 serves all channels. ``"cosine"`` draws cosine-weighted directions (``pdf`` = cos θ / π, weight
@@ -139,23 +143,23 @@ def _node_of_ratio(dr: Any, y: Any) -> Any:
 #: the band of dense nodes around the kink line, see :func:`_kink_warp`.
 KINK_STRENGTH = 2.0
 KINK_WIDTH = 0.05
-KINK_CLIP = -1.0
 
 
 def _kink_ratio(xp: Any, theta_max: Any, kink: float) -> Any:
     """θmin/θmax on the kink line θi + θo = ``kink`` (= π − Ψ) at this θmax, clipped to [−1, 2]
     (the warp is flat outside the table there)."""
-    return xp.clip((kink - theta_max) / xp.maximum(theta_max, 1e-6), KINK_CLIP, 1.0 - KINK_CLIP)
+    return xp.clip((kink - theta_max) / xp.maximum(theta_max, 1e-6), -1.0, 2.0)
 
 
 def _kink_warp(xp: Any, y: Any, y_kink: Any) -> Any:
-    """The warped ratio z ∈ [0, 1] of y = θmin/θmax ∈ [0, 1]: ``φ(y) = y + A w tanh((y − y_k)/w)``
+    """The warped coordinate z ∈ [0, 1] of y ∈ [0, 1] (the ratio θmin/θmax; also r of the θmax
+    axis, :func:`_ridge_kink`): ``φ(y) = y + A w tanh((y − y_k)/w)``
     normalised by its values at 0 and 1, so that the nodes, even in z, are about (1 + A)/(1 + 2Aw)
     times denser across the line y = y_k. Why: G is not smooth there. Its second derivative
     diverges like η^(−1/2), where η = 2Ψ − γ and γ is the angle between the centres of the two
     shadow caps (cos γ = u_i·u_e, u = the mirror of the normal about the direction, MATH.md §2).
-    The caps touch at γ = 2Ψ; where the touching point lies in K (cos²θi + cos²θo ≤ sin²Ψ), a
-    lens K∩S_i∩S_e of area ∝ η^(3/2) enters Ω. Near forward scattering this locus is close to
+    The caps touch at γ = 2Ψ; where the touching point lies in K (cos²θi + cos²θo ≤ sin²Ψ), the
+    shadows then overlap in a lens K∩S_i∩S_e of area ∝ η^(3/2), which Ω gains back (MATH.md §3). Near forward scattering this locus is close to
     θi + θo = π − Ψ, exactly that line at Δφ = π. For Ψ = 90° it is the line (θi + θo = 90°,
     Δφ = π), where three great circles meet and G has a conical kink. A cubic spline's error
     there falls only like the node spacing, so the nodes are made dense across the kink.
@@ -271,9 +275,11 @@ def _disk_cached(name: str, fill: Any) -> np.ndarray:
 def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) -> np.ndarray:
     """The table of ``G cos θmax`` (float64, shape ``shape``) for pits of ``aperture`` degrees,
     G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Each axis has evenly spaced nodes
-    t ∈ [0, 1], ends included: axis 0 θmax = (π/2)(1 − t²) (t = 0 at the horizon); axis 1
-    θmin/θmax as :func:`_ratio_of_node`; axis 2 Δφ = πt. Cached per aperture, in the process and
-    on disk (:func:`_disk_cached`)."""
+    t ∈ [0, 1], ends included: axis 0 θmax = (π/2)(1 − r²) with r warped by :func:`_kink_warp`
+    about :func:`_ridge_kink` (t = 0 at the horizon); axis 1 θmin/θmax warped by
+    :func:`_kink_warp` about the kink line, the warped value as :func:`_ratio_of_node`; axis 2 Δφ
+    as :func:`_node_of_dphi_matte`. Cached per aperture, in the process and on disk
+    (:func:`_disk_cached`)."""
     key = (float(aperture), tuple(shape))
     table = _tables.get(key)
     if table is None:
@@ -308,7 +314,7 @@ def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.nd
     return np.asarray(single).reshape(X.shape) * X
 
 
-#: Resolution of the glossy lobe's table (same coordinates as :func:`geometric_table`): the
+#: Resolution of the glossy lobe's table (:func:`lobe_table`, unwarped coordinates): the
 #: core's adaptive cubature costs far more per value than the matte closed form.
 GLOSSY_SHAPE = (65, 49, 33)
 
@@ -323,7 +329,8 @@ _glossy_albedos: Dict[Tuple[float, float, float], Tuple[np.ndarray, float]] = {}
 def lobe_table(aperture: float, roughness: float, ior: float,
                shape: Tuple[int, int, int] = GLOSSY_SHAPE) -> np.ndarray:
     """The table of ``f_lobe cos θmax`` (float64, shape ``shape``, the coordinates of
-    :func:`geometric_table`) for pits of ``aperture`` degrees whose walls are the GGX lobe
+    :func:`geometric_table` without its warps: θmax = (π/2)(1 − t²), θmin/θmax as
+    :func:`_ratio_of_node`, Δφ = πt) for pits of ``aperture`` degrees whose walls are the GGX lobe
     alone (MATH.md §8 at s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from
     the Rust core's fixed Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
     key = (float(aperture), float(roughness), float(ior), tuple(shape))
