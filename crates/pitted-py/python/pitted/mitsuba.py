@@ -141,8 +141,8 @@ def _node_of_ratio(dr: Any, y: Any) -> Any:
 
 #: The kink warp of the ratio axis (matte table): strength A and half-width w (in θmin/θmax) of
 #: the band of dense nodes around the kink line, see :func:`_kink_warp`.
-KINK_STRENGTH = 2.0
-KINK_WIDTH = 0.05
+KINK_STRENGTH = 2.5
+KINK_WIDTH = 0.04
 
 
 def _kink_ratio(xp: Any, theta_max: Any, kink: float) -> Any:
@@ -165,9 +165,13 @@ def _kink_warp(xp: Any, y: Any, y_kink: Any) -> Any:
     there falls only like the node spacing, so the nodes are made dense across the kink.
     ``xp`` is numpy or drjit."""
     a, w = KINK_STRENGTH, KINK_WIDTH
-    lo = a * w * xp.tanh(-y_kink * (1.0 / w))
-    hi = 1.0 + a * w * xp.tanh((1.0 - y_kink) * (1.0 / w))
-    return (y + a * w * xp.tanh((y - y_kink) * (1.0 / w)) - lo) / (hi - lo)
+
+    def sigmoid(x: Any) -> Any:  # x / √(1 + x²): smooth, cheaper than tanh in the lookup
+        return x / xp.sqrt(1.0 + x * x)
+
+    lo = a * w * sigmoid(-y_kink * (1.0 / w))
+    hi = 1.0 + a * w * sigmoid((1.0 - y_kink) * (1.0 / w))
+    return (y + a * w * sigmoid((y - y_kink) * (1.0 / w)) - lo) / (hi - lo)
 
 
 def _kink(aperture: float) -> float:
