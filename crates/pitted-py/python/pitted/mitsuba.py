@@ -83,7 +83,7 @@ PLUGIN_NAME = "pitted"
 TABLE_SHAPE = (257, 193, 65)
 
 _classes: Dict[str, Any] = {}
-_tables: Dict[Tuple[float, Tuple[int, int, int]], np.ndarray] = {}
+_tables: Dict[Tuple[float, Tuple[int, int, int], str], np.ndarray] = {}
 
 
 def register(wavefront: bool = False) -> None:
@@ -234,7 +234,7 @@ def _node_of_dphi(dr: Any, d: Any) -> Any:
 
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
 #: files in the disk cache are never read.
-TABLE_VERSION = 3
+TABLE_VERSION = 4
 
 
 def _cache_dir() -> str | None:
@@ -284,10 +284,12 @@ def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) 
     :func:`_kink_warp` about the kink line, the warped value as :func:`_ratio_of_node`; axis 2 Δφ
     as :func:`_node_of_dphi_matte`. Cached per aperture, in the process and on disk
     (:func:`_disk_cached`)."""
-    key = (float(aperture), tuple(shape))
+    # the warps' parameters name the table too: one filled with other coordinates is never read
+    warps = f"{KINK_STRENGTH!r}-{KINK_WIDTH!r}-{DPHI_ENDS!r}"
+    key = (float(aperture), tuple(shape), warps)
     table = _tables.get(key)
     if table is None:
-        table = _disk_cached(f"matte-{float(aperture)!r}-{'x'.join(map(str, shape))}",
+        table = _disk_cached(f"matte-{float(aperture)!r}-{'x'.join(map(str, shape))}-{warps}",
                              lambda: _fill_geometric_table(aperture, shape))
         _tables[key] = table
     return table
