@@ -262,7 +262,7 @@ def test_register_leaves_jit_flags(llvm_variant):
 
 def test_table_accuracy_against_rust_core(llvm_variant):
     """10⁵ random geometries (θ ≤ 89°), float32, against the Rust core: the issue's targets,
-    max ≤ 1e-3 and median ≤ 1e-5, with cubic interpolation (measured, README: max 1.7e-4 to
+    max ≤ 1e-3 (held here at 8e-4) and median ≤ 1e-5, with cubic interpolation (measured, README: max 1.7e-4 to
     5.5e-4, median 3e-7). The worst cases lie along the kink where the two shadow circles touch
     (near θi + θo = 180° − Ψ, forward scattering), across which the table's nodes are dense."""
     mi.set_variant(llvm_variant)
@@ -271,7 +271,7 @@ def test_table_accuracy_against_rust_core(llvm_variant):
 
         for ap in (5.0, 15.0, 45.0, 90.0):
             acc = table_accuracy(ap, albedo=0.8, n=100_000, max_theta=89.0)
-            assert acc["median"] < 1e-6 and acc["p99"] < 2e-5 and acc["max"] < 1e-3, (ap, acc)
+            assert acc["median"] < 1e-6 and acc["p99"] < 2e-5 and acc["max"] < 8e-4, (ap, acc)
             acc = table_accuracy(ap, albedo=0.8, n=100_000, max_theta=80.0, seed=1)
             assert acc["max"] < 5e-4, (ap, acc)
         acc = table_accuracy(90.0, albedo=0.8, n=100_000, interpolation="linear")
