@@ -34,7 +34,9 @@ coverage enter exactly and are differentiable (albedo textures, constant albedo 
 parameters of ``mi.traverse``). Table coordinates (evenly spaced nodes t, maps ``_*_of_node``):
 θmax = (π/2)(1 − t²), ``θmin / θmax`` dense towards 0 and 1 (θmax, θmin the larger and smaller of
 θi, θo: reciprocity folds the table, and the ridge θi = θo of retro-reflection lies on its edge)
-and Δφ; the table holds ``G cos θmax``, finite up to the horizon. Accuracy against the Rust core:
+and Δφ (denser at 0° and 180°); the first two warped so that nodes are dense across the kink of G
+where the two shadow caps touch, near θi + θo = 180° − Ψ (:func:`_kink_warp`); the table holds
+``G cos θmax``, finite up to the horizon. Accuracy against the Rust core:
 see ``table_accuracy`` and the README.
 
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
@@ -49,8 +51,10 @@ Dr.Jit's wavefront mode in JIT variants (switch ``dr.JitFlag.SymbolicLoops``, ``
 ``SymbolicConditionals`` off yourself, or call ``register(wavefront=True)``, which does) and does
 not propagate gradients.
 
-**Sampling.** ``"physical"`` follows light into the pit (orifice entry, analytic ray–sphere
-hits, cosine bounces, exit; conditioned on escape, see ``_sample_pit``) and ``pdf`` returns
+**Sampling.** ``"physical"`` follows light into the pit, conditioned on escape and without a
+bounce loop (orifice entry, first wall hit, then the single-scattering exit towards a uniform point
+of the sphere above the orifice or the cosine-distributed multiple-scattering exit, see
+``_sample_pit``) and ``pdf`` returns
 ``f cos θo / a`` with ``a`` the closed-form directional albedo (MATH.md §4), so every sample's
 weight is ``a`` for a grey albedo; with a coloured albedo one density (that of the channel mean)
 serves all channels. ``"cosine"`` draws cosine-weighted directions (``pdf`` = cos θ / π, weight
@@ -79,7 +83,7 @@ PLUGIN_NAME = "pitted"
 TABLE_SHAPE = (257, 193, 65)
 
 _classes: Dict[str, Any] = {}
-_tables: Dict[Tuple[float, Tuple[int, int, int]], np.ndarray] = {}
+_tables: Dict[Tuple[float, Tuple[int, int, int], str], np.ndarray] = {}
 
 
 def register(wavefront: bool = False) -> None:
@@ -135,9 +139,93 @@ def _node_of_ratio(dr: Any, y: Any) -> Any:
         * dr.select(low, 1.0, -1.0)
 
 
+#: The kink warp of the ratio axis (matte table): strength A and half-width w (in θmin/θmax) of
+#: the band of dense nodes around the kink line, see :func:`_kink_warp`.
+KINK_STRENGTH = 2.5
+KINK_WIDTH = 0.04
+
+
+def _kink_ratio(xp: Any, theta_max: Any, kink: float) -> Any:
+    """θmin/θmax on the kink line θi + θo = ``kink`` (= π − Ψ) at this θmax, clipped to [−1, 2]
+    (the warp is flat outside the table there)."""
+    return xp.clip((kink - theta_max) / xp.maximum(theta_max, 1e-6), -1.0, 2.0)
+
+
+def _kink_warp(xp: Any, y: Any, y_kink: Any) -> Any:
+    """The warped coordinate z ∈ [0, 1] of y ∈ [0, 1] (the ratio θmin/θmax; also r of the θmax
+    axis, :func:`_ridge_kink`): ``φ(y) = y + A w tanh((y − y_k)/w)``
+    normalised by its values at 0 and 1, so that the nodes, even in z, are about (1 + A)/(1 + 2Aw)
+    times denser across the line y = y_k. Why: G is not smooth there. Its second derivative
+    diverges like η^(−1/2), where η = 2Ψ − γ and γ is the angle between the centres of the two
+    shadow caps (cos γ = u_i·u_e, u = the mirror of the normal about the direction, MATH.md §2).
+    The caps touch at γ = 2Ψ; where the touching point lies in K (cos²θi + cos²θo ≤ sin²Ψ), the
+    shadows then overlap in a lens K∩S_i∩S_e of area ∝ η^(3/2), which Ω gains back (MATH.md §3). Near forward scattering this locus is close to
+    θi + θo = π − Ψ, exactly that line at Δφ = π. For Ψ = 90° it is the line (θi + θo = 90°,
+    Δφ = π), where three great circles meet and G has a conical kink. A cubic spline's error
+    there falls only like the node spacing, so the nodes are made dense across the kink.
+    ``xp`` is numpy or drjit."""
+    a, w = KINK_STRENGTH, KINK_WIDTH
+
+    def sigmoid(x: Any) -> Any:  # x / √(1 + x²): smooth, cheaper than tanh in the lookup
+        return x / xp.sqrt(1.0 + x * x)
+
+    lo = a * w * sigmoid(-y_kink * (1.0 / w))
+    hi = 1.0 + a * w * sigmoid((1.0 - y_kink) * (1.0 / w))
+    return (y + a * w * sigmoid((y - y_kink) * (1.0 / w)) - lo) / (hi - lo)
+
+
+def _kink(aperture: float) -> float:
+    """The kink line's θi + θo = π − Ψ (radians) of ``aperture`` degrees."""
+    return math.pi - math.radians(aperture)
+
+
+def _ridge_kink(aperture: float) -> float:
+    """``r = √(1 − 2θ/π)`` (the θmax axis's unwarped node coordinate) at θ = (π − Ψ)/2, where the
+    kink line θi + θo = π − Ψ crosses the ridge θi = θo: the θmax axis is dense about it (with
+    Ψ = 90° both shadow circles coincide there, at Δφ = 180°, with the cone of :func:`_kink_warp`)."""
+    return math.sqrt(1.0 - _kink(aperture) / math.pi)
+
+
+def _unwarp(z: np.ndarray, y_kink: np.ndarray) -> np.ndarray:
+    """The inverse of :func:`_kink_warp` (numpy, float64): bisection, 60 halvings (to rounding)."""
+    lo = np.zeros(np.broadcast(z, y_kink).shape)
+    hi = np.ones_like(lo)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        below = _kink_warp(np, mid, y_kink) < z
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
+
+
 def _dphi_of_node(t: np.ndarray) -> np.ndarray:
     """Δφ (radians) at node coordinate t: ``π t``."""
     return math.pi * t
+
+
+#: Node density of the matte table's Δφ axis at Δφ = 0 and 180° is ``1 + 2 DPHI_ENDS``, and
+#: ``1 − DPHI_ENDS`` at 90° (:func:`_node_of_dphi_matte`).
+DPHI_ENDS = 0.5
+
+
+def _node_of_dphi_matte(xp: Any, d: Any) -> Any:
+    """The matte table's Δφ node coordinate ``t = (1 − α) u + (α/2) ((2u − 1)³ + 1)``, u = Δφ/π,
+    α = ``DPHI_ENDS``: denser at Δφ = 180°, where the conical kink of Ψ = 90° and the grazing
+    forward peak of shallow pits lie, and at the backscatter ridge Δφ = 0 (a cubic: cheap in the
+    lookup, inverted by bisection for filling). ``xp`` is numpy or drjit."""
+    u = d * (1.0 / math.pi)
+    v = 2.0 * u - 1.0
+    return (1.0 - DPHI_ENDS) * u + (0.5 * DPHI_ENDS) * (v * v * v + 1.0)
+
+
+def _dphi_of_node_matte(t: np.ndarray) -> np.ndarray:
+    """The inverse of :func:`_node_of_dphi_matte` (numpy, float64, bisection to rounding)."""
+    lo, hi = np.zeros_like(t), np.full_like(t, math.pi)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        below = _node_of_dphi_matte(np, mid) < t
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
 
 
 def _node_of_dphi(dr: Any, d: Any) -> Any:
@@ -146,7 +234,7 @@ def _node_of_dphi(dr: Any, d: Any) -> Any:
 
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
 #: files in the disk cache are never read.
-TABLE_VERSION = 2
+TABLE_VERSION = 4
 
 
 def _cache_dir() -> str | None:
@@ -191,13 +279,17 @@ def _disk_cached(name: str, fill: Any) -> np.ndarray:
 def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) -> np.ndarray:
     """The table of ``G cos θmax`` (float64, shape ``shape``) for pits of ``aperture`` degrees,
     G = f_single/ρ of one pit (sr⁻¹) from the Rust core. Each axis has evenly spaced nodes
-    t ∈ [0, 1], ends included: axis 0 θmax = (π/2)(1 − t²) (t = 0 at the horizon); axis 1
-    θmin/θmax as :func:`_ratio_of_node`; axis 2 Δφ = πt. Cached per aperture, in the process and
-    on disk (:func:`_disk_cached`)."""
-    key = (float(aperture), tuple(shape))
+    t ∈ [0, 1], ends included: axis 0 θmax = (π/2)(1 − r²) with r warped by :func:`_kink_warp`
+    about :func:`_ridge_kink` (t = 0 at the horizon); axis 1 θmin/θmax warped by
+    :func:`_kink_warp` about the kink line, the warped value as :func:`_ratio_of_node`; axis 2 Δφ
+    as :func:`_node_of_dphi_matte`. Cached per aperture, in the process and on disk
+    (:func:`_disk_cached`)."""
+    # the warps' parameters name the table too: one filled with other coordinates is never read
+    warps = f"{KINK_STRENGTH!r}-{KINK_WIDTH!r}-{DPHI_ENDS!r}"
+    key = (float(aperture), tuple(shape), warps)
     table = _tables.get(key)
     if table is None:
-        table = _disk_cached(f"matte-{float(aperture)!r}-{'x'.join(map(str, shape))}",
+        table = _disk_cached(f"matte-{float(aperture)!r}-{'x'.join(map(str, shape))}-{warps}",
                              lambda: _fill_geometric_table(aperture, shape))
         _tables[key] = table
     return table
@@ -206,9 +298,16 @@ def geometric_table(aperture: float, shape: Tuple[int, int, int] = TABLE_SHAPE) 
 def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.ndarray:
     """The values of :func:`geometric_table`, computed by the Rust core."""
     nx, ny, nphi = shape
-    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
-                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+    # axis 0: nodes even in the warped r = √(1 − 2θmax/π) (:func:`_kink_warp` about the kink
+    # line's crossing of the ridge θi = θo, :func:`_ridge_kink`)
+    r = _unwarp(np.linspace(0.0, 1.0, nx), np.float64(_ridge_kink(aperture)))
+    # axis 1: nodes even in the warped ratio z (:func:`_kink_warp` about the kink line at each
+    # θmax: the lookup warps with its own θmax)
+    y_kink = _kink_ratio(np, 0.5 * math.pi * (1.0 - r * r), _kink(aperture))
+    ratio = _unwarp(_ratio_of_node(np.linspace(0.0, 1.0, ny))[None, :], y_kink[:, None])
+    X, _, D = np.meshgrid(_cos_of_node(r), np.zeros(ny),
+                          _dphi_of_node_matte(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+    Y = np.broadcast_to(ratio[:, :, None], X.shape)
     # The row cos θmax = 0 holds the limit of G cos θmax: 0 off the ridge, finite on it, where
     # G itself diverges (both directions at the horizon, Δφ < 180°: the core raises there);
     # cos θmax = 1e-9 gives that limit to O(1e-9).
@@ -221,7 +320,7 @@ def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.nd
     return np.asarray(single).reshape(X.shape) * X
 
 
-#: Resolution of the glossy lobe's table (same coordinates as :func:`geometric_table`): the
+#: Resolution of the glossy lobe's table (:func:`lobe_table`, unwarped coordinates): the
 #: core's adaptive cubature costs far more per value than the matte closed form.
 GLOSSY_SHAPE = (65, 49, 33)
 
@@ -236,7 +335,8 @@ _glossy_albedos: Dict[Tuple[float, float, float], Tuple[np.ndarray, float]] = {}
 def lobe_table(aperture: float, roughness: float, ior: float,
                shape: Tuple[int, int, int] = GLOSSY_SHAPE) -> np.ndarray:
     """The table of ``f_lobe cos θmax`` (float64, shape ``shape``, the coordinates of
-    :func:`geometric_table`) for pits of ``aperture`` degrees whose walls are the GGX lobe
+    :func:`geometric_table` without its warps: θmax = (π/2)(1 − t²), θmin/θmax as
+    :func:`_ratio_of_node`, Δφ = πt) for pits of ``aperture`` degrees whose walls are the GGX lobe
     alone (MATH.md §8 at s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from
     the Rust core's fixed Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
     key = (float(aperture), float(roughness), float(ior), tuple(shape))
@@ -284,9 +384,11 @@ def lobe_albedos(aperture: float, roughness: float, ior: float) -> Tuple[np.ndar
     return out
 
 
-def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any) -> Any:
-    """The texture coordinates of (wi, wo) in :func:`geometric_table` and ``cos θmax``; both
-    directions in the local frame with z > 0."""
+def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
+                    kink: Any = None) -> Any:
+    """The texture coordinates of (wi, wo) in :func:`geometric_table` (``kink`` = π − Ψ, the
+    ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``), and
+    ``cos θmax``; both directions in the local frame with z > 0."""
     nx, ny, nphi = shape
     rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
     rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
@@ -296,22 +398,28 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     theta_min = dr.minimum(theta_i, theta_o)
     cos_max = dr.minimum(wi.z, wo.z)
     y = dr.select(theta_max > 0, theta_min / theta_max, 1.0)
+    if kink is not None:
+        y = _kink_warp(dr, y, _kink_ratio(dr, theta_max, kink))
     cross = wi.x * wo.y - wi.y * wo.x
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
-    pos = mi.Point3f((_node_of_dphi(dr, dphi) * (nphi - 1) + 0.5) / nphi,
+    t_dphi = _node_of_dphi(dr, dphi) if kink is None else _node_of_dphi_matte(dr, dphi)
+    t_theta = _node_of_theta(dr, theta_max)
+    if kink is not None:
+        t_theta = _kink_warp(dr, t_theta, math.sqrt(1.0 - kink / math.pi))
+    pos = mi.Point3f((t_dphi * (nphi - 1) + 0.5) / nphi,
                      (_node_of_ratio(dr, y) * (ny - 1) + 0.5) / ny,
-                     (_node_of_theta(dr, theta_max) * (nx - 1) + 0.5) / nx)
+                     (t_theta * (nx - 1) + 0.5) / nx)
     return pos, dr.maximum(cos_max, 1e-7)
 
 
 def _lookup(mi: Any, dr: Any, texture: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
-            cubic: bool = True) -> Any:
+            cubic: bool = True, kink: Any = None) -> Any:
     """G(wi, wo) from :func:`geometric_table` (Dr.Jit, any variant): tricubic B-spline
     interpolation (``texture`` holds the coefficients, :func:`bspline_coefficients`) or, with
     ``cubic=False``, trilinear (``texture`` holds the table)."""
-    pos, cos_max = _table_position(mi, dr, shape, wi, wo)
+    pos, cos_max = _table_position(mi, dr, shape, wi, wo, kink)
     value = texture.eval_cubic(pos)[0] if cubic else texture.eval(pos)[0]
     return value / cos_max
 
@@ -547,14 +655,14 @@ def _make_class(mi: Any, dr: Any) -> type:
         def _g(self, wi: Any, wo: Any) -> Any:
             """The pit's geometric factor G = f_single / ρ (sr⁻¹)."""
             if not self.differentiable_aperture:
-                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo, self.cubic)
-            pos, cos_max = _table_position(mi, dr, TABLE_SHAPE, wi, wo)
-            lo, mid, hi = ((t.eval_cubic(pos) if self.cubic else t.eval(pos))[0]
-                           for t in self.node_textures)
+                return _lookup(mi, dr, self.texture, TABLE_SHAPE, wi, wo, self.cubic,
+                               _kink(self.aperture))
+            # each node's table has its own kink warp: one position per node
+            lo, mid, hi = (_lookup(mi, dr, t, TABLE_SHAPE, wi, wo, self.cubic, _kink(a))
+                           for t, a in zip(self.node_textures, self.nodes))
             # Lagrange quadratic through the three nodes, in t = (Ψ − Ψ_mid) / step
             t = (self.psi - self.nodes[1]) * (1.0 / APERTURE_STEP)
-            value = 0.5 * t * (t - 1.0) * lo + (1.0 - t) * (1.0 + t) * mid + 0.5 * t * (t + 1.0) * hi
-            return value / cos_max
+            return 0.5 * t * (t - 1.0) * lo + (1.0 - t) * (1.0 + t) * mid + 0.5 * t * (t + 1.0) * hi
 
         # -- the BRDF -------------------------------------------------------------------------
         def _albedo(self, si: Any, active: Any) -> Any:
@@ -697,93 +805,59 @@ def _make_class(mi: Any, dr: Any) -> type:
 
         def _sample_pit(self, wi: Any, rho: Any, sample2: Any, rng: Any) -> Tuple[Any, Any]:
             """The exit direction of light entering the pit from ``wi``, conditioned on escape
-            (MATH.md §2, R = 1, centre c = (0, 0, cos Ψ)): a uniform point of the orifice, the
-            ray along −wi to the wall, cosine-distributed bounces about the inward normal
-            m = c − p, analytic ray–sphere hits (from a wall point the next hit is at
-            t = 2 v·m), exit when the ray crosses the orifice plane. Every escaping path needs
-            its first reflection, so only later reflections are absorbed (probability 1 − ρ) and
-            an absorbed path restarts from a new entry point: the exit density is then
-            f_pit(ρ) cos θo / a_pit(ρ). Returns (direction, valid)."""
+            (MATH.md §2, R = 1, centre c = (0, 0, cos Ψ)), drawn without a loop. The light
+            enters at a uniform point of the orifice (``sample2``) and first hits the wall at q1
+            (along −wi). Why no bounce loop is needed: from a point of a sphere, a
+            cosine-distributed direction hits the sphere again at a uniformly distributed point.
+            Each bounce thus escapes with probability s = cos²(Ψ/2) (the area of the sphere
+            above the orifice plane), whatever the point, and the later hit points are uniform,
+            independent of q1. Given escape, the path escapes at its first reflection with
+            probability 1 − ρ sin²(Ψ/2) (single scattering: the direction from q1 to a uniform
+            point of the sphere's part above the orifice plane). Otherwise it escapes from a
+            later, uniform wall point, and that exit is cosine-distributed (f_multiple is the
+            same for every direction, MATH.md §2). The exit density is f_pit(ρ) cos θo / a_pit(ρ),
+            as with the bounce-by-bounce walk it replaces. Returns (direction, valid)."""
             c = mi.Vector3f(0.0, 0.0, self.cos_psi)
-            r = self.sin_psi
-
-            def first_hit(u: Any) -> Any:
-                d = mi.warp.square_to_uniform_disk_concentric(u) * r
-                p = mi.Vector3f(d.x, d.y, 0.0)
-                oc = p - c
-                b = dr.dot(-wi, oc)
-                t = -b + dr.safe_sqrt(b * b - (dr.squared_norm(oc) - 1.0))
-                return p - wi * t
-
-            q = first_hit(sample2)
-            wo = mi.Vector3f(0.0, 0.0, 1.0)
-            done = mi.Bool(False)
-            steps = mi.UInt32(0)
-
-            def cond(q, wo, done, steps, rng):
-                return negate(done) & (steps < 512)
-
-            def body(q, wo, done, steps, rng):
-                m = dr.normalize(c - q)
-                u = mi.Point2f(rng.next_float32(), rng.next_float32())
-                v = mi.Frame3f(m).to_world(mi.warp.square_to_cosine_hemisphere(u))
-                q_next = q + v * (2.0 * dr.dot(v, m))
-                escaped = q_next.z > 0.0
-                absorbed = negate(escaped) & (rng.next_float32() >= rho)
-                restart = first_hit(mi.Point2f(rng.next_float32(), rng.next_float32()))
-                wo = dr.select(escaped, v, wo)
-                q = dr.select(absorbed, restart, c - dr.normalize(c - q_next))
-                return q, wo, escaped, steps + 1, rng
-
-            q, wo, done, steps, rng = dr.while_loop((q, wo, done, steps, rng), cond, body,
-                                                     labels=("q", "wo", "done", "steps", "rng"),
-                                                     label="pitted_sampler")
-            return wo, done
+            d = mi.warp.square_to_uniform_disk_concentric(sample2) * self.sin_psi
+            oc = mi.Vector3f(d.x, d.y, -self.cos_psi)  # entry point p = (d, 0) minus c
+            b = -dr.dot(wi, oc)
+            t = -b + dr.safe_sqrt(b * b - (dr.squared_norm(oc) - 1.0))
+            q1 = mi.Vector3f(d.x, d.y, 0.0) - wi * t
+            u = mi.Point2f(rng.next_float32(), rng.next_float32())
+            multiple = rng.next_float32() < rho * self.half_sin2
+            # single scattering: a uniform point of the cap above the orifice plane (its height
+            # uniform in [−cos Ψ, 1] about c, Archimedes), seen from q1
+            z = dr.fma(u.x, 1.0 + self.cos_psi, -self.cos_psi)
+            rad = dr.safe_sqrt(dr.fma(-z, z, 1.0))
+            sin_phi, cos_phi = dr.sincos(2.0 * math.pi * u.y)
+            single = dr.normalize(c + mi.Vector3f(rad * cos_phi, rad * sin_phi, z) - q1)
+            wo = dr.select(multiple, mi.warp.square_to_cosine_hemisphere(u), single)
+            return wo, wo.z > 0.0
 
         def _sample_pit_scalar(self, wi: Any, rho: float, sample2: Any,
                                seed: int) -> Tuple[Any, bool]:
             """:meth:`_sample_pit` in plain Python floats for the scalar variants (the same
-            process, another random stream: Python's ``random`` seeded from the sample)."""
+            construction, another random stream: Python's ``random`` seeded from the sample)."""
             rnd = random.Random(seed)
             c, r = self.cos_psi, self.sin_psi
             wx, wy, wz = float(wi[0]), float(wi[1]), float(wi[2])
-
-            def first_hit(u1: float, u2: float) -> Tuple[float, float, float]:
-                radius, phi = r * math.sqrt(u1), 2.0 * math.pi * u2
-                px, py = radius * math.cos(phi), radius * math.sin(phi)
-                b = -(wx * px + wy * py - wz * c)
-                t = -b + math.sqrt(max(b * b - (px * px + py * py + c * c - 1.0), 0.0))
-                return px - wx * t, py - wy * t, -wz * t
-
-            qx, qy, qz = first_hit(float(sample2[0]), float(sample2[1]))
-            for _ in range(512):
-                mx, my, mz = -qx, -qy, c - qz
-                n = math.sqrt(mx * mx + my * my + mz * mz)
-                mx, my, mz = mx / n, my / n, mz / n
-                # an orthonormal frame about m (Duff et al. 2017)
-                sign = math.copysign(1.0, mz)
-                a = -1.0 / (sign + mz)
-                b = mx * my * a
-                sx, sy, sz = 1.0 + sign * mx * mx * a, sign * b, -sign * mx
-                tx, ty, tz = b, sign + my * my * a, -my
-                u1, u2 = rnd.random(), rnd.random()
+            radius, phi = r * math.sqrt(float(sample2[0])), 2.0 * math.pi * float(sample2[1])
+            px, py = radius * math.cos(phi), radius * math.sin(phi)
+            b = -(wx * px + wy * py - wz * c)
+            t = -b + math.sqrt(max(b * b - (px * px + py * py + c * c - 1.0), 0.0))
+            qx, qy, qz = px - wx * t, py - wy * t, -wz * t
+            u1, u2 = rnd.random(), rnd.random()
+            if rnd.random() < rho * self._half_sin2:
                 radius, phi = math.sqrt(u1), 2.0 * math.pi * u2
-                lx, ly, lz = radius * math.cos(phi), radius * math.sin(phi), math.sqrt(max(1.0 - u1, 0.0))
-                vx = lx * sx + ly * tx + lz * mx
-                vy = lx * sy + ly * ty + lz * my
-                vz = lx * sz + ly * tz + lz * mz
-                t = 2.0 * (vx * mx + vy * my + vz * mz)
-                nx, ny, nz = qx + t * vx, qy + t * vy, qz + t * vz
-                if nz > 0.0:
-                    return mi.Vector3f(vx, vy, vz), True
-                if rnd.random() >= rho:
-                    qx, qy, qz = first_hit(rnd.random(), rnd.random())
-                else:
-                    # back onto the sphere (rounding)
-                    dx, dy, dz = nx, ny, nz - c
-                    n = math.sqrt(dx * dx + dy * dy + dz * dz)
-                    qx, qy, qz = dx / n, dy / n, c + dz / n
-            return mi.Vector3f(0.0, 0.0, 1.0), False
+                v = (radius * math.cos(phi), radius * math.sin(phi), math.sqrt(max(1.0 - u1, 0.0)))
+            else:
+                z = -c + (1.0 + c) * u1
+                rad, phi = math.sqrt(max(1.0 - z * z, 0.0)), 2.0 * math.pi * u2
+                v = (rad * math.cos(phi) - qx, rad * math.sin(phi) - qy, c + z - qz)
+            n = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            if not (n > 0.0 and v[2] > 0.0):
+                return mi.Vector3f(0.0, 0.0, 1.0), False
+            return mi.Vector3f(v[0] / n, v[1] / n, v[2] / n), True
 
         def sample(self, ctx: Any, si: Any, sample1: Any, sample2: Any, active: Any = True) -> Any:
             cos_i = mi.Frame3f.cos_theta(si.wi)
@@ -898,8 +972,8 @@ def table_accuracy(aperture: float = 90.0, albedo: float = 0.8, n: int = 100_000
     table = (bspline_coefficients(table) if cubic else table).astype(np.float32)
     tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
                        filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
-    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi), cubic),
-                   dtype=np.float64)
+    g = np.asarray(_lookup(mi, dr, tex, TABLE_SHAPE, vec(ti, 0.0 * ti), vec(to, dphi), cubic,
+                           _kink(aperture)), dtype=np.float64)
     psi = math.radians(aperture)
     multiple = albedo ** 2 * math.sin(psi) ** 2 / (4 * math.pi * (1 - albedo * math.sin(psi / 2) ** 2))
     rel = np.abs(albedo * g + multiple - exact) / exact
