@@ -1,21 +1,33 @@
 //! Accuracy of the glossy model's multiple scattering against path tracing (release only; prints a
-//! table). `cargo run --release -p pitted --example glossy_accuracy [paths]`.
+//! table): the landing closure (the model) and the earlier effective-albedo closure, both as a
+//! fraction of the path-traced total, with the tracer's standard error.
+//! `cargo run --release -p pitted --example glossy_accuracy [paths] [part/parts]`
+//! (part k of n runs every n-th wall, so that several processes share the sweep).
 
-use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface};
-use pitted::{Brdf, Direction, Surface};
+use pitted::brdf::glossy::{Closure, Glossy, GlossyPathTrace, GlossySurface};
+use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 
 fn main() {
-    let paths: u64 = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(400_000);
-    let walls = [
-        (0.8, 90.0, 0.5, 0.2),
-        (0.9, 60.0, 1.0, 0.3),
-        (0.5, 90.0, 1.0, 0.05),
-        (0.95, 80.0, 0.3, 0.5),
-        (0.3, 45.0, 0.8, 0.1),
-    ];
+    let args: Vec<String> = std::env::args().collect();
+    let paths: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(400_000);
+    let (part, parts) = args
+        .get(2)
+        .and_then(|a| {
+            let (k, n) = a.split_once('/')?;
+            Some((k.parse::<usize>().ok()?, n.parse::<usize>().ok()?))
+        })
+        .unwrap_or((0, 1));
+    // (ρ, Ψ°, s, α): every s of the brief with each α and Ψ, ρ varied
+    let mut walls = Vec::new();
+    for (k, &s) in [0.2, 0.5, 0.8, 1.0].iter().enumerate() {
+        for (a, &alpha) in [0.05, 0.2, 0.5].iter().enumerate() {
+            let psi = [30.0, 60.0, 90.0][(a + k) % 3];
+            let rho = [0.9, 0.5, 0.8, 0.3][(a + 2 * k) % 4];
+            walls.push((rho, psi, s, alpha));
+        }
+    }
+    // (θi, φi, θo, φo) in degrees: normal, plane of incidence, off-plane, near the mirror
+    // direction, grazing
     let geometries = [
         (0.0, 0.0, 0.0, 0.0),
         (30.0, 0.0, 30.0, 180.0),
@@ -24,32 +36,37 @@ fn main() {
         (75.0, 0.0, 70.0, 180.0),
         (80.0, 0.0, 80.0, 150.0),
     ];
-    println!("rho psi s alpha | ti phi_i to phi_o | model pt stderr | (model-pt)/total z");
-    let mut worst: f64 = 0.0;
+    println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | landing/total old/total (units of total) | mult: landing old pt");
+    let (mut worst_new, mut worst_old): (f64, f64) = (0.0, 0.0);
     for (k, &(rho, psi, s, alpha)) in walls.iter().enumerate() {
-        let surface = Surface::single(rho, f64::to_radians(psi)).unwrap();
+        if k % parts != part {
+            continue;
+        }
+        let surface =
+            Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
         let g = GlossySurface::new(surface, s, alpha, 1.5).unwrap();
         let model = Glossy::new(g.clone()).with_tolerance(1e-8);
+        let old = model.clone().with_closure(Closure::EffectiveAlbedo);
         let pt = GlossyPathTrace::new(g, paths, 1000 + k as u64).unwrap();
         for &(ti, pi, to, po) in &geometries {
             let i = Direction::new(f64::to_radians(ti), f64::to_radians(pi)).unwrap();
             let e = Direction::new(f64::to_radians(to), f64::to_radians(po)).unwrap();
             let v = model.eval(&i, &e);
+            let o = old.eval(&i, &e);
             let est = pt.estimate(&i, &e);
             let t = est.single + est.multiple;
-            let rel = (v.total - t) / t;
-            worst = worst.max(rel.abs());
+            let (rn, ro) = ((v.total - t) / t, (o.total - t) / t);
+            worst_new = worst_new.max(rn.abs());
+            worst_old = worst_old.max(ro.abs());
             println!(
-                "{rho} {psi} {s} {alpha} | {ti} {pi} {to} {po} | {:.6} {:.6} {:.1e} | {:+.2e} z {:+.1} (mult model {:.5} pt {:.5})",
-                v.total,
-                t,
+                "{rho} {psi} {s} {alpha} | {ti} {pi} {to} {po} | {t:.6} {:.1e} | {rn:+.2e} {ro:+.2e} (se {:.1e}) | {:.5} {:.5} {:.5}",
                 est.total_stderr,
-                rel,
-                (v.total - t) / est.total_stderr,
+                est.total_stderr / t,
                 v.multiple,
+                o.multiple,
                 est.multiple
             );
         }
     }
-    println!("worst |relative difference| {worst:.2e}");
+    println!("worst |relative difference|: landing {worst_new:.2e}, effective albedo {worst_old:.2e}");
 }

@@ -2,6 +2,7 @@
 //! and the full model used for fitting.
 
 mod chords;
+mod landing;
 mod multiple;
 mod pathtrace;
 mod single;
@@ -9,8 +10,10 @@ mod sum;
 mod wall;
 
 pub use chords::mirror_pit_chains;
+pub use landing::LandingTable;
+
 pub use multiple::LobeAlbedo;
-pub(crate) use multiple::{lobe_averages, multiple_from_albedos};
+pub(crate) use multiple::{lobe_averages, multiple_from_albedos, multiple_from_landing};
 pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
 pub use single::{flat_wall, glossy_pit_single};
 pub(crate) use single::{frame, pit_lobe_single, Rule};
@@ -89,20 +92,51 @@ impl GlossySurface {
 #[derive(Clone, Debug)]
 pub struct Glossy {
     surface: GlossySurface,
+    /// The landing tables of the surface's aperture nodes (empty for s = 0).
+    landing: Vec<LandingTable>,
     lobe: LobeAlbedo,
     tol: f64,
     fixed: bool,
+    closure: Closure,
+}
+
+/// How [`Glossy`] closes the multiple scattering of rough glossy walls (MATH.md §8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Closure {
+    /// The landing closure (the default): the lobe's first and last bounces with the exact
+    /// fraction of their light that lands on the wall ([`LandingTable`]), the body's uniform
+    /// irradiance between them.
+    Landing,
+    /// The earlier effective-albedo closure (the lobe's energy joins the uniform field as if it
+    /// were diffuse); kept to measure the improvement.
+    EffectiveAlbedo,
 }
 
 impl Glossy {
     /// The model of `surface`.
     pub fn new(surface: GlossySurface) -> Glossy {
-        let lobe = LobeAlbedo::new(surface.wall.roughness(), surface.wall.ior());
+        let wall = surface.wall;
+        let landing = if wall.specular() > 0.0 {
+            let lobe = LobeAlbedo::new(wall.roughness(), wall.ior());
+            surface
+                .surface
+                .aperture_nodes()
+                .iter()
+                .map(|&(aperture, _)| {
+                    LandingTable::new(aperture, wall.roughness(), wall.ior(), lobe.hemispherical())
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let lobe = LobeAlbedo::new(wall.roughness(), wall.ior());
         Glossy {
             surface,
             lobe,
+            landing,
             tol: 1e-10,
             fixed: false,
+            closure: Closure::Landing,
         }
     }
     /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: within
@@ -114,6 +148,11 @@ impl Glossy {
     /// The same model with another relative tolerance of the single-scattering cubature.
     pub fn with_tolerance(mut self, tol: f64) -> Glossy {
         self.tol = tol;
+        self
+    }
+    /// The same model with another closure of the multiple scattering.
+    pub fn with_closure(mut self, closure: Closure) -> Glossy {
+        self.closure = closure;
         self
     }
     /// The surface modelled.
@@ -160,10 +199,17 @@ impl Glossy {
         let mut multiple = 0.0;
         if cov > 0.0 {
             let (i, e) = single::frame(incident, exitant);
-            for &(aperture, w) in self.surface.surface.aperture_nodes() {
+            for (k, &(aperture, w)) in self.surface.surface.aperture_nodes().iter().enumerate() {
                 if w > 0.0 {
-                    multiple +=
-                        w * multiple::pit_multiple(aperture, &self.surface.wall, &self.lobe, i, e);
+                    let wall = &self.surface.wall;
+                    multiple += w * match self.closure {
+                        Closure::Landing => {
+                            multiple::pit_multiple(aperture, wall, self.landing.get(k), i, e)
+                        }
+                        Closure::EffectiveAlbedo => {
+                            multiple::pit_multiple_albedo(aperture, wall, &self.lobe, i, e)
+                        }
+                    };
                 }
             }
         }

@@ -20,6 +20,7 @@
 //! `examples/glossy_accuracy.rs` and reported in the README. For mirror walls (α = 0) its pure-lobe
 //! terms are replaced by the exact chord sum of [`super::chords`] (MATH.md §8).
 
+use super::landing::LandingTable;
 use super::single::{omega_caps, CapsAbout, Half};
 use super::wall::{fresnel_dielectric, smith_g1, Wall};
 use crate::geometry::Vec3;
@@ -172,9 +173,83 @@ pub(crate) fn mixed_from_albedos(
     (all - lobe).max(0.0)
 }
 
+/// The landing closure (MATH.md §8): `f_multiple ≈ P(i) P(e) sin²Ψ / (4π h² (1 − r))` with
+/// h = sin²(Ψ/2), the first- and last-bounce landing powers `P(d) = b h + s T(θ_d)` (b = (1 − s)ρ the
+/// body's albedo, T the lobe's landing fraction of [`super::landing`]) and the intermediate factor
+/// `r = b h + s τ̄`; `landing = (T(θi), T(θo), τ̄)`, sr⁻¹. Exact at s = 0 (P = ρh, r = ρh gives
+/// MATH.md §2's term) and for every path whose lobe bounces are only the first or the last one with
+/// two body bounces between them and the other end (module docs of `landing`).
+pub(crate) fn multiple_from_landing(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    (t_i, t_e, tau): (f64, f64, f64),
+) -> f64 {
+    let h = (0.5 * aperture).sin().powi(2);
+    if h == 0.0 {
+        return 0.0;
+    }
+    let sin2 = aperture.sin().powi(2);
+    let (p_i, p_e) = (body + s * t_i / h, body + s * t_e / h);
+    let r = body * h + s * tau;
+    p_i * p_e * sin2 / (4.0 * PI * (1.0 - r))
+}
+
+/// The part of [`multiple_from_landing`] carried by paths with at least one body bounce: the
+/// closure minus its pure-lobe words `(s T(θi))(s T(θo)) sin²Ψ / (4π h² (1 − s τ̄))`, which mirror
+/// walls replace by the exact chord chains.
+pub(crate) fn mixed_from_landing(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    (t_i, t_e, tau): (f64, f64, f64),
+) -> f64 {
+    let h = (0.5 * aperture).sin().powi(2);
+    if h == 0.0 {
+        return 0.0;
+    }
+    let sin2 = aperture.sin().powi(2);
+    let all = multiple_from_landing(aperture, body, s, (t_i, t_e, tau));
+    let lobe = (s * t_i / h) * (s * t_e / h) * sin2 / (4.0 * PI * (1.0 - s * tau));
+    (all - lobe).max(0.0)
+}
+
 /// The multiple-scattering BRDF of one glossy pit (module docs), sr⁻¹; `i`, `e` unit vectors in the
-/// mega-scale frame, `lobe` the table for the wall's roughness and index.
-pub(crate) fn pit_multiple(aperture: f64, wall: &Wall, lobe: &LobeAlbedo, i: Vec3, e: Vec3) -> f64 {
+/// mega-scale frame, `landing` the table of the pit's aperture and the wall's roughness and index
+/// (`None` for s = 0).
+pub(crate) fn pit_multiple(
+    aperture: f64,
+    wall: &Wall,
+    landing: Option<&LandingTable>,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
+    let s = wall.specular();
+    let body = (1.0 - s) * wall.albedo();
+    let terms = match landing {
+        Some(t) if s > 0.0 => (
+            t.landing(i.z.clamp(-1.0, 1.0).acos()),
+            t.landing(e.z.clamp(-1.0, 1.0).acos()),
+            t.intermediate(),
+        ),
+        _ => (0.0, 0.0, 0.0),
+    };
+    if wall.is_mirror() && s > 0.0 {
+        // mirror walls: the pure-specular chains exactly, the closure for the rest
+        return mixed_from_landing(aperture, body, s, terms)
+            + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
+    }
+    multiple_from_landing(aperture, body, s, terms)
+}
+
+/// The effective-albedo closure of one pit (module docs; [`super::Closure::EffectiveAlbedo`]), sr⁻¹.
+pub(crate) fn pit_multiple_albedo(
+    aperture: f64,
+    wall: &Wall,
+    lobe: &LobeAlbedo,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
     let s = wall.specular();
     let body = (1.0 - s) * wall.albedo();
     let (lit, vis) = if s == 0.0 {
@@ -184,7 +259,6 @@ pub(crate) fn pit_multiple(aperture: f64, wall: &Wall, lobe: &LobeAlbedo, i: Vec
     };
     let albedos = (lit, vis, lobe.hemispherical());
     if wall.is_mirror() && s > 0.0 {
-        // mirror walls: the pure-specular chains exactly, the closure for the rest
         return mixed_from_albedos(aperture, body, s, albedos)
             + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
     }
