@@ -60,5 +60,101 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// 205 conditions spread like CUReT's (θi, θo ≤ 80°, every relative azimuth).
+fn curet_like() -> Vec<(Direction, Direction)> {
+    (0..205)
+        .map(|k| {
+            let u = k as f64 / 205.0;
+            let ti = (80.0 * ((k * 37) % 205) as f64 / 204.0).to_radians();
+            let to = (80.0 * ((k * 61) % 205) as f64 / 204.0).to_radians();
+            let dphi = (360.0 * u).to_radians();
+            (
+                Direction::new(ti, 0.0).unwrap(),
+                Direction::new(to, dphi).unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// Issue 15's speed target: the model `pitted-glossy` fits, on a rayon pool of exactly 2 threads,
+/// over 205 CUReT-like conditions × 4 parameter sets (820 evaluations per iteration), against
+/// Oren–Nayar on the same batch and pool. "per eval" uses models built once; "with tables" builds
+/// the model (its lobe-albedo and landing tables) for every parameter set inside the timed loop,
+/// as a fit does for every new (Ψ, α).
+fn bench_batch(c: &mut Criterion) {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let g = curet_like();
+    let params = [
+        (0.9, 60.0, 0.8, 0.3, 0.1),
+        (0.6, 90.0, 1.0, 0.6, 0.3),
+        (1.0, 40.0, 0.5, 0.1, 0.05),
+        (0.8, 75.0, 0.9, 0.9, 0.5),
+    ];
+    let build = |&(rho, psi, cov, s, alpha): &(f64, f64, f64, f64, f64)| {
+        let surface = pitted::Surface::new(
+            rho,
+            cov,
+            pitted::ApertureDistribution::Single(f64::to_radians(psi)),
+        )
+        .unwrap();
+        Glossy::new(GlossySurface::new(surface, s, alpha, 1.5).unwrap()).with_fixed_rule()
+    };
+    let models: Vec<Glossy> = params.iter().map(build).collect();
+    let on: Vec<OrenNayar> = params
+        .iter()
+        .map(|&(rho, psi, ..)| OrenNayar::full(rho, f64::to_radians(psi) / 3.0).unwrap())
+        .collect();
+    let jobs: Vec<(usize, usize)> = (0..params.len())
+        .flat_map(|p| (0..g.len()).map(move |k| (p, k)))
+        .collect();
+    let mut group = c.benchmark_group("glossy fit batch (205 conditions x 4 parameter sets, 2 threads)");
+    group
+        .measurement_time(Duration::from_secs(5))
+        .sample_size(10)
+        .throughput(criterion::Throughput::Elements(jobs.len() as u64));
+    group.bench_function("oren_nayar (baseline)", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                black_box(
+                    jobs.par_iter()
+                        .map(|&(p, k)| on[p].eval(&g[k].0, &g[k].1).total)
+                        .sum::<f64>(),
+                )
+            })
+        })
+    });
+    group.bench_function("pitted-glossy per eval", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                black_box(
+                    jobs.par_iter()
+                        .map(|&(p, k)| models[p].eval(&g[k].0, &g[k].1).total)
+                        .sum::<f64>(),
+                )
+            })
+        })
+    });
+    group.bench_function("pitted-glossy with tables", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                black_box(
+                    params
+                        .par_iter()
+                        .map(|p| {
+                            let m = build(p);
+                            g.par_iter().map(|(i, e)| m.eval(i, e).total).sum::<f64>()
+                        })
+                        .sum::<f64>(),
+                )
+            })
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_batch);
 criterion_main!(benches);

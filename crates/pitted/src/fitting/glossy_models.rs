@@ -1,6 +1,6 @@
 //! The glossy models fitted by Levenberg–Marquardt (issue 15, MATH.md §8):
 //! - `pitted-glossy` (ρ, Ψ, coverage c, s, α; η fixed at 1.5): the glossy pitted surface, exact single
-//!   scattering and the effective-albedo multiple scattering of [`crate::brdf::glossy`];
+//!   scattering and the landing closure of the multiple scattering of [`crate::brdf::glossy`];
 //! - `oren-nayar-glossy` (σ, ρ, s, α, η): the physically bounded sum Oren–Nayar + s F(η) GGX(α),
 //!   s ≤ 1, η ∈ [1.05, 3];
 //! - `oren-nayar-ggx` (σ, ρ, ks, α): the unbounded sum, ks ∈ [0, 100], F exact at η = 1.5.
@@ -12,7 +12,7 @@
 use super::models::{single_factor_column, ParametricModel, MIN_APERTURE};
 use super::FittedBrdf;
 use crate::brdf::glossy::{
-    flat_lobe_vectors, frame, lobe_averages, multiple_from_albedos, pit_lobe_single, LobeAlbedo,
+    flat_lobe_vectors, frame, multiple_from_landing, pit_lobe_single, LandingTable, LobeAlbedo,
     Rule, Wall,
 };
 use crate::brdf::{Brdf, OrenNayar, OrenNayarVariant};
@@ -62,10 +62,11 @@ struct PitColumns {
     body: Vec<f64>,
     /// Lobe single scattering without s.
     lobe: Vec<f64>,
-    /// Lobe albedo averaged over the lit and the visible cavity.
-    lit: Vec<f64>,
-    visible: Vec<f64>,
-    hemispherical: f64,
+    /// The lobe's landing fractions T(θi), T(θo) and the intermediate factor τ̄ (the landing
+    /// closure of MATH.md §8).
+    landing_in: Vec<f64>,
+    landing_out: Vec<f64>,
+    intermediate: f64,
 }
 
 /// A cached column set keyed by the bits of (Ψ, α).
@@ -102,20 +103,20 @@ impl<'a> PittedGlossyModel<'a> {
         let table = self.albedo_table(alpha);
         let body = single_factor_column(aperture, self.geometries);
         let mut lobe = Vec::with_capacity(self.vectors.len());
-        let mut lit = Vec::with_capacity(self.vectors.len());
-        let mut visible = Vec::with_capacity(self.vectors.len());
+        let landing = LandingTable::new(aperture, alpha, PIT_IOR, &table);
+        let mut landing_in = Vec::with_capacity(self.vectors.len());
+        let mut landing_out = Vec::with_capacity(self.vectors.len());
         for &(i, e) in &self.vectors {
             lobe.push(pit_lobe_single(aperture, &wall, i, e, FIT_RULE));
-            let (l, v) = lobe_averages(aperture, &table, i, e);
-            lit.push(l);
-            visible.push(v);
+            landing_in.push(landing.landing(i.z.clamp(-1.0, 1.0).acos()));
+            landing_out.push(landing.landing(e.z.clamp(-1.0, 1.0).acos()));
         }
         let c = Rc::new(PitColumns {
             body,
             lobe,
-            lit,
-            visible,
-            hemispherical: table.hemispherical(),
+            landing_in,
+            landing_out,
+            intermediate: landing.intermediate(),
         });
         let mut recent = self.recent.borrow_mut();
         if recent.len() >= 12 {
@@ -183,11 +184,11 @@ impl ParametricModel for PittedGlossyModel<'_> {
         let flat = self.flat_lobe(alpha);
         let body = (1.0 - s) * rho;
         for (j, o) in out.iter_mut().enumerate() {
-            let multiple = multiple_from_albedos(
+            let multiple = multiple_from_landing(
                 aperture,
                 body,
                 s,
-                (col.lit[j], col.visible[j], col.hemispherical),
+                (col.landing_in[j], col.landing_out[j], col.intermediate),
             );
             let pit = body * col.body[j] + s * col.lobe[j] + multiple;
             *o = c * pit + (1.0 - c) * (body / PI + s * flat[j]);

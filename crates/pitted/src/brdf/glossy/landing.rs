@@ -15,20 +15,21 @@
 //! point where the reflected ray meets the sphere, so that the table is continuous in Ψ and α
 //! (finite differences in fits stay clean).
 
+use super::multiple::LobeAlbedo;
 use super::wall::{fresnel_dielectric, sample_visible_normal, smith_g1};
 use crate::geometry::Vec3;
 use crate::quadrature::gauss_legendre;
 use std::f64::consts::PI;
 
 /// Chebyshev nodes in θ ∈ [0, π/2].
-const THETA_NODES: usize = 14;
+const THETA_NODES: usize = 10;
 /// Entry points: Gauss–Legendre nodes in r²/sin²Ψ and in the azimuth over [0, π] (the plane of
 /// incidence is a plane of symmetry).
-const RADIUS_NODES: usize = 8;
-const AZIMUTH_NODES: usize = 10;
+const RADIUS_NODES: usize = 6;
+const AZIMUTH_NODES: usize = 8;
 /// Visible-normal coordinates: Gauss–Legendre in u₀, midpoint in the periodic u₁.
-const U0_NODES: usize = 8;
-const U1_NODES: usize = 12;
+const U0_NODES: usize = 6;
+const U1_NODES: usize = 8;
 /// Half-width of the landing ramp, in units of the sphere's radius, on the height of the reflected
 /// ray's next sphere point (0 is the orifice plane): light counts as landing with weight
 /// `clamp(1/2 − z/(2 RIM), 0, 1)`. Symmetric, so its bias is second order in RIM.
@@ -45,10 +46,9 @@ pub struct LandingTable {
 }
 
 impl LandingTable {
-    /// The table for aperture `aperture` ∈ (0, π/2] (radians), roughness `alpha` ∈ [0, 1] (0: the
-    /// mirror) and index `ior` > 1, with the lobe's hemispherical albedo `hemispherical`
-    /// (`2 ∫ A(μ) μ dμ`, for τ̄).
-    pub fn new(aperture: f64, alpha: f64, ior: f64, hemispherical: f64) -> LandingTable {
+    /// The table for aperture `aperture` ∈ (0, π/2] (radians) and the lobe whose directional albedo
+    /// is `lobe` (its roughness `alpha` ∈ [0, 1], 0: the mirror, and index `ior` > 1).
+    pub fn new(aperture: f64, alpha: f64, ior: f64, lobe: &LobeAlbedo) -> LandingTable {
         let n = THETA_NODES;
         let thetas: Vec<f64> = (0..n)
             .map(|k| FRAC_PI_4 * (1.0 - (PI * (k as f64 + 0.5) / n as f64).cos()))
@@ -57,7 +57,7 @@ impl LandingTable {
         let mut lit = Vec::with_capacity(n);
         let rules = Rules::new();
         for &t in &thetas {
-            let (l, a) = first_bounce(aperture, alpha, ior, t, &rules);
+            let (l, a) = first_bounce(aperture, alpha, ior, t, &rules, lobe);
             landing.push(l);
             lit.push(a);
         }
@@ -67,14 +67,15 @@ impl LandingTable {
             lit,
             intermediate: 0.0,
         };
-        table.intermediate = table.intermediate_factor(aperture, hemispherical);
+        table.intermediate = table.intermediate_factor(aperture, lobe.hemispherical());
         table
     }
 
     /// `T(θ)`: the fraction of the power entering at polar angle θ (radians) that the lobe's first
     /// reflection lands on the wall (without the weight s).
     pub fn landing(&self, theta: f64) -> f64 {
-        barycentric(&self.thetas, &self.landing, theta)
+        // the interpolant can dip a little below 0 where T is ~1e-4 (shallow pits, sharp lobes)
+        barycentric(&self.thetas, &self.landing, theta).max(0.0)
     }
 
     /// `⟨A⟩_lit(θ)`: the lobe's first reflection in all, per unit entering power (without s).
@@ -133,8 +134,18 @@ impl Rules {
     }
 }
 
-/// `(T(θ), ⟨A⟩_lit(θ))` by the fixed rule (module docs).
-fn first_bounce(aperture: f64, alpha: f64, ior: f64, theta: f64, rules: &Rules) -> (f64, f64) {
+/// `(T(θ), ⟨A⟩_lit(θ))` by the fixed rule (module docs). At each entry point the rule gives the
+/// landing *fraction* of the lobe's reflection, which multiplies the lobe's directional albedo
+/// `A(m·d)` from `lobe` (a finer quadrature): the fixed rule's error on the lobe's kink at the
+/// wall's horizon (G1 → 0 linearly) largely cancels in the fraction.
+fn first_bounce(
+    aperture: f64,
+    alpha: f64,
+    ior: f64,
+    theta: f64,
+    rules: &Rules,
+    lobe: &LobeAlbedo,
+) -> (f64, f64) {
     let (st, ct) = theta.sin_cos();
     let d = Vec3::new(st, 0.0, ct.max(1e-9)).normalized();
     let center = Vec3::new(0.0, 0.0, aperture.cos());
@@ -179,8 +190,11 @@ fn first_bounce(aperture: f64, alpha: f64, ior: f64, theta: f64, rules: &Rules) 
                     }
                 }
             }
-            land += w * l;
-            all += w * s;
+            if s > 0.0 {
+                let a = lobe.directional(cos_in);
+                land += w * a * l / s;
+                all += w * a;
+            }
         }
     }
     (land, all)
@@ -232,14 +246,14 @@ mod tests {
     fn reflected_power_matches_the_albedo_table() {
         for &(psi, alpha) in &[(90f64, 0.2), (60.0, 0.5), (30.0, 0.05)] {
             let lobe = LobeAlbedo::new(alpha, 1.5);
-            let table = LandingTable::new(psi.to_radians(), alpha, 1.5, lobe.hemispherical());
+            let table = LandingTable::new(psi.to_radians(), alpha, 1.5, &lobe);
             for theta in [0.1f64, 0.5, 0.9, 1.2] {
                 let d = Vec3::new(theta.sin(), 0.0, theta.cos());
                 let caps = omega_caps(psi.to_radians(), d, d);
                 let want = lobe.region_average(&[caps[0], caps[1]], d);
                 let got = table.reflected(theta);
                 assert!(
-                    (got - want).abs() < 2e-3 * want,
+                    (got - want).abs() < 1e-4 * want,
                     "{psi} {alpha} {theta}: {got} vs {want}"
                 );
                 let l = table.landing(theta);

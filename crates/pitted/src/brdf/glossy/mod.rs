@@ -13,7 +13,7 @@ pub use chords::mirror_pit_chains;
 pub use landing::LandingTable;
 
 pub use multiple::LobeAlbedo;
-pub(crate) use multiple::{lobe_averages, multiple_from_albedos, multiple_from_landing};
+pub(crate) use multiple::multiple_from_landing;
 pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
 pub use single::{flat_wall, glossy_pit_single};
 pub(crate) use single::{frame, pit_lobe_single, Rule};
@@ -85,9 +85,10 @@ impl GlossySurface {
 }
 
 /// The full model of a glossy pitted surface: exact single scattering (cubature to relative
-/// tolerance 1e-10) plus the effective-albedo multiple scattering of [`LobeAlbedo`]'s module; for
-/// mirror walls (α = 0) the pure-specular chains of every order exactly by the chord geometry
-/// ([`mirror_pit_chains`]), the closure only for paths with a diffuse bounce (MATH.md §8). `eval`
+/// tolerance 1e-10) plus the landing closure of the multiple scattering ([`Closure::Landing`],
+/// [`LandingTable`]); for mirror walls (α = 0) the pure-specular chains of every order exactly by
+/// the chord geometry ([`mirror_pit_chains`]), the closure only for paths with a diffuse bounce
+/// (MATH.md §8). `eval`
 /// returns [`Error::Diverges`] on a mirror pit's retro-reflection caustic.
 #[derive(Clone, Debug)]
 pub struct Glossy {
@@ -116,20 +117,19 @@ impl Glossy {
     /// The model of `surface`.
     pub fn new(surface: GlossySurface) -> Glossy {
         let wall = surface.wall;
+        let lobe = LobeAlbedo::new(wall.roughness(), wall.ior());
         let landing = if wall.specular() > 0.0 {
-            let lobe = LobeAlbedo::new(wall.roughness(), wall.ior());
             surface
                 .surface
                 .aperture_nodes()
                 .iter()
                 .map(|&(aperture, _)| {
-                    LandingTable::new(aperture, wall.roughness(), wall.ior(), lobe.hemispherical())
+                    LandingTable::new(aperture, wall.roughness(), wall.ior(), &lobe)
                 })
                 .collect()
         } else {
             Vec::new()
         };
-        let lobe = LobeAlbedo::new(wall.roughness(), wall.ior());
         Glossy {
             surface,
             lobe,

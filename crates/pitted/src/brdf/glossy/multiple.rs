@@ -102,6 +102,23 @@ impl LobeAlbedo {
         }
     }
 
+    /// The directional albedo `A(μ)` at any μ ∈ [0, 1] (without the weight s): the polynomial
+    /// through the table's Gauss–Legendre nodes (barycentric form; weights ∝ (−1)ᵏ √((1 − xₖ²) λₖ)).
+    pub fn directional(&self, mu: f64) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for (k, (&(x, w), &a)) in self.nodes.iter().zip(&self.values).enumerate() {
+            let dx = mu - x;
+            if dx == 0.0 {
+                return a;
+            }
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let b = sign * (x * (1.0 - x) * w).sqrt() / dx;
+            num += b * a;
+            den += b;
+        }
+        num / den
+    }
+
     /// The lobe's albedo under uniform cosine-weighted incidence, `2 ∫ A(μ) μ dμ`.
     pub fn hemispherical(&self) -> f64 {
         self.hemispherical
