@@ -69,4 +69,33 @@ fn main() {
         }
     }
     println!("worst |relative difference|: landing {worst_new:.2e}, effective albedo {worst_old:.2e}");
+    if part != 0 {
+        return;
+    }
+    // the step at α = 0, where the exact mirror chains replace the closure's pure-lobe words
+    println!("jump at alpha = 0: rho psi s | geometry | total(alpha=1e-4) total(0) relative step (landing, old)");
+    for &(rho, psi, s) in &[(0.5, 90.0, 1.0), (0.8, 60.0, 0.5), (0.9, 30.0, 0.2)] {
+        let surface =
+            Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
+        let at = |alpha: f64| {
+            Glossy::new(GlossySurface::new(surface.clone(), s, alpha, 1.5).unwrap())
+                .with_tolerance(1e-8)
+        };
+        let (near, mirror) = (at(1e-4), at(0.0));
+        let near_old = near.clone().with_closure(Closure::EffectiveAlbedo);
+        for &(ti, pi, to, po) in &geometries[1..] {
+            let i = Direction::new(f64::to_radians(ti), f64::to_radians(pi)).unwrap();
+            let e = Direction::new(f64::to_radians(to), f64::to_radians(po)).unwrap();
+            let (a, b, c) = (
+                near.eval(&i, &e).total,
+                mirror.eval(&i, &e).total,
+                near_old.eval(&i, &e).total,
+            );
+            println!(
+                "{rho} {psi} {s} | {ti} {pi} {to} {po} | {a:.6} {b:.6} | {:+.2e} {:+.2e}",
+                (a - b) / b,
+                (c - b) / b
+            );
+        }
+    }
 }
