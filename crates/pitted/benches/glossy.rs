@@ -111,7 +111,8 @@ fn bench_batch(c: &mut Criterion) {
     let jobs: Vec<(usize, usize)> = (0..params.len())
         .flat_map(|p| (0..g.len()).map(move |k| (p, k)))
         .collect();
-    let mut group = c.benchmark_group("glossy fit batch (205 conditions x 4 parameter sets, 2 threads)");
+    let mut group =
+        c.benchmark_group("glossy fit batch (205 conditions x 4 parameter sets, 2 threads)");
     group
         .measurement_time(Duration::from_secs(5))
         .sample_size(10)

@@ -68,7 +68,9 @@ fn main() {
             );
         }
     }
-    println!("worst |relative difference|: landing {worst_new:.2e}, effective albedo {worst_old:.2e}");
+    println!(
+        "worst |relative difference|: landing {worst_new:.2e}, effective albedo {worst_old:.2e}"
+    );
     if part != 0 {
         return;
     }

@@ -42,7 +42,11 @@ fn monte_carlo(psi: f64, alpha: f64, theta: f64, n: usize, seed: u64) -> [(f64, 
             w = fresnel_dielectric(dh, 1.5) * smith_g1(ci, alpha) * smith_g1(co, alpha) * dh
                 / (ci * ct);
         }
-        let lands = if next_point(x, o, center).z < 0.0 { w } else { 0.0 };
+        let lands = if next_point(x, o, center).z < 0.0 {
+            w
+        } else {
+            0.0
+        };
         for (s, v) in sums.iter_mut().zip([lands, w]) {
             s.0 += v;
             s.1 += v * v;
@@ -56,7 +60,10 @@ fn monte_carlo(psi: f64, alpha: f64, theta: f64, n: usize, seed: u64) -> [(f64, 
 }
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(4_000_000);
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(4_000_000);
     let (mut worst_t, mut worst_a): (f64, f64) = (0.0, 0.0);
     println!("psi alpha theta | T table mc se | A table mc se (errors relative to A)");
     for &psi in &[30f64, 60.0, 90.0] {

@@ -102,6 +102,9 @@ fn intermediate_factor_of_a_lambertian_identity() {
         let lobe = LobeAlbedo::new(alpha, 1.5);
         let table = LandingTable::new(psi.to_radians(), alpha, 1.5, &lobe);
         let tau = table.intermediate();
-        assert!(tau >= 0.0 && tau <= lobe.hemispherical(), "{psi} {alpha}: {tau}");
+        assert!(
+            tau >= 0.0 && tau <= lobe.hemispherical(),
+            "{psi} {alpha}: {tau}"
+        );
     }
 }

@@ -236,8 +236,8 @@ fn barycentric(nodes: &[f64], values: &[f64], x: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use super::super::single::omega_caps;
+    use super::*;
     use crate::brdf::glossy::LobeAlbedo;
 
     /// The rule's `⟨A⟩_lit` against the lobe albedo table's region average (a different quadrature:

@@ -12,8 +12,8 @@ mod wall;
 pub use chords::mirror_pit_chains;
 pub use landing::LandingTable;
 
-pub use multiple::LobeAlbedo;
 pub(crate) use multiple::multiple_from_landing;
+pub use multiple::LobeAlbedo;
 pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
 pub use single::{flat_wall, glossy_pit_single};
 pub(crate) use single::{frame, pit_lobe_single, Rule};
