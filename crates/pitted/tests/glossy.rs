@@ -285,26 +285,35 @@ fn path_tracer_is_reciprocal_and_loses_energy() {
 
 #[test]
 fn multiple_scattering_closure_holds_its_stated_accuracy_where_the_body_dominates() {
-    // The effective-albedo closure (α > 0) is not exact: against path tracing with 2·10⁶ paths it is
-    // within 0.1–3.4 % of the total for ρ = 0.8, s = 0.5, α = 0.2 (README). Guard that level here,
-    // in units of the path tracer's standard error on top of 4 %.
-    use pitted::brdf::glossy::Glossy;
-    let g = glossy(0.8, 90.0, 1.0, 0.5, 0.2);
+    // The landing closure (α > 0) is not exact: against path tracing with 2·10⁶ paths it is within
+    // 0.02–0.9 % of the total for ρ = 0.8, Ψ = 60°, s = 0.5, α = 0.05 at these geometries, where the
+    // effective-albedo closure is 2.7–2.8 % low (README). Guard that level in units of the path
+    // tracer's standard error on top of 1.2 %, and that the landing closure is the closer one.
+    use pitted::brdf::glossy::{Closure, Glossy};
+    let g = glossy(0.8, 60.0, 1.0, 0.5, 0.05);
     let model = Glossy::new(g.clone()).with_fixed_rule();
-    let pt = GlossyPathTrace::new(g, 40_000, 31).unwrap();
+    let old = model.clone().with_closure(Closure::EffectiveAlbedo);
+    let pt = GlossyPathTrace::new(g, 150_000, 31).unwrap();
+    let (mut d_new, mut d_old) = (0.0, 0.0);
     for &(ti, pi, to, po) in &[
         (0.0, 0.0, 0.0, 0.0),
         (30.0, 0.0, 30.0, 180.0),
-        (60.0, 0.0, 60.0, 0.0),
+        (45.0, 0.0, 30.0, 90.0),
     ] {
         let (i, e) = (dir(ti, pi), dir(to, po));
         let v = model.eval(&i, &e).total;
         let est = pt.estimate(&i, &e);
         let t = est.single + est.multiple;
         assert!(
-            (v - t).abs() < 0.04 * t + 4.0 * est.total_stderr,
+            (v - t).abs() < 0.012 * t + 4.0 * est.total_stderr,
             "({ti},{pi})→({to},{po}): model {v} path tracing {t} ± {}",
             est.total_stderr
         );
+        d_new += ((v - t) / t).powi(2);
+        d_old += ((old.eval(&i, &e).total - t) / t).powi(2);
     }
+    assert!(
+        d_new < d_old,
+        "landing {d_new:.2e} vs effective albedo {d_old:.2e}"
+    );
 }
