@@ -48,6 +48,19 @@ fn bench(c: &mut Criterion) {
     group.bench_function("glossy fixed rule (fits)", |b| {
         b.iter(|| g.iter().map(|(i, e)| fixed.eval(i, e).total).sum::<f64>())
     });
+    let fixed_old = fixed
+        .clone()
+        .with_closure(pitted::brdf::glossy::Closure::EffectiveAlbedo);
+    group.bench_function(
+        "glossy fixed rule, effective-albedo closure (before)",
+        |b| {
+            b.iter(|| {
+                g.iter()
+                    .map(|(i, e)| fixed_old.eval(i, e).total)
+                    .sum::<f64>()
+            })
+        },
+    );
     group.bench_function("glossy adaptive 1e-10", |b| {
         b.iter(|| {
             black_box(
