@@ -4,7 +4,7 @@
 //! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pitted::brdf::glossy::{Glossy, LobeAlbedo};
+use pitted::brdf::glossy::{Glossy, LandingTable, LobeAlbedo};
 use pitted::{ApertureDistribution, Brdf, Direction, GlossyPathTrace, GlossySurface, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -75,12 +75,13 @@ fn glossy_lobe_single<'py>(
     Ok(out.into_pyarray(py))
 }
 
-/// The lobe albedos of the core's interreflection closure (MATH.md §8, `brdf/glossy/multiple.rs`):
-/// `(A(θ) for each θ, Ā)`, where A(θ) is the lobe's directional albedo averaged over the part of a
-/// pit lit from polar angle θ (weighted by the irradiance; by reciprocity the same function serves
-/// the visible part for the view) and Ā the lobe's albedo under uniform incidence. A(θ) is read
-/// off the core's model at s = 1, θi = θo = θ, where its interreflection term is
-/// `A(θ)² sin²Ψ / (4π (1 − Ā sin²(Ψ/2)))`.
+/// The lobe factors of the core's interreflection closure (the landing closure, MATH.md §8,
+/// `brdf/glossy/landing.rs`): `(a(θ) for each θ, ā)` with `a(θ) = T(θ) / sin²(Ψ/2)`, T the fraction
+/// of the lobe's first reflection that lands on the wall for light entering at θ (by reciprocity
+/// the same function serves the view), and `ā = τ̄ / sin²(Ψ/2)`, τ̄ the lobe's landing fraction
+/// under uniform wall radiance. In these terms the core's interreflection is
+/// `(b + s a(θi)) (b + s a(θo)) sin²Ψ / (4π (1 − (b + s ā) sin²(Ψ/2)))`, b = (1 − s)ρ, the form the
+/// plugin evaluates.
 #[pyfunction]
 #[pyo3(signature = (theta, *, aperture, roughness, ior))]
 fn glossy_lobe_albedos<'py>(
@@ -90,28 +91,27 @@ fn glossy_lobe_albedos<'py>(
     roughness: f64,
     ior: f64,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64)> {
-    let model =
-        Glossy::new(glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?).with_tolerance(1e-6);
-    let hemispherical = LobeAlbedo::new(roughness, ior).hemispherical();
-    let denominator = aperture.sin().powi(2)
-        / (4.0 * std::f64::consts::PI * (1.0 - hemispherical * (0.5 * aperture).sin().powi(2)));
-    let dirs: Vec<Direction> = theta
-        .as_slice()?
+    // validates the parameters with the core's messages
+    glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?;
+    let h = (0.5 * aperture).sin().powi(2);
+    let thetas = theta.as_slice()?.to_vec();
+    if let Some(bad) = thetas
         .iter()
-        .map(|&t| Direction::new(t, 0.0))
-        .collect::<Result<_, _>>()
-        .map_err(value_error)?;
-    let out: Vec<f64> = py.detach(|| {
-        dirs.par_iter()
-            .map(|d| {
-                model
-                    .checked_eval(d, d)
-                    .map(|v| (v.multiple / denominator).max(0.0).sqrt())
-                    .unwrap_or(f64::NAN)
-            })
-            .collect()
+        .find(|t| !(t.is_finite() && (0.0..=std::f64::consts::FRAC_PI_2).contains(*t)))
+    {
+        return Err(value_error(pitted::Error::out_of_range(
+            "theta",
+            *bad,
+            "[0, π/2] (radians)",
+        )));
+    }
+    let (out, intermediate) = py.detach(|| {
+        let lobe = LobeAlbedo::new(roughness, ior);
+        let table = LandingTable::new(aperture, roughness, ior, &lobe);
+        let out: Vec<f64> = thetas.par_iter().map(|&t| table.landing(t) / h).collect();
+        (out, table.intermediate() / h)
     });
-    Ok((out.into_pyarray(py), hemispherical))
+    Ok((out.into_pyarray(py), intermediate))
 }
 
 /// The core's glossy model at one pair of directions (radians): `(total, single, multiple)`, sr⁻¹

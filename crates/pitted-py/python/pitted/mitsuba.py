@@ -271,8 +271,9 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
 
 
 def lobe_albedos(aperture: float, roughness: float, ior: float) -> Tuple[np.ndarray, float]:
-    """``(A at the nodes θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1), Ā)``: the lobe
-    albedos of the core's interreflection closure (MATH.md §8, ``glossy_lobe_albedos``). Cached."""
+    """``(a at the nodes θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1), ā)``: the lobe
+    factors of the core's landing closure (MATH.md §8, ``glossy_lobe_albedos``: the landed
+    fractions T(θ) and τ̄ over sin²(Ψ/2)). Cached."""
     key = (float(aperture), float(roughness), float(ior))
     out = _glossy_albedos.get(key)
     if out is None:
@@ -589,9 +590,10 @@ def _make_class(mi: Any, dr: Any) -> type:
 
         def _glossy_brdf(self, si: Any, wo: Any, rho: Any, g: Any, active: Any) -> Any:
             """The BRDF (no cosine) with glossy walls (MATH.md §8): exact single scattering
-            ``(1 − s) ρ G + s f_lobe`` (two tables), the core's effective-albedo interreflection
-            ``(b + s A(θi)) (b + s A(θo)) sin²Ψ / (4π (1 − (b + s Ā) sin²(Ψ/2)))`` with
-            b = (1 − s) ρ, and the flat part ``(1 − s) ρ/π + s f_GGX``."""
+            ``(1 − s) ρ G + s f_lobe`` (two tables), the core's landing-closure interreflection
+            ``(b + s a(θi)) (b + s a(θo)) sin²Ψ / (4π (1 − (b + s ā) sin²(Ψ/2)))`` with
+            b = (1 − s) ρ, a = T / sin²(Ψ/2), ā = τ̄ / sin²(Ψ/2), and the flat part
+            ``(1 − s) ρ/π + s f_GGX``."""
             s = self.specular
             body = (1.0 - s) * rho
             pos, cos_max = _table_position(mi, dr, GLOSSY_SHAPE, si.wi, wo)
