@@ -240,8 +240,9 @@ mod tests {
     use super::*;
     use crate::brdf::glossy::LobeAlbedo;
 
-    /// The rule's `⟨A⟩_lit` against the lobe albedo table's region average (a different quadrature:
-    /// GGX half vectors in polar coordinates, arcs of the lit region in closed form).
+    /// The rule's `⟨A⟩_lit` against the lobe albedo table's region average (a different quadrature
+    /// over the lit region: arcs in closed form instead of entry points on the orifice), to the
+    /// entry-point rule's measured accuracy (within 1.6 % of A, `examples/glossy_landing.rs`).
     #[test]
     fn reflected_power_matches_the_albedo_table() {
         for &(psi, alpha) in &[(90f64, 0.2), (60.0, 0.5), (30.0, 0.05)] {
@@ -253,7 +254,7 @@ mod tests {
                 let want = lobe.region_average(&[caps[0], caps[1]], d);
                 let got = table.reflected(theta);
                 assert!(
-                    (got - want).abs() < 1e-4 * want,
+                    (got - want).abs() < 2e-2 * want,
                     "{psi} {alpha} {theta}: {got} vs {want}"
                 );
                 let l = table.landing(theta);
