@@ -1,6 +1,6 @@
 //! The Rust core's glossy-wall pit (MATH.md §8) for the Mitsuba plugin's tables and its peer tests:
-//! the lobe's exact single scattering on arrays of directions, the lobe albedos of the
-//! effective-albedo interreflection closure, and single evaluations of the full model and of the
+//! the lobe's exact single scattering on arrays of directions, the lobe factors of the landing
+//! closure of the interreflection, and single evaluations of the full model and of the
 //! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
@@ -115,7 +115,7 @@ fn glossy_lobe_albedos<'py>(
 }
 
 /// The core's glossy model at one pair of directions (radians): `(total, single, multiple)`, sr⁻¹
-/// (exact single scattering, effective-albedo interreflection).
+/// (exact single scattering, landing-closure interreflection).
 #[pyfunction]
 #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
                     roughness, ior))]

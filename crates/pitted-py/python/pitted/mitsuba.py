@@ -39,8 +39,8 @@ see ``table_accuracy`` and the README.
 
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
 ((1 − s) ρ/π + s f_GGX)`` with the lobe's exact single scattering ``f_lobe`` from a second table
-(:func:`lobe_table`), the Rust core's effective-albedo interreflection ``f_multiple`` (lobe
-albedos from :func:`lobe_albedos`) and Mitsuba's ``roughconductor`` for the flat part. Sampling:
+(:func:`lobe_table`), the Rust core's landing-closure interreflection ``f_multiple`` (lobe
+factors from :func:`lobe_albedos`) and Mitsuba's ``roughconductor`` for the flat part. Sampling:
 the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
 ``pdf`` is that mixture's density.
 
