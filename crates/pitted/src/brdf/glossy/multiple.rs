@@ -1,4 +1,6 @@
-//! Multiple scattering in a glossy pit by an effective-albedo bounce decomposition (MATH.md §8).
+//! Multiple scattering in a glossy pit (MATH.md §8): the landing closure the model uses
+//! ([`multiple_from_landing`], with [`super::landing`]'s T(θ) and τ̄) and, kept for comparison, the
+//! earlier effective-albedo bounce decomposition described below ([`super::Closure::EffectiveAlbedo`]).
 //!
 //! For matte walls every scattering after the first irradiates the cavity uniformly, and the
 //! interreflection term is `ρ · ρ · sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))`: one ρ for the first scattering
