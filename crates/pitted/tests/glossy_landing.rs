@@ -96,7 +96,7 @@ fn landing_fraction_matches_monte_carlo() {
 }
 
 #[test]
-fn intermediate_factor_of_a_lambertian_identity() {
+fn intermediate_factor_lies_between_zero_and_the_lobe_albedo() {
     // τ̄ must lie in [0, Ā]: a lobe lands at most what it reflects
     for &(psi, alpha) in &[(90f64, 0.3), (40.0, 0.1), (75.0, 0.8)] {
         let lobe = LobeAlbedo::new(alpha, 1.5);
@@ -106,5 +106,36 @@ fn intermediate_factor_of_a_lambertian_identity() {
             tau >= 0.0 && tau <= lobe.hemispherical(),
             "{psi} {alpha}: {tau}"
         );
+    }
+}
+
+#[test]
+fn full_model_at_zero_specular_is_exact_and_the_closure_is_reciprocal() {
+    use pitted::brdf::glossy::{Glossy, GlossySurface};
+    use pitted::{ApertureDistribution, Brdf, Direction, Exact, Surface};
+    let dir = |t: f64, p: f64| Direction::new(t.to_radians(), p.to_radians()).unwrap();
+    let pairs = [
+        (dir(0.0, 0.0), dir(0.0, 0.0)),
+        (dir(30.0, 0.0), dir(25.0, 180.0)),
+        (dir(60.0, 10.0), dir(58.0, 185.0)),
+        (dir(80.0, 0.0), dir(40.0, 120.0)),
+    ];
+    for psi in [20f64, 60.0, 90.0] {
+        let surface =
+            Surface::new(0.7, 0.6, ApertureDistribution::Single(psi.to_radians())).unwrap();
+        let matte = Exact::new(surface.clone());
+        let zero = Glossy::new(GlossySurface::new(surface.clone(), 0.0, 0.3, 1.5).unwrap());
+        let glossy = Glossy::new(GlossySurface::new(surface, 0.6, 0.2, 1.5).unwrap());
+        for (i, e) in &pairs {
+            let (a, b) = (zero.eval(i, e), matte.eval(i, e));
+            assert!(
+                (a.total - b.total).abs() <= 1e-12 * b.total,
+                "{psi}: {a:?} {b:?}"
+            );
+            assert!((a.multiple - b.multiple).abs() <= 1e-12 * b.multiple);
+            // the landing closure is symmetric in θi and θo: reciprocal to rounding
+            let (f, g) = (glossy.eval(i, e).multiple, glossy.eval(e, i).multiple);
+            assert!((f - g).abs() <= 1e-14 * f, "{psi}: {f} vs {g}");
+        }
     }
 }
