@@ -93,8 +93,8 @@ impl GlossySurface {
 #[derive(Clone, Debug)]
 pub struct Glossy {
     surface: GlossySurface,
-    /// The landing tables of the surface's aperture nodes (empty for s = 0).
-    landing: Vec<LandingTable>,
+    /// The landing tables of the surface's aperture nodes (none for s = 0 or a node of weight 0).
+    landing: Vec<Option<LandingTable>>,
     lobe: LobeAlbedo,
     tol: f64,
     fixed: bool,
@@ -123,8 +123,9 @@ impl Glossy {
                 .surface
                 .aperture_nodes()
                 .iter()
-                .map(|&(aperture, _)| {
-                    LandingTable::new(aperture, wall.roughness(), wall.ior(), &lobe)
+                .map(|&(aperture, w)| {
+                    (w > 0.0)
+                        .then(|| LandingTable::new(aperture, wall.roughness(), wall.ior(), &lobe))
                 })
                 .collect()
         } else {
@@ -203,9 +204,13 @@ impl Glossy {
                 if w > 0.0 {
                     let wall = &self.surface.wall;
                     multiple += w * match self.closure {
-                        Closure::Landing => {
-                            multiple::pit_multiple(aperture, wall, self.landing.get(k), i, e)
-                        }
+                        Closure::Landing => multiple::pit_multiple(
+                            aperture,
+                            wall,
+                            self.landing.get(k).and_then(Option::as_ref),
+                            i,
+                            e,
+                        ),
                         Closure::EffectiveAlbedo => {
                             multiple::pit_multiple_albedo(aperture, wall, &self.lobe, i, e)
                         }
