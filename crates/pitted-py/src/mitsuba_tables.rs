@@ -1,5 +1,5 @@
 //! The Rust core's glossy-wall pit (MATH.md §8) for the Mitsuba plugin's tables and its peer tests:
-//! the lobe's exact single scattering on arrays of directions, the lobe factors of the landing
+//! the lobe's exact single scattering on arrays of directions, the lobe factors of the hybrid
 //! closure of the interreflection, and single evaluations of the full model and of the
 //! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
 
@@ -75,22 +75,26 @@ fn glossy_lobe_single<'py>(
     Ok(out.into_pyarray(py))
 }
 
-/// The lobe factors of the core's interreflection closure (the landing closure, MATH.md §8,
-/// `brdf/glossy/landing.rs`): `(a(θ) for each θ, ā)` with `a(θ) = T(θ) / sin²(Ψ/2)`, T the fraction
-/// of the lobe's first reflection that lands on the wall for light entering at θ (by reciprocity
-/// the same function serves the view), and `ā = τ̄ / sin²(Ψ/2)`, τ̄ the lobe's landing fraction
-/// under uniform wall radiance. In these terms the core's interreflection is
-/// `(b + s a(θi)) (b + s a(θo)) sin²Ψ / (4π (1 − (b + s ā) sin²(Ψ/2)))`, b = (1 − s)ρ, the form the
-/// plugin evaluates.
+/// The lobe factors of the core's interreflection closure (the hybrid closure, MATH.md §8,
+/// `brdf/glossy/{landing,multiple}.rs`): `(a(θ) for each θ, ā, l(θ) for each θ, Ā)` with
+/// `a(θ) = T(θ) / sin²(Ψ/2)`, T the fraction of the lobe's first reflection that lands on the wall
+/// for light entering at θ (by reciprocity the same function serves the view), `ā = τ̄ / sin²(Ψ/2)`,
+/// τ̄ the lobe's landing fraction under uniform wall radiance, `l(θ) = ⟨A⟩_lit(θ)` the lobe's
+/// first reflection in all per unit entering power, and Ā the lobe's hemispherical albedo. In these
+/// terms the core's interreflection is, with b = (1 − s)ρ and h = sin²(Ψ/2),
+/// `sin²Ψ/(4π) · [(b + s a(θi)) (b + s a(θo)) / (1 − (b + s ā) h) − s² a(θi) a(θo) / (1 − s ā h)
+/// + s² l(θi) l(θo) / (1 − s Ā h)]`, the form the plugin evaluates (the landing closure for every
+/// path with a body bounce, the effective-albedo form for the pure-lobe chains).
 #[pyfunction]
 #[pyo3(signature = (theta, *, aperture, roughness, ior))]
+#[allow(clippy::type_complexity)]
 fn glossy_lobe_albedos<'py>(
     py: Python<'py>,
     theta: PyReadonlyArray1<'py, f64>,
     aperture: f64,
     roughness: f64,
     ior: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, f64)> {
+) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, Bound<'py, PyArray1<f64>>, f64)> {
     // validates the parameters with the core's messages
     glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?;
     let h = (0.5 * aperture).sin().powi(2);
@@ -105,17 +109,28 @@ fn glossy_lobe_albedos<'py>(
             "[0, π/2] (radians)",
         )));
     }
-    let (out, intermediate) = py.detach(|| {
+    let (landed, intermediate, reflected, hemispherical) = py.detach(|| {
         let lobe = LobeAlbedo::new(roughness, ior);
         let table = LandingTable::new(aperture, roughness, ior, &lobe);
-        let out: Vec<f64> = thetas.par_iter().map(|&t| table.landing(t) / h).collect();
-        (out, table.intermediate() / h)
+        let landed: Vec<f64> = thetas.par_iter().map(|&t| table.landing(t) / h).collect();
+        let reflected: Vec<f64> = thetas.par_iter().map(|&t| table.reflected(t)).collect();
+        (
+            landed,
+            table.intermediate() / h,
+            reflected,
+            lobe.hemispherical(),
+        )
     });
-    Ok((out.into_pyarray(py), intermediate))
+    Ok((
+        landed.into_pyarray(py),
+        intermediate,
+        reflected.into_pyarray(py),
+        hemispherical,
+    ))
 }
 
 /// The core's glossy model at one pair of directions (radians): `(total, single, multiple)`, sr⁻¹
-/// (exact single scattering, landing-closure interreflection).
+/// (exact single scattering, hybrid-closure interreflection).
 #[pyfunction]
 #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
                     roughness, ior))]

@@ -1,6 +1,6 @@
 //! Accuracy of the glossy model's multiple scattering against path tracing (release only; prints a
-//! table): the landing closure (the model) and the earlier effective-albedo closure, both as a
-//! fraction of the path-traced total, with the tracer's standard error.
+//! table): the hybrid closure (the model), the pure landing closure and the earlier effective-albedo
+//! closure, each as a fraction of the path-traced total, with the tracer's standard error.
 //! `cargo run --release -p pitted --example glossy_accuracy [paths] [part/parts]`
 //! (part k of n runs every n-th wall, so that several processes share the sweep).
 
@@ -36,8 +36,8 @@ fn main() {
         (75.0, 0.0, 70.0, 180.0),
         (80.0, 0.0, 80.0, 150.0),
     ];
-    println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | landing/total old/total (units of total) | mult: landing old pt");
-    let (mut worst_new, mut worst_old): (f64, f64) = (0.0, 0.0);
+    println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | (hybrid landing old − pt)/total (se/total) | mult: hybrid landing old pt");
+    let (mut worst_hyb, mut worst_new, mut worst_old): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for (k, &(rho, psi, s, alpha)) in walls.iter().enumerate() {
         if k % parts != part {
             continue;
@@ -45,23 +45,27 @@ fn main() {
         let surface =
             Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
         let g = GlossySurface::new(surface, s, alpha, 1.5).unwrap();
-        let model = Glossy::new(g.clone()).with_tolerance(1e-8);
-        let old = model.clone().with_closure(Closure::EffectiveAlbedo);
+        let hybrid = Glossy::new(g.clone()).with_tolerance(1e-8);
+        let model = hybrid.clone().with_closure(Closure::Landing);
+        let old = hybrid.clone().with_closure(Closure::EffectiveAlbedo);
         let pt = GlossyPathTrace::new(g, paths, 1000 + k as u64).unwrap();
         for &(ti, pi, to, po) in &geometries {
             let i = Direction::new(f64::to_radians(ti), f64::to_radians(pi)).unwrap();
             let e = Direction::new(f64::to_radians(to), f64::to_radians(po)).unwrap();
+            let y = hybrid.eval(&i, &e);
             let v = model.eval(&i, &e);
             let o = old.eval(&i, &e);
             let est = pt.estimate(&i, &e);
             let t = est.single + est.multiple;
-            let (rn, ro) = ((v.total - t) / t, (o.total - t) / t);
+            let (rh, rn, ro) = ((y.total - t) / t, (v.total - t) / t, (o.total - t) / t);
+            worst_hyb = worst_hyb.max(rh.abs());
             worst_new = worst_new.max(rn.abs());
             worst_old = worst_old.max(ro.abs());
             println!(
-                "{rho} {psi} {s} {alpha} | {ti} {pi} {to} {po} | {t:.6} {:.1e} | {rn:+.2e} {ro:+.2e} (se {:.1e}) | {:.5} {:.5} {:.5}",
+                "{rho} {psi} {s} {alpha} | {ti} {pi} {to} {po} | {t:.6} {:.1e} | {rh:+.2e} {rn:+.2e} {ro:+.2e} (se {:.1e}) | {:.5} {:.5} {:.5} {:.5}",
                 est.total_stderr,
                 est.total_stderr / t,
+                y.multiple,
                 v.multiple,
                 o.multiple,
                 est.multiple
@@ -69,13 +73,13 @@ fn main() {
         }
     }
     println!(
-        "worst |relative difference|: landing {worst_new:.2e}, effective albedo {worst_old:.2e}"
+        "worst |relative difference|: hybrid {worst_hyb:.2e}, landing {worst_new:.2e}, effective albedo {worst_old:.2e}"
     );
     if part != 0 {
         return;
     }
     // the step at α = 0, where the exact mirror chains replace the closure's pure-lobe words
-    println!("jump at alpha = 0: rho psi s | geometry | total(alpha=1e-4) total(0) relative step (landing, old)");
+    println!("jump at alpha = 0: rho psi s | geometry | total(alpha=1e-4) total(0) relative step (hybrid, landing, old)");
     for &(rho, psi, s) in &[(0.5, 90.0, 1.0), (0.8, 60.0, 0.5), (0.9, 30.0, 0.2)] {
         let surface =
             Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
@@ -84,18 +88,21 @@ fn main() {
                 .with_tolerance(1e-8)
         };
         let (near, mirror) = (at(1e-4), at(0.0));
+        let near_landing = near.clone().with_closure(Closure::Landing);
         let near_old = near.clone().with_closure(Closure::EffectiveAlbedo);
         for &(ti, pi, to, po) in &geometries[1..] {
             let i = Direction::new(f64::to_radians(ti), f64::to_radians(pi)).unwrap();
             let e = Direction::new(f64::to_radians(to), f64::to_radians(po)).unwrap();
-            let (a, b, c) = (
+            let (a, b, l, c) = (
                 near.eval(&i, &e).total,
                 mirror.eval(&i, &e).total,
+                near_landing.eval(&i, &e).total,
                 near_old.eval(&i, &e).total,
             );
             println!(
-                "{rho} {psi} {s} | {ti} {pi} {to} {po} | {a:.6} {b:.6} | {:+.2e} {:+.2e}",
+                "{rho} {psi} {s} | {ti} {pi} {to} {po} | {a:.6} {b:.6} | {:+.2e} {:+.2e} {:+.2e}",
                 (a - b) / b,
+                (l - b) / b,
                 (c - b) / b
             );
         }

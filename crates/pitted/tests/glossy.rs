@@ -285,10 +285,11 @@ fn path_tracer_is_reciprocal_and_loses_energy() {
 
 #[test]
 fn multiple_scattering_closure_holds_its_stated_accuracy_where_the_body_dominates() {
-    // The landing closure (α > 0) is not exact: against path tracing with 2·10⁶ paths it is within
-    // 0.02–0.9 % of the total for ρ = 0.8, Ψ = 60°, s = 0.5, α = 0.05 at these geometries, where the
-    // effective-albedo closure is 2.7–2.8 % low (README). Guard that level in units of the path
-    // tracer's standard error on top of 1.2 %, and that the landing closure is the closer one.
+    // The hybrid closure (the default, α > 0) is not exact: against path tracing with 2·10⁶ paths
+    // it is within 0.27–0.99 % of the total for ρ = 0.8, Ψ = 60°, s = 0.5, α = 0.05 at these
+    // geometries (the pure landing closure 0.02–0.86 %), where the effective-albedo closure is
+    // 2.7–2.8 % low (README). Guard that level in units of the path tracer's standard error on top
+    // of 1.2 %, and that the hybrid closure is the closer one.
     use pitted::brdf::glossy::{Closure, Glossy};
     let g = glossy(0.8, 60.0, 1.0, 0.5, 0.05);
     let model = Glossy::new(g.clone()).with_fixed_rule();
@@ -314,6 +315,36 @@ fn multiple_scattering_closure_holds_its_stated_accuracy_where_the_body_dominate
     }
     assert!(
         d_new < d_old,
-        "landing {d_new:.2e} vs effective albedo {d_old:.2e}"
+        "hybrid {d_new:.2e} vs effective albedo {d_old:.2e}"
     );
+}
+
+#[test]
+fn hybrid_closure_has_no_outlier_at_shallow_grazing_backscatter() {
+    // s = 1, α = 0.05, Ψ = 30°, 60° → 60° backscatter: the path-traced total is ~1e-4 sr⁻¹, almost
+    // all of it single scattering. The pure landing closure re-emits the lobe light that a shallow
+    // pit's grazing lobe lands on the wall uniformly and gives 59× the total there; the hybrid
+    // closure's pure-lobe term (the effective-albedo form) gives 2.8× (2·10⁶ paths, README). Guard
+    // the hybrid within a factor 4 of path tracing (its measured 2.8× with a margin for the 200 000
+    // paths' noise, ~9 % of the total) on top of 4 s.e., and that the landing closure fails the same
+    // bound, so that the test tells the two apart.
+    use pitted::brdf::glossy::{Closure, Glossy};
+    use pitted::ApertureDistribution;
+    let surface = Surface::new(0.8, 1.0, ApertureDistribution::Single(30f64.to_radians())).unwrap();
+    let g = GlossySurface::new(surface, 1.0, 0.05, 1.5).unwrap();
+    let hybrid = Glossy::new(g.clone()).with_fixed_rule();
+    let landing = hybrid.clone().with_closure(Closure::Landing);
+    let (i, e) = (dir(60.0, 0.0), dir(60.0, 0.0));
+    let est = GlossyPathTrace::new(g, 200_000, 59)
+        .unwrap()
+        .estimate(&i, &e);
+    let t = est.single + est.multiple;
+    let bound = 4.0 * (t + 4.0 * est.total_stderr);
+    let (h, l) = (hybrid.eval(&i, &e).total, landing.eval(&i, &e).total);
+    assert!(
+        h < bound && h > t / 4.0 - 4.0 * est.total_stderr,
+        "hybrid {h} vs path tracing {t} ± {}",
+        est.total_stderr
+    );
+    assert!(l > bound, "landing {l} vs bound {bound}");
 }

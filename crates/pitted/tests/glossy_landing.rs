@@ -133,7 +133,7 @@ fn full_model_at_zero_specular_is_exact_and_the_closure_is_reciprocal() {
                 "{psi}: {a:?} {b:?}"
             );
             assert!((a.multiple - b.multiple).abs() <= 1e-12 * b.multiple);
-            // the landing closure is symmetric in θi and θo: reciprocal to rounding
+            // the hybrid closure is symmetric in θi and θo: reciprocal to rounding
             let (f, g) = (glossy.eval(i, e).multiple, glossy.eval(e, i).multiple);
             assert!((f - g).abs() <= 1e-14 * f, "{psi}: {f} vs {g}");
         }

@@ -39,7 +39,7 @@ see ``table_accuracy`` and the README.
 
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
 ((1 − s) ρ/π + s f_GGX)`` with the lobe's exact single scattering ``f_lobe`` from a second table
-(:func:`lobe_table`), the Rust core's landing-closure interreflection ``f_multiple`` (lobe
+(:func:`lobe_table`), the Rust core's hybrid-closure interreflection ``f_multiple`` (lobe
 factors from :func:`lobe_albedos`) and Mitsuba's ``roughconductor`` for the flat part. Sampling:
 the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
 ``pdf`` is that mixture's density.
@@ -230,7 +230,8 @@ GLOSSY_ALBEDO_NODES = 181
 GLOSSY_THETA_MAX = 89.9
 
 _glossy_tables: Dict[Tuple[float, float, float, Tuple[int, int, int]], np.ndarray] = {}
-_glossy_albedos: Dict[Tuple[float, float, float], Tuple[np.ndarray, float]] = {}
+_glossy_albedos: Dict[Tuple[float, float, float],
+                      Tuple[np.ndarray, float, np.ndarray, float]] = {}
 
 
 def lobe_table(aperture: float, roughness: float, ior: float,
@@ -270,17 +271,19 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
     return table
 
 
-def lobe_albedos(aperture: float, roughness: float, ior: float) -> Tuple[np.ndarray, float]:
-    """``(a at the nodes θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1), ā)``: the lobe
-    factors of the core's landing closure (MATH.md §8, ``glossy_lobe_albedos``: the landed
-    fractions T(θ) and τ̄ over sin²(Ψ/2)). Cached."""
+def lobe_albedos(aperture: float, roughness: float,
+                 ior: float) -> Tuple[np.ndarray, float, np.ndarray, float]:
+    """``(a, ā, l, Ā)`` with ``a`` and ``l`` at the nodes
+    θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1): the lobe factors of the core's hybrid
+    closure (MATH.md §8, ``glossy_lobe_albedos``): the landed fractions T(θ) and τ̄ over
+    sin²(Ψ/2), the lobe's reflected power ⟨A⟩_lit(θ) and its hemispherical albedo Ā. Cached."""
     key = (float(aperture), float(roughness), float(ior))
     out = _glossy_albedos.get(key)
     if out is None:
         theta = np.radians(np.linspace(0.0, GLOSSY_THETA_MAX, GLOSSY_ALBEDO_NODES))
-        a, hemispherical = _pitted.glossy_lobe_albedos(theta, aperture=math.radians(aperture),
-                                                       roughness=roughness, ior=ior)
-        out = (np.asarray(a), float(hemispherical))
+        a, intermediate, lit, hemispherical = _pitted.glossy_lobe_albedos(
+            theta, aperture=math.radians(aperture), roughness=roughness, ior=ior)
+        out = (np.asarray(a), float(intermediate), np.asarray(lit), float(hemispherical))
         _glossy_albedos[key] = out
     return out
 
@@ -418,10 +421,12 @@ def _make_class(mi: Any, dr: Any) -> type:
         key = ("albedo", aperture, roughness, ior)
         tex = textures.get(key)
         if tex is None:
-            a, hemispherical = lobe_albedos(aperture, roughness, ior)
-            tex = (mi.Texture1f(mi.TensorXf(a.astype(np.float32)[:, None]), use_accel=False,
+            a, intermediate, lit, hemispherical = lobe_albedos(aperture, roughness, ior)
+            # two channels: the landed fraction a(θ) and the reflected power l(θ)
+            data = np.stack([a, lit], axis=1).astype(np.float32)
+            tex = (mi.Texture1f(mi.TensorXf(data), use_accel=False,
                                 filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp),
-                   hemispherical)
+                   intermediate, hemispherical)
             textures[key] = tex
         return tex
 
@@ -506,8 +511,8 @@ def _make_class(mi: Any, dr: Any) -> type:
                 raise ValueError("specular > 0 samples the pit and the lobe: use sampling "
                                  "\"physical\"")
             self.lobe_texture = lobe_texture_for(aperture, roughness, ior)
-            self.lobe_albedo, self.lobe_hemispherical = lobe_albedo_texture_for(
-                aperture, roughness, ior)
+            self.lobe_albedo, self.lobe_intermediate, self.lobe_hemispherical = \
+                lobe_albedo_texture_for(aperture, roughness, ior)
             # the flat wall's lobe (and the lobe sampler): Mitsuba's own roughconductor, k = 0
             self.flat_lobe = mi.load_dict({"type": "roughconductor", "distribution": "ggx",
                                            "alpha": roughness, "eta": ior, "k": 0.0})
@@ -576,11 +581,13 @@ def _make_class(mi: Any, dr: Any) -> type:
             return self.coverage * pit + (1.0 - self.coverage) * rho * (1.0 / math.pi)
 
         def _lobe_albedo_at(self, w: Any) -> Any:
-            """A(θ) of the lobe-albedo table at the polar angle of ``w`` (linear in θ)."""
+            """``(a(θ), l(θ))`` of the lobe-albedo table at the polar angle of ``w`` (linear in
+            θ): the landed fraction over sin²(Ψ/2) and the reflected power."""
             theta = dr.atan2(dr.sqrt(dr.fma(w.x, w.x, w.y * w.y)), w.z)
             t = theta * (180.0 / math.pi / GLOSSY_THETA_MAX)
             n = GLOSSY_ALBEDO_NODES
-            return self.lobe_albedo.eval(mi.Point1f((t * (n - 1) + 0.5) / n))[0]
+            v = self.lobe_albedo.eval(mi.Point1f((t * (n - 1) + 0.5) / n))
+            return v[0], v[1]
 
         def _flat_lobe(self, si: Any, wo: Any, active: Any) -> Any:
             """The GGX lobe of the flat wall (no cosine), from Mitsuba's roughconductor."""
@@ -590,18 +597,25 @@ def _make_class(mi: Any, dr: Any) -> type:
 
         def _glossy_brdf(self, si: Any, wo: Any, rho: Any, g: Any, active: Any) -> Any:
             """The BRDF (no cosine) with glossy walls (MATH.md §8): exact single scattering
-            ``(1 − s) ρ G + s f_lobe`` (two tables), the core's landing-closure interreflection
-            ``(b + s a(θi)) (b + s a(θo)) sin²Ψ / (4π (1 − (b + s ā) sin²(Ψ/2)))`` with
-            b = (1 − s) ρ, a = T / sin²(Ψ/2), ā = τ̄ / sin²(Ψ/2), and the flat part
-            ``(1 − s) ρ/π + s f_GGX``."""
+            ``(1 − s) ρ G + s f_lobe`` (two tables), the core's hybrid-closure interreflection
+            ``sin²Ψ/(4π) [(b + s a_i)(b + s a_o)/(1 − (b + s ā) h) − s² a_i a_o/(1 − s ā h)
+            + s² l_i l_o/(1 − s Ā h)]`` (the landing closure for paths with a body bounce, the
+            effective-albedo form for the pure-lobe chains) with b = (1 − s) ρ, h = sin²(Ψ/2),
+            a = T / h, ā = τ̄ / h, l = ⟨A⟩_lit, and the flat part ``(1 − s) ρ/π + s f_GGX``."""
             s = self.specular
             body = (1.0 - s) * rho
             pos, cos_max = _table_position(mi, dr, GLOSSY_SHAPE, si.wi, wo)
             lobe = self.lobe_texture.eval_cubic(pos)[0] / cos_max
-            a_i = self._lobe_albedo_at(si.wi)
-            a_o = self._lobe_albedo_at(wo)
-            multiple = (body + s * a_i) * (body + s * a_o) * (self.sin2 / (4.0 * math.pi)) \
-                / (1.0 - (body + s * self.lobe_hemispherical) * self.half_sin2)
+            a_i, l_i = self._lobe_albedo_at(si.wi)
+            a_o, l_o = self._lobe_albedo_at(wo)
+            h = self.half_sin2
+            landing = (body + s * a_i) * (body + s * a_o) \
+                / (1.0 - (body + s * self.lobe_intermediate) * h)
+            # the landing closure's pure-lobe term out (≥ 0 in exact arithmetic; float32 rounding)
+            mixed = dr.maximum(landing - s * a_i * s * a_o / (1.0 - s * self.lobe_intermediate * h),
+                               0.0)
+            pure = s * l_i * s * l_o / (1.0 - s * self.lobe_hemispherical * h)
+            multiple = (mixed + pure) * (self.sin2 / (4.0 * math.pi))
             pit = body * g + s * lobe + multiple
             flat = body * (1.0 / math.pi) + s * self._flat_lobe(si, wo, active)
             return self.coverage * pit + (1.0 - self.coverage) * flat

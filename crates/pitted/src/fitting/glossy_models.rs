@@ -1,6 +1,6 @@
 //! The glossy models fitted by Levenberg–Marquardt (issue 15, MATH.md §8):
 //! - `pitted-glossy` (ρ, Ψ, coverage c, s, α; η fixed at 1.5): the glossy pitted surface, exact single
-//!   scattering and the landing closure of the multiple scattering of [`crate::brdf::glossy`];
+//!   scattering and the hybrid closure of the multiple scattering of [`crate::brdf::glossy`];
 //! - `oren-nayar-glossy` (σ, ρ, s, α, η): the physically bounded sum Oren–Nayar + s F(η) GGX(α),
 //!   s ≤ 1, η ∈ [1.05, 3];
 //! - `oren-nayar-ggx` (σ, ρ, ks, α): the unbounded sum, ks ∈ [0, 100], F exact at η = 1.5.
@@ -12,8 +12,8 @@
 use super::models::{single_factor_column, ParametricModel, MIN_APERTURE};
 use super::FittedBrdf;
 use crate::brdf::glossy::{
-    flat_lobe_vectors, frame, multiple_from_landing, pit_lobe_single, LandingTable, LobeAlbedo,
-    Rule, Wall,
+    flat_lobe_vectors, frame, multiple_hybrid, pit_lobe_single, LandingTable, LobeAlbedo, Rule,
+    Wall,
 };
 use crate::brdf::{Brdf, OrenNayar, OrenNayarVariant};
 use crate::error::Error;
@@ -67,6 +67,11 @@ struct PitColumns {
     landing_in: Vec<f64>,
     landing_out: Vec<f64>,
     intermediate: f64,
+    /// The lobe's reflected power ⟨A⟩_lit(θi), ⟨A⟩_lit(θo) and its hemispherical albedo Ā (the
+    /// pure-lobe term of the hybrid closure).
+    lit_in: Vec<f64>,
+    lit_out: Vec<f64>,
+    hemispherical: f64,
 }
 
 /// A cached column set keyed by the bits of (Ψ, α).
@@ -106,10 +111,15 @@ impl<'a> PittedGlossyModel<'a> {
         let landing = LandingTable::new(aperture, alpha, PIT_IOR, &table);
         let mut landing_in = Vec::with_capacity(self.vectors.len());
         let mut landing_out = Vec::with_capacity(self.vectors.len());
+        let mut lit_in = Vec::with_capacity(self.vectors.len());
+        let mut lit_out = Vec::with_capacity(self.vectors.len());
         for &(i, e) in &self.vectors {
             lobe.push(pit_lobe_single(aperture, &wall, i, e, FIT_RULE));
-            landing_in.push(landing.landing(i.z.clamp(-1.0, 1.0).acos()));
-            landing_out.push(landing.landing(e.z.clamp(-1.0, 1.0).acos()));
+            let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+            landing_in.push(landing.landing(ti));
+            landing_out.push(landing.landing(te));
+            lit_in.push(landing.reflected(ti));
+            lit_out.push(landing.reflected(te));
         }
         let c = Rc::new(PitColumns {
             body,
@@ -117,6 +127,9 @@ impl<'a> PittedGlossyModel<'a> {
             landing_in,
             landing_out,
             intermediate: landing.intermediate(),
+            lit_in,
+            lit_out,
+            hemispherical: table.hemispherical(),
         });
         let mut recent = self.recent.borrow_mut();
         if recent.len() >= 12 {
@@ -184,11 +197,12 @@ impl ParametricModel for PittedGlossyModel<'_> {
         let flat = self.flat_lobe(alpha);
         let body = (1.0 - s) * rho;
         for (j, o) in out.iter_mut().enumerate() {
-            let multiple = multiple_from_landing(
+            let multiple = multiple_hybrid(
                 aperture,
                 body,
                 s,
                 (col.landing_in[j], col.landing_out[j], col.intermediate),
+                (col.lit_in[j], col.lit_out[j], col.hemispherical),
             );
             let pit = body * col.body[j] + s * col.lobe[j] + multiple;
             *o = c * pit + (1.0 - c) * (body / PI + s * flat[j]);

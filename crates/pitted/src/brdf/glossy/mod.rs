@@ -12,7 +12,7 @@ mod wall;
 pub use chords::mirror_pit_chains;
 pub use landing::LandingTable;
 
-pub(crate) use multiple::multiple_from_landing;
+pub(crate) use multiple::multiple_hybrid;
 pub use multiple::LobeAlbedo;
 pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
 pub use single::{flat_wall, glossy_pit_single};
@@ -85,8 +85,9 @@ impl GlossySurface {
 }
 
 /// The full model of a glossy pitted surface: exact single scattering (cubature to relative
-/// tolerance 1e-10) plus the landing closure of the multiple scattering ([`Closure::Landing`],
-/// [`LandingTable`]); for mirror walls (α = 0) the pure-specular chains of every order exactly by
+/// tolerance 1e-10) plus the hybrid closure of the multiple scattering ([`Closure::Hybrid`]:
+/// [`LandingTable`]'s landing fractions for every path with a body bounce, the lobe's albedos for
+/// the pure-lobe chains); for mirror walls (α = 0) the pure-specular chains of every order exactly by
 /// the chord geometry ([`mirror_pit_chains`]), the closure only for paths with a diffuse bounce
 /// (MATH.md §8). `eval`
 /// returns [`Error::Diverges`] on a mirror pit's retro-reflection caustic.
@@ -104,9 +105,12 @@ pub struct Glossy {
 /// How [`Glossy`] closes the multiple scattering of rough glossy walls (MATH.md §8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Closure {
-    /// The landing closure (the default): the lobe's first and last bounces with the exact
-    /// fraction of their light that lands on the wall ([`LandingTable`]), the body's uniform
-    /// irradiance between them.
+    /// The hybrid closure (the default): the landing closure's terms for every path with at least
+    /// one body bounce, the effective-albedo closure's term for the pure-lobe chains (MATH.md §8).
+    Hybrid,
+    /// The landing closure: the lobe's first and last bounces with the exact fraction of their
+    /// light that lands on the wall ([`LandingTable`]), the body's uniform irradiance between them,
+    /// for the pure-lobe chains too (up to 58× the total at grazing backscatter in shallow pits).
     Landing,
     /// The earlier effective-albedo closure (the lobe's energy joins the uniform field as if it
     /// were diffuse); kept to measure the improvement.
@@ -137,7 +141,7 @@ impl Glossy {
             landing,
             tol: 1e-10,
             fixed: false,
-            closure: Closure::Landing,
+            closure: Closure::Hybrid,
         }
     }
     /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: within
@@ -204,10 +208,12 @@ impl Glossy {
                 if w > 0.0 {
                     let wall = &self.surface.wall;
                     multiple += w * match self.closure {
-                        Closure::Landing => multiple::pit_multiple(
+                        Closure::Hybrid | Closure::Landing => multiple::pit_multiple(
                             aperture,
                             wall,
                             self.landing.get(k).and_then(Option::as_ref),
+                            self.lobe.hemispherical(),
+                            self.closure == Closure::Hybrid,
                             i,
                             e,
                         ),

@@ -1,6 +1,8 @@
-//! Multiple scattering in a glossy pit (MATH.md §8): the landing closure the model uses
-//! ([`multiple_from_landing`], with [`super::landing`]'s T(θ) and τ̄) and, kept for comparison, the
-//! earlier effective-albedo bounce decomposition described below ([`super::Closure::EffectiveAlbedo`]).
+//! Multiple scattering in a glossy pit (MATH.md §8): the hybrid closure the model uses
+//! ([`multiple_hybrid`]: the landing closure's terms with a body bounce, [`multiple_from_landing`]
+//! with [`super::landing`]'s T(θ) and τ̄, and the pure-lobe term of the effective-albedo form below)
+//! and, kept for comparison, the pure landing closure ([`super::Closure::Landing`]) and the earlier
+//! effective-albedo bounce decomposition described below ([`super::Closure::EffectiveAlbedo`]).
 //!
 //! For matte walls every scattering after the first irradiates the cavity uniformly, and the
 //! interreflection term is `ρ · ρ · sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))`: one ρ for the first scattering
@@ -233,32 +235,63 @@ pub(crate) fn mixed_from_landing(
     (all - lobe).max(0.0)
 }
 
-/// The multiple-scattering BRDF of one glossy pit (module docs), sr⁻¹; `i`, `e` unit vectors in the
-/// mega-scale frame, `landing` the table of the pit's aperture and the wall's roughness and index
-/// (`None` for s = 0).
+/// The hybrid closure (MATH.md §8, the default): the landing closure's terms with at least one body
+/// bounce ([`mixed_from_landing`]) plus the effective-albedo closure's pure-lobe term
+/// `(s ⟨A⟩_lit(θi)) (s ⟨A⟩_lit(θo)) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`; `landing = (T(θi), T(θo), τ̄)`,
+/// `lobe = (⟨A⟩_lit(θi), ⟨A⟩_lit(θo), Ā)`, sr⁻¹. The landing closure's own pure-lobe term divides
+/// T(θi) T(θo) by sin⁴(Ψ/2) and re-emits lobe-landed light uniformly, which in shallow pits at
+/// grazing backscatter overshoots the path-traced total 58-fold; the albedo form stays bounded by
+/// the lobe's albedos there.
+pub(crate) fn multiple_hybrid(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    landing: (f64, f64, f64),
+    (lit_i, lit_e, hemispherical): (f64, f64, f64),
+) -> f64 {
+    let h = (0.5 * aperture).sin().powi(2);
+    if h == 0.0 {
+        return 0.0;
+    }
+    let sin2 = aperture.sin().powi(2);
+    let pure = (s * lit_i) * (s * lit_e) * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h));
+    mixed_from_landing(aperture, body, s, landing) + pure
+}
+
+/// The multiple-scattering BRDF of one glossy pit by the landing closure (`hybrid = false`,
+/// [`multiple_from_landing`]) or the hybrid closure (`hybrid = true`, [`multiple_hybrid`]), sr⁻¹;
+/// `i`, `e` unit vectors in the mega-scale frame, `landing` the table of the pit's aperture and the
+/// wall's roughness and index (`None` for s = 0), `hemispherical` the lobe's Ā. Mirror walls take
+/// the exact chord sum for the pure-lobe chains in either closure.
 pub(crate) fn pit_multiple(
     aperture: f64,
     wall: &Wall,
     landing: Option<&LandingTable>,
+    hemispherical: f64,
+    hybrid: bool,
     i: Vec3,
     e: Vec3,
 ) -> f64 {
     let s = wall.specular();
     let body = (1.0 - s) * wall.albedo();
-    let terms = match landing {
+    let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+    let (terms, lit) = match landing {
         Some(t) if s > 0.0 => (
-            t.landing(i.z.clamp(-1.0, 1.0).acos()),
-            t.landing(e.z.clamp(-1.0, 1.0).acos()),
-            t.intermediate(),
+            (t.landing(ti), t.landing(te), t.intermediate()),
+            (t.reflected(ti), t.reflected(te), hemispherical),
         ),
-        _ => (0.0, 0.0, 0.0),
+        _ => ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
     };
     if wall.is_mirror() && s > 0.0 {
         // mirror walls: the pure-specular chains exactly, the closure for the rest
         return mixed_from_landing(aperture, body, s, terms)
             + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
     }
-    multiple_from_landing(aperture, body, s, terms)
+    if hybrid {
+        multiple_hybrid(aperture, body, s, terms, lit)
+    } else {
+        multiple_from_landing(aperture, body, s, terms)
+    }
 }
 
 /// The effective-albedo closure of one pit (module docs; [`super::Closure::EffectiveAlbedo`]), sr⁻¹.
