@@ -45,8 +45,18 @@ fn bench(c: &mut Criterion) {
     group.bench_function("matte exact (baseline)", |b| {
         b.iter(|| g.iter().map(|(i, e)| exact.eval(i, e).total).sum::<f64>())
     });
-    group.bench_function("glossy fixed rule (fits)", |b| {
+    group.bench_function("glossy fixed rule (fits), hybrid closure", |b| {
         b.iter(|| g.iter().map(|(i, e)| fixed.eval(i, e).total).sum::<f64>())
+    });
+    let fixed_landing = fixed
+        .clone()
+        .with_closure(pitted::brdf::glossy::Closure::Landing);
+    group.bench_function("glossy fixed rule, landing closure", |b| {
+        b.iter(|| {
+            g.iter()
+                .map(|(i, e)| fixed_landing.eval(i, e).total)
+                .sum::<f64>()
+        })
     });
     let fixed_old = fixed
         .clone()
