@@ -67,7 +67,7 @@ def test_zero_specular_is_the_matte_plugin(llvm_variant):
 def test_glossy_eval_matches_the_rust_core(llvm_variant, surface):
     """The in-kernel glossy BRDF (lobe and matte tables, lobe-albedo table, Mitsuba's
     roughconductor for the flat part) against the core's glossy model (exact single scattering
-    by adaptive cubature, effective-albedo interreflection) at 150 random geometries, θ ≤ 80°.
+    by adaptive cubature, hybrid-closure interreflection) at 150 random geometries, θ ≤ 80°.
     Measured (README): median ≈ 1e-5 relative; the maximum, a few 1e-3, sits where the lobe's
     coarse table meets a shadow kink."""
     mi.set_variant(llvm_variant)
