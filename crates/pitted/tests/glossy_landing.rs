@@ -111,7 +111,7 @@ fn intermediate_factor_lies_between_zero_and_the_lobe_albedo() {
 
 #[test]
 fn full_model_at_zero_specular_is_exact_and_the_closure_is_reciprocal() {
-    use pitted::brdf::glossy::{Glossy, GlossySurface};
+    use pitted::brdf::glossy::{Closure, Glossy, GlossySurface};
     use pitted::{ApertureDistribution, Brdf, Direction, Exact, Surface};
     let dir = |t: f64, p: f64| Direction::new(t.to_radians(), p.to_radians()).unwrap();
     let pairs = [
@@ -124,18 +124,23 @@ fn full_model_at_zero_specular_is_exact_and_the_closure_is_reciprocal() {
         let surface =
             Surface::new(0.7, 0.6, ApertureDistribution::Single(psi.to_radians())).unwrap();
         let matte = Exact::new(surface.clone());
-        let zero = Glossy::new(GlossySurface::new(surface.clone(), 0.0, 0.3, 1.5).unwrap());
-        let glossy = Glossy::new(GlossySurface::new(surface, 0.6, 0.2, 1.5).unwrap());
-        for (i, e) in &pairs {
-            let (a, b) = (zero.eval(i, e), matte.eval(i, e));
-            assert!(
-                (a.total - b.total).abs() <= 1e-12 * b.total,
-                "{psi}: {a:?} {b:?}"
-            );
-            assert!((a.multiple - b.multiple).abs() <= 1e-12 * b.multiple);
-            // the hybrid closure is symmetric in θi and θo: reciprocal to rounding
-            let (f, g) = (glossy.eval(i, e).multiple, glossy.eval(e, i).multiple);
-            assert!((f - g).abs() <= 1e-14 * f, "{psi}: {f} vs {g}");
+        // every closure: the default hybrid, the pure landing one, the effective-albedo one
+        for closure in [Closure::Hybrid, Closure::Landing, Closure::EffectiveAlbedo] {
+            let zero = Glossy::new(GlossySurface::new(surface.clone(), 0.0, 0.3, 1.5).unwrap())
+                .with_closure(closure);
+            let glossy = Glossy::new(GlossySurface::new(surface.clone(), 0.6, 0.2, 1.5).unwrap())
+                .with_closure(closure);
+            for (i, e) in &pairs {
+                let (a, b) = (zero.eval(i, e), matte.eval(i, e));
+                assert!(
+                    (a.total - b.total).abs() <= 1e-12 * b.total,
+                    "{psi} {closure:?}: {a:?} {b:?}"
+                );
+                assert!((a.multiple - b.multiple).abs() <= 1e-12 * b.multiple);
+                // each closure is symmetric in θi and θo: reciprocal to rounding
+                let (f, g) = (glossy.eval(i, e).multiple, glossy.eval(e, i).multiple);
+                assert!((f - g).abs() <= 1e-14 * f, "{psi} {closure:?}: {f} vs {g}");
+            }
         }
     }
 }
