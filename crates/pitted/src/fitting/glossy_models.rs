@@ -1,6 +1,6 @@
 //! The glossy models fitted by Levenberg–Marquardt (issue 15, MATH.md §8):
 //! - `pitted-glossy` (ρ, Ψ, coverage c, s, α; η fixed at 1.5): the glossy pitted surface, exact single
-//!   scattering and the effective-albedo multiple scattering of [`crate::brdf::glossy`];
+//!   scattering and the hybrid closure of the multiple scattering of [`crate::brdf::glossy`];
 //! - `oren-nayar-glossy` (σ, ρ, s, α, η): the physically bounded sum Oren–Nayar + s F(η) GGX(α),
 //!   s ≤ 1, η ∈ [1.05, 3];
 //! - `oren-nayar-ggx` (σ, ρ, ks, α): the unbounded sum, ks ∈ [0, 100], F exact at η = 1.5.
@@ -12,8 +12,8 @@
 use super::models::{single_factor_column, ParametricModel, MIN_APERTURE};
 use super::FittedBrdf;
 use crate::brdf::glossy::{
-    flat_lobe_vectors, frame, lobe_averages, multiple_from_albedos, pit_lobe_single, LobeAlbedo,
-    Rule, Wall,
+    flat_lobe_vectors, frame, multiple_hybrid, pit_lobe_single, LandingTable, LobeAlbedo, Rule,
+    Wall,
 };
 use crate::brdf::{Brdf, OrenNayar, OrenNayarVariant};
 use crate::error::Error;
@@ -62,9 +62,15 @@ struct PitColumns {
     body: Vec<f64>,
     /// Lobe single scattering without s.
     lobe: Vec<f64>,
-    /// Lobe albedo averaged over the lit and the visible cavity.
-    lit: Vec<f64>,
-    visible: Vec<f64>,
+    /// The lobe's landing fractions T(θi), T(θo) and the intermediate factor τ̄ (the landing
+    /// closure of MATH.md §8).
+    landing_in: Vec<f64>,
+    landing_out: Vec<f64>,
+    intermediate: f64,
+    /// The lobe's reflected power ⟨A⟩_lit(θi), ⟨A⟩_lit(θo) and its hemispherical albedo Ā (the
+    /// pure-lobe term of the hybrid closure).
+    lit_in: Vec<f64>,
+    lit_out: Vec<f64>,
     hemispherical: f64,
 }
 
@@ -102,19 +108,27 @@ impl<'a> PittedGlossyModel<'a> {
         let table = self.albedo_table(alpha);
         let body = single_factor_column(aperture, self.geometries);
         let mut lobe = Vec::with_capacity(self.vectors.len());
-        let mut lit = Vec::with_capacity(self.vectors.len());
-        let mut visible = Vec::with_capacity(self.vectors.len());
+        let landing = LandingTable::new(aperture, alpha, PIT_IOR, &table);
+        let mut landing_in = Vec::with_capacity(self.vectors.len());
+        let mut landing_out = Vec::with_capacity(self.vectors.len());
+        let mut lit_in = Vec::with_capacity(self.vectors.len());
+        let mut lit_out = Vec::with_capacity(self.vectors.len());
         for &(i, e) in &self.vectors {
             lobe.push(pit_lobe_single(aperture, &wall, i, e, FIT_RULE));
-            let (l, v) = lobe_averages(aperture, &table, i, e);
-            lit.push(l);
-            visible.push(v);
+            let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+            landing_in.push(landing.landing(ti));
+            landing_out.push(landing.landing(te));
+            lit_in.push(landing.reflected(ti));
+            lit_out.push(landing.reflected(te));
         }
         let c = Rc::new(PitColumns {
             body,
             lobe,
-            lit,
-            visible,
+            landing_in,
+            landing_out,
+            intermediate: landing.intermediate(),
+            lit_in,
+            lit_out,
             hemispherical: table.hemispherical(),
         });
         let mut recent = self.recent.borrow_mut();
@@ -183,11 +197,12 @@ impl ParametricModel for PittedGlossyModel<'_> {
         let flat = self.flat_lobe(alpha);
         let body = (1.0 - s) * rho;
         for (j, o) in out.iter_mut().enumerate() {
-            let multiple = multiple_from_albedos(
+            let multiple = multiple_hybrid(
                 aperture,
                 body,
                 s,
-                (col.lit[j], col.visible[j], col.hemispherical),
+                (col.landing_in[j], col.landing_out[j], col.intermediate),
+                (col.lit_in[j], col.lit_out[j], col.hemispherical),
             );
             let pit = body * col.body[j] + s * col.lobe[j] + multiple;
             *o = c * pit + (1.0 - c) * (body / PI + s * flat[j]);

@@ -1,4 +1,8 @@
-//! Multiple scattering in a glossy pit by an effective-albedo bounce decomposition (MATH.md §8).
+//! Multiple scattering in a glossy pit (MATH.md §8): the hybrid closure the model uses
+//! ([`multiple_hybrid`]: the landing closure's terms with a body bounce, [`multiple_from_landing`]
+//! with [`super::landing`]'s T(θ) and τ̄, and the pure-lobe term of the effective-albedo form below)
+//! and, kept for comparison, the pure landing closure ([`super::Closure::Landing`]) and the earlier
+//! effective-albedo bounce decomposition described below ([`super::Closure::EffectiveAlbedo`]).
 //!
 //! For matte walls every scattering after the first irradiates the cavity uniformly, and the
 //! interreflection term is `ρ · ρ · sin²Ψ / (4π (1 − ρ sin²(Ψ/2)))`: one ρ for the first scattering
@@ -20,6 +24,7 @@
 //! `examples/glossy_accuracy.rs` and reported in the README. For mirror walls (α = 0) its pure-lobe
 //! terms are replaced by the exact chord sum of [`super::chords`] (MATH.md §8).
 
+use super::landing::LandingTable;
 use super::single::{omega_caps, CapsAbout, Half};
 use super::wall::{fresnel_dielectric, smith_g1, Wall};
 use crate::geometry::Vec3;
@@ -101,6 +106,23 @@ impl LobeAlbedo {
         }
     }
 
+    /// The directional albedo `A(μ)` at any μ ∈ [0, 1] (without the weight s): the polynomial
+    /// through the table's Gauss–Legendre nodes (barycentric form; weights ∝ (−1)ᵏ √((1 − xₖ²) λₖ)).
+    pub fn directional(&self, mu: f64) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for (k, (&(x, w), &a)) in self.nodes.iter().zip(&self.values).enumerate() {
+            let dx = mu - x;
+            if dx == 0.0 {
+                return a;
+            }
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let b = sign * (x * (1.0 - x) * w).sqrt() / dx;
+            num += b * a;
+            den += b;
+        }
+        num / den
+    }
+
     /// The lobe's albedo under uniform cosine-weighted incidence, `2 ∫ A(μ) μ dμ`.
     pub fn hemispherical(&self) -> f64 {
         self.hemispherical
@@ -172,9 +194,114 @@ pub(crate) fn mixed_from_albedos(
     (all - lobe).max(0.0)
 }
 
-/// The multiple-scattering BRDF of one glossy pit (module docs), sr⁻¹; `i`, `e` unit vectors in the
-/// mega-scale frame, `lobe` the table for the wall's roughness and index.
-pub(crate) fn pit_multiple(aperture: f64, wall: &Wall, lobe: &LobeAlbedo, i: Vec3, e: Vec3) -> f64 {
+/// The landing closure (MATH.md §8): `f_multiple ≈ P(i) P(e) sin²Ψ / (4π h² (1 − r))` with
+/// h = sin²(Ψ/2), the first- and last-bounce landing powers `P(d) = b h + s T(θ_d)` (b = (1 − s)ρ the
+/// body's albedo, T the lobe's landing fraction of [`super::landing`]) and the intermediate factor
+/// `r = b h + s τ̄`; `landing = (T(θi), T(θo), τ̄)`, sr⁻¹. Exact at s = 0 (P = ρh, r = ρh gives
+/// MATH.md §2's term) and for every path whose lobe bounces are only the first or the last one with
+/// two body bounces between them and the other end (module docs of `landing`).
+pub(crate) fn multiple_from_landing(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    (t_i, t_e, tau): (f64, f64, f64),
+) -> f64 {
+    let h = (0.5 * aperture).sin().powi(2);
+    if h == 0.0 {
+        return 0.0;
+    }
+    let sin2 = aperture.sin().powi(2);
+    let (p_i, p_e) = (body + s * t_i / h, body + s * t_e / h);
+    let r = body * h + s * tau;
+    p_i * p_e * sin2 / (4.0 * PI * (1.0 - r))
+}
+
+/// The part of [`multiple_from_landing`] carried by paths with at least one body bounce: the
+/// closure minus its pure-lobe words `(s T(θi))(s T(θo)) sin²Ψ / (4π h² (1 − s τ̄))`, which mirror
+/// walls replace by the exact chord chains.
+pub(crate) fn mixed_from_landing(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    (t_i, t_e, tau): (f64, f64, f64),
+) -> f64 {
+    let h = (0.5 * aperture).sin().powi(2);
+    if h == 0.0 {
+        return 0.0;
+    }
+    let sin2 = aperture.sin().powi(2);
+    let all = multiple_from_landing(aperture, body, s, (t_i, t_e, tau));
+    let lobe = (s * t_i / h) * (s * t_e / h) * sin2 / (4.0 * PI * (1.0 - s * tau));
+    (all - lobe).max(0.0)
+}
+
+/// The hybrid closure (MATH.md §8, the default): the landing closure's terms with at least one body
+/// bounce ([`mixed_from_landing`]) plus the effective-albedo closure's pure-lobe term
+/// `(s ⟨A⟩_lit(θi)) (s ⟨A⟩_lit(θo)) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`; `landing = (T(θi), T(θo), τ̄)`,
+/// `lobe = (⟨A⟩_lit(θi), ⟨A⟩_lit(θo), Ā)`, sr⁻¹. The landing closure's own pure-lobe term divides
+/// T(θi) T(θo) by sin⁴(Ψ/2) and re-emits lobe-landed light uniformly, which in shallow pits at
+/// grazing backscatter overshoots the path-traced total 58-fold; the albedo form stays bounded by
+/// the lobe's albedos there.
+pub(crate) fn multiple_hybrid(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    landing: (f64, f64, f64),
+    (lit_i, lit_e, hemispherical): (f64, f64, f64),
+) -> f64 {
+    let h = (0.5 * aperture).sin().powi(2);
+    if h == 0.0 {
+        return 0.0;
+    }
+    let sin2 = aperture.sin().powi(2);
+    let pure = (s * lit_i) * (s * lit_e) * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h));
+    mixed_from_landing(aperture, body, s, landing) + pure
+}
+
+/// The multiple-scattering BRDF of one glossy pit by the landing closure (`hybrid = false`,
+/// [`multiple_from_landing`]) or the hybrid closure (`hybrid = true`, [`multiple_hybrid`]), sr⁻¹;
+/// `i`, `e` unit vectors in the mega-scale frame, `landing` the table of the pit's aperture and the
+/// wall's roughness and index (`None` for s = 0), `hemispherical` the lobe's Ā. Mirror walls take
+/// the exact chord sum for the pure-lobe chains in either closure.
+pub(crate) fn pit_multiple(
+    aperture: f64,
+    wall: &Wall,
+    landing: Option<&LandingTable>,
+    hemispherical: f64,
+    hybrid: bool,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
+    let s = wall.specular();
+    let body = (1.0 - s) * wall.albedo();
+    let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+    let (terms, lit) = match landing {
+        Some(t) if s > 0.0 => (
+            (t.landing(ti), t.landing(te), t.intermediate()),
+            (t.reflected(ti), t.reflected(te), hemispherical),
+        ),
+        _ => ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
+    };
+    if wall.is_mirror() && s > 0.0 {
+        // mirror walls: the pure-specular chains exactly, the closure for the rest
+        return mixed_from_landing(aperture, body, s, terms)
+            + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
+    }
+    if hybrid {
+        multiple_hybrid(aperture, body, s, terms, lit)
+    } else {
+        multiple_from_landing(aperture, body, s, terms)
+    }
+}
+
+/// The effective-albedo closure of one pit (module docs; [`super::Closure::EffectiveAlbedo`]), sr⁻¹.
+pub(crate) fn pit_multiple_albedo(
+    aperture: f64,
+    wall: &Wall,
+    lobe: &LobeAlbedo,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
     let s = wall.specular();
     let body = (1.0 - s) * wall.albedo();
     let (lit, vis) = if s == 0.0 {
@@ -184,7 +311,6 @@ pub(crate) fn pit_multiple(aperture: f64, wall: &Wall, lobe: &LobeAlbedo, i: Vec
     };
     let albedos = (lit, vis, lobe.hemispherical());
     if wall.is_mirror() && s > 0.0 {
-        // mirror walls: the pure-specular chains exactly, the closure for the rest
         return mixed_from_albedos(aperture, body, s, albedos)
             + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
     }
