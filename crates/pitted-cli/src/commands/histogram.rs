@@ -86,7 +86,8 @@ pub fn run(args: Args) -> Result<()> {
         Source::Texture => {
             let spec = args.histogram.spec(true)?;
             let size = args.size.as_deref().unwrap_or("512x512");
-            let (renderer, _) = super::texture::build(&args.look, &args.layout, size)?;
+            let (renderer, _) =
+                super::imaging_args::texture_renderer(&args.look, &args.layout, size)?;
             let region: Option<PixelRect> = args.region.as_deref().map(parse_region).transpose()?;
             let plane = renderer.luminance(&renderer.plane_radiance());
             (renderer.histogram(region, &spec)?, plane)

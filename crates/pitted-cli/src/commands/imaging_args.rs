@@ -6,8 +6,8 @@ use super::common::{parse_weighted, DirectionArgs};
 use crate::images::{BitDepth, ImageFormat};
 use anyhow::{bail, Context, Result};
 use pitted::imaging::{
-    Albedo, DiameterDistribution, HistogramSpec, LayoutKind, PixelRect, Projection, Scene,
-    SpectralAlbedo,
+    texture_domain, Albedo, DiameterDistribution, HistogramSpec, Layout, LayoutKind, LayoutSpec,
+    PixelRect, Projection, Scene, SpectralAlbedo, TextureRenderer, TextureSettings,
 };
 use pitted::{ApertureDistribution, Direction};
 use std::path::PathBuf;
@@ -374,4 +374,36 @@ impl HistogramArgs {
         spec.validate()?;
         Ok(spec)
     }
+}
+
+/// The layout and renderer of `pitted texture` (and of `histogram --texture`) for a look, layout options and size "WxH": the layout fills the
+/// texture's periodic patch ([`texture_domain`]), so the texture tiles.
+pub fn texture_renderer(
+    look: &LookArgs,
+    layout: &LayoutArgs,
+    size: &str,
+) -> Result<(TextureRenderer, Layout)> {
+    let (width, height) = parse_size(size)?;
+    let scene = look.scene(layout.seed)?;
+    let projection = look.projection.into();
+    let settings = TextureSettings {
+        width,
+        height,
+        samples_per_pixel: look.spp_or(4),
+        projection,
+        jitter_seed: look.jitter(SamplingArg::Jittered, layout.seed),
+    };
+    let (dw, dh) = texture_domain(width, height, projection, &scene.exitant)?;
+    let spec = LayoutSpec {
+        kind: layout.layout.into(),
+        width: dw,
+        height: dh,
+        coverage: layout.coverage,
+        diameters: layout.diameters()?,
+        apertures: layout.apertures()?,
+        seed: layout.seed,
+    };
+    let pits = Layout::generate(&spec)?;
+    let renderer = TextureRenderer::new(&pits, &scene, &settings)?;
+    Ok((renderer, pits))
 }

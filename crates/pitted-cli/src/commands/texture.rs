@@ -3,7 +3,7 @@
 //! and optional statistics as JSON.
 
 use super::imaging_args::{
-    parse_size, HistogramArgs, ImageOutputArgs, LayoutArg, LayoutArgs, LookArgs, SamplingArg,
+    texture_renderer, HistogramArgs, ImageOutputArgs, LayoutArg, LayoutArgs, LookArgs,
 };
 use crate::images::{
     histogram_json, radiance_channel_names, write_exr_streamed, write_png_streamed, Exposure,
@@ -11,10 +11,7 @@ use crate::images::{
 };
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use pitted::imaging::{
-    texture_domain, Layout, LayoutKind, LayoutSpec, PixelRect, RadianceHistogram, RenderStats,
-    TextureRenderer, TextureSettings,
-};
+use pitted::imaging::{LayoutKind, PixelRect, RadianceHistogram, RenderStats};
 
 /// Arguments of `pitted texture`.
 #[derive(clap::Args, Debug)]
@@ -33,38 +30,6 @@ pub struct Args {
     /// Rows rendered per band (tile row) streamed to the encoder; memory grows with it.
     #[arg(long, default_value_t = 64)]
     pub tile_rows: usize,
-}
-
-/// The layout and renderer for a look, layout options and size "WxH": the layout fills the
-/// texture's periodic patch ([`texture_domain`]), so the texture tiles.
-pub fn build(
-    look: &LookArgs,
-    layout: &LayoutArgs,
-    size: &str,
-) -> Result<(TextureRenderer, Layout)> {
-    let (width, height) = parse_size(size)?;
-    let scene = look.scene(layout.seed)?;
-    let projection = look.projection.into();
-    let settings = TextureSettings {
-        width,
-        height,
-        samples_per_pixel: look.spp_or(4),
-        projection,
-        jitter_seed: look.jitter(SamplingArg::Jittered, layout.seed),
-    };
-    let (dw, dh) = texture_domain(width, height, projection, &scene.exitant)?;
-    let spec = LayoutSpec {
-        kind: layout.layout.into(),
-        width: dw,
-        height: dh,
-        coverage: layout.coverage,
-        diameters: layout.diameters()?,
-        apertures: layout.apertures()?,
-        seed: layout.seed,
-    };
-    let pits = Layout::generate(&spec)?;
-    let renderer = TextureRenderer::new(&pits, &scene, &settings)?;
-    Ok((renderer, pits))
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal).
@@ -90,7 +55,7 @@ pub fn run(args: Args) -> Result<()> {
         // before the layout and the rendering, which may take long
         crate::output::Destination::check(path)?;
     }
-    let (renderer, layout) = build(&args.look, &args.layout, &args.size)?;
+    let (renderer, layout) = texture_renderer(&args.look, &args.layout, &args.size)?;
     let (w, h) = (renderer.width(), renderer.height());
     let nc = renderer.channels();
     let want_hist = args.image.stats;
