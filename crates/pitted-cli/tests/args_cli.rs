@@ -2,63 +2,59 @@
 //! (issue 11).
 
 mod common;
-use common::pitted;
+use common::{check_errors, fails_with_code as fails, pitted};
 use std::io::Read;
 use std::path::Path;
 use std::process::Stdio;
 
-/// Runs and expects exit status `code` with exactly one line on stderr containing `needle`.
-fn fails(args: &[&str], code: i32, needle: &str) -> String {
-    let out = pitted().args(args).assert().code(code).get_output().clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "{args:?}: expected one line, got {stderr:?}"
-    );
-    assert!(
-        lines[0].contains(needle),
-        "{args:?}: {stderr:?} lacks {needle:?}"
-    );
-    assert!(out.stdout.is_empty(), "{args:?}: printed {:?}", out.stdout);
-    lines[0].to_string()
-}
-
 #[test]
 fn negative_numbers_reach_the_range_checks() {
-    let one = ["brdf", "--theta-i", "30", "--theta-o", "20"];
-    let with = |extra: &[&str]| -> Vec<String> {
-        one.iter().chain(extra).map(|s| s.to_string()).collect()
-    };
-    for (extra, needle) in [
-        (
-            vec!["--phi-o", "-inf"],
-            "phi_o must be a finite number, got -inf",
-        ),
-        (vec!["--phi-i", "-nan"], "phi_i must be a finite number"),
-        (vec!["--albedo", "-1"], "albedo"),
-        (vec!["--coverage", "-.5"], "coverage"),
-        (vec!["--aperture", "-1e3"], "aperture"),
-    ] {
-        let args = with(&extra);
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let line = fails(&args, 1, needle);
-        assert!(!line.contains("unexpected argument"), "{line}");
-    }
+    // `unexpected argument` would mean clap took the value for a flag
+    check_errors(
+        &[],
+        &[
+            (
+                "brdf --theta-i 30 --theta-o 20 --phi-o -inf",
+                1,
+                "phi_o must be a finite number, got -inf",
+            ),
+            (
+                "brdf --theta-i 30 --theta-o 20 --phi-i -nan",
+                1,
+                "phi_i must be a finite number",
+            ),
+            (
+                "brdf --theta-i 30 --theta-o 20 --albedo -1",
+                1,
+                "albedo must be",
+            ),
+            (
+                "brdf --theta-i 30 --theta-o 20 --coverage -.5",
+                1,
+                "coverage must be",
+            ),
+            (
+                "brdf --theta-i 30 --theta-o 20 --aperture -1e3",
+                1,
+                "aperture must be",
+            ),
+            ("texton --albedo -1 --stats", 1, "albedo must be"),
+            ("histogram --range -1:-2 --size 8", 1, "range"),
+        ],
+    );
     // a negative azimuth is a valid direction
     pitted()
-        .args(one)
-        .args(["--phi-o", "-170.5"])
+        .args([
+            "brdf",
+            "--theta-i",
+            "30",
+            "--theta-o",
+            "20",
+            "--phi-o",
+            "-170.5",
+        ])
         .assert()
         .success();
-    let line = fails(&["texton", "--albedo", "-1", "--stats"], 1, "albedo");
-    assert!(!line.contains("unexpected argument"), "{line}");
-    fails(
-        &["histogram", "--range", "-1:-2", "--size", "8"],
-        1,
-        "range",
-    );
     // a range reaching below zero is allowed
     pitted()
         .args(["histogram", "--range", "-1:2", "--size", "8"])
@@ -68,34 +64,24 @@ fn negative_numbers_reach_the_range_checks() {
 
 #[test]
 fn usage_errors_exit_2() {
-    fails(&["brdf", "--theta-o", "20"], 2, "--theta-i");
-    fails(&["brdf", "--theta-i", "20"], 2, "--theta-o");
-    fails(&["brdf", "--bogus"], 2, "--bogus");
-    fails(&["brdf", "--theta-i", "x", "--theta-o", "1"], 2, "x");
     let dir = tempfile::tempdir().unwrap();
     let input = dir.path().join("in.csv");
     std::fs::write(&input, "theta_i,phi_i,theta_o,phi_o\n30,0,20,0\n").unwrap();
-    let input = input.to_str().unwrap();
-    // flags that would do nothing in the mode given
-    fails(&["brdf", "--input", input, "--json"], 2, "--json");
-    fails(
-        &["brdf", "--input", input, "--theta-i", "3"],
-        2,
-        "--theta-i",
-    );
     let out = dir.path().join("o.csv");
-    fails(
+    // `brdf --theta-o 20` and `brdf --bogus` are in brdf_cli's table
+    check_errors(
         &[
-            "brdf",
-            "--theta-i",
-            "3",
-            "--theta-o",
-            "4",
-            "--output",
-            out.to_str().unwrap(),
+            ("in", input.to_str().unwrap()),
+            ("out", out.to_str().unwrap()),
         ],
-        2,
-        "--input",
+        &[
+            ("brdf --theta-i 20", 2, "--theta-o"),
+            ("brdf --theta-i x --theta-o 1", 2, "x"),
+            // flags that would do nothing in the mode given
+            ("brdf --input {in} --json", 2, "--json"),
+            ("brdf --input {in} --theta-i 3", 2, "--theta-i"),
+            ("brdf --theta-i 3 --theta-o 4 --output {out}", 2, "--input"),
+        ],
     );
     assert!(!out.exists());
 }
@@ -103,29 +89,13 @@ fn usage_errors_exit_2() {
 #[test]
 fn numbers_in_messages_have_at_most_ten_significant_digits() {
     let line = fails(
-        &[
-            "brdf",
-            "--aperture-range",
-            "60:30",
-            "--theta-i",
-            "3",
-            "--theta-o",
-            "4",
-        ],
+        &common::words("brdf --aperture-range 60:30 --theta-i 3 --theta-o 4"),
         1,
         "60° > 30°",
     );
     assert!(!line.contains("9999"), "{line}");
     let line = fails(
-        &[
-            "brdf",
-            "--aperture",
-            "95",
-            "--theta-i",
-            "3",
-            "--theta-o",
-            "4",
-        ],
+        &common::words("brdf --aperture 95 --theta-i 3 --theta-o 4"),
         1,
         "95°",
     );
@@ -196,16 +166,22 @@ fn closed_stdout_ends_quietly_for_every_command() {
 
 #[test]
 fn work_is_bounded() {
-    // tolerance floor
-    fails(
-        &["albedo", "--tolerance", "1e-16"],
-        1,
-        "tolerance must be in [1e-12, 1)",
-    );
-    fails(
-        &["albedo", "--tolerance", "-1"],
-        1,
-        "tolerance must be in [1e-12, 1)",
+    check_errors(
+        &[],
+        &[
+            // tolerance floor
+            (
+                "albedo --tolerance 1e-16",
+                1,
+                "tolerance must be in [1e-12, 1)",
+            ),
+            (
+                "albedo --tolerance -1",
+                1,
+                "tolerance must be in [1e-12, 1)",
+            ),
+            ("histogram --bins 1048577 --size 8", 1, "bins"),
+        ],
     );
     // the largest bin count costs O(samples + bins), not O(bins²) (once ≈ 10¹² operations)
     let csv = pitted()
@@ -224,11 +200,6 @@ fn work_is_bounded() {
         .map(|l| l.split(',').nth(2).unwrap().parse::<f64>().unwrap())
         .sum();
     assert!((total - 1.0).abs() < 1e-9, "{total}");
-    fails(
-        &["histogram", "--bins", "1048577", "--size", "8"],
-        1,
-        "bins",
-    );
 }
 
 fn batch(input: &Path, output: &Path) -> std::process::Output {

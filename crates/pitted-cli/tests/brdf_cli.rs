@@ -1,260 +1,122 @@
 //! `pitted brdf` and `pitted albedo` end to end: every option, the batch mode, and the errors.
 
 mod common;
-use common::{fails_with, pitted};
+use common::{check_errors, json, num, pitted, stdout, with, words};
+use pitted::brdf::{Brdf, Exact};
+use pitted::{ApertureDistribution, Direction, Surface};
 use predicates::prelude::*;
 use std::f64::consts::PI;
 
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = pitted()
-        .args(args)
-        .arg("--json")
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    serde_json::from_slice(&out).unwrap()
+/// The library's exact BRDF of one pit shape (angles in degrees): what the command must print.
+/// MATH.md's table of values is tested once, against the library, in the core's tests.
+fn library(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> pitted::BrdfValue {
+    let surface = Surface::new(
+        albedo,
+        1.0,
+        ApertureDistribution::Single(aperture.to_radians()),
+    )
+    .unwrap();
+    let i = Direction::from_degrees(ti, 0.0).unwrap();
+    let e = Direction::from_degrees(to, dphi).unwrap();
+    Exact::new(surface).eval(&i, &e)
 }
 
 #[test]
-fn one_evaluation_prints_math_md_value() {
-    let out = pitted()
-        .args([
-            "brdf",
-            "--aperture",
-            "90",
-            "--albedo",
-            "0.8",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-        ])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v: f64 = String::from_utf8(out).unwrap().trim().parse().unwrap();
-    assert!((v - 0.27847463).abs() < 1.01e-8, "{v}");
+fn one_evaluation_prints_the_library_value() {
+    let out = stdout(&words(
+        "brdf --aperture 90 --albedo 0.8 --theta-i 30 --theta-o 20",
+    ));
+    let v: f64 = out.trim().parse().unwrap();
+    let want = library(90.0, 0.8, 30.0, 20.0, 0.0).total;
+    assert!((v - want).abs() < 1e-9 * want, "{v} vs {want}");
 }
 
 #[test]
 fn json_keys_and_parts() {
-    let v = json(&[
-        "brdf",
-        "--aperture",
-        "60",
-        "--albedo",
-        "0.9",
-        "--theta-i",
-        "45",
-        "--theta-o",
-        "30",
-        "--phi-o",
-        "90",
-    ]);
-    assert!((v["brdf"].as_f64().unwrap() - 0.28415600).abs() < 1.01e-8);
-    assert!((v["single"].as_f64().unwrap() - 0.22177753).abs() < 1.01e-8);
-    assert!((v["multiple"].as_f64().unwrap() - 0.06237847).abs() < 1.01e-8);
+    let v = json(&words(
+        "brdf --aperture 60 --albedo 0.9 --theta-i 45 --theta-o 30 --phi-o 90",
+    ));
+    let want = library(60.0, 0.9, 45.0, 30.0, 90.0);
+    for (key, want) in [
+        ("brdf", want.total),
+        ("single", want.single),
+        ("multiple", want.multiple),
+    ] {
+        assert!((num(&v, key) - want).abs() < 1e-9 * want, "{key}: {v}");
+    }
     assert!(v.get("stderr").is_none());
     // azimuths only matter through their difference
-    let w = json(&[
-        "brdf",
-        "--aperture",
-        "60",
-        "--albedo",
-        "0.9",
-        "--theta-i",
-        "45",
-        "--phi-i",
-        "30",
-        "--theta-o",
-        "30",
-        "--phi-o",
-        "120",
-    ]);
-    assert!((w["brdf"].as_f64().unwrap() - v["brdf"].as_f64().unwrap()).abs() < 1e-14);
+    let w = json(&words(
+        "brdf --aperture 60 --albedo 0.9 --theta-i 45 --phi-i 30 --theta-o 30 --phi-o 120",
+    ));
+    assert!((num(&w, "brdf") - num(&v, "brdf")).abs() < 1e-14);
 }
 
 #[test]
 fn coverage_mixes_with_the_plane() {
-    let full = json(&[
+    let full = num(
+        &json(&words("brdf --albedo 0.5 --theta-i 30 --theta-o 10")),
         "brdf",
-        "--albedo",
-        "0.5",
-        "--theta-i",
-        "30",
-        "--theta-o",
-        "10",
-    ]);
-    let part = json(&[
-        "brdf",
-        "--albedo",
-        "0.5",
-        "--coverage",
-        "0.25",
-        "--theta-i",
-        "30",
-        "--theta-o",
-        "10",
-    ]);
-    let want = 0.25 * full["brdf"].as_f64().unwrap() + 0.75 * 0.5 / PI;
-    assert!((part["brdf"].as_f64().unwrap() - want).abs() < 1e-14);
+    );
+    let part = json(&words(
+        "brdf --albedo 0.5 --coverage 0.25 --theta-i 30 --theta-o 10",
+    ));
+    let want = 0.25 * full + 0.75 * 0.5 / PI;
+    assert!((num(&part, "brdf") - want).abs() < 1e-14);
 }
 
 #[test]
 fn every_method_runs_and_agrees_where_it_should() {
-    let base = [
-        "brdf",
-        "--aperture",
-        "90",
-        "--albedo",
-        "0.7",
-        "--theta-i",
-        "40",
-        "--theta-o",
-        "25",
-        "--phi-o",
-        "180",
-    ];
-    let exact = json(&base)["brdf"].as_f64().unwrap();
-    let closed = json(&[&base[..], &["--method", "closed"]].concat())["brdf"]
-        .as_f64()
-        .unwrap();
-    assert!((exact - closed).abs() < 1e-12 * exact);
+    let base = words("brdf --aperture 90 --albedo 0.7 --theta-i 40 --theta-o 25 --phi-o 180");
+    let brdf = |extra: &str| num(&json(&with(&base, &words(extra))), "brdf");
+    let exact = brdf("");
+    assert!((exact - brdf("--method closed")).abs() < 1e-12 * exact);
     for method in ["montecarlo", "pathtrace"] {
-        let v = json(
-            &[
-                &base[..],
-                &["--method", method, "--samples", "20000", "--seed", "4"],
-            ]
-            .concat(),
-        );
-        let se = v["stderr"].as_f64().unwrap();
+        let v = json(&with(
+            &base,
+            &["--method", method, "--samples", "20000", "--seed", "4"],
+        ));
+        let se = num(&v, "stderr");
         assert!(
-            ((v["brdf"].as_f64().unwrap() - exact) / se).abs() < 4.0,
+            ((num(&v, "brdf") - exact) / se).abs() < 4.0,
             "{method}: {v}"
         );
     }
-    let lambert = json(&[&base[..], &["--method", "lambert"]].concat())["brdf"]
-        .as_f64()
-        .unwrap();
-    assert!((lambert - 0.7 / PI).abs() < 1e-15);
-    let on0 = json(&[&base[..], &["--method", "oren-nayar", "--sigma", "0"]].concat())["brdf"]
-        .as_f64()
-        .unwrap();
+    assert!((brdf("--method lambert") - 0.7 / PI).abs() < 1e-15);
+    let on0 = brdf("--method oren-nayar --sigma 0");
     assert!((on0 - 0.7 / PI).abs() < 1e-15);
-    let on = json(&[&base[..], &["--method", "oren-nayar", "--sigma", "30"]].concat())["brdf"]
-        .as_f64()
-        .unwrap();
-    let onq = json(
-        &[
-            &base[..],
-            &["--method", "oren-nayar-qualitative", "--sigma", "30"],
-        ]
-        .concat(),
-    )["brdf"]
-        .as_f64()
-        .unwrap();
-    assert!(on != on0 && onq != on0);
+    assert!(brdf("--method oren-nayar --sigma 30") != on0);
+    assert!(brdf("--method oren-nayar-qualitative --sigma 30") != on0);
 }
 
 #[test]
 fn seeds_make_stochastic_methods_reproducible() {
-    let args = [
-        "brdf",
-        "--theta-i",
-        "30",
-        "--theta-o",
-        "20",
-        "--method",
-        "montecarlo",
-        "--samples",
-        "500",
-    ];
-    let a = json(&[&args[..], &["--seed", "3"]].concat());
-    let b = json(&[&args[..], &["--seed", "3"]].concat());
-    let c = json(&[&args[..], &["--seed", "4"]].concat());
+    let args = words("brdf --theta-i 30 --theta-o 20 --method montecarlo --samples 500");
+    let a = json(&with(&args, &["--seed", "3"]));
+    let b = json(&with(&args, &["--seed", "3"]));
+    let c = json(&with(&args, &["--seed", "4"]));
     assert_eq!(a, b);
     assert_ne!(a["brdf"], c["brdf"]);
 }
 
 #[test]
 fn effect_switches_and_aperture_distributions() {
-    let base = [
-        "brdf",
-        "--aperture",
-        "70",
-        "--albedo",
-        "0.8",
-        "--theta-i",
-        "50",
-        "--theta-o",
-        "30",
-    ];
+    let base = words("brdf --aperture 70 --albedo 0.8 --theta-i 50 --theta-o 30");
     let full = json(&base);
-    let no_ir = json(&[&base[..], &["--no-interreflection"]].concat());
-    assert_eq!(no_ir["multiple"].as_f64().unwrap(), 0.0);
+    let no_ir = json(&with(&base, &["--no-interreflection"]));
+    assert_eq!(num(&no_ir, "multiple"), 0.0);
     assert_eq!(no_ir["single"], full["single"]);
-    let no_shadow = json(&[&base[..], &["--no-cast-shadow"]].concat());
-    assert!(no_shadow["single"].as_f64().unwrap() > full["single"].as_f64().unwrap());
-    let no_mask = json(&[&base[..], &["--no-interposition"]].concat());
-    assert!(no_mask["brdf"].as_f64().unwrap() != full["brdf"].as_f64().unwrap());
-    let a = json(&[
-        "brdf",
-        "--albedo",
-        "0.8",
-        "--theta-i",
-        "50",
-        "--theta-o",
-        "30",
-        "--aperture",
-        "30",
-    ]);
-    let b = json(&[
-        "brdf",
-        "--albedo",
-        "0.8",
-        "--theta-i",
-        "50",
-        "--theta-o",
-        "30",
-        "--aperture",
-        "90",
-    ]);
-    let mix = json(&[
-        "brdf",
-        "--albedo",
-        "0.8",
-        "--theta-i",
-        "50",
-        "--theta-o",
-        "30",
-        "--apertures",
-        "30:1,90:3",
-    ]);
-    let want = 0.25 * a["brdf"].as_f64().unwrap() + 0.75 * b["brdf"].as_f64().unwrap();
-    assert!((mix["brdf"].as_f64().unwrap() - want).abs() < 1e-14);
-    let range = json(&[
-        "brdf",
-        "--albedo",
-        "0.8",
-        "--theta-i",
-        "50",
-        "--theta-o",
-        "30",
-        "--aperture-range",
-        "30:90",
-    ]);
-    let r = range["brdf"].as_f64().unwrap();
-    let (lo, hi) = (a["brdf"].as_f64().unwrap(), b["brdf"].as_f64().unwrap());
-    assert!(r > lo.min(hi) && r < lo.max(hi));
-    fails_with(
-        &[&base[..], &["--no-cast-shadow", "--method", "closed"]].concat(),
-        "need method exact or montecarlo, got method closed",
-    );
+    let no_shadow = json(&with(&base, &["--no-cast-shadow"]));
+    assert!(num(&no_shadow, "single") > num(&full, "single"));
+    let no_mask = json(&with(&base, &["--no-interposition"]));
+    assert!(num(&no_mask, "brdf") != num(&full, "brdf"));
+    let plane = words("brdf --albedo 0.8 --theta-i 50 --theta-o 30");
+    let brdf = |extra: &str| num(&json(&with(&plane, &words(extra))), "brdf");
+    let (a, b) = (brdf("--aperture 30"), brdf("--aperture 90"));
+    let want = 0.25 * a + 0.75 * b;
+    assert!((brdf("--apertures 30:1,90:3") - want).abs() < 1e-14);
+    let r = brdf("--aperture-range 30:90");
+    assert!(r > a.min(b) && r < a.max(b));
 }
 
 #[test]
@@ -286,26 +148,20 @@ fn batch_csv_with_overrides_and_pass_through() {
     let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), 2);
     assert_eq!(&rows[1][6], "b, quoted");
-    let v: f64 = rows[0][7].parse().unwrap();
-    assert!((v - 0.27847463).abs() < 1.01e-8);
-    // row 2 overrides the albedo; compare with a single evaluation
-    let one = json(&[
-        "brdf",
-        "--aperture",
-        "90",
-        "--albedo",
-        "0.9",
-        "--theta-i",
-        "45",
-        "--theta-o",
-        "30",
-        "--phi-o",
-        "90",
-    ]);
-    assert_eq!(
-        rows[1][7].parse::<f64>().unwrap(),
-        one["brdf"].as_f64().unwrap()
-    );
+    // each row as a single evaluation; row 2 overrides the albedo
+    for (row, line) in [
+        (
+            0,
+            "brdf --aperture 90 --albedo 0.8 --theta-i 30 --theta-o 20",
+        ),
+        (
+            1,
+            "brdf --aperture 90 --albedo 0.9 --theta-i 45 --theta-o 30 --phi-o 90",
+        ),
+    ] {
+        let got: f64 = rows[row][7].parse().unwrap();
+        assert_eq!(got, num(&json(&words(line)), "brdf"), "row {row}");
+    }
     // aperture and coverage columns too, and stdout output
     std::fs::write(
         &input,
@@ -323,20 +179,10 @@ fn batch_csv_with_overrides_and_pass_through() {
     let text = String::from_utf8(out).unwrap();
     let last = text.lines().nth(1).unwrap();
     let got: f64 = last.split(',').nth(6).unwrap().parse().unwrap();
-    let want = json(&[
-        "brdf",
-        "--albedo",
-        "0.8",
-        "--aperture",
-        "60",
-        "--coverage",
-        "0.5",
-        "--theta-i",
-        "30",
-        "--theta-o",
-        "20",
-    ]);
-    assert_eq!(got, want["brdf"].as_f64().unwrap());
+    let want = json(&words(
+        "brdf --albedo 0.8 --aperture 60 --coverage 0.5 --theta-i 30 --theta-o 20",
+    ));
+    assert_eq!(got, num(&want, "brdf"));
 }
 
 #[test]
@@ -370,262 +216,89 @@ fn batch_with_stochastic_method_adds_stderr_column() {
 #[test]
 fn batch_errors_name_the_line_and_leave_no_output() {
     let dir = tempfile::tempdir().unwrap();
-    let input = dir.path().join("bad.csv");
-    let output = dir.path().join("out.csv");
-    std::fs::write(
-        &input,
+    let file = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let bad = file(
+        "bad.csv",
         "theta_i,phi_i,theta_o,phi_o\n30,0,20,0\n30,0,abc,0\n",
-    )
-    .unwrap();
-    let mut cmd = pitted();
-    cmd.args(["brdf", "--input"])
-        .arg(&input)
-        .arg("--output")
-        .arg(&output);
-    let err = String::from_utf8(cmd.assert().failure().get_output().stderr.clone()).unwrap();
-    assert!(err.contains("line 3") && err.contains("theta_o"), "{err}");
-    assert_eq!(err.trim().lines().count(), 1);
+    );
+    let range = file("range.csv", "theta_i,phi_i,theta_o,phi_o\n95,0,20,0\n");
+    let ragged = file("ragged.csv", "theta_i,phi_i,theta_o,phi_o\n30,0,20\n");
+    let column = file("column.csv", "theta_i,phi_i,theta_o\n30,0,20\n");
+    let none = dir.path().join("none.csv").to_str().unwrap().to_string();
+    let output = dir.path().join("out.csv");
+    let out = output.to_str().unwrap();
+    check_errors(
+        &[
+            ("bad", &bad),
+            ("range", &range),
+            ("ragged", &ragged),
+            ("column", &column),
+            ("none", &none),
+            ("out", out),
+        ],
+        &[
+            (
+                "brdf --input {bad} --output {out}",
+                1,
+                "line 3: column theta_o",
+            ),
+            ("brdf --input {range}", 1, "line 2"),
+            ("brdf --input {ragged}", 1, "line 2"),
+            ("brdf --input {column}", 1, "phi_o"),
+            ("brdf --input {none}", 1, "cannot open"),
+        ],
+    );
     assert!(
         !output.exists(),
         "a failed batch must not leave a partial file"
-    );
-    // out-of-range value on a row
-    std::fs::write(&input, "theta_i,phi_i,theta_o,phi_o\n95,0,20,0\n").unwrap();
-    fails_with(&["brdf", "--input", input.to_str().unwrap()], "line 2");
-    // ragged row
-    std::fs::write(&input, "theta_i,phi_i,theta_o,phi_o\n30,0,20\n").unwrap();
-    fails_with(&["brdf", "--input", input.to_str().unwrap()], "line 2");
-    // missing column
-    std::fs::write(&input, "theta_i,phi_i,theta_o\n30,0,20\n").unwrap();
-    fails_with(&["brdf", "--input", input.to_str().unwrap()], "phi_o");
-    // missing file
-    fails_with(
-        &[
-            "brdf",
-            "--input",
-            dir.path().join("none.csv").to_str().unwrap(),
-        ],
-        "cannot open",
     );
 }
 
 #[test]
 fn bad_arguments_exit_nonzero_with_one_line() {
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--method",
-            "foo",
-        ],
-        "foo",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--aperture",
-            "100",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-        ],
-        "aperture must be in (0°, 90°]",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--aperture",
-            "0",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-        ],
-        "aperture",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--albedo",
-            "1.5",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-        ],
-        "albedo must be in [0, 1]",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--albedo",
-            "NaN",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-        ],
-        "albedo",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--coverage",
-            "-0.1",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-        ],
-        "coverage",
-    );
-    fails_with(
-        &["brdf", "--theta-i", "91", "--theta-o", "20"],
-        "theta_i must be in [0°, 90°]",
-    );
-    fails_with(&["brdf", "--theta-i", "30", "--theta-o", "-1"], "theta_o");
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--phi-o",
-            "inf",
-        ],
-        "phi_o",
-    );
-    fails_with(&["brdf", "--theta-o", "20"], "--theta-i is required");
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--sigma",
-            "95",
-            "--method",
-            "oren-nayar",
-        ],
-        "sigma",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--method",
-            "montecarlo",
-            "--samples",
-            "1",
-        ],
-        "samples",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--apertures",
-            "30:-1",
-        ],
-        "weight",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--apertures",
-            "30",
-        ],
-        "APERTURE:WEIGHT",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--aperture-range",
-            "80:20",
-        ],
-        "aperture",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--phi-o",
-            "45",
-            "--method",
-            "closed",
-        ],
-        "plane of incidence",
-    );
-    fails_with(
-        &[
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--aperture",
-            "60",
-            "--method",
-            "closed",
-        ],
-        "90°",
-    );
-    fails_with(&["brdf", "--bogus"], "--bogus");
+    let cases: &[(&str, i32, &str)] = &[
+        ("brdf --theta-i 30 --theta-o 20 --method foo", 2, "foo"),
+        ("brdf --aperture 100 --theta-i 30 --theta-o 20", 1, "aperture must be in (0°, 90°]"),
+        ("brdf --aperture 0 --theta-i 30 --theta-o 20", 1, "aperture"),
+        ("brdf --albedo 1.5 --theta-i 30 --theta-o 20", 1, "albedo must be in [0, 1]"),
+        ("brdf --albedo NaN --theta-i 30 --theta-o 20", 1, "albedo"),
+        ("brdf --coverage -0.1 --theta-i 30 --theta-o 20", 1, "coverage"),
+        ("brdf --theta-i 91 --theta-o 20", 1, "theta_i must be in [0°, 90°]"),
+        ("brdf --theta-i 30 --theta-o -1", 1, "theta_o"),
+        ("brdf --theta-i 30 --theta-o 20 --phi-o inf", 1, "phi_o"),
+        ("brdf --theta-o 20", 2, "--theta-i is required"),
+        ("brdf --theta-i 30 --theta-o 20 --sigma 95 --method oren-nayar", 1, "sigma"),
+        ("brdf --theta-i 30 --theta-o 20 --method montecarlo --samples 1", 1, "samples"),
+        ("brdf --theta-i 30 --theta-o 20 --apertures 30:-1", 1, "weight"),
+        ("brdf --theta-i 30 --theta-o 20 --apertures 30", 1, "APERTURE:WEIGHT"),
+        ("brdf --theta-i 30 --theta-o 20 --aperture-range 80:20", 1, "aperture"),
+        ("brdf --theta-i 30 --theta-o 20 --phi-o 45 --method closed", 1, "plane of incidence"),
+        ("brdf --theta-i 30 --theta-o 20 --aperture 60 --method closed", 1, "90°"),
+        (
+            "brdf --aperture 70 --albedo 0.8 --theta-i 50 --theta-o 30 --no-cast-shadow --method closed",
+            1,
+            "need method exact or montecarlo, got method closed",
+        ),
+        ("brdf --bogus", 2, "--bogus"),
+        ("albedo --theta-i 120", 1, "theta_i"),
+        ("albedo --tolerance 0", 1, "tolerance"),
+    ];
+    check_errors(&[], cases);
 }
 
 #[test]
 fn albedo_command_matches_closed_form() {
-    let v = json(&[
-        "albedo",
-        "--aperture",
-        "60",
-        "--albedo",
-        "0.9",
-        "--theta-i",
-        "40",
-    ]);
-    let closed = v["closed_form"].as_f64().unwrap();
+    let v = json(&words("albedo --aperture 60 --albedo 0.9 --theta-i 40"));
+    let closed = num(&v, "closed_form");
     let h2 = (30f64.to_radians()).sin().powi(2);
     assert!((closed - 0.9 * (1.0 - h2) / (1.0 - 0.9 * h2)).abs() < 1e-15);
-    assert!((v["integrated"].as_f64().unwrap() - closed).abs() < 1e-6 * closed);
-    pitted()
-        .args([
-            "albedo",
-            "--aperture",
-            "90",
-            "--albedo",
-            "1",
-            "--theta-i",
-            "0",
-        ])
-        .assert()
-        .success()
-        .stdout(predicate::str::contains("closed form"));
-    fails_with(&["albedo", "--theta-i", "120"], "theta_i");
-    fails_with(&["albedo", "--tolerance", "0"], "tolerance");
+    assert!((num(&v, "integrated") - closed).abs() < 1e-6 * closed);
+    let text = stdout(&words("albedo --aperture 90 --albedo 1 --theta-i 0"));
+    assert!(text.contains("closed form"), "{text}");
 }
 
 #[test]

@@ -6,23 +6,14 @@
 
 use assert_cmd::Command;
 mod common;
-use common::{curet_dir, fails_with, nist_file, pitted};
+use common::{check_errors, curet_dir, json, nist_file, pitted, stdout};
 use std::path::PathBuf;
-
-fn stdout_of(args: &[&str]) -> String {
-    let out = pitted().args(args).assert().success().get_output().clone();
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn json_of(args: &[&str]) -> serde_json::Value {
-    serde_json::from_str(&stdout_of(args)).unwrap()
-}
 
 #[test]
 fn one_sample_json_has_the_documented_keys() {
     let Some(curet) = curet_dir() else { return };
     let dir = curet.clone();
-    let v = json_of(&[
+    let v = json(&[
         "fit",
         "--curet-dir",
         &dir,
@@ -30,7 +21,6 @@ fn one_sample_json_has_the_documented_keys() {
         "11",
         "--model",
         "pitted",
-        "--json",
     ]);
     for key in ["model", "params", "stderr", "rms", "rel_rms", "n"] {
         assert!(v.get(key).is_some(), "missing key {key} in {v}");
@@ -52,15 +42,7 @@ fn one_sample_json_has_the_documented_keys() {
     assert!(v.get("residuals").is_none());
 
     // --model all: an array of four fits, in the documented order; residuals on request
-    let all = json_of(&[
-        "fit",
-        "--curet-dir",
-        &dir,
-        "--sample",
-        "11",
-        "--json",
-        "--residuals",
-    ]);
+    let all = json(&["fit", "--curet-dir", &dir, "--sample", "11", "--residuals"]);
     let fits = all.as_array().unwrap();
     let models: Vec<&str> = fits.iter().map(|f| f["model"].as_str().unwrap()).collect();
     assert_eq!(
@@ -95,7 +77,7 @@ fn curet_dir_comes_from_the_environment() {
 #[test]
 fn text_report_names_the_sample_and_the_best_model() {
     let Some(curet) = curet_dir() else { return };
-    let text = stdout_of(&["fit", "--curet-dir", &curet, "--sample", "61"]);
+    let text = stdout(&["fit", "--curet-dir", &curet, "--sample", "61"]);
     assert!(
         text.starts_with("CUReT sample 61: 165 measurements (40 missing values skipped)"),
         "{text}"
@@ -120,29 +102,21 @@ fn user_csv_and_nist_files_are_fitted() {
     }
     let path = dir.path().join("lambertian.csv");
     std::fs::write(&path, csv).unwrap();
-    let v = json_of(&[
+    let v = json(&[
         "fit",
         "--data",
         path.to_str().unwrap(),
         "--model",
         "lambert",
-        "--json",
     ]);
     assert!((v["params"]["albedo"].as_f64().unwrap() - 0.5).abs() < 1e-10);
     assert_eq!(v["n"], 48);
-    let v = json_of(&[
-        "fit",
-        "--data",
-        path.to_str().unwrap(),
-        "--model",
-        "pitted",
-        "--json",
-    ]);
+    let v = json(&["fit", "--data", path.to_str().unwrap(), "--model", "pitted"]);
     assert!((v["params"]["albedo"].as_f64().unwrap() - 0.5).abs() < 1e-6);
     assert!(v["rms"].as_f64().unwrap() < 1e-8);
 
     // NIST PTFE, one wavelength: near-Lambertian, Oren–Nayar finds σ ≈ 0
-    let v = json_of(&[
+    let v = json(&[
         "fit",
         "--nist",
         &nist,
@@ -150,7 +124,6 @@ fn user_csv_and_nist_files_are_fitted() {
         "0.532",
         "--model",
         "oren-nayar",
-        "--json",
     ]);
     assert_eq!(v["n"], 1824);
     assert!(v["params"]["sigma_deg"].as_f64().unwrap() < 5.0);
@@ -211,7 +184,7 @@ fn all_samples_write_csv_and_markdown() {
         }
     }
     // sample 11 row of the pitted model agrees with a single fit
-    let single = json_of(&[
+    let single = json(&[
         "fit",
         "--curet-dir",
         &curet,
@@ -219,7 +192,6 @@ fn all_samples_write_csv_and_markdown() {
         "11",
         "--model",
         "pitted",
-        "--json",
     ]);
     let row = rows
         .iter()
@@ -246,100 +218,87 @@ fn all_samples_write_csv_and_markdown() {
 #[test]
 fn markdown_goes_to_stdout_by_default() {
     let Some(curet) = curet_dir() else { return };
-    let text = stdout_of(&["fit", "--curet-dir", &curet, "--all", "--starts", "1"]);
+    let text = stdout(&["fit", "--curet-dir", &curet, "--all", "--starts", "1"]);
     assert!(text.starts_with("| sample |"), "{text}");
 }
 
 #[test]
 fn errors_exit_with_one_line() {
-    let Some(curet) = curet_dir() else { return };
-    let Some(nist) = nist_file() else { return };
-    let dir = curet.clone();
-    fails_with(
-        &["fit", "--curet-dir", &dir, "--sample", "99"],
-        "99 is not in the database",
-    );
-    fails_with(
-        &["fit", "--curet-dir", "/nonexistent/curet", "--sample", "11"],
-        "cannot be read",
-    );
-    fails_with(
-        &["fit", "--sample", "11", "--data", "x.csv"],
-        "cannot be used with",
-    );
-    fails_with(&["fit", "--curet-dir", &dir], "required");
-    fails_with(
-        &["fit", "--curet-dir", &dir, "--all", "--json"],
-        "cannot be used with",
-    );
-    fails_with(
-        &[
-            "fit",
-            "--curet-dir",
-            &dir,
-            "--sample",
-            "11",
-            "--model",
-            "gauss",
-        ],
-        "gauss",
-    );
-    fails_with(
-        &[
-            "fit",
-            "--curet-dir",
-            &dir,
-            "--sample",
-            "11",
-            "--mixture-step",
-            "0",
-        ],
-        "--mixture-step",
-    );
-    fails_with(
-        &[
-            "fit",
-            "--curet-dir",
-            &dir,
-            "--sample",
-            "11",
-            "--starts",
-            "0",
-        ],
-        "starts",
-    );
-    fails_with(
-        &[
-            "fit",
-            "--nist",
-            &nist,
-            "--wavelength",
-            "0.7",
-            "--model",
-            "lambert",
-        ],
-        "0.7 µm is not in the data",
-    );
     // A malformed user file: line and column
     let tmp = tempfile::tempdir().unwrap();
-    let path: PathBuf = tmp.path().join("bad.csv");
+    let bad: PathBuf = tmp.path().join("bad.csv");
     std::fs::write(
-        &path,
+        &bad,
         "theta_i,phi_i,theta_o,phi_o,brdf\n10,0,20,0,0.1\n10,0,20,0,abc\n",
     )
     .unwrap();
-    fails_with(
-        &["fit", "--data", path.to_str().unwrap()],
-        "line 3, column 11",
-    );
-    // A failed --all leaves no partial CSV behind
     let out = tmp.path().join("t.csv");
-    pitted()
-        .args(["fit", "--curet-dir", "/nonexistent/curet", "--all", "-o"])
-        .arg(&out)
-        .assert()
-        .failure();
+    let vars = [
+        ("bad", bad.to_str().unwrap()),
+        ("out", out.to_str().unwrap()),
+    ];
+    check_errors(
+        &vars,
+        &[
+            (
+                "fit --curet-dir /nonexistent/curet --sample 11",
+                1,
+                "cannot be read",
+            ),
+            ("fit --sample 11 --data x.csv", 2, "cannot be used with"),
+            ("fit --data {bad}", 1, "line 3, column 11"),
+            // a failed --all leaves no partial CSV behind
+            (
+                "fit --curet-dir /nonexistent/curet --all -o {out}",
+                1,
+                "cannot be read",
+            ),
+        ],
+    );
     assert!(!out.exists());
+    let Some(curet) = curet_dir() else { return };
+    let Some(nist) = nist_file() else { return };
+    check_errors(
+        &[("curet", &curet), ("nist", &nist)],
+        &[
+            (
+                "fit --curet-dir {curet} --sample 99",
+                1,
+                "99 is not in the database",
+            ),
+            ("fit --curet-dir {curet}", 2, "required"),
+            (
+                "fit --curet-dir {curet} --all --json",
+                2,
+                "cannot be used with",
+            ),
+            (
+                "fit --curet-dir {curet} --sample 11 --model gauss",
+                2,
+                "gauss",
+            ),
+            (
+                "fit --curet-dir {curet} --sample 11 --mixture-step 0",
+                1,
+                "--mixture-step",
+            ),
+            (
+                "fit --curet-dir {curet} --sample 11 --starts 0",
+                1,
+                "starts",
+            ),
+            (
+                "fit --curet-dir {curet} --sample 11 --exclude-specular -1",
+                1,
+                "--exclude-specular",
+            ),
+            (
+                "fit --nist {nist} --wavelength 0.7 --model lambert",
+                1,
+                "0.7 µm is not in the data",
+            ),
+        ],
+    );
 }
 
 #[test]
@@ -348,7 +307,7 @@ fn specular_cone_is_left_out() {
     let dir = curet.clone();
     let db = pitted::measured::curet::load(&dir).unwrap();
     let kept = pitted::measured::without_specular(&db.sample(11).unwrap(), 20f64.to_radians());
-    let v = json_of(&[
+    let v = json(&[
         "fit",
         "--curet-dir",
         &dir,
@@ -358,11 +317,10 @@ fn specular_cone_is_left_out() {
         "lambert",
         "--exclude-specular",
         "20",
-        "--json",
     ]);
     assert_eq!(v["n"].as_u64().unwrap() as usize, kept.len());
     assert!(kept.len() < 205);
-    let text = stdout_of(&[
+    let text = stdout(&[
         "fit",
         "--curet-dir",
         &dir,
@@ -376,18 +334,6 @@ fn specular_cone_is_left_out() {
     assert!(
         text.contains("of the specular direction left out"),
         "{text}"
-    );
-    fails_with(
-        &[
-            "fit",
-            "--curet-dir",
-            &dir,
-            "--sample",
-            "11",
-            "--exclude-specular",
-            "-1",
-        ],
-        "--exclude-specular",
     );
 }
 
@@ -410,37 +356,78 @@ fn lambertian_rows(n: usize) -> String {
 }
 
 #[test]
-fn measurements_that_are_not_a_brdf_are_refused() {
+fn hostile_files_fail_with_one_line() {
     let dir = tempfile::tempdir().unwrap();
-    let neg = csv_file(&dir, "neg.csv", b"10,0,20,0,0.3\n10,0,30,0,-5.11\n");
-    fails_with(
-        &["fit", "--data", &neg],
-        "neg.csv line 2, column 11: brdf must be ≥ 0",
+    let mut huge = b"10,0,20,0,0.3\n10,0,20,0,0.".to_vec();
+    huge.extend_from_slice(&vec![b'1'; 3 << 20]);
+    let files = [
+        ("neg", b"10,0,20,0,0.3\n10,0,30,0,-5.11\n".to_vec()),
+        ("inf", b"10,0,20,0,0.3\n10,0,30,0,inf\n".to_vec()),
+        ("zeros", "10,0,20,0,0\n".repeat(30).into_bytes()),
+        ("one", b"10,0,20,0,0.3\n".to_vec()),
+        ("three", lambertian_rows(3).into_bytes()),
+        (
+            "open",
+            b"theta_i,phi_i,theta_o,phi_o,brdf,note\n10,0,20,0,0.3,\"open\n10,0,30,0,0.3,x\n"
+                .to_vec(),
+        ),
+        ("huge", huge),
+    ];
+    let paths: Vec<(&str, String)> = files
+        .iter()
+        .map(|(name, bytes)| (*name, csv_file(&dir, &format!("{name}.csv"), bytes)))
+        .collect();
+    let mut vars: Vec<(&str, &str)> = paths.iter().map(|(n, p)| (*n, p.as_str())).collect();
+    vars.push(("folder", dir.path().to_str().unwrap()));
+    check_errors(
+        &vars,
+        &[
+            // measurements that are not a BRDF
+            (
+                "fit --data {neg}",
+                1,
+                "neg.csv line 2, column 11: brdf must be ≥ 0",
+            ),
+            (
+                "fit --data {inf}",
+                1,
+                "line 2, column 11: brdf must be a finite",
+            ),
+            ("fit --data {zeros}", 1, "every measured BRDF is 0"),
+            // too few measurements for the models they cannot determine
+            ("fit --data {one}", 1, "too few for any model"),
+            (
+                "fit --data {one} --model pitted-mixture",
+                1,
+                "pitted-mixture has 20 parameters and needs at least 21",
+            ),
+            (
+                "fit --data {three} --model pitted",
+                1,
+                "pitted has 3 parameters",
+            ),
+            // readers refuse open quotes and huge lines
+            (
+                "fit --data {open}",
+                1,
+                "open.csv line 2, column 15: unterminated quote",
+            ),
+            (
+                "fit --data {huge}",
+                1,
+                "huge.csv line 2: is longer than 1048576 bytes",
+            ),
+            // a folder is not a data file
+            ("fit --data {folder}", 1, "cannot be read"),
+        ],
     );
-    let inf = csv_file(&dir, "inf.csv", b"10,0,20,0,0.3\n10,0,30,0,inf\n");
-    fails_with(
-        &["fit", "--data", &inf],
-        "line 2, column 11: brdf must be a finite",
-    );
-    let zeros = csv_file(&dir, "zeros.csv", "10,0,20,0,0\n".repeat(30).as_bytes());
-    fails_with(&["fit", "--data", &zeros], "every measured BRDF is 0");
 }
 
 #[test]
-fn too_few_measurements_refuse_the_models_they_cannot_determine() {
+fn too_few_measurements_leave_the_models_they_cannot_determine_unfitted() {
     let dir = tempfile::tempdir().unwrap();
-    let one = csv_file(&dir, "one.csv", b"10,0,20,0,0.3\n");
-    fails_with(&["fit", "--data", &one], "too few for any model");
-    fails_with(
-        &["fit", "--data", &one, "--model", "pitted-mixture"],
-        "pitted-mixture has 20 parameters and needs at least 21",
-    );
     let three = csv_file(&dir, "three.csv", lambertian_rows(3).as_bytes());
-    fails_with(
-        &["fit", "--data", &three, "--model", "pitted"],
-        "pitted has 3 parameters",
-    );
-    let text = stdout_of(&["fit", "--data", &three]);
+    let text = stdout(&["fit", "--data", &three]);
     assert!(
         text.contains("pitted          not fitted: pitted has 3 parameters"),
         "{text}"
@@ -455,7 +442,7 @@ fn too_few_measurements_refuse_the_models_they_cannot_determine() {
         "{best}"
     );
     assert!(!text.contains("0.0000 ") && !text.contains("NaN"), "{text}");
-    let v = json_of(&["fit", "--data", &three, "--json"]);
+    let v = json(&["fit", "--data", &three]);
     let fitted: Vec<(String, bool)> = v
         .as_array()
         .unwrap()
@@ -488,7 +475,7 @@ fn a_rank_deficient_jacobian_gives_undetermined_errors() {
         .map(|k| format!("30,0,20,0,{}\n", 0.2 + 0.01 * (k as f64).sin()))
         .collect();
     let same = csv_file(&dir, "same.csv", rows.as_bytes());
-    let v = json_of(&["fit", "--data", &same, "--model", "pitted", "--json"]);
+    let v = json(&["fit", "--data", &same, "--model", "pitted"]);
     let undetermined: Vec<&str> = v["undetermined"]
         .as_array()
         .unwrap()
@@ -499,12 +486,12 @@ fn a_rank_deficient_jacobian_gives_undetermined_errors() {
     for (_, se) in v["stderr"].as_object().unwrap() {
         assert!(se.is_null(), "{v}");
     }
-    let text = stdout_of(&["fit", "--data", &same, "--model", "pitted"]);
+    let text = stdout(&["fit", "--data", &same, "--model", "pitted"]);
     assert_eq!(text.matches("(undetermined)").count(), 3, "{text}");
     assert!(!text.contains('±'), "{text}");
     // Lambert's single parameter is determined by the same data: the mean, with the error of
     // a mean, σ/√n (computed here independently)
-    let v = json_of(&["fit", "--data", &same, "--model", "lambert", "--json"]);
+    let v = json(&["fit", "--data", &same, "--model", "lambert"]);
     let f: Vec<f64> = (0..40).map(|k| 0.2 + 0.01 * (k as f64).sin()).collect();
     let mean = f.iter().sum::<f64>() / 40.0;
     let s2 = f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 39.0;
@@ -515,35 +502,12 @@ fn a_rank_deficient_jacobian_gives_undetermined_errors() {
 }
 
 #[test]
-fn readers_accept_a_bom_and_refuse_open_quotes_and_huge_lines() {
+fn readers_accept_a_bom() {
     let dir = tempfile::tempdir().unwrap();
     let mut bom = b"\xEF\xBB\xBFtheta_i,phi_i,theta_o,phi_o,brdf,note\n".to_vec();
     bom.extend_from_slice(b"10,0,20,0,0.3,\"a, quoted note\"\n");
     bom.extend_from_slice(lambertian_rows(5).replace('\n', ",x\n").as_bytes());
     let p = csv_file(&dir, "bom.csv", &bom);
-    let text = stdout_of(&["fit", "--data", &p, "--model", "lambert"]);
+    let text = stdout(&["fit", "--data", &p, "--model", "lambert"]);
     assert!(text.contains("6 measurements"), "{text}");
-    let open = csv_file(
-        &dir,
-        "open.csv",
-        b"theta_i,phi_i,theta_o,phi_o,brdf,note\n10,0,20,0,0.3,\"open\n10,0,30,0,0.3,x\n",
-    );
-    fails_with(
-        &["fit", "--data", &open],
-        "open.csv line 2, column 15: unterminated quote",
-    );
-    let mut huge = b"10,0,20,0,0.3\n10,0,20,0,0.".to_vec();
-    huge.extend_from_slice(&vec![b'1'; 3 << 20]);
-    let p = csv_file(&dir, "huge.csv", &huge);
-    fails_with(
-        &["fit", "--data", &p],
-        "huge.csv line 2: is longer than 1048576 bytes",
-    );
-}
-
-#[test]
-fn a_folder_is_not_a_data_file() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path().to_str().unwrap().to_string();
-    fails_with(&["fit", "--data", &d], "cannot be read");
 }

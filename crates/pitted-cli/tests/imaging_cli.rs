@@ -3,7 +3,7 @@
 //! determinism, streaming, and the one-line errors.
 
 mod common;
-use common::{fails_with, pitted};
+use common::{check_errors, num, pitted};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -38,12 +38,6 @@ fn grey8(path: &Path) -> image::GrayImage {
         image::DynamicImage::ImageLuma8(i) => i,
         other => panic!("not 8-bit grey: {:?}", other.color()),
     }
-}
-
-fn f(v: &serde_json::Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("no number {key} in {v}"))
 }
 
 #[test]
@@ -92,7 +86,7 @@ fn texton_stats_agree_with_the_exact_brdf() {
         ] {
             assert!(v[key].is_number(), "{key} missing in {v}");
         }
-        let rel = |a: &str, b: &str| (f(&v, a) - f(&v, b)).abs() / f(&v, b);
+        let rel = |a: &str, b: &str| (num(&v, a) - num(&v, b)).abs() / num(&v, b);
         assert!(
             rel("orifice_mean_radiance", "pit_model_radiance") < 1e-3,
             "{v}"
@@ -122,7 +116,7 @@ fn texton_stats_agree_with_the_exact_brdf() {
         "180",
     ]);
     let expected = 0.20887861 * 30f64.to_radians().cos();
-    assert!((f(&v, "pit_model_radiance") - expected).abs() < 1e-8);
+    assert!((num(&v, "pit_model_radiance") - expected).abs() < 1e-8);
 }
 
 #[test]
@@ -278,12 +272,13 @@ fn texture_stats_match_the_model_for_each_layout() {
         for key in ["mean_radiance", "model_radiance", "coverage", "histogram"] {
             assert!(!v[key].is_null(), "{key} missing in {v}");
         }
-        let rel = (f(&v, "mean_radiance") - f(&v, "model_radiance")) / f(&v, "model_radiance");
+        let rel =
+            (num(&v, "mean_radiance") - num(&v, "model_radiance")) / num(&v, "model_radiance");
         assert!(rel.abs() < 1e-3, "{layout}: {rel:.2e} {v}");
         let requested: f64 = coverage.parse().unwrap();
         let half_pit = 0.5 * PI * 49.0 / (160.0 * 128.0 / 30f64.to_radians().cos());
         assert!(
-            (f(&v, "coverage") - requested).abs() <= half_pit,
+            (num(&v, "coverage") - requested).abs() <= half_pit,
             "{layout}: {v}"
         );
         // plane included by default: its share is about 1 − coverage
@@ -293,7 +288,7 @@ fn texture_stats_match_the_model_for_each_layout() {
             .iter()
             .map(|x| x.as_f64().unwrap())
             .sum();
-        assert!((plane - (1.0 - f(&v, "sampled_coverage"))).abs() < 1e-9);
+        assert!((plane - (1.0 - num(&v, "sampled_coverage"))).abs() < 1e-9);
     }
 }
 
@@ -356,7 +351,7 @@ fn textures_stream_in_bands_and_are_reproducible_by_seed() {
         "--theta-i",
         "40",
     ]);
-    assert!((mean - f(&v, "mean_radiance")).abs() < 1e-6, "{mean} {v}");
+    assert!((mean - num(&v, "mean_radiance")).abs() < 1e-6, "{mean} {v}");
 }
 
 #[test]
@@ -472,70 +467,49 @@ fn histogram_csv_for_textons_and_texture_regions() {
         image::open(&plot).unwrap().to_rgb8().dimensions(),
         (480, 240)
     );
-    fails_with(
-        &[
-            "histogram",
-            "--of",
-            "texture",
-            "--size",
-            "32x32",
-            "--region",
-            "40x8+0+0",
-        ],
-        "region",
-    );
 }
 
 #[test]
 fn bad_input_fails_with_one_line() {
-    fails_with(&["texton", "--aperture", "0", "--stats"], "aperture");
-    fails_with(&["texton", "--spp", "10", "--stats"], "perfect square");
-    fails_with(&["texton", "--albedo", "1.2", "--stats"], "albedo");
-    fails_with(&["texton", "--albedo", "0.5,0.5", "--stats"], "--albedo");
-    fails_with(&["texton", "--theta-o", "95", "--stats"], "theta_o");
-    fails_with(&["texton", "--size", "0x5", "--stats"], "--size");
-    fails_with(&["texton"], "nothing to do");
-    fails_with(&["texton", "-o", "t.jpg"], ".png or .exr");
-    fails_with(&["texton", "--exposure", "bright", "--stats"], "--exposure");
-    fails_with(&["texton", "--margin", "-1", "--stats"], "margin");
-    fails_with(&["texture", "--coverage", "0.62", "--stats"], "reached");
-    fails_with(
-        &[
-            "texture",
-            "--layout",
-            "hex",
-            "--coverage",
-            "0.95",
-            "--stats",
-        ],
-        "reached",
-    );
-    fails_with(
-        &["texture", "--diameter", "lognormal:5", "--stats"],
-        "--diameter",
-    );
-    fails_with(&["texture", "--diameter", "400", "--stats"], "diameter");
-    fails_with(&["texture", "--bins", "0", "--stats"], "histogram bins");
-    fails_with(&["texture", "--range", "1:0", "--stats"], "histogram range");
-    fails_with(
-        &["texture", "--albedo-spectrum", "500:2", "--stats"],
-        "albedo spectrum",
-    );
-    fails_with(&["textons", "-o", "x.exr"], ".png");
     // an unwritable destination leaves nothing behind
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("no/such/dir/t.png");
-    fails_with(
+    check_errors(
+        &[("missing", missing.to_str().unwrap())],
         &[
-            "texture",
-            "--size",
-            "32",
-            "--diameter",
-            "8",
-            "-o",
-            missing.to_str().unwrap(),
+            ("texton --aperture 0 --stats", 1, "aperture"),
+            ("texton --spp 10 --stats", 1, "perfect square"),
+            ("texton --albedo 1.2 --stats", 1, "albedo"),
+            ("texton --albedo 0.5,0.5 --stats", 1, "--albedo"),
+            ("texton --theta-o 95 --stats", 1, "theta_o"),
+            ("texton --size 0x5 --stats", 1, "--size"),
+            ("texton", 1, "nothing to do"),
+            ("texton -o t.jpg", 1, ".png or .exr"),
+            ("texton --exposure bright --stats", 1, "--exposure"),
+            ("texton --margin -1 --stats", 1, "margin"),
+            ("texture --coverage 0.62 --stats", 1, "reached"),
+            ("texture --layout hex --coverage 0.95 --stats", 1, "reached"),
+            ("texture --diameter lognormal:5 --stats", 1, "--diameter"),
+            ("texture --diameter 400 --stats", 1, "diameter"),
+            ("texture --bins 0 --stats", 1, "histogram bins"),
+            ("texture --range 1:0 --stats", 1, "histogram range"),
+            (
+                "texture --albedo-spectrum 500:2 --stats",
+                1,
+                "albedo spectrum",
+            ),
+            ("textons -o x.exr", 1, ".png"),
+            (
+                "histogram --of texture --size 32x32 --region 40x8+0+0",
+                1,
+                "region",
+            ),
+            (
+                "texture --size 32 --diameter 8 -o {missing}",
+                1,
+                "cannot create",
+            ),
         ],
-        "cannot create",
     );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }

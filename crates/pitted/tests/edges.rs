@@ -4,6 +4,7 @@
 //! units of its standard error, and by the identities (reciprocity, flat limit, continuity).
 //! The divergence at the horizon is one error for every method.
 
+mod common;
 use pitted::brdf::pit_brdf;
 use pitted::{
     ApertureDistribution, Brdf, Closed, Direction, Effects, Error, Exact, MonteCarlo, PathTrace,
@@ -21,30 +22,6 @@ use std::f64::consts::{FRAC_PI_2, PI};
 // a tolerance relative to the integral's size, on panels split where a ring is tangent to a
 // boundary circle and where two boundary arcs cross (found by scanning and bisection here).
 // ---------------------------------------------------------------------------------------------
-
-fn gl(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|k| {
-            let mut x = (PI * (k as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..80 {
-                let (mut p0, mut p1) = (1.0, x);
-                for m in 2..=n {
-                    let p2 = ((2 * m - 1) as f64 * x * p1 - (m - 1) as f64 * p0) / m as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
 
 #[derive(Clone, Copy)]
 struct Dir {
@@ -302,7 +279,7 @@ fn reference_single(psi: f64, rho: f64, ti: f64, to: f64, dphi: f64, effects: Ef
         psi,
         i: dir(ti, 0.0, effects.cast_shadow),
         e: dir(to, dphi, effects.interposition),
-        nodes: gl(32),
+        nodes: common::gauss_legendre(32),
     };
     rho * r.reduced() / (PI * PI)
 }

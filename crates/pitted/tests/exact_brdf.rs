@@ -3,6 +3,7 @@
 //! MATH.md §4 (reciprocity, energy, flat limit), plus the stochastic evaluators in units of their
 //! standard errors.
 
+mod common;
 use pitted::brdf::pit_brdf;
 use pitted::{
     ApertureDistribution, Brdf, Closed, Direction, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
@@ -20,31 +21,6 @@ use std::f64::consts::{FRAC_PI_2, PI};
 // circle (square-root behaviour) and smoothed there by a polynomial change of variable.
 // ---------------------------------------------------------------------------------------------
 
-/// Gauss–Legendre nodes on [-1, 1] by Newton's method (independent of the library's).
-fn gl_nodes(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|k| {
-            let mut x = (PI * (k as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 0.0;
-            for _ in 0..60 {
-                let (mut p0, mut p1) = (1.0, x);
-                for m in 2..=n {
-                    let p2 = ((2 * m - 1) as f64 * x * p1 - (m - 1) as f64 * p0) / m as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-17 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
-
 struct Quad {
     nodes: Vec<(f64, f64)>,
 }
@@ -52,7 +28,7 @@ struct Quad {
 impl Quad {
     fn new() -> Quad {
         Quad {
-            nodes: gl_nodes(20),
+            nodes: common::gauss_legendre(20),
         }
     }
     fn panel(&self, f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {

@@ -4,6 +4,8 @@
 //! Data are read from `../shared/data/` relative to the workspace (never copied into the
 //! project); `PITTED_CURET_DIR` and `PITTED_NIST_FILE` override the locations.
 
+mod common;
+use common::data::{curet_dir, nist_file};
 use pitted::fitting::{best_fit, fit, fit_many, FitOptions, FitResult, ModelKind};
 use pitted::geometry::relative_azimuth;
 use pitted::measured::{curet, generic, nist, Measurement};
@@ -11,55 +13,6 @@ use pitted::{ApertureDistribution, Brdf, Direction, Exact, OrenNayar, Surface};
 use rand::{Rng, SeedableRng};
 use std::path::{Path, PathBuf};
 
-/// Whether a missing data file fails the test (`PITTED_REQUIRE_DATA=1`, set by `.ci/run`)
-/// instead of skipping it with a note: the data lie outside the project.
-fn present(path: PathBuf, what: &str, env: &str) -> Option<PathBuf> {
-    if path.exists() {
-        return Some(path);
-    }
-    let required = std::env::var("PITTED_REQUIRE_DATA").is_ok_and(|v| v == "1");
-    assert!(
-        !required,
-        "{what} not found at {} (set {env})",
-        path.display()
-    );
-    eprintln!(
-        "skipped: {what} not found at {} (set {env})",
-        path.display()
-    );
-    None
-}
-
-/// The CUReT folder (`$PITTED_CURET_DIR`, else `../shared/data/curet-brdf` beside the checkout),
-/// or `None` when absent.
-fn curet_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os(curet::DIR_ENV)
-        .filter(|d| !d.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../../shared/data/curet-brdf"
-            ))
-        });
-    present(dir.join("abrdf.dat"), "CUReT data", curet::DIR_ENV).map(|_| dir)
-}
-
-/// The NIST PTFE file, or `None` when absent.
-fn nist_file() -> Option<PathBuf> {
-    let file = std::env::var_os(nist::FILE_ENV)
-        .filter(|d| !d.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../../shared/data/nist-ptfe-brdf/PTFE.data.csv"
-            ))
-        });
-    present(file, "NIST PTFE data", nist::FILE_ENV)
-}
-
-/// The CUReT database, or `None` when the data are absent.
 fn load_curet() -> Option<curet::CuretDatabase> {
     let dir = curet_dir()?;
     Some(curet::load(&dir).unwrap_or_else(|e| {

@@ -1,10 +1,10 @@
 //! The one test harness of the CLI tests (each `tests/*.rs` binary has `mod common;`): running
-//! the program, the one-line error contract, and the measured data, which lie outside the
-//! project and may be absent.
+//! the program, command lines as words, the one-line error contract checked on tables of error
+//! cases ([`check_errors`]), and the measured data, which lie outside the project and may be
+//! absent.
 #![allow(dead_code)] // each test binary uses its own part
 
 use assert_cmd::Command;
-use std::path::PathBuf;
 
 /// The `pitted` binary of this build, with the data variables of the caller's environment
 /// removed (tests pass data locations explicitly).
@@ -13,6 +13,87 @@ pub fn pitted() -> Command {
     c.env_remove("PITTED_CURET_DIR")
         .env_remove("PITTED_NIST_FILE");
     c
+}
+
+/// The words of `line`, split at white space (the tables of command lines below).
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
+/// `base` followed by `extra`, for a table's shared start plus a row's own arguments.
+pub fn with<'a>(base: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
+    [base, extra].concat()
+}
+
+/// Runs `args`, expects success and returns stdout as text.
+pub fn stdout<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> String {
+    let out = pitted().args(args).assert().success().get_output().clone();
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Runs `args` with `--json` appended, expects success and parses stdout.
+pub fn json<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> serde_json::Value {
+    let out = pitted()
+        .args(args)
+        .arg("--json")
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// `v[key]` as a number (panics, naming the key, where it is missing or not a number).
+pub fn num(v: &serde_json::Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
+}
+
+/// One row of an error table: the command line (words split at white space, a word `{name}`
+/// replaced by the value `name` has in the table's variables), the exit status, and a fragment
+/// of the one line on stderr.
+pub type ErrorCase<'a> = (&'a str, i32, &'a str);
+
+/// Runs every row of `cases` with the variables `vars` substituted and checks the one-line
+/// error contract on each (see [`one_line_error`]); reports every failing row at once.
+pub fn check_errors(vars: &[(&str, &str)], cases: &[ErrorCase]) {
+    let failures: Vec<String> = cases
+        .iter()
+        .filter_map(|&(line, code, needle)| {
+            let args: Vec<&str> = words(line)
+                .into_iter()
+                .map(|w| {
+                    let name = w.strip_prefix('{').and_then(|w| w.strip_suffix('}'));
+                    match name {
+                        Some(name) => {
+                            vars.iter()
+                                .find(|(n, _)| *n == name)
+                                .unwrap_or_else(|| panic!("{line:?}: no variable {name}"))
+                                .1
+                        }
+                        None => w,
+                    }
+                })
+                .collect();
+            let out = pitted().args(&args).output().unwrap();
+            let got = out.status.code();
+            match contract(&out, needle) {
+                Err(e) => Some(format!("{line:?}: {e} (exit {got:?})")),
+                Ok(l) if got != Some(code) => {
+                    Some(format!("{line:?}: exit {got:?}, want {code} ({l})"))
+                }
+                Ok(_) => None,
+            }
+        })
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} error cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
 }
 
 /// Runs `args`, expects exit status `code`, exactly one non-empty line on stderr containing
@@ -34,74 +115,42 @@ pub fn command_fails_with(cmd: &mut Command, code: i32, needle: &str) -> String 
     one_line_error(&out, needle)
 }
 
-/// Checks the one-line error contract on a finished run.
+/// Checks the one-line error contract on a finished run: no panic, exactly one non-empty line
+/// on stderr containing `needle`, nothing on stdout; returns that line.
 pub fn one_line_error(out: &std::process::Output, needle: &str) -> String {
+    contract(out, needle).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The one stderr line of a failed run, or what breaks the one-line error contract.
+fn contract(out: &std::process::Output, needle: &str) -> Result<String, String> {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(!stderr.contains("panicked"), "{stderr}");
     let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "expected one line on stderr, got {stderr:?}"
-    );
-    assert!(lines[0].contains(needle), "{:?} lacks {needle:?}", lines[0]);
-    assert!(
-        out.stdout.is_empty(),
-        "no output on failure, got {:?}",
-        out.stdout
-    );
-    lines[0].to_string()
-}
-
-/// Whether tests must fail instead of skipping when the measured data are absent
-/// (`PITTED_REQUIRE_DATA=1`, which `.ci/run` sets).
-fn data_required() -> bool {
-    std::env::var("PITTED_REQUIRE_DATA").is_ok_and(|v| v == "1")
-}
-
-/// `path` if it exists; else `None` after a note on stderr (the test then skips), or a panic
-/// when the data are required.
-fn data(path: PathBuf, what: &str, env: &str) -> Option<String> {
-    if path.exists() {
-        return Some(path.to_string_lossy().into_owned());
+    if stderr.contains("panicked") {
+        Err(format!("a panic: {stderr:?}"))
+    } else if lines.len() != 1 {
+        Err(format!("expected one line on stderr, got {stderr:?}"))
+    } else if !lines[0].contains(needle) {
+        Err(format!("{:?} lacks {needle:?}", lines[0]))
+    } else if !out.stdout.is_empty() {
+        Err(format!(
+            "no output on failure, got {:?}",
+            String::from_utf8_lossy(&out.stdout)
+        ))
+    } else {
+        Ok(lines[0].to_string())
     }
-    assert!(
-        !data_required(),
-        "{what} not found at {} (PITTED_REQUIRE_DATA=1; set {env})",
-        path.display()
-    );
-    eprintln!(
-        "skipped: {what} not found at {} (set {env})",
-        path.display()
-    );
-    None
 }
 
-/// The CUReT folder: `$PITTED_CURET_DIR`, else `../shared/data/curet-brdf` beside the checkout.
+/// The measured data, shared with the core's tests: where they are, and skipping without them.
+#[path = "../../../pitted/tests/common/data.rs"]
+mod data;
+
+/// The CUReT folder, or `None` after a note (see [`data`]).
 pub fn curet_dir() -> Option<String> {
-    let dir = std::env::var_os("PITTED_CURET_DIR")
-        .filter(|d| !d.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../../shared/data/curet-brdf"
-            ))
-        });
-    data(dir.join("abrdf.dat"), "CUReT data", "PITTED_CURET_DIR")
-        .map(|_| dir.to_string_lossy().into_owned())
+    data::curet_dir().map(|d| d.to_string_lossy().into_owned())
 }
 
-/// The NIST PTFE file: `$PITTED_NIST_FILE`, else `../shared/data/nist-ptfe-brdf/PTFE.data.csv`.
+/// The NIST PTFE file, or `None` after a note (see [`data`]).
 pub fn nist_file() -> Option<String> {
-    let file = std::env::var_os("PITTED_NIST_FILE")
-        .filter(|d| !d.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../../shared/data/nist-ptfe-brdf/PTFE.data.csv"
-            ))
-        });
-    data(file, "NIST PTFE data", "PITTED_NIST_FILE")
+    data::nist_file().map(|f| f.to_string_lossy().into_owned())
 }
