@@ -2,12 +2,11 @@
 # Browser tests of the explorer (issue 7), from a fresh machine:
 #   1. installs what they need: the wasm32 target, Debian's chromium, playwright-core (npm ci);
 #   2. checks the committed web/pkg (wasm-bindgen's output, committed so that the CLI compiles
-#      without the wasm toolchain) against the source: it rebuilds the wasm with cargo and compares
-#      its SHA-256 with web/pkg/source.sha256. Where they differ, or where the wasm-bindgen CLI of
-#      the crate's version is at hand anyway, it rebuilds web/pkg completely, installing that CLI
-#      first if missing (cargo install --locked from crates.io: about 4 minutes on 2 cores, so it
-#      is done only when needed); a stale web/pkg is reported and the fresh build is what is
-#      tested (PITTED_WEB_STRICT=1: fail at once instead);
+#      without the wasm toolchain) against the source: it builds the wasm with cargo (the build
+#      is reproducible across checkout paths, see build-web.sh) and compares its SHA-256 with
+#      web/pkg/source.sha256. A mismatch fails at once with the command that fixes it (rebuild
+#      and commit web/pkg); where the wasm-bindgen CLI of the crate's version is at hand, the
+#      glue and base64 files are rebuilt too and must match byte for byte;
 #   3. runs the wasm crate's host tests;
 #   4. builds the CLI, starts `pitted serve --port 0` (a free port on 127.0.0.1), runs the browser
 #      test (node --test, headless Chromium driven by playwright-core), stops the server.
@@ -45,40 +44,22 @@ step "npm ci (playwright-core)"
 step "building the wasm (cargo)"
 source_hash=$(crates/pitted-wasm/build-web.sh --source-hash 2> "$work/hash.log") || { cat "$work/hash.log"; exit 1; }
 committed_hash=$(cat web/pkg/source.sha256 2>/dev/null || echo none)
-want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' crates/pitted-wasm/Cargo.lock)
-have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
-# PITTED_WEB_STRICT=1 fails at once on a stale web/pkg. It is not the default: the wasm build is
-# not byte-reproducible across checkout locations (measured: three clones, three SHA-256s, despite
-# the path remapping), so a hash mismatch alone does not prove a stale web/pkg; the rebuild below
-# decides, and CI tests the fresh build.
-strict=${PITTED_WEB_STRICT:-0}
-if [ "$source_hash" != "$committed_hash" ] && [ "$strict" = 1 ]; then
-  echo "web.sh: web/pkg is stale (wasm sha256 $source_hash, committed $committed_hash): run crates/pitted-wasm/build-web.sh and commit web/pkg" >&2
+stale="web.sh: the committed web/pkg is not built from this source: run crates/pitted-wasm/build-web.sh and commit web/pkg"
+if [ "$source_hash" != "$committed_hash" ]; then
+  echo "$stale (wasm sha256 $source_hash, web/pkg/source.sha256 $committed_hash)" >&2
   exit 1
 fi
-if [ "$source_hash" = "$committed_hash" ] && [ "$have" != "$want" ]; then
-  step "web/pkg was built from this source (wasm sha256 $source_hash); wasm-bindgen $want not installed, not needed"
-else
-  if [ "$have" != "$want" ]; then
-    step "web/pkg is not from this source: installing wasm-bindgen-cli $want (have '${have:-none}'), compiles for minutes"
-    cargo install wasm-bindgen-cli --version "$want" --locked
-  fi
-  step "rebuilding web/pkg with wasm-bindgen $want"
+want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' crates/pitted-wasm/Cargo.lock)
+have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
+if [ "$have" = "$want" ]; then
+  step "rebuilding web/pkg with wasm-bindgen $want to compare"
   crates/pitted-wasm/build-web.sh "$work/pkg" > "$work/build.log" 2>&1 || { cat "$work/build.log"; exit 1; }
-  stale=0
   for f in pitted_wasm.js pitted_wasm_bg.wasm pitted_wasm_bg.wasm.js source.sha256; do
-    if ! cmp -s "$work/pkg/$f" "web/pkg/$f"; then stale=1; echo "web.sh: web/pkg/$f differs from a fresh build"; fi
+    cmp -s "$work/pkg/$f" "web/pkg/$f" || { echo "$stale (web/pkg/$f differs from a fresh build)" >&2; exit 1; }
   done
-  if [ "$stale" = 1 ]; then
-    if [ "$strict" = 1 ]; then
-      echo "web.sh: web/pkg is stale: run crates/pitted-wasm/build-web.sh and commit web/pkg" >&2
-      exit 1
-    fi
-    echo "web.sh: warning: the committed web/pkg is stale (run crates/pitted-wasm/build-web.sh and commit it); testing the fresh build"
-    cp "$work/pkg/"* web/pkg/
-  else
-    step "web/pkg is up to date"
-  fi
+  step "web/pkg is up to date (wasm sha256 $source_hash, all files)"
+else
+  step "web/pkg is built from this source (wasm sha256 $source_hash); wasm-bindgen $want not installed, glue not rebuilt"
 fi
 step "wasm $(stat -c %s web/pkg/pitted_wasm_bg.wasm) bytes, glue $(stat -c %s web/pkg/pitted_wasm.js) bytes"
 

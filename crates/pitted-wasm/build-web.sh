@@ -11,16 +11,27 @@
 #        build-web.sh --source-hash  build the wasm with cargo only and print its SHA-256
 #                                    (.ci/web.sh compares it with web/pkg/source.sha256)
 # Needs the target (rustup target add wasm32-unknown-unknown) and, for a full build, the
-# wasm-bindgen CLI of exactly the version in this crate's Cargo.lock. Paths are remapped so that
-# the output does not depend on where the repository or the cargo home lie.
+# wasm-bindgen CLI of exactly the version in this crate's Cargo.lock.
+#
+# The output does not depend on where the checkout lies. Cargo hashes the absolute path of a path
+# dependency outside the workspace root (this crate's `../pitted`) into that crate's metadata,
+# and so into its symbol hashes and the layout of the optimised wasm: three clones gave three
+# different wasm files. So cargo builds through a fixed path, $fixed, a symbolic link to this
+# checkout (held under a lock while a build from another checkout uses it), and the paths that
+# reach the binary (panic locations) are remapped from $fixed and the cargo home. RUSTFLAGS are
+# not part of the metadata, so the remapping itself changes nothing but those strings.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 hash_only=0
 if [ "${1:-}" = "--source-hash" ]; then hash_only=1; shift; fi
 out=${1:-$root/web/pkg}
+fixed=/tmp/pitted-web-src
+exec 9> "$fixed.lock"
+flock 9
+ln -sfn "$root" "$fixed"
 cargo_home=${CARGO_HOME:-$HOME/.cargo}
-export RUSTFLAGS="--remap-path-prefix=$root=/pitted --remap-path-prefix=$cargo_home=/cargo"
+export RUSTFLAGS="--remap-path-prefix=$fixed=/pitted --remap-path-prefix=$cargo_home=/cargo"
 export CARGO_TARGET_DIR="$here/target"
 raw="$CARGO_TARGET_DIR/wasm32-unknown-unknown/release/pitted_wasm.wasm"
 if [ "$hash_only" = 0 ]; then
@@ -31,7 +42,8 @@ if [ "$hash_only" = 0 ]; then
     exit 1
   fi
 fi
-cargo build --release --locked --target wasm32-unknown-unknown --manifest-path "$here/Cargo.toml" >&2
+cargo build --release --locked --target wasm32-unknown-unknown \
+  --manifest-path "$fixed/crates/pitted-wasm/Cargo.toml" >&2
 if [ "$hash_only" = 1 ]; then
   sha256sum "$raw" | cut -d' ' -f1
   exit 0
