@@ -81,13 +81,20 @@ fn main() -> ExitCode {
                 let _ = write!(std::io::stdout().lock(), "{e}");
                 return ExitCode::SUCCESS;
             }
-            // One line on stderr: clap's first line carries the message.
+            // One line on stderr: clap's first paragraph, joined (a missing argument is named
+            // on the line after "the following required arguments were not provided:").
             let text = e.to_string();
-            let line = text
+            let words: Vec<&str> = text
                 .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("invalid arguments");
-            eprintln!("{}", line.trim());
+                .skip_while(|l| l.trim().is_empty())
+                .take_while(|l| !l.trim().is_empty())
+                .flat_map(str::split_whitespace)
+                .collect();
+            if words.is_empty() {
+                eprintln!("error: invalid arguments");
+            } else {
+                eprintln!("{}", words.join(" "));
+            }
             return ExitCode::from(2);
         }
     };

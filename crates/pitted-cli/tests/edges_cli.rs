@@ -3,20 +3,8 @@
 //! gets `inf` in its value columns.
 
 mod common;
-use common::pitted;
+use common::{json, pitted};
 use std::f64::consts::PI;
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = pitted()
-        .args(args)
-        .arg("--json")
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    serde_json::from_slice(&out).unwrap()
-}
 
 #[test]
 fn tiny_apertures_give_the_flat_limit() {

@@ -3,7 +3,7 @@
 //! `pitted brdf`; the CSV grid; the errors.
 
 mod common;
-use common::{fails_with, pitted};
+use common::{check_errors, pitted};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -244,33 +244,71 @@ fn bad_options_fail_with_one_line() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.binary");
     let out = out.to_str().unwrap();
-    let base = ["export", "--format", "merl", "-o", out];
-    let with = |extra: &[&'static str]| -> Vec<String> {
-        base.iter().chain(extra).map(|s| s.to_string()).collect()
-    };
-    fails_with(&with(&["--albedo-rgb", "0.5,0.5"]), "--albedo-rgb");
-    fails_with(&with(&["--albedo-rgb", "0.5,NaN,0.5"]), "--albedo-rgb");
-    fails_with(&with(&["--albedo-rgb", "0.5,1.5,0.5"]), "--albedo-rgb");
-    fails_with(&with(&["--albedo-rgb", "0.5,x,0.5"]), "--albedo-rgb");
-    fails_with(&with(&["--aperture", "inf"]), "aperture");
-    fails_with(&with(&["--coverage", "-0.1"]), "coverage");
-    fails_with(&with(&["--aperture-range", "10:100"]), "aperture");
-    let csv = ["export", "--format", "csv", "-o", out];
-    fails_with(
-        &[&csv[..], &["--theta-i-step", "0"]].concat(),
-        "--theta-i-step",
+    check_errors(
+        &[("out", out), ("dir", dir.path().to_str().unwrap())],
+        &[
+            (
+                "export --format merl -o {out} --albedo-rgb 0.5,0.5",
+                1,
+                "--albedo-rgb",
+            ),
+            (
+                "export --format merl -o {out} --albedo-rgb 0.5,NaN,0.5",
+                1,
+                "--albedo-rgb",
+            ),
+            (
+                "export --format merl -o {out} --albedo-rgb 0.5,1.5,0.5",
+                1,
+                "--albedo-rgb",
+            ),
+            (
+                "export --format merl -o {out} --albedo-rgb 0.5,x,0.5",
+                1,
+                "--albedo-rgb",
+            ),
+            (
+                "export --format merl -o {out} --aperture inf",
+                1,
+                "aperture",
+            ),
+            (
+                "export --format merl -o {out} --coverage -0.1",
+                1,
+                "coverage",
+            ),
+            (
+                "export --format merl -o {out} --aperture-range 10:100",
+                1,
+                "aperture",
+            ),
+            (
+                "export --format csv -o {out} --theta-i-step 0",
+                1,
+                "--theta-i-step",
+            ),
+            (
+                "export --format csv -o {out} --dphi-step NaN",
+                1,
+                "--dphi-step",
+            ),
+            (
+                "export --format csv -o {out} --theta-o-step 0.001",
+                1,
+                "rows",
+            ),
+            // usage errors
+            (
+                "export --format merl -o {out} --albedo 0.5 --albedo-rgb 0.5,0.5,0.5",
+                2,
+                "cannot be used with",
+            ),
+            ("export -o {out}", 2, "not provided: --format"),
+            // never over a directory
+            ("export --format merl -o {dir}", 1, "directory"),
+        ],
     );
-    fails_with(&[&csv[..], &["--dphi-step", "NaN"]].concat(), "--dphi-step");
-    fails_with(&[&csv[..], &["--theta-o-step", "0.001"]].concat(), "rows");
-    // usage errors exit 2
-    pitted()
-        .args(with(&["--albedo", "0.5", "--albedo-rgb", "0.5,0.5,0.5"]))
-        .assert()
-        .code(2);
-    pitted().args(["export", "-o", out]).assert().code(2);
-    // never over a directory, and nothing written on failure
-    let d = dir.path().to_str().unwrap();
-    fails_with(&["export", "--format", "merl", "-o", d], "directory");
+    // nothing written on failure
     assert!(!Path::new(out).exists());
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }

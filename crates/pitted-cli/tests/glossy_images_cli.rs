@@ -4,7 +4,7 @@
 //! wall columns in `brdf --input`, and one-line errors.
 
 mod common;
-use common::{fails_with, pitted};
+use common::{check_errors, fails_with, pitted};
 use serde_json::Value;
 
 fn run_json(args: &[&str]) -> Value {
@@ -253,14 +253,21 @@ fn batch_takes_the_wall_options_and_per_row_columns() {
 
 #[test]
 fn glossy_image_options_are_validated() {
-    let base = ["texton", "--stats", "--specular", "0.5"];
-    let with = |extra: &[&'static str]| {
-        let mut a: Vec<&str> = base.to_vec();
-        a.extend_from_slice(extra);
-        a
-    };
-    fails_with(&with(&["--roughness", "0"]), "--roughness");
-    fails_with(&with(&["--glossy-paths", "0"]), "--glossy-paths");
-    fails_with(&with(&["--ior", "4"]), "--ior");
-    fails_with(&["texture", "--stats", "--specular", "2"], "--specular");
+    check_errors(
+        &[],
+        &[
+            (
+                "texton --stats --specular 0.5 --roughness 0",
+                1,
+                "--roughness",
+            ),
+            (
+                "texton --stats --specular 0.5 --glossy-paths 0",
+                1,
+                "--glossy-paths",
+            ),
+            ("texton --stats --specular 0.5 --ior 4", 1, "--ior"),
+            ("texture --stats --specular 2", 1, "--specular"),
+        ],
+    );
 }

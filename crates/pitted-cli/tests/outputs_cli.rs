@@ -3,7 +3,7 @@
 //! of their files or none.
 
 mod common;
-use common::{command_fails_with, pitted};
+use common::{check_errors, pitted};
 use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::Path;
 
@@ -235,30 +235,28 @@ fn directory_and_missing_folder_are_errors() {
     let (dir, input) = setup();
     let sub = dir.path().join("sub");
     std::fs::create_dir(&sub).unwrap();
-    let mut cmd = pitted();
-    cmd.args(["brdf", "--input"])
-        .arg(&input)
-        .arg("-o")
-        .arg(&sub);
-    command_fails_with(&mut cmd, 1, "is a directory");
-    let mut cmd = pitted();
-    cmd.args(["brdf", "--input"])
-        .arg(&input)
-        .arg("-o")
-        .arg(dir.path().join("none/x.csv"));
-    command_fails_with(&mut cmd, 1, "no folder");
-    let mut cmd = pitted();
-    cmd.args(["histogram", "--size", "16", "-o"]).arg(&sub);
-    command_fails_with(&mut cmd, 1, "is a directory");
-    assert!(sub.is_dir());
     let socket = dir.path().join("sock");
     let _listener = std::os::unix::net::UnixListener::bind(&socket).unwrap();
-    let mut cmd = pitted();
-    cmd.args(["brdf", "--input"])
-        .arg(&input)
-        .arg("-o")
-        .arg(&socket);
-    command_fails_with(&mut cmd, 1, "not a regular file, FIFO or character device");
+    let none = dir.path().join("none/x.csv");
+    check_errors(
+        &[
+            ("in", input.to_str().unwrap()),
+            ("sub", sub.to_str().unwrap()),
+            ("none", none.to_str().unwrap()),
+            ("socket", socket.to_str().unwrap()),
+        ],
+        &[
+            ("brdf --input {in} -o {sub}", 1, "is a directory"),
+            ("brdf --input {in} -o {none}", 1, "no folder"),
+            ("histogram --size 16 -o {sub}", 1, "is a directory"),
+            (
+                "brdf --input {in} -o {socket}",
+                1,
+                "not a regular file, FIFO or character device",
+            ),
+        ],
+    );
+    assert!(sub.is_dir());
     assert!(std::fs::symlink_metadata(&socket)
         .unwrap()
         .file_type()
@@ -296,33 +294,24 @@ fn multi_output_commands_change_all_files_or_none() {
     let d = dir.path();
     let old = plant(d, &["c.png", "c-histograms.png", "t.png", "h.csv", "s.png"]);
     let path = |f: &str| d.join(f).to_str().unwrap().to_string();
-
-    let mut cmd = pitted();
-    cmd.args(["textons", "--grid", "paper", "--size", "8", "--spp", "1"])
-        .args([
-            "-o",
-            &path("c.png"),
-            "--histograms-csv",
-            "/nonexistent/x.csv",
-        ]);
-    command_fails_with(&mut cmd, 1, "/nonexistent/x.csv");
-
-    let mut cmd = pitted();
-    cmd.args(["texton", "--size", "16", "-o", &path("t.png")])
-        .args(["--class-map", "/nonexistent/m.png"]);
-    command_fails_with(&mut cmd, 1, "/nonexistent/m.png");
-
-    let mut cmd = pitted();
-    cmd.args(["histogram", "--size", "16", "-o", &path("h.csv")])
-        .args(["--plot", "/nonexistent/p.png"]);
-    command_fails_with(&mut cmd, 1, "/nonexistent/p.png");
-
-    // two outputs naming one file
-    let mut cmd = pitted();
-    cmd.args(["texton", "--size", "16", "-o", &path("t.png")])
-        .args(["--class-map", &path("t.png")]);
-    command_fails_with(&mut cmd, 1, "same output file");
-
+    check_errors(
+        &[("d", d.to_str().unwrap())],
+        &[
+            (
+                "textons --grid paper --size 8 --spp 1 -o {d}/c.png --histograms-csv /nonexistent/x.csv",
+                1,
+                "/nonexistent/x.csv",
+            ),
+            (
+                "texton --size 16 -o {d}/t.png --class-map /nonexistent/m.png",
+                1,
+                "/nonexistent/m.png",
+            ),
+            ("histogram --size 16 -o {d}/h.csv --plot /nonexistent/p.png", 1, "/nonexistent/p.png"),
+            // two outputs naming one file
+            ("texton --size 16 -o {d}/t.png --class-map {d}/t.png", 1, "same output file"),
+        ],
+    );
     unchanged(&old);
     assert_eq!(
         names(d),

@@ -50,9 +50,9 @@ pub fn num(v: &serde_json::Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
 }
 
-/// One row of an error table: the command line (words split at white space, a word `{name}`
-/// replaced by the value `name` has in the table's variables), the exit status, and a fragment
-/// of the one line on stderr.
+/// One row of an error table: the command line (words split at white space, then `{name}` in a
+/// word replaced by the value of `name` in the table's variables, so that a path with spaces
+/// stays one argument), the exit status, and a fragment of the one line on stderr.
 pub type ErrorCase<'a> = (&'a str, i32, &'a str);
 
 /// Runs every row of `cases` with the variables `vars` substituted and checks the one-line
@@ -61,19 +61,14 @@ pub fn check_errors(vars: &[(&str, &str)], cases: &[ErrorCase]) {
     let failures: Vec<String> = cases
         .iter()
         .filter_map(|&(line, code, needle)| {
-            let args: Vec<&str> = words(line)
+            let args: Vec<String> = words(line)
                 .into_iter()
                 .map(|w| {
-                    let name = w.strip_prefix('{').and_then(|w| w.strip_suffix('}'));
-                    match name {
-                        Some(name) => {
-                            vars.iter()
-                                .find(|(n, _)| *n == name)
-                                .unwrap_or_else(|| panic!("{line:?}: no variable {name}"))
-                                .1
-                        }
-                        None => w,
-                    }
+                    let w = vars.iter().fold(w.to_string(), |w, (name, value)| {
+                        w.replace(&format!("{{{name}}}"), value)
+                    });
+                    assert!(!w.contains('{'), "{line:?}: no variable for {w}");
+                    w
                 })
                 .collect();
             let out = pitted().args(&args).output().unwrap();
