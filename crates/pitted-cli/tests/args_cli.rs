@@ -2,7 +2,7 @@
 //! (issue 11).
 
 mod common;
-use common::{check_errors, fails_with_code as fails, pitted};
+use common::{check_errors, fails_with_code as fails, output_of, pitted, words};
 use std::io::Read;
 use std::path::Path;
 use std::process::Stdio;
@@ -44,20 +44,12 @@ fn negative_numbers_reach_the_range_checks() {
     );
     // a negative azimuth is a valid direction
     pitted()
-        .args([
-            "brdf",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "20",
-            "--phi-o",
-            "-170.5",
-        ])
+        .args(words("brdf --theta-i 30 --theta-o 20 --phi-o -170.5"))
         .assert()
         .success();
     // a range reaching below zero is allowed
     pitted()
-        .args(["histogram", "--range", "-1:2", "--size", "8"])
+        .args(words("histogram --range -1:2 --size 8"))
         .assert()
         .success();
 }
@@ -184,14 +176,7 @@ fn work_is_bounded() {
         ],
     );
     // the largest bin count costs O(samples + bins), not O(bins²) (once ≈ 10¹² operations)
-    let csv = pitted()
-        .args(["histogram", "--size", "8", "--bins", "1048576", "-o", "-"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(csv).unwrap();
+    let text = output_of(pitted().args(words("histogram --size 8 --bins 1048576 -o -")));
     assert_eq!(text.lines().count(), 1_048_577);
     // fractions sum to the share in range (all of it with the automatic range)
     let total: f64 = text

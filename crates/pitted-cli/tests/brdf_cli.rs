@@ -1,7 +1,7 @@
 //! `pitted brdf` and `pitted albedo` end to end: every option, the batch mode, and the errors.
 
 mod common;
-use common::{check_errors, json, num, pitted, stdout, with, words};
+use common::{check_errors, json, num, output_of, pitted, stdout, with, words};
 use pitted::brdf::{Brdf, Exact};
 use pitted::{ApertureDistribution, Direction, Surface};
 use predicates::prelude::*;
@@ -130,7 +130,7 @@ fn batch_csv_with_overrides_and_pass_through() {
     )
     .unwrap();
     pitted()
-        .args(["brdf", "--aperture", "90", "--input"])
+        .args(words("brdf --aperture 90 --input"))
         .arg(&input)
         .arg("--output")
         .arg(&output)
@@ -168,15 +168,11 @@ fn batch_csv_with_overrides_and_pass_through() {
         "theta_i,phi_i,theta_o,phi_o,aperture,coverage\n30,0,20,0,60,0.5\n",
     )
     .unwrap();
-    let out = pitted()
-        .args(["brdf", "--albedo", "0.8", "--input"])
-        .arg(&input)
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = output_of(
+        pitted()
+            .args(words("brdf --albedo 0.8 --input"))
+            .arg(&input),
+    );
     let last = text.lines().nth(1).unwrap();
     let got: f64 = last.split(',').nth(6).unwrap().parse().unwrap();
     let want = json(&words(
@@ -190,22 +186,11 @@ fn batch_with_stochastic_method_adds_stderr_column() {
     let dir = tempfile::tempdir().unwrap();
     let input = dir.path().join("in.csv");
     std::fs::write(&input, "theta_i,phi_i,theta_o,phi_o\n30,0,20,0\n").unwrap();
-    let out = pitted()
-        .args([
-            "brdf",
-            "--method",
-            "montecarlo",
-            "--samples",
-            "1000",
-            "--input",
-        ])
-        .arg(&input)
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = output_of(
+        pitted()
+            .args(words("brdf --method montecarlo --samples 1000 --input"))
+            .arg(&input),
+    );
     assert!(text
         .lines()
         .next()

@@ -3,7 +3,7 @@
 //! gets `inf` in its value columns.
 
 mod common;
-use common::{json, pitted};
+use common::{check_errors, json, output_of, pitted, words};
 use std::f64::consts::PI;
 
 #[test]
@@ -33,43 +33,31 @@ fn tiny_apertures_give_the_flat_limit() {
 
 #[test]
 fn divergence_is_an_error_and_a_batch_row_of_inf() {
-    let out = pitted()
-        .args([
-            "brdf",
-            "--aperture",
-            "40",
-            "--theta-i",
-            "90",
-            "--theta-o",
-            "90",
-        ])
-        .assert()
-        .code(1)
-        .get_output()
-        .clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
-    assert!(stderr.contains("the BRDF diverges"), "{stderr}");
-    for method in ["closed", "montecarlo", "pathtrace"] {
-        let out = pitted()
-            .args([
-                "brdf",
-                "--theta-i",
-                "90",
-                "--theta-o",
-                "90",
-                "--method",
-                method,
-            ])
-            .assert()
-            .code(1)
-            .get_output()
-            .clone();
-        assert!(
-            String::from_utf8(out.stderr).unwrap().contains("diverges"),
-            "{method}"
-        );
-    }
+    check_errors(
+        &[],
+        &[
+            (
+                "brdf --aperture 40 --theta-i 90 --theta-o 90",
+                1,
+                "the BRDF diverges",
+            ),
+            (
+                "brdf --theta-i 90 --theta-o 90 --method closed",
+                1,
+                "diverges",
+            ),
+            (
+                "brdf --theta-i 90 --theta-o 90 --method montecarlo",
+                1,
+                "diverges",
+            ),
+            (
+                "brdf --theta-i 90 --theta-o 90 --method pathtrace",
+                1,
+                "diverges",
+            ),
+        ],
+    );
     let dir = std::env::temp_dir().join(format!("pitted-edges-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let input = dir.join("rows.csv");
@@ -78,14 +66,7 @@ fn divergence_is_an_error_and_a_batch_row_of_inf() {
         "theta_i,phi_i,theta_o,phi_o,aperture\n90,0,90,0,40\n90,0,60,0,1e-170\n",
     )
     .unwrap();
-    let out = pitted()
-        .args(["brdf", "--input", input.to_str().unwrap()])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = output_of(pitted().args(["brdf", "--input", input.to_str().unwrap()]));
     let rows: Vec<&str> = text.lines().collect();
     assert!(rows[1].ends_with(",inf,inf,inf"), "{text}");
     let last: f64 = rows[2].split(',').nth(5).unwrap().parse().unwrap();
@@ -111,7 +92,7 @@ fn tiny_aperture_textons_and_textures_have_the_flat_mean() {
             let out = dir.path().join(format!("{command}-{aperture}.png"));
             let stdout = pitted()
                 .args([command, "--aperture", aperture, "--albedo", "0.8"])
-                .args(["--theta-i", "30", "--theta-o", "20", "--stats", "-o"])
+                .args(words("--theta-i 30 --theta-o 20 --stats -o"))
                 .arg(&out)
                 .args(&extra)
                 .assert()

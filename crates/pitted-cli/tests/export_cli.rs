@@ -3,7 +3,7 @@
 //! `pitted brdf`; the CSV grid; the errors.
 
 mod common;
-use common::{check_errors, pitted};
+use common::{check_errors, pitted, words};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -126,9 +126,9 @@ fn merl_file_decodes_to_the_brdf() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("pitted.binary");
     pitted()
-        .args(["export", "--format", "merl", "-o"])
+        .args(words("export --format merl -o"))
         .arg(&file)
-        .args(["--aperture", "60", "--coverage", "0.7"])
+        .args(words("--aperture 60 --coverage 0.7"))
         .args(["--albedo-rgb", "0.8,0.5,0.2"])
         .assert()
         .success();
@@ -200,17 +200,10 @@ fn csv_grid_matches_the_brdf_command() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("grid.csv");
     pitted()
-        .args(["export", "--format", "csv", "-o"])
+        .args(words("export --format csv -o"))
         .arg(&file)
-        .args(["--apertures", "30:1,90:2", "--albedo-rgb", "0.9,0.5,0.1"])
-        .args([
-            "--theta-i-step",
-            "30",
-            "--theta-o-step",
-            "40",
-            "--dphi-step",
-            "90",
-        ])
+        .args(words("--apertures 30:1,90:2 --albedo-rgb 0.9,0.5,0.1"))
+        .args(words("--theta-i-step 30 --theta-o-step 40 --dphi-step 90"))
         .assert()
         .success();
     let text = std::fs::read_to_string(&file).unwrap();

@@ -6,7 +6,7 @@
 
 use assert_cmd::Command;
 mod common;
-use common::{check_errors, curet_dir, json, nist_file, pitted, stdout};
+use common::{check_errors, curet_dir, json, nist_file, output_of, pitted, stdout, words};
 use std::path::PathBuf;
 
 #[test]
@@ -58,16 +58,12 @@ fn one_sample_json_has_the_documented_keys() {
 #[test]
 fn curet_dir_comes_from_the_environment() {
     let Some(curet) = curet_dir() else { return };
-    let out = Command::cargo_bin("pitted")
-        .unwrap()
-        .env("PITTED_CURET_DIR", curet.clone())
-        .args(["fit", "--sample", "11", "--model", "lambert"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = output_of(
+        Command::cargo_bin("pitted")
+            .unwrap()
+            .env("PITTED_CURET_DIR", curet.clone())
+            .args(words("fit --sample 11 --model lambert")),
+    );
     assert!(
         text.contains("rough plaster") && text.contains("lambert"),
         "{text}"

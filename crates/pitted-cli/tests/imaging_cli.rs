@@ -3,7 +3,7 @@
 //! determinism, streaming, and the one-line errors.
 
 mod common;
-use common::{check_errors, num, pitted};
+use common::{check_errors, num, output_of, pitted, words};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -45,7 +45,7 @@ fn texton_png_shows_a_light_disc_with_a_dark_rim() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("t.png");
     pitted()
-        .args(["texton", "--size", "100", "-o"])
+        .args(words("texton --size 100 -o"))
         .arg(&png)
         .assert()
         .success()
@@ -104,17 +104,9 @@ fn texton_stats_agree_with_the_exact_brdf() {
         assert_eq!(h["edges"].as_array().unwrap().len(), 65);
     }
     // the MATH.md table: ρ = 0.8, Ψ = 90°, θi = 30°, θo = 20°, Δφ = 180°: BRDF 0.20887861
-    let v = run_json(&[
-        "texton",
-        "--albedo",
-        "0.8",
-        "--theta-i",
-        "30",
-        "--theta-o",
-        "20",
-        "--phi-o",
-        "180",
-    ]);
+    let v = run_json(&words(
+        "texton --albedo 0.8 --theta-i 30 --theta-o 20 --phi-o 180",
+    ));
     let expected = 0.20887861 * 30f64.to_radians().cos();
     assert!((num(&v, "pit_model_radiance") - expected).abs() < 1e-8);
 }
@@ -124,16 +116,7 @@ fn texton_exr_holds_radiance_parts_and_classes() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("t.exr");
     pitted()
-        .args([
-            "texton",
-            "--size",
-            "40x24",
-            "--theta-i",
-            "40",
-            "--theta-o",
-            "30",
-            "-o",
-        ])
+        .args(words("texton --size 40x24 --theta-i 40 --theta-o 30 -o"))
         .arg(&path)
         .assert()
         .success();
@@ -169,16 +152,7 @@ fn fixed_exposure_and_16_bit_png() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("t16.png");
     pitted()
-        .args([
-            "texton",
-            "--size",
-            "32",
-            "--exposure",
-            "0.5",
-            "--bit-depth",
-            "16",
-            "-o",
-        ])
+        .args(words("texton --size 32 --exposure 0.5 --bit-depth 16 -o"))
         .arg(&path)
         .assert()
         .success();
@@ -197,7 +171,7 @@ fn colour_albedos_give_rgb_images() {
     let dir = tempfile::tempdir().unwrap();
     let rgb = dir.path().join("rgb.png");
     pitted()
-        .args(["texton", "--size", "48", "--albedo", "0.9,0.5,0.1", "-o"])
+        .args(words("texton --size 48 --albedo 0.9,0.5,0.1 -o"))
         .arg(&rgb)
         .assert()
         .success();
@@ -231,17 +205,9 @@ fn colour_albedos_give_rgb_images() {
     }
     assert!(mean[0].as_f64().unwrap() > mean[2].as_f64().unwrap());
     // the same as an inline list
-    let inline = run_json(&[
-        "texture",
-        "--size",
-        "64x48",
-        "--albedo-spectrum",
-        "450:0.1,550:0.3,650:0.9",
-        "--theta-i",
-        "30",
-        "--spp",
-        "16",
-    ]);
+    let inline = run_json(&words(
+        "texture --size 64x48 --albedo-spectrum 450:0.1,550:0.3,650:0.9 --theta-i 30 --spp 16",
+    ));
     assert_eq!(inline["mean_radiance_rgb"], v["mean_radiance_rgb"]);
 }
 
@@ -302,15 +268,7 @@ fn textures_stream_in_bands_and_are_reproducible_by_seed() {
     let make = |name: &str, extra: &[&str]| {
         let path = dir.path().join(name);
         pitted()
-            .args([
-                "texture",
-                "--size",
-                "120x90",
-                "--diameter",
-                "6:14",
-                "--theta-i",
-                "40",
-            ])
+            .args(words("texture --size 120x90 --diameter 6:14 --theta-i 40"))
             .args(extra)
             .arg("-o")
             .arg(&path)
@@ -342,15 +300,7 @@ fn textures_stream_in_bands_and_are_reproducible_by_seed() {
         _ => panic!("not f32"),
     };
     let mean = y.iter().map(|&v| v as f64).sum::<f64>() / y.len() as f64;
-    let v = run_json(&[
-        "texture",
-        "--size",
-        "120x90",
-        "--diameter",
-        "6:14",
-        "--theta-i",
-        "40",
-    ]);
+    let v = run_json(&words("texture --size 120x90 --diameter 6:14 --theta-i 40"));
     assert!((mean - num(&v, "mean_radiance")).abs() < 1e-6, "{mean} {v}");
 }
 
@@ -360,9 +310,7 @@ fn paper_panels_are_written() {
     let out = dir.path().join("fig13.png");
     let csv = dir.path().join("fig14.csv");
     pitted()
-        .args([
-            "textons", "--grid", "paper", "--size", "40", "--gap", "4", "--bins", "16",
-        ])
+        .args(words("textons --grid paper --size 40 --gap 4 --bins 16"))
         .arg("-o")
         .arg(&out)
         .arg("--histograms-csv")
@@ -407,23 +355,11 @@ fn paper_panels_are_written() {
 
 #[test]
 fn histogram_csv_for_textons_and_texture_regions() {
-    let out = pitted()
-        .args([
-            "histogram",
-            "--bins",
-            "20",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "30",
-        ])
-        .args(["--phi-o", "180"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = output_of(
+        pitted()
+            .args(words("histogram --bins 20 --theta-i 30 --theta-o 30"))
+            .args(["--phi-o", "180"]),
+    );
     let rows: Vec<Vec<f64>> = text
         .lines()
         .skip(1)
@@ -444,16 +380,10 @@ fn histogram_csv_for_textons_and_texture_regions() {
     let csv = dir.path().join("h.csv");
     let plot = dir.path().join("h.png");
     pitted()
-        .args([
-            "histogram",
-            "--of",
-            "texture",
-            "--size",
-            "96x64",
-            "--region",
-            "48x32+10+20",
-        ])
-        .args(["--range", "0:0.5", "--bins", "10", "-o"])
+        .args(words(
+            "histogram --of texture --size 96x64 --region 48x32+10+20",
+        ))
+        .args(words("--range 0:0.5 --bins 10 -o"))
         .arg(&csv)
         .arg("--plot")
         .arg(&plot)

@@ -3,11 +3,21 @@
 //! of their files or none.
 
 mod common;
-use common::{check_errors, pitted};
+use common::{check_errors, names, pitted, words};
 use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::Path;
 
 const BATCH: &str = "theta_i,phi_i,theta_o,phi_o\n30,0,20,0\n40,0,10,180\n";
+
+/// `pitted brdf --input INPUT --output OUT`, ready to run.
+fn batch_into(input: &Path, out: impl AsRef<std::ffi::OsStr>) -> assert_cmd::Command {
+    let mut cmd = pitted();
+    cmd.args(["brdf", "--input"])
+        .arg(input)
+        .arg("--output")
+        .arg(out);
+    cmd
+}
 
 /// The batch output as printed on stdout (the reference every destination must receive).
 fn batch_on_stdout(input: &Path) -> Vec<u8> {
@@ -28,33 +38,18 @@ fn setup() -> (tempfile::TempDir, std::path::PathBuf) {
     (dir, input)
 }
 
-/// The names in `dir`, sorted (to see that no temporary file stayed behind).
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
 #[test]
 fn dev_null_is_streamed_into_never_replaced() {
     let (dir, input) = setup();
     let before = std::fs::metadata("/dev/null").unwrap();
     assert!(before.file_type().is_char_device());
+    batch_into(&input, "/dev/null").assert().success();
     pitted()
-        .args(["brdf", "--input"])
-        .arg(&input)
-        .args(["--output", "/dev/null"])
+        .args(words("histogram --size 16 -o /dev/null"))
         .assert()
         .success();
     pitted()
-        .args(["histogram", "--size", "16", "-o", "/dev/null"])
-        .assert()
-        .success();
-    pitted()
-        .args(["textons", "--size", "8", "--spp", "1"])
+        .args(words("textons --size 8 --spp 1"))
         .args(["-o", dir.path().join("t.png").to_str().unwrap()])
         .args(["--histograms-csv", "/dev/null"])
         .assert()
@@ -69,10 +64,7 @@ fn dev_null_is_streamed_into_never_replaced() {
 fn dash_is_stdout() {
     let (dir, input) = setup();
     let expected = batch_on_stdout(&input);
-    let out = pitted()
-        .args(["brdf", "--input"])
-        .arg(&input)
-        .args(["--output", "-"])
+    let out = batch_into(&input, "-")
         .assert()
         .success()
         .get_output()
@@ -82,7 +74,7 @@ fn dash_is_stdout() {
     assert!(String::from_utf8_lossy(&out).starts_with("theta_i,phi_i,theta_o,phi_o,brdf"));
     assert_eq!(names(dir.path()), ["in.csv"], "no file named '-'");
     let csv = pitted()
-        .args(["histogram", "--size", "16", "--bins", "4", "-o", "-"])
+        .args(words("histogram --size 16 --bins 4 -o -"))
         .assert()
         .success()
         .get_output()
@@ -105,11 +97,7 @@ fn fifo_with_a_reader_gets_the_whole_output() {
         let fifo = fifo.clone();
         std::thread::spawn(move || std::fs::read(fifo).unwrap())
     };
-    pitted()
-        .args(["brdf", "--input"])
-        .arg(&input)
-        .arg("--output")
-        .arg(&fifo)
+    batch_into(&input, &fifo)
         .timeout(std::time::Duration::from_secs(30))
         .assert()
         .success();
@@ -130,13 +118,7 @@ fn symlink_is_written_through_and_kept() {
     std::fs::write(&target, "old").unwrap();
     let link = dir.path().join("link.csv");
     std::os::unix::fs::symlink("elsewhere/real.csv", &link).unwrap();
-    pitted()
-        .args(["brdf", "--input"])
-        .arg(&input)
-        .arg("-o")
-        .arg(&link)
-        .assert()
-        .success();
+    batch_into(&input, &link).assert().success();
     assert!(std::fs::symlink_metadata(&link)
         .unwrap()
         .file_type()
@@ -149,13 +131,7 @@ fn symlink_is_written_through_and_kept() {
     assert_eq!(names(&elsewhere), ["real.csv"]);
     // a dangling link: its target is created
     std::fs::remove_file(&target).unwrap();
-    pitted()
-        .args(["brdf", "--input"])
-        .arg(&input)
-        .arg("-o")
-        .arg(&link)
-        .assert()
-        .success();
+    batch_into(&input, &link).assert().success();
     assert_eq!(std::fs::read(&target).unwrap(), expected);
 }
 
@@ -166,13 +142,7 @@ fn permissions_of_a_replaced_file_are_kept() {
     let out = dir.path().join("out.csv");
     std::fs::write(&out, "old").unwrap();
     std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).unwrap();
-    pitted()
-        .args(["brdf", "--input"])
-        .arg(&input)
-        .arg("-o")
-        .arg(&out)
-        .assert()
-        .success();
+    batch_into(&input, &out).assert().success();
     assert_eq!(std::fs::read(&out).unwrap(), expected);
     assert_eq!(std::fs::metadata(&out).unwrap().mode() & 0o7777, 0o640);
     assert_eq!(names(dir.path()), ["in.csv", "out.csv"]);
@@ -211,13 +181,7 @@ fn read_only_file_is_an_error_except_for_root() {
     );
     assert_eq!(std::fs::read(&out).unwrap(), b"old");
     if root {
-        pitted()
-            .args(["brdf", "--input"])
-            .arg(&input)
-            .arg("-o")
-            .arg(&out)
-            .assert()
-            .success();
+        batch_into(&input, &out).assert().success();
         assert_eq!(std::fs::read(&out).unwrap(), expected);
         assert_eq!(std::fs::metadata(&out).unwrap().mode() & 0o7777, 0o444);
     }

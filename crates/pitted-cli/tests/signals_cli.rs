@@ -2,19 +2,12 @@
 //! the test holds open, so the program is stopped, deterministically, in the middle of writing
 //! its output; then it gets SIGINT, SIGTERM, SIGHUP or SIGKILL.
 
+mod common;
+use common::{names, words};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
 
 /// Waits until `ready` holds (polling), at most 20 s.
 fn wait_for(what: &str, mut ready: impl FnMut() -> bool) {
@@ -148,7 +141,7 @@ fn interrupted_exr_texture_leaves_nothing() {
     for (name, code) in [("INT", Some(130)), ("KILL", None)] {
         let dir = tempfile::tempdir().unwrap();
         let mut child = Command::new(assert_cmd::cargo::cargo_bin("pitted"))
-            .args(["texture", "--size", "2048x2048", "-o"])
+            .args(words("texture --size 2048x2048 -o"))
             .arg(dir.path().join("t.exr"))
             .stderr(Stdio::null())
             .spawn()

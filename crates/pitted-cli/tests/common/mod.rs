@@ -27,7 +27,13 @@ pub fn with<'a>(base: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
 
 /// Runs `args`, expects success and returns stdout as text.
 pub fn stdout<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> String {
-    let out = pitted().args(args).assert().success().get_output().clone();
+    output_of(pitted().args(args))
+}
+
+/// Runs a prepared command (extra arguments, environment), expects success and returns stdout
+/// as text.
+pub fn output_of(cmd: &mut Command) -> String {
+    let out = cmd.assert().success().get_output().clone();
     String::from_utf8(out.stdout).unwrap()
 }
 
@@ -48,6 +54,16 @@ pub fn num(v: &serde_json::Value, key: &str) -> f64 {
     v[key]
         .as_f64()
         .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
+}
+
+/// The names of the entries in `dir`, sorted (to see that no temporary file stayed behind).
+pub fn names(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
 }
 
 /// One row of an error table: the command line (words split at white space, then `{name}` in a
