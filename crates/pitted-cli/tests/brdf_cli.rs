@@ -1,25 +1,9 @@
 //! `pitted brdf` and `pitted albedo` end to end: every option, the batch mode, and the errors.
 
 mod common;
-use common::{check_errors, json, num, output_of, pitted, stdout, with, words};
-use pitted::brdf::{Brdf, Exact};
-use pitted::{ApertureDistribution, Direction, Surface};
+use common::{check_errors, json, library, num, output_of, pitted, stdout, with, words};
 use predicates::prelude::*;
 use std::f64::consts::PI;
-
-/// The library's exact BRDF of one pit shape (angles in degrees): what the command must print.
-/// MATH.md's table of values is tested once, against the library, in the core's tests.
-fn library(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> pitted::BrdfValue {
-    let surface = Surface::new(
-        albedo,
-        1.0,
-        ApertureDistribution::Single(aperture.to_radians()),
-    )
-    .unwrap();
-    let i = Direction::from_degrees(ti, 0.0).unwrap();
-    let e = Direction::from_degrees(to, dphi).unwrap();
-    Exact::new(surface).eval(&i, &e)
-}
 
 #[test]
 fn one_evaluation_prints_the_library_value() {

@@ -3,7 +3,7 @@
 //! determinism, streaming, and the one-line errors.
 
 mod common;
-use common::{check_errors, num, output_of, pitted, words};
+use common::{check_errors, library, num, output_of, pitted, words};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -103,12 +103,12 @@ fn texton_stats_agree_with_the_exact_brdf() {
         assert!((total - 1.0).abs() < 1e-9, "{total}");
         assert_eq!(h["edges"].as_array().unwrap().len(), 65);
     }
-    // the MATH.md table: ρ = 0.8, Ψ = 90°, θi = 30°, θo = 20°, Δφ = 180°: BRDF 0.20887861
+    // the model radiance is the library's BRDF times cos θi
     let v = run_json(&words(
         "texton --albedo 0.8 --theta-i 30 --theta-o 20 --phi-o 180",
     ));
-    let expected = 0.20887861 * 30f64.to_radians().cos();
-    assert!((num(&v, "pit_model_radiance") - expected).abs() < 1e-8);
+    let expected = library(90.0, 0.8, 30.0, 20.0, 180.0).total * 30f64.to_radians().cos();
+    assert!((num(&v, "pit_model_radiance") - expected).abs() < 1e-9 * expected);
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! The exact BRDF against references that share none of its code: an adaptive quadrature over the
-//! cap of normals written here, the paper's closed forms, MATH.md's table, and the identities of
-//! MATH.md §4 (reciprocity, energy, flat limit), plus the stochastic evaluators in units of their
-//! standard errors.
+//! cap of normals written here, the paper's closed forms, and the identities of MATH.md §4
+//! (reciprocity, energy, flat limit), plus the stochastic evaluators in units of their standard
+//! errors. (MATH.md's table of values is tested once, by the unit test in `src/brdf/exact.rs`.)
 
 mod common;
 use pitted::brdf::pit_brdf;
@@ -364,35 +364,6 @@ fn closed_forms_near_grazing() {
 }
 
 #[test]
-fn math_md_table_values() {
-    let table = [
-        (0.8, 90.0, 0.0, 0.0, 0.0, 0.16976527, 0.08488264, 0.25464791),
-        (
-            0.8, 90.0, 30.0, 20.0, 0.0, 0.19359199, 0.08488264, 0.27847463,
-        ),
-        (
-            0.8, 90.0, 30.0, 20.0, 180.0, 0.12399597, 0.08488264, 0.20887861,
-        ),
-        (
-            0.8, 90.0, 60.0, 70.0, 0.0, 0.41728367, 0.08488264, 0.50216631,
-        ),
-        (
-            0.9, 60.0, 45.0, 30.0, 90.0, 0.22177753, 0.06237847, 0.28415600,
-        ),
-        (
-            1.0, 30.0, 50.0, 50.0, 30.0, 0.32435199, 0.02132272, 0.34567471,
-        ),
-    ];
-    for (rho, psi, ti, to, dphi, single, multiple, total) in table {
-        let v = exact_parts(deg(psi), rho, deg(ti), deg(to), deg(dphi));
-        // the table's digits are truncated, not rounded
-        for (got, want) in [(v.single, single), (v.multiple, multiple), (v.total, total)] {
-            assert!((got - want).abs() < 1.01e-8, "{got} vs {want}");
-        }
-    }
-}
-
-#[test]
 fn reciprocity_on_random_pairs() {
     let mut rng = Pcg64Mcg::seed_from_u64(11);
     for _ in 0..10_000 {
@@ -550,28 +521,35 @@ fn effect_switches_against_quadrature() {
         pole: mirror(d),
         threshold: -psi.cos(),
     };
+    // each switch drops its condition from the reference integral
     let no_shadow = Effects {
         cast_shadow: false,
         ..Effects::default()
     };
-    let v = pit_brdf(&pit, &di, &de, no_shadow);
-    let r = scale * reference_integral(psi, i, e, &[facing(i), unshadowed(e), facing(e)]);
-    assert!(
-        (v.single - r).abs() < 1e-10 * v.total,
-        "no cast shadow: {} vs {r}",
-        v.single
-    );
     let no_mask = Effects {
         interposition: false,
         ..Effects::default()
     };
-    let v = pit_brdf(&pit, &di, &de, no_mask);
-    let r = scale * reference_integral(psi, i, e, &[unshadowed(i), facing(i), facing(e)]);
-    assert!(
-        (v.single - r).abs() < 1e-10 * v.total,
-        "no interposition: {} vs {r}",
-        v.single
-    );
+    for (what, effects, conditions) in [
+        (
+            "no cast shadow",
+            no_shadow,
+            [facing(i), unshadowed(e), facing(e)],
+        ),
+        (
+            "no interposition",
+            no_mask,
+            [unshadowed(i), facing(i), facing(e)],
+        ),
+    ] {
+        let v = pit_brdf(&pit, &di, &de, effects);
+        let r = scale * reference_integral(psi, i, e, &conditions);
+        assert!(
+            (v.single - r).abs() < 1e-10 * v.total,
+            "{what}: {} vs {r}",
+            v.single
+        );
+    }
     let single_only = Effects {
         interreflection: false,
         ..Effects::default()

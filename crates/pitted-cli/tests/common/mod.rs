@@ -66,6 +66,22 @@ pub fn names(dir: &std::path::Path) -> Vec<String> {
     v
 }
 
+/// The library's exact BRDF of one pit shape (angles in degrees, φi = 0): what the commands
+/// must reproduce. MATH.md's table of values is tested once, against the library, in the core.
+pub fn library(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> pitted::BrdfValue {
+    use pitted::brdf::{Brdf, Exact};
+    use pitted::{ApertureDistribution, Direction, Surface};
+    let surface = Surface::new(
+        albedo,
+        1.0,
+        ApertureDistribution::Single(aperture.to_radians()),
+    )
+    .unwrap();
+    let i = Direction::from_degrees(ti, 0.0).unwrap();
+    let e = Direction::from_degrees(to, dphi).unwrap();
+    Exact::new(surface).eval(&i, &e)
+}
+
 /// One row of an error table: the command line (words split at white space, then `{name}` in a
 /// word replaced by the value of `name` in the table's variables, so that a path with spaces
 /// stays one argument), the exit status, and a fragment of the one line on stderr.
