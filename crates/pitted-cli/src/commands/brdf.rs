@@ -256,13 +256,64 @@ fn batch_model(
     })
 }
 
-fn eval_row(
-    args: &Args,
-    cols: &Columns,
-    shared: Option<&dyn Brdf>,
-    record: &csv::ByteRecord,
-) -> Result<BrdfValue> {
-    eval_fields(args, cols, shared, |c| record.get(c).unwrap_or(b""))
+/// What both batch paths (the csv crate's and the plain-CSV fast path) share: the input's name,
+/// its columns, the model when no column overrides the options, and the one way a row is
+/// evaluated, reported on error and extended with the output's columns.
+struct Batch<'a> {
+    args: &'a Args,
+    name: String,
+    cols: Columns,
+    shared: Option<Box<dyn Brdf>>,
+    stochastic: bool,
+}
+
+impl<'a> Batch<'a> {
+    fn new(args: &'a Args, name: String, header: &csv::ByteRecord) -> Result<Batch<'a>> {
+        let cols = Columns::from_header(header).with_context(|| name.clone())?;
+        let shared = if cols.overrides() {
+            None
+        } else {
+            Some(batch_model(args, &args.wall, args.surface.surface()?)?)
+        };
+        Ok(Batch {
+            args,
+            name,
+            cols,
+            shared,
+            stochastic: args.model.method.is_stochastic(),
+        })
+    }
+
+    /// The columns the output adds to the input's.
+    fn added_columns(&self) -> &'static [&'static str] {
+        if self.stochastic {
+            &["brdf", "single", "multiple", "stderr"]
+        } else {
+            &["brdf", "single", "multiple"]
+        }
+    }
+
+    /// The values of [`Batch::added_columns`] for one row.
+    fn added_values(&self, v: &BrdfValue) -> impl Iterator<Item = f64> {
+        let stderr = self.stochastic.then(|| v.stderr.unwrap_or(f64::NAN));
+        [v.total, v.single, v.multiple].into_iter().chain(stderr)
+    }
+
+    /// The row at input line `line`, its fields by column index.
+    fn eval<'f>(&self, line: u64, get: impl Fn(usize) -> &'f [u8]) -> Result<BrdfValue> {
+        eval_fields(self.args, &self.cols, self.shared.as_deref(), get)
+            .with_context(|| format!("{} line {line}", self.name))
+    }
+
+    /// The error of a row that is not CSV.
+    fn malformed(&self, line: u64, what: impl std::fmt::Display) -> anyhow::Error {
+        anyhow::anyhow!("{} line {line}: malformed CSV row: {what}", self.name)
+    }
+
+    /// The error of a line over [`MAX_LINE_BYTES`].
+    fn too_long(&self, line: u64) -> anyhow::Error {
+        anyhow::anyhow!("{} {}", self.name, too_long(line))
+    }
 }
 
 const CHUNK: usize = 1 << 16;
@@ -302,14 +353,7 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
             _ => bail!("{name}: cannot read the header line: {e}"),
         },
     };
-    let cols = Columns::from_header(&header).with_context(|| input.display().to_string())?;
-    let shared: Option<Box<dyn Brdf>> = if cols.overrides() {
-        None
-    } else {
-        Some(batch_model(args, &args.wall, args.surface.surface()?)?)
-    };
-    let stochastic = args.model.method.is_stochastic();
-
+    let batch = Batch::new(args, name, &header)?;
     let progress = byte_progress(total_bytes);
 
     let mut process = |out: &mut dyn Write| -> Result<()> {
@@ -317,11 +361,8 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
             .buffer_capacity(1 << 20)
             .from_writer(out);
         let mut out_header = header.clone();
-        for name in ["brdf", "single", "multiple"] {
+        for name in batch.added_columns() {
             out_header.push_field(name.as_bytes());
-        }
-        if stochastic {
-            out_header.push_field(b"stderr");
         }
         // The header goes out with the first chunk of rows that evaluated, so that a batch whose
         // first rows fail leaves nothing, on a stream too.
@@ -341,43 +382,30 @@ fn run_batch(args: &Args, input: &PathBuf) -> Result<()> {
                     }
                     Err(e) => {
                         if let csv::ErrorKind::Io(io) = e.kind() {
-                            bail!("{} {io}", input.display());
+                            bail!("{} {io}", batch.name);
                         }
                         let line = e.position().map(|p| p.line()).unwrap_or(0);
-                        bail!("{} line {line}: malformed CSV row: {e}", input.display());
+                        return Err(batch.malformed(line, e));
                     }
                 }
             }
-            let shared_ref = shared.as_deref();
             let values: Vec<Result<BrdfValue>> = chunk
                 .par_iter()
                 .with_min_len(256)
-                .map(|rec| eval_row(args, &cols, shared_ref, rec))
-                .collect();
-            let values = chunk
-                .iter()
-                .zip(values)
-                .map(|(rec, v)| {
-                    v.with_context(|| {
-                        format!(
-                            "{} line {}",
-                            input.display(),
-                            rec.position().map(|p| p.line()).unwrap_or(0)
-                        )
-                    })
+                .map(|rec| {
+                    let line = rec.position().map(|p| p.line()).unwrap_or(0);
+                    batch.eval(line, |c| rec.get(c).unwrap_or(b""))
                 })
-                .collect::<Result<Vec<BrdfValue>>>()?;
+                .collect();
+            let values = values.into_iter().collect::<Result<Vec<BrdfValue>>>()?;
             if header_pending {
                 writer.write_byte_record(&out_header)?;
                 header_pending = false;
             }
             for (rec, v) in chunk.iter().zip(values) {
                 let mut row = rec.clone();
-                row.push_field(numbers.format(v.total).as_bytes());
-                row.push_field(numbers.format(v.single).as_bytes());
-                row.push_field(numbers.format(v.multiple).as_bytes());
-                if stochastic {
-                    row.push_field(numbers.format(v.stderr.unwrap_or(f64::NAN)).as_bytes());
+                for x in batch.added_values(&v) {
+                    row.push_field(numbers.format(x).as_bytes());
                 }
                 writer.write_byte_record(&row)?;
             }
@@ -523,7 +551,6 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
     let mut file = std::fs::File::open(input).with_context(|| format!("cannot open {name}"))?;
     let total_bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
     let progress = byte_progress(total_bytes);
-    let stochastic = args.model.method.is_stochastic();
     const BLOCK: usize = 8 << 20;
     let mut pending: Vec<u8> = Vec::with_capacity(BLOCK * 2);
     let mut block = vec![0u8; BLOCK];
@@ -559,13 +586,7 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
     let header_line = trim_cr(&pending[bom..header_end]).to_vec();
     let header = csv::ByteRecord::from(header_line.split(|&b| b == b',').collect::<Vec<&[u8]>>());
     let n_fields = header.len();
-    let cols = Columns::from_header(&header).with_context(|| name.clone())?;
-    let shared: Option<Box<dyn Brdf>> = if cols.overrides() {
-        None
-    } else {
-        Some(batch_model(args, &args.wall, args.surface.surface()?)?)
-    };
-    let shared_ref = shared.as_deref();
+    let batch = Batch::new(args, name.clone(), &header)?;
     pending.drain(..(header_end + 1).min(pending.len()));
     let mut line_number: u64 = 2;
 
@@ -576,11 +597,11 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
         let mut write_header = |out: &mut dyn Write| -> Result<()> {
             if std::mem::take(&mut header_pending) {
                 out.write_all(&header_line)?;
-                out.write_all(if stochastic {
-                    b",brdf,single,multiple,stderr\n"
-                } else {
-                    b",brdf,single,multiple\n"
-                })?;
+                for name in batch.added_columns() {
+                    out.write_all(b",")?;
+                    out.write_all(name.as_bytes())?;
+                }
+                out.write_all(b"\n")?;
             }
             Ok(())
         };
@@ -599,7 +620,7 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
                 match memchr::memrchr(b'\n', &pending) {
                     Some(p) => p + 1,
                     None if pending.len() > MAX_LINE_BYTES => {
-                        bail!("{name} {}", too_long(line_number));
+                        return Err(batch.too_long(line_number));
                     }
                     None => continue,
                 }
@@ -620,26 +641,21 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
                         let mut numbers = ryu::Buffer::new();
                         for &(line, text) in task {
                             if text.len() > MAX_LINE_BYTES {
-                                bail!("{name} {}", too_long(line));
+                                return Err(batch.too_long(line));
                             }
                             fields.clear();
                             fields.extend(text.split(|&b| b == b','));
                             if fields.len() != n_fields {
-                                bail!(
-                                    "{name} line {line}: malformed CSV row: expected {n_fields} fields, found {}",
-                                    fields.len()
-                                );
+                                return Err(batch.malformed(
+                                    line,
+                                    format!("expected {n_fields} fields, found {}", fields.len()),
+                                ));
                             }
-                            let v = eval_fields(args, &cols, shared_ref, |c| fields[c])
-                                .with_context(|| format!("{name} line {line}"))?;
+                            let v = batch.eval(line, |c| fields[c])?;
                             buf.extend_from_slice(text);
-                            for x in [v.total, v.single, v.multiple] {
+                            for x in batch.added_values(&v) {
                                 buf.push(b',');
                                 buf.extend_from_slice(numbers.format(x).as_bytes());
-                            }
-                            if stochastic {
-                                buf.push(b',');
-                                buf.extend_from_slice(numbers.format(v.stderr.unwrap_or(f64::NAN)).as_bytes());
                             }
                             buf.push(b'\n');
                         }

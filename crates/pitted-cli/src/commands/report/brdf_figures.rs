@@ -105,22 +105,18 @@ pub fn plane_of_incidence(q: &Quality) -> Result<Section> {
         Stroke::Dashed,
         RGB_BLACK,
     ));
-    let fig4 = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (900, 560),
-        panels: vec![Panel::Line(
-            LineChart::new(
-                "Fig. 4 — hemispherical pits, ρ = 1, plane of incidence",
-                BETA_LABEL,
-                "BRDF (sr⁻¹)",
-                (-90.0, 90.0),
-                (0.0, ymax),
-                series,
-            )
-            .ticks(13, 9),
-        )],
-    };
+    let fig4 = Figure::chart(
+        (900, 560),
+        LineChart::new(
+            "Fig. 4 — hemispherical pits, ρ = 1, plane of incidence",
+            BETA_LABEL,
+            "BRDF (sr⁻¹)",
+            (-90.0, 90.0),
+            (0.0, ymax),
+            series,
+        )
+        .ticks(13, 9),
+    );
     let mut sec = Section::new(
         "The hemispherical pit in the plane of incidence (paper figs. 4 and 5)",
         "A surface fully covered with hemispherical pits of a white material (ρ = 1), evaluated \
@@ -215,11 +211,9 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
             (r, v.total)
         })
         .collect();
-    let fig7 = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (760, 500),
-        panels: vec![Panel::Line(LineChart::new(
+    let fig7 = Figure::chart(
+        (760, 500),
+        LineChart::new(
             "Fig. 7 — forward (diffuse) BRDF of hemispherical pits against albedo",
             "micro-scale albedo ρ",
             "BRDF (sr⁻¹)",
@@ -236,8 +230,8 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
                 Series::new("Lambert ρ/π", lambert, Stroke::Dashed, PALETTE[7]),
                 Series::new("Lambert of albedo ρ/2", half, Stroke::Dashed, PALETTE[2]),
             ],
-        ))],
-    };
+        ),
+    );
     let mut sec = Section::new(
         "Colour of interreflection and the comparison with Oren–Nayar (figs. 7 and 8)",
         "In the forward region only multiply scattered light is seen; its BRDF ρ²/(2π(2 − ρ)) is \
@@ -392,22 +386,18 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
         Stroke::Dashed,
         PALETTE[7],
     ));
-    let fig9 = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (860, 520),
-        panels: vec![Panel::Line(
-            LineChart::new(
-                "Fig. 9 — meridional sections, source at 60°, hemispherical pits, ρ = 1",
-                "view co-elevation along the meridian (°), negative on the far side",
-                "BRDF (sr⁻¹)",
-                (-90.0, 90.0),
-                (0.0, ymax),
-                series,
-            )
-            .ticks(13, 8),
-        )],
-    };
+    let fig9 = Figure::chart(
+        (860, 520),
+        LineChart::new(
+            "Fig. 9 — meridional sections, source at 60°, hemispherical pits, ρ = 1",
+            "view co-elevation along the meridian (°), negative on the far side",
+            "BRDF (sr⁻¹)",
+            (-90.0, 90.0),
+            (0.0, ymax),
+            series,
+        )
+        .ticks(13, 8),
+    );
     let mut sec = Section::new(
         "Off the plane of incidence (figs. 9 and 10)",
         "The exact method evaluates every pair of directions; these figures need no Monte Carlo. \
@@ -979,22 +969,18 @@ pub fn directional_albedo(q: &Quality) -> Result<Section> {
             .iter()
             .map(|&(ti, psi, v, c)| vec![0.8, psi, ti, c, v]),
     );
-    let fig = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (760, 560),
-        panels: vec![Panel::Line(
-            LineChart::new(
-                "Directional albedo of a pit",
-                "aperture Ψ (°)",
-                "directional albedo (reflected / incident flux)",
-                (0.0, 92.0),
-                (0.0, 1.75),
-                series,
-            )
-            .ticks(10, 8),
-        )],
-    };
+    let fig = Figure::chart(
+        (760, 560),
+        LineChart::new(
+            "Directional albedo of a pit",
+            "aperture Ψ (°)",
+            "directional albedo (reflected / incident flux)",
+            (0.0, 92.0),
+            (0.0, 1.75),
+            series,
+        )
+        .ticks(10, 8),
+    );
     let table_rows: String = check
         .iter()
         .map(|(ti, psi, v, c)| {

@@ -193,6 +193,18 @@ pub struct Figure {
     pub panels: Vec<Panel>,
 }
 
+impl Figure {
+    /// A figure of one line chart, `panel_size` nominal pixels.
+    pub fn chart(panel_size: (u32, u32), chart: LineChart) -> Figure {
+        Figure {
+            rows: 1,
+            cols: 1,
+            panel_size,
+            panels: vec![Panel::Line(chart)],
+        }
+    }
+}
+
 pub const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
