@@ -305,6 +305,35 @@ impl<'a> Batch<'a> {
             .with_context(|| format!("{} line {line}", self.name))
     }
 
+    /// The output lines of plain-CSV input lines (line number, text without its line end): each
+    /// passed through byte for byte with the added values appended.
+    fn plain_lines(&self, lines: &[(u64, &[u8])], n_fields: usize) -> Result<Vec<u8>> {
+        let mut buf = Vec::with_capacity(lines.len() * 96);
+        let mut fields: Vec<&[u8]> = Vec::with_capacity(n_fields);
+        let mut numbers = ryu::Buffer::new();
+        for &(line, text) in lines {
+            if text.len() > MAX_LINE_BYTES {
+                return Err(self.too_long(line));
+            }
+            fields.clear();
+            fields.extend(text.split(|&b| b == b','));
+            if fields.len() != n_fields {
+                return Err(self.malformed(
+                    line,
+                    format!("expected {n_fields} fields, found {}", fields.len()),
+                ));
+            }
+            let v = self.eval(line, |c| fields[c])?;
+            buf.extend_from_slice(text);
+            for x in self.added_values(&v) {
+                buf.push(b',');
+                buf.extend_from_slice(numbers.format(x).as_bytes());
+            }
+            buf.push(b'\n');
+        }
+        Ok(buf)
+    }
+
     /// The error of a row that is not CSV.
     fn malformed(&self, line: u64, what: impl std::fmt::Display) -> anyhow::Error {
         anyhow::anyhow!("{} line {line}: malformed CSV row: {what}", self.name)
@@ -635,32 +664,7 @@ fn run_batch_plain(args: &Args, input: &PathBuf) -> Result<()> {
                 line_number += memchr::memchr_iter(b'\n', &pending[..usable]).count() as u64;
                 let outputs: Vec<Result<Vec<u8>>> = lines
                     .par_chunks(LINES_PER_TASK)
-                    .map(|task| {
-                        let mut buf = Vec::with_capacity(task.len() * 96);
-                        let mut fields: Vec<&[u8]> = Vec::with_capacity(n_fields);
-                        let mut numbers = ryu::Buffer::new();
-                        for &(line, text) in task {
-                            if text.len() > MAX_LINE_BYTES {
-                                return Err(batch.too_long(line));
-                            }
-                            fields.clear();
-                            fields.extend(text.split(|&b| b == b','));
-                            if fields.len() != n_fields {
-                                return Err(batch.malformed(
-                                    line,
-                                    format!("expected {n_fields} fields, found {}", fields.len()),
-                                ));
-                            }
-                            let v = batch.eval(line, |c| fields[c])?;
-                            buf.extend_from_slice(text);
-                            for x in batch.added_values(&v) {
-                                buf.push(b',');
-                                buf.extend_from_slice(numbers.format(x).as_bytes());
-                            }
-                            buf.push(b'\n');
-                        }
-                        Ok(buf)
-                    })
+                    .map(|task| batch.plain_lines(task, n_fields))
                     .collect();
                 let outputs = outputs.into_iter().collect::<Result<Vec<Vec<u8>>>>()?;
                 write_header(out)?;
