@@ -145,17 +145,20 @@ fn reference_integral(aperture: f64, i: [f64; 3], e: [f64; 3], conditions: &[Con
     total
 }
 
+/// `d` reflected about the pit's axis z: 2(z·d)d − z, the pole of the cast-shadow condition
+/// `m·mirror(d) ≥ −cos Ψ` (the ray from a wall point towards `d` leaves through the orifice).
+fn mirror(d: [f64; 3]) -> [f64; 3] {
+    [
+        2.0 * d[2] * d[0],
+        2.0 * d[2] * d[1],
+        2.0 * d[2] * d[2] - 1.0,
+    ]
+}
+
 /// The reference single-scattering BRDF of one pit (all effects on).
 fn reference_single(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> f64 {
     let i = unit(ti, 0.0);
     let e = unit(to, dphi);
-    let mirror = |d: [f64; 3]| {
-        [
-            2.0 * d[2] * d[0],
-            2.0 * d[2] * d[1],
-            2.0 * d[2] * d[2] - 1.0,
-        ]
-    };
     let conditions = [
         // lit: the ray to the source leaves through the orifice (m·u_i ≥ −cos Ψ) and faces it
         Condition {
@@ -500,13 +503,6 @@ fn effect_switches_against_quadrature() {
     let (psi, rho, ti, to, dphi) = (deg(70.0), 0.8, deg(50.0), deg(35.0), deg(150.0));
     let i = unit(ti, 0.0);
     let e = unit(to, dphi);
-    let mirror = |d: [f64; 3]| {
-        [
-            2.0 * d[2] * d[0],
-            2.0 * d[2] * d[1],
-            2.0 * d[2] * d[2] - 1.0,
-        ]
-    };
     let scale = rho / (PI * PI * psi.sin().powi(2) * ti.cos() * to.cos());
     let pit = Pit::new(psi, rho).unwrap();
     let (di, de) = (

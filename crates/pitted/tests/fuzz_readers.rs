@@ -9,107 +9,16 @@
 //! debug). The long run reported in the README: `PITTED_FUZZ_CASES=1000000 cargo test --release
 //! -p pitted --test fuzz_readers`.
 
+mod common;
+use common::fuzz::{cases, Inputs};
 use pitted::measured::{curet, generic, nist, Measurement};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
-fn cases() -> u32 {
-    std::env::var("PITTED_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(5000)
-}
-
-/// Tokens the readers branch on.
-const TOKENS: &[&[u8]] = &[
-    b"0",
-    b"1",
-    b"2",
-    b"5",
-    b"9",
-    b"10",
-    b"30",
-    b"45",
-    b"89",
-    b"90",
-    b"91",
-    b"180",
-    b"-",
-    b"+",
-    b".",
-    b"e",
-    b"E",
-    b"-30",
-    b"0.5",
-    b"1e308",
-    b"1e-320",
-    b"nan",
-    b"NaN",
-    b"inf",
-    b"-inf",
-    b"3.14159",
-    b"1.5707963",
-    b"-0",
-    b",",
-    b",",
-    b",",
-    b" ",
-    b"\t",
-    b"\n",
-    b"\n",
-    b"\r\n",
-    b"\r",
-    b"\"",
-    b"\"\"",
-    b"#",
-    b"\xEF\xBB\xBF",
-    b"\xFF",
-    b"\xC3",
-    b"\xCE\xB8",
-    b"theta_i",
-    b"phi_i",
-    b"theta_o",
-    b"phi_o",
-    b"brdf",
-    b"weight",
-    b"lambda",
-    b"thetai",
-    b"phi",
-    b"phii",
-    b"thetar",
-    b"phir",
-    b"f_r11",
-    b"note",
-    b"x",
+/// The readers' own column names, beside the common CSV tokens.
+const OWN_TOKENS: &[&[u8]] = &[
+    b"brdf", b"weight", b"lambda", b"thetai", b"phi", b"phii", b"thetar", b"phir", b"f_r11",
 ];
-
-/// Arbitrary bytes, or a soup of tokens, or a valid file with a few tokens spliced in.
-fn input(valid: &'static [u8]) -> impl Strategy<Value = Vec<u8>> {
-    let soup = prop::collection::vec(prop::sample::select(TOKENS), 0..80).prop_map(|t| t.concat());
-    let spliced = (
-        prop::collection::vec(
-            (any::<prop::sample::Index>(), prop::sample::select(TOKENS)),
-            0..4,
-        ),
-        any::<prop::sample::Index>(),
-    )
-        .prop_map(move |(edits, cut)| {
-            let mut v = valid.to_vec();
-            for (at, token) in edits {
-                let k = at.index(v.len() + 1);
-                v.splice(k..k, token.iter().copied());
-            }
-            // sometimes the file ends early
-            let end = if cut.index(4) == 0 {
-                cut.index(v.len() + 1)
-            } else {
-                v.len()
-            };
-            v.truncate(end);
-            v
-        });
-    prop_oneof![prop::collection::vec(any::<u8>(), 0..300), soup, spliced,]
-}
 
 fn sound(m: &Measurement) -> bool {
     let hemisphere = |t: f64| (0.0..=std::f64::consts::FRAC_PI_2 + 1e-12).contains(&t);
@@ -131,7 +40,7 @@ fn one_line_naming(e: &pitted::Error, name: &str) -> bool {
 /// error paths.
 fn run(what: &str, valid: &'static [u8], check: impl Fn(&[u8]) -> Result<bool, TestCaseError>) {
     let accepted = std::sync::atomic::AtomicUsize::new(0);
-    let n = cases();
+    let n = cases(5000);
     let mut runner = TestRunner::new(Config {
         cases: n,
         failure_persistence: None,
@@ -139,12 +48,19 @@ fn run(what: &str, valid: &'static [u8], check: impl Fn(&[u8]) -> Result<bool, T
     });
     let start = std::time::Instant::now();
     runner
-        .run(&input(valid), |bytes| {
-            if check(&bytes)? {
-                accepted.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        .run(
+            &Inputs {
+                truncate: true,
+                ..Inputs::new(OWN_TOKENS, valid, 80, 300)
             }
-            Ok(())
-        })
+            .strategy(),
+            |bytes| {
+                if check(&bytes)? {
+                    accepted.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                }
+                Ok(())
+            },
+        )
         .unwrap_or_else(|e| panic!("{what}: {e}"));
     let accepted = accepted.into_inner();
     eprintln!(

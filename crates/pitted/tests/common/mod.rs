@@ -1,8 +1,10 @@
 //! What the core's test binaries share (each has `mod common;`): the independent quadrature
-//! nodes of the reference integrals, and the measured data ([`data`], also the CLI tests').
+//! nodes of the reference integrals, the measured data ([`data`]) and the fuzz inputs
+//! ([`fuzz`]); the CLI's tests include those two modules by path.
 #![allow(dead_code)] // each test binary uses its own part
 
 pub mod data;
+pub mod fuzz;
 
 use std::f64::consts::PI;
 
