@@ -68,11 +68,151 @@ pub fn run(args: Args) -> Result<()> {
     // folder or a file that may not be written fail at once).
     let mut outputs = Transaction::new();
     let slot = outputs.add(&args.output)?;
+    let table = Table::new(&args, &separable, albedos)?;
     match args.format {
-        Format::Merl => write_merl(&args, &separable, albedos, &mut outputs, slot)?,
-        Format::Csv => write_csv(&args, &separable, albedos, &mut outputs, slot)?,
+        Format::Merl => table.write_merl(&mut outputs, slot)?,
+        Format::Csv => table.write_csv(&mut outputs, slot)?,
     }
     outputs.commit()
+}
+
+/// What both formats tabulate: the BRDF of each colour channel, ρ_c·g(i, e) + multiple(ρ_c),
+/// from the albedo-independent single-scattering factor g (MATH.md §4).
+struct Table<'a> {
+    args: &'a Args,
+    separable: &'a AlbedoSeparable,
+    albedos: [f64; 3],
+    /// The multiply scattered part of each channel.
+    multiple: [f64; 3],
+}
+
+impl<'a> Table<'a> {
+    fn new(args: &'a Args, separable: &'a AlbedoSeparable, albedos: [f64; 3]) -> Result<Self> {
+        let multiple = [
+            separable.multiple(albedos[0])?,
+            separable.multiple(albedos[1])?,
+            separable.multiple(albedos[2])?,
+        ];
+        Ok(Table {
+            args,
+            separable,
+            albedos,
+            multiple,
+        })
+    }
+
+    /// The BRDF of channel `c` where the single-scattering factor is `g`.
+    fn brdf(&self, c: usize, g: f64) -> f64 {
+        self.albedos[c] * g + self.multiple[c]
+    }
+
+    /// The MERL binary table.
+    fn write_merl(&self, outputs: &mut Transaction, slot: Slot) -> Result<()> {
+        let per_theta_h = MERL_THETA_D * MERL_PHI_D;
+        let cells = MERL_THETA_H * per_theta_h;
+        let bar = progress_bar(MERL_THETA_H as u64);
+        bar.set_message("θ_half rows");
+        // The geometric factor of every cell, θ_half rows in parallel.
+        let mut factor = vec![0.0f64; cells];
+        factor
+            .par_chunks_mut(per_theta_h)
+            .enumerate()
+            .for_each(|(ih, row)| {
+                let theta_h = (ih as f64 / MERL_THETA_H as f64).powi(2) * FRAC_PI_2;
+                for (id, cells) in row.chunks_mut(MERL_PHI_D).enumerate() {
+                    let theta_d = (id as f64).to_radians();
+                    // φ_diff and 180° − φ_diff hold the same value: mirroring both directions in the
+                    // plane y = 0 and swapping them (isotropy, mirror symmetry and reciprocity,
+                    // MATH.md §4) maps one cell onto the other. Half of the row is evaluated.
+                    for (ip, cell) in cells.iter_mut().enumerate().take(MERL_PHI_D / 2 + 1) {
+                        let (i, e) = merl_directions(theta_h, theta_d, (ip as f64).to_radians());
+                        *cell = self
+                            .separable
+                            .single_factor(&table_direction(i), &table_direction(e));
+                    }
+                    for ip in MERL_PHI_D / 2 + 1..MERL_PHI_D {
+                        cells[ip] = cells[MERL_PHI_D - ip];
+                    }
+                }
+                bar.inc(1);
+            });
+        bar.finish_and_clear();
+        let result = outputs.write_with(slot, |w| {
+            for n in [MERL_THETA_H, MERL_THETA_D, MERL_PHI_D] {
+                w.write_all(&(n as i32).to_le_bytes())?;
+            }
+            let mut buf = Vec::with_capacity(per_theta_h * 8);
+            for c in 0..3 {
+                for row in factor.chunks(per_theta_h) {
+                    buf.clear();
+                    for &g in row {
+                        let f = self.brdf(c, g);
+                        buf.extend_from_slice(&(f / MERL_SCALES[c]).to_le_bytes());
+                    }
+                    w.write_all(&buf)?;
+                }
+            }
+            Ok(())
+        });
+        result.with_context(|| format!("cannot write {}", self.args.output.display()))
+    }
+
+    /// The CSV grid: one BRDF column for a grey surface, red, green, blue for --albedo-rgb.
+    fn write_csv(&self, outputs: &mut Transaction, slot: Slot) -> Result<()> {
+        let thetas_i = grid(self.args.theta_i_step, 90.0, "theta-i-step")?;
+        let thetas_o = grid(self.args.theta_o_step, 90.0, "theta-o-step")?;
+        let dphis = grid(self.args.dphi_step, 180.0, "dphi-step")?;
+        let rows = thetas_i.len() as f64 * thetas_o.len() as f64 * dphis.len() as f64;
+        if rows > MAX_CSV_ROWS {
+            bail!("the CSV grid would have {rows:.0} rows (at most {MAX_CSV_ROWS:.0}): use larger --theta-i-step, --theta-o-step or --dphi-step");
+        }
+        let grey = self.args.albedo_rgb.is_none();
+        let channels = if grey { 1 } else { 3 };
+        let bar = progress_bar(thetas_i.len() as u64);
+        bar.set_message("θi rows");
+        // One block of text per θi, in parallel.
+        let blocks: Vec<Vec<u8>> = thetas_i
+            .par_iter()
+            .map(|&ti| {
+                let mut buf = Vec::new();
+                let mut numbers = ryu::Buffer::new();
+                let i = Direction::new(ti.to_radians(), 0.0).unwrap_or(Direction::NORMAL);
+                for &to in &thetas_o {
+                    for &dp in &dphis {
+                        let e = Direction::new(to.to_radians(), dp.to_radians())
+                            .unwrap_or(Direction::NORMAL);
+                        let g = self.separable.single_factor(&i, &e);
+                        for x in [ti, 0.0, to, dp] {
+                            buf.extend_from_slice(numbers.format(x).as_bytes());
+                            buf.push(b',');
+                        }
+                        for c in 0..channels {
+                            let f = self.brdf(c, g);
+                            buf.extend_from_slice(numbers.format(f).as_bytes());
+                            buf.push(if c + 1 == channels { b'\n' } else { b',' });
+                        }
+                    }
+                }
+                bar.inc(1);
+                buf
+            })
+            .collect();
+        bar.finish_and_clear();
+        let header: &[u8] = if grey {
+            b"theta_i,phi_i,theta_o,phi_o,brdf\n"
+        } else {
+            b"theta_i,phi_i,theta_o,phi_o,red,green,blue\n"
+        };
+        outputs
+            .write_with(slot, |w| {
+                w.write_all(header)?;
+                for b in &blocks {
+                    w.write_all(b)?;
+                }
+                Ok(())
+            })
+            .with_context(|| format!("cannot write {}", self.args.output.display()))
+    }
 }
 
 /// The three channel albedos (equal for a grey surface).
@@ -131,65 +271,6 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
     bar
 }
 
-fn write_merl(
-    args: &Args,
-    separable: &AlbedoSeparable,
-    albedos: [f64; 3],
-    outputs: &mut Transaction,
-    slot: Slot,
-) -> Result<()> {
-    let multiple = [
-        separable.multiple(albedos[0])?,
-        separable.multiple(albedos[1])?,
-        separable.multiple(albedos[2])?,
-    ];
-    let per_theta_h = MERL_THETA_D * MERL_PHI_D;
-    let cells = MERL_THETA_H * per_theta_h;
-    let bar = progress_bar(MERL_THETA_H as u64);
-    bar.set_message("θ_half rows");
-    // The geometric factor of every cell, θ_half rows in parallel.
-    let mut factor = vec![0.0f64; cells];
-    factor
-        .par_chunks_mut(per_theta_h)
-        .enumerate()
-        .for_each(|(ih, row)| {
-            let theta_h = (ih as f64 / MERL_THETA_H as f64).powi(2) * FRAC_PI_2;
-            for (id, cells) in row.chunks_mut(MERL_PHI_D).enumerate() {
-                let theta_d = (id as f64).to_radians();
-                // φ_diff and 180° − φ_diff hold the same value: mirroring both directions in the
-                // plane y = 0 and swapping them (isotropy, mirror symmetry and reciprocity,
-                // MATH.md §4) maps one cell onto the other. Half of the row is evaluated.
-                for (ip, cell) in cells.iter_mut().enumerate().take(MERL_PHI_D / 2 + 1) {
-                    let (i, e) = merl_directions(theta_h, theta_d, (ip as f64).to_radians());
-                    *cell = separable.single_factor(&table_direction(i), &table_direction(e));
-                }
-                for ip in MERL_PHI_D / 2 + 1..MERL_PHI_D {
-                    cells[ip] = cells[MERL_PHI_D - ip];
-                }
-            }
-            bar.inc(1);
-        });
-    bar.finish_and_clear();
-    let result = outputs.write_with(slot, |w| {
-        for n in [MERL_THETA_H, MERL_THETA_D, MERL_PHI_D] {
-            w.write_all(&(n as i32).to_le_bytes())?;
-        }
-        let mut buf = Vec::with_capacity(per_theta_h * 8);
-        for c in 0..3 {
-            for row in factor.chunks(per_theta_h) {
-                buf.clear();
-                for &g in row {
-                    let f = albedos[c] * g + multiple[c];
-                    buf.extend_from_slice(&(f / MERL_SCALES[c]).to_le_bytes());
-                }
-                w.write_all(&buf)?;
-            }
-        }
-        Ok(())
-    });
-    result.with_context(|| format!("cannot write {}", args.output.display()))
-}
-
 /// Grid nodes 0, step, 2·step, … ≤ `max` (degrees), after validating `step`.
 fn grid(step: f64, max: f64, flag: &str) -> Result<Vec<f64>> {
     if !(step.is_finite() && step > 0.0 && step <= max) {
@@ -197,72 +278,6 @@ fn grid(step: f64, max: f64, flag: &str) -> Result<Vec<f64>> {
     }
     let n = (max / step + 1e-9).floor() as usize;
     Ok((0..=n).map(|k| (k as f64 * step).min(max)).collect())
-}
-
-fn write_csv(
-    args: &Args,
-    separable: &AlbedoSeparable,
-    albedos: [f64; 3],
-    outputs: &mut Transaction,
-    slot: Slot,
-) -> Result<()> {
-    let thetas_i = grid(args.theta_i_step, 90.0, "theta-i-step")?;
-    let thetas_o = grid(args.theta_o_step, 90.0, "theta-o-step")?;
-    let dphis = grid(args.dphi_step, 180.0, "dphi-step")?;
-    let rows = thetas_i.len() as f64 * thetas_o.len() as f64 * dphis.len() as f64;
-    if rows > MAX_CSV_ROWS {
-        bail!("the CSV grid would have {rows:.0} rows (at most {MAX_CSV_ROWS:.0}): use larger --theta-i-step, --theta-o-step or --dphi-step");
-    }
-    let grey = args.albedo_rgb.is_none();
-    let channels = if grey { 1 } else { 3 };
-    let multiple: Vec<f64> = albedos[..channels]
-        .iter()
-        .map(|&r| separable.multiple(r))
-        .collect::<Result<_, _>>()?;
-    let bar = progress_bar(thetas_i.len() as u64);
-    bar.set_message("θi rows");
-    // One block of text per θi, in parallel.
-    let blocks: Vec<Vec<u8>> = thetas_i
-        .par_iter()
-        .map(|&ti| {
-            let mut buf = Vec::new();
-            let mut numbers = ryu::Buffer::new();
-            let i = Direction::new(ti.to_radians(), 0.0).unwrap_or(Direction::NORMAL);
-            for &to in &thetas_o {
-                for &dp in &dphis {
-                    let e = Direction::new(to.to_radians(), dp.to_radians())
-                        .unwrap_or(Direction::NORMAL);
-                    let g = separable.single_factor(&i, &e);
-                    for x in [ti, 0.0, to, dp] {
-                        buf.extend_from_slice(numbers.format(x).as_bytes());
-                        buf.push(b',');
-                    }
-                    for c in 0..channels {
-                        let f = albedos[c] * g + multiple[c];
-                        buf.extend_from_slice(numbers.format(f).as_bytes());
-                        buf.push(if c + 1 == channels { b'\n' } else { b',' });
-                    }
-                }
-            }
-            bar.inc(1);
-            buf
-        })
-        .collect();
-    bar.finish_and_clear();
-    let header: &[u8] = if grey {
-        b"theta_i,phi_i,theta_o,phi_o,brdf\n"
-    } else {
-        b"theta_i,phi_i,theta_o,phi_o,red,green,blue\n"
-    };
-    outputs
-        .write_with(slot, |w| {
-            w.write_all(header)?;
-            for b in &blocks {
-                w.write_all(b)?;
-            }
-            Ok(())
-        })
-        .with_context(|| format!("cannot write {}", args.output.display()))
 }
 
 #[cfg(test)]

@@ -82,6 +82,23 @@ fn plane_rows(sources: &[f64], series: &[Series]) -> Vec<Vec<f64>> {
 
 const BETA_LABEL: &str = "view co-elevation β (°), forward < 0 < backward";
 
+/// A chart of the BRDF (sr⁻¹, from 0 to `ymax`) against a signed co-elevation from −90° to 90°.
+fn brdf_chart(
+    title: impl Into<String>,
+    x_label: &str,
+    ymax: f64,
+    series: Vec<Series>,
+) -> LineChart {
+    LineChart::new(
+        title,
+        x_label,
+        "BRDF (sr⁻¹)",
+        (-90.0, 90.0),
+        (0.0, ymax),
+        series,
+    )
+}
+
 /// Figures 4 and 5.
 pub fn plane_of_incidence(q: &Quality) -> Result<Section> {
     let rho = 1.0;
@@ -107,12 +124,10 @@ pub fn plane_of_incidence(q: &Quality) -> Result<Section> {
     ));
     let fig4 = Figure::chart(
         (900, 560),
-        LineChart::new(
+        brdf_chart(
             "Fig. 4 — hemispherical pits, ρ = 1, plane of incidence",
             BETA_LABEL,
-            "BRDF (sr⁻¹)",
-            (-90.0, 90.0),
-            (0.0, ymax),
+            ymax,
             series,
         )
         .ticks(13, 9),
@@ -268,17 +283,7 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
     let s_pits = plane_series(&pits, q);
     let ymax = (max_of(&s_on).max(max_of(&s_pits)) * 1.05).min(1.2);
     let mk = |title: &str, series: Vec<Series>| {
-        Panel::Line(
-            LineChart::new(
-                title,
-                BETA_LABEL,
-                "BRDF (sr⁻¹)",
-                (-90.0, 90.0),
-                (0.0, ymax),
-                series,
-            )
-            .ticks(7, 8),
-        )
+        Panel::Line(brdf_chart(title, BETA_LABEL, ymax, series).ticks(7, 8))
     };
     let fig8 = Figure {
         rows: 1,
@@ -388,12 +393,10 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
     ));
     let fig9 = Figure::chart(
         (860, 520),
-        LineChart::new(
+        brdf_chart(
             "Fig. 9 — meridional sections, source at 60°, hemispherical pits, ρ = 1",
             "view co-elevation along the meridian (°), negative on the far side",
-            "BRDF (sr⁻¹)",
-            (-90.0, 90.0),
-            (0.0, ymax),
+            ymax,
             series,
         )
         .ticks(13, 8),
@@ -543,16 +546,9 @@ pub fn apertures(q: &Quality) -> Result<Section> {
                     }),
             );
             Panel::Line(
-                LineChart::new(
-                    format!("θi = {ti}°"),
-                    BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, ymax),
-                    series,
-                )
-                .legend(Legend::UpperLeft)
-                .ticks(7, 12),
+                brdf_chart(format!("θi = {ti}°"), BETA_LABEL, ymax, series)
+                    .legend(Legend::UpperLeft)
+                    .ticks(7, 12),
             )
         })
         .collect();
@@ -635,12 +631,10 @@ pub fn apertures(q: &Quality) -> Result<Section> {
                 ));
             }
             Panel::Line(
-                LineChart::new(
+                brdf_chart(
                     format!("θi = {ti}°"),
                     BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, if ti == 0.0 { 0.5 } else { 1.0 }),
+                    if ti == 0.0 { 0.5 } else { 1.0 },
                     series,
                 )
                 .legend(Legend::UpperLeft)
@@ -835,26 +829,11 @@ pub fn orders_and_effects(q: &Quality) -> Result<Section> {
         panel_size: (620, 460),
         panels: vec![
             Panel::Line(
-                LineChart::new(
-                    "Scattering orders (paper eq. 13)",
-                    BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, ymax),
-                    orders,
-                )
-                .ticks(7, 8),
+                brdf_chart("Scattering orders (paper eq. 13)", BETA_LABEL, ymax, orders)
+                    .ticks(7, 8),
             ),
             Panel::Line(
-                LineChart::new(
-                    "Effects switched off",
-                    BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, ymax2),
-                    eff_series,
-                )
-                .ticks(7, 8),
+                brdf_chart("Effects switched off", BETA_LABEL, ymax2, eff_series).ticks(7, 8),
             ),
         ],
     };
