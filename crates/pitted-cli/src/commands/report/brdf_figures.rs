@@ -285,15 +285,13 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
     let mk = |title: &str, series: Vec<Series>| {
         Panel::Line(brdf_chart(title, BETA_LABEL, ymax, series).ticks(7, 8))
     };
-    let fig8 = Figure {
-        rows: 1,
-        cols: 2,
-        panel_size: (620, 460),
-        panels: vec![
+    let fig8 = Figure::row(
+        (620, 460),
+        vec![
             mk("Oren–Nayar, ρ = 1, σ = 40°", s_on.clone()),
             mk("40 % hemispherical pits, ρ = 1", s_pits.clone()),
         ],
-    };
+    );
     let mut rows: Vec<Vec<f64>> = plane_rows(&SOURCES, &s_on)
         .into_iter()
         .map(|mut r| {
@@ -445,12 +443,7 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
     }
     sec.figure(
         render(
-            &Figure {
-                rows: 1,
-                cols: 3,
-                panel_size: (470, 440),
-                panels,
-            },
+            &Figure::row((470, 440), panels),
             "fig10",
         )?,
         "Fig. 10: radiance over the exit hemisphere",
@@ -568,12 +561,7 @@ pub fn apertures(q: &Quality) -> Result<Section> {
     }
     sec.figure(
         render(
-            &Figure {
-                rows: 1,
-                cols: 2,
-                panel_size: (620, 470),
-                panels,
-            },
+            &Figure::row((620, 470), panels),
             "fig12",
         )?,
         "Fig. 12: the effect of the aperture",
@@ -655,12 +643,7 @@ pub fn apertures(q: &Quality) -> Result<Section> {
         .collect();
     sec.figure(
         render(
-            &Figure {
-                rows: 1,
-                cols: 2,
-                panel_size: (620, 470),
-                panels,
-            },
+            &Figure::row((620, 470), panels),
             "fig12_linear",
         )?,
         "Fig. 12, overlay: shallow pits are not linear combinations",
@@ -823,11 +806,9 @@ pub fn orders_and_effects(q: &Quality) -> Result<Section> {
     for (k, s) in eff_series.iter().enumerate() {
         rows.extend(s.points.iter().map(|&(b, f)| vec![1.0, k as f64, b, f]));
     }
-    let fig = Figure {
-        rows: 1,
-        cols: 2,
-        panel_size: (620, 460),
-        panels: vec![
+    let fig = Figure::row(
+        (620, 460),
+        vec![
             Panel::Line(
                 brdf_chart("Scattering orders (paper eq. 13)", BETA_LABEL, ymax, orders)
                     .ticks(7, 8),
@@ -836,7 +817,7 @@ pub fn orders_and_effects(q: &Quality) -> Result<Section> {
                 brdf_chart("Effects switched off", BETA_LABEL, ymax2, eff_series).ticks(7, 8),
             ),
         ],
-    };
+    );
     let table: String = (1..=6)
         .map(|k| {
             let v = if k == 1 {

@@ -194,6 +194,15 @@ pub struct Figure {
 }
 
 impl Figure {
+    /// A figure of panels side by side in one row, each `panel_size` nominal pixels.
+    pub fn row(panel_size: (u32, u32), panels: Vec<Panel>) -> Figure {
+        Figure {
+            rows: 1,
+            cols: panels.len(),
+            panel_size,
+            panels,
+        }
+    }
     /// A figure of one line chart, `panel_size` nominal pixels.
     pub fn chart(panel_size: (u32, u32), chart: LineChart) -> Figure {
         Figure {
