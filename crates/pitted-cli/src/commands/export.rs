@@ -142,12 +142,12 @@ impl<'a> Table<'a> {
                 w.write_all(&(n as i32).to_le_bytes())?;
             }
             let mut buf = Vec::with_capacity(per_theta_h * 8);
-            for c in 0..3 {
+            for (c, scale) in MERL_SCALES.iter().enumerate() {
                 for row in factor.chunks(per_theta_h) {
                     buf.clear();
                     for &g in row {
                         let f = self.brdf(c, g);
-                        buf.extend_from_slice(&(f / MERL_SCALES[c]).to_le_bytes());
+                        buf.extend_from_slice(&(f / scale).to_le_bytes());
                     }
                     w.write_all(&buf)?;
                 }
