@@ -31,14 +31,16 @@ pub fn present(path: PathBuf, what: &str, env: &str) -> Option<PathBuf> {
 
 /// `$env` when set and not empty, else `beside` under the folder that holds the checkout.
 fn located(env: &str, beside: &str) -> PathBuf {
+    // The crate's folder as `cargo test` gives it when the test runs, not as compiled in: cargo
+    // reuses a test binary built in another checkout that shares the target folder (its
+    // fingerprint does not hold the absolute path), which would look beside that checkout.
+    let manifest = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
     std::env::var_os(env)
         .filter(|d| !d.is_empty())
         .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-                .join("../../..")
-                .join(beside)
-        })
+        .unwrap_or_else(|| manifest.join("../../..").join(beside))
 }
 
 /// The CUReT folder, or `None` when absent (see the module's note).
