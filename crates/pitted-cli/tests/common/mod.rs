@@ -69,8 +69,7 @@ pub fn names(dir: &std::path::Path) -> Vec<String> {
 /// The library's exact BRDF of one pit shape (angles in degrees, φi = 0): what the commands
 /// must reproduce. MATH.md's table of values is tested once, against the library, in the core.
 pub fn library(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> pitted::BrdfValue {
-    use pitted::brdf::{Brdf, Exact};
-    use pitted::{ApertureDistribution, Direction, Surface};
+    use pitted::{ApertureDistribution, Brdf, Direction, Exact, Surface};
     let surface = Surface::new(
         albedo,
         1.0,
