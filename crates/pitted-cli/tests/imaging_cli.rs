@@ -3,7 +3,7 @@
 //! determinism, streaming, and the one-line errors.
 
 mod common;
-use common::{fails_with, pitted};
+use common::{check_errors, library, num, output_of, pitted, words};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -40,18 +40,12 @@ fn grey8(path: &Path) -> image::GrayImage {
     }
 }
 
-fn f(v: &serde_json::Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("no number {key} in {v}"))
-}
-
 #[test]
 fn texton_png_shows_a_light_disc_with_a_dark_rim() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("t.png");
     pitted()
-        .args(["texton", "--size", "100", "-o"])
+        .args(words("texton --size 100 -o"))
         .arg(&png)
         .assert()
         .success()
@@ -92,7 +86,7 @@ fn texton_stats_agree_with_the_exact_brdf() {
         ] {
             assert!(v[key].is_number(), "{key} missing in {v}");
         }
-        let rel = |a: &str, b: &str| (f(&v, a) - f(&v, b)).abs() / f(&v, b);
+        let rel = |a: &str, b: &str| (num(&v, a) - num(&v, b)).abs() / num(&v, b);
         assert!(
             rel("orifice_mean_radiance", "pit_model_radiance") < 1e-3,
             "{v}"
@@ -109,20 +103,12 @@ fn texton_stats_agree_with_the_exact_brdf() {
         assert!((total - 1.0).abs() < 1e-9, "{total}");
         assert_eq!(h["edges"].as_array().unwrap().len(), 65);
     }
-    // the MATH.md table: ρ = 0.8, Ψ = 90°, θi = 30°, θo = 20°, Δφ = 180°: BRDF 0.20887861
-    let v = run_json(&[
-        "texton",
-        "--albedo",
-        "0.8",
-        "--theta-i",
-        "30",
-        "--theta-o",
-        "20",
-        "--phi-o",
-        "180",
-    ]);
-    let expected = 0.20887861 * 30f64.to_radians().cos();
-    assert!((f(&v, "pit_model_radiance") - expected).abs() < 1e-8);
+    // the model radiance is the library's BRDF times cos θi
+    let v = run_json(&words(
+        "texton --albedo 0.8 --theta-i 30 --theta-o 20 --phi-o 180",
+    ));
+    let expected = library(90.0, 0.8, 30.0, 20.0, 180.0).total * 30f64.to_radians().cos();
+    assert!((num(&v, "pit_model_radiance") - expected).abs() < 1e-9 * expected);
 }
 
 #[test]
@@ -130,16 +116,7 @@ fn texton_exr_holds_radiance_parts_and_classes() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("t.exr");
     pitted()
-        .args([
-            "texton",
-            "--size",
-            "40x24",
-            "--theta-i",
-            "40",
-            "--theta-o",
-            "30",
-            "-o",
-        ])
+        .args(words("texton --size 40x24 --theta-i 40 --theta-o 30 -o"))
         .arg(&path)
         .assert()
         .success();
@@ -175,16 +152,7 @@ fn fixed_exposure_and_16_bit_png() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("t16.png");
     pitted()
-        .args([
-            "texton",
-            "--size",
-            "32",
-            "--exposure",
-            "0.5",
-            "--bit-depth",
-            "16",
-            "-o",
-        ])
+        .args(words("texton --size 32 --exposure 0.5 --bit-depth 16 -o"))
         .arg(&path)
         .assert()
         .success();
@@ -203,7 +171,7 @@ fn colour_albedos_give_rgb_images() {
     let dir = tempfile::tempdir().unwrap();
     let rgb = dir.path().join("rgb.png");
     pitted()
-        .args(["texton", "--size", "48", "--albedo", "0.9,0.5,0.1", "-o"])
+        .args(words("texton --size 48 --albedo 0.9,0.5,0.1 -o"))
         .arg(&rgb)
         .assert()
         .success();
@@ -237,17 +205,9 @@ fn colour_albedos_give_rgb_images() {
     }
     assert!(mean[0].as_f64().unwrap() > mean[2].as_f64().unwrap());
     // the same as an inline list
-    let inline = run_json(&[
-        "texture",
-        "--size",
-        "64x48",
-        "--albedo-spectrum",
-        "450:0.1,550:0.3,650:0.9",
-        "--theta-i",
-        "30",
-        "--spp",
-        "16",
-    ]);
+    let inline = run_json(&words(
+        "texture --size 64x48 --albedo-spectrum 450:0.1,550:0.3,650:0.9 --theta-i 30 --spp 16",
+    ));
     assert_eq!(inline["mean_radiance_rgb"], v["mean_radiance_rgb"]);
 }
 
@@ -278,12 +238,13 @@ fn texture_stats_match_the_model_for_each_layout() {
         for key in ["mean_radiance", "model_radiance", "coverage", "histogram"] {
             assert!(!v[key].is_null(), "{key} missing in {v}");
         }
-        let rel = (f(&v, "mean_radiance") - f(&v, "model_radiance")) / f(&v, "model_radiance");
+        let rel =
+            (num(&v, "mean_radiance") - num(&v, "model_radiance")) / num(&v, "model_radiance");
         assert!(rel.abs() < 1e-3, "{layout}: {rel:.2e} {v}");
         let requested: f64 = coverage.parse().unwrap();
         let half_pit = 0.5 * PI * 49.0 / (160.0 * 128.0 / 30f64.to_radians().cos());
         assert!(
-            (f(&v, "coverage") - requested).abs() <= half_pit,
+            (num(&v, "coverage") - requested).abs() <= half_pit,
             "{layout}: {v}"
         );
         // plane included by default: its share is about 1 − coverage
@@ -293,7 +254,7 @@ fn texture_stats_match_the_model_for_each_layout() {
             .iter()
             .map(|x| x.as_f64().unwrap())
             .sum();
-        assert!((plane - (1.0 - f(&v, "sampled_coverage"))).abs() < 1e-9);
+        assert!((plane - (1.0 - num(&v, "sampled_coverage"))).abs() < 1e-9);
     }
 }
 
@@ -307,15 +268,7 @@ fn textures_stream_in_bands_and_are_reproducible_by_seed() {
     let make = |name: &str, extra: &[&str]| {
         let path = dir.path().join(name);
         pitted()
-            .args([
-                "texture",
-                "--size",
-                "120x90",
-                "--diameter",
-                "6:14",
-                "--theta-i",
-                "40",
-            ])
+            .args(words("texture --size 120x90 --diameter 6:14 --theta-i 40"))
             .args(extra)
             .arg("-o")
             .arg(&path)
@@ -347,16 +300,8 @@ fn textures_stream_in_bands_and_are_reproducible_by_seed() {
         _ => panic!("not f32"),
     };
     let mean = y.iter().map(|&v| v as f64).sum::<f64>() / y.len() as f64;
-    let v = run_json(&[
-        "texture",
-        "--size",
-        "120x90",
-        "--diameter",
-        "6:14",
-        "--theta-i",
-        "40",
-    ]);
-    assert!((mean - f(&v, "mean_radiance")).abs() < 1e-6, "{mean} {v}");
+    let v = run_json(&words("texture --size 120x90 --diameter 6:14 --theta-i 40"));
+    assert!((mean - num(&v, "mean_radiance")).abs() < 1e-6, "{mean} {v}");
 }
 
 #[test]
@@ -365,9 +310,7 @@ fn paper_panels_are_written() {
     let out = dir.path().join("fig13.png");
     let csv = dir.path().join("fig14.csv");
     pitted()
-        .args([
-            "textons", "--grid", "paper", "--size", "40", "--gap", "4", "--bins", "16",
-        ])
+        .args(words("textons --grid paper --size 40 --gap 4 --bins 16"))
         .arg("-o")
         .arg(&out)
         .arg("--histograms-csv")
@@ -412,23 +355,11 @@ fn paper_panels_are_written() {
 
 #[test]
 fn histogram_csv_for_textons_and_texture_regions() {
-    let out = pitted()
-        .args([
-            "histogram",
-            "--bins",
-            "20",
-            "--theta-i",
-            "30",
-            "--theta-o",
-            "30",
-        ])
-        .args(["--phi-o", "180"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = output_of(
+        pitted()
+            .args(words("histogram --bins 20 --theta-i 30 --theta-o 30"))
+            .args(["--phi-o", "180"]),
+    );
     let rows: Vec<Vec<f64>> = text
         .lines()
         .skip(1)
@@ -449,16 +380,10 @@ fn histogram_csv_for_textons_and_texture_regions() {
     let csv = dir.path().join("h.csv");
     let plot = dir.path().join("h.png");
     pitted()
-        .args([
-            "histogram",
-            "--of",
-            "texture",
-            "--size",
-            "96x64",
-            "--region",
-            "48x32+10+20",
-        ])
-        .args(["--range", "0:0.5", "--bins", "10", "-o"])
+        .args(words(
+            "histogram --of texture --size 96x64 --region 48x32+10+20",
+        ))
+        .args(words("--range 0:0.5 --bins 10 -o"))
         .arg(&csv)
         .arg("--plot")
         .arg(&plot)
@@ -472,70 +397,49 @@ fn histogram_csv_for_textons_and_texture_regions() {
         image::open(&plot).unwrap().to_rgb8().dimensions(),
         (480, 240)
     );
-    fails_with(
-        &[
-            "histogram",
-            "--of",
-            "texture",
-            "--size",
-            "32x32",
-            "--region",
-            "40x8+0+0",
-        ],
-        "region",
-    );
 }
 
 #[test]
 fn bad_input_fails_with_one_line() {
-    fails_with(&["texton", "--aperture", "0", "--stats"], "aperture");
-    fails_with(&["texton", "--spp", "10", "--stats"], "perfect square");
-    fails_with(&["texton", "--albedo", "1.2", "--stats"], "albedo");
-    fails_with(&["texton", "--albedo", "0.5,0.5", "--stats"], "--albedo");
-    fails_with(&["texton", "--theta-o", "95", "--stats"], "theta_o");
-    fails_with(&["texton", "--size", "0x5", "--stats"], "--size");
-    fails_with(&["texton"], "nothing to do");
-    fails_with(&["texton", "-o", "t.jpg"], ".png or .exr");
-    fails_with(&["texton", "--exposure", "bright", "--stats"], "--exposure");
-    fails_with(&["texton", "--margin", "-1", "--stats"], "margin");
-    fails_with(&["texture", "--coverage", "0.62", "--stats"], "reached");
-    fails_with(
-        &[
-            "texture",
-            "--layout",
-            "hex",
-            "--coverage",
-            "0.95",
-            "--stats",
-        ],
-        "reached",
-    );
-    fails_with(
-        &["texture", "--diameter", "lognormal:5", "--stats"],
-        "--diameter",
-    );
-    fails_with(&["texture", "--diameter", "400", "--stats"], "diameter");
-    fails_with(&["texture", "--bins", "0", "--stats"], "histogram bins");
-    fails_with(&["texture", "--range", "1:0", "--stats"], "histogram range");
-    fails_with(
-        &["texture", "--albedo-spectrum", "500:2", "--stats"],
-        "albedo spectrum",
-    );
-    fails_with(&["textons", "-o", "x.exr"], ".png");
     // an unwritable destination leaves nothing behind
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("no/such/dir/t.png");
-    fails_with(
+    check_errors(
+        &[("missing", missing.to_str().unwrap())],
         &[
-            "texture",
-            "--size",
-            "32",
-            "--diameter",
-            "8",
-            "-o",
-            missing.to_str().unwrap(),
+            ("texton --aperture 0 --stats", 1, "aperture"),
+            ("texton --spp 10 --stats", 1, "perfect square"),
+            ("texton --albedo 1.2 --stats", 1, "albedo"),
+            ("texton --albedo 0.5,0.5 --stats", 1, "--albedo"),
+            ("texton --theta-o 95 --stats", 1, "theta_o"),
+            ("texton --size 0x5 --stats", 1, "--size"),
+            ("texton", 1, "nothing to do"),
+            ("texton -o t.jpg", 1, ".png or .exr"),
+            ("texton --exposure bright --stats", 1, "--exposure"),
+            ("texton --margin -1 --stats", 1, "margin"),
+            ("texture --coverage 0.62 --stats", 1, "reached"),
+            ("texture --layout hex --coverage 0.95 --stats", 1, "reached"),
+            ("texture --diameter lognormal:5 --stats", 1, "--diameter"),
+            ("texture --diameter 400 --stats", 1, "diameter"),
+            ("texture --bins 0 --stats", 1, "histogram bins"),
+            ("texture --range 1:0 --stats", 1, "histogram range"),
+            (
+                "texture --albedo-spectrum 500:2 --stats",
+                1,
+                "albedo spectrum",
+            ),
+            ("textons -o x.exr", 1, ".png"),
+            (
+                "histogram --of texture --size 32x32 --region 40x8+0+0",
+                1,
+                "region",
+            ),
+            (
+                "texture --size 32 --diameter 8 -o {missing}",
+                1,
+                "cannot create",
+            ),
         ],
-        "cannot create",
     );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }

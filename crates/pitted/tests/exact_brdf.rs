@@ -1,8 +1,9 @@
 //! The exact BRDF against references that share none of its code: an adaptive quadrature over the
-//! cap of normals written here, the paper's closed forms, MATH.md's table, and the identities of
-//! MATH.md §4 (reciprocity, energy, flat limit), plus the stochastic evaluators in units of their
-//! standard errors.
+//! cap of normals written here, the paper's closed forms, and the identities of MATH.md §4
+//! (reciprocity, energy, flat limit), plus the stochastic evaluators in units of their standard
+//! errors. (MATH.md's table of values is tested once, by the unit test in `src/brdf/exact.rs`.)
 
+mod common;
 use pitted::brdf::pit_brdf;
 use pitted::{
     ApertureDistribution, Brdf, Closed, Direction, Effects, Exact, Lambert, MonteCarlo, OrenNayar,
@@ -20,31 +21,6 @@ use std::f64::consts::{FRAC_PI_2, PI};
 // circle (square-root behaviour) and smoothed there by a polynomial change of variable.
 // ---------------------------------------------------------------------------------------------
 
-/// Gauss–Legendre nodes on [-1, 1] by Newton's method (independent of the library's).
-fn gl_nodes(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|k| {
-            let mut x = (PI * (k as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 0.0;
-            for _ in 0..60 {
-                let (mut p0, mut p1) = (1.0, x);
-                for m in 2..=n {
-                    let p2 = ((2 * m - 1) as f64 * x * p1 - (m - 1) as f64 * p0) / m as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-17 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
-
 struct Quad {
     nodes: Vec<(f64, f64)>,
 }
@@ -52,7 +28,7 @@ struct Quad {
 impl Quad {
     fn new() -> Quad {
         Quad {
-            nodes: gl_nodes(20),
+            nodes: common::gauss_legendre(20),
         }
     }
     fn panel(&self, f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
@@ -169,17 +145,20 @@ fn reference_integral(aperture: f64, i: [f64; 3], e: [f64; 3], conditions: &[Con
     total
 }
 
+/// `d` reflected about the pit's axis z: 2(z·d)d − z, the pole of the cast-shadow condition
+/// `m·mirror(d) ≥ −cos Ψ` (the ray from a wall point towards `d` leaves through the orifice).
+fn mirror(d: [f64; 3]) -> [f64; 3] {
+    [
+        2.0 * d[2] * d[0],
+        2.0 * d[2] * d[1],
+        2.0 * d[2] * d[2] - 1.0,
+    ]
+}
+
 /// The reference single-scattering BRDF of one pit (all effects on).
 fn reference_single(aperture: f64, albedo: f64, ti: f64, to: f64, dphi: f64) -> f64 {
     let i = unit(ti, 0.0);
     let e = unit(to, dphi);
-    let mirror = |d: [f64; 3]| {
-        [
-            2.0 * d[2] * d[0],
-            2.0 * d[2] * d[1],
-            2.0 * d[2] * d[2] - 1.0,
-        ]
-    };
     let conditions = [
         // lit: the ray to the source leaves through the orifice (m·u_i ≥ −cos Ψ) and faces it
         Condition {
@@ -388,35 +367,6 @@ fn closed_forms_near_grazing() {
 }
 
 #[test]
-fn math_md_table_values() {
-    let table = [
-        (0.8, 90.0, 0.0, 0.0, 0.0, 0.16976527, 0.08488264, 0.25464791),
-        (
-            0.8, 90.0, 30.0, 20.0, 0.0, 0.19359199, 0.08488264, 0.27847463,
-        ),
-        (
-            0.8, 90.0, 30.0, 20.0, 180.0, 0.12399597, 0.08488264, 0.20887861,
-        ),
-        (
-            0.8, 90.0, 60.0, 70.0, 0.0, 0.41728367, 0.08488264, 0.50216631,
-        ),
-        (
-            0.9, 60.0, 45.0, 30.0, 90.0, 0.22177753, 0.06237847, 0.28415600,
-        ),
-        (
-            1.0, 30.0, 50.0, 50.0, 30.0, 0.32435199, 0.02132272, 0.34567471,
-        ),
-    ];
-    for (rho, psi, ti, to, dphi, single, multiple, total) in table {
-        let v = exact_parts(deg(psi), rho, deg(ti), deg(to), deg(dphi));
-        // the table's digits are truncated, not rounded
-        for (got, want) in [(v.single, single), (v.multiple, multiple), (v.total, total)] {
-            assert!((got - want).abs() < 1.01e-8, "{got} vs {want}");
-        }
-    }
-}
-
-#[test]
 fn reciprocity_on_random_pairs() {
     let mut rng = Pcg64Mcg::seed_from_u64(11);
     for _ in 0..10_000 {
@@ -553,13 +503,6 @@ fn effect_switches_against_quadrature() {
     let (psi, rho, ti, to, dphi) = (deg(70.0), 0.8, deg(50.0), deg(35.0), deg(150.0));
     let i = unit(ti, 0.0);
     let e = unit(to, dphi);
-    let mirror = |d: [f64; 3]| {
-        [
-            2.0 * d[2] * d[0],
-            2.0 * d[2] * d[1],
-            2.0 * d[2] * d[2] - 1.0,
-        ]
-    };
     let scale = rho / (PI * PI * psi.sin().powi(2) * ti.cos() * to.cos());
     let pit = Pit::new(rho, psi).unwrap();
     let (di, de) = (
@@ -574,28 +517,35 @@ fn effect_switches_against_quadrature() {
         pole: mirror(d),
         threshold: -psi.cos(),
     };
+    // each switch drops its condition from the reference integral
     let no_shadow = Effects {
         cast_shadow: false,
         ..Effects::default()
     };
-    let v = pit_brdf(&pit, &di, &de, no_shadow);
-    let r = scale * reference_integral(psi, i, e, &[facing(i), unshadowed(e), facing(e)]);
-    assert!(
-        (v.single - r).abs() < 1e-10 * v.total,
-        "no cast shadow: {} vs {r}",
-        v.single
-    );
     let no_mask = Effects {
         interposition: false,
         ..Effects::default()
     };
-    let v = pit_brdf(&pit, &di, &de, no_mask);
-    let r = scale * reference_integral(psi, i, e, &[unshadowed(i), facing(i), facing(e)]);
-    assert!(
-        (v.single - r).abs() < 1e-10 * v.total,
-        "no interposition: {} vs {r}",
-        v.single
-    );
+    for (what, effects, conditions) in [
+        (
+            "no cast shadow",
+            no_shadow,
+            [facing(i), unshadowed(e), facing(e)],
+        ),
+        (
+            "no interposition",
+            no_mask,
+            [unshadowed(i), facing(i), facing(e)],
+        ),
+    ] {
+        let v = pit_brdf(&pit, &di, &de, effects);
+        let r = scale * reference_integral(psi, i, e, &conditions);
+        assert!(
+            (v.single - r).abs() < 1e-10 * v.total,
+            "{what}: {} vs {r}",
+            v.single
+        );
+    }
     let single_only = Effects {
         interreflection: false,
         ..Effects::default()

@@ -82,6 +82,23 @@ fn plane_rows(sources: &[f64], series: &[Series]) -> Vec<Vec<f64>> {
 
 const BETA_LABEL: &str = "view co-elevation β (°), forward < 0 < backward";
 
+/// A chart of the BRDF (sr⁻¹, from 0 to `ymax`) against a signed co-elevation from −90° to 90°.
+fn brdf_chart(
+    title: impl Into<String>,
+    x_label: &str,
+    ymax: f64,
+    series: Vec<Series>,
+) -> LineChart {
+    LineChart::new(
+        title,
+        x_label,
+        "BRDF (sr⁻¹)",
+        (-90.0, 90.0),
+        (0.0, ymax),
+        series,
+    )
+}
+
 /// Figures 4 and 5.
 pub fn plane_of_incidence(q: &Quality) -> Result<Section> {
     let rho = 1.0;
@@ -105,22 +122,16 @@ pub fn plane_of_incidence(q: &Quality) -> Result<Section> {
         Stroke::Dashed,
         RGB_BLACK,
     ));
-    let fig4 = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (900, 560),
-        panels: vec![Panel::Line(
-            LineChart::new(
-                "Fig. 4 — hemispherical pits, ρ = 1, plane of incidence",
-                BETA_LABEL,
-                "BRDF (sr⁻¹)",
-                (-90.0, 90.0),
-                (0.0, ymax),
-                series,
-            )
-            .ticks(13, 9),
-        )],
-    };
+    let fig4 = Figure::chart(
+        (900, 560),
+        brdf_chart(
+            "Fig. 4 — hemispherical pits, ρ = 1, plane of incidence",
+            BETA_LABEL,
+            ymax,
+            series,
+        )
+        .ticks(13, 9),
+    );
     let mut sec = Section::new(
         "The hemispherical pit in the plane of incidence (paper figs. 4 and 5)",
         "A surface fully covered with hemispherical pits of a white material (ρ = 1), evaluated \
@@ -215,11 +226,9 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
             (r, v.total)
         })
         .collect();
-    let fig7 = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (760, 500),
-        panels: vec![Panel::Line(LineChart::new(
+    let fig7 = Figure::chart(
+        (760, 500),
+        LineChart::new(
             "Fig. 7 — forward (diffuse) BRDF of hemispherical pits against albedo",
             "micro-scale albedo ρ",
             "BRDF (sr⁻¹)",
@@ -236,8 +245,8 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
                 Series::new("Lambert ρ/π", lambert, Stroke::Dashed, PALETTE[7]),
                 Series::new("Lambert of albedo ρ/2", half, Stroke::Dashed, PALETTE[2]),
             ],
-        ))],
-    };
+        ),
+    );
     let mut sec = Section::new(
         "Colour of interreflection and the comparison with Oren–Nayar (figs. 7 and 8)",
         "In the forward region only multiply scattered light is seen; its BRDF ρ²/(2π(2 − ρ)) is \
@@ -274,27 +283,15 @@ pub fn albedo_and_oren_nayar(q: &Quality) -> Result<Section> {
     let s_pits = plane_series(&pits, q);
     let ymax = (max_of(&s_on).max(max_of(&s_pits)) * 1.05).min(1.2);
     let mk = |title: &str, series: Vec<Series>| {
-        Panel::Line(
-            LineChart::new(
-                title,
-                BETA_LABEL,
-                "BRDF (sr⁻¹)",
-                (-90.0, 90.0),
-                (0.0, ymax),
-                series,
-            )
-            .ticks(7, 8),
-        )
+        Panel::Line(brdf_chart(title, BETA_LABEL, ymax, series).ticks(7, 8))
     };
-    let fig8 = Figure {
-        rows: 1,
-        cols: 2,
-        panel_size: (620, 460),
-        panels: vec![
+    let fig8 = Figure::row(
+        (620, 460),
+        vec![
             mk("Oren–Nayar, ρ = 1, σ = 40°", s_on.clone()),
             mk("40 % hemispherical pits, ρ = 1", s_pits.clone()),
         ],
-    };
+    );
     let mut rows: Vec<Vec<f64>> = plane_rows(&SOURCES, &s_on)
         .into_iter()
         .map(|mut r| {
@@ -392,22 +389,16 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
         Stroke::Dashed,
         PALETTE[7],
     ));
-    let fig9 = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (860, 520),
-        panels: vec![Panel::Line(
-            LineChart::new(
-                "Fig. 9 — meridional sections, source at 60°, hemispherical pits, ρ = 1",
-                "view co-elevation along the meridian (°), negative on the far side",
-                "BRDF (sr⁻¹)",
-                (-90.0, 90.0),
-                (0.0, ymax),
-                series,
-            )
-            .ticks(13, 8),
-        )],
-    };
+    let fig9 = Figure::chart(
+        (860, 520),
+        brdf_chart(
+            "Fig. 9 — meridional sections, source at 60°, hemispherical pits, ρ = 1",
+            "view co-elevation along the meridian (°), negative on the far side",
+            ymax,
+            series,
+        )
+        .ticks(13, 8),
+    );
     let mut sec = Section::new(
         "Off the plane of incidence (figs. 9 and 10)",
         "The exact method evaluates every pair of directions; these figures need no Monte Carlo. \
@@ -452,12 +443,7 @@ pub fn off_plane(q: &Quality) -> Result<Section> {
     }
     sec.figure(
         render(
-            &Figure {
-                rows: 1,
-                cols: 3,
-                panel_size: (470, 440),
-                panels,
-            },
+            &Figure::row((470, 440), panels),
             "fig10",
         )?,
         "Fig. 10: radiance over the exit hemisphere",
@@ -553,16 +539,9 @@ pub fn apertures(q: &Quality) -> Result<Section> {
                     }),
             );
             Panel::Line(
-                LineChart::new(
-                    format!("θi = {ti}°"),
-                    BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, ymax),
-                    series,
-                )
-                .legend(Legend::UpperLeft)
-                .ticks(7, 12),
+                brdf_chart(format!("θi = {ti}°"), BETA_LABEL, ymax, series)
+                    .legend(Legend::UpperLeft)
+                    .ticks(7, 12),
             )
         })
         .collect();
@@ -582,12 +561,7 @@ pub fn apertures(q: &Quality) -> Result<Section> {
     }
     sec.figure(
         render(
-            &Figure {
-                rows: 1,
-                cols: 2,
-                panel_size: (620, 470),
-                panels,
-            },
+            &Figure::row((620, 470), panels),
             "fig12",
         )?,
         "Fig. 12: the effect of the aperture",
@@ -645,12 +619,10 @@ pub fn apertures(q: &Quality) -> Result<Section> {
                 ));
             }
             Panel::Line(
-                LineChart::new(
+                brdf_chart(
                     format!("θi = {ti}°"),
                     BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, if ti == 0.0 { 0.5 } else { 1.0 }),
+                    if ti == 0.0 { 0.5 } else { 1.0 },
                     series,
                 )
                 .legend(Legend::UpperLeft)
@@ -671,12 +643,7 @@ pub fn apertures(q: &Quality) -> Result<Section> {
         .collect();
     sec.figure(
         render(
-            &Figure {
-                rows: 1,
-                cols: 2,
-                panel_size: (620, 470),
-                panels,
-            },
+            &Figure::row((620, 470), panels),
             "fig12_linear",
         )?,
         "Fig. 12, overlay: shallow pits are not linear combinations",
@@ -839,35 +806,18 @@ pub fn orders_and_effects(q: &Quality) -> Result<Section> {
     for (k, s) in eff_series.iter().enumerate() {
         rows.extend(s.points.iter().map(|&(b, f)| vec![1.0, k as f64, b, f]));
     }
-    let fig = Figure {
-        rows: 1,
-        cols: 2,
-        panel_size: (620, 460),
-        panels: vec![
+    let fig = Figure::row(
+        (620, 460),
+        vec![
             Panel::Line(
-                LineChart::new(
-                    "Scattering orders (paper eq. 13)",
-                    BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, ymax),
-                    orders,
-                )
-                .ticks(7, 8),
+                brdf_chart("Scattering orders (paper eq. 13)", BETA_LABEL, ymax, orders)
+                    .ticks(7, 8),
             ),
             Panel::Line(
-                LineChart::new(
-                    "Effects switched off",
-                    BETA_LABEL,
-                    "BRDF (sr⁻¹)",
-                    (-90.0, 90.0),
-                    (0.0, ymax2),
-                    eff_series,
-                )
-                .ticks(7, 8),
+                brdf_chart("Effects switched off", BETA_LABEL, ymax2, eff_series).ticks(7, 8),
             ),
         ],
-    };
+    );
     let table: String = (1..=6)
         .map(|k| {
             let v = if k == 1 {
@@ -979,22 +929,18 @@ pub fn directional_albedo(q: &Quality) -> Result<Section> {
             .iter()
             .map(|&(ti, psi, v, c)| vec![0.8, psi, ti, c, v]),
     );
-    let fig = Figure {
-        rows: 1,
-        cols: 1,
-        panel_size: (760, 560),
-        panels: vec![Panel::Line(
-            LineChart::new(
-                "Directional albedo of a pit",
-                "aperture Ψ (°)",
-                "directional albedo (reflected / incident flux)",
-                (0.0, 92.0),
-                (0.0, 1.75),
-                series,
-            )
-            .ticks(10, 8),
-        )],
-    };
+    let fig = Figure::chart(
+        (760, 560),
+        LineChart::new(
+            "Directional albedo of a pit",
+            "aperture Ψ (°)",
+            "directional albedo (reflected / incident flux)",
+            (0.0, 92.0),
+            (0.0, 1.75),
+            series,
+        )
+        .ticks(10, 8),
+    );
     let table_rows: String = check
         .iter()
         .map(|(ti, psi, v, c)| {
