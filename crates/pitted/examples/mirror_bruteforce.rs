@@ -3,9 +3,12 @@
 //! about e after k reflections with the chord formula averaged over that cone.
 //! `cargo run --release -p pitted --example mirror_bruteforce -- PSI TI PHI_I TO PHI_O [RAYS_SQRT] [CONE_DEG]`.
 
-use pitted::brdf::glossy::{fresnel_dielectric, mirror_pit_chains, Wall};
+#[path = "../tests/common/mirror_beam.rs"]
+mod mirror_beam;
+
+use mirror_beam::mirror_beam;
+use pitted::brdf::glossy::{mirror_pit_chains, Wall};
 use pitted::Direction;
-use pitted::Vec3;
 use std::f64::consts::PI;
 
 fn main() {
@@ -19,41 +22,10 @@ fn main() {
     let inc = Direction::from_degrees(ti, pi).unwrap();
     let exi = Direction::from_degrees(to, po).unwrap();
     let (i, e) = (inc.vector(), exi.vector());
-    let c = Vec3::new(0.0, 0.0, psi.cos());
-    let r0 = psi.sin();
-    let mut energy = [0.0f64; 8];
-    for u in 0..n {
-        for v in 0..n {
-            // stratified points on the orifice disc
-            let r = r0 * ((u as f64 + 0.5) / n as f64).sqrt();
-            let ph = 2.0 * PI * (v as f64 + 0.5) / n as f64;
-            let mut p = Vec3::new(r * ph.cos(), r * ph.sin(), 0.0);
-            let mut d = -i;
-            let mut w = 1.0;
-            let mut k = 0usize;
-            loop {
-                let o = p - c;
-                let b = o.dot(d);
-                let t = -b + (b * b - (o.dot(o) - 1.0)).max(0.0).sqrt();
-                let q = p + d * t;
-                if q.z > 0.0 || k > 10_000 {
-                    break;
-                }
-                let m = (c - q).normalized();
-                let cg = -d.dot(m);
-                w *= fresnel_dielectric(cg, 1.5);
-                d = d + m * (2.0 * cg);
-                p = q;
-                k += 1;
-            }
-            if k >= 1 && d.dot(e) > cone.cos() {
-                energy[k.min(7)] += w;
-            }
-        }
-    }
-    // BRDF from the energy: (energy / rays) · cos θi · A / (Ω A cos θo cos θi)
+    let energy = mirror_beam(psi, i, e, n, cone);
+    // BRDF from the energy per unit flux: energy · cos θi · A / (Ω A cos θo cos θi)
     let omega = 2.0 * PI * (1.0 - cone.cos());
-    let scale = 1.0 / ((n * n) as f64 * omega * e.z);
+    let scale = 1.0 / (omega * e.z);
     // the chord formula averaged over the cone by a polar midpoint rule about e
     let wall = Wall::new(0.0, 1.0, 0.0, 1.5).unwrap();
     let (b1, b2) = e.orthonormal_pair();

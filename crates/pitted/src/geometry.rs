@@ -208,6 +208,17 @@ impl Direction {
     }
 }
 
+/// Where the ray `p + t d` (unit `d`, `p` inside or on the unit sphere about `center`) meets that
+/// sphere again: the larger root t of |p + t d − center|² = 1; a rounding-negative discriminant
+/// counts as a tangent ray.
+pub(crate) fn sphere_exit(p: Vec3, d: Vec3, center: Vec3) -> Vec3 {
+    let o = p - center;
+    let b = o.dot(d);
+    let c = o.dot(o) - 1.0;
+    let t = -b + (b * b - c).max(0.0).sqrt();
+    p + d * t
+}
+
 /// Azimuth difference Δφ = φo − φi reduced to [0, π] (the model is isotropic and mirror symmetric).
 #[inline]
 pub fn relative_azimuth(incident: &Direction, exitant: &Direction) -> f64 {

@@ -3,43 +3,18 @@
 //! a cone about the exitant direction), and the glossy path tracer at small roughness, in units of
 //! its standard error (fixed seeds).
 
-use pitted::brdf::glossy::{
-    fresnel_dielectric, mirror_pit_chains, Glossy, GlossyPathTrace, GlossySurface, Wall,
-};
+#[path = "common/mirror_beam.rs"]
+mod mirror_beam;
+
+use mirror_beam::mirror_beam;
+use pitted::brdf::glossy::{mirror_pit_chains, Glossy, GlossyPathTrace, GlossySurface, Wall};
 use pitted::{Brdf, Direction, Error, Surface, Vec3};
 use std::f64::consts::PI;
 
 /// Energy per unit incident flux leaving a mirror pit (s = 1, η = 1.5) within `cone` rad of `e`
 /// after at least two reflections, from an n × n stratified beam traced with 3-D reflections.
 fn brute_force(psi: f64, i: Vec3, e: Vec3, n: usize, cone: f64) -> f64 {
-    let c = Vec3::new(0.0, 0.0, psi.cos());
-    let mut energy = 0.0;
-    for u in 0..n {
-        for v in 0..n {
-            let r = psi.sin() * ((u as f64 + 0.5) / n as f64).sqrt();
-            let ph = 2.0 * PI * (v as f64 + 0.5) / n as f64;
-            let (mut p, mut d, mut w, mut k) =
-                (Vec3::new(r * ph.cos(), r * ph.sin(), 0.0), -i, 1.0, 0);
-            loop {
-                let o = p - c;
-                let b = o.dot(d);
-                let q = p + d * (-b + (b * b - o.dot(o) + 1.0).max(0.0).sqrt());
-                if q.z > 0.0 || k > 10_000 {
-                    break;
-                }
-                let m = (c - q).normalized();
-                let cg = -d.dot(m);
-                w *= fresnel_dielectric(cg, 1.5);
-                d = d + m * (2.0 * cg);
-                p = q;
-                k += 1;
-            }
-            if k >= 2 && d.dot(e) > cone.cos() {
-                energy += w;
-            }
-        }
-    }
-    energy / (n * n) as f64
+    mirror_beam(psi, i, e, n, cone)[2..].iter().sum()
 }
 
 /// The chord formula's energy into the same cone: `∫_cone f cos θo dω / cos θi · cos θi` per unit

@@ -25,9 +25,7 @@ pub struct MonteCarlo {
 impl MonteCarlo {
     /// `samples` must be at least 2 (for a standard error).
     pub fn new(surface: Surface, samples: u64, seed: u64) -> Result<MonteCarlo, Error> {
-        if samples < 2 {
-            return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
-        }
+        check_samples(samples)?;
         let rho = surface.albedo();
         let pits = surface
             .aperture_nodes()
@@ -66,6 +64,14 @@ pub(crate) fn pick(nodes: &[(f64, f64)], u: f64) -> usize {
         }
     }
     nodes.len() - 1
+}
+
+/// The path tracers' and Monte Carlo evaluators' sample count: at least 2, for a standard error.
+pub(crate) fn check_samples(samples: u64) -> Result<(), Error> {
+    if samples < 2 {
+        return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
+    }
+    Ok(())
 }
 
 /// A uniform point of the disc of radius `r`.

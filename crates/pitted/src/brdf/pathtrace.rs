@@ -2,10 +2,10 @@
 //! sampling, Russian roulette on the albedo), with explicit ray–sphere tests for shadows and escape.
 //! It uses none of the closed-form interreflection results.
 
-use super::montecarlo::{disc_point, frame_vectors, pick};
+use super::montecarlo::{check_samples, disc_point, frame_vectors, pick};
 use super::{Brdf, BrdfValue};
 use crate::error::Error;
-use crate::geometry::{Direction, Vec3};
+use crate::geometry::{sphere_exit, Direction, Vec3};
 use crate::surface::Surface;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
@@ -22,9 +22,7 @@ pub struct PathTrace {
 impl PathTrace {
     /// `samples` must be at least 2.
     pub fn new(surface: Surface, samples: u64, seed: u64) -> Result<PathTrace, Error> {
-        if samples < 2 {
-            return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
-        }
+        check_samples(samples)?;
         Ok(PathTrace {
             surface,
             samples,
@@ -33,21 +31,12 @@ impl PathTrace {
     }
 }
 
-/// Where the ray `p + t d` (p inside or on the unit sphere about `center`) leaves the ball.
-fn exit_point(p: Vec3, d: Vec3, center: Vec3) -> Vec3 {
-    let o = p - center;
-    let b = o.dot(d);
-    let c = o.dot(o) - 1.0;
-    let t = -b + (b * b - c).max(0.0).sqrt();
-    p + d * t
-}
-
 /// One path's (single, multiple) radiance contributions per unit normal irradiance.
 fn trace(rng: &mut Pcg64Mcg, aperture: f64, rho: f64, i: Vec3, e: Vec3) -> (f64, f64) {
     let center = Vec3::new(0.0, 0.0, aperture.cos());
     let (x, y) = disc_point(rng, aperture.sin());
     // the view ray enters the cavity at the orifice point
-    let mut p = exit_point(Vec3::new(x, y, 0.0), -e, center);
+    let mut p = sphere_exit(Vec3::new(x, y, 0.0), -e, center);
     let (mut single, mut multiple) = (0.0, 0.0);
     let mut depth = 0;
     loop {
@@ -55,7 +44,7 @@ fn trace(rng: &mut Pcg64Mcg, aperture: f64, rho: f64, i: Vec3, e: Vec3) -> (f64,
         // direct light: lit iff the ray towards the source leaves the ball above the plane
         let cos_i = m.dot(i);
         if cos_i > 0.0 {
-            let q = exit_point(p, i, center);
+            let q = sphere_exit(p, i, center);
             if q.z > 0.0 {
                 let direct = rho / PI * cos_i;
                 if depth == 0 {
@@ -74,7 +63,7 @@ fn trace(rng: &mut Pcg64Mcg, aperture: f64, rho: f64, i: Vec3, e: Vec3) -> (f64,
         let r = rng.random::<f64>().sqrt();
         let phi = 2.0 * PI * rng.random::<f64>();
         let d = b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt();
-        let q = exit_point(p, d, center);
+        let q = sphere_exit(p, d, center);
         if q.z > 0.0 {
             break; // escaped through the orifice
         }

@@ -8,7 +8,7 @@
 //! (MATH.md §5): that is the check of this module against [`crate::brdf::pit_brdf`].
 
 use super::histogram::{HistogramSpec, RadianceHistogram};
-use super::shading::{shade_pixel, ImageMapping, Locate, Shader};
+use super::shading::{shade_pixel, ImageMapping, Locate, PixelSums, Shader};
 use super::{PixelClass, Projection, Scene, Strata};
 use crate::error::Error;
 use crate::pit::Pit;
@@ -147,18 +147,16 @@ impl TextonRenderer {
         }
     }
 
-    /// Renders the image.
-    pub fn render(&self) -> Texton {
-        let (w, h) = (self.settings.width, self.settings.height);
-        let nc = self.shader.channel_count();
-        let spp = self.strata.count();
+    /// Shades every pixel in raster order and hands each one's sums to `each` with its
+    /// (column, row); `histogram`, when given, collects the sample radiances on the way.
+    fn for_each_pixel(
+        &self,
+        mut histogram: Option<&mut RadianceHistogram>,
+        mut each: impl FnMut(usize, usize, PixelSums),
+    ) {
         let locate = self.locator();
-        let mut radiance = vec![0f32; w * h * nc];
-        let mut single = vec![0f32; w * h * nc];
-        let mut class_counts = vec![[0u16; 3]; w * h];
-        let mut stats = TextonStats::default();
-        for row in 0..h {
-            for col in 0..w {
+        for row in 0..self.settings.height {
+            for col in 0..self.settings.width {
                 let p = shade_pixel(
                     &self.shader,
                     &locate,
@@ -166,30 +164,44 @@ impl TextonRenderer {
                     &self.strata,
                     col,
                     row,
-                    None,
+                    histogram.as_deref_mut(),
                 );
-                let k = row * w + col;
-                let mean = p.mean(&self.shader, spp);
-                let mean_single = p.mean_single(&self.shader, spp);
-                for c in 0..nc {
-                    radiance[k * nc + c] = mean[c] as f32;
-                    single[k * nc + c] = mean_single[c] as f32;
-                }
-                class_counts[k] = p.classes.map(|n| n as u16);
-                for c in 0..3 {
-                    stats.cavity_sum[c] += p.cavity_radiance[c];
-                    stats.cavity_single[c] += p.cavity_single[c];
-                }
-                stats.traced += p.traced;
-                stats.traced_sq += p.traced_sq;
-                for (total, n) in stats.classes.iter_mut().zip(p.classes) {
-                    *total += n as u64;
-                }
-                stats.max_cavity_sample = stats.max_cavity_sample.max(p.max_cavity_luminance);
-                let lum = self.shader.channels.luminance(&mean);
-                stats.max_pixel_luminance = stats.max_pixel_luminance.max(lum);
+                each(col, row, p);
             }
         }
+    }
+
+    /// Renders the image.
+    pub fn render(&self) -> Texton {
+        let (w, h) = (self.settings.width, self.settings.height);
+        let nc = self.shader.channel_count();
+        let spp = self.strata.count();
+        let mut radiance = vec![0f32; w * h * nc];
+        let mut single = vec![0f32; w * h * nc];
+        let mut class_counts = vec![[0u16; 3]; w * h];
+        let mut stats = TextonStats::default();
+        self.for_each_pixel(None, |col, row, p| {
+            let k = row * w + col;
+            let mean = p.mean(&self.shader, spp);
+            let mean_single = p.mean_single(&self.shader, spp);
+            for c in 0..nc {
+                radiance[k * nc + c] = mean[c] as f32;
+                single[k * nc + c] = mean_single[c] as f32;
+            }
+            class_counts[k] = p.classes.map(|n| n as u16);
+            for c in 0..3 {
+                stats.cavity_sum[c] += p.cavity_radiance[c];
+                stats.cavity_single[c] += p.cavity_single[c];
+            }
+            stats.traced += p.traced;
+            stats.traced_sq += p.traced_sq;
+            for (total, n) in stats.classes.iter_mut().zip(p.classes) {
+                *total += n as u64;
+            }
+            stats.max_cavity_sample = stats.max_cavity_sample.max(p.max_cavity_luminance);
+            let lum = self.shader.channels.luminance(&mean);
+            stats.max_pixel_luminance = stats.max_pixel_luminance.max(lum);
+        });
         Texton {
             width: w,
             height: h,
@@ -216,44 +228,19 @@ impl TextonRenderer {
             None => self.largest_sample(spec.include_plane),
         };
         let mut hist = spec.empty(largest)?;
-        let locate = self.locator();
-        for row in 0..self.settings.height {
-            for col in 0..self.settings.width {
-                shade_pixel(
-                    &self.shader,
-                    &locate,
-                    &self.mapping,
-                    &self.strata,
-                    col,
-                    row,
-                    Some(&mut hist),
-                );
-            }
-        }
+        self.for_each_pixel(Some(&mut hist), |_, _, _| {});
         Ok(hist)
     }
 
     /// The largest sample radiance (luminance) over the cavity, and over the plane too when
     /// `include_plane` and the image shows some plane.
     fn largest_sample(&self, include_plane: bool) -> f64 {
-        let locate = self.locator();
         let mut max = 0.0f64;
         let mut plane_seen = false;
-        for row in 0..self.settings.height {
-            for col in 0..self.settings.width {
-                let p = shade_pixel(
-                    &self.shader,
-                    &locate,
-                    &self.mapping,
-                    &self.strata,
-                    col,
-                    row,
-                    None,
-                );
-                max = max.max(p.max_cavity_luminance);
-                plane_seen |= p.classes[0] > 0;
-            }
-        }
+        self.for_each_pixel(None, |_, _, p| {
+            max = max.max(p.max_cavity_luminance);
+            plane_seen |= p.classes[0] > 0;
+        });
         if include_plane && plane_seen {
             max = max.max(self.shader.channels.luminance(&self.shader.plane));
         }

@@ -17,7 +17,7 @@
 
 use super::multiple::LobeAlbedo;
 use super::wall::{fresnel_dielectric, sample_visible_normal, smith_g1};
-use crate::geometry::Vec3;
+use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
 use std::f64::consts::PI;
 
@@ -156,7 +156,7 @@ fn first_bounce(
         for &(a, wa) in &rules.azimuth {
             let phi = PI * a;
             let p = Vec3::new(r * phi.cos(), r * phi.sin(), 0.0);
-            let x = next_point(p, -d, center);
+            let x = sphere_exit(p, -d, center);
             let m = (center - x).normalized();
             let cos_in = m.dot(d);
             if cos_in <= 0.0 {
@@ -200,20 +200,11 @@ fn first_bounce(
     (land, all)
 }
 
-/// Where the ray `p + t d` (p in or on the unit sphere about `center`) meets the sphere.
-fn next_point(p: Vec3, d: Vec3, center: Vec3) -> Vec3 {
-    let o = p - center;
-    let b = o.dot(d);
-    let c = o.dot(o) - 1.0;
-    let t = -b + (b * b - c).max(0.0).sqrt();
-    p + d * t
-}
-
 /// The landing weight of the ray from the cavity point `x` along `o`: 1 if it meets the cavity
 /// (below the orifice plane z = 0), 0 if it leaves through the orifice, a linear ramp in the height
 /// of its next sphere point within [`RIM`] of the plane.
 fn lands(x: Vec3, o: Vec3, center: Vec3) -> f64 {
-    let z = next_point(x, o, center).z;
+    let z = sphere_exit(x, o, center).z;
     (0.5 - z / (2.0 * RIM)).clamp(0.0, 1.0)
 }
 

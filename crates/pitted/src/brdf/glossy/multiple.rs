@@ -194,6 +194,14 @@ pub(crate) fn mixed_from_albedos(
     (all - lobe).max(0.0)
 }
 
+/// The closures' pit factors `(h, sin²Ψ)` with h = sin²(Ψ/2), the fraction of a cavity point's
+/// Lambertian emission that lands on the wall (MATH.md §8); `None` for a flat pit (h = 0), which
+/// interreflects nothing.
+fn orifice_factors(aperture: f64) -> Option<(f64, f64)> {
+    let h = (0.5 * aperture).sin().powi(2);
+    (h != 0.0).then(|| (h, aperture.sin().powi(2)))
+}
+
 /// The landing closure (MATH.md §8): `f_multiple ≈ P(i) P(e) sin²Ψ / (4π h² (1 − r))` with
 /// h = sin²(Ψ/2), the first- and last-bounce landing powers `P(d) = b h + s T(θ_d)` (b = (1 − s)ρ the
 /// body's albedo, T the lobe's landing fraction of [`super::landing`]) and the intermediate factor
@@ -206,11 +214,9 @@ pub(crate) fn multiple_from_landing(
     s: f64,
     (t_i, t_e, tau): (f64, f64, f64),
 ) -> f64 {
-    let h = (0.5 * aperture).sin().powi(2);
-    if h == 0.0 {
+    let Some((h, sin2)) = orifice_factors(aperture) else {
         return 0.0;
-    }
-    let sin2 = aperture.sin().powi(2);
+    };
     let (p_i, p_e) = (body + s * t_i / h, body + s * t_e / h);
     let r = body * h + s * tau;
     p_i * p_e * sin2 / (4.0 * PI * (1.0 - r))
@@ -225,11 +231,9 @@ pub(crate) fn mixed_from_landing(
     s: f64,
     (t_i, t_e, tau): (f64, f64, f64),
 ) -> f64 {
-    let h = (0.5 * aperture).sin().powi(2);
-    if h == 0.0 {
+    let Some((h, sin2)) = orifice_factors(aperture) else {
         return 0.0;
-    }
-    let sin2 = aperture.sin().powi(2);
+    };
     let all = multiple_from_landing(aperture, body, s, (t_i, t_e, tau));
     let lobe = (s * t_i / h) * (s * t_e / h) * sin2 / (4.0 * PI * (1.0 - s * tau));
     (all - lobe).max(0.0)
@@ -249,11 +253,9 @@ pub(crate) fn multiple_hybrid(
     landing: (f64, f64, f64),
     (lit_i, lit_e, hemispherical): (f64, f64, f64),
 ) -> f64 {
-    let h = (0.5 * aperture).sin().powi(2);
-    if h == 0.0 {
+    let Some((h, sin2)) = orifice_factors(aperture) else {
         return 0.0;
-    }
-    let sin2 = aperture.sin().powi(2);
+    };
     let pure = (s * lit_i) * (s * lit_e) * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h));
     mixed_from_landing(aperture, body, s, landing) + pure
 }

@@ -6,10 +6,10 @@
 
 use super::wall::{ggx_distribution, sample_visible_normal, smith_g1, Wall};
 use super::GlossySurface;
-use crate::brdf::montecarlo::{disc_point, frame_vectors, pick};
+use crate::brdf::montecarlo::{check_samples, disc_point, frame_vectors, pick};
 use crate::brdf::{Brdf, BrdfValue};
 use crate::error::Error;
-use crate::geometry::{Direction, Vec3};
+use crate::geometry::{sphere_exit, Direction, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use std::f64::consts::PI;
@@ -42,9 +42,7 @@ impl GlossyPathTrace {
     /// point source cannot be connected to (use a small α, or the mirror limit of the exact single
     /// scattering).
     pub fn new(surface: GlossySurface, samples: u64, seed: u64) -> Result<GlossyPathTrace, Error> {
-        if samples < 2 {
-            return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
-        }
+        check_samples(samples)?;
         if surface.wall().specular() > 0.0 && surface.wall().is_mirror() {
             return Err(Error::out_of_range(
                 "roughness",
@@ -100,15 +98,6 @@ impl GlossyPathTrace {
     }
 }
 
-/// Where the ray `p + t d` (p inside or on the unit sphere about `center`) leaves the ball.
-fn exit_point(p: Vec3, d: Vec3, center: Vec3) -> Vec3 {
-    let o = p - center;
-    let b = o.dot(d);
-    let c = o.dot(o) - 1.0;
-    let t = -b + (b * b - c).max(0.0).sqrt();
-    p + d * t
-}
-
 /// One view path's (single, multiple) radiance per unit normal irradiance, for source direction
 /// `i` and view direction `e` in the frame of the mega-scale normal.
 fn trace(
@@ -121,7 +110,7 @@ fn trace(
 ) -> (f64, f64) {
     let center = Vec3::new(0.0, 0.0, aperture.cos());
     let (x, y) = disc_point(rng, aperture.sin());
-    let mut p = exit_point(Vec3::new(x, y, 0.0), -e, center);
+    let mut p = sphere_exit(Vec3::new(x, y, 0.0), -e, center);
     let mut wo = e;
     let mut beta = 1.0;
     let (mut single, mut multiple) = (0.0, 0.0);
@@ -139,7 +128,7 @@ fn trace(
     loop {
         let m = (center - p).normalized();
         let cos_i = m.dot(i);
-        if cos_i > 0.0 && exit_point(p, i, center).z > 0.0 {
+        if cos_i > 0.0 && sphere_exit(p, i, center).z > 0.0 {
             let direct = beta * wall.eval(m, i, wo) * cos_i;
             if depth == 0 {
                 single += direct;
@@ -187,7 +176,7 @@ fn trace(
             }
             beta /= q;
         }
-        let next = exit_point(p, wi, center);
+        let next = sphere_exit(p, wi, center);
         if next.z > 0.0 {
             break; // escaped through the orifice
         }
