@@ -110,6 +110,17 @@ fn gk15(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
     (k * h, ((k - g) * h).abs())
 }
 
+/// The index of the panel `(a, b, value, error)` with the largest error estimate (the last of
+/// equal ones); `panels` is not empty.
+fn worst_panel(panels: &[(f64, f64, f64, f64)]) -> usize {
+    panels
+        .iter()
+        .enumerate()
+        .max_by(|x, y| x.1 .3.total_cmp(&y.1 .3))
+        .expect("non-empty")
+        .0
+}
+
 /// Adaptive Gauss–Kronrod integration of `f` over [a, b] to relative tolerance `tol` (with an
 /// absolute floor of `tol · 1e-3` times the running estimate's scale), by recursive bisection of
 /// the panel with the largest error. Handles kinks and integrable end-point behaviour.
@@ -122,12 +133,7 @@ pub fn adaptive(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 
     while err > tol * total.abs().max(1e-300) && iterations < 2000 {
         iterations += 1;
         // bisect the panel with the largest error
-        let (idx, _) = panels
-            .iter()
-            .enumerate()
-            .max_by(|x, y| x.1 .3.total_cmp(&y.1 .3))
-            .expect("non-empty");
-        let (pa, pb, pv, pe) = panels.swap_remove(idx);
+        let (pa, pb, pv, pe) = panels.swap_remove(worst_panel(&panels));
         let m = 0.5 * (pa + pb);
         let (v1, e1) = gk15(f, pa, m);
         let (v2, e2) = gk15(f, m, pb);
@@ -169,11 +175,7 @@ pub fn adaptive_intervals(
     let mut iterations = 0;
     while err > (tol * total.abs()).max(floor) && iterations < max_splits {
         iterations += 1;
-        let (idx, _) = panels
-            .iter()
-            .enumerate()
-            .max_by(|x, y| x.1 .3.total_cmp(&y.1 .3))
-            .expect("non-empty");
+        let idx = worst_panel(&panels);
         let (pa, pb, pv, pe) = panels[idx];
         let m = 0.5 * (pa + pb);
         if !(m > pa && m < pb) {

@@ -13,8 +13,8 @@
 //! [`CuretDatabase::sample`] and counted by [`CuretDatabase::missing_count`].
 
 use super::{
-    end_column, is_blank_or_comment, location_error, open, parse_index, parse_number, split_fields,
-    Lines, Measurement, Separator,
+    end_column, for_each_record, location_error, open, parse_index, parse_number, Measurement,
+    Separator,
 };
 use crate::error::Error;
 use crate::geometry::Direction;
@@ -184,47 +184,46 @@ fn parse_table(
     source: impl std::io::BufRead,
 ) -> Result<Vec<(Direction, Direction)>, Error> {
     let mut geometries = Vec::new();
-    for item in Lines::new(path, source) {
-        let (line_no, line) = item?;
-        let line = line.as_str();
-        if is_blank_or_comment(line) {
-            continue;
-        }
-        let fields = split_fields(line, Separator::Whitespace)
-            .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
-        if fields.len() != 5 {
-            let column = fields.get(5).map_or(end_column(line), |f| f.column);
-            return Err(location_error(
-                path,
-                line_no,
-                column,
-                format!(
-                    "expected 5 fields (index θv φv θi φi, radians), found {}",
-                    fields.len()
-                ),
-            ));
-        }
-        let index = parse_index(path, line_no, fields[0], "geometry index")?;
-        let expected = geometries.len() + 1;
-        if index as usize != expected {
-            return Err(location_error(
-                path,
-                line_no,
-                fields[0].column,
-                format!("geometry index {index} out of order, expected {expected}"),
-            ));
-        }
-        let angle = |f: usize, what: &str| parse_number(path, line_no, fields[f], what);
-        let (theta_v, phi_v) = (angle(1, "θv")?, angle(2, "φv")?);
-        let (theta_i, phi_i) = (angle(3, "θi")?, angle(4, "φi")?);
-        let direction = |theta: f64, phi: f64, field: usize, name: &'static str| {
-            Direction::named(theta, phi, name, "phi")
-                .map_err(|e| location_error(path, line_no, fields[field].column, e.to_string()))
-        };
-        let exitant = direction(theta_v, phi_v, 1, "θv")?;
-        let incident = direction(theta_i, phi_i, 3, "θi")?;
-        geometries.push((incident, exitant));
-    }
+    for_each_record(
+        path,
+        source,
+        Separator::Whitespace,
+        |line_no, line, fields| {
+            if fields.len() != 5 {
+                let column = fields.get(5).map_or(end_column(line), |f| f.column);
+                return Err(location_error(
+                    path,
+                    line_no,
+                    column,
+                    format!(
+                        "expected 5 fields (index θv φv θi φi, radians), found {}",
+                        fields.len()
+                    ),
+                ));
+            }
+            let index = parse_index(path, line_no, fields[0], "geometry index")?;
+            let expected = geometries.len() + 1;
+            if index as usize != expected {
+                return Err(location_error(
+                    path,
+                    line_no,
+                    fields[0].column,
+                    format!("geometry index {index} out of order, expected {expected}"),
+                ));
+            }
+            let angle = |f: usize, what: &str| parse_number(path, line_no, fields[f], what);
+            let (theta_v, phi_v) = (angle(1, "θv")?, angle(2, "φv")?);
+            let (theta_i, phi_i) = (angle(3, "θi")?, angle(4, "φi")?);
+            let direction = |theta: f64, phi: f64, field: usize, name: &'static str| {
+                Direction::named(theta, phi, name, "phi")
+                    .map_err(|e| location_error(path, line_no, fields[field].column, e.to_string()))
+            };
+            let exitant = direction(theta_v, phi_v, 1, "θv")?;
+            let incident = direction(theta_i, phi_i, 3, "θi")?;
+            geometries.push((incident, exitant));
+            Ok(())
+        },
+    )?;
     if geometries.is_empty() {
         return Err(Error::invalid(
             path.display().to_string(),
@@ -240,51 +239,50 @@ fn parse_abrdf(
     geometry_count: usize,
 ) -> Result<Vec<SampleRow>, Error> {
     let mut samples: Vec<SampleRow> = Vec::new();
-    for item in Lines::new(path, source) {
-        let (line_no, line) = item?;
-        let line = line.as_str();
-        if is_blank_or_comment(line) {
-            continue;
-        }
-        let fields = split_fields(line, Separator::Whitespace)
-            .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
-        let expected = geometry_count + 1;
-        if fields.len() != expected {
-            let column = fields.get(expected).map_or(end_column(line), |f| f.column);
-            return Err(location_error(
-                path,
-                line_no,
-                column,
-                format!(
-                    "expected {expected} fields (sample number and one value per geometry of \
-                     table.txt), found {}",
-                    fields.len()
-                ),
-            ));
-        }
-        let number = parse_index(path, line_no, fields[0], "sample number")?;
-        if samples.iter().any(|s| s.number == number) {
-            return Err(location_error(
-                path,
-                line_no,
-                fields[0].column,
-                format!("sample {number} appears twice"),
-            ));
-        }
-        let values = fields[1..]
-            .iter()
-            .enumerate()
-            .map(|(g, &f)| {
-                parse_number(
+    for_each_record(
+        path,
+        source,
+        Separator::Whitespace,
+        |line_no, line, fields| {
+            let expected = geometry_count + 1;
+            if fields.len() != expected {
+                let column = fields.get(expected).map_or(end_column(line), |f| f.column);
+                return Err(location_error(
                     path,
                     line_no,
-                    f,
-                    &format!("value {} of sample {number}", g + 1),
-                )
-            })
-            .collect::<Result<Vec<f64>, Error>>()?;
-        samples.push(SampleRow { number, values });
-    }
+                    column,
+                    format!(
+                        "expected {expected} fields (sample number and one value per geometry of \
+                     table.txt), found {}",
+                        fields.len()
+                    ),
+                ));
+            }
+            let number = parse_index(path, line_no, fields[0], "sample number")?;
+            if samples.iter().any(|s| s.number == number) {
+                return Err(location_error(
+                    path,
+                    line_no,
+                    fields[0].column,
+                    format!("sample {number} appears twice"),
+                ));
+            }
+            let values = fields[1..]
+                .iter()
+                .enumerate()
+                .map(|(g, &f)| {
+                    parse_number(
+                        path,
+                        line_no,
+                        f,
+                        &format!("value {} of sample {number}", g + 1),
+                    )
+                })
+                .collect::<Result<Vec<f64>, Error>>()?;
+            samples.push(SampleRow { number, values });
+            Ok(())
+        },
+    )?;
     if samples.is_empty() {
         return Err(Error::invalid(
             path.display().to_string(),

@@ -397,6 +397,28 @@ impl<R: std::io::BufRead> Iterator for Lines<'_, R> {
     }
 }
 
+/// Hands each data line of `source` (blank and `#` comment lines skipped) to `record` with its
+/// 1-based number, its text and its fields split by `separator`; the first error, a reader's or a
+/// record's, ends the reading. `path` names the source in errors.
+pub(crate) fn for_each_record(
+    path: &Path,
+    source: impl std::io::BufRead,
+    separator: Separator,
+    mut record: impl FnMut(usize, &str, &[Field<'_>]) -> Result<(), Error>,
+) -> Result<(), Error> {
+    for item in Lines::new(path, source) {
+        let (line_no, line) = item?;
+        let line = line.as_str();
+        if is_blank_or_comment(line) {
+            continue;
+        }
+        let fields = split_fields(line, separator)
+            .map_err(|(column, reason)| location_error(path, line_no, column, reason))?;
+        record(line_no, line, &fields)?;
+    }
+    Ok(())
+}
+
 /// Whether a line carries no data: blank, or a comment starting with `#`.
 pub(crate) fn is_blank_or_comment(line: &str) -> bool {
     let t = line.trim();
