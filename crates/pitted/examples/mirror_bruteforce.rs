@@ -3,9 +3,12 @@
 //! about e after k reflections with the chord formula averaged over that cone.
 //! `cargo run --release -p pitted --example mirror_bruteforce -- PSI TI PHI_I TO PHI_O [RAYS_SQRT] [CONE_DEG]`.
 
+#[path = "../tests/common/midpoint.rs"]
+mod midpoint;
 #[path = "../tests/common/mirror_beam.rs"]
 mod mirror_beam;
 
+use midpoint::polar_midpoint;
 use mirror_beam::mirror_beam;
 use pitted::brdf::glossy::{mirror_pit_chains, Wall};
 use pitted::Direction;
@@ -29,25 +32,21 @@ fn main() {
     // the chord formula averaged over the cone by a polar midpoint rule about e
     let wall = Wall::new(0.0, 1.0, 0.0, 1.5).unwrap();
     let (b1, b2) = e.orthonormal_pair();
-    let (nr, na) = (60, 120);
+    let (cell, nodes) = polar_midpoint(cone, 60, 120);
     let mut avg = [0.0f64; 8];
-    for a in 0..nr {
-        let th = cone * (a as f64 + 0.5) / nr as f64;
-        for b in 0..na {
-            let ph = 2.0 * PI * (b as f64 + 0.5) / na as f64;
-            let d = e * th.cos() + (b1 * ph.cos() + b2 * ph.sin()) * th.sin();
-            if d.z <= 0.0 {
-                continue;
-            }
-            let dd = Direction::from_vector(d).unwrap();
-            let wgt = th.sin() * (cone / nr as f64) * (2.0 * PI / na as f64) * d.z / e.z / omega;
-            for (k, slot) in avg.iter_mut().enumerate().take(7).skip(1) {
-                let fk = mirror_pit_chains(psi, &wall, &inc, &dd, k as u32)
-                    - mirror_pit_chains(psi, &wall, &inc, &dd, k as u32 + 1);
-                *slot += fk * wgt;
-            }
-            avg[7] += mirror_pit_chains(psi, &wall, &inc, &dd, 7) * wgt;
+    for (th, ph) in nodes {
+        let d = e * th.cos() + (b1 * ph.cos() + b2 * ph.sin()) * th.sin();
+        if d.z <= 0.0 {
+            continue;
         }
+        let dd = Direction::from_vector(d).unwrap();
+        let wgt = th.sin() * cell * d.z / e.z / omega;
+        for (k, slot) in avg.iter_mut().enumerate().take(7).skip(1) {
+            let fk = mirror_pit_chains(psi, &wall, &inc, &dd, k as u32)
+                - mirror_pit_chains(psi, &wall, &inc, &dd, k as u32 + 1);
+            *slot += fk * wgt;
+        }
+        avg[7] += mirror_pit_chains(psi, &wall, &inc, &dd, 7) * wgt;
     }
     for k in 1..8 {
         println!(

@@ -2,6 +2,10 @@
 //! closed form (s = 0), brute-force path tracing in units of its standard error (fixed seeds),
 //! identities (reciprocity, energy, the mirror limit), and a midpoint-rule quadrature written here.
 
+#[path = "common/midpoint.rs"]
+mod midpoint;
+
+use midpoint::polar_midpoint;
 use pitted::brdf::glossy::{fresnel_dielectric, GlossyPathTrace, GlossySurface, Wall};
 use pitted::{Brdf, Direction, Exact, Surface};
 use std::f64::consts::PI;
@@ -160,29 +164,24 @@ fn lobe_single_scattering_against_midpoint_quadrature() {
         [h[0] / n, h[1] / n, h[2] / n]
     };
     let g1 = |c: f64| 2.0 / (1.0 + (1.0 + alpha * alpha * (1.0 - c * c) / (c * c)).sqrt());
-    let (nt, np) = (1200, 2400);
+    let (area, nodes) = polar_midpoint(psi, 1200, 2400);
     let mut sum = 0.0;
-    for a in 0..nt {
-        let t = psi * (a as f64 + 0.5) / nt as f64;
-        for b in 0..np {
-            let p = 2.0 * PI * (b as f64 + 0.5) / np as f64;
-            let m = [t.sin() * p.cos(), t.sin() * p.sin(), t.cos()];
-            let (mi, me) = (dot(m, ia), dot(m, ea));
-            if mi <= 0.0 || me <= 0.0 {
-                continue;
-            }
-            let x = [-m[0], -m[1], center[2] - m[2]]; // the cavity point of normal m
-            if !leaves_above(x, ia) || !leaves_above(x, ea) {
-                continue;
-            }
-            let ch = dot(m, hn);
-            let tan2 = (1.0 - ch * ch) / (ch * ch);
-            let d = alpha * alpha / (PI * ch.powi(4) * (alpha * alpha + tan2).powi(2));
-            let f = fresnel_dielectric(dot(ia, hn), eta) * d * g1(mi) * g1(me) / (4.0 * mi * me);
-            sum += f * mi * me * t.sin();
+    for (t, p) in nodes {
+        let m = [t.sin() * p.cos(), t.sin() * p.sin(), t.cos()];
+        let (mi, me) = (dot(m, ia), dot(m, ea));
+        if mi <= 0.0 || me <= 0.0 {
+            continue;
         }
+        let x = [-m[0], -m[1], center[2] - m[2]]; // the cavity point of normal m
+        if !leaves_above(x, ia) || !leaves_above(x, ea) {
+            continue;
+        }
+        let ch = dot(m, hn);
+        let tan2 = (1.0 - ch * ch) / (ch * ch);
+        let d = alpha * alpha / (PI * ch.powi(4) * (alpha * alpha + tan2).powi(2));
+        let f = fresnel_dielectric(dot(ia, hn), eta) * d * g1(mi) * g1(me) / (4.0 * mi * me);
+        sum += f * mi * me * t.sin();
     }
-    let area = (psi / nt as f64) * (2.0 * PI / np as f64);
     let want = sum * area / (PI * psi.sin().powi(2) * iv.z * ev.z);
     let got = g.single_scattering(&i, &e, 1e-10);
     assert!((got - want).abs() < 3e-3 * want, "{got} vs {want}");

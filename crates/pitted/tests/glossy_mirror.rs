@@ -6,10 +6,13 @@
 #[path = "common/mirror_beam.rs"]
 mod mirror_beam;
 
+#[path = "common/midpoint.rs"]
+mod midpoint;
+
+use midpoint::polar_midpoint;
 use mirror_beam::mirror_beam;
 use pitted::brdf::glossy::{mirror_pit_chains, Glossy, GlossyPathTrace, GlossySurface, Wall};
 use pitted::{Brdf, Direction, Error, Surface, Vec3};
-use std::f64::consts::PI;
 
 /// Energy per unit incident flux leaving a mirror pit (s = 1, η = 1.5) within `cone` rad of `e`
 /// after at least two reflections, from an n × n stratified beam traced with 3-D reflections.
@@ -22,18 +25,14 @@ fn brute_force(psi: f64, i: Vec3, e: Vec3, n: usize, cone: f64) -> f64 {
 fn chords_in_cone(psi: f64, inc: &Direction, e: Vec3, cone: f64) -> f64 {
     let wall = Wall::new(0.0, 1.0, 0.0, 1.5).unwrap();
     let (b1, b2) = e.orthonormal_pair();
-    let (nr, na) = (40, 80);
+    let (cell, nodes) = polar_midpoint(cone, 40, 80);
     let mut sum = 0.0;
-    for a in 0..nr {
-        let th = cone * (a as f64 + 0.5) / nr as f64;
-        for b in 0..na {
-            let ph = 2.0 * PI * (b as f64 + 0.5) / na as f64;
-            let d = e * th.cos() + (b1 * ph.cos() + b2 * ph.sin()) * th.sin();
-            let f = mirror_pit_chains(psi, &wall, inc, &Direction::from_vector(d).unwrap(), 2);
-            sum += f * d.z * th.sin() * (cone / nr as f64) * (2.0 * PI / na as f64);
-        }
+    for (th, ph) in nodes {
+        let d = e * th.cos() + (b1 * ph.cos() + b2 * ph.sin()) * th.sin();
+        let f = mirror_pit_chains(psi, &wall, inc, &Direction::from_vector(d).unwrap(), 2);
+        sum += f * d.z * th.sin();
     }
-    sum
+    sum * cell
 }
 
 #[test]

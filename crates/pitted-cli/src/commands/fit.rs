@@ -16,23 +16,11 @@ use std::path::{Path, PathBuf};
 /// (see [`pitted::fitting::best_fit`]): 1 %.
 const BEST_MODEL_MARGIN: f64 = 0.01;
 
-/// Which model(s) to fit.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+/// Which model(s) `--model` fits: one of the library's [`ModelKind`]s, or all of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelChoice {
-    /// Pitted surface, one aperture: albedo, aperture, coverage.
-    Pitted,
-    /// Pitted surface, non-negative mixture of apertures on a grid.
-    PittedMixture,
-    /// Oren–Nayar full model: sigma, albedo.
-    OrenNayar,
-    /// Lambert: albedo.
-    Lambert,
-    /// Glossy pitted surface (MATH.md §8): albedo, aperture, coverage, specular, roughness (η 1.5).
-    PittedGlossy,
-    /// Physically bounded sum Oren–Nayar + s·F(η)·GGX: sigma, albedo, specular ≤ 1, roughness, ior ≤ 3.
-    OrenNayarGlossy,
-    /// Unbounded sum Oren–Nayar + ks·F(1.5)·GGX: sigma, albedo, ks ≤ 100, roughness.
-    OrenNayarGgx,
+    /// One model, named as [`ModelKind::name`] spells it.
+    One(ModelKind),
     /// Every model, the glossy ones included (without --model: the four matte models).
     All,
 }
@@ -40,14 +28,57 @@ pub enum ModelChoice {
 impl ModelChoice {
     fn kinds(self) -> Vec<ModelKind> {
         match self {
-            ModelChoice::Pitted => vec![ModelKind::Pitted],
-            ModelChoice::PittedMixture => vec![ModelKind::PittedMixture],
-            ModelChoice::OrenNayar => vec![ModelKind::OrenNayar],
-            ModelChoice::Lambert => vec![ModelKind::Lambert],
-            ModelChoice::PittedGlossy => vec![ModelKind::PittedGlossy],
-            ModelChoice::OrenNayarGlossy => vec![ModelKind::OrenNayarGlossy],
-            ModelChoice::OrenNayarGgx => vec![ModelKind::OrenNayarGgx],
+            ModelChoice::One(kind) => vec![kind],
             ModelChoice::All => ModelKind::EVERY.to_vec(),
+        }
+    }
+}
+
+/// `--model`'s values: the library's models in [`ModelKind::EVERY`]'s order, then `all`.
+impl clap::ValueEnum for ModelChoice {
+    fn value_variants<'a>() -> &'a [Self] {
+        const CHOICES: [ModelChoice; ModelKind::EVERY.len() + 1] = {
+            let mut choices = [ModelChoice::All; ModelKind::EVERY.len() + 1];
+            let mut k = 0;
+            while k < ModelKind::EVERY.len() {
+                choices[k] = ModelChoice::One(ModelKind::EVERY[k]);
+                k += 1;
+            }
+            choices
+        };
+        &CHOICES
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let (name, help) = match *self {
+            ModelChoice::One(kind) => (kind.name(), model_help(kind)),
+            ModelChoice::All => (
+                "all",
+                "Every model, the glossy ones included (without --model: the four matte models)",
+            ),
+        };
+        Some(clap::builder::PossibleValue::new(name).help(help))
+    }
+}
+
+/// A model's line in `--model`'s help: what it is and the parameters it fits (angles in degrees
+/// on the command line, hence not the library's rustdoc).
+fn model_help(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Pitted => "Pitted surface, one aperture: albedo, aperture, coverage",
+        ModelKind::PittedMixture => "Pitted surface, non-negative mixture of apertures on a grid",
+        ModelKind::OrenNayar => "Oren–Nayar full model: sigma, albedo",
+        ModelKind::Lambert => "Lambert: albedo",
+        ModelKind::PittedGlossy => {
+            "Glossy pitted surface (MATH.md §8): albedo, aperture, coverage, specular, roughness \
+             (η 1.5)"
+        }
+        ModelKind::OrenNayarGlossy => {
+            "Physically bounded sum Oren–Nayar + s·F(η)·GGX: sigma, albedo, specular ≤ 1, \
+             roughness, ior ≤ 3"
+        }
+        ModelKind::OrenNayarGgx => {
+            "Unbounded sum Oren–Nayar + ks·F(1.5)·GGX: sigma, albedo, ks ≤ 100, roughness"
         }
     }
 }
