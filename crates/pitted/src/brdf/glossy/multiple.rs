@@ -165,33 +165,22 @@ pub(crate) fn lobe_averages(aperture: f64, lobe: &LobeAlbedo, i: Vec3, e: Vec3) 
 }
 
 /// `f_multiple ≈ ρ₁ ρ_e sin²Ψ / (4π (1 − ρ̄ sin²(Ψ/2)))` from the body albedo `(1 − s)ρ`, the weight
-/// s and the lobe albedos `(lit, visible, hemispherical)` (module docs), sr⁻¹.
+/// s and the lobe albedos `(lit, visible, hemispherical)` (module docs), sr⁻¹, with its pure-lobe
+/// terms `(s lit)(s visible) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`: `(all, pure_lobe)`. With a mirror
+/// lobe the pure-lobe chains are known exactly ([`super::chords`]) and replace those terms, leaving
+/// the part carried by paths with at least one diffuse (body) bounce, `all − pure_lobe`.
 pub(crate) fn multiple_from_albedos(
     aperture: f64,
     body: f64,
     s: f64,
     (lit, visible, hemispherical): (f64, f64, f64),
-) -> f64 {
+) -> (f64, f64) {
     let sin2 = aperture.sin().powi(2);
     let h2 = (0.5 * aperture).sin().powi(2);
     let (r1, re, rbar) = (body + s * lit, body + s * visible, body + s * hemispherical);
-    r1 * re * sin2 / (4.0 * PI * (1.0 - rbar * h2))
-}
-
-/// The part of [`multiple_from_albedos`] carried by paths with at least one diffuse (body) bounce:
-/// the closure minus its pure-lobe terms `(s lit)(s visible) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`. With
-/// a mirror lobe the pure-lobe chains are known exactly ([`super::chords`]) and replace those terms.
-pub(crate) fn mixed_from_albedos(
-    aperture: f64,
-    body: f64,
-    s: f64,
-    (lit, visible, hemispherical): (f64, f64, f64),
-) -> f64 {
-    let sin2 = aperture.sin().powi(2);
-    let h2 = (0.5 * aperture).sin().powi(2);
-    let all = multiple_from_albedos(aperture, body, s, (lit, visible, hemispherical));
-    let lobe = s * lit * s * visible * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h2));
-    (all - lobe).max(0.0)
+    let all = r1 * re * sin2 / (4.0 * PI * (1.0 - rbar * h2));
+    let pure_lobe = s * lit * s * visible * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h2));
+    (all, pure_lobe)
 }
 
 /// The closures' pit factors `(h, sin²Ψ)` with h = sin²(Ψ/2), the fraction of a cavity point's
@@ -312,9 +301,10 @@ pub(crate) fn pit_multiple_albedo(
         lobe_averages(aperture, lobe, i, e)
     };
     let albedos = (lit, vis, lobe.hemispherical());
+    let (all, pure_lobe) = multiple_from_albedos(aperture, body, s, albedos);
     if wall.is_mirror() && s > 0.0 {
-        return mixed_from_albedos(aperture, body, s, albedos)
+        return (all - pure_lobe).max(0.0)
             + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
     }
-    multiple_from_albedos(aperture, body, s, albedos)
+    all
 }
