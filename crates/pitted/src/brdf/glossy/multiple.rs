@@ -196,40 +196,32 @@ fn orifice_factors(aperture: f64) -> Option<(f64, f64)> {
 /// body's albedo, T the lobe's landing fraction of [`super::landing`]) and the intermediate factor
 /// `r = b h + s τ̄`; `landing = (T(θi), T(θo), τ̄)`, sr⁻¹. Exact at s = 0 (P = ρh, r = ρh gives
 /// MATH.md §2's term) and for every path whose lobe bounces are only the first or the last one with
-/// two body bounces between them and the other end (module docs of `landing`).
+/// two body bounces between them and the other end (module docs of `landing`). Returned with its
+/// pure-lobe words `(s T(θi))(s T(θo)) sin²Ψ / (4π h² (1 − s τ̄))`, which mirror walls replace by the
+/// exact chord chains: `(all, pure_lobe)`.
 pub(crate) fn multiple_from_landing(
     aperture: f64,
     body: f64,
     s: f64,
     (t_i, t_e, tau): (f64, f64, f64),
-) -> f64 {
+) -> (f64, f64) {
     let Some((h, sin2)) = orifice_factors(aperture) else {
-        return 0.0;
+        return (0.0, 0.0);
     };
     let (p_i, p_e) = (body + s * t_i / h, body + s * t_e / h);
     let r = body * h + s * tau;
-    p_i * p_e * sin2 / (4.0 * PI * (1.0 - r))
+    let all = p_i * p_e * sin2 / (4.0 * PI * (1.0 - r));
+    let pure_lobe = (s * t_i / h) * (s * t_e / h) * sin2 / (4.0 * PI * (1.0 - s * tau));
+    (all, pure_lobe)
 }
 
-/// The part of [`multiple_from_landing`] carried by paths with at least one body bounce: the
-/// closure minus its pure-lobe words `(s T(θi))(s T(θo)) sin²Ψ / (4π h² (1 − s τ̄))`, which mirror
-/// walls replace by the exact chord chains.
-pub(crate) fn mixed_from_landing(
-    aperture: f64,
-    body: f64,
-    s: f64,
-    (t_i, t_e, tau): (f64, f64, f64),
-) -> f64 {
-    let Some((h, sin2)) = orifice_factors(aperture) else {
-        return 0.0;
-    };
-    let all = multiple_from_landing(aperture, body, s, (t_i, t_e, tau));
-    let lobe = (s * t_i / h) * (s * t_e / h) * sin2 / (4.0 * PI * (1.0 - s * tau));
-    (all - lobe).max(0.0)
+/// The part of a closure `(all, pure_lobe)` carried by paths with at least one body bounce.
+fn with_a_body_bounce((all, pure_lobe): (f64, f64)) -> f64 {
+    (all - pure_lobe).max(0.0)
 }
 
 /// The hybrid closure (MATH.md §8, the default): the landing closure's terms with at least one body
-/// bounce ([`mixed_from_landing`]) plus the effective-albedo closure's pure-lobe term
+/// bounce ([`multiple_from_landing`] less its pure-lobe words) plus the effective-albedo closure's pure-lobe term
 /// `(s ⟨A⟩_lit(θi)) (s ⟨A⟩_lit(θo)) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`; `landing = (T(θi), T(θo), τ̄)`,
 /// `lobe = (⟨A⟩_lit(θi), ⟨A⟩_lit(θo), Ā)`, sr⁻¹. The landing closure's own pure-lobe term divides
 /// T(θi) T(θo) by sin⁴(Ψ/2) and re-emits lobe-landed light uniformly, which in shallow pits at
@@ -246,7 +238,7 @@ pub(crate) fn multiple_hybrid(
         return 0.0;
     };
     let pure = (s * lit_i) * (s * lit_e) * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h));
-    mixed_from_landing(aperture, body, s, landing) + pure
+    with_a_body_bounce(multiple_from_landing(aperture, body, s, landing)) + pure
 }
 
 /// The multiple-scattering BRDF of one glossy pit by the landing closure (`hybrid = false`,
@@ -275,13 +267,13 @@ pub(crate) fn pit_multiple(
     };
     if wall.is_mirror() && s > 0.0 {
         // mirror walls: the pure-specular chains exactly, the closure for the rest
-        return mixed_from_landing(aperture, body, s, terms)
+        return with_a_body_bounce(multiple_from_landing(aperture, body, s, terms))
             + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
     }
     if hybrid {
         multiple_hybrid(aperture, body, s, terms, lit)
     } else {
-        multiple_from_landing(aperture, body, s, terms)
+        multiple_from_landing(aperture, body, s, terms).0
     }
 }
 
@@ -301,10 +293,10 @@ pub(crate) fn pit_multiple_albedo(
         lobe_averages(aperture, lobe, i, e)
     };
     let albedos = (lit, vis, lobe.hemispherical());
-    let (all, pure_lobe) = multiple_from_albedos(aperture, body, s, albedos);
+    let closure = multiple_from_albedos(aperture, body, s, albedos);
     if wall.is_mirror() && s > 0.0 {
-        return (all - pure_lobe).max(0.0)
+        return with_a_body_bounce(closure)
             + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
     }
-    all
+    closure.0
 }
