@@ -121,9 +121,9 @@ fn worst_panel(panels: &[(f64, f64, f64, f64)]) -> usize {
         .0
 }
 
-/// Adaptive Gauss–Kronrod integration of `f` over [a, b] to relative tolerance `tol` (with an
-/// absolute floor of `tol · 1e-3` times the running estimate's scale), by recursive bisection of
-/// the panel with the largest error. Handles kinks and integrable end-point behaviour.
+/// Adaptive Gauss–Kronrod integration of `f` over [a, b] to relative tolerance `tol` of the
+/// running estimate (error ≤ `tol · max(|total|, 1e-300)`, at most 2000 bisections), by recursive
+/// bisection of the panel with the largest error. Handles kinks and integrable end-point behaviour.
 pub fn adaptive(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
     let mut panels: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(64);
     let (v, e) = gk15(f, a, b);
