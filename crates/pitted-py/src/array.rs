@@ -105,6 +105,27 @@ pub(crate) fn broadcast<'a>(
     Ok((shape, ops))
 }
 
+/// The names of the four direction operands, in the order [`directions`] reads them.
+const DIRECTION_NAMES: [&str; 4] = ["theta_i", "phi_i", "theta_o", "phi_o"];
+
+/// Broadcasts the four direction angles `(theta_i, phi_i, theta_o, phi_o)` (operands 0 to 3, read
+/// by [`directions`]) with the named `extra` views (operands 4 on) and hands the common shape and
+/// the operands to `body`: the argument handling of every function of directions.
+pub(crate) fn broadcast_directions<R>(
+    angles: [&ArrayArg<'_>; 4],
+    extra: &[(&str, ArrayViewD<'_, f64>)],
+    body: impl FnOnce(&[usize], &[Operand<'_>]) -> PyResult<R>,
+) -> PyResult<R> {
+    let mut views: Vec<ArrayViewD<'_, f64>> = angles.iter().map(|a| a.as_array()).collect();
+    let mut names = DIRECTION_NAMES.to_vec();
+    for (name, view) in extra {
+        views.push(view.clone());
+        names.push(name);
+    }
+    let (shape, ops) = broadcast(&views, &names)?;
+    body(&shape, &ops)
+}
+
 /// Evaluates `f(state, index, out)` for every index in `0..n`, `k` outputs each, in parallel for
 /// large `n`; one `state` (a model cache) per work item. Returns the outputs interleaved, or the
 /// error of the smallest failing index (deterministic, whatever the scheduling).
@@ -192,9 +213,18 @@ pub(crate) fn angle(x: f64, degrees: bool) -> f64 {
 
 /// The default 1.0 for an omitted array argument.
 pub(crate) fn or_one<'py>(py: Python<'py>, a: Option<ArrayArg<'py>>) -> PyResult<ArrayArg<'py>> {
+    or_scalar(py, a, 1.0)
+}
+
+/// The 0-d array `value` for an omitted array argument.
+pub(crate) fn or_scalar<'py>(
+    py: Python<'py>,
+    a: Option<ArrayArg<'py>>,
+    value: f64,
+) -> PyResult<ArrayArg<'py>> {
     match a {
         Some(a) => Ok(a),
-        None => 1.0f64.into_pyobject(py)?.as_any().extract(),
+        None => value.into_pyobject(py)?.as_any().extract(),
     }
 }
 

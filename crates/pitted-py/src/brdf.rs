@@ -215,69 +215,50 @@ pub(crate) fn brdf_impl(
     spec: ModelSpec,
     degrees: bool,
 ) -> PyResult<(Vec<usize>, Vec<f64>)> {
-    let default_aperture = ArrayD::from_elem(IxDyn(&[]), if degrees { 90.0 } else { PI / 2.0 });
-    let mut views = vec![
-        theta_i.as_array(),
-        phi_i.as_array(),
-        theta_o.as_array(),
-        phi_o.as_array(),
-        albedo.as_array(),
-        coverage.as_array(),
+    let aperture = or_scalar(py, aperture, if degrees { 90.0 } else { PI / 2.0 })?;
+    let extra = [
+        ("albedo", albedo.as_array()),
+        ("coverage", coverage.as_array()),
+        ("aperture", aperture.as_array()),
     ];
-    views.push(match &aperture {
-        Some(a) => a.as_array(),
-        None => default_aperture.view(),
-    });
-    let names = [
-        "theta_i", "phi_i", "theta_o", "phi_o", "albedo", "coverage", "aperture",
-    ];
-    let (shape, ops) = broadcast(&views, &names)?;
-    let n: usize = shape.iter().product();
-    let [ti, pi, to, po, rho, cov, ap] = &ops[..] else {
-        unreachable!()
-    };
-    // One model for all elements when the surface parameters are scalars (validated first, as the
-    // CLI validates the surface before the directions).
-    let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {
-        (Some(a), Some(r), Some(c)) => {
-            Some(spec.model(angle(a, degrees), r, c).map_err(value_error)?)
-        }
-        _ => None,
-    };
-    let out = py.detach(|| {
-        evaluate(
-            n,
-            k,
-            ModelCache::new,
-            |cache: &mut ModelCache, j: usize, slot: &mut [f64]| {
-                let model: &dyn Brdf = match &shared {
-                    Some(m) => m.as_ref(),
-                    None => cache.get(&spec, angle(ap.at(j), degrees), rho.at(j), cov.at(j))?,
-                };
-                let i = Direction::named(
-                    angle(ti.at(j), degrees),
-                    angle(pi.at(j), degrees),
-                    "theta_i",
-                    "phi_i",
-                )?;
-                let e = Direction::named(
-                    angle(to.at(j), degrees),
-                    angle(po.at(j), degrees),
-                    "theta_o",
-                    "phi_o",
-                )?;
-                let v = model.checked_eval(&i, &e)?;
-                if k == 1 {
-                    slot[0] = v.total;
-                } else {
-                    slot[0] = v.single;
-                    slot[1] = v.multiple;
-                }
-                Ok(())
-            },
-        )
-    });
-    Ok((shape, out.map_err(value_error)?))
+    let angles = [&theta_i, &phi_i, &theta_o, &phi_o];
+    broadcast_directions(angles, &extra, |shape, ops| {
+        let n: usize = shape.iter().product();
+        let [.., rho, cov, ap] = ops else {
+            unreachable!()
+        };
+        // One model for all elements when the surface parameters are scalars (validated first, as the
+        // CLI validates the surface before the directions).
+        let shared: Option<Box<dyn Brdf>> = match (ap.constant(), rho.constant(), cov.constant()) {
+            (Some(a), Some(r), Some(c)) => {
+                Some(spec.model(angle(a, degrees), r, c).map_err(value_error)?)
+            }
+            _ => None,
+        };
+        let out = py.detach(|| {
+            evaluate(
+                n,
+                k,
+                ModelCache::new,
+                |cache: &mut ModelCache, j: usize, slot: &mut [f64]| {
+                    let model: &dyn Brdf = match &shared {
+                        Some(m) => m.as_ref(),
+                        None => cache.get(&spec, angle(ap.at(j), degrees), rho.at(j), cov.at(j))?,
+                    };
+                    let (i, e) = directions(ops, j, degrees)?;
+                    let v = model.checked_eval(&i, &e)?;
+                    if k == 1 {
+                        slot[0] = v.total;
+                    } else {
+                        slot[0] = v.single;
+                        slot[1] = v.multiple;
+                    }
+                    Ok(())
+                },
+            )
+        });
+        Ok((shape.to_vec(), out.map_err(value_error)?))
+    })
 }
 
 /// `brdf` and `brdf_parts` share every argument: one declaration, two functions that differ in

@@ -12,6 +12,36 @@ use crate::measured::PyMeasurements;
 #[pyclass(name = "NativeFit", module = "pitted._pitted", frozen)]
 pub(crate) struct NativeFit {
     pub(crate) fit: FitResult,
+    /// Copies of the result's scalar summaries, exposed as read-only attributes.
+    #[pyo3(get)]
+    rms: f64,
+    #[pyo3(get)]
+    rel_rms: f64,
+    #[pyo3(get)]
+    n: usize,
+    #[pyo3(get)]
+    free_parameters: usize,
+    #[pyo3(get)]
+    bic: f64,
+    #[pyo3(get)]
+    converged: bool,
+    #[pyo3(get)]
+    at_bound: Vec<String>,
+}
+
+impl NativeFit {
+    fn new(fit: FitResult) -> Self {
+        NativeFit {
+            rms: fit.rms,
+            rel_rms: fit.rel_rms,
+            n: fit.n,
+            free_parameters: fit.free_parameters,
+            bic: fit.bic,
+            converged: fit.converged,
+            at_bound: fit.at_bound.clone(),
+            fit,
+        }
+    }
 }
 
 #[pymethods]
@@ -32,34 +62,6 @@ impl NativeFit {
         convert_params(&self.fit.stderr, degrees)
     }
     #[getter]
-    fn at_bound(&self) -> Vec<String> {
-        self.fit.at_bound.clone()
-    }
-    #[getter]
-    fn rms(&self) -> f64 {
-        self.fit.rms
-    }
-    #[getter]
-    fn rel_rms(&self) -> f64 {
-        self.fit.rel_rms
-    }
-    #[getter]
-    fn n(&self) -> usize {
-        self.fit.n
-    }
-    #[getter]
-    fn free_parameters(&self) -> usize {
-        self.fit.free_parameters
-    }
-    #[getter]
-    fn bic(&self) -> f64 {
-        self.fit.bic
-    }
-    #[getter]
-    fn converged(&self) -> bool {
-        self.fit.converged
-    }
-    #[getter]
     fn residuals(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let v = self.fit.residuals.clone();
         to_numpy(py, &[v.len()], v)
@@ -76,17 +78,12 @@ impl NativeFit {
         degrees: bool,
     ) -> PyResult<Py<PyAny>> {
         let model = self.fit.model().map_err(value_error)?;
-        let views = vec![
-            theta_i.as_array(),
-            phi_i.as_array(),
-            theta_o.as_array(),
-            phi_o.as_array(),
-        ];
-        let names = ["theta_i", "phi_i", "theta_o", "phi_o"];
-        let (shape, ops) = broadcast(&views, &names)?;
-        map_elements(py, &shape, |j| {
-            let (i, e) = directions(&ops, j, degrees)?;
-            Ok(model.checked_eval(&i, &e)?.total)
+        let angles = [&theta_i, &phi_i, &theta_o, &phi_o];
+        broadcast_directions(angles, &[], |shape, ops| {
+            map_elements(py, shape, |j| {
+                let (i, e) = directions(ops, j, degrees)?;
+                Ok(model.checked_eval(&i, &e)?.total)
+            })
         })
     }
 }
@@ -171,7 +168,7 @@ pub(crate) fn fit_native(
     let fit = py
         .detach(|| fitting::fit(&data.data, kind, &options))
         .map_err(value_error)?;
-    Ok(NativeFit { fit })
+    Ok(NativeFit::new(fit))
 }
 
 /// Fits every model in `models` to every data set, in parallel: a list (per data set) of lists
@@ -210,7 +207,7 @@ pub(crate) fn fit_many_native(
         .map(|row| {
             row.into_iter()
                 .map(|r| match r {
-                    Ok(fit) => Ok(Py::new(py, NativeFit { fit })?.into_any()),
+                    Ok(fit) => Ok(Py::new(py, NativeFit::new(fit))?.into_any()),
                     Err(e) => Ok(value_error(e).into_value(py).into_any()),
                 })
                 .collect()

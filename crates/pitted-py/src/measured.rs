@@ -44,24 +44,18 @@ impl PyMeasurements {
         degrees: bool,
     ) -> PyResult<Self> {
         let weight = or_one(py, weight)?;
-        let views = vec![
-            theta_i.as_array(),
-            phi_i.as_array(),
-            theta_o.as_array(),
-            phi_o.as_array(),
-            brdf.as_array(),
-            weight.as_array(),
-        ];
-        let names = ["theta_i", "phi_i", "theta_o", "phi_o", "brdf", "weight"];
-        let (shape, ops) = broadcast(&views, &names)?;
-        let n: usize = shape.iter().product();
-        let data = (0..n)
-            .map(|j| {
-                let (i, e) = directions(&ops, j, degrees)?;
-                Measurement::new(i, e, ops[4].at(j), ops[5].at(j))
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(value_error)?;
+        let extra = [("brdf", brdf.as_array()), ("weight", weight.as_array())];
+        let angles = [&theta_i, &phi_i, &theta_o, &phi_o];
+        let data = broadcast_directions(angles, &extra, |shape, ops| {
+            let n: usize = shape.iter().product();
+            (0..n)
+                .map(|j| {
+                    let (i, e) = directions(ops, j, degrees)?;
+                    Measurement::new(i, e, ops[4].at(j), ops[5].at(j))
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(value_error)
+        })?;
         Ok(PyMeasurements { data })
     }
 

@@ -1,6 +1,5 @@
 //! The reference models: Oren–Nayar and Lambert.
 
-use numpy::ndarray::{ArrayD, IxDyn};
 use pitted::{Brdf, Lambert, OrenNayar, OrenNayarVariant};
 use pyo3::prelude::*;
 
@@ -26,40 +25,24 @@ pub(crate) fn oren_nayar<'py>(
     degrees: bool,
 ) -> PyResult<Py<PyAny>> {
     let albedo = or_one(py, albedo)?;
-    let default_sigma = ArrayD::from_elem(IxDyn(&[]), angle_default(30.0, degrees));
-    let views = vec![
-        theta_i.as_array(),
-        phi_i.as_array(),
-        theta_o.as_array(),
-        phi_o.as_array(),
-        albedo.as_array(),
-        match &sigma {
-            Some(s) => s.as_array(),
-            None => default_sigma.view(),
-        },
-    ];
-    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo", "sigma"];
-    let (shape, ops) = broadcast(&views, &names)?;
-    let n: usize = shape.iter().product();
+    let sigma = or_scalar(py, sigma, angle_default(30.0, degrees))?;
     let variant = if qualitative {
         OrenNayarVariant::Qualitative
     } else {
         OrenNayarVariant::Full
     };
-    let out = py.detach(|| {
-        evaluate(
-            n,
-            1,
-            || (),
-            |_, j, slot| {
+    let extra = [("albedo", albedo.as_array()), ("sigma", sigma.as_array())];
+    broadcast_directions(
+        [&theta_i, &phi_i, &theta_o, &phi_o],
+        &extra,
+        |shape, ops| {
+            map_elements(py, shape, |j| {
                 let model = OrenNayar::new(ops[4].at(j), angle(ops[5].at(j), degrees), variant)?;
-                let (i, e) = directions(&ops, j, degrees)?;
-                slot[0] = model.checked_eval(&i, &e)?.total;
-                Ok(())
-            },
-        )
-    });
-    to_numpy(py, &shape, out.map_err(value_error)?)
+                let (i, e) = directions(ops, j, degrees)?;
+                Ok(model.checked_eval(&i, &e)?.total)
+            })
+        },
+    )
 }
 
 /// The Lambertian BRDF ρ/π, sr⁻¹, broadcast over the directions (which are validated) and
@@ -78,18 +61,16 @@ pub(crate) fn lambert<'py>(
     degrees: bool,
 ) -> PyResult<Py<PyAny>> {
     let albedo = or_one(py, albedo)?;
-    let views = vec![
-        theta_i.as_array(),
-        phi_i.as_array(),
-        theta_o.as_array(),
-        phi_o.as_array(),
-        albedo.as_array(),
-    ];
-    let names = ["theta_i", "phi_i", "theta_o", "phi_o", "albedo"];
-    let (shape, ops) = broadcast(&views, &names)?;
-    map_elements(py, &shape, |j| {
-        let model = Lambert::new(ops[4].at(j))?;
-        let (i, e) = directions(&ops, j, degrees)?;
-        Ok(model.checked_eval(&i, &e)?.total)
-    })
+    let extra = [("albedo", albedo.as_array())];
+    broadcast_directions(
+        [&theta_i, &phi_i, &theta_o, &phi_o],
+        &extra,
+        |shape, ops| {
+            map_elements(py, shape, |j| {
+                let model = Lambert::new(ops[4].at(j))?;
+                let (i, e) = directions(ops, j, degrees)?;
+                Ok(model.checked_eval(&i, &e)?.total)
+            })
+        },
+    )
 }
