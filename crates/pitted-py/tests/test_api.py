@@ -1,4 +1,5 @@
-"""The numpy API: values against the Rust CLI and MATH.md, broadcasting and dtypes, errors (the
+"""The numpy API: values against the Rust CLI (MATH.md's value table is checked once, by the
+core's unit test in crates/pitted/src/brdf/exact.rs), broadcasting and dtypes, errors (the
 CLI's messages), the GIL, the version."""
 
 from __future__ import annotations
@@ -65,31 +66,11 @@ def test_stubs_and_marker_ship_and_cover_the_api():
         assert re.search(rf"\b{re.escape(name)} as {re.escape(name)}\b", package_stub), name
     for name in dir(native):
         if not name.startswith("_"):
-            assert re.search(rf"^(def|class) {name}\b", native_stub, re.M), name
+            # a function, a class, or a function typed by a shared signature (`brdf: ...`)
+            assert re.search(rf"^((def|class) {name}\b|{name}: )", native_stub, re.M), name
 
 
 # -- reference values -----------------------------------------------------------------------------
-
-MATH_TABLE = [
-    (0.8, 90, 0, 0, 0, 0.16976527, 0.08488264, 0.25464791),
-    (0.8, 90, 30, 20, 0, 0.19359199, 0.08488264, 0.27847463),
-    (0.8, 90, 30, 20, 180, 0.12399597, 0.08488264, 0.20887861),
-    (0.8, 90, 60, 70, 0, 0.41728367, 0.08488264, 0.50216631),
-    (0.9, 60, 45, 30, 90, 0.22177753, 0.06237847, 0.28415600),
-    (1.0, 30, 50, 50, 30, 0.32435199, 0.02132272, 0.34567471),
-]
-
-
-def test_math_md_table_vectorised():
-    t = np.array(MATH_TABLE)
-    rho, psi, ti, to, dphi = (t[:, k] for k in range(5))
-    single, multiple = pitted.brdf_parts(ti, 0.0, to, dphi, aperture=psi, albedo=rho)
-    total = pitted.brdf(ti, 0.0, to, dphi, aperture=psi, albedo=rho)
-    np.testing.assert_allclose(single, t[:, 5], atol=1.01e-8, rtol=0)
-    np.testing.assert_allclose(multiple, t[:, 6], atol=1.01e-8, rtol=0)
-    np.testing.assert_allclose(total, t[:, 7], atol=1.01e-8, rtol=0)
-    np.testing.assert_array_equal(total, single + multiple)
-
 
 # (python kwargs, CLI arguments); the angles are the first four CLI values
 CLI_CASES = [
@@ -169,10 +150,12 @@ def test_batch_equals_cli(pitted_cli, tmp_path):
     ref = {key: np.array([float(row[key]) for row in rows]) for key in ("brdf", "single", "multiple")}
     # the CLI reads the CSV text back: use the same parsed values
     p = {c: np.array([float(repr(float(v))) for v in cols[c]]) for c in cols}
-    single, multiple = pitted.brdf_parts(p["theta_i"], p["phi_i"], p["theta_o"], p["phi_o"],
-                                         aperture=p["aperture"], albedo=p["albedo"],
-                                         coverage=p["coverage"])
-    np.testing.assert_allclose(single + multiple, ref["brdf"], rtol=RTOL, atol=1e-300)
+    angles = (p["theta_i"], p["phi_i"], p["theta_o"], p["phi_o"])
+    surface = dict(aperture=p["aperture"], albedo=p["albedo"], coverage=p["coverage"])
+    single, multiple = pitted.brdf_parts(*angles, **surface)
+    total = pitted.brdf(*angles, **surface)
+    np.testing.assert_array_equal(total, single + multiple)
+    np.testing.assert_allclose(total, ref["brdf"], rtol=RTOL, atol=1e-300)
     np.testing.assert_allclose(single, ref["single"], rtol=RTOL, atol=1e-300)
     np.testing.assert_allclose(multiple, ref["multiple"], rtol=RTOL, atol=1e-300)
 

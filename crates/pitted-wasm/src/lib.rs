@@ -29,6 +29,18 @@ fn rad(deg: f64) -> f64 {
     deg.to_radians()
 }
 
+/// The source and viewer directions from angles in degrees, validated with the parameters' names.
+fn directions(
+    theta_i: f64,
+    phi_i: f64,
+    theta_o: f64,
+    phi_o: f64,
+) -> Result<(Direction, Direction), JsError> {
+    let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
+    let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
+    Ok((i, e))
+}
+
 /// A reflectance model: the pitted surface (exact BRDF) or one of the references.
 #[wasm_bindgen]
 pub struct Model {
@@ -128,8 +140,7 @@ impl Model {
         theta_o: f64,
         phi_o: f64,
     ) -> Result<Vec<f64>, JsError> {
-        let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
-        let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
+        let (i, e) = directions(theta_i, phi_i, theta_o, phi_o)?;
         let v = self.inner.checked_eval(&i, &e).map_err(js_err)?;
         Ok(vec![v.total, v.single, v.multiple])
     }
@@ -184,12 +195,8 @@ pub fn hemisphere_rgba(
     vmin: f64,
     vmax: f64,
 ) -> Result<Vec<u8>, JsError> {
-    if n_r < 2 || n_phi < 2 || grid.len() != n_r * n_phi {
-        return Err(JsError::new(
-            "grid must hold n_r × n_phi values (n_r, n_phi ≥ 2)",
-        ));
-    }
-    Ok(views::hemisphere_rgba(grid, n_r, n_phi, size, vmin, vmax))
+    let grid = views::PolarGrid::new(grid, n_r, n_phi).map_err(JsError::new)?;
+    Ok(views::hemisphere_rgba(&grid, size, vmin, vmax))
 }
 
 /// The colour of `t ∈ [0, 1]` on the hemisphere map's scale, `[r, g, b]`.
@@ -226,20 +233,9 @@ impl Texton {
         samples: u32,
         margin: f64,
     ) -> Result<Texton, JsError> {
-        let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
-        let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
+        let (i, e) = directions(theta_i, phi_i, theta_o, phi_o)?;
         let scene = Scene::new(i, e, Albedo::Grey(albedo));
-        let settings = TextonSettings {
-            width: size,
-            height: size,
-            samples_per_pixel: samples,
-            margin,
-            projection: Projection::View,
-            jitter_seed: None,
-        };
-        let renderer = TextonRenderer::new(rad(aperture_deg), &scene, &settings).map_err(js_err)?;
-        let image = renderer.render();
-        Ok(Texton { renderer, image })
+        Texton::render(&scene, aperture_deg, size, samples, margin)
     }
     /// As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX
     /// roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of the
@@ -260,12 +256,21 @@ impl Texton {
         ior: f64,
         paths: u32,
     ) -> Result<Texton, JsError> {
-        let i = Direction::named(rad(theta_i), rad(phi_i), "theta_i", "phi_i").map_err(js_err)?;
-        let e = Direction::named(rad(theta_o), rad(phi_o), "theta_o", "phi_o").map_err(js_err)?;
+        let (i, e) = directions(theta_i, phi_i, theta_o, phi_o)?;
         let walls = GlossyWalls::new(specular, roughness, ior)
             .and_then(|w| w.with_paths(paths))
             .map_err(js_err)?;
         let scene = Scene::new(i, e, Albedo::Grey(albedo)).with_walls(walls);
+        Texton::render(&scene, aperture_deg, size, samples, margin)
+    }
+    /// Shared body of the constructors: renders `scene` in the view projection, strata centres.
+    fn render(
+        scene: &Scene,
+        aperture_deg: f64,
+        size: usize,
+        samples: u32,
+        margin: f64,
+    ) -> Result<Texton, JsError> {
         let settings = TextonSettings {
             width: size,
             height: size,
@@ -274,7 +279,7 @@ impl Texton {
             projection: Projection::View,
             jitter_seed: None,
         };
-        let renderer = TextonRenderer::new(rad(aperture_deg), &scene, &settings).map_err(js_err)?;
+        let renderer = TextonRenderer::new(rad(aperture_deg), scene, &settings).map_err(js_err)?;
         let image = renderer.render();
         Ok(Texton { renderer, image })
     }

@@ -100,18 +100,36 @@ pub fn colormap(t: f64) -> [u8; 3] {
     pitted::imaging::viridis(t)
 }
 
+/// A polar grid of values as [`hemisphere_grid`] returns it: `n_r` radii by `n_phi` azimuths,
+/// row-major by radius.
+#[derive(Clone, Copy)]
+pub struct PolarGrid<'a> {
+    values: &'a [f64],
+    n_r: usize,
+    n_phi: usize,
+}
+
+impl<'a> PolarGrid<'a> {
+    /// Checks that `values` holds `n_r × n_phi` values with at least two of each (the bilinear
+    /// lookup needs a cell).
+    pub fn new(values: &'a [f64], n_r: usize, n_phi: usize) -> Result<Self, &'static str> {
+        if n_r < 2 || n_phi < 2 || values.len() != n_r * n_phi {
+            return Err("grid must hold n_r × n_phi values (n_r, n_phi ≥ 2)");
+        }
+        Ok(PolarGrid { values, n_r, n_phi })
+    }
+}
+
 /// The hemisphere map as an RGBA image of `size × size` pixels (orthographic view from above:
 /// radius `sin θo`, the source's azimuth towards the right so that backscatter is on the right
 /// and the plane of incidence is the horizontal diameter, as in the paper's fig. 10). Colours run
 /// from `vmin` to `vmax`; outside the disc the pixels are transparent.
-pub fn hemisphere_rgba(
-    grid: &[f64],
-    n_r: usize,
-    n_phi: usize,
-    size: usize,
-    vmin: f64,
-    vmax: f64,
-) -> Vec<u8> {
+pub fn hemisphere_rgba(grid: &PolarGrid<'_>, size: usize, vmin: f64, vmax: f64) -> Vec<u8> {
+    let PolarGrid {
+        values: grid,
+        n_r,
+        n_phi,
+    } = *grid;
     let mut img = vec![0u8; size * size * 4];
     let span = if vmax > vmin { vmax - vmin } else { 1.0 };
     // 256 colours of the map, looked up per pixel
@@ -156,27 +174,22 @@ fn with_polar_layout<R>(
         let mut slot = cell.borrow_mut();
         let key = (size, n_r, n_phi);
         if slot.as_ref().map(|(k, _)| *k) != Some(key) {
-            let half = size as f64 / 2.0;
             let mut layout = Vec::with_capacity(size * size);
-            for py in 0..size {
-                let y = (half - (py as f64 + 0.5)) / half;
-                for px in 0..size {
-                    let x = (px as f64 + 0.5 - half) / half;
-                    let r = x.hypot(y);
-                    if r > 1.0 {
-                        layout.push((u32::MAX, 0.0, 0.0));
-                        continue;
-                    }
-                    let fr = r * (n_r - 1) as f64;
-                    let fp = y.abs().atan2(x) / PI * (n_phi - 1) as f64;
-                    let j = (fr.floor() as usize).min(n_r - 2);
-                    let k = (fp.floor() as usize).min(n_phi - 2);
-                    layout.push((
-                        ((j as u32) << 16) | k as u32,
-                        (fr - j as f64) as f32,
-                        (fp - k as f64) as f32,
-                    ));
+            for (x, y) in pixel_centres(size) {
+                let r = x.hypot(y);
+                if r > 1.0 {
+                    layout.push((u32::MAX, 0.0, 0.0));
+                    continue;
                 }
+                let fr = r * (n_r - 1) as f64;
+                let fp = y.abs().atan2(x) / PI * (n_phi - 1) as f64;
+                let j = (fr.floor() as usize).min(n_r - 2);
+                let k = (fp.floor() as usize).min(n_phi - 2);
+                layout.push((
+                    ((j as u32) << 16) | k as u32,
+                    (fr - j as f64) as f32,
+                    (fp - k as f64) as f32,
+                ));
             }
             *slot = Some((key, layout));
         }
@@ -258,49 +271,39 @@ pub fn sphere_rgba(
         .collect();
     let mut img = vec![0u8; size * size * 4];
     let mut exact = 0;
-    let half = size as f64 / 2.0;
     let bilinear = |v00: f64, v10: f64, v01: f64, v11: f64, tx: f64, ty: f64| {
         (v00 * (1.0 - tx) + v10 * tx) * (1.0 - ty) + (v01 * (1.0 - tx) + v11 * tx) * ty
     };
-    for py in 0..size {
-        let y = (half - (py as f64 + 0.5)) / half;
-        for px in 0..size {
-            let x = (px as f64 + 0.5 - half) / half;
-            let r2 = x * x + y * y;
-            if r2 > 1.0 {
-                continue;
-            }
-            let o = (py * size + px) * 4;
-            img[o + 3] = 255;
-            let n = Vec3::new(x, y, (1.0 - r2).sqrt());
-            if n.dot(l) <= 0.0 {
-                continue;
-            }
-            let gxf = ((x + 1.0) / cell).clamp(0.0, (grid - 1) as f64);
-            let gyf = ((y + 1.0) / cell).clamp(0.0, (grid - 1) as f64);
-            let gx = (gxf.floor() as usize).min(grid - 2);
-            let gy = (gyf.floor() as usize).min(grid - 2);
-            let c = gy * (grid - 1) + gx;
-            let (tx, ty) = (gxf - gx as f64, gyf - gy as f64);
-            let radiance = if smooth[c] {
-                let at = |a: usize, b: usize| lattice[b * grid + a];
-                bilinear(
-                    at(gx, gy),
-                    at(gx + 1, gy),
-                    at(gx, gy + 1),
-                    at(gx + 1, gy + 1),
-                    tx,
-                    ty,
-                )
-            } else {
-                exact += 1;
-                radiance_at(x, y)
-            };
-            let v = lut_srgb(lut, radiance * scale);
-            img[o] = v;
-            img[o + 1] = v;
-            img[o + 2] = v;
+    for (p, x, y, n) in sphere_pixels(size) {
+        let o = p * 4;
+        img[o + 3] = 255;
+        if n.dot(l) <= 0.0 {
+            continue;
         }
+        let gxf = ((x + 1.0) / cell).clamp(0.0, (grid - 1) as f64);
+        let gyf = ((y + 1.0) / cell).clamp(0.0, (grid - 1) as f64);
+        let gx = (gxf.floor() as usize).min(grid - 2);
+        let gy = (gyf.floor() as usize).min(grid - 2);
+        let c = gy * (grid - 1) + gx;
+        let (tx, ty) = (gxf - gx as f64, gyf - gy as f64);
+        let radiance = if smooth[c] {
+            let at = |a: usize, b: usize| lattice[b * grid + a];
+            bilinear(
+                at(gx, gy),
+                at(gx + 1, gy),
+                at(gx, gy + 1),
+                at(gx + 1, gy + 1),
+                tx,
+                ty,
+            )
+        } else {
+            exact += 1;
+            radiance_at(x, y)
+        };
+        let v = lut_srgb(lut, radiance * scale);
+        img[o] = v;
+        img[o + 1] = v;
+        img[o + 2] = v;
     }
     (img, exact)
 }
@@ -308,25 +311,34 @@ pub fn sphere_rgba(
 /// The sphere computed exactly at every pixel (the reference for [`sphere_rgba`]'s test).
 pub fn sphere_radiance_exact(model: &dyn Brdf, size: usize, light: Vec3) -> Vec<f64> {
     let l = light.normalized();
-    let half = size as f64 / 2.0;
     let mut out = vec![0.0; size * size];
-    for py in 0..size {
-        let y = (half - (py as f64 + 0.5)) / half;
-        for px in 0..size {
-            let x = (px as f64 + 0.5 - half) / half;
-            let r2 = x * x + y * y;
-            if r2 > 1.0 {
-                continue;
-            }
-            let n = Vec3::new(x, y, (1.0 - r2).sqrt());
-            let c = n.dot(l);
-            if c > 0.0 {
-                let (ti, to, dphi) = local_angles(n, l, Vec3::Z);
-                out[py * size + px] = total(model, &dir(ti, 0.0), &dir(to, dphi)) * c;
-            }
+    for (p, _, _, n) in sphere_pixels(size) {
+        let c = n.dot(l);
+        if c > 0.0 {
+            let (ti, to, dphi) = local_angles(n, l, Vec3::Z);
+            out[p] = total(model, &dir(ti, 0.0), &dir(to, dphi)) * c;
         }
     }
     out
+}
+
+/// The centres `(x, y)` of the pixels of a `size × size` image spanning the square [−1, 1]²
+/// (y up), in C order: the pixel grid of every view.
+fn pixel_centres(size: usize) -> impl Iterator<Item = (f64, f64)> {
+    let half = size as f64 / 2.0;
+    (0..size).flat_map(move |py| {
+        let y = (half - (py as f64 + 0.5)) / half;
+        (0..size).map(move |px| ((px as f64 + 0.5 - half) / half, y))
+    })
+}
+
+/// The pixels on the unit disc of a `size × size` image: flat index, centre `(x, y)` and the
+/// normal there of the unit sphere seen from above (orthographic).
+fn sphere_pixels(size: usize) -> impl Iterator<Item = (usize, f64, f64, Vec3)> {
+    pixel_centres(size).enumerate().filter_map(|(p, (x, y))| {
+        let r2 = x * x + y * y;
+        (r2 <= 1.0).then(|| (p, x, y, Vec3::new(x, y, (1.0 - r2).sqrt())))
+    })
 }
 
 const LUT_N: usize = 4096;
@@ -394,7 +406,9 @@ mod tests {
         let want = m.eval(&i, &dir(0.5f64.asin(), PI / 2.0)).total;
         assert!((g[5 * 13 + 6] - want).abs() < 1e-14);
         assert!((polar_lookup(&g, 11, 13, 0.5, PI / 2.0) - want).abs() < 1e-14);
-        let img = hemisphere_rgba(&g, 11, 13, 64, 0.0, 0.5);
+        let img = hemisphere_rgba(&PolarGrid::new(&g, 11, 13).unwrap(), 64, 0.0, 0.5);
+        assert!(PolarGrid::new(&g, 11, 12).is_err());
+        assert!(PolarGrid::new(&g[..13], 1, 13).is_err());
         assert_eq!(img.len(), 64 * 64 * 4);
         assert_eq!(img[3], 0); // corner outside the disc
         assert_eq!(img[(32 * 64 + 32) * 4 + 3], 255);

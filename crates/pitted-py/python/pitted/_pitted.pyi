@@ -1,7 +1,7 @@
 """Type stubs of the native extension ``pitted._pitted``."""
 
 from os import PathLike
-from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Literal, Optional, Protocol, Sequence, Tuple, TypeVar, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -14,50 +14,39 @@ Float64Array = npt.NDArray[np.float64]
 Result = Union[np.float64, Float64Array]
 Method = Literal["exact", "closed", "montecarlo", "pathtrace"]
 
-def brdf(
-    theta_i: ArrayLike,
-    phi_i: ArrayLike,
-    theta_o: ArrayLike,
-    phi_o: ArrayLike,
-    *,
-    aperture: Optional[ArrayLike] = 90.0,
-    albedo: Optional[ArrayLike] = 1.0,
-    coverage: Optional[ArrayLike] = 1.0,
-    method: Method = "exact",
-    degrees: bool = True,
-    apertures: Optional[Sequence[Tuple[float, float]]] = None,
-    aperture_range: Optional[Tuple[float, float]] = None,
-    interreflection: bool = True,
-    cast_shadow: bool = True,
-    interposition: bool = True,
-    samples: int = 100000,
-    seed: int = 1,
-    specular: float = 0.0,
-    roughness: float = 0.2,
-    ior: float = 1.5,
-) -> Result: ...
-def brdf_parts(
-    theta_i: ArrayLike,
-    phi_i: ArrayLike,
-    theta_o: ArrayLike,
-    phi_o: ArrayLike,
-    *,
-    aperture: Optional[ArrayLike] = 90.0,
-    albedo: Optional[ArrayLike] = 1.0,
-    coverage: Optional[ArrayLike] = 1.0,
-    method: Method = "exact",
-    degrees: bool = True,
-    apertures: Optional[Sequence[Tuple[float, float]]] = None,
-    aperture_range: Optional[Tuple[float, float]] = None,
-    interreflection: bool = True,
-    cast_shadow: bool = True,
-    interposition: bool = True,
-    samples: int = 100000,
-    seed: int = 1,
-    specular: float = 0.0,
-    roughness: float = 0.2,
-    ior: float = 1.5,
-) -> Tuple[Result, Result]: ...
+_R = TypeVar("_R", covariant=True)
+
+class _SurfaceFunction(Protocol[_R]):
+    """The signature ``brdf`` and ``brdf_parts`` share; they differ in what they return."""
+
+    def __call__(
+        self,
+        theta_i: ArrayLike,
+        phi_i: ArrayLike,
+        theta_o: ArrayLike,
+        phi_o: ArrayLike,
+        *,
+        aperture: Optional[ArrayLike] = 90.0,
+        albedo: Optional[ArrayLike] = 1.0,
+        coverage: Optional[ArrayLike] = 1.0,
+        method: Method = "exact",
+        degrees: bool = True,
+        apertures: Optional[Sequence[Tuple[float, float]]] = None,
+        aperture_range: Optional[Tuple[float, float]] = None,
+        interreflection: bool = True,
+        cast_shadow: bool = True,
+        interposition: bool = True,
+        samples: int = 100000,
+        seed: int = 1,
+        specular: float = 0.0,
+        roughness: float = 0.2,
+        ior: float = 1.5,
+    ) -> _R: ...
+
+# The total; the (single, multiple) scattering parts.
+brdf: _SurfaceFunction[Result]
+brdf_parts: _SurfaceFunction[Tuple[Result, Result]]
+
 def brdf_local(
     wi: ArrayLike,
     wo: ArrayLike,
