@@ -16,6 +16,7 @@ mi = pytest.importorskip("mitsuba")
 dr = pytest.importorskip("drjit")
 
 from conftest import CRATE  # noqa: E402
+from mitsuba_helpers import assert_chi2_at_incidences, sph  # noqa: E402
 
 
 def use(variant: str):
@@ -23,11 +24,6 @@ def use(variant: str):
     import pitted.mitsuba
 
     pitted.mitsuba.register()
-
-
-def sph(theta: float, phi: float):
-    t, p = math.radians(theta), math.radians(phi)
-    return [math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)]
 
 
 def interaction(wi):
@@ -64,6 +60,16 @@ def flat_plane(ti, pi, to, po, bsdf, res=16, spp=4):
         "light": {"type": "directional", "direction": [-x for x in i], "irradiance": 1.0},
     })
     return np.array(mi.render(scene), dtype=np.float64)
+
+
+def assert_flat_plane_is_brdf(g, rtol, res=16, spp=4, **plugin):
+    """Renders the flat plane with the plugin at the GEOMETRIES row ``g`` (``plugin``: further
+    plugin parameters) and checks every pixel against the library's BRDF · cos θi."""
+    ti, pi, to, po, ap, rho, cov = g
+    img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
+                                      "coverage": cov, **plugin}, res=res, spp=spp)
+    expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
+    np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)), rtol=rtol)
 
 
 # -- scalar_rgb -----------------------------------------------------------------------------------
@@ -135,12 +141,7 @@ def test_flat_plane_render_scalar(g, evaluation):
     """Every pixel of the plane equals BRDF · cos θi (unit irradiance normal to the beam): the
     light is a delta, so there is no noise beyond float32 rounding."""
     use("scalar_rgb")
-    ti, pi, to, po, ap, rho, cov = g
-    img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
-                                      "coverage": cov, "evaluation": evaluation})
-    expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
-    expected = expected * math.cos(math.radians(ti))
-    np.testing.assert_allclose(img, expected, rtol=max(2e-5, RTOL[evaluation]))
+    assert_flat_plane_is_brdf(g, max(2e-5, RTOL[evaluation]), evaluation=evaluation)
 
 
 def test_rgb_texture_albedo_is_per_channel():
@@ -213,12 +214,7 @@ def test_cavity_mesh_geometry():
 def test_flat_plane_render_llvm(llvm_variant, g):
     use(llvm_variant)
     try:
-        ti, pi, to, po, ap, rho, cov = g
-        img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
-                                          "coverage": cov}, res=32, spp=4)
-        expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
-        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)),
-                                   rtol=RTOL["table"])
+        assert_flat_plane_is_brdf(g, RTOL["table"], res=32)
     finally:
         mi.set_variant("scalar_rgb")
 
@@ -353,15 +349,10 @@ def test_physical_sampler_passes_mitsuba_chi2(llvm_variant, ap):
     mi.set_variant(llvm_variant)
     try:
         import pitted.mitsuba
-        from mitsuba.chi2 import BSDFAdapter, ChiSquareTest, SphericalDomain
 
         pitted.mitsuba.register()
-        for ti in (0.0, 45.0, 80.0):
-            xml = f'<float name="aperture" value="{ap}"/><float name="albedo" value="0.7"/>'
-            sample_func, pdf_func = BSDFAdapter("pitted", xml, wi=sph(ti, 0.0))
-            chi2 = ChiSquareTest(domain=SphericalDomain(), sample_func=sample_func,
-                                 pdf_func=pdf_func, sample_dim=3)
-            assert chi2.run(), (ap, ti, chi2.messages)
+        xml = f'<float name="aperture" value="{ap}"/><float name="albedo" value="0.7"/>'
+        assert_chi2_at_incidences(xml, ap)
     finally:
         mi.set_variant("scalar_rgb")
 
@@ -469,12 +460,7 @@ def test_cuda_variant_renders_the_table():
         import pitted.mitsuba
 
         pitted.mitsuba.register()
-        ti, pi, to, po, ap, rho, cov = GEOMETRIES[1]
-        img = flat_plane(ti, pi, to, po, {"type": "pitted", "aperture": ap, "albedo": rho,
-                                          "coverage": cov}, res=16, spp=4)
-        expected = pitted.brdf(ti, pi, to, po, aperture=ap, albedo=rho, coverage=cov)
-        np.testing.assert_allclose(img, expected * math.cos(math.radians(ti)),
-                                   rtol=RTOL["table"])
+        assert_flat_plane_is_brdf(GEOMETRIES[1], RTOL["table"])
     finally:
         mi.set_variant("scalar_rgb")
 

@@ -12,15 +12,11 @@ import pytest
 mi = pytest.importorskip("mitsuba")
 dr = pytest.importorskip("drjit")
 
+from mitsuba_helpers import assert_chi2_at_incidences, sph  # noqa: E402
 from pitted import _pitted  # noqa: E402
 
 # (aperture Ψ°, albedo ρ, coverage, s, α, η): one lobe table each (a few seconds to fill)
 SURFACES = [(60.0, 0.6, 0.8, 0.4, 0.3, 1.5), (90.0, 0.9, 1.0, 0.8, 0.2, 1.8)]
-
-
-def sph(theta: float, phi: float) -> list:
-    t, p = math.radians(theta), math.radians(phi)
-    return [math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)]
 
 
 def _vectors(theta: np.ndarray, phi: np.ndarray):
@@ -115,18 +111,13 @@ def test_glossy_sampler_passes_mitsuba_chi2(llvm_variant, surface):
     mi.set_variant(llvm_variant)
     try:
         import pitted.mitsuba
-        from mitsuba.chi2 import BSDFAdapter, ChiSquareTest, SphericalDomain
 
         pitted.mitsuba.register()
         ap, rho, cov, s, alpha, eta = surface
         xml = (f'<float name="aperture" value="{ap}"/><float name="albedo" value="{rho}"/>'
                f'<float name="coverage" value="{cov}"/><float name="specular" value="{s}"/>'
                f'<float name="roughness" value="{alpha}"/><float name="ior" value="{eta}"/>')
-        for ti in (0.0, 45.0, 80.0):
-            sample_func, pdf_func = BSDFAdapter("pitted", xml, wi=sph(ti, 0.0))
-            chi2 = ChiSquareTest(domain=SphericalDomain(), sample_func=sample_func,
-                                 pdf_func=pdf_func, sample_dim=3)
-            assert chi2.run(), (surface, ti, chi2.messages)
+        assert_chi2_at_incidences(xml, surface)
     finally:
         mi.set_variant("scalar_rgb")
 
