@@ -56,14 +56,16 @@ pub(crate) fn projection(name: &str) -> PyResult<Projection> {
 
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn image_scene(
+    py: Python<'_>,
     theta_i: f64,
     phi_i: f64,
     theta_o: f64,
     phi_o: f64,
-    albedo: &Bound<'_, PyAny>,
+    albedo: Option<Bound<'_, PyAny>>,
     spectrum: Option<Vec<(f64, f64)>>,
     degrees: bool,
 ) -> PyResult<Scene> {
+    let albedo = albedo.unwrap_or_else(|| 1.0f64.into_pyobject(py).expect("float").into_any());
     let i = Direction::named(
         angle(theta_i, degrees),
         angle(phi_i, degrees),
@@ -78,7 +80,7 @@ pub(crate) fn image_scene(
         "phi_o",
     )
     .map_err(value_error)?;
-    Ok(Scene::new(i, e, image_albedo(albedo, spectrum)?))
+    Ok(Scene::new(i, e, image_albedo(&albedo, spectrum)?))
 }
 
 /// An image as a float32 array `(height, width)` or `(height, width, channels)`.
@@ -217,8 +219,9 @@ pub(crate) fn texton_renderer(
     jitter_seed: Option<u64>,
     degrees: bool,
 ) -> PyResult<PyTextonRenderer> {
-    let albedo = albedo.unwrap_or_else(|| 1.0f64.into_pyobject(py).expect("float").into_any());
-    let scene = image_scene(theta_i, phi_i, theta_o, phi_o, &albedo, spectrum, degrees)?;
+    let scene = image_scene(
+        py, theta_i, phi_i, theta_o, phi_o, albedo, spectrum, degrees,
+    )?;
     let settings = TextonSettings {
         width,
         height,
@@ -546,8 +549,9 @@ pub(crate) fn texture_renderer(
     jitter_seed: Option<u64>,
     degrees: bool,
 ) -> PyResult<PyTextureRenderer> {
-    let albedo = albedo.unwrap_or_else(|| 1.0f64.into_pyobject(py).expect("float").into_any());
-    let scene = image_scene(theta_i, phi_i, theta_o, phi_o, &albedo, spectrum, degrees)?;
+    let scene = image_scene(
+        py, theta_i, phi_i, theta_o, phi_o, albedo, spectrum, degrees,
+    )?;
     let settings = TextureSettings {
         width,
         height,
