@@ -94,7 +94,12 @@ fn glossy_lobe_albedos<'py>(
     aperture: f64,
     roughness: f64,
     ior: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, Bound<'py, PyArray1<f64>>, f64)> {
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    f64,
+    Bound<'py, PyArray1<f64>>,
+    f64,
+)> {
     // validates the parameters with the core's messages
     glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?;
     let h = (0.5 * aperture).sin().powi(2);
