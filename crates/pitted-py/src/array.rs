@@ -126,6 +126,32 @@ pub(crate) fn broadcast_directions<R>(
     body(&shape, &ops)
 }
 
+/// Declares a `#[pyfunction]` of the four direction angles `(theta_i, phi_i, theta_o, phi_o)`
+/// (array-likes, the first four positional arguments) followed by `$arg`s: the one declaration of
+/// the direction arguments of `brdf`, `brdf_parts`, `oren_nayar` and `lambert`. The body sees the
+/// angles as `$angles`, in the order [`broadcast_directions`] takes them. The attributes (docs,
+/// `#[pyo3(signature = ...)]`) are passed through.
+macro_rules! directions_function {
+    ($(#[$attr:meta])* fn $name:ident($py:ident, $angles:ident; $($arg:ident: $ty:ty),* $(,)?)
+        -> $ret:ty $body:block) => {
+        #[pyfunction]
+        $(#[$attr])*
+        #[allow(clippy::too_many_arguments)]
+        pub(crate) fn $name<'py>(
+            $py: Python<'py>,
+            theta_i: ArrayArg<'py>,
+            phi_i: ArrayArg<'py>,
+            theta_o: ArrayArg<'py>,
+            phi_o: ArrayArg<'py>,
+            $($arg: $ty),*
+        ) -> PyResult<$ret> {
+            let $angles = [&theta_i, &phi_i, &theta_o, &phi_o];
+            $body
+        }
+    };
+}
+pub(crate) use directions_function;
+
 /// Evaluates `f(state, index, out)` for every index in `0..n`, `k` outputs each, in parallel for
 /// large `n`; one `state` (a model cache) per work item. Returns the outputs interleaved, or the
 /// error of the smallest failing index (deterministic, whatever the scheduling).

@@ -205,10 +205,7 @@ pub(crate) fn spec_from_args(
 pub(crate) fn brdf_impl(
     py: Python<'_>,
     k: usize,
-    theta_i: ArrayArg<'_>,
-    phi_i: ArrayArg<'_>,
-    theta_o: ArrayArg<'_>,
-    phi_o: ArrayArg<'_>,
+    angles: [&ArrayArg<'_>; 4],
     aperture: Option<ArrayArg<'_>>,
     albedo: ArrayArg<'_>,
     coverage: ArrayArg<'_>,
@@ -221,7 +218,6 @@ pub(crate) fn brdf_impl(
         ("coverage", coverage.as_array()),
         ("aperture", aperture.as_array()),
     ];
-    let angles = [&theta_i, &phi_i, &theta_o, &phi_o];
     broadcast_directions(angles, &extra, |shape, ops| {
         let n: usize = shape.iter().product();
         let [.., rho, cov, ap] = ops else {
@@ -265,57 +261,51 @@ pub(crate) fn brdf_impl(
 /// the number of outputs `$k` and how they are returned.
 macro_rules! brdf_function {
     ($(#[$doc:meta])* $name:ident, $k:literal, $ret:ty, |$py:ident, $shape:ident, $out:ident| $finish:expr) => {
-        $(#[$doc])*
-        #[pyfunction]
-        #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None, coverage=None,
-            method="exact", degrees=true, apertures=None, aperture_range=None, interreflection=true,
-            cast_shadow=true, interposition=true, samples=100_000, seed=1, specular=0.0, roughness=0.2,
-            ior=1.5),
-            text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
-            method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
-            cast_shadow=True, interposition=True, samples=100000, seed=1, specular=0.0, roughness=0.2, \
-            ior=1.5)")]
-        #[allow(clippy::too_many_arguments)]
-        pub(crate) fn $name<'py>(
-            $py: Python<'py>,
-            theta_i: ArrayArg<'py>,
-            phi_i: ArrayArg<'py>,
-            theta_o: ArrayArg<'py>,
-            phi_o: ArrayArg<'py>,
-            aperture: Option<ArrayArg<'py>>,
-            albedo: Option<ArrayArg<'py>>,
-            coverage: Option<ArrayArg<'py>>,
-            method: &str,
-            degrees: bool,
-            apertures: Option<Vec<(f64, f64)>>,
-            aperture_range: Option<(f64, f64)>,
-            interreflection: bool,
-            cast_shadow: bool,
-            interposition: bool,
-            samples: u64,
-            seed: u64,
-            specular: f64,
-            roughness: f64,
-            ior: f64,
-        ) -> PyResult<$ret> {
-            let spec = spec_from_args(
-                &aperture,
-                apertures,
-                aperture_range,
-                method,
-                degrees,
-                interreflection,
-                cast_shadow,
-                interposition,
-                samples,
-                seed,
-                (specular, roughness, ior),
-            )?;
-            let (albedo, coverage) = (or_one($py, albedo)?, or_one($py, coverage)?);
-            let ($shape, $out) = brdf_impl(
-                $py, $k, theta_i, phi_i, theta_o, phi_o, aperture, albedo, coverage, spec, degrees,
-            )?;
-            $finish
+        directions_function! {
+            $(#[$doc])*
+            #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=None, albedo=None,
+                coverage=None, method="exact", degrees=true, apertures=None, aperture_range=None,
+                interreflection=true, cast_shadow=true, interposition=true, samples=100_000, seed=1,
+                specular=0.0, roughness=0.2, ior=1.5),
+                text_signature = "(theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=1.0, coverage=1.0, \
+                method='exact', degrees=True, apertures=None, aperture_range=None, interreflection=True, \
+                cast_shadow=True, interposition=True, samples=100000, seed=1, specular=0.0, roughness=0.2, \
+                ior=1.5)")]
+            fn $name($py, angles;
+                aperture: Option<ArrayArg<'py>>,
+                albedo: Option<ArrayArg<'py>>,
+                coverage: Option<ArrayArg<'py>>,
+                method: &str,
+                degrees: bool,
+                apertures: Option<Vec<(f64, f64)>>,
+                aperture_range: Option<(f64, f64)>,
+                interreflection: bool,
+                cast_shadow: bool,
+                interposition: bool,
+                samples: u64,
+                seed: u64,
+                specular: f64,
+                roughness: f64,
+                ior: f64,
+            ) -> $ret {
+                let spec = spec_from_args(
+                    &aperture,
+                    apertures,
+                    aperture_range,
+                    method,
+                    degrees,
+                    interreflection,
+                    cast_shadow,
+                    interposition,
+                    samples,
+                    seed,
+                    (specular, roughness, ior),
+                )?;
+                let (albedo, coverage) = (or_one($py, albedo)?, or_one($py, coverage)?);
+                let ($shape, $out) =
+                    brdf_impl($py, $k, angles, aperture, albedo, coverage, spec, degrees)?;
+                $finish
+            }
         }
     };
 }
