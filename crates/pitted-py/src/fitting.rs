@@ -101,78 +101,13 @@ pub(crate) fn convert_params(list: &[(String, f64)], degrees: bool) -> Vec<(Stri
         .collect()
 }
 
-pub(crate) fn fit_options(
-    use_weights: bool,
-    max_iterations: Option<usize>,
-    starts: Option<usize>,
-    mixture_apertures: Option<Vec<f64>>,
-    qualitative: bool,
-    degrees: bool,
-) -> FitOptions {
-    let mut o = FitOptions {
-        use_weights,
-        ..FitOptions::default()
-    };
-    if let Some(m) = max_iterations {
-        o.max_iterations = m;
-    }
-    if let Some(k) = starts {
-        o.starts = k;
-    }
-    if let Some(list) = mixture_apertures {
-        o.mixture_apertures = list.into_iter().map(|a| angle(a, degrees)).collect();
-    }
-    if qualitative {
-        o.oren_nayar_variant = OrenNayarVariant::Qualitative;
-    }
-    o
-}
-
 pub(crate) fn model_kind(name: &str) -> PyResult<ModelKind> {
     name.parse::<ModelKind>().map_err(value_error)
 }
 
-/// Fits a reflectance model to measurements by weighted least squares (bounded
-/// Levenberg–Marquardt from a grid of starts; non-negative least squares for the mixture).
-/// `model`: "pitted" (albedo, aperture, coverage), "pitted-mixture" (albedo, coverage, one
-/// orifice-area weight per grid aperture), "oren-nayar" (sigma, albedo; `qualitative=True` for
-/// the qualitative model) or "lambert" (albedo). Returns the native result that
-/// `pitted.FitResult` wraps. Angles in degrees unless `degrees=False` (`mixture_apertures` too,
-/// default 5°, 10°, ..., 90°). `max_iterations` (per start) and `starts` (Levenberg–Marquardt
-/// starts from the best grid candidates) default to the library's settings; `use_weights=False`
-/// weighs every measurement equally.
-#[pyfunction]
-#[pyo3(signature = (data, model="pitted", *, use_weights=true, max_iterations=None, starts=None,
-    mixture_apertures=None, qualitative=false, degrees=true))]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn fit_native(
-    py: Python<'_>,
-    data: &PyMeasurements,
-    model: &str,
-    use_weights: bool,
-    max_iterations: Option<usize>,
-    starts: Option<usize>,
-    mixture_apertures: Option<Vec<f64>>,
-    qualitative: bool,
-    degrees: bool,
-) -> PyResult<NativeFit> {
-    let kind = model_kind(model)?;
-    let options = fit_options(
-        use_weights,
-        max_iterations,
-        starts,
-        mixture_apertures,
-        qualitative,
-        degrees,
-    );
-    let fit = py
-        .detach(|| fitting::fit(&data.data, kind, &options))
-        .map_err(value_error)?;
-    Ok(NativeFit::new(fit))
-}
-
 /// Fits every model in `models` to every data set, in parallel: a list (per data set) of lists
-/// (per model) of native results or `ValueError`s. Options as `fit`.
+/// (per model) of native results or `ValueError`s, each fit as `pitted.fit` documents it (which
+/// calls this with one data set and one model).
 #[pyfunction]
 #[pyo3(signature = (datasets, models, *, use_weights=true, max_iterations=None, starts=None,
     mixture_apertures=None, qualitative=false, degrees=true))]
@@ -192,14 +127,22 @@ pub(crate) fn fit_many_native(
         .iter()
         .map(|m| model_kind(m))
         .collect::<PyResult<Vec<_>>>()?;
-    let options = fit_options(
+    let mut options = FitOptions {
         use_weights,
-        max_iterations,
-        starts,
-        mixture_apertures,
-        qualitative,
-        degrees,
-    );
+        ..FitOptions::default()
+    };
+    if let Some(m) = max_iterations {
+        options.max_iterations = m;
+    }
+    if let Some(k) = starts {
+        options.starts = k;
+    }
+    if let Some(list) = mixture_apertures {
+        options.mixture_apertures = list.into_iter().map(|a| angle(a, degrees)).collect();
+    }
+    if qualitative {
+        options.oren_nayar_variant = OrenNayarVariant::Qualitative;
+    }
     let sets: Vec<Vec<Measurement>> = datasets.iter().map(|d| d.data.clone()).collect();
     let results = py.detach(|| fitting::fit_many(&sets, &kinds, &options));
     results

@@ -40,7 +40,6 @@ fn _pitted(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(measured::load_curet, m)?)?;
     m.add_function(wrap_pyfunction!(measured::load_nist, m)?)?;
     m.add_function(wrap_pyfunction!(measured::load_csv, m)?)?;
-    m.add_function(wrap_pyfunction!(fitting::fit_native, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit_many_native, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::best_fit_index, m)?)?;
     m.add_class::<imaging::PyTextonRenderer>()?;

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, ClassVar, Dict, List, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
 
@@ -79,15 +79,21 @@ def fit(data: Any, model: str = "pitted", *, use_weights: bool = True,
         max_iterations: Optional[int] = None, starts: Optional[int] = None,
         mixture_apertures: Optional[Sequence[float]] = None, qualitative: bool = False,
         degrees: bool = True) -> FitResult:
-    native = _pitted.fit_native(
-        data, model, use_weights=use_weights, max_iterations=max_iterations, starts=starts,
-        mixture_apertures=None if mixture_apertures is None else list(mixture_apertures),
-        qualitative=qualitative, degrees=degrees)
-    return FitResult._from_native(native, degrees)
+    """Fits a reflectance model to measurements by weighted least squares (bounded
+    Levenberg–Marquardt from a grid of starts; non-negative least squares for the mixture).
+    `model`: "pitted" (albedo, aperture, coverage), "pitted-mixture" (albedo, coverage, one
+    orifice-area weight per grid aperture), "oren-nayar" (sigma, albedo; `qualitative=True` for
+    the qualitative model) or "lambert" (albedo). Returns a `FitResult`. Angles in degrees unless
+    `degrees=False` (`mixture_apertures` too, default 5°, 10°, ..., 90°). `max_iterations` (per
+    start) and `starts` (Levenberg–Marquardt starts from the best grid candidates) default to the
+    library's settings; `use_weights=False` weighs every measurement equally."""
+    # one data set, one model: the core's fit_many runs exactly the core's fit for it, and
+    # raises its error (return_exceptions=False)
+    rows = fit_many([data], [model], use_weights=use_weights, max_iterations=max_iterations,
+                    starts=starts, mixture_apertures=mixture_apertures, qualitative=qualitative,
+                    degrees=degrees)
+    return cast(FitResult, rows[0][0])
 
-
-fit.__doc__ = (_pitted.fit_native.__doc__ or "").replace(
-    "Returns the native result that\n`pitted.FitResult` wraps.", "Returns a `FitResult`.")
 
 ALL_MODELS = ("pitted", "pitted-mixture", "oren-nayar", "lambert")
 

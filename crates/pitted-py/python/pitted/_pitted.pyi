@@ -157,17 +157,6 @@ class NativeFit:
 
 ModelName = Literal["pitted", "pitted-mixture", "oren-nayar", "lambert"]
 
-def fit_native(
-    data: Measurements,
-    model: str = "pitted",
-    *,
-    use_weights: bool = True,
-    max_iterations: Optional[int] = None,
-    starts: Optional[int] = None,
-    mixture_apertures: Optional[Sequence[float]] = None,
-    qualitative: bool = False,
-    degrees: bool = True,
-) -> NativeFit: ...
 def fit_many_native(
     datasets: Sequence[Measurements],
     models: Sequence[str],
