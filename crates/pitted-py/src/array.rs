@@ -262,24 +262,43 @@ pub(crate) fn angle_default(deg: f64, degrees: bool) -> f64 {
     }
 }
 
+/// The direction towards the viewer (theta_o, phi_o), in degrees unless `degrees` is false; the
+/// error names the arguments.
+pub(crate) fn exitant(theta_o: f64, phi_o: f64, degrees: bool) -> Result<Direction, pitted::Error> {
+    Direction::named(
+        angle(theta_o, degrees),
+        angle(phi_o, degrees),
+        "theta_o",
+        "phi_o",
+    )
+}
+
+/// The directions towards the source (theta_i, phi_i) and the viewer (theta_o, phi_o), in
+/// degrees unless `degrees` is false; the errors name the arguments.
+pub(crate) fn direction_pair(
+    theta_i: f64,
+    phi_i: f64,
+    theta_o: f64,
+    phi_o: f64,
+    degrees: bool,
+) -> Result<(Direction, Direction), pitted::Error> {
+    let i = Direction::named(
+        angle(theta_i, degrees),
+        angle(phi_i, degrees),
+        "theta_i",
+        "phi_i",
+    )?;
+    Ok((i, exitant(theta_o, phi_o, degrees)?))
+}
+
+/// [`direction_pair`] of element `j` of the direction operands 0 to 3.
 pub(crate) fn directions(
     ops: &[Operand<'_>],
     j: usize,
     degrees: bool,
 ) -> Result<(Direction, Direction), pitted::Error> {
-    let i = Direction::named(
-        angle(ops[0].at(j), degrees),
-        angle(ops[1].at(j), degrees),
-        "theta_i",
-        "phi_i",
-    )?;
-    let e = Direction::named(
-        angle(ops[2].at(j), degrees),
-        angle(ops[3].at(j), degrees),
-        "theta_o",
-        "phi_o",
-    )?;
-    Ok((i, e))
+    let [ti, pi, to, po] = [0, 1, 2, 3].map(|k| ops[k].at(j));
+    direction_pair(ti, pi, to, po, degrees)
 }
 
 /// `f(j)` for every element `j` of the broadcast `shape` (C order), in parallel for large arrays

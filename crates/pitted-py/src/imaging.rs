@@ -7,7 +7,6 @@ use pitted::imaging::{
     PlacedPit, Projection, RadianceHistogram, Scene, SpectralAlbedo, TextonRenderer,
     TextonSettings, TextureRenderer, TextureSettings,
 };
-use pitted::Direction;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -54,8 +53,30 @@ pub(crate) fn projection(name: &str) -> PyResult<Projection> {
     }
 }
 
+/// What textons and textures share, validated: the scene (directions, albedo) and the image's
+/// size, sampling and projection. `image_setup` makes one; `texton_renderer` and
+/// `texture_renderer` take it.
+#[pyclass(name = "ImageSetup", module = "pitted._pitted", frozen)]
+pub(crate) struct PyImageSetup {
+    scene: Scene,
+    width: usize,
+    height: usize,
+    samples_per_pixel: u32,
+    projection: Projection,
+    jitter_seed: Option<u64>,
+    /// Whether the angles are in degrees (the texton's `aperture` too).
+    degrees: bool,
+}
+
+/// Validates the scene of an image: a source at (theta_i, phi_i), a viewer at (theta_o, phi_o),
+/// the albedo (`albedo` or `spectrum`), and `width × height` pixels of `samples_per_pixel`
+/// stratified samples (jittered by `jitter_seed`; None: at the strata centres) in `projection`
+/// "view" or "plane". Angles in degrees unless `degrees=False`.
+#[pyfunction]
+#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, albedo=None, spectrum=None, width,
+    height, samples_per_pixel, projection="view", jitter_seed, degrees=true))]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn image_scene(
+pub(crate) fn image_setup(
     py: Python<'_>,
     theta_i: f64,
     phi_i: f64,
@@ -63,24 +84,25 @@ pub(crate) fn image_scene(
     phi_o: f64,
     albedo: Option<Bound<'_, PyAny>>,
     spectrum: Option<Vec<(f64, f64)>>,
+    width: usize,
+    height: usize,
+    samples_per_pixel: u32,
+    projection: &str,
+    jitter_seed: Option<u64>,
     degrees: bool,
-) -> PyResult<Scene> {
+) -> PyResult<PyImageSetup> {
     let albedo = albedo.unwrap_or_else(|| 1.0f64.into_pyobject(py).expect("float").into_any());
-    let i = Direction::named(
-        angle(theta_i, degrees),
-        angle(phi_i, degrees),
-        "theta_i",
-        "phi_i",
-    )
-    .map_err(value_error)?;
-    let e = Direction::named(
-        angle(theta_o, degrees),
-        angle(phi_o, degrees),
-        "theta_o",
-        "phi_o",
-    )
-    .map_err(value_error)?;
-    Ok(Scene::new(i, e, image_albedo(&albedo, spectrum)?))
+    let (i, e) = direction_pair(theta_i, phi_i, theta_o, phi_o, degrees).map_err(value_error)?;
+    let scene = Scene::new(i, e, image_albedo(&albedo, spectrum)?);
+    Ok(PyImageSetup {
+        scene,
+        width,
+        height,
+        samples_per_pixel,
+        projection: self::projection(projection)?,
+        jitter_seed,
+        degrees,
+    })
 }
 
 /// An image as a float32 array `(height, width)` or `(height, width, channels)`.
@@ -122,16 +144,49 @@ pub(crate) fn histogram_dict<'py>(
     Ok(d)
 }
 
-pub(crate) fn histogram_spec(
+/// A texton or a texture renderer (the argument of `histogram`).
+#[derive(FromPyObject)]
+pub(crate) enum Renderer<'py> {
+    Texton(Bound<'py, PyTextonRenderer>),
+    Texture(Bound<'py, PyTextureRenderer>),
+}
+
+/// The area-weighted radiance histogram (luminance for colour) of a texton, or of a texture's
+/// `window = (x, y, width, height)` (the whole image by default), as a dict: `bins` equal bins
+/// over `range` (default `[0, largest sample]`), the plane around the pits included unless
+/// `include_plane=False`.
+#[pyfunction]
+#[pyo3(signature = (renderer, bins=64, range=None, include_plane=true, window=None))]
+pub(crate) fn histogram<'py>(
+    py: Python<'py>,
+    renderer: Renderer<'py>,
     bins: usize,
     range: Option<(f64, f64)>,
     include_plane: bool,
-) -> HistogramSpec {
-    HistogramSpec {
+    window: Option<(usize, usize, usize, usize)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec = HistogramSpec {
         bins,
         range,
         include_plane,
-    }
+    };
+    let hist = match renderer {
+        Renderer::Texton(t) => {
+            if window.is_some() {
+                return Err(PyValueError::new_err(
+                    "window is for textures; a texton is one image",
+                ));
+            }
+            let r = &t.get().renderer;
+            py.detach(|| r.histogram(&spec))
+        }
+        Renderer::Texture(t) => {
+            let r = &t.get().renderer;
+            let rect = window.map(|(x, y, w, h)| PixelRect::new(x, y, w, h));
+            py.detach(|| r.histogram(rect, &spec))
+        }
+    };
+    histogram_dict(py, &hist.map_err(value_error)?)
 }
 
 /// A validated texton set-up (the Python `pitted.texton` / `pitted.texton_histogram` use it).
@@ -175,63 +230,28 @@ impl PyTextonRenderer {
         d.set_item("max_pixel", t.max_pixel())?;
         Ok(d)
     }
-
-    /// The area-weighted radiance histogram (luminance for colour) as a dict.
-    #[pyo3(signature = (bins=64, range=None, include_plane=true))]
-    fn histogram<'py>(
-        &self,
-        py: Python<'py>,
-        bins: usize,
-        range: Option<(f64, f64)>,
-        include_plane: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let spec = histogram_spec(bins, range, include_plane);
-        let hist = py
-            .detach(|| self.renderer.histogram(&spec))
-            .map_err(value_error)?;
-        histogram_dict(py, &hist)
-    }
 }
 
-/// Validates a texton set-up: the image of one pit of unit sphere radius with `margin` orifice
-/// radii of plane around it, orthographic, `samples_per_pixel` (a perfect square) stratified samples
-/// per pixel at the strata centres or jittered by `jitter_seed`. Angles in degrees unless
-/// `degrees=False`.
+/// Validates a texton set-up: the image of one pit of unit sphere radius, aperture `aperture`
+/// (in the set-up's angle unit), with `margin` orifice radii of plane around it, orthographic,
+/// the set-up's `samples_per_pixel` (a perfect square) per pixel.
 #[pyfunction]
-#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture=90.0, albedo=None, spectrum=None,
-    width=256, height=256, samples_per_pixel=16, margin=0.25, projection="view", jitter_seed=None,
-    degrees=true))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (setup, *, aperture=90.0, margin=0.25))]
 pub(crate) fn texton_renderer(
-    py: Python<'_>,
-    theta_i: f64,
-    phi_i: f64,
-    theta_o: f64,
-    phi_o: f64,
+    setup: &PyImageSetup,
     aperture: f64,
-    albedo: Option<Bound<'_, PyAny>>,
-    spectrum: Option<Vec<(f64, f64)>>,
-    width: usize,
-    height: usize,
-    samples_per_pixel: u32,
     margin: f64,
-    projection: &str,
-    jitter_seed: Option<u64>,
-    degrees: bool,
 ) -> PyResult<PyTextonRenderer> {
-    let scene = image_scene(
-        py, theta_i, phi_i, theta_o, phi_o, albedo, spectrum, degrees,
-    )?;
     let settings = TextonSettings {
-        width,
-        height,
-        samples_per_pixel,
+        width: setup.width,
+        height: setup.height,
+        samples_per_pixel: setup.samples_per_pixel,
         margin,
-        projection: self::projection(projection)?,
-        jitter_seed,
+        projection: setup.projection,
+        jitter_seed: setup.jitter_seed,
     };
-    let renderer =
-        TextonRenderer::new(angle(aperture, degrees), &scene, &settings).map_err(value_error)?;
+    let renderer = TextonRenderer::new(angle(aperture, setup.degrees), &setup.scene, &settings)
+        .map_err(value_error)?;
     Ok(PyTextonRenderer { renderer })
 }
 
@@ -425,13 +445,7 @@ pub(crate) fn texture_domain(
     projection: &str,
     degrees: bool,
 ) -> PyResult<(f64, f64)> {
-    let e = Direction::named(
-        angle(theta_o, degrees),
-        angle(phi_o, degrees),
-        "theta_o",
-        "phi_o",
-    )
-    .map_err(value_error)?;
+    let e = exitant(theta_o, phi_o, degrees).map_err(value_error)?;
     imaging::texture_domain(width, height, self::projection(projection)?, &e).map_err(value_error)
 }
 
@@ -470,15 +484,23 @@ pub(crate) fn rect(r: &TextureRenderer, window: Option<(usize, usize, usize, usi
 #[pymethods]
 impl PyTextureRenderer {
     /// Renders `window = (x, y, width, height)` (the whole image by default): a dict with the
-    /// float32 `radiance` array and the statistics.
-    #[pyo3(signature = (window=None))]
+    /// statistics and, with `keep_pixels` (else the pixels are not kept: any image size, bounded
+    /// memory), the float32 `radiance` array.
+    #[pyo3(signature = (window=None, keep_pixels=true))]
     fn render<'py>(
         &self,
         py: Python<'py>,
         window: Option<(usize, usize, usize, usize)>,
+        keep_pixels: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let r = &self.renderer;
         let rect = rect(r, window);
+        if !keep_pixels {
+            let (stats, _) = py
+                .detach(|| r.scan(rect, None, &mut |_| {}))
+                .map_err(value_error)?;
+            return stats_dict(py, r, &stats);
+        }
         let band = py
             .detach(|| r.render_window(rect, None))
             .map_err(value_error)?;
@@ -489,78 +511,25 @@ impl PyTextureRenderer {
         )?;
         Ok(d)
     }
-
-    /// The statistics of a window without keeping its pixels (any image size).
-    #[pyo3(signature = (window=None))]
-    fn scan<'py>(
-        &self,
-        py: Python<'py>,
-        window: Option<(usize, usize, usize, usize)>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let r = &self.renderer;
-        let rect = rect(r, window);
-        let (stats, _) = py
-            .detach(|| r.scan(rect, None, &mut |_| {}))
-            .map_err(value_error)?;
-        stats_dict(py, r, &stats)
-    }
-
-    /// The area-weighted radiance histogram of a window (the whole image by default).
-    #[pyo3(signature = (bins=64, range=None, include_plane=true, window=None))]
-    fn histogram<'py>(
-        &self,
-        py: Python<'py>,
-        bins: usize,
-        range: Option<(f64, f64)>,
-        include_plane: bool,
-        window: Option<(usize, usize, usize, usize)>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let r = &self.renderer;
-        let rect = window.map(|(x, y, w, h)| PixelRect::new(x, y, w, h));
-        let spec = histogram_spec(bins, range, include_plane);
-        let hist = py
-            .detach(|| r.histogram(rect, &spec))
-            .map_err(value_error)?;
-        histogram_dict(py, &hist)
-    }
 }
 
-/// Validates a texture set-up: `layout` seen from (theta_o, phi_o) under a source at
-/// (theta_i, phi_i), `width × height` pixels (one plane unit per pixel horizontally),
-/// `samples_per_pixel` stratified samples, jittered by `jitter_seed` (None: strata centres).
+/// Validates a texture set-up: `layout` rendered with `setup` (one plane unit per pixel
+/// horizontally).
 #[pyfunction]
-#[pyo3(signature = (layout, theta_i, phi_i, theta_o, phi_o, *, albedo=None, spectrum=None,
-    width=512, height=512, samples_per_pixel=4, projection="view", jitter_seed=Some(1),
-    degrees=true))]
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn texture_renderer(
     py: Python<'_>,
     layout: &PyLayout,
-    theta_i: f64,
-    phi_i: f64,
-    theta_o: f64,
-    phi_o: f64,
-    albedo: Option<Bound<'_, PyAny>>,
-    spectrum: Option<Vec<(f64, f64)>>,
-    width: usize,
-    height: usize,
-    samples_per_pixel: u32,
-    projection: &str,
-    jitter_seed: Option<u64>,
-    degrees: bool,
+    setup: &PyImageSetup,
 ) -> PyResult<PyTextureRenderer> {
-    let scene = image_scene(
-        py, theta_i, phi_i, theta_o, phi_o, albedo, spectrum, degrees,
-    )?;
     let settings = TextureSettings {
-        width,
-        height,
-        samples_per_pixel,
-        projection: self::projection(projection)?,
-        jitter_seed,
+        width: setup.width,
+        height: setup.height,
+        samples_per_pixel: setup.samples_per_pixel,
+        projection: setup.projection,
+        jitter_seed: setup.jitter_seed,
     };
     let renderer = py
-        .detach(|| TextureRenderer::new(&layout.layout, &scene, &settings))
+        .detach(|| TextureRenderer::new(&layout.layout, &setup.scene, &settings))
         .map_err(value_error)?;
     Ok(PyTextureRenderer { renderer })
 }

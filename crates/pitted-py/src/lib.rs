@@ -42,13 +42,16 @@ fn _pitted(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(measured::load_csv, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit_many_native, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::best_fit_index, m)?)?;
+    m.add_class::<imaging::PyImageSetup>()?;
     m.add_class::<imaging::PyTextonRenderer>()?;
     m.add_class::<imaging::PyLayout>()?;
     m.add_class::<imaging::PyTextureRenderer>()?;
+    m.add_function(wrap_pyfunction!(imaging::image_setup, m)?)?;
     m.add_function(wrap_pyfunction!(imaging::texton_renderer, m)?)?;
     m.add_function(wrap_pyfunction!(imaging::layout, m)?)?;
     m.add_function(wrap_pyfunction!(imaging::texture_domain, m)?)?;
     m.add_function(wrap_pyfunction!(imaging::texture_renderer, m)?)?;
+    m.add_function(wrap_pyfunction!(imaging::histogram, m)?)?;
     mitsuba_tables::register(m)?;
     Ok(())
 }

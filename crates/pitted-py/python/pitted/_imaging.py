@@ -145,6 +145,16 @@ class Texture:
                    max_channel=d["max_channel"])
 
 
+def _image_setup(theta_i: float, phi_i: float, theta_o: float, phi_o: float,
+                 albedo: AlbedoLike, spectrum: Any, width: int, height: int,
+                 samples_per_pixel: int, projection: str, jitter_seed: Optional[int],
+                 degrees: bool) -> Any:
+    """The validated arguments textons and textures share (the native ``ImageSetup``)."""
+    return _pitted.image_setup(theta_i, phi_i, theta_o, phi_o, albedo=albedo, spectrum=spectrum,
+                               width=width, height=height, samples_per_pixel=samples_per_pixel,
+                               projection=projection, jitter_seed=jitter_seed, degrees=degrees)
+
+
 def texton(theta_i: float, phi_i: float, theta_o: float, phi_o: float, *,
            aperture: float = 90.0, albedo: AlbedoLike = 1.0,
            spectrum: Optional[Sequence[Tuple[float, float]]] = None, width: int = 256,
@@ -158,10 +168,9 @@ def texton(theta_i: float, phi_i: float, theta_o: float, phi_o: float, *,
     ``samples_per_pixel`` is a perfect square (stratified, at the strata centres unless
     ``jitter_seed``); ``projection`` "view" (as seen, pits as ellipses) or "plane" (rectified).
     Returns a ``Texton``."""
-    r = _pitted.texton_renderer(theta_i, phi_i, theta_o, phi_o, aperture=aperture, albedo=albedo,
-                                spectrum=spectrum, width=width, height=height,
-                                samples_per_pixel=samples_per_pixel, margin=margin,
-                                projection=projection, jitter_seed=jitter_seed, degrees=degrees)
+    setup = _image_setup(theta_i, phi_i, theta_o, phi_o, albedo, spectrum, width, height,
+                         samples_per_pixel, projection, jitter_seed, degrees)
+    r = _pitted.texton_renderer(setup, aperture=aperture, margin=margin)
     return Texton._from_dict(r.render())
 
 
@@ -177,21 +186,10 @@ def texton_histogram(theta_i: float, phi_i: float, theta_o: float, phi_o: float,
     ``range`` (default ``[0, largest sample]``); the plane around the pit is left out unless
     ``include_plane`` (as the CLI's ``pitted texton``). Other arguments as ``texton``. Returns a
     ``Histogram``."""
-    r = _pitted.texton_renderer(theta_i, phi_i, theta_o, phi_o, aperture=aperture, albedo=albedo,
-                                spectrum=spectrum, width=width, height=height,
-                                samples_per_pixel=samples_per_pixel, margin=margin,
-                                projection=projection, jitter_seed=jitter_seed, degrees=degrees)
-    return Histogram._from_dict(r.histogram(bins, range, include_plane))
-
-
-def _texture_renderer(layout: Any, theta_i: float, phi_i: float, theta_o: float, phi_o: float,
-                      albedo: AlbedoLike, spectrum: Any, width: int, height: int,
-                      samples_per_pixel: int, projection: str, jitter_seed: Optional[int],
-                      degrees: bool) -> Any:
-    return _pitted.texture_renderer(layout, theta_i, phi_i, theta_o, phi_o, albedo=albedo,
-                                    spectrum=spectrum, width=width, height=height,
-                                    samples_per_pixel=samples_per_pixel, projection=projection,
-                                    jitter_seed=jitter_seed, degrees=degrees)
+    setup = _image_setup(theta_i, phi_i, theta_o, phi_o, albedo, spectrum, width, height,
+                         samples_per_pixel, projection, jitter_seed, degrees)
+    r = _pitted.texton_renderer(setup, aperture=aperture, margin=margin)
+    return Histogram._from_dict(_pitted.histogram(r, bins, range, include_plane))
 
 
 def texture(layout: Any, theta_i: float, phi_i: float, theta_o: float, phi_o: float, *,
@@ -205,10 +203,10 @@ def texture(layout: Any, theta_i: float, phi_i: float, theta_o: float, phi_o: fl
     periodic patch repeated; in parallel with the GIL released. ``window=(x, y, w, h)`` renders a
     part; ``keep_pixels=False`` returns the statistics only (any image size, bounded memory).
     Returns a ``Texture``."""
-    r = _texture_renderer(layout, theta_i, phi_i, theta_o, phi_o, albedo, spectrum, width, height,
-                          samples_per_pixel, projection, jitter_seed, degrees)
-    d = r.render(window) if keep_pixels else r.scan(window)
-    return Texture._from_dict(d)
+    setup = _image_setup(theta_i, phi_i, theta_o, phi_o, albedo, spectrum, width, height,
+                         samples_per_pixel, projection, jitter_seed, degrees)
+    r = _pitted.texture_renderer(layout, setup)
+    return Texture._from_dict(r.render(window, keep_pixels))
 
 
 def texture_histogram(layout: Any, theta_i: float, phi_i: float, theta_o: float, phi_o: float, *,
@@ -221,6 +219,7 @@ def texture_histogram(layout: Any, theta_i: float, phi_i: float, theta_o: float,
     """The area-weighted radiance histogram of a texture (or of its ``window``), the plane between
     the pits included unless ``include_plane=False``. Arguments as ``texture`` and
     ``texton_histogram``."""
-    r = _texture_renderer(layout, theta_i, phi_i, theta_o, phi_o, albedo, spectrum, width, height,
-                          samples_per_pixel, projection, jitter_seed, degrees)
-    return Histogram._from_dict(r.histogram(bins, range, include_plane, window))
+    setup = _image_setup(theta_i, phi_i, theta_o, phi_o, albedo, spectrum, width, height,
+                         samples_per_pixel, projection, jitter_seed, degrees)
+    r = _pitted.texture_renderer(layout, setup)
+    return Histogram._from_dict(_pitted.histogram(r, bins, range, include_plane, window))

@@ -176,26 +176,27 @@ Window = Optional[Tuple[int, int, int, int]]
 
 class TextonRenderer:
     def render(self) -> Dict[str, Any]: ...
-    def histogram(
-        self, bins: int = 64, range: Optional[Tuple[float, float]] = None, include_plane: bool = True
-    ) -> Dict[str, Any]: ...
 
-def texton_renderer(
+class ImageSetup:
+    """The validated scene and image settings textons and textures share."""
+
+def image_setup(
     theta_i: float,
     phi_i: float,
     theta_o: float,
     phi_o: float,
     *,
-    aperture: float = 90.0,
     albedo: Optional[AlbedoLike] = 1.0,
     spectrum: Spectrum = None,
-    width: int = 256,
-    height: int = 256,
-    samples_per_pixel: int = 16,
-    margin: float = 0.25,
+    width: int,
+    height: int,
+    samples_per_pixel: int,
     projection: str = "view",
-    jitter_seed: Optional[int] = None,
+    jitter_seed: Optional[int],
     degrees: bool = True,
+) -> ImageSetup: ...
+def texton_renderer(
+    setup: ImageSetup, *, aperture: float = 90.0, margin: float = 0.25
 ) -> TextonRenderer: ...
 
 class Layout:
@@ -253,32 +254,16 @@ def texture_domain(
 ) -> Tuple[float, float]: ...
 
 class TextureRenderer:
-    def render(self, window: Window = None) -> Dict[str, Any]: ...
-    def scan(self, window: Window = None) -> Dict[str, Any]: ...
-    def histogram(
-        self,
-        bins: int = 64,
-        range: Optional[Tuple[float, float]] = None,
-        include_plane: bool = True,
-        window: Window = None,
-    ) -> Dict[str, Any]: ...
+    def render(self, window: Window = None, keep_pixels: bool = True) -> Dict[str, Any]: ...
 
-def texture_renderer(
-    layout: Layout,
-    theta_i: float,
-    phi_i: float,
-    theta_o: float,
-    phi_o: float,
-    *,
-    albedo: Optional[AlbedoLike] = 1.0,
-    spectrum: Spectrum = None,
-    width: int = 512,
-    height: int = 512,
-    samples_per_pixel: int = 4,
-    projection: str = "view",
-    jitter_seed: Optional[int] = 1,
-    degrees: bool = True,
-) -> TextureRenderer: ...
+def texture_renderer(layout: Layout, setup: ImageSetup) -> TextureRenderer: ...
+def histogram(
+    renderer: Union[TextonRenderer, TextureRenderer],
+    bins: int = 64,
+    range: Optional[Tuple[float, float]] = None,
+    include_plane: bool = True,
+    window: Window = None,
+) -> Dict[str, Any]: ...
 
 # Glossy walls for the Mitsuba plugin and its peer tests (src/mitsuba_tables.rs); radians.
 def glossy_lobe_single(
