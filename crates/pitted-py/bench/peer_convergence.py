@@ -8,11 +8,10 @@ where it is large enough to see and so bounds it at the test's n_phi = 512.
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 
 import pitted
+from peer_common import peer_arguments, write_rows
 from pitted.mitsuba import cavity_brdf
 
 GEOMETRIES = [
@@ -22,12 +21,8 @@ GEOMETRIES = [
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--spp", type=int, default=64)
-    ap.add_argument("--res", type=int, default=96)
-    ap.add_argument("--renders", type=int, default=8)
+    ap = peer_arguments(__doc__)
     ap.add_argument("--n-phi", type=int, nargs="+", default=[16, 32, 64, 128, 512])
-    ap.add_argument("--json")
     args = ap.parse_args()
     rows = []
     for g in GEOMETRIES:
@@ -44,9 +39,7 @@ def main() -> None:
             print(f"Ψ={aperture:g} ρ={albedo:g} θi={ti:g} θo={to:g} Δφ={dphi:g} n_phi={n:4d}: "
                   f"{f:.6f} ± {se:.6f} vs {ref:.6f}  bias {row['rel_bias']:+.4%} "
                   f"± {row['rel_stderr']:.4%}  ({row['seconds']:.1f} s)", flush=True)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(rows, fh, indent=1)
+    write_rows(rows, args.json)
 
 
 if __name__ == "__main__":

@@ -10,8 +10,6 @@ Prints one line per geometry: Mitsuba ± s.e., the core ± s.e., z; the same for
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 import os
 import sys
@@ -19,18 +17,15 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
+from peer_common import peer_arguments, write_rows  # noqa: E402
 from pitted import _pitted  # noqa: E402
 from pitted.mitsuba import cavity_brdf  # noqa: E402
 from test_peer import GLOSSY_GEOMETRIES, N_PHI, N_THETA  # noqa: E402
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--res", type=int, default=96)
-    ap.add_argument("--spp", type=int, default=64)
-    ap.add_argument("--renders", type=int, default=8)
+    ap = peer_arguments(__doc__)
     ap.add_argument("--samples", type=int, default=4_000_000)
-    ap.add_argument("--json")
     args = ap.parse_args()
     rows = []
     for aperture, albedo, s, alpha, ti, to, dphi in GLOSSY_GEOMETRIES:
@@ -55,9 +50,7 @@ def main() -> None:
               f"(z = {row['z']:+.2f}); single {f1:.6f} ± {se1:.1e} vs exact {single:.6f} "
               f"(z = {row['z_single']:+.2f}); core model {total:.6f} "
               f"({(total - ref) / ref:+.2%} vs path tracing); {row['seconds']:.0f} s", flush=True)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(rows, fh, indent=1)
+    write_rows(rows, args.json)
 
 
 if __name__ == "__main__":
