@@ -37,8 +37,8 @@ def main() -> None:
                       renders=args.renders, specular=s, roughness=alpha, ior=1.5)
         f, se = cavity_brdf(aperture, albedo, ti, to, dphi, **common)
         f1, se1 = cavity_brdf(aperture, albedo, ti, to, dphi, max_depth=2, **common)
-        ref, ref_se = _pitted.glossy_pathtrace(*angles, **wall, samples=args.samples, seed=11)
-        total, single, _ = _pitted.glossy_brdf(*angles, **wall)
+        ref, _, _, ref_se = _pitted.glossy_brdf(*angles, **wall, samples=args.samples, seed=11)
+        total, single, _, _ = _pitted.glossy_brdf(*angles, **wall)
         row = dict(aperture=aperture, albedo=albedo, specular=s, roughness=alpha, theta_i=ti,
                    theta_o=to, dphi=dphi, mitsuba=f, stderr=se, pathtrace=ref,
                    pathtrace_stderr=ref_se, z=(f - ref) / math.hypot(se, ref_se),

@@ -12,14 +12,12 @@ use rayon::prelude::*;
 
 use crate::array::value_error;
 
-/// The glossy surface of one aperture (radians) with these wall parameters.
+/// The glossy surface of one aperture (radians) with the wall `(specular, roughness, ior)`.
 fn glossy_surface(
     aperture: f64,
     albedo: f64,
     coverage: f64,
-    specular: f64,
-    roughness: f64,
-    ior: f64,
+    (specular, roughness, ior): (f64, f64, f64),
 ) -> PyResult<GlossySurface> {
     let surface = Surface::new(albedo, coverage, ApertureDistribution::Single(aperture))
         .map_err(value_error)?;
@@ -44,7 +42,7 @@ fn glossy_lobe_single<'py>(
     ior: f64,
     tol: Option<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let surface = glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?;
+    let surface = glossy_surface(aperture, 0.5, 1.0, (1.0, roughness, ior))?;
     // with s = 1 the model's single-scattering part is the lobe's alone
     let fixed = Glossy::new(surface.clone()).with_fixed_rule();
     let (ti, to, dp) = (theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?);
@@ -101,7 +99,7 @@ fn glossy_lobe_albedos<'py>(
     f64,
 )> {
     // validates the parameters with the core's messages
-    glossy_surface(aperture, 0.5, 1.0, 1.0, roughness, ior)?;
+    glossy_surface(aperture, 0.5, 1.0, (1.0, roughness, ior))?;
     let h = (0.5 * aperture).sin().powi(2);
     let thetas = theta.as_slice()?.to_vec();
     if let Some(bad) = thetas
@@ -134,40 +132,15 @@ fn glossy_lobe_albedos<'py>(
     ))
 }
 
-/// The core's glossy model at one pair of directions (radians): `(total, single, multiple)`, sr⁻¹
-/// (exact single scattering, hybrid-closure interreflection).
+/// The core's glossy model at one pair of directions (radians), sr⁻¹:
+/// `(total, single, multiple, stderr)`. Without `samples`, the exact single scattering and the
+/// hybrid-closure interreflection (stderr 0); with `samples`, the core's glossy path tracer
+/// (every order), `samples` paths from `seed`, and the standard error of its total.
 #[pyfunction]
 #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
-                    roughness, ior))]
+                    roughness, ior, samples = None, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 fn glossy_brdf(
-    theta_i: f64,
-    phi_i: f64,
-    theta_o: f64,
-    phi_o: f64,
-    aperture: f64,
-    albedo: f64,
-    coverage: f64,
-    specular: f64,
-    roughness: f64,
-    ior: f64,
-) -> PyResult<(f64, f64, f64)> {
-    let surface = glossy_surface(aperture, albedo, coverage, specular, roughness, ior)?;
-    let i = Direction::new(theta_i, phi_i).map_err(value_error)?;
-    let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
-    let v = Glossy::new(surface)
-        .checked_eval(&i, &e)
-        .map_err(value_error)?;
-    Ok((v.total, v.single, v.multiple))
-}
-
-/// The core's glossy path tracer (every order) at one pair of directions (radians), `samples`
-/// paths from `seed`: `(estimate, standard error)`, sr⁻¹.
-#[pyfunction]
-#[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
-                    roughness, ior, samples, seed = 0))]
-#[allow(clippy::too_many_arguments)]
-fn glossy_pathtrace(
     py: Python<'_>,
     theta_i: f64,
     phi_i: f64,
@@ -179,15 +152,26 @@ fn glossy_pathtrace(
     specular: f64,
     roughness: f64,
     ior: f64,
-    samples: u64,
+    samples: Option<u64>,
     seed: u64,
-) -> PyResult<(f64, f64)> {
-    let surface = glossy_surface(aperture, albedo, coverage, specular, roughness, ior)?;
+) -> PyResult<(f64, f64, f64, f64)> {
+    let surface = glossy_surface(aperture, albedo, coverage, (specular, roughness, ior))?;
     let i = Direction::new(theta_i, phi_i).map_err(value_error)?;
     let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
-    let tracer = GlossyPathTrace::new(surface, samples, seed).map_err(value_error)?;
-    let est = py.detach(|| tracer.estimate(&i, &e));
-    Ok((est.single + est.multiple, est.total_stderr))
+    match samples {
+        None => {
+            let v = Glossy::new(surface)
+                .checked_eval(&i, &e)
+                .map_err(value_error)?;
+            Ok((v.total, v.single, v.multiple, 0.0))
+        }
+        Some(samples) => {
+            let tracer = GlossyPathTrace::new(surface, samples, seed).map_err(value_error)?;
+            let est = py.detach(|| tracer.estimate(&i, &e));
+            let total = est.single + est.multiple;
+            Ok((total, est.single, est.multiple, est.total_stderr))
+        }
+    }
 }
 
 /// Registers this module's functions on the extension module.
@@ -195,6 +179,5 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(glossy_lobe_single, m)?)?;
     m.add_function(wrap_pyfunction!(glossy_lobe_albedos, m)?)?;
     m.add_function(wrap_pyfunction!(glossy_brdf, m)?)?;
-    m.add_function(wrap_pyfunction!(glossy_pathtrace, m)?)?;
     Ok(())
 }

@@ -111,11 +111,11 @@ def test_glossy_cavity_path_tracing_agrees_with_the_core(geometry):
     f, se = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=GLOSSY_N_PHI,
                         n_theta=GLOSSY_N_THETA, res=GLOSSY_RES, spp=GLOSSY_SPP, renders=RENDERS, specular=s,
                         roughness=alpha, ior=1.5)
-    ref, ref_se = _pitted.glossy_pathtrace(*angles, **wall, samples=GLOSSY_PT_SAMPLES, seed=11)
+    ref, _, _, ref_se = _pitted.glossy_brdf(*angles, **wall, samples=GLOSSY_PT_SAMPLES, seed=11)
     f1, se1 = cavity_brdf(aperture, albedo, ti, to, dphi, n_phi=GLOSSY_N_PHI,
                           n_theta=GLOSSY_N_THETA, res=GLOSSY_RES, spp=GLOSSY_SPP, renders=RENDERS, specular=s,
                           roughness=alpha, ior=1.5, max_depth=2)
-    _, single, _ = _pitted.glossy_brdf(*angles, **wall)
+    _, single, _, _ = _pitted.glossy_brdf(*angles, **wall)
     z = (f - ref) / math.hypot(se, ref_se)
     z1 = (f1 - single) / se1
     record = dict(aperture=aperture, albedo=albedo, specular=s, roughness=alpha, theta_i=ti,

@@ -291,19 +291,6 @@ def glossy_brdf(
     specular: float,
     roughness: float,
     ior: float,
-) -> Tuple[float, float, float]: ...
-def glossy_pathtrace(
-    theta_i: float,
-    phi_i: float,
-    theta_o: float,
-    phi_o: float,
-    *,
-    aperture: float,
-    albedo: float,
-    coverage: float,
-    specular: float,
-    roughness: float,
-    ior: float,
-    samples: int,
+    samples: Optional[int] = None,
     seed: int = 0,
-) -> Tuple[float, float]: ...
+) -> Tuple[float, float, float, float]: ...
