@@ -214,75 +214,75 @@ pub struct Texton {
     image: pitted::imaging::Texton,
 }
 
-#[wasm_bindgen]
-impl Texton {
+/// Declares a constructor of [`Texton`] (in its own `#[wasm_bindgen] impl` block) with the
+/// texton's arguments `(albedo, aperture_deg, theta_i, phi_i, theta_o, phi_o, size, samples,
+/// margin)` and then `$arg`s, from which `$walls` makes the walls (`None`: matte): the one
+/// declaration of the arguments `new` and `glossy` share, and their one body.
+macro_rules! texton_constructor {
+    ($(#[$attr:meta])* fn $name:ident($($arg:ident: $ty:ty),*) walls $walls:expr) => {
+        #[wasm_bindgen]
+        impl Texton {
+            $(#[$attr])*
+            #[allow(clippy::too_many_arguments)]
+            pub fn $name(
+                albedo: f64,
+                aperture_deg: f64,
+                theta_i: f64,
+                phi_i: f64,
+                theta_o: f64,
+                phi_o: f64,
+                size: usize,
+                samples: u32,
+                margin: f64,
+                $($arg: $ty),*
+            ) -> Result<Texton, JsError> {
+                let (i, e) = directions(theta_i, phi_i, theta_o, phi_o)?;
+                let walls: Option<GlossyWalls> = $walls;
+                let scene = Scene::new(i, e, Albedo::Grey(albedo));
+                let scene = match walls {
+                    Some(w) => scene.with_walls(w),
+                    None => scene,
+                };
+                // the view projection, samples at the strata centres
+                let settings = TextonSettings {
+                    width: size,
+                    height: size,
+                    samples_per_pixel: samples,
+                    margin,
+                    projection: Projection::View,
+                    jitter_seed: None,
+                };
+                let renderer =
+                    TextonRenderer::new(rad(aperture_deg), &scene, &settings).map_err(js_err)?;
+                let image = renderer.render();
+                Ok(Texton { renderer, image })
+            }
+        }
+    };
+}
+
+texton_constructor! {
     /// Renders a `size × size` texton of a pit of albedo ρ and aperture Ψ (degrees; albedo first,
     /// then geometry, as [`Model::pitted`] and the core's `Pit::new`), source
-    /// (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …; stratified)
-    /// and `margin` orifice radii of plane around the orifice.
+    /// (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …;
+    /// stratified) and `margin` orifice radii of plane around the orifice.
     #[wasm_bindgen(constructor)]
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        albedo: f64,
-        aperture_deg: f64,
-        theta_i: f64,
-        phi_i: f64,
-        theta_o: f64,
-        phi_o: f64,
-        size: usize,
-        samples: u32,
-        margin: f64,
-    ) -> Result<Texton, JsError> {
-        let (i, e) = directions(theta_i, phi_i, theta_o, phi_o)?;
-        let scene = Scene::new(i, e, Albedo::Grey(albedo));
-        Texton::render(&scene, aperture_deg, size, samples, margin)
-    }
+    fn new() walls None
+}
+
+texton_constructor! {
     /// As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX
     /// roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of the
     /// lobes is path traced with `paths` paths per sample (fixed seeds; `pitted::imaging::glossy`).
-    #[allow(clippy::too_many_arguments)]
-    pub fn glossy(
-        albedo: f64,
-        aperture_deg: f64,
-        theta_i: f64,
-        phi_i: f64,
-        theta_o: f64,
-        phi_o: f64,
-        size: usize,
-        samples: u32,
-        margin: f64,
-        specular: f64,
-        roughness: f64,
-        ior: f64,
-        paths: u32,
-    ) -> Result<Texton, JsError> {
-        let (i, e) = directions(theta_i, phi_i, theta_o, phi_o)?;
-        let walls = GlossyWalls::new(specular, roughness, ior)
+    fn glossy(specular: f64, roughness: f64, ior: f64, paths: u32) walls Some(
+        GlossyWalls::new(specular, roughness, ior)
             .and_then(|w| w.with_paths(paths))
-            .map_err(js_err)?;
-        let scene = Scene::new(i, e, Albedo::Grey(albedo)).with_walls(walls);
-        Texton::render(&scene, aperture_deg, size, samples, margin)
-    }
-    /// Shared body of the constructors: renders `scene` in the view projection, strata centres.
-    fn render(
-        scene: &Scene,
-        aperture_deg: f64,
-        size: usize,
-        samples: u32,
-        margin: f64,
-    ) -> Result<Texton, JsError> {
-        let settings = TextonSettings {
-            width: size,
-            height: size,
-            samples_per_pixel: samples,
-            margin,
-            projection: Projection::View,
-            jitter_seed: None,
-        };
-        let renderer = TextonRenderer::new(rad(aperture_deg), scene, &settings).map_err(js_err)?;
-        let image = renderer.render();
-        Ok(Texton { renderer, image })
-    }
+            .map_err(js_err)?,
+    )
+}
+
+#[wasm_bindgen]
+impl Texton {
     /// Standard error of [`Texton::pit_mean`]'s interreflected part (0 for matte walls).
     pub fn pit_mean_stderr(&self) -> f64 {
         self.image.orifice_multiple_stderr()
