@@ -219,10 +219,12 @@ pub struct Texton {
 /// margin)` and then `$arg`s, from which `$walls` makes the walls (`None`: matte): the one
 /// declaration of the arguments `new` and `glossy` share, and their one body.
 macro_rules! texton_constructor {
-    ($(#[$attr:meta])* fn $name:ident($($arg:ident: $ty:ty),*) walls $walls:expr) => {
+    ($(#[doc = $doc:literal])* $(#[wasm_bindgen($($bindgen:tt)*)])?
+        fn $name:ident($($arg:ident: $ty:ty),*) walls $walls:expr) => {
         #[wasm_bindgen]
         impl Texton {
-            $(#[$attr])*
+            $(#[doc = $doc])*
+            $(#[wasm_bindgen($($bindgen)*)])?
             #[allow(clippy::too_many_arguments)]
             pub fn $name(
                 albedo: f64,
@@ -261,19 +263,22 @@ macro_rules! texton_constructor {
     };
 }
 
+// The docs as `#[doc = "..."]`: a `///` comment reaches wasm-bindgen through the macro as a raw
+// string, which it copies into the JavaScript with its `r"` quotes.
 texton_constructor! {
-    /// Renders a `size × size` texton of a pit of albedo ρ and aperture Ψ (degrees; albedo first,
-    /// then geometry, as [`Model::pitted`] and the core's `Pit::new`), source
-    /// (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …;
-    /// stratified) and `margin` orifice radii of plane around the orifice.
+    #[doc = " Renders a `size × size` texton of a pit of albedo ρ and aperture Ψ (degrees; albedo"]
+    #[doc = " first, then geometry, as [`Model::pitted`] and the core's `Pit::new`), source"]
+    #[doc = " (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …;"]
+    #[doc = " stratified) and `margin` orifice radii of plane around the orifice."]
     #[wasm_bindgen(constructor)]
     fn new() walls None
 }
 
 texton_constructor! {
-    /// As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX
-    /// roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of the
-    /// lobes is path traced with `paths` paths per sample (fixed seeds; `pitted::imaging::glossy`).
+    #[doc = " As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX"]
+    #[doc = " roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of"]
+    #[doc = " the lobes is path traced with `paths` paths per sample (fixed seeds;"]
+    #[doc = " `pitted::imaging::glossy`)."]
     fn glossy(specular: f64, roughness: f64, ior: f64, paths: u32) walls Some(
         GlossyWalls::new(specular, roughness, ior)
             .and_then(|w| w.with_paths(paths))
