@@ -66,6 +66,7 @@ from __future__ import annotations
 import math
 import os
 import random
+import re
 import struct
 import tempfile
 from typing import Any, Dict, List, Tuple
@@ -247,19 +248,85 @@ def _cache_dir() -> str | None:
     return os.path.join(base, "pitted")
 
 
+#: The disk cache's default size limit, MB (``$PITTED_CACHE_MAX_MB`` overrides it): a matte table is
+#: 26 MB, a glossy lobe table 0.8 MB, so this keeps ~40 apertures.
+CACHE_MAX_MB = 1024.0
+
+
+def _cache_limit_bytes() -> float:
+    """The size limit of the disk cache in bytes, from ``$PITTED_CACHE_MAX_MB`` (a number ≥ 0) or
+    :data:`CACHE_MAX_MB`."""
+    text = os.environ.get("PITTED_CACHE_MAX_MB")
+    if text is None or text == "":
+        return CACHE_MAX_MB * 1e6
+    try:
+        mb = float(text)
+    except ValueError:
+        mb = math.nan
+    if not (math.isfinite(mb) and mb >= 0.0):
+        raise ValueError(f"PITTED_CACHE_MAX_MB must be a number of megabytes >= 0, got {text!r}")
+    return mb * 1e6
+
+
+#: The cache's file names: ``<table name>-v<version>.npy``.
+_CACHE_FILE = re.compile(r"-v(\d+)\.npy$")
+
+
+def _prune_cache(folder: str, keep: str) -> None:
+    """Removes tables of another :data:`TABLE_VERSION` (never read again), then the least recently
+    used tables until the cache fits its limit (:func:`_cache_limit_bytes`); ``keep`` (the file
+    just written) stays. Only this cache's own ``*-v<N>.npy`` files are touched; files that vanish
+    meanwhile (another process pruning) are skipped."""
+    entries = []
+    for entry in os.scandir(folder):
+        match = _CACHE_FILE.search(entry.name)
+        if match is None or not entry.is_file(follow_symlinks=False):
+            continue
+        try:
+            if int(match.group(1)) != TABLE_VERSION:
+                os.remove(entry.path)
+                continue
+            if entry.path != keep:
+                stat = entry.stat(follow_symlinks=False)
+                entries.append((stat.st_mtime, stat.st_size, entry.path))
+        except OSError:
+            continue
+    limit = _cache_limit_bytes()
+    try:
+        total = os.path.getsize(keep) + sum(size for _, size, _ in entries)
+    except OSError:
+        return
+    for _, size, path in sorted(entries):
+        if total <= limit:
+            break
+        try:
+            os.remove(path)
+        except OSError:
+            continue
+        total -= size
+
+
 def _disk_cached(name: str, fill: Any) -> np.ndarray:
-    """``fill()`` (a float64 array) through the disk cache under ``name``: read when present, else
-    computed and written atomically (a temporary file renamed into place; a cache that cannot be
-    written is skipped)."""
+    """``fill()`` (a float64 array) through the disk cache under ``name``: read when present (which
+    marks it recently used), else computed and written atomically (a temporary file renamed into
+    place; a cache that cannot be written is skipped), after which the cache is pruned to its size
+    limit, least recently used first (:func:`_prune_cache`)."""
     folder = _cache_dir()
     path = None if folder is None else os.path.join(folder, f"{name}-v{TABLE_VERSION}.npy")
     if path is not None and os.path.isfile(path):
         try:
-            return np.load(path)
+            table = np.load(path)
         except (OSError, ValueError):
             pass  # unreadable or truncated by another process: fill it again
+        else:
+            try:
+                os.utime(path)  # the eviction order is by modification time
+            except OSError:
+                pass
+            return table
+    limit = _cache_limit_bytes()  # a malformed limit is an error before the long fill
     table = fill()
-    if path is not None:
+    if path is not None and limit > 0.0:
         tmp = None
         try:
             os.makedirs(folder, exist_ok=True)
@@ -267,6 +334,8 @@ def _disk_cached(name: str, fill: Any) -> np.ndarray:
             with os.fdopen(fd, "wb") as fh:
                 np.save(fh, table)
             os.replace(tmp, path)
+            tmp = None
+            _prune_cache(folder, path)
         except OSError:
             if tmp is not None:
                 try:
