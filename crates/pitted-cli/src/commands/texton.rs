@@ -197,7 +197,8 @@ fn texton_models(
     let eval = |rho: f64, cov: f64| -> Result<(f64, f64), pitted::Error> {
         let s = Surface::new(rho, cov, pitted::ApertureDistribution::Single(aperture))?;
         let f = match &scene.walls {
-            Some(w) if w.specular() > 0.0 => {
+            Some(w) if w.wall().specular() > 0.0 => {
+                let w = w.wall();
                 let g = GlossySurface::new(s, w.specular(), w.roughness(), w.ior())?;
                 Glossy::new(g).checked_eval(&scene.incident, &scene.exitant)?
             }

@@ -62,9 +62,8 @@ pub const MAX_GLOSSY_PATHS: u32 = 4096;
 /// tracing of the interreflected light (module documentation of `imaging::glossy`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GlossyWalls {
-    specular: f64,
-    roughness: f64,
-    ior: f64,
+    /// The wall with body albedo 0: an image's body albedo is the scene's, per albedo sample.
+    wall: Wall,
     paths: u32,
     seed: u64,
 }
@@ -74,7 +73,7 @@ impl GlossyWalls {
     /// for s > 0: its highlight under a point source has no area), `ior` η ∈ (1, 3]; one path per
     /// sample, seed 1.
     pub fn new(specular: f64, roughness: f64, ior: f64) -> Result<GlossyWalls, Error> {
-        Wall::new(0.5, specular, roughness, ior)?;
+        let wall = Wall::new(0.0, specular, roughness, ior)?;
         if specular > 0.0 && roughness == 0.0 {
             return Err(Error::out_of_range(
                 "roughness",
@@ -83,9 +82,7 @@ impl GlossyWalls {
             ));
         }
         Ok(GlossyWalls {
-            specular,
-            roughness,
-            ior,
+            wall,
             paths: 1,
             seed: 1,
         })
@@ -107,17 +104,10 @@ impl GlossyWalls {
         self.seed = seed;
         self
     }
-    /// Specular weight s.
-    pub fn specular(&self) -> f64 {
-        self.specular
-    }
-    /// GGX roughness α.
-    pub fn roughness(&self) -> f64 {
-        self.roughness
-    }
-    /// Index of refraction η.
-    pub fn ior(&self) -> f64 {
-        self.ior
+    /// The wall material (specular weight s, GGX roughness α, index η) with body albedo 0: an
+    /// image's body albedo is the scene's (`wall().with_albedo(ρ)` for the whole wall).
+    pub fn wall(&self) -> &Wall {
+        &self.wall
     }
     /// Interreflection paths per sample.
     pub fn paths(&self) -> u32 {
@@ -126,10 +116,6 @@ impl GlossyWalls {
     /// Seed of the interreflection paths.
     pub fn seed(&self) -> u64 {
         self.seed
-    }
-    /// The wall of MATH.md §8 with body albedo `albedo`.
-    pub fn wall(&self, albedo: f64) -> Result<Wall, Error> {
-        Wall::new(albedo, self.specular, self.roughness, self.ior)
     }
 }
 
@@ -140,7 +126,8 @@ pub(crate) fn model_brdf(
     walls: &GlossyWalls,
     scene: &Scene,
 ) -> Result<f64, Error> {
-    let g = GlossySurface::new(surface, walls.specular, walls.roughness, walls.ior)?;
+    let w = walls.wall;
+    let g = GlossySurface::new(surface, w.specular(), w.roughness(), w.ior())?;
     Ok(Glossy::new(g)
         .checked_eval(&scene.incident, &scene.exitant)?
         .total)
@@ -200,7 +187,7 @@ impl GlossyShade {
                 format!("at most {MAX_ALBEDO_SAMPLES} albedo samples for glossy walls"),
             ));
         }
-        let s = walls.specular;
+        let s = walls.wall.specular();
         let body_max = samples
             .iter()
             .fold(0.0f64, |m, &(r, _)| m.max((1.0 - s) * r));
@@ -211,8 +198,8 @@ impl GlossyShade {
         };
         let mut g = GlossyShade {
             s,
-            ior: walls.ior,
-            wall: walls.wall(0.0)?,
+            ior: walls.wall.ior(),
+            wall: walls.wall,
             body_albedo: samples.iter().map(|&(r, _)| (1.0 - s) * r).collect(),
             weights: samples.iter().map(|&(_, w)| w).collect(),
             white: channels.combine(|_| 1.0),

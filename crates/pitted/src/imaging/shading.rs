@@ -108,7 +108,7 @@ impl Shader {
         let ci = frame.cos_theta_i();
         let single_factor = channels.combine(|rho| rho / PI);
         let gloss = match &scene.walls {
-            Some(w) if w.specular() > 0.0 => {
+            Some(w) if w.wall().specular() > 0.0 => {
                 Some(GlossyShade::new(w, &channels, apertures, frame.incident)?)
             }
             _ => None,
@@ -117,13 +117,13 @@ impl Shader {
             None => single_factor.map(|a| a * ci),
             // the plane between the pits is the same glossy wall (MATH.md §8), normal n = z
             Some(g) => {
-                let s = scene.walls.as_ref().map_or(0.0, |w| w.specular());
+                let s = scene.walls.as_ref().map_or(0.0, |w| w.wall().specular());
                 let lobe = g.weighted_lobe(Vec3::Z, frame.incident, frame.exitant);
                 std::array::from_fn(|c| ((1.0 - s) * single_factor[c] + lobe * g.white[c]) * ci)
             }
         };
         let single_factor = match &scene.walls {
-            Some(w) if gloss.is_some() => single_factor.map(|a| (1.0 - w.specular()) * a),
+            Some(w) if gloss.is_some() => single_factor.map(|a| (1.0 - w.wall().specular()) * a),
             _ => single_factor,
         };
         let apertures = apertures
