@@ -6,22 +6,18 @@
 
 use assert_cmd::Command;
 mod common;
-use common::{check_errors, curet_dir, json, nist_file, output_of, pitted, stdout, words};
-use std::path::PathBuf;
+use common::{check_errors, curet_dir, json, nist_file, output_of, pitted, stdout, with, words};
+
+/// `pitted fit --curet-dir CURET` followed by the words of `rest`.
+fn fit_curet<'a>(curet: &'a str, rest: &'a str) -> Vec<&'a str> {
+    with(&["fit", "--curet-dir", curet], &words(rest))
+}
 
 #[test]
 fn one_sample_json_has_the_documented_keys() {
     let Some(curet) = curet_dir() else { return };
     let dir = curet.clone();
-    let v = json(&[
-        "fit",
-        "--curet-dir",
-        &dir,
-        "--sample",
-        "11",
-        "--model",
-        "pitted",
-    ]);
+    let v = json(&fit_curet(&dir, "--sample 11 --model pitted"));
     for key in ["model", "params", "stderr", "rms", "rel_rms", "n"] {
         assert!(v.get(key).is_some(), "missing key {key} in {v}");
     }
@@ -42,7 +38,7 @@ fn one_sample_json_has_the_documented_keys() {
     assert!(v.get("residuals").is_none());
 
     // --model all: an array of four fits, in the documented order; residuals on request
-    let all = json(&["fit", "--curet-dir", &dir, "--sample", "11", "--residuals"]);
+    let all = json(&fit_curet(&dir, "--sample 11 --residuals"));
     let fits = all.as_array().unwrap();
     let models: Vec<&str> = fits.iter().map(|f| f["model"].as_str().unwrap()).collect();
     assert_eq!(
@@ -73,7 +69,7 @@ fn curet_dir_comes_from_the_environment() {
 #[test]
 fn text_report_names_the_sample_and_the_best_model() {
     let Some(curet) = curet_dir() else { return };
-    let text = stdout(&["fit", "--curet-dir", &curet, "--sample", "61"]);
+    let text = stdout(&fit_curet(&curet, "--sample 61"));
     assert!(
         text.starts_with("CUReT sample 61: 165 measurements (40 missing values skipped)"),
         "{text}"
@@ -180,15 +176,7 @@ fn all_samples_write_csv_and_markdown() {
         }
     }
     // sample 11 row of the pitted model agrees with a single fit
-    let single = json(&[
-        "fit",
-        "--curet-dir",
-        &curet,
-        "--sample",
-        "11",
-        "--model",
-        "pitted",
-    ]);
+    let single = json(&fit_curet(&curet, "--sample 11 --model pitted"));
     let row = rows
         .iter()
         .find(|r| &r[0] == "11" && &r[1] == "pitted")
@@ -214,44 +202,12 @@ fn all_samples_write_csv_and_markdown() {
 #[test]
 fn markdown_goes_to_stdout_by_default() {
     let Some(curet) = curet_dir() else { return };
-    let text = stdout(&["fit", "--curet-dir", &curet, "--all", "--starts", "1"]);
+    let text = stdout(&fit_curet(&curet, "--all --starts 1"));
     assert!(text.starts_with("| sample |"), "{text}");
 }
 
 #[test]
-fn errors_exit_with_one_line() {
-    // A malformed user file: line and column
-    let tmp = tempfile::tempdir().unwrap();
-    let bad: PathBuf = tmp.path().join("bad.csv");
-    std::fs::write(
-        &bad,
-        "theta_i,phi_i,theta_o,phi_o,brdf\n10,0,20,0,0.1\n10,0,20,0,abc\n",
-    )
-    .unwrap();
-    let out = tmp.path().join("t.csv");
-    let vars = [
-        ("bad", bad.to_str().unwrap()),
-        ("out", out.to_str().unwrap()),
-    ];
-    check_errors(
-        &vars,
-        &[
-            (
-                "fit --curet-dir /nonexistent/curet --sample 11",
-                1,
-                "cannot be read",
-            ),
-            ("fit --sample 11 --data x.csv", 2, "cannot be used with"),
-            ("fit --data {bad}", 1, "line 3, column 11"),
-            // a failed --all leaves no partial CSV behind
-            (
-                "fit --curet-dir /nonexistent/curet --all -o {out}",
-                1,
-                "cannot be read",
-            ),
-        ],
-    );
-    assert!(!out.exists());
+fn errors_with_the_measured_data_exit_with_one_line() {
     let Some(curet) = curet_dir() else { return };
     let Some(nist) = nist_file() else { return };
     check_errors(
@@ -303,30 +259,11 @@ fn specular_cone_is_left_out() {
     let dir = curet.clone();
     let db = pitted::measured::curet::load(&dir).unwrap();
     let kept = pitted::measured::without_specular(&db.sample(11).unwrap(), 20f64.to_radians());
-    let v = json(&[
-        "fit",
-        "--curet-dir",
-        &dir,
-        "--sample",
-        "11",
-        "--model",
-        "lambert",
-        "--exclude-specular",
-        "20",
-    ]);
+    let args = fit_curet(&dir, "--sample 11 --model lambert --exclude-specular 20");
+    let v = json(&args);
     assert_eq!(v["n"].as_u64().unwrap() as usize, kept.len());
     assert!(kept.len() < 205);
-    let text = stdout(&[
-        "fit",
-        "--curet-dir",
-        &dir,
-        "--sample",
-        "11",
-        "--model",
-        "lambert",
-        "--exclude-specular",
-        "20",
-    ]);
+    let text = stdout(&args);
     assert!(
         text.contains("of the specular direction left out"),
         "{text}"
@@ -352,11 +289,17 @@ fn lambertian_rows(n: usize) -> String {
 }
 
 #[test]
-fn hostile_files_fail_with_one_line() {
+fn errors_exit_with_one_line() {
+    // usage, a missing database and hostile user files: no measured data needed
     let dir = tempfile::tempdir().unwrap();
     let mut huge = b"10,0,20,0,0.3\n10,0,20,0,0.".to_vec();
     huge.extend_from_slice(&vec![b'1'; 3 << 20]);
     let files = [
+        // a malformed value: line and column
+        (
+            "bad",
+            b"theta_i,phi_i,theta_o,phi_o,brdf\n10,0,20,0,0.1\n10,0,20,0,abc\n".to_vec(),
+        ),
         ("neg", b"10,0,20,0,0.3\n10,0,30,0,-5.11\n".to_vec()),
         ("inf", b"10,0,20,0,0.3\n10,0,30,0,inf\n".to_vec()),
         ("zeros", "10,0,20,0,0\n".repeat(30).into_bytes()),
@@ -375,9 +318,24 @@ fn hostile_files_fail_with_one_line() {
         .collect();
     let mut vars: Vec<(&str, &str)> = paths.iter().map(|(n, p)| (*n, p.as_str())).collect();
     vars.push(("folder", dir.path().to_str().unwrap()));
+    let out = dir.path().join("t.csv");
+    vars.push(("out", out.to_str().unwrap()));
     check_errors(
         &vars,
         &[
+            (
+                "fit --curet-dir /nonexistent/curet --sample 11",
+                1,
+                "cannot be read",
+            ),
+            ("fit --sample 11 --data x.csv", 2, "cannot be used with"),
+            // a failed --all leaves no partial CSV behind
+            (
+                "fit --curet-dir /nonexistent/curet --all -o {out}",
+                1,
+                "cannot be read",
+            ),
+            ("fit --data {bad}", 1, "line 3, column 11"),
             // measurements that are not a BRDF
             (
                 "fit --data {neg}",
@@ -417,6 +375,7 @@ fn hostile_files_fail_with_one_line() {
             ("fit --data {folder}", 1, "cannot be read"),
         ],
     );
+    assert!(!out.exists());
 }
 
 #[test]
