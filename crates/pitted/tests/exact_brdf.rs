@@ -227,7 +227,10 @@ fn exact_matches_independent_quadrature_on_random_geometries() {
 
 #[test]
 fn degenerate_configurations_match_quadrature() {
-    let cases: Vec<(f64, f64, f64, f64, &str)> = vec![
+    // (Ψ, θi, θo, Δφ) in degrees at a configuration where the evaluator changes branch, each also
+    // with θi or θo moved 1e-7° to either side (inside [0°, 90°]), so that both branches meet the
+    // quadrature next to it
+    let cases = [
         (90.0, 0.0, 0.0, 0.0, "hemisphere, normal incidence and view"),
         (90.0, 0.0, 35.0, 70.0, "hemisphere, normal incidence"),
         (90.0, 35.0, 0.0, 0.0, "hemisphere, normal view"),
@@ -241,31 +244,35 @@ fn degenerate_configurations_match_quadrature() {
             0.0,
             "shadow cap tangent to K (θi = 90° − Ψ)",
         ),
-        (30.0, 60.0 - 1e-7, 10.0, 0.0, "just before tangency"),
-        (30.0, 60.0 + 1e-7, 10.0, 0.0, "just after tangency"),
         (45.0, 30.0, 30.0, 180.0, "forward, equal angles"),
         (90.0, 30.0, 60.0, 180.0, "hemisphere forward, α + β = 90°"),
-        (
-            90.0,
-            30.0,
-            59.999999,
-            180.0,
-            "hemisphere forward, α + β just below 90°",
-        ),
         // near grazing incidence: tests/edges.rs, against its quadrature in distance from the rim
         (5.0, 80.0, 80.0, 180.0, "small aperture, oblique forward"),
         (0.2, 30.0, 40.0, 90.0, "tiny aperture"),
     ];
+    let moves = [
+        (0.0, 0.0),
+        (-1e-7, 0.0),
+        (1e-7, 0.0),
+        (0.0, -1e-7),
+        (0.0, 1e-7),
+    ];
     for (psi, ti, to, dphi, what) in cases {
-        let (psi, ti, to, dphi) = (deg(psi), deg(ti), deg(to), deg(dphi));
-        let v = exact_parts(psi, 0.7, ti, to, dphi);
-        let reference = reference_single(psi, 0.7, ti, to, dphi);
-        let err = (v.single - reference).abs() / v.total;
-        assert!(
-            v.total.is_finite() && err <= 1e-10,
-            "{what}: {} vs {reference} ({err:e})",
-            v.single
-        );
+        for (dti, dto) in moves {
+            let (ti, to) = (ti + dti, to + dto);
+            if ti < 0.0 || to < 0.0 {
+                continue;
+            }
+            let (psi, ti, to, dphi) = (deg(psi), deg(ti), deg(to), deg(dphi));
+            let v = exact_parts(psi, 0.7, ti, to, dphi);
+            let reference = reference_single(psi, 0.7, ti, to, dphi);
+            let err = (v.single - reference).abs() / v.total;
+            assert!(
+                v.total.is_finite() && err <= 1e-10,
+                "{what} (θi {dti:+e}°, θo {dto:+e}°): {} vs {reference} ({err:e})",
+                v.single
+            );
+        }
     }
 }
 
