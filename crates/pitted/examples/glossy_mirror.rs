@@ -3,6 +3,10 @@
 //! compares the pure-specular chains (s = 1, black body) for α = 0.01…0.2; `[paths] full` compares
 //! the whole mirror model (s < 1 included) with path tracing at α = 0.01.
 
+#[path = "../tests/common/geometries.rs"]
+mod geometries;
+
+use geometries::GEOMETRIES;
 use pitted::brdf::glossy::{mirror_pit_chains, Glossy, GlossyPathTrace, GlossySurface};
 use pitted::{Brdf, Direction, Surface};
 
@@ -11,17 +15,8 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(1_000_000);
-    let geometries = [
-        (0.0, 0.0, 10.0, 0.0),
-        (10.0, 0.0, 20.0, 30.0),
-        (30.0, 0.0, 30.0, 180.0),
-        (45.0, 0.0, 30.0, 90.0),
-        (60.0, 0.0, 50.0, 0.0),
-        (75.0, 0.0, 70.0, 180.0),
-        (80.0, 0.0, 60.0, 150.0),
-    ];
     if std::env::args().nth(2).as_deref() == Some("full") {
-        full(paths, &geometries);
+        full(paths, &GEOMETRIES);
         return;
     }
     println!("psi alpha | ti phi_i to phi_o | chords(k>=2) pt_multiple stderr | z");
@@ -30,7 +25,7 @@ fn main() {
             let surface = Surface::single(0.0, psi.to_radians()).unwrap();
             let g = GlossySurface::new(surface, 1.0, alpha, 1.5).unwrap();
             let pt = GlossyPathTrace::new(g.clone(), paths, 7).unwrap();
-            for &(ti, pi, to, po) in &geometries {
+            for &(ti, pi, to, po) in &GEOMETRIES {
                 let i = Direction::from_degrees(ti, pi).unwrap();
                 let e = Direction::from_degrees(to, po).unwrap();
                 let c = mirror_pit_chains(psi.to_radians(), g.wall(), &i, &e, 2);

@@ -2,9 +2,12 @@
 //! closed form (s = 0), brute-force path tracing in units of its standard error (fixed seeds),
 //! identities (reciprocity, energy, the mirror limit), and a midpoint-rule quadrature written here.
 
+#[path = "common/geometries.rs"]
+mod geometries;
 #[path = "common/midpoint.rs"]
 mod midpoint;
 
+use geometries::GEOMETRIES;
 use midpoint::polar_midpoint;
 use pitted::brdf::glossy::{fresnel_dielectric, GlossyPathTrace, GlossySurface, Wall};
 use pitted::{Brdf, Direction, Exact, Surface};
@@ -21,18 +24,6 @@ fn glossy(rho: f64, psi_deg: f64, cov: f64, s: f64, alpha: f64) -> GlossySurface
         .unwrap();
     GlossySurface::new(surface, s, alpha, 1.5).unwrap()
 }
-
-/// Geometries (θi, φi, θo, φo) in degrees: normal, plane of incidence both sides, off-plane, near
-/// the mirror direction, grazing.
-const GEOMETRIES: [(f64, f64, f64, f64); 7] = [
-    (0.0, 0.0, 0.0, 0.0),
-    (30.0, 0.0, 20.0, 0.0),
-    (30.0, 0.0, 25.0, 180.0),
-    (45.0, 0.0, 30.0, 90.0),
-    (60.0, 10.0, 58.0, 185.0),
-    (70.0, 0.0, 75.0, 170.0),
-    (80.0, 0.0, 40.0, 120.0),
-];
 
 #[test]
 fn matte_wall_reproduces_exact_to_1e12() {
@@ -67,7 +58,7 @@ fn wall_parameters_are_validated() {
 #[test]
 fn single_scattering_is_reciprocal() {
     let g = glossy(0.6, 70.0, 1.0, 0.7, 0.25);
-    for &(ti, pi, to, po) in &GEOMETRIES[1..] {
+    for &(ti, pi, to, po) in &GEOMETRIES {
         let a = g.single_scattering(&dir(ti, pi), &dir(to, po), 1e-11);
         let b = g.single_scattering(&dir(to, po), &dir(ti, pi), 1e-11);
         assert!((a - b).abs() <= 1e-9 * a, "{ti} {to}: {a} vs {b}");
@@ -122,7 +113,7 @@ fn mirror_limit_is_continuous() {
     // α → 0: the lobe's single scattering tends to the closed-form mirror limit
     let mirror = glossy(0.5, 80.0, 1.0, 1.0, 0.0);
     let nearly = glossy(0.5, 80.0, 1.0, 1.0, 1e-4);
-    for &(ti, pi, to, po) in &GEOMETRIES[1..] {
+    for &(ti, pi, to, po) in &GEOMETRIES {
         let (i, e) = (dir(ti, pi), dir(to, po));
         let a = mirror.single_scattering(&i, &e, 1e-9);
         let b = nearly.single_scattering(&i, &e, 1e-9);
@@ -251,7 +242,7 @@ fn full_model_is_reciprocal_and_conserves_energy() {
     assert!(a1 < 1.0 && a1 > 0.4, "{a1}");
     // reciprocal to the cubature's tolerance (the cubature runs about h = (i + e)/|i + e|)
     let m = Glossy::new(glossy(1.0, 70.0, 1.0, 0.7, 0.3)).with_tolerance(1e-11);
-    for &(ti, pi, to, po) in &GEOMETRIES[1..] {
+    for &(ti, pi, to, po) in &GEOMETRIES {
         let a = m.eval(&dir(ti, pi), &dir(to, po)).total;
         let b = m.eval(&dir(to, po), &dir(ti, pi)).total;
         assert!((a - b).abs() <= 1e-9 * a, "{ti} {to}: {a} vs {b}");
