@@ -277,8 +277,9 @@ let wasm_bindgen = (function(exports) {
         }
         /**
          * As the constructor, with glossy walls (MATH.md §8): specular weight s ∈ [0, 1], GGX
-         * roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of the
-         * lobes is path traced with `paths` paths per sample (fixed seeds; `pitted::imaging::glossy`).
+         * roughness α ∈ (0, 1] (0 only with s = 0) and index η ∈ (1, 3]; the interreflection of
+         * the lobes is path traced with `paths` paths per sample (fixed seeds;
+         * `pitted::imaging::glossy`).
          * @param {number} albedo
          * @param {number} aperture_deg
          * @param {number} theta_i
@@ -352,10 +353,10 @@ let wasm_bindgen = (function(exports) {
             return ret;
         }
         /**
-         * Renders a `size × size` texton of a pit of albedo ρ and aperture Ψ (degrees; albedo first,
-         * then geometry, as [`Model::pitted`] and the core's `Pit::new`), source
-         * (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …; stratified)
-         * and `margin` orifice radii of plane around the orifice.
+         * Renders a `size × size` texton of a pit of albedo ρ and aperture Ψ (degrees; albedo
+         * first, then geometry, as [`Model::pitted`] and the core's `Pit::new`), source
+         * (θi, φi), viewer (θo < 90°, φo), degrees, with `samples` per pixel (1, 4, 9, 16, …;
+         * stratified) and `margin` orifice radii of plane around the orifice.
          * @param {number} albedo
          * @param {number} aperture_deg
          * @param {number} theta_i
