@@ -14,7 +14,7 @@ pub use landing::LandingTable;
 
 pub(crate) use multiple::multiple_hybrid;
 pub use multiple::LobeAlbedo;
-pub use pathtrace::{GlossyEstimate, GlossyPathTrace};
+pub use pathtrace::{word_class, GlossyEstimate, GlossyPathTrace, WordEstimate, WORD_CLASSES};
 pub use single::{flat_wall, glossy_pit_single};
 pub(crate) use single::{frame, pit_lobe_single, Rule};
 pub(crate) use sum::flat_lobe_vectors;
@@ -194,6 +194,39 @@ impl Brdf for Glossy {
             });
         }
         Ok(())
+    }
+}
+
+impl Glossy {
+    /// The hybrid closure's multiple scattering split by bounce word (the classes of
+    /// [`WORD_CLASSES`], light order), sr⁻¹, coverage and aperture weights included; for
+    /// comparison with [`GlossyPathTrace::estimate_by_word`]. All zero for s = 0 (the matte
+    /// model has no lobe words and its body words are not split) and for mirror walls.
+    pub fn multiple_by_word(&self, incident: &Direction, exitant: &Direction) -> Vec<f64> {
+        let mut out = vec![0.0; WORD_CLASSES.len()];
+        let wall = &self.surface.wall;
+        let (s, cov) = (wall.specular(), self.surface.surface.coverage());
+        if s == 0.0 || wall.is_mirror() || cov == 0.0 {
+            return out;
+        }
+        let (i, e) = single::frame(incident, exitant);
+        let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+        let body = (1.0 - s) * wall.albedo();
+        for (k, &(aperture, w)) in self.surface.surface.aperture_nodes().iter().enumerate() {
+            if let Some(t) = self.landing.get(k).and_then(Option::as_ref) {
+                let words = multiple::hybrid_words(
+                    aperture,
+                    body,
+                    s,
+                    (t.landing(ti), t.landing(te), t.intermediate()),
+                    (t.reflected(ti), t.reflected(te), self.lobe.hemispherical()),
+                );
+                for (o, v) in out.iter_mut().zip(words) {
+                    *o += cov * w * v;
+                }
+            }
+        }
+        out
     }
 }
 

@@ -300,3 +300,55 @@ pub(crate) fn pit_multiple_albedo(
     }
     closure.0
 }
+
+/// The hybrid closure split by bounce word (the classes of [`super::WORD_CLASSES`], light order),
+/// sr⁻¹, for comparison with the path tracer's split: the landing closure gives a word of n letters
+/// the product of its letters' factors (first `b h` or `s T(θi)`, last `b h` or `s T(θo)`, between
+/// them `b h` or `s τ̄`) times `sin²Ψ / (4π h²)`; the pure-lobe words take the effective-albedo
+/// factors (`s ⟨A⟩_lit(θi)`, `s ⟨A⟩_lit(θo)`, `s Ā h` between) times `sin²Ψ / (4π)`. The two
+/// classes of longer words are the closure's sums less its words of two and three letters.
+pub(crate) fn hybrid_words(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    landing: (f64, f64, f64),
+    lit: (f64, f64, f64),
+) -> [f64; 14] {
+    let mut out = [0.0; 14];
+    let Some((h, sin2)) = orifice_factors(aperture) else {
+        return out;
+    };
+    let (t_i, t_e, tau) = landing;
+    let (a_i, a_e, a_bar) = lit;
+    for (len, base) in [(2u32, 0usize), (3, 4)] {
+        for k in 0..(1usize << len) {
+            // class index k: the first letter is the most significant bit, 1 = lobe
+            let letter = |j: u32| (k >> (len - 1 - j)) & 1 == 1;
+            let pure = (0..len).all(letter);
+            let mut v = if pure {
+                sin2 / (4.0 * PI)
+            } else {
+                sin2 / (4.0 * PI * h * h)
+            };
+            for j in 0..len {
+                let f = match (letter(j), pure, j) {
+                    (false, _, _) => body * h,
+                    (true, false, 0) => s * t_i,
+                    (true, true, 0) => s * a_i,
+                    (true, false, j) if j == len - 1 => s * t_e,
+                    (true, true, j) if j == len - 1 => s * a_e,
+                    (true, false, _) => s * tau,
+                    (true, true, _) => s * a_bar * h,
+                };
+                v *= f;
+            }
+            out[base + k] = v;
+        }
+    }
+    let with_body = with_a_body_bounce(multiple_from_landing(aperture, body, s, landing));
+    let pure = (s * a_i) * (s * a_e) * sin2 / (4.0 * PI * (1.0 - s * a_bar * h));
+    let short_body: f64 = (0..12).filter(|&k| k != 3 && k != 11).map(|k| out[k]).sum();
+    out[12] = with_body - short_body;
+    out[13] = pure - out[3] - out[11];
+    out
+}

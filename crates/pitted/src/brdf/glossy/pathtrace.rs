@@ -197,3 +197,193 @@ impl Brdf for GlossyPathTrace {
         v
     }
 }
+
+/// The bounce-word classes of [`GlossyPathTrace::estimate_by_word`], in light order (the first
+/// letter is the first wall hit after the source, the last the one the viewer sees; B a body
+/// bounce, L a lobe bounce): every word of two and three letters, then the longer words with and
+/// without a body bounce.
+pub const WORD_CLASSES: [&str; 14] = [
+    "BB", "BL", "LB", "LL", "BBB", "BBL", "BLB", "BLL", "LBB", "LBL", "LLB", "LLL", "4+ with B",
+    "4+ pure L",
+];
+
+/// The class (index into [`WORD_CLASSES`]) of a word of `len` ≥ 2 letters whose bit k (light
+/// order) is 1 for a lobe bounce.
+pub fn word_class(bits: u64, len: u32) -> usize {
+    match len {
+        0 | 1 => usize::MAX,
+        // two letters: BB, BL, LB, LL read as binary with the first letter most significant
+        2 => (((bits & 1) << 1) | ((bits >> 1) & 1)) as usize,
+        3 => 4 + (((bits & 1) << 2) | (bits & 2) | ((bits >> 2) & 1)) as usize,
+        _ => {
+            let all_lobe = len >= 64 || bits == (1u64 << len) - 1;
+            if all_lobe {
+                13
+            } else {
+                12
+            }
+        }
+    }
+}
+
+/// A path-traced estimate of the multiple scattering split by bounce word (MATH.md §8), sr⁻¹:
+/// `classes[k]` is the contribution of the words of class [`WORD_CLASSES`]`[k]`, with its standard
+/// error; `multiple` their sum.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WordEstimate {
+    /// `(mean, standard error)` per class of [`WORD_CLASSES`].
+    pub classes: Vec<(f64, f64)>,
+    /// The multiple scattering in all (the sum of the classes).
+    pub multiple: f64,
+    /// Standard error of `multiple`.
+    pub multiple_stderr: f64,
+}
+
+impl GlossyPathTrace {
+    /// The multiple scattering split by bounce word: at every vertex one component (body or
+    /// lobe) is picked with a fixed probability and sampled alone (weight `f_c cos / (p_c pdf_c)`),
+    /// and the next-event estimate towards the source is split into its body and lobe parts, so
+    /// every class is estimated without bias, with its own standard error (MATH.md §8). The same
+    /// seed as [`GlossyPathTrace::estimate`], but a different estimator: the two agree within
+    /// their standard errors, not sample by sample.
+    pub fn estimate_by_word(&self, incident: &Direction, exitant: &Direction) -> WordEstimate {
+        let wall = *self.surface.wall();
+        let cov = self.surface.surface().coverage();
+        let (i, e) = frame_vectors(incident, exitant);
+        let nodes = self.surface.surface().aperture_nodes();
+        let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
+        let n_classes = WORD_CLASSES.len();
+        let mut sums = vec![(0.0, 0.0); n_classes];
+        let (mut t1, mut t2) = (0.0, 0.0);
+        let mut path = vec![0.0; n_classes];
+        for _ in 0..self.samples {
+            path.iter_mut().for_each(|v| *v = 0.0);
+            let aperture = nodes[pick(nodes, rng.random::<f64>())].0;
+            if i.z > 0.0 && e.z > 0.0 {
+                trace_words(&mut rng, aperture, &wall, i, e, self.max_bounces, &mut path);
+            }
+            let mut total = 0.0;
+            for (s, &v) in sums.iter_mut().zip(&path) {
+                let v = v / i.z;
+                s.0 += v;
+                s.1 += v * v;
+                total += v;
+            }
+            t1 += total;
+            t2 += total * total;
+        }
+        let n = self.samples as f64;
+        let stat = |a: f64, b: f64| {
+            let var = ((b / n - (a / n) * (a / n)) * n / (n - 1.0)).max(0.0);
+            (cov * a / n, cov * (var / n).sqrt())
+        };
+        let (multiple, multiple_stderr) = stat(t1, t2);
+        WordEstimate {
+            classes: sums.iter().map(|&(a, b)| stat(a, b)).collect(),
+            multiple,
+            multiple_stderr,
+        }
+    }
+}
+
+/// One view path's multiple-scattering radiance per unit normal irradiance, added per word class
+/// into `out` (component-wise sampling; [`GlossyPathTrace::estimate_by_word`]).
+fn trace_words(
+    rng: &mut Pcg64Mcg,
+    aperture: f64,
+    wall: &Wall,
+    i: Vec3,
+    e: Vec3,
+    max_bounces: u32,
+    out: &mut [f64],
+) {
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let (x, y) = disc_point(rng, aperture.sin());
+    let mut p = sphere_exit(Vec3::new(x, y, 0.0), -e, center);
+    let mut wo = e;
+    let mut beta = 1.0;
+    let (s, rho, alpha) = (wall.specular(), wall.albedo(), wall.roughness());
+    let body = (1.0 - s) * rho;
+    let p_lobe = if s == 0.0 {
+        0.0
+    } else if body == 0.0 {
+        1.0
+    } else {
+        (s / (s + body)).clamp(0.05, 0.95)
+    };
+    // the eye-order components of the vertices so far: bit k set for a lobe bounce at vertex k
+    let mut eye_bits = 0u64;
+    let mut depth = 0u32;
+    loop {
+        let m = (center - p).normalized();
+        let cos_i = m.dot(i);
+        if depth >= 1 && cos_i > 0.0 && sphere_exit(p, i, center).z > 0.0 && m.dot(wo) > 0.0 {
+            // the vertex that sees the source is the first in light order: reverse the word
+            let len = depth + 1;
+            for (lobe, f) in [
+                (false, body / PI),
+                (true, s * wall.lobe(m, i, wo)),
+            ] {
+                if f > 0.0 {
+                    let eye = eye_bits | (u64::from(lobe) << depth.min(63));
+                    let bits = if len <= 64 {
+                        eye.reverse_bits() >> (64 - len)
+                    } else {
+                        eye
+                    };
+                    out[word_class(bits, len)] += beta * f * cos_i;
+                }
+            }
+        }
+        depth += 1;
+        if depth >= max_bounces || depth > 100_000 {
+            break;
+        }
+        let (b, c) = m.orthonormal_pair();
+        let cwo = m.dot(wo);
+        if cwo <= 0.0 {
+            break;
+        }
+        let lobe = rng.random::<f64>() < p_lobe;
+        let wi = if lobe {
+            let lo = Vec3::new(wo.dot(b), wo.dot(c), cwo);
+            let hl = sample_visible_normal(lo, alpha, [rng.random(), rng.random()]);
+            let h = b * hl.x + c * hl.y + m * hl.z;
+            h * (2.0 * wo.dot(h)) - wo
+        } else {
+            let r = rng.random::<f64>().sqrt();
+            let phi = 2.0 * PI * rng.random::<f64>();
+            b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt()
+        };
+        let cwi = m.dot(wi);
+        if cwi <= 0.0 {
+            break;
+        }
+        if lobe {
+            let h = (wi + wo).normalized();
+            let pdf = smith_g1(cwo, alpha) * ggx_distribution(m.dot(h), alpha) / (4.0 * cwo);
+            if pdf <= 0.0 {
+                break;
+            }
+            beta *= s * wall.lobe(m, wi, wo) * cwi / (p_lobe * pdf);
+            if depth <= 64 {
+                eye_bits |= 1u64 << (depth - 1);
+            }
+        } else {
+            beta *= body / (1.0 - p_lobe);
+        }
+        if depth >= 3 {
+            let q = beta.min(1.0);
+            if rng.random::<f64>() >= q {
+                break;
+            }
+            beta /= q;
+        }
+        let next = sphere_exit(p, wi, center);
+        if next.z > 0.0 {
+            break;
+        }
+        p = next;
+        wo = -wi;
+    }
+}
