@@ -1,6 +1,7 @@
 //! Accuracy of the glossy model's multiple scattering against path tracing (release only; prints a
-//! table): the hybrid closure (the model), the pure landing closure and the earlier effective-albedo
-//! closure, each as a fraction of the path-traced total, with the tracer's standard error.
+//! table and a summary): the patterned closure (the model), the hybrid closure, the pure landing
+//! closure and the earlier effective-albedo closure, each as a fraction of the path-traced total,
+//! with the tracer's standard error.
 //! `cargo run --release -p pitted --example glossy_accuracy [paths] [part/parts]`
 //! (part k of n runs every n-th wall, so that several processes share the sweep).
 
@@ -36,7 +37,9 @@ fn main() {
         (75.0, 0.0, 70.0, 180.0),
         (80.0, 0.0, 80.0, 150.0),
     ];
-    println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | (hybrid landing old − pt)/total (se/total) | mult: hybrid landing old pt");
+    println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | (patterned hybrid landing old − pt)/total (se/total) | mult: patterned hybrid landing old pt");
+    // per closure: (s, |error|/total) of every case
+    let mut errors: [Vec<(f64, f64)>; 4] = Default::default();
     let (mut worst_hyb, mut worst_new, mut worst_old): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for (k, &(rho, psi, s, alpha)) in walls.iter().enumerate() {
         if k % parts != part {
@@ -45,26 +48,33 @@ fn main() {
         let surface =
             Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
         let g = GlossySurface::new(surface, s, alpha, 1.5).unwrap();
-        let hybrid = Glossy::new(g.clone()).with_tolerance(1e-8);
+        let patterned = Glossy::new(g.clone()).with_tolerance(1e-8);
+        let hybrid = patterned.clone().with_closure(Closure::Hybrid);
         let model = hybrid.clone().with_closure(Closure::Landing);
         let old = hybrid.clone().with_closure(Closure::EffectiveAlbedo);
         let pt = GlossyPathTrace::new(g, paths, 1000 + k as u64).unwrap();
         for &(ti, pi, to, po) in &geometries {
             let i = Direction::new(f64::to_radians(ti), f64::to_radians(pi)).unwrap();
             let e = Direction::new(f64::to_radians(to), f64::to_radians(po)).unwrap();
+            let z = patterned.eval(&i, &e);
             let y = hybrid.eval(&i, &e);
             let v = model.eval(&i, &e);
             let o = old.eval(&i, &e);
             let est = pt.estimate(&i, &e);
             let t = est.single + est.multiple;
+            let rp = (z.total - t) / t;
             let (rh, rn, ro) = ((y.total - t) / t, (v.total - t) / t, (o.total - t) / t);
+            for (list, r) in errors.iter_mut().zip([rp, rh, rn, ro]) {
+                list.push((s, r.abs()));
+            }
             worst_hyb = worst_hyb.max(rh.abs());
             worst_new = worst_new.max(rn.abs());
             worst_old = worst_old.max(ro.abs());
             println!(
-                "{rho} {psi} {s} {alpha} | {ti} {pi} {to} {po} | {t:.6} {:.1e} | {rh:+.2e} {rn:+.2e} {ro:+.2e} (se {:.1e}) | {:.5} {:.5} {:.5} {:.5}",
+                "{rho} {psi} {s} {alpha} | {ti} {pi} {to} {po} | {t:.6} {:.1e} | {rp:+.2e} {rh:+.2e} {rn:+.2e} {ro:+.2e} (se {:.1e}) | {:.5} {:.5} {:.5} {:.5} {:.5}",
                 est.total_stderr,
                 est.total_stderr / t,
+                z.multiple,
                 y.multiple,
                 v.multiple,
                 o.multiple,
@@ -75,6 +85,41 @@ fn main() {
     println!(
         "worst |relative difference|: hybrid {worst_hyb:.2e}, landing {worst_new:.2e}, effective albedo {worst_old:.2e}"
     );
+    println!("closure | median p90 max | within 1e-3, 1e-2 | median by s (0.2 0.5 0.8 1)");
+    for (name, list) in ["patterned", "hybrid", "landing", "effective albedo"]
+        .iter()
+        .zip(&errors)
+    {
+        let sorted = |v: &mut Vec<f64>| v.sort_by(f64::total_cmp);
+        let mut all: Vec<f64> = list.iter().map(|x| x.1).collect();
+        sorted(&mut all);
+        if all.is_empty() {
+            continue;
+        }
+        let q = |v: &[f64], p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+        let by_s: Vec<String> = [0.2, 0.5, 0.8, 1.0]
+            .iter()
+            .map(|&s| {
+                let mut v: Vec<f64> = list.iter().filter(|x| x.0 == s).map(|x| x.1).collect();
+                sorted(&mut v);
+                if v.is_empty() {
+                    "-".into()
+                } else {
+                    format!("{:.1e}", q(&v, 0.5))
+                }
+            })
+            .collect();
+        println!(
+            "{name} | {:.2e} {:.2e} {:.2e} | {}/{n} {}/{n} | {}",
+            q(&all, 0.5),
+            q(&all, 0.9),
+            all[all.len() - 1],
+            all.iter().filter(|&&x| x <= 1e-3).count(),
+            all.iter().filter(|&&x| x <= 1e-2).count(),
+            by_s.join(" "),
+            n = all.len()
+        );
+    }
     if part != 0 {
         return;
     }

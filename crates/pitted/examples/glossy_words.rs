@@ -39,7 +39,9 @@ fn main() {
     let mut errors: Vec<Vec<f64>> = vec![Vec::new(); nc];
     let mut noise: Vec<Vec<f64>> = vec![Vec::new(); nc];
     let mut shares: Vec<Vec<f64>> = vec![Vec::new(); nc];
-    println!("rho psi s alpha | ti phi_i to phi_o | total | class: (model − pt)/total (se/total) ...");
+    println!(
+        "rho psi s alpha | ti phi_i to phi_o | total | class: (model − pt)/total (se/total) ..."
+    );
     for (k, &(rho, psi, s, alpha)) in walls.iter().enumerate() {
         if k % parts != part {
             continue;

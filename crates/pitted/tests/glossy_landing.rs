@@ -71,8 +71,14 @@ fn full_model_at_zero_specular_is_exact_and_the_closure_is_reciprocal() {
         let surface =
             Surface::new(0.7, 0.6, ApertureDistribution::Single(psi.to_radians())).unwrap();
         let matte = Exact::new(surface.clone());
-        // every closure: the default hybrid, the pure landing one, the effective-albedo one
-        for closure in [Closure::Hybrid, Closure::Landing, Closure::EffectiveAlbedo] {
+        // every closure: the default patterned one, the hybrid, the pure landing one, the
+        // effective-albedo one
+        for closure in [
+            Closure::Patterned,
+            Closure::Hybrid,
+            Closure::Landing,
+            Closure::EffectiveAlbedo,
+        ] {
             let zero = Glossy::new(GlossySurface::new(surface.clone(), 0.0, 0.3, 1.5).unwrap())
                 .with_closure(closure);
             let glossy = Glossy::new(GlossySurface::new(surface.clone(), 0.6, 0.2, 1.5).unwrap())

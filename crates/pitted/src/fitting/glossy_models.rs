@@ -1,6 +1,6 @@
 //! The glossy models fitted by Levenberg–Marquardt (issue 15, MATH.md §8):
 //! - `pitted-glossy` (ρ, Ψ, coverage c, s, α; η fixed at 1.5): the glossy pitted surface, exact single
-//!   scattering and the hybrid closure of the multiple scattering of [`crate::brdf::glossy`];
+//!   scattering and the patterned closure of the multiple scattering of [`crate::brdf::glossy`];
 //! - `oren-nayar-glossy` (σ, ρ, s, α, η): the physically bounded sum Oren–Nayar + s F(η) GGX(α),
 //!   s ≤ 1, η ∈ [1.05, 3];
 //! - `oren-nayar-ggx` (σ, ρ, ks, α): the unbounded sum, ks ∈ [0, 100], F exact at η = 1.5.
@@ -12,8 +12,8 @@
 use super::models::{single_factor_column, ParametricModel, MIN_APERTURE};
 use super::FittedBrdf;
 use crate::brdf::glossy::{
-    flat_lobe_vectors, frame, multiple_hybrid, pit_lobe_single, LandingTable, LobeAlbedo, Rule,
-    Wall,
+    flat_lobe_vectors, frame, multiple_hybrid, one_body_bounce_correction, pit_lobe_single,
+    LandingTable, LobeAlbedo, Rule, Wall,
 };
 use crate::brdf::{Brdf, OrenNayar, OrenNayarVariant};
 use crate::error::Error;
@@ -72,6 +72,9 @@ struct PitColumns {
     lit_in: Vec<f64>,
     lit_out: Vec<f64>,
     hemispherical: f64,
+    /// The patterned closure's exact one-body-bounce words less the landing closure's, per unit
+    /// body albedo b and weight s (the correction is b s times it).
+    one_body: Vec<f64>,
 }
 
 /// A cached column set keyed by the bits of (Ψ, α).
@@ -113,7 +116,11 @@ impl<'a> PittedGlossyModel<'a> {
         let mut landing_out = Vec::with_capacity(self.vectors.len());
         let mut lit_in = Vec::with_capacity(self.vectors.len());
         let mut lit_out = Vec::with_capacity(self.vectors.len());
+        let mut one_body = Vec::with_capacity(self.vectors.len());
         for &(i, e) in &self.vectors {
+            one_body.push(one_body_bounce_correction(
+                aperture, 1.0, 1.0, &landing, i, e,
+            ));
             lobe.push(pit_lobe_single(aperture, &wall, i, e, FIT_RULE));
             let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
             landing_in.push(landing.landing(ti));
@@ -130,6 +137,7 @@ impl<'a> PittedGlossyModel<'a> {
             lit_in,
             lit_out,
             hemispherical: table.hemispherical(),
+            one_body,
         });
         let mut recent = self.recent.borrow_mut();
         if recent.len() >= 12 {
@@ -203,7 +211,7 @@ impl ParametricModel for PittedGlossyModel<'_> {
                 s,
                 (col.landing_in[j], col.landing_out[j], col.intermediate),
                 (col.lit_in[j], col.lit_out[j], col.hemispherical),
-            );
+            ) + body * s * col.one_body[j];
             let pit = body * col.body[j] + s * col.lobe[j] + multiple;
             *o = c * pit + (1.0 - c) * (body / PI + s * flat[j]);
         }

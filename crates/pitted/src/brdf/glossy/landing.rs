@@ -28,12 +28,17 @@ const THETA_NODES: usize = 10;
 const RADIUS_NODES: usize = 6;
 const AZIMUTH_NODES: usize = 8;
 /// Visible-normal coordinates: Gauss–Legendre in u₀, midpoint in the periodic u₁.
-const U0_NODES: usize = 6;
-const U1_NODES: usize = 8;
+const U0_NODES: usize = 16;
+const U1_NODES: usize = 16;
 /// Half-width of the landing ramp, in units of the sphere's radius, on the height of the reflected
 /// ray's next sphere point (0 is the orifice plane): light counts as landing with weight
 /// `clamp(1/2 − z/(2 RIM), 0, 1)`. Symmetric, so its bias is second order in RIM.
 pub(crate) const RIM: f64 = 0.01;
+/// The landing pattern's resolution: tent functions at midpoints of PATTERN_T equal steps of the
+/// colatitude t ∈ [0, Ψ] of the landing point's normal, cosine harmonics 0..=PATTERN_N of its
+/// azimuth about the plane of incidence.
+const PATTERN_T: usize = 32;
+const PATTERN_N: usize = 24;
 
 /// `T(θ)` and `⟨A⟩_lit(θ)` of one pit (aperture Ψ, roughness α, index η) at Chebyshev nodes in θ,
 /// with the intermediate-bounce landing factor τ̄ (module docs).
@@ -43,6 +48,9 @@ pub struct LandingTable {
     landing: Vec<f64>,
     lit: Vec<f64>,
     intermediate: f64,
+    aperture: f64,
+    /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)` (row-major in j, n).
+    pattern: Vec<[f64; PATTERN_N + 1]>,
 }
 
 impl LandingTable {
@@ -55,9 +63,11 @@ impl LandingTable {
             .collect();
         let mut landing = Vec::with_capacity(n);
         let mut lit = Vec::with_capacity(n);
+        let mut pattern = vec![[0.0; PATTERN_N + 1]; n * PATTERN_T];
         let rules = Rules::new();
-        for &t in &thetas {
-            let (l, a) = first_bounce(aperture, alpha, ior, t, &rules, lobe);
+        for (k, &t) in thetas.iter().enumerate() {
+            let rows = &mut pattern[k * PATTERN_T..(k + 1) * PATTERN_T];
+            let (l, a) = first_bounce(aperture, alpha, ior, t, &rules, lobe, rows);
             landing.push(l);
             lit.push(a);
         }
@@ -66,6 +76,8 @@ impl LandingTable {
             landing,
             lit,
             intermediate: 0.0,
+            aperture,
+            pattern,
         };
         table.intermediate = table.intermediate_factor(aperture, lobe.hemispherical());
         table
@@ -87,6 +99,33 @@ impl LandingTable {
     /// the lobe lands on the wall again (without s).
     pub fn intermediate(&self) -> f64 {
         self.intermediate
+    }
+
+    /// `⟨F G1 [lands] V_o(p)⟩`: the lobe's first reflection of light entering at polar angle
+    /// `theta` (radians, azimuth 0), landed at wall points p and weighted there by
+    /// `V_o(p) = (m_p·o) [p visible from o]` for the unit direction `o` (in the frame where the
+    /// source's azimuth is 0), per unit entering power and without the weight s. For uniform
+    /// landing it would be `T(θ) sin²Ψ cos θo / (4 h)` (the visible cavity projects onto the
+    /// orifice). The landing pattern's moments (tents in colatitude × cosine harmonics of the
+    /// azimuth) meet the analytic harmonics of `V_o` on each circle of colatitude, where the
+    /// visible part is the arc `m·u_o ≥ −cos Ψ`, `u_o = 2 (n·o) o − n` (MATH.md §2), and
+    /// `m·o = cos t cos θo + sin t sin θo cos(φ − φo)` on it (MATH.md §8).
+    pub fn seen(&self, theta: f64, o: Vec3) -> f64 {
+        let weights = barycentric_weights(&self.thetas, theta);
+        let v = visible_harmonics(self.aperture, o);
+        let mut sum = 0.0;
+        for (k, &wk) in weights.iter().enumerate() {
+            if wk == 0.0 {
+                continue;
+            }
+            let rows = &self.pattern[k * PATTERN_T..(k + 1) * PATTERN_T];
+            let mut node = 0.0;
+            for (row, vr) in rows.iter().zip(&v) {
+                node += row.iter().zip(vr).map(|(a, b)| a * b).sum::<f64>();
+            }
+            sum += wk * node;
+        }
+        sum
     }
 
     /// τ̄ = Q / (4π² h²) with h = sin²(Ψ/2) and
@@ -145,12 +184,15 @@ fn first_bounce(
     theta: f64,
     rules: &Rules,
     lobe: &LobeAlbedo,
+    pattern: &mut [[f64; PATTERN_N + 1]],
 ) -> (f64, f64) {
     let (st, ct) = theta.sin_cos();
     let d = Vec3::new(st, 0.0, ct.max(1e-9)).normalized();
     let center = Vec3::new(0.0, 0.0, aperture.cos());
     let radius = aperture.sin();
     let (mut land, mut all) = (0.0, 0.0);
+    // the landed rays of one entry point: (landing point's normal, weight)
+    let mut landed: Vec<(Vec3, f64)> = Vec::with_capacity(U0_NODES * U1_NODES);
     for &(t, wt) in &rules.radius {
         let r = radius * t.sqrt();
         for &(a, wa) in &rules.azimuth {
@@ -166,11 +208,14 @@ fn first_bounce(
             let local = Vec3::new(d.dot(b), d.dot(c), cos_in);
             let w = wt * wa;
             let (mut l, mut s) = (0.0, 0.0);
+            landed.clear();
             if alpha == 0.0 {
                 let o = m * (2.0 * cos_in) - d;
                 let f = fresnel_dielectric(cos_in, ior);
                 s = f;
-                l = f * lands(x, o, center);
+                let (lw, q) = landing_point(x, o, center);
+                l = f * lw;
+                landed.push((center - q, f * lw));
             } else {
                 for &(u0, w0) in &rules.u0 {
                     for k in 0..U1_NODES {
@@ -186,7 +231,11 @@ fn first_bounce(
                         let g = w0 * fresnel_dielectric(dh, ior) * smith_g1(co, alpha)
                             / U1_NODES as f64;
                         s += g;
-                        l += g * lands(x, o, center);
+                        let (lw, q) = landing_point(x, o, center);
+                        l += g * lw;
+                        if lw > 0.0 {
+                            landed.push((center - q, g * lw));
+                        }
                     }
                 }
             }
@@ -194,6 +243,9 @@ fn first_bounce(
                 let a = lobe.directional(cos_in);
                 land += w * a * l / s;
                 all += w * a;
+                for &(mq, g) in &landed {
+                    deposit(pattern, aperture, mq, w * a * g / s);
+                }
             }
         }
     }
@@ -203,9 +255,119 @@ fn first_bounce(
 /// The landing weight of the ray from the cavity point `x` along `o`: 1 if it meets the cavity
 /// (below the orifice plane z = 0), 0 if it leaves through the orifice, a linear ramp in the height
 /// of its next sphere point within [`RIM`] of the plane.
-fn lands(x: Vec3, o: Vec3, center: Vec3) -> f64 {
-    let z = sphere_exit(x, o, center).z;
-    (0.5 - z / (2.0 * RIM)).clamp(0.0, 1.0)
+fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
+    let q = sphere_exit(x, o, center);
+    ((0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0), q)
+}
+
+/// Adds the weight `w` of a ray landing where the wall normal is `m` to the pattern's moments:
+/// tent functions in the colatitude t of m (linear between the step midpoints, constant beyond
+/// the outer ones, so the deposit is continuous in m) times `cos(n φ)` of its azimuth.
+fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, m: Vec3, w: f64) {
+    let z = m.z.clamp(-1.0, 1.0);
+    let t = z.acos();
+    let st = (1.0 - z * z).sqrt();
+    let cphi = if st > 0.0 {
+        (m.x / st).clamp(-1.0, 1.0)
+    } else {
+        1.0
+    };
+    let u = (t / aperture * PATTERN_T as f64 - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
+    let j = (u.floor() as usize).min(PATTERN_T - 2);
+    let frac = u - j as f64;
+    let (mut c0, mut c1) = (1.0, cphi);
+    for n in 0..=PATTERN_N {
+        let c = if n == 0 { 1.0 } else { c1 };
+        pattern[j][n] += w * (1.0 - frac) * c;
+        pattern[j + 1][n] += w * frac * c;
+        if n >= 1 {
+            let next = 2.0 * cphi * c1 - c0;
+            c0 = c1;
+            c1 = next;
+        }
+    }
+}
+
+/// The harmonics `v_{j,n}` of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on the circles of colatitude
+/// t_j (the pattern's step midpoints), so that `∫ V_o dμ = Σ v_{j,n} Σ w hat_j cos(n φ)` for a
+/// landing measure μ symmetric about the plane of incidence: with ψ = φ − φo the visible arc is
+/// |ψ| ≤ w(t), and `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`,
+/// `S(k) = 2 sin(k w)/k`, `S(0) = 2w`; `v_0 = I_0/(2π)`, `v_n = cos(n φo) I_n / π`.
+fn visible_harmonics(aperture: f64, o: Vec3) -> [[f64; PATTERN_N + 1]; PATTERN_T] {
+    let mut v = [[0.0; PATTERN_N + 1]; PATTERN_T];
+    let cz = o.z.clamp(-1.0, 1.0);
+    let so = (o.x * o.x + o.y * o.y).sqrt();
+    let cphi = if so > 0.0 { o.x / so } else { 1.0 };
+    let (c2, s2) = (2.0 * cz * cz - 1.0, 2.0 * cz * so);
+    let cpsi = aperture.cos();
+    // cos(n φo) by the Chebyshev recurrence
+    let mut cos_n = [0.0; PATTERN_N + 1];
+    cos_n[0] = 1.0;
+    if PATTERN_N >= 1 {
+        cos_n[1] = cphi;
+    }
+    for n in 2..=PATTERN_N {
+        cos_n[n] = 2.0 * cphi * cos_n[n - 1] - cos_n[n - 2];
+    }
+    for (j, row) in v.iter_mut().enumerate() {
+        let t = aperture * (j as f64 + 0.5) / PATTERN_T as f64;
+        let (st, ct) = t.sin_cos();
+        let num = -cpsi - ct * c2;
+        let den = st * s2;
+        let w = if den.abs() > 1e-300 {
+            (num / den).clamp(-1.0, 1.0).acos()
+        } else if num <= 0.0 {
+            PI
+        } else {
+            0.0
+        };
+        if w == 0.0 {
+            continue;
+        }
+        let (a, b) = (ct * cz, st * so);
+        // S(k) for k = 0..=N+1 with sin(k w) by recurrence
+        let mut sk = [0.0; PATTERN_N + 2];
+        sk[0] = 2.0 * w;
+        let (sw, cw) = w.sin_cos();
+        let (mut s_prev, mut s_cur) = (0.0, sw);
+        for (k, s) in sk.iter_mut().enumerate().skip(1) {
+            *s = 2.0 * s_cur / k as f64;
+            let next = 2.0 * cw * s_cur - s_prev;
+            s_prev = s_cur;
+            s_cur = next;
+        }
+        for n in 0..=PATTERN_N {
+            let below = if n == 0 { sk[1] } else { sk[n - 1] };
+            let i_n = a * sk[n] + 0.5 * b * (below + sk[n + 1]);
+            row[n] = if n == 0 {
+                i_n / (2.0 * PI)
+            } else {
+                cos_n[n] * i_n / PI
+            };
+        }
+    }
+    v
+}
+
+/// The weights of barycentric interpolation (second kind) at Chebyshev nodes of the first kind:
+/// the interpolant at x is `Σ wₖ yₖ`.
+fn barycentric_weights(nodes: &[f64], x: f64) -> [f64; THETA_NODES] {
+    let n = nodes.len();
+    let mut w = [0.0; THETA_NODES];
+    let mut den = 0.0;
+    for k in 0..n {
+        let dx = x - nodes[k];
+        if dx == 0.0 {
+            let mut one = [0.0; THETA_NODES];
+            one[k] = 1.0;
+            return one;
+        }
+        let ang = PI * (k as f64 + 0.5) / n as f64;
+        w[k] = if k % 2 == 0 { 1.0 } else { -1.0 } * ang.sin() / dx;
+        den += w[k];
+    }
+    w.iter_mut().for_each(|v| *v /= den);
+    w
 }
 
 /// Barycentric interpolation (second kind) at Chebyshev nodes of the first kind.

@@ -12,8 +12,8 @@ mod wall;
 pub use chords::mirror_pit_chains;
 pub use landing::LandingTable;
 
-pub(crate) use multiple::multiple_hybrid;
 pub use multiple::LobeAlbedo;
+pub(crate) use multiple::{multiple_hybrid, one_body_bounce_correction};
 pub use pathtrace::{word_class, GlossyEstimate, GlossyPathTrace, WordEstimate, WORD_CLASSES};
 pub use single::{flat_wall, glossy_pit_single};
 pub(crate) use single::{frame, pit_lobe_single, Rule};
@@ -85,9 +85,10 @@ impl GlossySurface {
 }
 
 /// The full model of a glossy pitted surface: exact single scattering (cubature to relative
-/// tolerance 1e-10) plus the hybrid closure of the multiple scattering ([`Closure::Hybrid`]:
-/// [`LandingTable`]'s landing fractions for every path with a body bounce, the lobe's albedos for
-/// the pure-lobe chains); for mirror walls (α = 0) the pure-specular chains of every order exactly by
+/// tolerance 1e-10) plus the patterned closure of the multiple scattering ([`Closure::Patterned`]:
+/// [`LandingTable`]'s landing fractions for every path with a body bounce, its landing pattern for
+/// the one-body-bounce words L→B→e and B→L→e exactly, the lobe's albedos for the pure-lobe
+/// chains); for mirror walls (α = 0) the pure-specular chains of every order exactly by
 /// the chord geometry ([`mirror_pit_chains`]), the closure only for paths with a diffuse bounce
 /// (MATH.md §8). `eval`
 /// returns [`Error::Diverges`] on a mirror pit's retro-reflection caustic.
@@ -105,7 +106,11 @@ pub struct Glossy {
 /// How [`Glossy`] closes the multiple scattering of rough glossy walls (MATH.md §8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Closure {
-    /// The hybrid closure (the default): the landing closure's terms for every path with at least
+    /// The patterned closure (the default): the hybrid closure with the one-body-bounce words
+    /// L→B→e and B→L→e exact (the landing pattern of the lobe's first reflection seen through the
+    /// body bounce, [`LandingTable::seen`], MATH.md §8).
+    Patterned,
+    /// The hybrid closure: the landing closure's terms for every path with at least
     /// one body bounce, the effective-albedo closure's term for the pure-lobe chains (MATH.md §8).
     Hybrid,
     /// The landing closure: the lobe's first and last bounces with the exact fraction of their
@@ -141,7 +146,7 @@ impl Glossy {
             landing,
             tol: 1e-10,
             fixed: false,
-            closure: Closure::Hybrid,
+            closure: Closure::Patterned,
         }
     }
     /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: within
@@ -198,7 +203,7 @@ impl Brdf for Glossy {
 }
 
 impl Glossy {
-    /// The hybrid closure's multiple scattering split by bounce word (the classes of
+    /// The closure's multiple scattering split by bounce word (the classes of
     /// [`WORD_CLASSES`], light order), sr⁻¹, coverage and aperture weights included; for
     /// comparison with [`GlossyPathTrace::estimate_by_word`]. All zero for s = 0 (the matte
     /// model has no lobe words and its body words are not split) and for mirror walls.
@@ -221,6 +226,13 @@ impl Glossy {
                     (t.landing(ti), t.landing(te), t.intermediate()),
                     (t.reflected(ti), t.reflected(te), self.lobe.hemispherical()),
                 );
+                let mut words = words;
+                if self.closure == Closure::Patterned && i.z > 0.0 && e.z > 0.0 {
+                    // the exact one-body-bounce words (multiple::one_body_bounce_correction)
+                    let (lb, bl) = multiple::one_body_bounce_words(aperture, body, s, t, i, e);
+                    words[WORD_CLASSES.iter().position(|&c| c == "LB").unwrap_or(2)] = lb;
+                    words[WORD_CLASSES.iter().position(|&c| c == "BL").unwrap_or(1)] = bl;
+                }
                 for (o, v) in out.iter_mut().zip(words) {
                     *o += cov * w * v;
                 }
@@ -241,15 +253,32 @@ impl Glossy {
                 if w > 0.0 {
                     let wall = &self.surface.wall;
                     multiple += w * match self.closure {
-                        Closure::Hybrid | Closure::Landing => multiple::pit_multiple(
-                            aperture,
-                            wall,
-                            self.landing.get(k).and_then(Option::as_ref),
-                            self.lobe.hemispherical(),
-                            self.closure == Closure::Hybrid,
-                            i,
-                            e,
-                        ),
+                        Closure::Patterned | Closure::Hybrid | Closure::Landing => {
+                            let table = self.landing.get(k).and_then(Option::as_ref);
+                            let base = multiple::pit_multiple(
+                                aperture,
+                                wall,
+                                table,
+                                self.lobe.hemispherical(),
+                                self.closure != Closure::Landing,
+                                i,
+                                e,
+                            );
+                            match (self.closure, table) {
+                                (Closure::Patterned, Some(t)) => {
+                                    let body = (1.0 - wall.specular()) * wall.albedo();
+                                    base + multiple::one_body_bounce_correction(
+                                        aperture,
+                                        body,
+                                        wall.specular(),
+                                        t,
+                                        i,
+                                        e,
+                                    )
+                                }
+                                _ => base,
+                            }
+                        }
                         Closure::EffectiveAlbedo => {
                             multiple::pit_multiple_albedo(aperture, wall, &self.lobe, i, e)
                         }

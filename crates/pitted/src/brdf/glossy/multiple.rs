@@ -352,3 +352,59 @@ pub(crate) fn hybrid_words(
     out[13] = pure - out[3] - out[11];
     out
 }
+
+/// The exact one-body-bounce words `(L→B→e, B→L→e)` (MATH.md §8), sr⁻¹, for unit `i`, `e` in the
+/// frame where the source's azimuth is 0 (both above the horizon). The lobe's first reflection
+/// from i lands with the irradiance pattern E¹_i (the table's rays), and the body bounce shows the
+/// viewer `b/(π² sin²Ψ cos θi cos θo) ∫ E¹_i V_e dA` with `V_e = (m·e)[visible from e]`, i.e.
+/// `b s seen(θi, e) / (π cos θo)` per unit normal irradiance ([`LandingTable::seen`]). B→L→e is
+/// L→B→e with i and e exchanged (reciprocity).
+pub(crate) fn one_body_bounce_words(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    table: &LandingTable,
+    i: Vec3,
+    e: Vec3,
+) -> (f64, f64) {
+    if orifice_factors(aperture).is_none() || body == 0.0 || s == 0.0 {
+        return (0.0, 0.0);
+    }
+    let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+    // i seen from the frame where e has azimuth 0, at azimuth −Δφ (the pattern is symmetric
+    // about its plane of incidence, so the sign does not matter)
+    let e_perp = (e.x * e.x + e.y * e.y).sqrt();
+    let i_from_e = if e_perp > 0.0 {
+        let si = (1.0 - i.z * i.z).max(0.0).sqrt();
+        Vec3::new(si * e.x / e_perp, si * e.y / e_perp, i.z)
+    } else {
+        i
+    };
+    (
+        body * s / PI * table.seen(ti, e) / e.z,
+        body * s / PI * table.seen(te, i_from_e) / i.z,
+    )
+}
+
+/// The exact one-body-bounce words ([`one_body_bounce_words`]) less what the landing closure puts
+/// in them, `b s T(θ) sin²Ψ / (4π h)` each (it spreads E¹ uniformly), sr⁻¹: symmetric in i, e and
+/// zero with s (the matte model is untouched).
+pub(crate) fn one_body_bounce_correction(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    table: &LandingTable,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
+    let Some((h, sin2)) = orifice_factors(aperture) else {
+        return 0.0;
+    };
+    if body == 0.0 || s == 0.0 || i.z <= 0.0 || e.z <= 0.0 {
+        return 0.0;
+    }
+    let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, i, e);
+    let closure = body * s * (table.landing(ti) + table.landing(te)) * sin2 / (4.0 * PI * h);
+    lb + bl - closure
+}

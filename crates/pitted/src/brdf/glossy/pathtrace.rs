@@ -203,7 +203,19 @@ impl Brdf for GlossyPathTrace {
 /// bounce, L a lobe bounce): every word of two and three letters, then the longer words with and
 /// without a body bounce.
 pub const WORD_CLASSES: [&str; 14] = [
-    "BB", "BL", "LB", "LL", "BBB", "BBL", "BLB", "BLL", "LBB", "LBL", "LLB", "LLL", "4+ with B",
+    "BB",
+    "BL",
+    "LB",
+    "LL",
+    "BBB",
+    "BBL",
+    "BLB",
+    "BLL",
+    "LBB",
+    "LBL",
+    "LLB",
+    "LLL",
+    "4+ with B",
     "4+ pure L",
 ];
 
@@ -320,10 +332,7 @@ fn trace_words(
         if depth >= 1 && cos_i > 0.0 && sphere_exit(p, i, center).z > 0.0 && m.dot(wo) > 0.0 {
             // the vertex that sees the source is the first in light order: reverse the word
             let len = depth + 1;
-            for (lobe, f) in [
-                (false, body / PI),
-                (true, s * wall.lobe(m, i, wo)),
-            ] {
+            for (lobe, f) in [(false, body / PI), (true, s * wall.lobe(m, i, wo))] {
                 if f > 0.0 {
                     let eye = eye_bits | (u64::from(lobe) << depth.min(63));
                     let bits = if len <= 64 {
