@@ -45,8 +45,18 @@ fn bench(c: &mut Criterion) {
     group.bench_function("matte exact (baseline)", |b| {
         b.iter(|| g.iter().map(|(i, e)| exact.eval(i, e).total).sum::<f64>())
     });
-    group.bench_function("glossy fixed rule (fits), hybrid closure", |b| {
+    group.bench_function("glossy fixed rule (fits), patterned closure", |b| {
         b.iter(|| g.iter().map(|(i, e)| fixed.eval(i, e).total).sum::<f64>())
+    });
+    let fixed_hybrid = fixed
+        .clone()
+        .with_closure(pitted::brdf::glossy::Closure::Hybrid);
+    group.bench_function("glossy fixed rule, hybrid closure", |b| {
+        b.iter(|| {
+            g.iter()
+                .map(|(i, e)| fixed_hybrid.eval(i, e).total)
+                .sum::<f64>()
+        })
     });
     let fixed_landing = fixed
         .clone()
@@ -81,6 +91,23 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
+    // what a fit pays for every new (Ψ, α): the lobe's albedo table and the landing table
+    let mut tables = c.benchmark_group("glossy tables (per parameter set)");
+    tables
+        .measurement_time(Duration::from_secs(3))
+        .sample_size(10);
+    tables.bench_function("LobeAlbedo + LandingTable (Ψ 70°, α 0.15)", |b| {
+        b.iter(|| {
+            let lobe = pitted::brdf::glossy::LobeAlbedo::new(black_box(0.15), 1.5);
+            black_box(pitted::brdf::glossy::LandingTable::new(
+                70f64.to_radians(),
+                0.15,
+                1.5,
+                &lobe,
+            ))
+        })
+    });
+    tables.finish();
 }
 
 /// 205 conditions spread like CUReT's (θi, θo ≤ 80°, every relative azimuth).

@@ -124,7 +124,7 @@ fn main() {
         return;
     }
     // the step at α = 0, where the exact mirror chains replace the closure's pure-lobe words
-    println!("jump at alpha = 0: rho psi s | geometry | total(alpha=1e-4) total(0) relative step (hybrid, landing, old)");
+    println!("jump at alpha = 0: rho psi s | geometry | total(alpha=1e-4) total(0) relative step (patterned, landing, old)");
     for &(rho, psi, s) in &[(0.5, 90.0, 1.0), (0.8, 60.0, 0.5), (0.9, 30.0, 0.2)] {
         let surface =
             Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
