@@ -37,8 +37,8 @@ pub(crate) const RIM: f64 = 0.01;
 /// The landing pattern's resolution: tent functions at midpoints of PATTERN_T equal steps of the
 /// colatitude t ∈ [0, Ψ] of the landing point's normal, cosine harmonics 0..=PATTERN_N of its
 /// azimuth about the plane of incidence.
-const PATTERN_T: usize = 32;
-const PATTERN_N: usize = 24;
+const PATTERN_T: usize = 24;
+const PATTERN_N: usize = 16;
 
 /// `T(θ)` and `⟨A⟩_lit(θ)` of one pit (aperture Ψ, roughness α, index η) at Chebyshev nodes in θ,
 /// with the intermediate-bounce landing factor τ̄ (module docs).
