@@ -275,16 +275,15 @@ fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, m: Vec3, w: f64)
     let u = (t / aperture * PATTERN_T as f64 - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
     let j = (u.floor() as usize).min(PATTERN_T - 2);
     let frac = u - j as f64;
-    let (mut c0, mut c1) = (1.0, cphi);
-    for n in 0..=PATTERN_N {
-        let c = if n == 0 { 1.0 } else { c1 };
-        pattern[j][n] += w * (1.0 - frac) * c;
-        pattern[j + 1][n] += w * frac * c;
-        if n >= 1 {
-            let next = 2.0 * cphi * c1 - c0;
-            c0 = c1;
-            c1 = next;
-        }
+    // cos(n φ) by the Chebyshev recurrence
+    let (mut prev, mut cur) = (cphi, 1.0);
+    let (lo, hi) = pattern.split_at_mut(j + 1);
+    for (a, b) in lo[j].iter_mut().zip(hi[0].iter_mut()) {
+        *a += w * (1.0 - frac) * cur;
+        *b += w * frac * cur;
+        let next = 2.0 * cphi * cur - prev;
+        prev = cur;
+        cur = next;
     }
 }
 
