@@ -284,11 +284,11 @@ fn path_tracer_is_reciprocal_and_loses_energy() {
 
 #[test]
 fn multiple_scattering_closure_holds_its_stated_accuracy_where_the_body_dominates() {
-    // The hybrid closure (the default, α > 0) is not exact: against path tracing with 2·10⁶ paths
-    // it is within 0.27–0.99 % of the total for ρ = 0.8, Ψ = 60°, s = 0.5, α = 0.05 at these
-    // geometries (the pure landing closure 0.02–0.86 %), where the effective-albedo closure is
+    // The patterned closure (the default, α > 0) is not exact: against path tracing with 2·10⁶
+    // paths it is within 0.29–0.67 % of the total for ρ = 0.8, Ψ = 60°, s = 0.5, α = 0.05 at these
+    // geometries (the hybrid closure before it 0.27–0.99 %), where the effective-albedo closure is
     // 2.7–2.8 % low (README). Guard that level in units of the path tracer's standard error on top
-    // of 1.2 %, and that the hybrid closure is the closer one.
+    // of 1.2 %, and that the model is the closer one.
     use pitted::brdf::glossy::{Closure, Glossy};
     let g = glossy(0.8, 60.0, 1.0, 0.5, 0.05);
     let model = Glossy::new(g.clone()).with_fixed_rule();

@@ -1,5 +1,6 @@
-//! Multiple scattering in a glossy pit (MATH.md §8): the hybrid closure the model uses
-//! ([`multiple_hybrid`]: the landing closure's terms with a body bounce, [`multiple_from_landing`]
+//! Multiple scattering in a glossy pit (MATH.md §8): the patterned closure the model uses (the
+//! hybrid closure with its one-body-bounce words exact, [`one_body_bounce_correction`]), the hybrid
+//! closure ([`multiple_hybrid`]: the landing closure's terms with a body bounce, [`multiple_from_landing`]
 //! with [`super::landing`]'s T(θ) and τ̄, and the pure-lobe term of the effective-albedo form below)
 //! and, kept for comparison, the pure landing closure ([`super::Closure::Landing`]) and the earlier
 //! effective-albedo bounce decomposition described below ([`super::Closure::EffectiveAlbedo`]).
@@ -220,7 +221,7 @@ fn with_a_body_bounce((all, pure_lobe): (f64, f64)) -> f64 {
     (all - pure_lobe).max(0.0)
 }
 
-/// The hybrid closure (MATH.md §8, the default): the landing closure's terms with at least one body
+/// The hybrid closure (MATH.md §8): the landing closure's terms with at least one body
 /// bounce ([`multiple_from_landing`] less its pure-lobe words) plus the effective-albedo closure's pure-lobe term
 /// `(s ⟨A⟩_lit(θi)) (s ⟨A⟩_lit(θo)) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`; `landing = (T(θi), T(θo), τ̄)`,
 /// `lobe = (⟨A⟩_lit(θi), ⟨A⟩_lit(θo), Ā)`, sr⁻¹. The landing closure's own pure-lobe term divides
