@@ -26,14 +26,15 @@ fn class(name: &str) -> usize {
 #[test]
 fn word_classes_read_words_in_light_order() {
     // bit k = 1: a lobe bounce at the k-th wall hit after the source
-    assert_eq!(WORD_CLASSES[word_class(0b00, 2)], "BB");
-    assert_eq!(WORD_CLASSES[word_class(0b01, 2)], "LB");
-    assert_eq!(WORD_CLASSES[word_class(0b10, 2)], "BL");
-    assert_eq!(WORD_CLASSES[word_class(0b011, 3)], "LLB");
-    assert_eq!(WORD_CLASSES[word_class(0b100, 3)], "BBL");
-    assert_eq!(WORD_CLASSES[word_class(0b010, 3)], "BLB");
-    assert_eq!(WORD_CLASSES[word_class(0b1111, 4)], "4+ pure L");
-    assert_eq!(WORD_CLASSES[word_class(0b1011, 4)], "4+ with B");
+    assert_eq!(word_class(0b1, 1), None);
+    assert_eq!(WORD_CLASSES[word_class(0b00, 2).unwrap()], "BB");
+    assert_eq!(WORD_CLASSES[word_class(0b01, 2).unwrap()], "LB");
+    assert_eq!(WORD_CLASSES[word_class(0b10, 2).unwrap()], "BL");
+    assert_eq!(WORD_CLASSES[word_class(0b011, 3).unwrap()], "LLB");
+    assert_eq!(WORD_CLASSES[word_class(0b100, 3).unwrap()], "BBL");
+    assert_eq!(WORD_CLASSES[word_class(0b010, 3).unwrap()], "BLB");
+    assert_eq!(WORD_CLASSES[word_class(0b1111, 4).unwrap()], "4+ pure L");
+    assert_eq!(WORD_CLASSES[word_class(0b1011, 4).unwrap()], "4+ with B");
 }
 
 #[test]

@@ -2,7 +2,9 @@
 //! (analytic ray–sphere intersections), with next-event estimation towards the source at each wall
 //! hit and one-sample mixture sampling of the wall (cosine-weighted body, GGX visible normals for the
 //! lobe), Russian roulette after three bounces. Shares nothing with the exact single-scattering
-//! cubature or with the closed-form interreflection of the matte model.
+//! cubature or with the closed-form interreflection of the matte model. A second estimator splits
+//! the multiple scattering by bounce word (which wall hits were body and which lobe bounces,
+//! MATH.md §8), to find where a closure errs.
 
 use super::wall::{ggx_distribution, sample_visible_normal, smith_g1, Wall};
 use super::GlossySurface;
@@ -219,11 +221,11 @@ pub const WORD_CLASSES: [&str; 14] = [
     "4+ pure L",
 ];
 
-/// The class (index into [`WORD_CLASSES`]) of a word of `len` ≥ 2 letters whose bit k (light
-/// order) is 1 for a lobe bounce.
-pub fn word_class(bits: u64, len: u32) -> usize {
-    match len {
-        0 | 1 => usize::MAX,
+/// The class (index into [`WORD_CLASSES`]) of a word of `len` letters whose bit k (light order)
+/// is 1 for a lobe bounce; `None` for fewer than two letters (single scattering is no word class).
+pub fn word_class(bits: u64, len: u32) -> Option<usize> {
+    Some(match len {
+        0 | 1 => return None,
         // two letters: BB, BL, LB, LL read as binary with the first letter most significant
         2 => (((bits & 1) << 1) | ((bits >> 1) & 1)) as usize,
         3 => 4 + (((bits & 1) << 2) | (bits & 2) | ((bits >> 2) & 1)) as usize,
@@ -235,7 +237,7 @@ pub fn word_class(bits: u64, len: u32) -> usize {
                 12
             }
         }
-    }
+    })
 }
 
 /// A path-traced estimate of the multiple scattering split by bounce word (MATH.md §8), sr⁻¹:
@@ -340,7 +342,9 @@ fn trace_words(
                     } else {
                         eye
                     };
-                    out[word_class(bits, len)] += beta * f * cos_i;
+                    if let Some(class) = word_class(bits, len) {
+                        out[class] += beta * f * cos_i;
+                    }
                 }
             }
         }
