@@ -25,10 +25,11 @@ fn landing_fraction_matches_monte_carlo() {
         let lobe = LobeAlbedo::new(alpha, 1.5);
         let table = LandingTable::new(psi, alpha, 1.5, &lobe);
         let [(t, t_se), (a, a_se)] = monte_carlo(psi, alpha, theta, 100_000, 7 + k as u64);
-        // the table's fixed rule is good to ~2 % of A in ⟨A⟩ and ~5 % of A in T
-        // (`examples/glossy_landing.rs`, 36 points): those allowances plus 4 standard errors
+        // the table's fixed rule is good to 1.4 % of A in ⟨A⟩ and 1.7 % of A in T (16 × 16
+        // visible normals; 4.5 % with the earlier 6 × 8; `examples/glossy_landing.rs`, 36 points):
+        // 2 % of A plus 4 standard errors
         let (zt, za) = (
-            ((table.landing(theta) - t).abs() - 0.05 * a) / t_se,
+            ((table.landing(theta) - t).abs() - 0.02 * a) / t_se,
             ((table.reflected(theta) - a).abs() - 0.02 * a) / a_se,
         );
         assert!(
