@@ -13,7 +13,10 @@
 //! periodic second coordinate) at Chebyshev nodes in θ and interpolated between them
 //! (barycentric); the landing test is a linear ramp of half-width [`RIM`] in the height of the
 //! point where the reflected ray meets the sphere, so that the table is continuous in Ψ and α
-//! (finite differences in fits stay clean).
+//! (finite differences in fits stay clean). The same rays deposit their landed weight in a
+//! landing pattern (tents in the colatitude of the landing point's normal × cosine harmonics of its
+//! azimuth), which [`LandingTable::seen`] meets with what a viewer sees of each wall point: the
+//! one-body-bounce words of the patterned closure (MATH.md §8).
 
 use super::multiple::LobeAlbedo;
 use super::wall::{fresnel_dielectric, sample_visible_normal, smith_g1};
@@ -41,7 +44,8 @@ const PATTERN_T: usize = 24;
 const PATTERN_N: usize = 16;
 
 /// `T(θ)` and `⟨A⟩_lit(θ)` of one pit (aperture Ψ, roughness α, index η) at Chebyshev nodes in θ,
-/// with the intermediate-bounce landing factor τ̄ (module docs).
+/// with the intermediate-bounce landing factor τ̄ and the moments of where the landed light lies
+/// ([`LandingTable::seen`]) (module docs).
 #[derive(Clone, Debug)]
 pub struct LandingTable {
     thetas: Vec<f64>,
