@@ -4,7 +4,9 @@
 //! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface, LandingTable, LobeAlbedo};
+use pitted::brdf::glossy::{
+    Closure, Glossy, GlossyPathTrace, GlossySurface, LandingTable, LobeAlbedo,
+};
 use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -155,7 +157,10 @@ fn glossy_brdf(
     let surface = glossy_surface(aperture, albedo, coverage, specular, roughness, ior)?;
     let i = Direction::new(theta_i, phi_i).map_err(value_error)?;
     let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
+    // the closure the plugin evaluates (the hybrid: the core's default, the patterned closure,
+    // adds the one-body-bounce words, which the plugin's tables do not carry)
     let v = Glossy::new(surface)
+        .with_closure(Closure::Hybrid)
         .checked_eval(&i, &e)
         .map_err(value_error)?;
     Ok((v.total, v.single, v.multiple))
