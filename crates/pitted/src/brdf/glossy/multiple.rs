@@ -1,5 +1,6 @@
-//! Multiple scattering in a glossy pit (MATH.md §8): the hybrid closure the model uses
-//! ([`multiple_hybrid`]: the landing closure's terms with a body bounce, [`multiple_from_landing`]
+//! Multiple scattering in a glossy pit (MATH.md §8): the patterned closure the model uses (the
+//! hybrid closure with its one-body-bounce words exact, [`one_body_bounce_correction`]), the hybrid
+//! closure ([`multiple_hybrid`]: the landing closure's terms with a body bounce, [`multiple_from_landing`]
 //! with [`super::landing`]'s T(θ) and τ̄, and the pure-lobe term of the effective-albedo form below)
 //! and, kept for comparison, the pure landing closure ([`super::Closure::Landing`]) and the earlier
 //! effective-albedo bounce decomposition described below ([`super::Closure::EffectiveAlbedo`]).
@@ -220,7 +221,7 @@ fn with_a_body_bounce((all, pure_lobe): (f64, f64)) -> f64 {
     (all - pure_lobe).max(0.0)
 }
 
-/// The hybrid closure (MATH.md §8, the default): the landing closure's terms with at least one body
+/// The hybrid closure (MATH.md §8): the landing closure's terms with at least one body
 /// bounce ([`multiple_from_landing`] less its pure-lobe words) plus the effective-albedo closure's pure-lobe term
 /// `(s ⟨A⟩_lit(θi)) (s ⟨A⟩_lit(θo)) sin²Ψ / (4π (1 − s Ā sin²(Ψ/2)))`; `landing = (T(θi), T(θo), τ̄)`,
 /// `lobe = (⟨A⟩_lit(θi), ⟨A⟩_lit(θo), Ā)`, sr⁻¹. The landing closure's own pure-lobe term divides
@@ -299,4 +300,112 @@ pub(crate) fn pit_multiple_albedo(
             + super::chords::mirror_chains(aperture, s, wall.ior(), i, e, 2);
     }
     closure.0
+}
+
+/// The hybrid closure split by bounce word (the classes of [`super::WORD_CLASSES`], light order),
+/// sr⁻¹, for comparison with the path tracer's split: the landing closure gives a word of n letters
+/// the product of its letters' factors (first `b h` or `s T(θi)`, last `b h` or `s T(θo)`, between
+/// them `b h` or `s τ̄`) times `sin²Ψ / (4π h²)`; the pure-lobe words take the effective-albedo
+/// factors (`s ⟨A⟩_lit(θi)`, `s ⟨A⟩_lit(θo)`, `s Ā h` between) times `sin²Ψ / (4π)`. The two
+/// classes of longer words are the closure's sums less its words of two and three letters.
+pub(crate) fn hybrid_words(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    landing: (f64, f64, f64),
+    lit: (f64, f64, f64),
+) -> [f64; 14] {
+    let mut out = [0.0; 14];
+    let Some((h, sin2)) = orifice_factors(aperture) else {
+        return out;
+    };
+    let (t_i, t_e, tau) = landing;
+    let (a_i, a_e, a_bar) = lit;
+    for (len, base) in [(2u32, 0usize), (3, 4)] {
+        for k in 0..(1usize << len) {
+            // class index k: the first letter is the most significant bit, 1 = lobe
+            let letter = |j: u32| (k >> (len - 1 - j)) & 1 == 1;
+            let pure = (0..len).all(letter);
+            let mut v = if pure {
+                sin2 / (4.0 * PI)
+            } else {
+                sin2 / (4.0 * PI * h * h)
+            };
+            for j in 0..len {
+                let f = match (letter(j), pure, j) {
+                    (false, _, _) => body * h,
+                    (true, false, 0) => s * t_i,
+                    (true, true, 0) => s * a_i,
+                    (true, false, j) if j == len - 1 => s * t_e,
+                    (true, true, j) if j == len - 1 => s * a_e,
+                    (true, false, _) => s * tau,
+                    (true, true, _) => s * a_bar * h,
+                };
+                v *= f;
+            }
+            out[base + k] = v;
+        }
+    }
+    let with_body = with_a_body_bounce(multiple_from_landing(aperture, body, s, landing));
+    let pure = (s * a_i) * (s * a_e) * sin2 / (4.0 * PI * (1.0 - s * a_bar * h));
+    let short_body: f64 = (0..12).filter(|&k| k != 3 && k != 11).map(|k| out[k]).sum();
+    out[12] = with_body - short_body;
+    out[13] = pure - out[3] - out[11];
+    out
+}
+
+/// The exact one-body-bounce words `(L→B→e, B→L→e)` (MATH.md §8), sr⁻¹, for unit `i`, `e` in the
+/// frame where the source's azimuth is 0 (both above the horizon). The lobe's first reflection
+/// from i lands with the irradiance pattern E¹_i (the table's rays), and the body bounce shows the
+/// viewer `b/(π² sin²Ψ cos θi cos θo) ∫ E¹_i V_e dA` with `V_e = (m·e)[visible from e]`, i.e.
+/// `b s seen(θi, e) / (π cos θo)` per unit normal irradiance ([`LandingTable::seen`]). B→L→e is
+/// L→B→e with i and e exchanged (reciprocity).
+pub(crate) fn one_body_bounce_words(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    table: &LandingTable,
+    i: Vec3,
+    e: Vec3,
+) -> (f64, f64) {
+    if orifice_factors(aperture).is_none() || body == 0.0 || s == 0.0 {
+        return (0.0, 0.0);
+    }
+    let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+    // i seen from the frame where e has azimuth 0, at azimuth −Δφ (the pattern is symmetric
+    // about its plane of incidence, so the sign does not matter)
+    let e_perp = (e.x * e.x + e.y * e.y).sqrt();
+    let i_from_e = if e_perp > 0.0 {
+        let si = (1.0 - i.z * i.z).max(0.0).sqrt();
+        Vec3::new(si * e.x / e_perp, si * e.y / e_perp, i.z)
+    } else {
+        i
+    };
+    (
+        body * s / PI * table.seen(ti, e) / e.z,
+        body * s / PI * table.seen(te, i_from_e) / i.z,
+    )
+}
+
+/// The exact one-body-bounce words ([`one_body_bounce_words`]) less what the landing closure puts
+/// in them, `b s T(θ) sin²Ψ / (4π h)` each (it spreads E¹ uniformly), sr⁻¹: symmetric in i, e and
+/// zero with s (the matte model is untouched).
+pub(crate) fn one_body_bounce_correction(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    table: &LandingTable,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
+    let Some((h, sin2)) = orifice_factors(aperture) else {
+        return 0.0;
+    };
+    if body == 0.0 || s == 0.0 || i.z <= 0.0 || e.z <= 0.0 {
+        return 0.0;
+    }
+    let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, i, e);
+    let closure = body * s * (table.landing(ti) + table.landing(te)) * sin2 / (4.0 * PI * h);
+    lb + bl - closure
 }
