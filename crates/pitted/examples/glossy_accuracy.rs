@@ -5,38 +5,16 @@
 //! `cargo run --release -p pitted --example glossy_accuracy [paths] [part/parts]`
 //! (part k of n runs every n-th wall, so that several processes share the sweep).
 
+#[path = "../tests/common/sweep.rs"]
+mod sweep;
+
 use pitted::brdf::glossy::{Closure, Glossy, GlossyPathTrace, GlossySurface};
 use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let paths: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(400_000);
-    let (part, parts) = args
-        .get(2)
-        .and_then(|a| {
-            let (k, n) = a.split_once('/')?;
-            Some((k.parse::<usize>().ok()?, n.parse::<usize>().ok()?))
-        })
-        .unwrap_or((0, 1));
-    // (ρ, Ψ°, s, α): every s of the brief with each α and Ψ, ρ varied
-    let mut walls = Vec::new();
-    for (k, &s) in [0.2, 0.5, 0.8, 1.0].iter().enumerate() {
-        for (a, &alpha) in [0.05, 0.2, 0.5].iter().enumerate() {
-            let psi = [30.0, 60.0, 90.0][(a + k) % 3];
-            let rho = [0.9, 0.5, 0.8, 0.3][(a + 2 * k) % 4];
-            walls.push((rho, psi, s, alpha));
-        }
-    }
-    // (θi, φi, θo, φo) in degrees: normal, plane of incidence, off-plane, near the mirror
-    // direction, grazing
-    let geometries = [
-        (0.0, 0.0, 0.0, 0.0),
-        (30.0, 0.0, 30.0, 180.0),
-        (45.0, 0.0, 30.0, 90.0),
-        (60.0, 0.0, 60.0, 0.0),
-        (75.0, 0.0, 70.0, 180.0),
-        (80.0, 0.0, 80.0, 150.0),
-    ];
+    let (paths, part, parts) = sweep::arguments(400_000);
+    let walls = sweep::walls();
+    let geometries = sweep::SWEEP_GEOMETRIES;
     println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | (patterned hybrid landing old − pt)/total (se/total) | mult: patterned hybrid landing old pt");
     // per closure: (s, |error|/total) of every case
     let mut errors: [Vec<(f64, f64)>; 4] = Default::default();

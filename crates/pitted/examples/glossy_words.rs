@@ -4,36 +4,16 @@
 //! `examples/glossy_accuracy.rs`, each class's error as a fraction of the path-traced total.
 //! `cargo run --release -p pitted --example glossy_words [paths] [part/parts]`
 
+#[path = "../tests/common/sweep.rs"]
+mod sweep;
+
 use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface, WORD_CLASSES};
 use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let paths: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(200_000);
-    let (part, parts) = args
-        .get(2)
-        .and_then(|a| {
-            let (k, n) = a.split_once('/')?;
-            Some((k.parse::<usize>().ok()?, n.parse::<usize>().ok()?))
-        })
-        .unwrap_or((0, 1));
-    // the walls and geometries of examples/glossy_accuracy.rs
-    let mut walls = Vec::new();
-    for (k, &s) in [0.2, 0.5, 0.8, 1.0].iter().enumerate() {
-        for (a, &alpha) in [0.05, 0.2, 0.5].iter().enumerate() {
-            let psi = [30.0, 60.0, 90.0][(a + k) % 3];
-            let rho = [0.9, 0.5, 0.8, 0.3][(a + 2 * k) % 4];
-            walls.push((rho, psi, s, alpha));
-        }
-    }
-    let geometries = [
-        (0.0, 0.0, 0.0, 0.0),
-        (30.0, 0.0, 30.0, 180.0),
-        (45.0, 0.0, 30.0, 90.0),
-        (60.0, 0.0, 60.0, 0.0),
-        (75.0, 0.0, 70.0, 180.0),
-        (80.0, 0.0, 80.0, 150.0),
-    ];
+    let (paths, part, parts) = sweep::arguments(200_000);
+    let walls = sweep::walls();
+    let geometries = sweep::SWEEP_GEOMETRIES;
     let nc = WORD_CLASSES.len();
     // per class: the errors (model − path tracing)/total over the cases, and their s.e./total
     let mut errors: Vec<Vec<f64>> = vec![Vec::new(); nc];

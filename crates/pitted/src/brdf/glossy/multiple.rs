@@ -176,11 +176,12 @@ pub(crate) fn multiple_from_albedos(
     s: f64,
     (lit, visible, hemispherical): (f64, f64, f64),
 ) -> (f64, f64) {
-    let sin2 = aperture.sin().powi(2);
-    let h2 = (0.5 * aperture).sin().powi(2);
+    let Some((h, sin2)) = orifice_factors(aperture) else {
+        return (0.0, 0.0);
+    };
     let (r1, re, rbar) = (body + s * lit, body + s * visible, body + s * hemispherical);
-    let all = r1 * re * sin2 / (4.0 * PI * (1.0 - rbar * h2));
-    let pure_lobe = s * lit * s * visible * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h2));
+    let all = r1 * re * sin2 / (4.0 * PI * (1.0 - rbar * h));
+    let pure_lobe = s * lit * s * visible * sin2 / (4.0 * PI * (1.0 - s * hemispherical * h));
     (all, pure_lobe)
 }
 
@@ -206,14 +207,12 @@ pub(crate) fn multiple_from_landing(
     s: f64,
     (t_i, t_e, tau): (f64, f64, f64),
 ) -> (f64, f64) {
-    let Some((h, sin2)) = orifice_factors(aperture) else {
+    // the effective-albedo form with the landed fractions per unit of the uniform share h as the
+    // lobe's albedos: P = b h + s T = h (b + s T/h), r = h (b + s τ̄/h)
+    let Some((h, _)) = orifice_factors(aperture) else {
         return (0.0, 0.0);
     };
-    let (p_i, p_e) = (body + s * t_i / h, body + s * t_e / h);
-    let r = body * h + s * tau;
-    let all = p_i * p_e * sin2 / (4.0 * PI * (1.0 - r));
-    let pure_lobe = (s * t_i / h) * (s * t_e / h) * sin2 / (4.0 * PI * (1.0 - s * tau));
-    (all, pure_lobe)
+    multiple_from_albedos(aperture, body, s, (t_i / h, t_e / h, tau / h))
 }
 
 /// The part of a closure `(all, pure_lobe)` carried by paths with at least one body bounce.

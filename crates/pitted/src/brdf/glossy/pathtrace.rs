@@ -110,22 +110,12 @@ fn trace(
     e: Vec3,
     max_bounces: u32,
 ) -> (f64, f64) {
-    let center = Vec3::new(0.0, 0.0, aperture.cos());
-    let (x, y) = disc_point(rng, aperture.sin());
-    let mut p = sphere_exit(Vec3::new(x, y, 0.0), -e, center);
+    let (center, mut p) = first_hit(rng, aperture, e);
     let mut wo = e;
     let mut beta = 1.0;
     let (mut single, mut multiple) = (0.0, 0.0);
-    let (s, rho, alpha) = (wall.specular(), wall.albedo(), wall.roughness());
-    let body = (1.0 - s) * rho;
-    // probability of sampling the lobe: its weight against the body's albedo
-    let p_lobe = if s == 0.0 {
-        0.0
-    } else if body == 0.0 {
-        1.0
-    } else {
-        (s / (s + body)).clamp(0.05, 0.95)
-    };
+    let (s, alpha) = (wall.specular(), wall.roughness());
+    let p_lobe = lobe_probability(s, (1.0 - s) * wall.albedo());
     let mut depth = 0u32;
     loop {
         let m = (center - p).normalized();
@@ -143,20 +133,11 @@ fn trace(
             break;
         }
         // sample the next direction from the mixture of the body and the lobe
-        let (b, c) = m.orthonormal_pair();
-        let wi = if rng.random::<f64>() < p_lobe {
-            let lo = Vec3::new(wo.dot(b), wo.dot(c), wo.dot(m));
-            if lo.z <= 0.0 {
-                break;
-            }
-            let hl = sample_visible_normal(lo, alpha, [rng.random(), rng.random()]);
-            let h = b * hl.x + c * hl.y + m * hl.z;
-            h * (2.0 * wo.dot(h)) - wo
-        } else {
-            let r = rng.random::<f64>().sqrt();
-            let phi = 2.0 * PI * rng.random::<f64>();
-            b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt()
-        };
+        let lobe = rng.random::<f64>() < p_lobe;
+        if lobe && m.dot(wo) <= 0.0 {
+            break;
+        }
+        let wi = sample_direction(rng, m, wo, alpha, lobe);
         let (cwi, cwo) = (m.dot(wi), m.dot(wo));
         if cwi <= 0.0 || cwo <= 0.0 {
             break;
@@ -169,15 +150,10 @@ fn trace(
         if pdf <= 0.0 {
             break;
         }
-        beta *= wall.eval(m, wi, wo) * cwi / pdf;
-        // Russian roulette on the throughput after three bounces
-        if depth >= 3 {
-            let q = beta.min(1.0);
-            if rng.random::<f64>() >= q {
-                break;
-            }
-            beta /= q;
-        }
+        let Some(survived) = roulette(rng, depth, beta * (wall.eval(m, wi, wo) * cwi / pdf)) else {
+            break;
+        };
+        beta = survived;
         let next = sphere_exit(p, wi, center);
         if next.z > 0.0 {
             break; // escaped through the orifice
@@ -186,6 +162,53 @@ fn trace(
         wo = -wi;
     }
     (single, multiple)
+}
+
+/// The probability of sampling the lobe at a wall hit: the lobe's weight `s` against the body's
+/// albedo `body`, kept within [0.05, 0.95] where both are present so that neither starves.
+fn lobe_probability(s: f64, body: f64) -> f64 {
+    if s == 0.0 {
+        0.0
+    } else if body == 0.0 {
+        1.0
+    } else {
+        (s / (s + body)).clamp(0.05, 0.95)
+    }
+}
+
+/// The start of a view path towards `e` in the pit of `aperture`: `(sphere centre, first wall
+/// point)`, the point seen through a uniform point of the orifice disc.
+fn first_hit(rng: &mut Pcg64Mcg, aperture: f64, e: Vec3) -> (Vec3, Vec3) {
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let (x, y) = disc_point(rng, aperture.sin());
+    (center, sphere_exit(Vec3::new(x, y, 0.0), -e, center))
+}
+
+/// A direction from the wall point with normal `m` towards which the light arriving along `wo`'s
+/// reverse is followed: `wo` reflected about a GGX visible normal of roughness `alpha` (`lobe`,
+/// Heitz 2018), or cosine-weighted about `m`.
+fn sample_direction(rng: &mut Pcg64Mcg, m: Vec3, wo: Vec3, alpha: f64, lobe: bool) -> Vec3 {
+    let (b, c) = m.orthonormal_pair();
+    if lobe {
+        let lo = Vec3::new(wo.dot(b), wo.dot(c), wo.dot(m));
+        let hl = sample_visible_normal(lo, alpha, [rng.random(), rng.random()]);
+        let h = b * hl.x + c * hl.y + m * hl.z;
+        h * (2.0 * wo.dot(h)) - wo
+    } else {
+        let r = rng.random::<f64>().sqrt();
+        let phi = 2.0 * PI * rng.random::<f64>();
+        b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt()
+    }
+}
+
+/// Russian roulette on the throughput `beta` after three bounces (`depth` ≥ 3): the surviving
+/// throughput, reweighted, or `None` when the path ends.
+fn roulette(rng: &mut Pcg64Mcg, depth: u32, beta: f64) -> Option<f64> {
+    if depth < 3 {
+        return Some(beta);
+    }
+    let q = beta.min(1.0);
+    (rng.random::<f64>() < q).then(|| beta / q)
 }
 
 impl Brdf for GlossyPathTrace {
@@ -311,20 +334,12 @@ fn trace_words(
     max_bounces: u32,
     out: &mut [f64],
 ) {
-    let center = Vec3::new(0.0, 0.0, aperture.cos());
-    let (x, y) = disc_point(rng, aperture.sin());
-    let mut p = sphere_exit(Vec3::new(x, y, 0.0), -e, center);
+    let (center, mut p) = first_hit(rng, aperture, e);
     let mut wo = e;
     let mut beta = 1.0;
-    let (s, rho, alpha) = (wall.specular(), wall.albedo(), wall.roughness());
-    let body = (1.0 - s) * rho;
-    let p_lobe = if s == 0.0 {
-        0.0
-    } else if body == 0.0 {
-        1.0
-    } else {
-        (s / (s + body)).clamp(0.05, 0.95)
-    };
+    let (s, alpha) = (wall.specular(), wall.roughness());
+    let body = (1.0 - s) * wall.albedo();
+    let p_lobe = lobe_probability(s, body);
     // the eye-order components of the vertices so far: bit k set for a lobe bounce at vertex k
     let mut eye_bits = 0u64;
     let mut depth = 0u32;
@@ -352,22 +367,12 @@ fn trace_words(
         if depth >= max_bounces || depth > 100_000 {
             break;
         }
-        let (b, c) = m.orthonormal_pair();
         let cwo = m.dot(wo);
         if cwo <= 0.0 {
             break;
         }
         let lobe = rng.random::<f64>() < p_lobe;
-        let wi = if lobe {
-            let lo = Vec3::new(wo.dot(b), wo.dot(c), cwo);
-            let hl = sample_visible_normal(lo, alpha, [rng.random(), rng.random()]);
-            let h = b * hl.x + c * hl.y + m * hl.z;
-            h * (2.0 * wo.dot(h)) - wo
-        } else {
-            let r = rng.random::<f64>().sqrt();
-            let phi = 2.0 * PI * rng.random::<f64>();
-            b * (r * phi.cos()) + c * (r * phi.sin()) + m * (1.0 - r * r).max(0.0).sqrt()
-        };
+        let wi = sample_direction(rng, m, wo, alpha, lobe);
         let cwi = m.dot(wi);
         if cwi <= 0.0 {
             break;
@@ -385,13 +390,10 @@ fn trace_words(
         } else {
             beta *= body / (1.0 - p_lobe);
         }
-        if depth >= 3 {
-            let q = beta.min(1.0);
-            if rng.random::<f64>() >= q {
-                break;
-            }
-            beta /= q;
-        }
+        let Some(survived) = roulette(rng, depth, beta) else {
+            break;
+        };
+        beta = survived;
         let next = sphere_exit(p, wi, center);
         if next.z > 0.0 {
             break;
