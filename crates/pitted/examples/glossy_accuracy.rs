@@ -13,19 +13,12 @@ use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 
 fn main() {
     let (paths, part, parts) = sweep::arguments(400_000);
-    let walls = sweep::walls();
     let geometries = sweep::SWEEP_GEOMETRIES;
     println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | (patterned hybrid landing old − pt)/total (se/total) | mult: patterned hybrid landing old pt");
     // per closure: (s, |error|/total) of every case
     let mut errors: [Vec<(f64, f64)>; 4] = Default::default();
     let (mut worst_hyb, mut worst_new, mut worst_old): (f64, f64, f64) = (0.0, 0.0, 0.0);
-    for (k, &(rho, psi, s, alpha)) in walls.iter().enumerate() {
-        if k % parts != part {
-            continue;
-        }
-        let surface =
-            Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
-        let g = GlossySurface::new(surface, s, alpha, 1.5).unwrap();
+    for (k, g, (rho, psi, s, alpha)) in sweep::walls_of_part(part, parts) {
         let patterned = Glossy::new(g.clone()).with_tolerance(1e-8);
         let hybrid = patterned.clone().with_closure(Closure::Hybrid);
         let model = hybrid.clone().with_closure(Closure::Landing);

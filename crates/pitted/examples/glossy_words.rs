@@ -7,12 +7,11 @@
 #[path = "../tests/common/sweep.rs"]
 mod sweep;
 
-use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface, WORD_CLASSES};
-use pitted::{ApertureDistribution, Brdf, Direction, Surface};
+use pitted::brdf::glossy::{Glossy, GlossyPathTrace, WORD_CLASSES};
+use pitted::{Brdf, Direction};
 
 fn main() {
     let (paths, part, parts) = sweep::arguments(200_000);
-    let walls = sweep::walls();
     let geometries = sweep::SWEEP_GEOMETRIES;
     let nc = WORD_CLASSES.len();
     // per class: the errors (model − path tracing)/total over the cases, and their s.e./total
@@ -22,13 +21,7 @@ fn main() {
     println!(
         "rho psi s alpha | ti phi_i to phi_o | total | class: (model − pt)/total (se/total) ..."
     );
-    for (k, &(rho, psi, s, alpha)) in walls.iter().enumerate() {
-        if k % parts != part {
-            continue;
-        }
-        let surface =
-            Surface::new(rho, 1.0, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
-        let g = GlossySurface::new(surface, s, alpha, 1.5).unwrap();
+    for (k, g, (rho, psi, s, alpha)) in sweep::walls_of_part(part, parts) {
         let model = Glossy::new(g.clone()).with_tolerance(1e-8);
         let pt = GlossyPathTrace::new(g, paths, 2000 + k as u64).unwrap();
         for &(ti, pi, to, po) in &geometries {

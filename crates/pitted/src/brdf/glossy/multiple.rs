@@ -208,10 +208,8 @@ pub(crate) fn multiple_from_landing(
     (t_i, t_e, tau): (f64, f64, f64),
 ) -> (f64, f64) {
     // the effective-albedo form with the landed fractions per unit of the uniform share h as the
-    // lobe's albedos: P = b h + s T = h (b + s T/h), r = h (b + s τ̄/h)
-    let Some((h, _)) = orifice_factors(aperture) else {
-        return (0.0, 0.0);
-    };
+    // lobe's albedos: P = b h + s T = h (b + s T/h), r = h (b + s τ̄/h) (a flat pit, h = 0, gives 0)
+    let h = orifice_factors(aperture).map_or(1.0, |(h, _)| h);
     multiple_from_albedos(aperture, body, s, (t_i / h, t_e / h, tau / h))
 }
 

@@ -65,12 +65,22 @@ impl GlossyPathTrace {
         self
     }
 
+    /// What every path of one estimate shares.
+    fn view(&self, incident: &Direction, exitant: &Direction) -> View {
+        let (i, e) = frame_vectors(incident, exitant);
+        View {
+            wall: *self.surface.wall(),
+            i,
+            e,
+            max_bounces: self.max_bounces,
+        }
+    }
+
     /// The estimate with its parts and standard errors.
     pub fn estimate(&self, incident: &Direction, exitant: &Direction) -> GlossyEstimate {
-        let wall = *self.surface.wall();
-        let cov = self.surface.surface().coverage();
-        let (i, e) = frame_vectors(incident, exitant);
-        let flat = super::single::flat_wall(&wall, incident, exitant);
+        let view = self.view(incident, exitant);
+        let (cov, i, e) = (self.surface.surface().coverage(), view.i, view.e);
+        let flat = super::single::flat_wall(&view.wall, incident, exitant);
         let nodes = self.surface.surface().aperture_nodes();
         let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
         let (mut s1, mut s2, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0);
@@ -78,7 +88,7 @@ impl GlossyPathTrace {
         for _ in 0..self.samples {
             let aperture = nodes[pick(nodes, rng.random::<f64>())].0;
             let (s, m) = if ci > 0.0 && e.z > 0.0 {
-                let (s, m) = trace(&mut rng, aperture, &wall, i, e, self.max_bounces);
+                let (s, m) = trace(&mut rng, aperture, &view);
                 (s / ci, m / ci)
             } else {
                 (0.0, 0.0)
@@ -100,16 +110,25 @@ impl GlossyPathTrace {
     }
 }
 
-/// One view path's (single, multiple) radiance per unit normal irradiance, for source direction
-/// `i` and view direction `e` in the frame of the mega-scale normal.
-fn trace(
-    rng: &mut Pcg64Mcg,
-    aperture: f64,
-    wall: &Wall,
+/// The wall, the source and view directions (unit vectors in the frame of the mega-scale normal)
+/// and the most wall hits a path may have: what the paths of one estimate share.
+#[derive(Clone, Copy)]
+struct View {
+    wall: Wall,
     i: Vec3,
     e: Vec3,
     max_bounces: u32,
-) -> (f64, f64) {
+}
+
+/// One view path's (single, multiple) radiance per unit normal irradiance, for source direction
+/// `i` and view direction `e` in the frame of the mega-scale normal.
+fn trace(rng: &mut Pcg64Mcg, aperture: f64, view: &View) -> (f64, f64) {
+    let View {
+        wall,
+        i,
+        e,
+        max_bounces,
+    } = *view;
     let (center, mut p) = first_hit(rng, aperture, e);
     let mut wo = e;
     let mut beta = 1.0;
@@ -284,9 +303,8 @@ impl GlossyPathTrace {
     /// seed as [`GlossyPathTrace::estimate`], but a different estimator: the two agree within
     /// their standard errors, not sample by sample.
     pub fn estimate_by_word(&self, incident: &Direction, exitant: &Direction) -> WordEstimate {
-        let wall = *self.surface.wall();
-        let cov = self.surface.surface().coverage();
-        let (i, e) = frame_vectors(incident, exitant);
+        let view = self.view(incident, exitant);
+        let (cov, i, e) = (self.surface.surface().coverage(), view.i, view.e);
         let nodes = self.surface.surface().aperture_nodes();
         let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
         let n_classes = WORD_CLASSES.len();
@@ -297,7 +315,7 @@ impl GlossyPathTrace {
             path.iter_mut().for_each(|v| *v = 0.0);
             let aperture = nodes[pick(nodes, rng.random::<f64>())].0;
             if i.z > 0.0 && e.z > 0.0 {
-                trace_words(&mut rng, aperture, &wall, i, e, self.max_bounces, &mut path);
+                trace_words(&mut rng, aperture, &view, &mut path);
             }
             let mut total = 0.0;
             for (s, &v) in sums.iter_mut().zip(&path) {
@@ -325,15 +343,13 @@ impl GlossyPathTrace {
 
 /// One view path's multiple-scattering radiance per unit normal irradiance, added per word class
 /// into `out` (component-wise sampling; [`GlossyPathTrace::estimate_by_word`]).
-fn trace_words(
-    rng: &mut Pcg64Mcg,
-    aperture: f64,
-    wall: &Wall,
-    i: Vec3,
-    e: Vec3,
-    max_bounces: u32,
-    out: &mut [f64],
-) {
+fn trace_words(rng: &mut Pcg64Mcg, aperture: f64, view: &View, out: &mut [f64]) {
+    let View {
+        wall,
+        i,
+        e,
+        max_bounces,
+    } = *view;
     let (center, mut p) = first_hit(rng, aperture, e);
     let mut wo = e;
     let mut beta = 1.0;
