@@ -344,18 +344,12 @@ impl GlossyPathTrace {
 /// One view path's multiple-scattering radiance per unit normal irradiance, added per word class
 /// into `out` (component-wise sampling; [`GlossyPathTrace::estimate_by_word`]).
 fn trace_words(rng: &mut Pcg64Mcg, aperture: f64, view: &View, out: &mut [f64]) {
-    let View {
-        wall,
-        i,
-        e,
-        max_bounces,
-    } = *view;
-    let (center, mut p) = first_hit(rng, aperture, e);
-    let mut wo = e;
-    let mut beta = 1.0;
+    let (wall, i, e) = (view.wall, view.i, view.e);
     let (s, alpha) = (wall.specular(), wall.roughness());
     let body = (1.0 - s) * wall.albedo();
     let p_lobe = lobe_probability(s, body);
+    let (center, mut p) = first_hit(rng, aperture, e);
+    let (mut wo, mut beta) = (e, 1.0);
     // the eye-order components of the vertices so far: bit k set for a lobe bounce at vertex k
     let mut eye_bits = 0u64;
     let mut depth = 0u32;
@@ -380,7 +374,7 @@ fn trace_words(rng: &mut Pcg64Mcg, aperture: f64, view: &View, out: &mut [f64]) 
             }
         }
         depth += 1;
-        if depth >= max_bounces || depth > 100_000 {
+        if depth >= view.max_bounces || depth > 100_000 {
             break;
         }
         let cwo = m.dot(wo);
