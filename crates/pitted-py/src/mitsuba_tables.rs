@@ -4,7 +4,9 @@
 //! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pitted::brdf::glossy::{Closure, Glossy, GlossyPathTrace, GlossySurface, LandingTable, LobeAlbedo};
+use pitted::brdf::glossy::{
+    Closure, Glossy, GlossyPathTrace, GlossySurface, LandingTable, LobeAlbedo,
+};
 use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
