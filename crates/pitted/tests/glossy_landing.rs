@@ -98,3 +98,55 @@ fn full_model_at_zero_specular_is_exact_and_the_closure_is_reciprocal() {
         }
     }
 }
+
+/// The public per-unit correction is what separates the patterned closure from the hybrid one:
+/// `Patterned − Hybrid = coverage · (1 − s)ρ · s · correction` for a single aperture, at several
+/// walls and geometries (off the plane of incidence and at grazing too), and it is symmetric in
+/// the two directions (the one-body-bounce words are each other's reciprocal).
+#[test]
+fn one_body_bounce_correction_separates_the_closures() {
+    use pitted::brdf::glossy::{Closure, Glossy, GlossySurface};
+    use pitted::{ApertureDistribution, Brdf, Direction, Surface};
+    let mut largest: f64 = 0.0;
+    for &(psi, rho, cov, s, alpha) in &[
+        (70f64, 0.8, 0.6, 0.4, 0.15),
+        (30.0, 0.5, 1.0, 0.8, 0.05),
+        (90.0, 0.9, 0.3, 0.2, 0.5),
+    ] {
+        let psi = psi.to_radians();
+        let surface = Surface::new(rho, cov, ApertureDistribution::Single(psi)).unwrap();
+        let glossy = GlossySurface::new(surface, s, alpha, 1.5).unwrap();
+        let patterned = Glossy::new(glossy.clone()).with_fixed_rule();
+        let hybrid = Glossy::new(glossy)
+            .with_fixed_rule()
+            .with_closure(Closure::Hybrid);
+        let lobe = LobeAlbedo::new(alpha, 1.5);
+        let table = LandingTable::new(psi, alpha, 1.5, &lobe);
+        for &(ti, to, dphi) in &[
+            (0f64, 30f64, 0f64),
+            (40.0, 60.0, 90.0),
+            (75.0, 70.0, 180.0),
+            (85.0, 10.0, 30.0),
+        ] {
+            let i = Direction::from_degrees(ti, 0.0).unwrap();
+            let e = Direction::from_degrees(to, dphi).unwrap();
+            let c = table.one_body_bounce_correction(&i, &e);
+            let swapped = table.one_body_bounce_correction(&e, &i);
+            largest = largest.max(c.abs());
+            assert!(
+                (c - swapped).abs() <= 1e-12 * c.abs().max(1e-3),
+                "correction not symmetric: {c} vs {swapped}"
+            );
+            let total = patterned.eval(&i, &e).total;
+            let diff = total - hybrid.eval(&i, &e).total;
+            let expected = cov * (1.0 - s) * rho * s * c;
+            // the difference of two totals: rounding of the totals, not of the difference
+            assert!(
+                (diff - expected).abs() <= 1e-12 * total,
+                "Ψ {psi} s {s} α {alpha} ({ti}, {to}, {dphi}): {diff} vs {expected}"
+            );
+        }
+    }
+    // the words matter: the closures differ (else the identity above says nothing)
+    assert!(largest > 1e-3, "largest correction {largest}");
+}

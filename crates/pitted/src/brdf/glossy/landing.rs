@@ -19,9 +19,11 @@
 //! one-body-bounce words of the patterned closure (MATH.md §8).
 
 use super::multiple::LobeAlbedo;
+use super::single::frame;
 use super::wall::{fresnel_dielectric, sample_visible_normal, smith_g1};
 use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
+use crate::Direction;
 use std::f64::consts::PI;
 
 /// Chebyshev nodes in θ ∈ [0, π/2].
@@ -130,6 +132,16 @@ impl LandingTable {
             sum += wk * node;
         }
         sum
+    }
+
+    /// The patterned closure's correction of the hybrid closure for one pit of this table's
+    /// aperture, per unit of `b s` (b = (1 − s)ρ the body's albedo, s the specular weight), sr⁻¹:
+    /// the exact one-body-bounce words L→B→e and B→L→e less what the landing closure puts in them
+    /// (MATH.md §8). The pit's patterned interreflection is the hybrid one plus `b s` times this;
+    /// symmetric in the two directions; 0 for a flat pit or a direction at or below the horizon.
+    pub fn one_body_bounce_correction(&self, incident: &Direction, exitant: &Direction) -> f64 {
+        let (i, e) = frame(incident, exitant);
+        super::multiple::one_body_bounce_correction(self.aperture, 1.0, 1.0, self, i, e)
     }
 
     /// τ̄ = Q / (4π² h²) with h = sin²(Ψ/2) and
