@@ -6,7 +6,7 @@
 //! `tests/glossy_frozen.txt`). Faster code must give the same numbers to 1e-12 of the total.
 
 use pitted::brdf::glossy::{Closure, Glossy, GlossySurface, LandingTable, LobeAlbedo};
-use pitted::{ApertureDistribution, Brdf, Direction, Surface, Vec3};
+use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 use std::f64::consts::PI;
 use std::fmt::Write;
 

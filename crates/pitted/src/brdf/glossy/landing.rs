@@ -20,7 +20,7 @@
 
 use super::multiple::LobeAlbedo;
 use super::single::frame;
-use super::wall::{fresnel_dielectric, sample_visible_normal, smith_g1};
+use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals};
 use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
 use crate::Direction;
@@ -57,6 +57,8 @@ pub struct LandingTable {
     aperture: f64,
     /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)` (row-major in j, n).
     pattern: Vec<[f64; PATTERN_N + 1]>,
+    /// `(sin t_j, cos t_j)` of the pattern's step midpoints t_j (for [`visible_harmonics`]).
+    circles: [(f64, f64); PATTERN_T],
 }
 
 impl LandingTable {
@@ -67,15 +69,31 @@ impl LandingTable {
         let thetas: Vec<f64> = (0..n)
             .map(|k| FRAC_PI_4 * (1.0 - (PI * (k as f64 + 0.5) / n as f64).cos()))
             .collect();
+        let rules = Rules::get();
+        // the θ nodes are independent: in parallel where the fits build one table at a time
+        let node = |&t: &f64| {
+            let mut rows = vec![[0.0; PATTERN_N + 1]; PATTERN_T];
+            let (l, a) = first_bounce(aperture, alpha, ior, t, rules, lobe, &mut rows);
+            (l, a, rows)
+        };
+        #[cfg(feature = "parallel")]
+        let nodes: Vec<(f64, f64, Vec<[f64; PATTERN_N + 1]>)> = {
+            use rayon::prelude::*;
+            thetas.par_iter().map(node).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let nodes: Vec<(f64, f64, Vec<[f64; PATTERN_N + 1]>)> = thetas.iter().map(node).collect();
         let mut landing = Vec::with_capacity(n);
         let mut lit = Vec::with_capacity(n);
-        let mut pattern = vec![[0.0; PATTERN_N + 1]; n * PATTERN_T];
-        let rules = Rules::new();
-        for (k, &t) in thetas.iter().enumerate() {
-            let rows = &mut pattern[k * PATTERN_T..(k + 1) * PATTERN_T];
-            let (l, a) = first_bounce(aperture, alpha, ior, t, &rules, lobe, rows);
+        let mut pattern = Vec::with_capacity(n * PATTERN_T);
+        for (l, a, rows) in nodes {
             landing.push(l);
             lit.push(a);
+            pattern.extend(rows);
+        }
+        let mut circles = [(0.0, 0.0); PATTERN_T];
+        for (j, c) in circles.iter_mut().enumerate() {
+            *c = (aperture * (j as f64 + 0.5) / PATTERN_T as f64).sin_cos();
         }
         let mut table = LandingTable {
             thetas,
@@ -84,6 +102,7 @@ impl LandingTable {
             intermediate: 0.0,
             aperture,
             pattern,
+            circles,
         };
         table.intermediate = table.intermediate_factor(aperture, lobe.hemispherical());
         table
@@ -118,20 +137,28 @@ impl LandingTable {
     /// `m·o = cos t cos θo + sin t sin θo cos(φ − φo)` on it (MATH.md §8).
     pub fn seen(&self, theta: f64, o: Vec3) -> f64 {
         let weights = barycentric_weights(&self.thetas, theta);
-        let v = visible_harmonics(self.aperture, o);
-        let mut sum = 0.0;
+        let v = visible_harmonics(self.aperture, &self.circles, o);
+        // the pattern interpolated at θ first (the inner product is linear in it), then one
+        // inner product; element-wise loops with independent sums, so that they vectorise
+        let mut pattern = [[0.0; PATTERN_N + 1]; PATTERN_T];
         for (k, &wk) in weights.iter().enumerate() {
             if wk == 0.0 {
                 continue;
             }
             let rows = &self.pattern[k * PATTERN_T..(k + 1) * PATTERN_T];
-            let mut node = 0.0;
-            for (row, vr) in rows.iter().zip(&v) {
-                node += row.iter().zip(vr).map(|(a, b)| a * b).sum::<f64>();
+            for (p, row) in pattern.iter_mut().zip(rows) {
+                for (a, b) in p.iter_mut().zip(row) {
+                    *a += wk * b;
+                }
             }
-            sum += wk * node;
         }
-        sum
+        let mut sums = [0.0; PATTERN_N + 1];
+        for (p, vr) in pattern.iter().zip(&v) {
+            for ((s, a), b) in sums.iter_mut().zip(p).zip(vr) {
+                *s += a * b;
+            }
+        }
+        sums.iter().sum()
     }
 
     /// The patterned closure's correction of the hybrid closure for one pit of this table's
@@ -166,26 +193,53 @@ impl LandingTable {
 
 const FRAC_PI_4: f64 = PI / 4.0;
 
-/// The fixed nodes of the first-bounce rule.
+/// The fixed nodes of the first-bounce rule, with what every table computes from them alike.
 struct Rules {
+    /// `(√t, weight)` of the nodes t in r²/sin²Ψ.
     radius: Vec<(f64, f64)>,
-    azimuth: Vec<(f64, f64)>,
-    u0: Vec<(f64, f64)>,
+    /// `(cos φ, sin φ, weight)` of the azimuths φ = π a.
+    azimuth: Vec<(f64, f64, f64)>,
+    /// The visible-normal sample points (u₀ Gauss × u₁ midpoint, r = √u₀, φ = 2π u₁) as
+    /// `(p1 = r cos φ, √max(0, 1 − p1²), r, sin φ, weight of u₀)` ([`VisibleNormals::at`]).
+    normals: Vec<(f64, f64, f64, f64, f64)>,
 }
 
 impl Rules {
-    fn new() -> Rules {
-        let unit = |n: usize| -> Vec<(f64, f64)> {
-            gauss_legendre(n)
-                .into_iter()
-                .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
-                .collect()
-        };
-        Rules {
-            radius: unit(RADIUS_NODES),
-            azimuth: unit(AZIMUTH_NODES),
-            u0: unit(U0_NODES),
-        }
+    /// The rules, computed once.
+    fn get() -> &'static Rules {
+        static RULES: std::sync::OnceLock<Rules> = std::sync::OnceLock::new();
+        RULES.get_or_init(|| {
+            let unit = |n: usize| -> Vec<(f64, f64)> {
+                gauss_legendre(n)
+                    .into_iter()
+                    .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
+                    .collect()
+            };
+            let mut normals = Vec::with_capacity(U0_NODES * U1_NODES);
+            for (u0, w0) in unit(U0_NODES) {
+                for k in 0..U1_NODES {
+                    let u1 = (k as f64 + 0.5) / U1_NODES as f64;
+                    let r = u0.sqrt();
+                    let phi = 2.0 * PI * u1;
+                    let p1 = r * phi.cos();
+                    normals.push((p1, (1.0 - p1 * p1).max(0.0).sqrt(), r, phi.sin(), w0));
+                }
+            }
+            Rules {
+                radius: unit(RADIUS_NODES)
+                    .into_iter()
+                    .map(|(t, w)| (t.sqrt(), w))
+                    .collect(),
+                azimuth: unit(AZIMUTH_NODES)
+                    .into_iter()
+                    .map(|(a, w)| {
+                        let phi = PI * a;
+                        (phi.cos(), phi.sin(), w)
+                    })
+                    .collect(),
+                normals,
+            }
+        })
     }
 }
 
@@ -209,11 +263,10 @@ fn first_bounce(
     let (mut land, mut all) = (0.0, 0.0);
     // the landed rays of one entry point: (landing point's normal, weight)
     let mut landed: Vec<(Vec3, f64)> = Vec::with_capacity(U0_NODES * U1_NODES);
-    for &(t, wt) in &rules.radius {
-        let r = radius * t.sqrt();
-        for &(a, wa) in &rules.azimuth {
-            let phi = PI * a;
-            let p = Vec3::new(r * phi.cos(), r * phi.sin(), 0.0);
+    for &(t_sqrt, wt) in &rules.radius {
+        let r = radius * t_sqrt;
+        for &(cos_phi, sin_phi, wa) in &rules.azimuth {
+            let p = Vec3::new(r * cos_phi, r * sin_phi, 0.0);
             let x = sphere_exit(p, -d, center);
             let m = (center - x).normalized();
             let cos_in = m.dot(d);
@@ -233,25 +286,23 @@ fn first_bounce(
                 l = f * lw;
                 landed.push((center - q, f * lw));
             } else {
-                for &(u0, w0) in &rules.u0 {
-                    for k in 0..U1_NODES {
-                        let u1 = (k as f64 + 0.5) / U1_NODES as f64;
-                        let hl = sample_visible_normal(local, alpha, [u0, u1]);
-                        let h = b * hl.x + c * hl.y + m * hl.z;
-                        let dh = d.dot(h);
-                        let o = h * (2.0 * dh) - d;
-                        let co = m.dot(o);
-                        if co <= 0.0 || dh <= 0.0 {
-                            continue;
-                        }
-                        let g = w0 * fresnel_dielectric(dh, ior) * smith_g1(co, alpha)
-                            / U1_NODES as f64;
-                        s += g;
-                        let (lw, q) = landing_point(x, o, center);
-                        l += g * lw;
-                        if lw > 0.0 {
-                            landed.push((center - q, g * lw));
-                        }
+                let normals = VisibleNormals::new(local, alpha);
+                for &(p1, q1, r, sin_phi, w0) in &rules.normals {
+                    let hl = normals.at(p1, q1, r, sin_phi);
+                    let h = b * hl.x + c * hl.y + m * hl.z;
+                    let dh = d.dot(h);
+                    let o = h * (2.0 * dh) - d;
+                    let co = m.dot(o);
+                    if co <= 0.0 || dh <= 0.0 {
+                        continue;
+                    }
+                    let g =
+                        w0 * fresnel_dielectric(dh, ior) * smith_g1(co, alpha) / U1_NODES as f64;
+                    s += g;
+                    let (lw, q) = landing_point(x, o, center);
+                    l += g * lw;
+                    if lw > 0.0 {
+                        landed.push((center - q, g * lw));
                     }
                 }
             }
@@ -289,18 +340,36 @@ fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, m: Vec3, w: f64)
         1.0
     };
     let u = (t / aperture * PATTERN_T as f64 - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
-    let j = (u.floor() as usize).min(PATTERN_T - 2);
+    // u ≥ 0: truncation is the floor
+    let j = (u as usize).min(PATTERN_T - 2);
     let frac = u - j as f64;
-    // cos(n φ) by the Chebyshev recurrence
-    let (mut prev, mut cur) = (cphi, 1.0);
+    let harmonics = cos_multiples(cphi);
     let (lo, hi) = pattern.split_at_mut(j + 1);
-    for (a, b) in lo[j].iter_mut().zip(hi[0].iter_mut()) {
-        *a += w * (1.0 - frac) * cur;
-        *b += w * frac * cur;
-        let next = 2.0 * cphi * cur - prev;
-        prev = cur;
-        cur = next;
+    let (w0, w1) = (w * (1.0 - frac), w * frac);
+    for ((a, b), c) in lo[j].iter_mut().zip(hi[0].iter_mut()).zip(&harmonics) {
+        *a += w0 * c;
+        *b += w1 * c;
     }
+}
+
+/// `cos(n φ)` for n = 0..=PATTERN_N from `cos φ`: the Chebyshev recurrence in steps of four,
+/// `cos((n + 4)φ) = 2 cos(4φ) cos(nφ) − cos((n − 4)φ)`, four independent chains (a quarter of the
+/// one-step recurrence's dependent latency; it is on the landing table's hot path).
+#[inline]
+fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
+    let mut c = [0.0; PATTERN_N + 1];
+    let c2 = 2.0 * c1 * c1 - 1.0;
+    let c3 = 2.0 * c1 * c2 - c1;
+    let c4 = 2.0 * c2 * c2 - 1.0;
+    c[..5].copy_from_slice(&[1.0, c1, c2, c3, c4]);
+    let k = 2.0 * c4;
+    c[5] = k * c1 - c3;
+    c[6] = k * c2 - c2;
+    c[7] = k * c3 - c1;
+    for n in 8..=PATTERN_N {
+        c[n] = k * c[n - 4] - c[n - 8];
+    }
+    c
 }
 
 /// The harmonics `v_{j,n}` of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on the circles of colatitude
@@ -308,7 +377,11 @@ fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, m: Vec3, w: f64)
 /// landing measure μ symmetric about the plane of incidence: with ψ = φ − φo the visible arc is
 /// |ψ| ≤ w(t), and `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`,
 /// `S(k) = 2 sin(k w)/k`, `S(0) = 2w`; `v_0 = I_0/(2π)`, `v_n = cos(n φo) I_n / π`.
-fn visible_harmonics(aperture: f64, o: Vec3) -> [[f64; PATTERN_N + 1]; PATTERN_T] {
+fn visible_harmonics(
+    aperture: f64,
+    circles: &[(f64, f64); PATTERN_T],
+    o: Vec3,
+) -> [[f64; PATTERN_N + 1]; PATTERN_T] {
     let mut v = [[0.0; PATTERN_N + 1]; PATTERN_T];
     let cz = o.z.clamp(-1.0, 1.0);
     let so = (o.x * o.x + o.y * o.y).sqrt();
@@ -324,9 +397,10 @@ fn visible_harmonics(aperture: f64, o: Vec3) -> [[f64; PATTERN_N + 1]; PATTERN_T
     for n in 2..=PATTERN_N {
         cos_n[n] = 2.0 * cphi * cos_n[n - 1] - cos_n[n - 2];
     }
-    for (j, row) in v.iter_mut().enumerate() {
-        let t = aperture * (j as f64 + 0.5) / PATTERN_T as f64;
-        let (st, ct) = t.sin_cos();
+    // per circle: the arc's half-width w and the coefficients of V_o = a + b cos ψ on it
+    let (mut ws, mut a, mut b) = ([0.0; PATTERN_T], [0.0; PATTERN_T], [0.0; PATTERN_T]);
+    let (mut s_cur, mut cw) = ([0.0; PATTERN_T], [0.0; PATTERN_T]);
+    for (j, &(st, ct)) in circles.iter().enumerate() {
         let num = -cpsi - ct * c2;
         let den = st * s2;
         let w = if den.abs() > 1e-300 {
@@ -336,24 +410,31 @@ fn visible_harmonics(aperture: f64, o: Vec3) -> [[f64; PATTERN_N + 1]; PATTERN_T
         } else {
             0.0
         };
-        if w == 0.0 {
+        ws[j] = w;
+        (a[j], b[j]) = (ct * cz, st * so);
+        (s_cur[j], cw[j]) = w.sin_cos();
+    }
+    // S(k) = 2 sin(k w)/k for k = 0..=N+1 with sin(k w) by recurrence, all circles at once
+    let mut sk = [[0.0; PATTERN_T]; PATTERN_N + 2];
+    for (s, w) in sk[0].iter_mut().zip(&ws) {
+        *s = 2.0 * w;
+    }
+    let mut s_prev = [0.0; PATTERN_T];
+    for (k, row) in sk.iter_mut().enumerate().skip(1) {
+        for j in 0..PATTERN_T {
+            row[j] = 2.0 * s_cur[j] / k as f64;
+            let next = 2.0 * cw[j] * s_cur[j] - s_prev[j];
+            s_prev[j] = s_cur[j];
+            s_cur[j] = next;
+        }
+    }
+    for (j, row) in v.iter_mut().enumerate() {
+        if ws[j] == 0.0 {
             continue;
         }
-        let (a, b) = (ct * cz, st * so);
-        // S(k) for k = 0..=N+1 with sin(k w) by recurrence
-        let mut sk = [0.0; PATTERN_N + 2];
-        sk[0] = 2.0 * w;
-        let (sw, cw) = w.sin_cos();
-        let (mut s_prev, mut s_cur) = (0.0, sw);
-        for (k, s) in sk.iter_mut().enumerate().skip(1) {
-            *s = 2.0 * s_cur / k as f64;
-            let next = 2.0 * cw * s_cur - s_prev;
-            s_prev = s_cur;
-            s_cur = next;
-        }
         for n in 0..=PATTERN_N {
-            let below = if n == 0 { sk[1] } else { sk[n - 1] };
-            let i_n = a * sk[n] + 0.5 * b * (below + sk[n + 1]);
+            let below = if n == 0 { sk[1][j] } else { sk[n - 1][j] };
+            let i_n = a[j] * sk[n][j] + 0.5 * b[j] * (below + sk[n + 1][j]);
             row[n] = if n == 0 {
                 i_n / (2.0 * PI)
             } else {

@@ -128,22 +128,54 @@ impl Wall {
 /// "Sampling the GGX distribution of visible normals"), in the frame where the wall normal is +z;
 /// `o.z > 0`, `u ∈ [0, 1)²`. Its density is `G1(o) max(0, o·h) D(h) / (o·z)`.
 pub fn sample_visible_normal(o: Vec3, alpha: f64, u: [f64; 2]) -> Vec3 {
-    // stretch the view direction to the unit-roughness configuration
-    let vh = Vec3::new(alpha * o.x, alpha * o.y, o.z).normalized();
-    let lensq = vh.x * vh.x + vh.y * vh.y;
-    let t1 = if lensq > 0.0 {
-        Vec3::new(-vh.y, vh.x, 0.0) * (1.0 / lensq.sqrt())
-    } else {
-        Vec3::new(1.0, 0.0, 0.0)
-    };
-    let t2 = vh.cross(t1);
     let r = u[0].sqrt();
     let phi = 2.0 * PI * u[1];
     let p1 = r * phi.cos();
-    let s = 0.5 * (1.0 + vh.z);
-    let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * r * phi.sin();
-    let nh = t1 * p1 + t2 * p2 + vh * (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
-    Vec3::new(alpha * nh.x, alpha * nh.y, nh.z.max(0.0)).normalized()
+    VisibleNormals::new(o, alpha).at(p1, (1.0 - p1 * p1).max(0.0).sqrt(), r, phi.sin())
+}
+
+/// [`sample_visible_normal`] for one view direction and many sample points: what depends on the
+/// view only (the stretched direction and its frame) computed once (the landing table's rule
+/// samples 256 normals per entry point).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct VisibleNormals {
+    alpha: f64,
+    vh: Vec3,
+    t1: Vec3,
+    t2: Vec3,
+    s: f64,
+}
+
+impl VisibleNormals {
+    /// The sampler of the normals visible from `o` (wall frame, `o.z > 0`) at roughness `alpha`.
+    pub(crate) fn new(o: Vec3, alpha: f64) -> VisibleNormals {
+        // stretch the view direction to the unit-roughness configuration
+        let vh = Vec3::new(alpha * o.x, alpha * o.y, o.z).normalized();
+        let lensq = vh.x * vh.x + vh.y * vh.y;
+        let t1 = if lensq > 0.0 {
+            Vec3::new(-vh.y, vh.x, 0.0) * (1.0 / lensq.sqrt())
+        } else {
+            Vec3::new(1.0, 0.0, 0.0)
+        };
+        let t2 = vh.cross(t1);
+        VisibleNormals {
+            alpha,
+            vh,
+            t1,
+            t2,
+            s: 0.5 * (1.0 + vh.z),
+        }
+    }
+
+    /// The normal for the sample point `(r cos φ, r sin φ)` of the unit disc, given as
+    /// `p1 = r cos φ`, `q1 = √max(0, 1 − p1²)`, r and `sin φ` (r = √u₀, φ = 2π u₁).
+    #[inline]
+    pub(crate) fn at(&self, p1: f64, q1: f64, r: f64, sin_phi: f64) -> Vec3 {
+        let s = self.s;
+        let p2 = (1.0 - s) * q1 + s * r * sin_phi;
+        let nh = self.t1 * p1 + self.t2 * p2 + self.vh * (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
+        Vec3::new(self.alpha * nh.x, self.alpha * nh.y, nh.z.max(0.0)).normalized()
+    }
 }
 
 #[cfg(test)]
