@@ -51,6 +51,42 @@ fn fd_columns<M: ParametricModel + Len>(
     Ok(fu.iter().zip(&fd).map(|(u, d)| (u - d) / (b - a)).collect())
 }
 
+/// `f` at every geometry's vectors, in parallel with the `parallel` feature (the same values
+/// either way: each element is computed alone).
+fn map_geometries<T, F>(vectors: &[(Vec3, Vec3)], f: F) -> Vec<T>
+where
+    T: Send,
+    F: Fn(&(Vec3, Vec3)) -> T + Sync + Send,
+{
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        vectors.par_iter().map(f).collect()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        vectors.iter().map(f).collect()
+    }
+}
+
+/// `(a(), b())`, the two at once with the `parallel` feature.
+fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    #[cfg(feature = "parallel")]
+    {
+        rayon::join(a, b)
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        (a(), b())
+    }
+}
+
 /// Residual count of a model (the number of geometries).
 trait Len {
     fn residual_len(&self) -> usize;
@@ -109,35 +145,44 @@ impl<'a> PittedGlossyModel<'a> {
         }
         let wall = Wall::new(1.0, 1.0, alpha, PIT_IOR)?;
         let table = self.albedo_table(alpha);
-        let body = single_factor_column(aperture, self.geometries);
-        let mut lobe = Vec::with_capacity(self.vectors.len());
-        let landing = LandingTable::new(aperture, alpha, PIT_IOR, &table);
-        let mut landing_in = Vec::with_capacity(self.vectors.len());
-        let mut landing_out = Vec::with_capacity(self.vectors.len());
-        let mut lit_in = Vec::with_capacity(self.vectors.len());
-        let mut lit_out = Vec::with_capacity(self.vectors.len());
-        let mut one_body = Vec::with_capacity(self.vectors.len());
-        for &(i, e) in &self.vectors {
-            one_body.push(one_body_bounce_correction(
-                aperture, 1.0, 1.0, &landing, i, e,
-            ));
-            lobe.push(pit_lobe_single(aperture, &wall, i, e, FIT_RULE));
+        let lobe_albedo: &LobeAlbedo = &table;
+        let (vectors, geometries) = (&self.vectors, self.geometries);
+        // the landing table (its θ nodes in parallel) alongside the lobe's single scattering at
+        // every geometry, which does not need it; then the table's terms at every geometry
+        let ((landing, body), lobe) = join(
+            || {
+                (
+                    LandingTable::new(aperture, alpha, PIT_IOR, lobe_albedo),
+                    single_factor_column(aperture, geometries),
+                )
+            },
+            || {
+                map_geometries(vectors, |&(i, e)| {
+                    pit_lobe_single(aperture, &wall, i, e, FIT_RULE)
+                })
+            },
+        );
+        let terms = map_geometries(vectors, |&(i, e)| {
             let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
-            landing_in.push(landing.landing(ti));
-            landing_out.push(landing.landing(te));
-            lit_in.push(landing.reflected(ti));
-            lit_out.push(landing.reflected(te));
-        }
+            [
+                landing.landing(ti),
+                landing.landing(te),
+                landing.reflected(ti),
+                landing.reflected(te),
+                one_body_bounce_correction(aperture, 1.0, 1.0, &landing, i, e),
+            ]
+        });
+        let column = |k: usize| terms.iter().map(|t| t[k]).collect::<Vec<f64>>();
         let c = Rc::new(PitColumns {
             body,
             lobe,
-            landing_in,
-            landing_out,
+            landing_in: column(0),
+            landing_out: column(1),
             intermediate: landing.intermediate(),
-            lit_in,
-            lit_out,
+            lit_in: column(2),
+            lit_out: column(3),
             hemispherical: table.hemispherical(),
-            one_body,
+            one_body: column(4),
         });
         let mut recent = self.recent.borrow_mut();
         if recent.len() >= 12 {
@@ -378,6 +423,50 @@ impl ParametricModel for OrenNayarLobeModel<'_> {
             weight: p[2],
             roughness: p[3],
             ior: if self.bounded { p[4] } else { PIT_IOR },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brdf::glossy::{Glossy, GlossySurface};
+    use crate::{ApertureDistribution, Surface};
+
+    /// The fits' column-cached prediction is the model `Glossy` with the fitting rule (whose
+    /// values `tests/glossy_frozen.rs` pins), to 1e-12 of the total, at geometries up to grazing
+    /// and off the plane of incidence, for parameter sets the fits visit.
+    #[test]
+    fn prediction_is_the_glossy_model_with_the_fitting_rule() {
+        let d = |t: f64, p: f64| Direction::new(t.to_radians(), p.to_radians()).unwrap();
+        let geometries: Vec<(Direction, Direction)> = (0..60)
+            .map(|k| {
+                let k = k as f64;
+                (
+                    d((k * 37.0) % 85.0, (k * 53.0) % 360.0),
+                    d((k * 61.0) % 88.0, (k * 29.0) % 360.0),
+                )
+            })
+            .collect();
+        let model = PittedGlossyModel::new(&geometries);
+        for p in [
+            [0.9, 60f64.to_radians(), 0.8, 0.3, 0.1],
+            [0.6, 90f64.to_radians(), 1.0, 0.6, 0.3],
+            [1.0, 12f64.to_radians(), 0.5, 1.0, 0.05],
+            [0.3, 35f64.to_radians(), 0.9, 0.0, 0.4],
+        ] {
+            let mut out = vec![0.0; geometries.len()];
+            model.predict(&p, &mut out).unwrap();
+            let surface = Surface::new(p[0], p[2], ApertureDistribution::Single(p[1])).unwrap();
+            let glossy = Glossy::new(GlossySurface::new(surface, p[3], p[4], PIT_IOR).unwrap())
+                .with_fixed_rule();
+            for ((i, e), f) in geometries.iter().zip(&out) {
+                let want = glossy.eval(i, e).total;
+                assert!(
+                    (f - want).abs() <= 1e-12 * want.abs(),
+                    "{p:?} at {i:?} {e:?}: {f} vs {want}"
+                );
+            }
         }
     }
 }

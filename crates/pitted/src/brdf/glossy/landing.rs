@@ -59,6 +59,8 @@ pub struct LandingTable {
     pattern: Vec<[f64; PATTERN_N + 1]>,
     /// `(sin t_j, cos t_j)` of the pattern's step midpoints t_j (for [`visible_harmonics`]).
     circles: [(f64, f64); PATTERN_T],
+    /// The barycentric weights `(−1)ᵏ sin((k + 1/2)π/n)` of the θ nodes.
+    node_weights: [f64; THETA_NODES],
 }
 
 impl LandingTable {
@@ -95,7 +97,13 @@ impl LandingTable {
         for (j, c) in circles.iter_mut().enumerate() {
             *c = (aperture * (j as f64 + 0.5) / PATTERN_T as f64).sin_cos();
         }
+        let mut node_weights = [0.0; THETA_NODES];
+        for (k, w) in node_weights.iter_mut().enumerate() {
+            let ang = PI * (k as f64 + 0.5) / n as f64;
+            *w = if k % 2 == 0 { 1.0 } else { -1.0 } * ang.sin();
+        }
         let mut table = LandingTable {
+            node_weights,
             thetas,
             landing,
             lit,
@@ -112,12 +120,12 @@ impl LandingTable {
     /// reflection lands on the wall (without the weight s).
     pub fn landing(&self, theta: f64) -> f64 {
         // the interpolant can dip a little below 0 where T is ~1e-4 (shallow pits, sharp lobes)
-        barycentric(&self.thetas, &self.landing, theta).max(0.0)
+        barycentric(&self.thetas, &self.node_weights, &self.landing, theta).max(0.0)
     }
 
     /// `⟨A⟩_lit(θ)`: the lobe's first reflection in all, per unit entering power (without s).
     pub fn reflected(&self, theta: f64) -> f64 {
-        barycentric(&self.thetas, &self.lit, theta)
+        barycentric(&self.thetas, &self.node_weights, &self.lit, theta)
     }
 
     /// τ̄: the fraction of uniform wall irradiance (arriving from every wall direction alike) that
@@ -136,7 +144,7 @@ impl LandingTable {
     /// visible part is the arc `m·u_o ≥ −cos Ψ`, `u_o = 2 (n·o) o − n` (MATH.md §2), and
     /// `m·o = cos t cos θo + sin t sin θo cos(φ − φo)` on it (MATH.md §8).
     pub fn seen(&self, theta: f64, o: Vec3) -> f64 {
-        let weights = barycentric_weights(&self.thetas, theta);
+        let weights = barycentric_weights(&self.thetas, &self.node_weights, theta);
         let v = visible_harmonics(self.aperture, &self.circles, o);
         // the pattern interpolated at θ first (the inner product is linear in it), then one
         // inner product; element-wise loops with independent sums, so that they vectorise
@@ -403,16 +411,18 @@ fn visible_harmonics(
     for (j, &(st, ct)) in circles.iter().enumerate() {
         let num = -cpsi - ct * c2;
         let den = st * s2;
-        let w = if den.abs() > 1e-300 {
-            (num / den).clamp(-1.0, 1.0).acos()
+        // w and its sine and cosine (w ∈ [0, π]: sin w = √(1 − cos² w))
+        let (w, sw, c) = if den.abs() > 1e-300 {
+            let k = (num / den).clamp(-1.0, 1.0);
+            (k.acos(), (1.0 - k * k).sqrt(), k)
         } else if num <= 0.0 {
-            PI
+            (PI, 0.0, -1.0)
         } else {
-            0.0
+            (0.0, 0.0, 1.0)
         };
         ws[j] = w;
         (a[j], b[j]) = (ct * cz, st * so);
-        (s_cur[j], cw[j]) = w.sin_cos();
+        (s_cur[j], cw[j]) = (sw, c);
     }
     // S(k) = 2 sin(k w)/k for k = 0..=N+1 with sin(k w) by recurrence, all circles at once
     let mut sk = [[0.0; PATTERN_T]; PATTERN_N + 2];
@@ -421,25 +431,29 @@ fn visible_harmonics(
     }
     let mut s_prev = [0.0; PATTERN_T];
     for (k, row) in sk.iter_mut().enumerate().skip(1) {
+        let two_over_k = 2.0 / k as f64;
         for j in 0..PATTERN_T {
-            row[j] = 2.0 * s_cur[j] / k as f64;
+            row[j] = two_over_k * s_cur[j];
             let next = 2.0 * cw[j] * s_cur[j] - s_prev[j];
             s_prev[j] = s_cur[j];
             s_cur[j] = next;
         }
     }
+    // v_0 = I_0/(2π), v_n = cos(n φo) I_n / π
+    let mut factor = [0.0; PATTERN_N + 1];
+    factor[0] = 0.5 / PI;
+    for n in 1..=PATTERN_N {
+        factor[n] = cos_n[n] / PI;
+    }
     for (j, row) in v.iter_mut().enumerate() {
         if ws[j] == 0.0 {
             continue;
         }
+        let half_b = 0.5 * b[j];
         for n in 0..=PATTERN_N {
             let below = if n == 0 { sk[1][j] } else { sk[n - 1][j] };
-            let i_n = a[j] * sk[n][j] + 0.5 * b[j] * (below + sk[n + 1][j]);
-            row[n] = if n == 0 {
-                i_n / (2.0 * PI)
-            } else {
-                cos_n[n] * i_n / PI
-            };
+            let i_n = a[j] * sk[n][j] + half_b * (below + sk[n + 1][j]);
+            row[n] = factor[n] * i_n;
         }
     }
     v
@@ -447,7 +461,7 @@ fn visible_harmonics(
 
 /// The weights of barycentric interpolation (second kind) at Chebyshev nodes of the first kind:
 /// the interpolant at x is `Σ wₖ yₖ`.
-fn barycentric_weights(nodes: &[f64], x: f64) -> [f64; THETA_NODES] {
+fn barycentric_weights(nodes: &[f64], node_weights: &[f64], x: f64) -> [f64; THETA_NODES] {
     let n = nodes.len();
     let mut w = [0.0; THETA_NODES];
     let mut den = 0.0;
@@ -458,8 +472,7 @@ fn barycentric_weights(nodes: &[f64], x: f64) -> [f64; THETA_NODES] {
             one[k] = 1.0;
             return one;
         }
-        let ang = PI * (k as f64 + 0.5) / n as f64;
-        w[k] = if k % 2 == 0 { 1.0 } else { -1.0 } * ang.sin() / dx;
+        w[k] = node_weights[k] / dx;
         den += w[k];
     }
     w.iter_mut().for_each(|v| *v /= den);
@@ -467,7 +480,7 @@ fn barycentric_weights(nodes: &[f64], x: f64) -> [f64; THETA_NODES] {
 }
 
 /// Barycentric interpolation (second kind) at Chebyshev nodes of the first kind.
-fn barycentric(nodes: &[f64], values: &[f64], x: f64) -> f64 {
+fn barycentric(nodes: &[f64], node_weights: &[f64], values: &[f64], x: f64) -> f64 {
     let n = nodes.len();
     let (mut num, mut den) = (0.0, 0.0);
     for k in 0..n {
@@ -475,8 +488,7 @@ fn barycentric(nodes: &[f64], values: &[f64], x: f64) -> f64 {
         if dx == 0.0 {
             return values[k];
         }
-        let ang = PI * (k as f64 + 0.5) / n as f64;
-        let w = if k % 2 == 0 { 1.0 } else { -1.0 } * ang.sin() / dx;
+        let w = node_weights[k] / dx;
         num += w * values[k];
         den += w;
     }

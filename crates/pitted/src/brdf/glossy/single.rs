@@ -12,7 +12,7 @@
 //! behaviour) and integrated by adaptive Gauss–Kronrod. α = 0 (mirror) is the limit in closed form:
 //! the integral is 1 if h ∈ Ω and 0 otherwise.
 
-use super::wall::{fresnel_dielectric, smith_g1, Wall};
+use super::wall::{fresnel_dielectric, smith_g1_pair, Wall};
 use crate::brdf::{single_scattering_factor, Effects};
 use crate::geometry::{relative_azimuth, Direction, Vec3};
 use crate::quadrature::adaptive;
@@ -187,7 +187,7 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
     // the fixed rule's nodes, fetched once (the cache takes a lock)
     let (q_nodes, phi_nodes) = match rule {
         Rule::Fixed(n, m) => (fixed_nodes(n), fixed_nodes(m)),
-        Rule::Adaptive(_) => (Nodes::default(), Nodes::default()),
+        Rule::Adaptive(_) => (Nodes::Borrowed(&[]), Nodes::Borrowed(&[])),
     };
     let about = CapsAbout::new(caps, h, b, c);
     let (proj_i, proj_e) = (
@@ -205,23 +205,42 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
         }
         let mut inner_sum = 0.0;
         let (hi, he) = (cos_t * proj_i[0], cos_t * proj_e[0]);
-        let mut g = |phi: f64| {
-            let (sp, cp) = phi.sin_cos();
+        // G1(m·i) G1(m·e) at the azimuth φ given by (sin φ, cos φ)
+        let g_at = |sp: f64, cp: f64| {
             // m = cos θ h + sin θ (cos φ b + sin φ c), dotted with i and e
             let (x, y) = (sin_t * cp, sin_t * sp);
-            smith_g1(hi + x * proj_i[1] + y * proj_i[2], alpha)
-                * smith_g1(he + x * proj_e[1] + y * proj_e[2], alpha)
+            smith_g1_pair(
+                hi + x * proj_i[1] + y * proj_i[2],
+                he + x * proj_e[1] + y * proj_e[2],
+                alpha,
+            )
+        };
+        let mut g = |phi: f64| {
+            let (sp, cp) = phi.sin_cos();
+            g_at(sp, cp)
         };
         for &(p0, p1) in arcs.iter() {
             inner_sum += match rule {
                 Rule::Adaptive(tol) => adaptive(&mut g, p0, p1, tol * 0.1),
                 Rule::Fixed(..) => {
+                    // the nodes come in pairs ±x about the arc's middle: the sines and cosines
+                    // of mid ± half·x by the addition theorem from those of mid and half·x
                     let (mid, half) = (0.5 * (p0 + p1), 0.5 * (p1 - p0));
-                    phi_nodes
-                        .iter()
-                        .map(|&(x, w)| w * g(mid + half * x))
-                        .sum::<f64>()
-                        * half
+                    let (sm, cm) = mid.sin_cos();
+                    let n = phi_nodes.len();
+                    let mut sum = 0.0;
+                    for k in 0..n / 2 {
+                        let (x, w_plus) = phi_nodes[n - 1 - k];
+                        let w_minus = phi_nodes[k].1;
+                        let (sd, cd) = (half * x).sin_cos();
+                        let (a, b) = (sm * cd, cm * sd);
+                        let (c, d) = (cm * cd, sm * sd);
+                        sum += w_plus * g_at(a + b, c - d) + w_minus * g_at(a - b, c + d);
+                    }
+                    if n % 2 == 1 {
+                        sum += phi_nodes[n / 2].1 * g_at(sm, cm);
+                    }
+                    sum * half
                 }
             };
         }
@@ -295,18 +314,22 @@ fn corner_points(caps: &[Half]) -> Vec<(Vec3, Vec3)> {
 }
 
 /// Shared Gauss–Legendre nodes and weights.
-type Nodes = std::sync::Arc<Vec<(f64, f64)>>;
+type Nodes = std::borrow::Cow<'static, [(f64, f64)]>;
 
-/// Gauss–Legendre nodes on [−1, 1], cached per size.
+/// The most nodes per segment [`fixed_nodes`] caches.
+const MAX_FIXED_NODES: usize = 64;
+
+/// Gauss–Legendre nodes on [−1, 1] (ascending, so node k and node n − 1 − k are a ± pair),
+/// computed once per size up to [`MAX_FIXED_NODES`] (no lock on the evaluation path).
 fn fixed_nodes(n: usize) -> Nodes {
-    use std::collections::HashMap;
-    use std::sync::{Arc, Mutex, OnceLock};
-    static CACHE: OnceLock<Mutex<HashMap<usize, Nodes>>> = OnceLock::new();
-    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
-    let mut map = cache.lock().unwrap_or_else(|p| p.into_inner());
-    map.entry(n)
-        .or_insert_with(|| Arc::new(crate::quadrature::gauss_legendre(n)))
-        .clone()
+    use std::borrow::Cow;
+    use std::sync::OnceLock;
+    static CACHE: [OnceLock<Vec<(f64, f64)>>; MAX_FIXED_NODES + 1] =
+        [const { OnceLock::new() }; MAX_FIXED_NODES + 1];
+    match CACHE.get(n) {
+        Some(cell) => Cow::Borrowed(cell.get_or_init(|| crate::quadrature::gauss_legendre(n))),
+        None => Cow::Owned(crate::quadrature::gauss_legendre(n)),
+    }
 }
 
 /// The lobe part of one pit's single scattering without the weight s, sr⁻¹:

@@ -42,6 +42,20 @@ pub fn smith_g1(cos: f64, alpha: f64) -> f64 {
     2.0 * c / (c + (c * c + alpha * alpha * (1.0 - c) * (1.0 + c)).sqrt())
 }
 
+/// `G1(a) G1(b)` ([`smith_g1`] of two cosines) with one division (the lobe's cubature evaluates
+/// this product at every node).
+#[inline]
+pub(crate) fn smith_g1_pair(a: f64, b: f64, alpha: f64) -> f64 {
+    if a <= 0.0 || b <= 0.0 {
+        return 0.0;
+    }
+    let (a, b) = (a.min(1.0), b.min(1.0));
+    let a2 = alpha * alpha;
+    let ra = a + (a * a + a2 * (1.0 - a) * (1.0 + a)).sqrt();
+    let rb = b + (b * b + a2 * (1.0 - b) * (1.0 + b)).sqrt();
+    4.0 * a * b / (ra * rb)
+}
+
 /// The material of the pit walls (and of the flat plane between the pits): albedo ρ of the body,
 /// specular weight s, GGX roughness α and index of refraction η (MATH.md §8).
 #[derive(Clone, Copy, Debug, PartialEq)]
