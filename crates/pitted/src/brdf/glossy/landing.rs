@@ -19,7 +19,7 @@
 //! one-body-bounce words of the patterned closure (MATH.md §8).
 
 use super::multiple::LobeAlbedo;
-use super::single::frame;
+use super::single::{fixed_nodes, frame};
 use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals};
 use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
@@ -186,9 +186,9 @@ impl LandingTable {
         let h = (0.5 * aperture).sin().powi(2);
         let sin2 = aperture.sin().powi(2);
         // ∫₀¹ μ g(μ) dμ = ∫₀^{π/2} cos θ sin θ g(θ) dθ by Gauss–Legendre on the interpolant
-        let integral: f64 = gauss_legendre(24)
-            .into_iter()
-            .map(|(x, w)| {
+        let integral: f64 = fixed_nodes(24)
+            .iter()
+            .map(|&(x, w)| {
                 let t = FRAC_PI_4 * (x + 1.0);
                 let g = self.reflected(t) + self.landing(t);
                 FRAC_PI_4 * w * t.cos() * t.sin() * g

@@ -26,10 +26,9 @@
 //! terms are replaced by the exact chord sum of [`super::chords`] (MATH.md §8).
 
 use super::landing::LandingTable;
-use super::single::{omega_caps, CapsAbout, Half};
+use super::single::{fixed_nodes, omega_caps, CapsAbout, Half};
 use super::wall::{fresnel_dielectric, smith_g1, Wall};
 use crate::geometry::Vec3;
-use crate::quadrature::gauss_legendre;
 use std::f64::consts::PI;
 
 /// Nodes in μ = cos θ for the lobe's directional albedo and the region averages.
@@ -50,13 +49,26 @@ pub struct LobeAlbedo {
 impl LobeAlbedo {
     /// The table for GGX roughness `alpha` ∈ [0, 1] and index `ior` > 1 (α = 0: the mirror, A = F).
     pub fn new(alpha: f64, ior: f64) -> LobeAlbedo {
-        let nodes: Vec<(f64, f64)> = gauss_legendre(MU_NODES)
-            .into_iter()
-            .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
+        let nodes: Vec<(f64, f64)> = fixed_nodes(MU_NODES)
+            .iter()
+            .map(|&(x, w)| (0.5 * (x + 1.0), 0.5 * w))
             .collect();
-        let qn: Vec<(f64, f64)> = gauss_legendre(Q_NODES)
-            .into_iter()
-            .map(|(x, w)| (FRAC_PI_4 * (x + 1.0), FRAC_PI_4 * w))
+        // the q nodes with (sin q, the GGX factor, cos θ, sin θ) and the ring's (cos φ, sin φ),
+        // the same for every μ
+        let qn: Vec<(f64, f64, f64, f64, f64)> = fixed_nodes(Q_NODES)
+            .iter()
+            .map(|&(x, w)| {
+                let (q, wq) = (FRAC_PI_4 * (x + 1.0), FRAC_PI_4 * w);
+                let (sq, cq) = q.sin_cos();
+                let norm = (cq * cq + alpha * alpha * sq * sq).sqrt();
+                (wq, sq, norm, cq / norm, alpha * sq / norm)
+            })
+            .collect();
+        let ring: Vec<(f64, f64)> = (0..PHI_NODES / 2)
+            .map(|k| {
+                let phi = 2.0 * PI * (k as f64 + 0.5) / PHI_NODES as f64;
+                (phi.cos(), phi.sin())
+            })
             .collect();
         let values: Vec<f64> = nodes
             .iter()
@@ -69,16 +81,12 @@ impl LobeAlbedo {
                 let g1_over_mu =
                     2.0 / (mu + (mu * mu + alpha * alpha * (1.0 - mu) * (1.0 + mu)).sqrt());
                 let mut sum = 0.0;
-                for &(q, wq) in &qn {
-                    let (sq, cq) = q.sin_cos();
-                    let norm = (cq * cq + alpha * alpha * sq * sq).sqrt();
-                    let (ct, st) = (cq / norm, alpha * sq / norm);
-                    let mut ring = 0.0;
+                for &(wq, sq, norm, ct, st) in &qn {
+                    let mut sum_ring = 0.0;
                     // i lies in the xz-plane: the ring is symmetric in φ ↔ 2π − φ, so half of the
                     // (symmetric) midpoint nodes, counted twice
-                    for k in 0..PHI_NODES / 2 {
-                        let phi = 2.0 * PI * (k as f64 + 0.5) / PHI_NODES as f64;
-                        let h = Vec3::new(st * phi.cos(), st * phi.sin(), ct);
+                    for &(cos_phi, sin_phi) in &ring {
+                        let h = Vec3::new(st * cos_phi, st * sin_phi, ct);
                         let ih = i.dot(h);
                         if ih <= 0.0 {
                             continue;
@@ -87,10 +95,10 @@ impl LobeAlbedo {
                         if oz <= 0.0 {
                             continue;
                         }
-                        ring += 2.0 * fresnel_dielectric(ih, ior) * smith_g1(oz, alpha) * ih;
+                        sum_ring += 2.0 * fresnel_dielectric(ih, ior) * smith_g1(oz, alpha) * ih;
                     }
                     // D dω_h = sin q · norm / π dq dφ; dω_o = 4 (i·h) dω_h cancels the 1/4
-                    sum += wq * sq * norm / PI * ring * (2.0 * PI / PHI_NODES as f64);
+                    sum += wq * sq * norm / PI * sum_ring * (2.0 * PI / PHI_NODES as f64);
                 }
                 sum * g1_over_mu
             })

@@ -314,14 +314,14 @@ fn corner_points(caps: &[Half]) -> Vec<(Vec3, Vec3)> {
 }
 
 /// Shared Gauss–Legendre nodes and weights.
-type Nodes = std::borrow::Cow<'static, [(f64, f64)]>;
+pub(crate) type Nodes = std::borrow::Cow<'static, [(f64, f64)]>;
 
 /// The most nodes per segment [`fixed_nodes`] caches.
 const MAX_FIXED_NODES: usize = 64;
 
 /// Gauss–Legendre nodes on [−1, 1] (ascending, so node k and node n − 1 − k are a ± pair),
 /// computed once per size up to [`MAX_FIXED_NODES`] (no lock on the evaluation path).
-fn fixed_nodes(n: usize) -> Nodes {
+pub(crate) fn fixed_nodes(n: usize) -> Nodes {
     use std::borrow::Cow;
     use std::sync::OnceLock;
     static CACHE: [OnceLock<Vec<(f64, f64)>>; MAX_FIXED_NODES + 1] =
