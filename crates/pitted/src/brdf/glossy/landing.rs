@@ -147,21 +147,20 @@ impl LandingTable {
         let weights = barycentric_weights(&self.thetas, &self.node_weights, theta);
         let v = visible_harmonics(self.aperture, &self.circles, o);
         // the pattern interpolated at θ first (the inner product is linear in it), then one
-        // inner product; element-wise loops with independent sums, so that they vectorise
-        let mut pattern = [[0.0; PATTERN_N + 1]; PATTERN_T];
+        // inner product; flat element-wise loops with independent sums, so that they vectorise
+        const LEN: usize = PATTERN_T * (PATTERN_N + 1);
+        let mut pattern = [0.0; LEN];
         for (k, &wk) in weights.iter().enumerate() {
             if wk == 0.0 {
                 continue;
             }
-            let rows = &self.pattern[k * PATTERN_T..(k + 1) * PATTERN_T];
-            for (p, row) in pattern.iter_mut().zip(rows) {
-                for (a, b) in p.iter_mut().zip(row) {
-                    *a += wk * b;
-                }
+            let node = self.pattern[k * PATTERN_T..(k + 1) * PATTERN_T].as_flattened();
+            for (a, b) in pattern.iter_mut().zip(node) {
+                *a += wk * b;
             }
         }
         let mut sums = [0.0; PATTERN_N + 1];
-        for (p, vr) in pattern.iter().zip(&v) {
+        for (p, vr) in pattern.chunks_exact(PATTERN_N + 1).zip(&v) {
             for ((s, a), b) in sums.iter_mut().zip(p).zip(vr) {
                 *s += a * b;
             }
