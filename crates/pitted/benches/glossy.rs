@@ -91,7 +91,8 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
-    // what a fit pays for every new (Ψ, α): the lobe's albedo table and the landing table
+    // what a fit pays for every new (Ψ, α): the lobe's albedo table and the landing table (which
+    // builds its θ nodes on rayon's global pool: RAYON_NUM_THREADS=1 times one core)
     let mut tables = c.benchmark_group("glossy tables (per parameter set)");
     tables
         .measurement_time(Duration::from_secs(3))
