@@ -4,9 +4,7 @@
 //! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pitted::brdf::glossy::{
-    Closure, Glossy, GlossyPathTrace, GlossySurface, LandingTable, LobeAlbedo,
-};
+use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface, LandingTable, LobeAlbedo};
 use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -47,19 +45,7 @@ fn glossy_lobe_single<'py>(
     let surface = glossy_surface(aperture, 0.5, 1.0, (1.0, roughness, ior))?;
     // with s = 1 the model's single-scattering part is the lobe's alone
     let fixed = Glossy::new(surface.clone()).with_fixed_rule();
-    let (ti, to, dp) = (theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?);
-    if ti.len() != to.len() || ti.len() != dp.len() {
-        return Err(PyValueError::new_err(
-            "theta_i, theta_o and dphi must have the same length",
-        ));
-    }
-    let pairs: Vec<(Direction, Direction)> = ti
-        .iter()
-        .zip(to)
-        .zip(dp)
-        .map(|((&a, &b), &c)| Ok((Direction::new(a, 0.0)?, Direction::new(b, c)?)))
-        .collect::<Result<_, pitted::Error>>()
-        .map_err(value_error)?;
+    let pairs = direction_pairs(theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?)?;
     let out: Vec<f64> = py.detach(|| {
         pairs
             .par_iter()
@@ -134,9 +120,63 @@ fn glossy_lobe_albedos<'py>(
     ))
 }
 
+/// The patterned closure's correction of the hybrid closure per unit of `b·s` (b = (1 − s)ρ the
+/// body's albedo, s the specular weight), sr⁻¹, at arrays of `(θi, θo, Δφ)` (radians, equal
+/// lengths; the incident azimuth 0): the exact one-body-bounce words L→B→e and B→L→e less what the
+/// landing closure puts in them (MATH.md §8, `LandingTable::one_body_bounce_correction`), from the
+/// same landing table the core's model builds for this `(aperture, roughness, ior)`. A pit's
+/// patterned interreflection is the hybrid one plus `b·s` times this: linear in ρ, so the plugin
+/// keeps ρ exact and tabulates only this geometric factor. Symmetric in the two directions;
+/// evaluated in parallel.
+#[pyfunction]
+#[pyo3(signature = (theta_i, theta_o, dphi, *, aperture, roughness, ior))]
+fn glossy_one_body_correction<'py>(
+    py: Python<'py>,
+    theta_i: PyReadonlyArray1<'py, f64>,
+    theta_o: PyReadonlyArray1<'py, f64>,
+    dphi: PyReadonlyArray1<'py, f64>,
+    aperture: f64,
+    roughness: f64,
+    ior: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    // validates the parameters with the core's messages
+    glossy_surface(aperture, 0.5, 1.0, (1.0, roughness, ior))?;
+    let pairs = direction_pairs(theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?)?;
+    let out: Vec<f64> = py.detach(|| {
+        let lobe = LobeAlbedo::new(roughness, ior);
+        let table = LandingTable::new(aperture, roughness, ior, &lobe);
+        pairs
+            .par_iter()
+            .map(|(i, e)| table.one_body_bounce_correction(i, e))
+            .collect()
+    });
+    Ok(out.into_pyarray(py))
+}
+
+/// The pairs `(Direction(θi, 0), Direction(θo, Δφ))` of three arrays of equal length (radians),
+/// validated with the core's messages.
+fn direction_pairs(ti: &[f64], to: &[f64], dp: &[f64]) -> PyResult<Vec<(Direction, Direction)>> {
+    if ti.len() != to.len() || ti.len() != dp.len() {
+        return Err(PyValueError::new_err(
+            "theta_i, theta_o and dphi must have the same length",
+        ));
+    }
+    ti.iter()
+        .zip(to)
+        .zip(dp)
+        .map(|((&a, &b), &c)| {
+            Ok((
+                Direction::named(a, 0.0, "theta_i", "phi_i")?,
+                Direction::named(b, c, "theta_o", "dphi")?,
+            ))
+        })
+        .collect::<Result<_, pitted::Error>>()
+        .map_err(value_error)
+}
+
 /// The core's glossy model at one pair of directions (radians), sr⁻¹:
 /// `(total, single, multiple, stderr)`. Without `samples`, the exact single scattering and the
-/// hybrid-closure interreflection (stderr 0); with `samples`, the core's glossy path tracer
+/// interreflection of the core's default closure, the patterned one (stderr 0); with `samples`, the core's glossy path tracer
 /// (every order), `samples` paths from `seed`, and the standard error of its total.
 #[pyfunction]
 #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
@@ -162,10 +202,8 @@ fn glossy_brdf(
     let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
     match samples {
         None => {
-            // the closure the plugin evaluates (the hybrid: the core's default, the patterned
-            // closure, adds the one-body-bounce words, which the plugin's tables do not carry)
+            // the core's default closure (the patterned one), which the plugin evaluates
             let v = Glossy::new(surface)
-                .with_closure(Closure::Hybrid)
                 .checked_eval(&i, &e)
                 .map_err(value_error)?;
             Ok((v.total, v.single, v.multiple, 0.0))
@@ -183,6 +221,7 @@ fn glossy_brdf(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(glossy_lobe_single, m)?)?;
     m.add_function(wrap_pyfunction!(glossy_lobe_albedos, m)?)?;
+    m.add_function(wrap_pyfunction!(glossy_one_body_correction, m)?)?;
     m.add_function(wrap_pyfunction!(glossy_brdf, m)?)?;
     Ok(())
 }

@@ -41,8 +41,10 @@ see ``table_accuracy`` and the README.
 
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
 ((1 − s) ρ/π + s f_GGX)`` with the lobe's exact single scattering ``f_lobe`` from a second table
-(:func:`lobe_table`), the Rust core's hybrid-closure interreflection ``f_multiple`` (lobe
-factors from :func:`lobe_albedos`) and Mitsuba's ``roughconductor`` for the flat part. Sampling:
+(:func:`lobe_table`), the interreflection ``f_multiple`` of the Rust core's default (patterned)
+closure: the hybrid closure (lobe factors from :func:`lobe_albedos`) plus ``(1 − s) ρ s C``, C the
+one-body-bounce correction from a third table (:func:`correction_table`, the same grid; one cubic
+lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. Sampling:
 the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
 ``pdf`` is that mixture's density.
 
@@ -75,8 +77,8 @@ import numpy as np
 
 from . import _pitted
 
-__all__ = ["register", "PLUGIN_NAME", "geometric_table", "lobe_table", "lobe_albedos",
-           "table_accuracy", "cavity_mesh", "cavity_shapes", "cavity_brdf", "wall_bsdf"]
+__all__ = ["register", "PLUGIN_NAME", "geometric_table", "lobe_table", "correction_table",
+           "lobe_albedos", "table_accuracy", "cavity_mesh", "cavity_shapes", "cavity_brdf", "wall_bsdf"]
 
 PLUGIN_NAME = "pitted"
 
@@ -235,7 +237,7 @@ def _node_of_dphi(dr: Any, d: Any) -> Any:
 
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
 #: files in the disk cache are never read.
-TABLE_VERSION = 4
+TABLE_VERSION = 5
 
 
 def _cache_dir() -> str | None:
@@ -249,7 +251,8 @@ def _cache_dir() -> str | None:
 
 
 #: The disk cache's default size limit, MB (``$PITTED_CACHE_MAX_MB`` overrides it): a matte table is
-#: 26 MB, a glossy lobe table 0.8 MB, so this keeps ~40 apertures.
+#: 26 MB, a glossy lobe table and its one-body-bounce correction table 0.8 MB each, so this keeps
+#: ~40 apertures.
 CACHE_MAX_MB = 1024.0
 
 
@@ -440,12 +443,56 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
     return table
 
 
+def correction_table(aperture: float, roughness: float, ior: float,
+                     shape: Tuple[int, int, int] = GLOSSY_SHAPE) -> np.ndarray:
+    """The table of the patterned closure's one-body-bounce correction per unit of ``b·s``
+    (float64, sr⁻¹, shape ``shape``, the coordinates of :func:`lobe_table`) for pits of
+    ``aperture`` degrees with the GGX lobe of roughness α and index η (MATH.md §8): the exact
+    one-body-bounce words L→B→e and B→L→e less what the landing closure puts in them, from the
+    Rust core (``_pitted.glossy_one_body_correction``, the core's own landing table). A pit's
+    interreflection in the core's default (patterned) closure is the hybrid one plus ``b s`` times
+    this, b = (1 − s)ρ: linear in ρ, so the plugin keeps ρ exact and tabulates only this factor.
+    It is finite at the horizon (the words are per unit projected solid angle of what the viewer
+    sees of the lit wall), so the table holds it as it is. Cached per parameters."""
+    key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape))
+    table = _glossy_tables.get(key)
+    if table is None:
+        name = (f"correction-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
+                f"{'x'.join(map(str, shape))}")
+        table = _disk_cached(name, lambda: _fill_correction_table(aperture, roughness, ior, shape))
+        _glossy_tables[key] = table
+    return table
+
+
+def _fill_correction_table(aperture: float, roughness: float, ior: float,
+                           shape: Tuple[int, int, int]) -> np.ndarray:
+    """The values of :func:`correction_table`, computed by the Rust core."""
+    nx, ny, nphi = shape
+    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+    theta_max = np.arccos(np.clip(X, 0.0, 1.0))  # the horizon row at θmax = 90° itself
+    theta_min = Y * theta_max
+    c = _pitted.glossy_one_body_correction(np.ascontiguousarray(theta_max.ravel()),
+                                           np.ascontiguousarray(theta_min.ravel()),
+                                           np.ascontiguousarray(D.ravel()),
+                                           aperture=math.radians(aperture), roughness=roughness,
+                                           ior=ior)
+    table = np.asarray(c).reshape(X.shape)
+    if not np.all(np.isfinite(table)):
+        raise ValueError(f"the one-body-bounce correction table has non-finite values (aperture "
+                         f"{aperture}°, roughness {roughness}, ior {ior})")
+    return table
+
+
 def lobe_albedos(aperture: float, roughness: float,
                  ior: float) -> Tuple[np.ndarray, float, np.ndarray, float]:
     """``(a, ā, l, Ā)`` with ``a`` and ``l`` at the nodes
     θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1): the lobe factors of the core's hybrid
     closure (MATH.md §8, ``glossy_lobe_albedos``): the landed fractions T(θ) and τ̄ over
-    sin²(Ψ/2), the lobe's reflected power ⟨A⟩_lit(θ) and its hemispherical albedo Ā. Cached."""
+    sin²(Ψ/2), the lobe's reflected power ⟨A⟩_lit(θ) and its hemispherical albedo Ā. The hybrid
+    closure is the base of the core's default, the patterned closure, which adds the
+    one-body-bounce correction of :func:`correction_table` (ρ-linear, ``b s`` times it). Cached."""
     key = (float(aperture), float(roughness), float(ior))
     out = _glossy_albedos.get(key)
     if out is None:
@@ -585,11 +632,15 @@ def _make_class(mi: Any, dr: Any) -> type:
         return tex
 
     def lobe_texture_for(aperture: float, roughness: float, ior: float) -> Any:
+        """Two channels on the glossy grid, one cubic lookup for both: ``f_lobe cos θmax``
+        (:func:`lobe_table`) and the one-body-bounce correction (:func:`correction_table`)."""
         key = ("lobe", aperture, roughness, ior, GLOSSY_SHAPE)
         tex = textures.get(key)
         if tex is None:
-            table = bspline_coefficients(lobe_table(aperture, roughness, ior)).astype(np.float32)
-            tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
+            table = np.stack([bspline_coefficients(lobe_table(aperture, roughness, ior)),
+                              bspline_coefficients(correction_table(aperture, roughness, ior))],
+                             axis=-1).astype(np.float32)
+            tex = mi.Texture3f(mi.TensorXf(table), use_accel=False,
                                filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
             textures[key] = tex
         return tex
@@ -774,15 +825,20 @@ def _make_class(mi: Any, dr: Any) -> type:
 
         def _glossy_brdf(self, si: Any, wo: Any, rho: Any, g: Any, active: Any) -> Any:
             """The BRDF (no cosine) with glossy walls (MATH.md §8): exact single scattering
-            ``(1 − s) ρ G + s f_lobe`` (two tables), the core's hybrid-closure interreflection
+            ``(1 − s) ρ G + s f_lobe`` (two tables), the interreflection of the core's default,
+            the patterned closure: the hybrid closure
             ``sin²Ψ/(4π) [(b + s a_i)(b + s a_o)/(1 − (b + s ā) h) − s² a_i a_o/(1 − s ā h)
             + s² l_i l_o/(1 − s Ā h)]`` (the landing closure for paths with a body bounce, the
             effective-albedo form for the pure-lobe chains) with b = (1 − s) ρ, h = sin²(Ψ/2),
-            a = T / h, ā = τ̄ / h, l = ⟨A⟩_lit, and the flat part ``(1 − s) ρ/π + s f_GGX``."""
+            a = T / h, ā = τ̄ / h, l = ⟨A⟩_lit, plus ``b s C`` with C the one-body-bounce
+            correction (:func:`correction_table`: the words L→B→e, B→L→e made exact), and the flat
+            part ``(1 − s) ρ/π + s f_GGX``."""
             s = self.specular
             body = (1.0 - s) * rho
             pos, cos_max = _table_position(mi, dr, GLOSSY_SHAPE, si.wi, wo)
-            lobe = self.lobe_texture.eval_cubic(pos)[0] / cos_max
+            lobe_and_correction = self.lobe_texture.eval_cubic(pos)
+            lobe = lobe_and_correction[0] / cos_max
+            correction = lobe_and_correction[1]
             a_i, l_i = self._lobe_albedo_at(si.wi)
             a_o, l_o = self._lobe_albedo_at(wo)
             h = self.half_sin2
@@ -792,7 +848,7 @@ def _make_class(mi: Any, dr: Any) -> type:
             mixed = dr.maximum(landing - s * a_i * s * a_o / (1.0 - s * self.lobe_intermediate * h),
                                0.0)
             pure = s * l_i * s * l_o / (1.0 - s * self.lobe_hemispherical * h)
-            multiple = (mixed + pure) * (self.sin2 / (4.0 * math.pi))
+            multiple = (mixed + pure) * (self.sin2 / (4.0 * math.pi)) + body * (s * correction)
             pit = body * g + s * lobe + multiple
             flat = body * (1.0 / math.pi) + s * self._flat_lobe(si, wo, active)
             return self.coverage * pit + (1.0 - self.coverage) * flat

@@ -1,0 +1,134 @@
+"""Accuracy of the Mitsuba plugin's glossy tables against the Rust core's default (patterned)
+glossy model, and of its one-body-bounce correction table alone.
+
+    python bench/glossy_table_accuracy.py [--n 400] [--n-correction 20000] [--json out.json]
+
+For each wall (Ψ, ρ, coverage, s, α, η) of ``WALLS`` (first LLVM RGB variant, float32):
+
+- **plugin**: the in-kernel BRDF against ``_pitted.glossy_brdf`` (adaptive cubature + the patterned
+  closure) at ``--n`` geometries in three groups: random (θi, θo ≤ 80°, Δφ ∈ [0°, 180°], mostly off
+  the plane of incidence), near the mirror direction (θo = θi ± 3°, Δφ = 180° ± 6°) and grazing
+  (θi or θo ∈ [80°, 89.5°]); median, p99, max of |f − f_core| / f_core per group. Beside it
+  "hybrid": the same plugin without its correction term (the plugin before it), against the same
+  reference.
+- **correction**: the correction table's own interpolation error, ``coverage (1 − s) ρ s
+  |C_table − C_core|`` relative to the plugin's total BRDF, at ``--n-correction`` random points
+  (θ ≤ 89.5°; C_core from ``_pitted.glossy_one_body_correction`` at the same points, off the nodes).
+
+Also prints the fill time of the correction table at ``GLOSSY_SHAPE`` (disk cache off).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import time
+
+import numpy as np
+
+# (aperture Ψ°, albedo ρ, coverage, s, α, η)
+WALLS = [(60.0, 0.6, 0.8, 0.4, 0.3, 1.5), (90.0, 0.9, 1.0, 0.8, 0.2, 1.8),
+         (30.0, 0.7, 1.0, 0.5, 0.05, 1.5), (45.0, 0.5, 1.0, 0.5, 0.5, 1.5),
+         (90.0, 0.8, 1.0, 0.4, 0.1, 1.5)]
+
+
+def _vectors(mi, theta, phi):
+    t, p = np.radians(theta), np.radians(phi)
+    return mi.Vector3f(*(mi.Float(np.ascontiguousarray(c, dtype=np.float32))
+                         for c in (np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t))))
+
+
+def _geometries(rng, n):
+    """``{group: (θi, θo, Δφ)}`` in degrees."""
+    k = n // 3
+    random = (rng.uniform(0, 80, n - 2 * k), rng.uniform(0, 80, n - 2 * k),
+              rng.uniform(0, 180, n - 2 * k))
+    ti = rng.uniform(5, 75, k)
+    mirror = (ti, np.clip(ti + rng.uniform(-3, 3, k), 0, 89), 180 - rng.uniform(0, 6, k))
+    a, b = rng.uniform(80, 89.5, k), rng.uniform(0, 89.5, k)
+    swap = rng.random(k) < 0.5
+    grazing = (np.where(swap, b, a), np.where(swap, a, b), rng.uniform(0, 180, k))
+    return {"random": random, "mirror": mirror, "grazing": grazing}
+
+
+def _stats(rel):
+    return {"median": float(np.median(rel)), "p99": float(np.percentile(rel, 99)),
+            "max": float(rel.max())}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=400)
+    ap.add_argument("--n-correction", type=int, default=20000)
+    ap.add_argument("--json")
+    args = ap.parse_args()
+
+    import drjit as dr
+    import mitsuba as mi
+
+    import pitted.mitsuba as pm
+    from pitted import _pitted
+
+    mi.set_variant("llvm_ad_rgb")
+    pm.register()
+    rows = []
+    for wall in WALLS:
+        ap_, rho, cov, s, alpha, eta = wall
+        t0 = time.perf_counter()
+        pm._fill_correction_table(ap_, alpha, eta, pm.GLOSSY_SHAPE)
+        fill = time.perf_counter() - t0
+        bsdf = mi.load_dict({"type": "pitted", "aperture": ap_, "albedo": rho, "coverage": cov,
+                             "specular": s, "roughness": alpha, "ior": eta})
+
+        def plugin(ti, to, dphi):
+            """(total, correction term coverage·b·s·C_table) of the plugin, sr⁻¹."""
+            n = len(ti)
+            si = dr.zeros(mi.SurfaceInteraction3f, n)
+            si.wi = _vectors(mi, ti, 0.0 * ti)
+            si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+            wo = _vectors(mi, to, dphi)
+            f = np.asarray(bsdf.eval(mi.BSDFContext(), si, wo)[0], dtype=np.float64) \
+                / np.cos(np.radians(to))
+            pos, _ = pm._table_position(mi, dr, pm.GLOSSY_SHAPE, si.wi, wo)
+            c = np.asarray(bsdf.lobe_texture.eval_cubic(pos)[1], dtype=np.float64)
+            return f, cov * (1 - s) * rho * s * c
+
+        row = {"wall": dict(zip(["aperture", "albedo", "coverage", "specular", "roughness", "ior"],
+                                wall)), "correction_fill_s": fill}
+        rng = np.random.default_rng(17)
+        for group, (ti, to, dphi) in _geometries(rng, args.n).items():
+            f, term = plugin(ti, to, dphi)
+            ref = np.array([_pitted.glossy_brdf(*np.radians([a, 0.0, b, c]),
+                                                aperture=math.radians(ap_), albedo=rho,
+                                                coverage=cov, specular=s, roughness=alpha,
+                                                ior=eta)[0] for a, b, c in zip(ti, to, dphi)])
+            row[group] = _stats(np.abs(f - ref) / ref)
+            row[group + "_hybrid"] = _stats(np.abs(f - term - ref) / ref)
+        m = args.n_correction
+        ti, to, dphi = rng.uniform(0, 89.5, m), rng.uniform(0, 89.5, m), rng.uniform(0, 180, m)
+        f, term = plugin(ti, to, dphi)
+        exact = np.asarray(_pitted.glossy_one_body_correction(
+            np.radians(ti), np.radians(to), np.radians(dphi), aperture=math.radians(ap_),
+            roughness=alpha, ior=eta))
+        row["correction"] = _stats(np.abs(term - cov * (1 - s) * rho * s * exact) / f)
+        row["correction_share"] = _stats(np.abs(cov * (1 - s) * rho * s * exact) / f)
+        rows.append(row)
+        print(f"Ψ={ap_:g}° ρ={rho} cov={cov} s={s} α={alpha} η={eta}: fill {fill:.2f} s", flush=True)
+        for key in ["random", "mirror", "grazing", "correction", "correction_share"]:
+            st = row[key]
+            extra = ""
+            if key + "_hybrid" in row:
+                h = row[key + "_hybrid"]
+                extra = f"   (hybrid: {h['median']:.1e}, {h['p99']:.1e}, {h['max']:.1e})"
+            print(f"  {key:17s} median {st['median']:.1e}  p99 {st['p99']:.1e}  "
+                  f"max {st['max']:.1e}{extra}", flush=True)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"rows": rows, "shape": pm.GLOSSY_SHAPE, "cpus": os.cpu_count()}, fh,
+                      indent=2)
+
+
+if __name__ == "__main__":
+    main()
