@@ -13,7 +13,9 @@ For each wall (Ψ, ρ, coverage, s, α, η) of ``WALLS`` (first LLVM RGB variant
   reference.
 - **correction**: the correction table's own interpolation error, ``coverage (1 − s) ρ s
   |C_table − C_core|`` relative to the plugin's total BRDF, at ``--n-correction`` random points
-  (θ ≤ 89.5°; C_core from ``_pitted.glossy_one_body_correction`` at the same points, off the nodes).
+  (θ ≤ 89.5°; C_core from ``_pitted.glossy_one_body_correction`` at the same points, off the nodes),
+  for θi, θo ≤ 80° and for all; "correction_share": the correction term itself relative to the
+  total (what the hybrid plugin missed).
 
 Also prints the fill time of the correction table at ``GLOSSY_SHAPE`` (disk cache off).
 """
@@ -112,11 +114,15 @@ def main() -> None:
         exact = np.asarray(_pitted.glossy_one_body_correction(
             np.radians(ti), np.radians(to), np.radians(dphi), aperture=math.radians(ap_),
             roughness=alpha, ior=eta))
-        row["correction"] = _stats(np.abs(term - cov * (1 - s) * rho * s * exact) / f)
+        err = np.abs(term - cov * (1 - s) * rho * s * exact) / f
+        inner = np.maximum(ti, to) <= 80.0
+        row["correction"] = _stats(err[inner])
+        row["correction_to_89.5"] = _stats(err)
         row["correction_share"] = _stats(np.abs(cov * (1 - s) * rho * s * exact) / f)
         rows.append(row)
         print(f"Ψ={ap_:g}° ρ={rho} cov={cov} s={s} α={alpha} η={eta}: fill {fill:.2f} s", flush=True)
-        for key in ["random", "mirror", "grazing", "correction", "correction_share"]:
+        for key in ["random", "mirror", "grazing", "correction", "correction_to_89.5",
+                    "correction_share"]:
             st = row[key]
             extra = ""
             if key + "_hybrid" in row:

@@ -1,6 +1,7 @@
 """The ``"pitted"`` plugin with glossy walls (issue 15, MATH.md §8: ``specular`` s, ``roughness``
-α, ``ior`` η): s = 0 is the matte path, the in-kernel BRDF against the Rust core's glossy model,
-and Mitsuba's χ² test of the mixture sampler against ``pdf``."""
+α, ``ior`` η): s = 0 is the matte path, the in-kernel BRDF against the Rust core's default glossy
+model (the patterned closure: the hybrid closure plus the one-body-bounce correction table), colour
+albedo, gradients, and Mitsuba's χ² test of the mixture sampler against ``pdf``."""
 
 from __future__ import annotations
 
@@ -15,7 +16,8 @@ dr = pytest.importorskip("drjit")
 from mitsuba_helpers import assert_chi2_at_incidences, sph  # noqa: E402
 from pitted import _pitted  # noqa: E402
 
-# (aperture Ψ°, albedo ρ, coverage, s, α, η): one lobe table each (a few seconds to fill)
+# (aperture Ψ°, albedo ρ, coverage, s, α, η): one lobe table each (a few seconds to fill) and one
+# correction table (under a second)
 SURFACES = [(60.0, 0.6, 0.8, 0.4, 0.3, 1.5), (90.0, 0.9, 1.0, 0.8, 0.2, 1.8)]
 
 
@@ -59,30 +61,189 @@ def test_zero_specular_is_the_matte_plugin(llvm_variant):
         mi.set_variant("scalar_rgb")
 
 
+def _core(surface, ti, to, dphi):
+    """The core's glossy model (its default, the patterned closure; exact single scattering by
+    adaptive cubature), sr⁻¹, at arrays of (θi, θo, Δφ) in degrees."""
+    ap, rho, cov, s, alpha, eta = surface
+    return np.array([_pitted.glossy_brdf(*np.radians([a, 0.0, b, c]), aperture=math.radians(ap),
+                                         albedo=rho, coverage=cov, specular=s, roughness=alpha,
+                                         ior=eta)[0] for a, b, c in zip(ti, to, dphi)])
+
+
+def _geometry_groups(rng):
+    """``{group: (θi, θo, Δφ)}`` in degrees: random (θ ≤ 80°, mostly off the plane of incidence),
+    near the mirror direction (θo = θi ± 3°, Δφ = 180° − [0°, 6°]) and grazing (one direction
+    at 80°–89.5°)."""
+    ti = rng.uniform(5, 75, 40)
+    a, b = rng.uniform(80, 89.5, 40), rng.uniform(0, 89.5, 40)
+    swap = rng.random(40) < 0.5
+    return {"random": (rng.uniform(0, 80, 100), rng.uniform(0, 80, 100), rng.uniform(0, 180, 100)),
+            "mirror": (ti, np.clip(ti + rng.uniform(-3, 3, 40), 0, 89), 180 - rng.uniform(0, 6, 40)),
+            "grazing": (np.where(swap, b, a), np.where(swap, a, b), rng.uniform(0, 180, 40))}
+
+
+# Per group: (median, max) bounds of the relative error against the core's patterned model, a few
+# times the measured values (README, bench/glossy_table_accuracy.py: at the second surface the
+# maxima near the mirror direction and at grazing are the lobe table's, at the conical kink of
+# hemispherical pits and at the horizon). The hybrid closure (the plugin before the correction
+# table) misses these medians by 4 to 100 times.
+BOUNDS = {"random": (2e-4, 2e-2), "mirror": (5e-4, 1.5e-1), "grazing": (1e-3, 1.5e-1)}
+
+
 @pytest.mark.parametrize("surface", SURFACES, ids=[f"psi{s[0]:g}-s{s[3]:g}" for s in SURFACES])
 def test_glossy_eval_matches_the_rust_core(llvm_variant, surface):
-    """The in-kernel glossy BRDF (lobe and matte tables, lobe-albedo table, Mitsuba's
-    roughconductor for the flat part) against the core's glossy model (exact single scattering
-    by adaptive cubature, hybrid-closure interreflection) at 150 random geometries, θ ≤ 80°.
-    Measured (README): median ≈ 1e-5 relative; the maximum, a few 1e-3, sits where the lobe's
-    coarse table meets a shadow kink."""
+    """The in-kernel glossy BRDF (matte, lobe and correction tables, lobe-albedo table, Mitsuba's
+    roughconductor for the flat part) against the core's default glossy model (exact single
+    scattering by adaptive cubature, patterned-closure interreflection) at 180 geometries:
+    random off the plane of incidence, near the mirror direction, grazing."""
     mi.set_variant(llvm_variant)
     try:
         import pitted.mitsuba
 
         pitted.mitsuba.register()
-        ap, rho, cov, s, alpha, eta = surface
         bsdf = _plugin(surface)
-        rng = np.random.default_rng(7)
-        n = 150
-        ti, to, dphi = rng.uniform(0, 80, n), rng.uniform(0, 80, n), rng.uniform(0, 180, n)
-        f = _eval(bsdf, ti, to, dphi)
-        ref = np.array([_pitted.glossy_brdf(*np.radians([a, 0.0, b, c]), aperture=math.radians(ap),
-                                            albedo=rho, coverage=cov, specular=s,
-                                            roughness=alpha, ior=eta)[0]
-                        for a, b, c in zip(ti, to, dphi)])
-        rel = np.abs(f - ref) / ref
-        assert np.median(rel) < 2e-4 and rel.max() < 2e-2, (np.median(rel), rel.max())
+        for group, (ti, to, dphi) in _geometry_groups(np.random.default_rng(7)).items():
+            ref = _core(surface, ti, to, dphi)
+            rel = np.abs(_eval(bsdf, ti, to, dphi) - ref) / ref
+            median, most = BOUNDS[group]
+            assert np.median(rel) < median and rel.max() < most, (group, np.median(rel), rel.max())
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_the_reference_is_the_public_model():
+    """``_pitted.glossy_brdf`` without samples is the model ``pitted.brdf`` evaluates (the core's
+    default closure), to rounding."""
+    import pitted
+
+    ap, rho, cov, s, alpha, eta = SURFACES[0]
+    ti, to, dphi = np.array([10.0, 45.0, 70.0, 85.0]), np.array([60.0, 44.0, 20.0, 88.0]), \
+        np.array([30.0, 178.0, 0.0, 120.0])
+    public = pitted.brdf(ti, 0.0 * ti, to, dphi, aperture=ap, albedo=rho, coverage=cov,
+                         specular=s, roughness=alpha, ior=eta)
+    np.testing.assert_allclose(_core(SURFACES[0], ti, to, dphi), public, rtol=1e-12)
+
+
+def test_correction_is_symmetric_and_tabulated_off_the_nodes():
+    """The one-body-bounce correction per unit b·s is symmetric in the two directions (to
+    rounding); the table's cubic B-spline, read back in float64 at random points off its nodes,
+    agrees with the core there to 2 % of the correction's largest value for θ ≤ 80° (its
+    visibility arcs, a few kinks along lines of constant θ, are what limits it)."""
+    import pitted.mitsuba as pm
+
+    ap, _, _, _, alpha, eta = SURFACES[0]
+    rng = np.random.default_rng(11)
+    ti, to, dphi = (rng.uniform(0, 1.5, 2000), rng.uniform(0, 1.5, 2000),
+                    rng.uniform(0, math.pi, 2000))
+    kw = dict(aperture=math.radians(ap), roughness=alpha, ior=eta)
+    c = np.asarray(_pitted.glossy_one_body_correction(ti, to, dphi, **kw))
+    swapped = np.asarray(_pitted.glossy_one_body_correction(to, ti, dphi, **kw))
+    scale = np.abs(c).max()
+    assert scale > 0
+    np.testing.assert_allclose(swapped, c, rtol=0, atol=1e-12 * scale)
+    # the table at off-node points, by the B-spline in float64 (numpy), in its own coordinates
+    table = pm.correction_table(ap, alpha, eta)
+    nx, ny, nphi = table.shape
+    coeff = pm.bspline_coefficients(table)
+    t = np.radians(rng.uniform(0, 80, (2, 300)))
+    d = rng.uniform(0, math.pi, 300)
+    tmax, tmin = t.max(axis=0), t.min(axis=0)
+    u = np.sqrt(1 - 2 * tmax / math.pi) * (nx - 1)
+    y = tmin / tmax
+    v = np.where(y <= 0.5, np.sqrt(0.5 * y), 1 - np.sqrt(0.5 * (1 - y))) * (ny - 1)
+    w = d / math.pi * (nphi - 1)
+
+    def basis(x, n):
+        k0 = np.floor(x).astype(int)
+        f = x - k0
+        weights = [(1 - f) ** 3 / 6, (3 * f ** 3 - 6 * f ** 2 + 4) / 6,
+                   (-3 * f ** 3 + 3 * f ** 2 + 3 * f + 1) / 6, f ** 3 / 6]
+        return [(np.clip(k0 + j - 1, 0, n - 1), weights[j]) for j in range(4)]
+
+    spline = np.zeros(300)
+    for i, wi in basis(u, nx):
+        for j, wj in basis(v, ny):
+            for k, wk in basis(w, nphi):
+                spline += wi * wj * wk * coeff[i, j, k]
+    exact = np.asarray(_pitted.glossy_one_body_correction(tmax, tmin, d, **kw))
+    assert np.abs(spline - exact).max() < 2e-2 * scale, np.abs(spline - exact).max() / scale
+
+
+def test_correction_validates_its_arguments():
+    f = _pitted.glossy_one_body_correction
+    one = np.array([0.3])
+    kw = dict(aperture=1.0, roughness=0.3, ior=1.5)
+    for bad, word in [(dict(kw, aperture=2.0), "aperture"), (dict(kw, roughness=1.5), "roughness"),
+                      (dict(kw, ior=0.5), "ior"), (dict(kw, aperture=float("nan")), "aperture")]:
+        with pytest.raises(ValueError, match=word):
+            f(one, one, one, **bad)
+    with pytest.raises(ValueError, match="theta_o"):
+        f(one, np.array([2.0]), one, **kw)
+    with pytest.raises(ValueError, match="dphi"):
+        f(one, one, np.array([float("inf")]), **kw)
+    with pytest.raises(ValueError, match="same length"):
+        f(one, np.array([0.3, 0.4]), one, **kw)
+
+
+def test_colour_albedo_is_per_channel(llvm_variant):
+    """An RGB albedo: each channel is the core's patterned model at that channel's ρ (the body
+    b = (1 − s)ρ enters the correction per channel)."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ap, _, cov, s, alpha, eta = SURFACES[0]
+        rgb = [0.2, 0.55, 0.95]
+        bsdf = _plugin((ap, 0.5, cov, s, alpha, eta),
+                       albedo={"type": "rgb", "value": rgb})
+        ti, to, dphi = np.array([20.0, 50.0, 75.0]), np.array([40.0, 52.0, 84.0]), \
+            np.array([100.0, 178.0, 30.0])
+        n = len(ti)
+        si = dr.zeros(mi.SurfaceInteraction3f, n)
+        si.wi = _vectors(ti, 0.0 * ti)
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        value = bsdf.eval(mi.BSDFContext(), si, _vectors(to, dphi))
+        for k, rho in enumerate(rgb):
+            f = np.asarray(value[k], dtype=np.float64) / np.cos(np.radians(to))
+            ref = _core((ap, rho, cov, s, alpha, eta), ti, to, dphi)
+            np.testing.assert_allclose(f, ref, rtol=2e-3)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+@pytest.mark.parametrize("key", ["albedo_value", "specular"])
+def test_glossy_gradients_match_finite_differences(llvm_variant, key):
+    """d eval / d(ρ, s) by Dr.Jit's AD (through the correction term too) against central
+    differences of the core's patterned model (``pitted.brdf``, float64), ≤ 2e-3 relative."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        ap, rho, cov, s, alpha, eta = SURFACES[0]
+        bsdf = _plugin(SURFACES[0])
+        params = mi.traverse(bsdf)
+        x = params[key]
+        dr.enable_grad(x)
+        params.update()
+        ti, to, dphi = 35.0, 50.0, 140.0
+        si = dr.zeros(mi.SurfaceInteraction3f, 1)
+        si.wi = _vectors(np.array([ti]), np.array([0.0]))
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        value = bsdf.eval(mi.BSDFContext(), si, _vectors(np.array([to]), np.array([dphi])))
+        dr.backward(value[0])
+        grad = float(dr.grad(x)[0])
+        base = dict(aperture=ap, albedo=rho, coverage=cov, specular=s, roughness=alpha, ior=eta)
+        name = "albedo" if key == "albedo_value" else "specular"
+        h = 1e-4
+
+        def brdf(delta):
+            return float(pitted.brdf(ti, 0.0, to, dphi, **{**base, name: base[name] + delta}))
+
+        expected = (brdf(h) - brdf(-h)) / (2 * h) * math.cos(math.radians(to))
+        assert grad == pytest.approx(expected, rel=2e-3)
     finally:
         mi.set_variant("scalar_rgb")
 
