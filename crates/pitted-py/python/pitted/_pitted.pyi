@@ -279,6 +279,17 @@ def glossy_lobe_single(
 def glossy_lobe_albedos(
     theta: Float64Array, *, aperture: float, roughness: float, ior: float
 ) -> Tuple[Float64Array, float, Float64Array, float]: ...
+def glossy_one_body_correction(
+    theta_i: Float64Array,
+    theta_o: Float64Array,
+    dphi: Float64Array,
+    *,
+    aperture: float,
+    roughness: float,
+    ior: float,
+) -> Float64Array: ...
+
+# without samples: the core's default (patterned) closure; with samples: the glossy path tracer
 def glossy_brdf(
     theta_i: float,
     phi_i: float,
