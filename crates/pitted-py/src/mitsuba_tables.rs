@@ -1,7 +1,7 @@
 //! The Rust core's glossy-wall pit (MATH.md §8) for the Mitsuba plugin's tables and its peer tests:
 //! the lobe's exact single scattering on arrays of directions, the lobe factors of the hybrid
-//! closure of the interreflection, and single evaluations of the full model and of the
-//! glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
+//! closure of the interreflection and the patterned closure's one-body-bounce correction of it,
+//! and single evaluations of the full model and of the glossy path tracer. Angles in radians; the plugin (`pitted/mitsuba.py`) converts.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface, LandingTable, LobeAlbedo};
@@ -176,8 +176,9 @@ fn direction_pairs(ti: &[f64], to: &[f64], dp: &[f64]) -> PyResult<Vec<(Directio
 
 /// The core's glossy model at one pair of directions (radians), sr⁻¹:
 /// `(total, single, multiple, stderr)`. Without `samples`, the exact single scattering and the
-/// interreflection of the core's default closure, the patterned one (stderr 0); with `samples`, the core's glossy path tracer
-/// (every order), `samples` paths from `seed`, and the standard error of its total.
+/// interreflection of the core's default closure, the patterned one (stderr 0), the model the
+/// plugin evaluates; with `samples`, the core's glossy path tracer (every order), `samples` paths
+/// from `seed`, and the standard error of its total.
 #[pyfunction]
 #[pyo3(signature = (theta_i, phi_i, theta_o, phi_o, *, aperture, albedo, coverage, specular,
                     roughness, ior, samples = None, seed = 0))]
