@@ -452,8 +452,8 @@ def correction_table(aperture: float, roughness: float, ior: float,
     Rust core (``_pitted.glossy_one_body_correction``, the core's own landing table). A pit's
     interreflection in the core's default (patterned) closure is the hybrid one plus ``b s`` times
     this, b = (1 − s)ρ: linear in ρ, so the plugin keeps ρ exact and tabulates only this factor.
-    It is finite at the horizon (the words are per unit projected solid angle of what the viewer
-    sees of the lit wall), so the table holds it as it is. Cached per parameters."""
+    It stays finite up to the horizon (the core evaluates it at θ = 90° itself), so the table holds
+    it as it is, where the lobe table holds ``f_lobe cos θmax``. Cached per parameters."""
     key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape))
     table = _glossy_tables.get(key)
     if table is None:
