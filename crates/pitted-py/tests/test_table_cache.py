@@ -75,3 +75,15 @@ def test_a_malformed_limit_is_named_before_any_fill(cache, monkeypatch, text):
     monkeypatch.setenv("PITTED_CACHE_MAX_MB", text)
     with pytest.raises(ValueError, match=r"PITTED_CACHE_MAX_MB must be a number of megabytes >= 0"):
         pm._disk_cached("t", lambda: pytest.fail("filled before the limit was checked"))
+
+
+def test_the_correction_table_goes_through_the_cache(cache, monkeypatch):
+    """The glossy one-body-bounce correction table (a small grid) is written under its parameters
+    and this version, and read back by a fresh process (the in-process cache emptied) without
+    filling again."""
+    first = pm.correction_table(60.0, 0.3, 1.5, shape=(9, 7, 5))
+    assert _files(cache) == [f"correction-60.0-0.3-1.5-9x7x5-v{pm.TABLE_VERSION}.npy"]
+    monkeypatch.setattr(pm, "_glossy_tables", {})
+    monkeypatch.setattr(pm, "_fill_correction_table",
+                        lambda *a: pytest.fail("the cached correction table was filled again"))
+    np.testing.assert_array_equal(pm.correction_table(60.0, 0.3, 1.5, shape=(9, 7, 5)), first)
