@@ -111,6 +111,101 @@ def test_glossy_eval_matches_the_rust_core(llvm_variant, surface):
         mi.set_variant("scalar_rgb")
 
 
+# Sharp lobes (Ψ = 30°, ρ = 0.7, coverage 1, s = 0.5, η = 1.5; the finer glossy grids of
+# pitted.mitsuba.glossy_shape, filled once and disk-cached): α = 0.05 and 0.02.
+SHARP = [(30.0, 0.7, 1.0, 0.5, 0.05, 1.5), (30.0, 0.7, 1.0, 0.5, 0.02, 1.5)]
+#: Where the 65 × 49 × 33 cubic table of α = 0.05 rang worst: negative at the first, 2.3× the core
+#: near the mirror direction at the second, 3.7× forward grazing at the third.
+RINGING = [(76.0, 86.0, 159.0), (74.4, 75.8, 178.6), (87.9, 74.5, 167.1)]
+# Per α and group: (median, p99) bounds of the relative error against the core, a few times the
+# measured values (README; bench/glossy_table_accuracy.py --sweep). The maxima are larger
+# (grazing edges the grid does not resolve, README) and not held here.
+SHARP_BOUNDS = {0.05: {"random": (1e-4, 1e-2), "mirror": (1e-4, 2e-2), "grazing": (1e-3, 5e-2)},
+                0.02: {"random": (1e-4, 2e-2), "mirror": (1e-4, 2e-2), "grazing": (1e-3, 1e-1)}}
+
+
+@pytest.mark.parametrize("surface", SHARP, ids=[f"alpha{s[4]:g}" for s in SHARP])
+def test_sharp_lobe_is_never_negative(llvm_variant, surface):
+    """The plugin's BSDF is ≥ 0 on a dense scan (θi, θo every 0.5° up to 89.5°, Δφ every 2°,
+    3·10⁶ geometries) and at the points where the unlimited cubic table rang below zero or far
+    above the core; there it is within 15 % of the core (the unlimited spline was off by
+    2.3–3.7 times and negative)."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        bsdf = _plugin(surface)
+        grid = np.arange(0.0, 89.75, 0.5)
+        ti, to, dphi = (x.ravel() for x in np.meshgrid(grid, grid, np.arange(0.0, 180.5, 2.0),
+                                                      indexing="ij"))
+        f = _eval(bsdf, ti, to, dphi)
+        assert np.all(np.isfinite(f)) and f.min() >= 0.0, f.min()
+        ti, to, dphi = np.array(RINGING).T
+        ref = _core(surface, ti, to, dphi)
+        f = _eval(bsdf, ti, to, dphi)
+        assert np.all(f >= 0.0)
+        np.testing.assert_allclose(f, ref, rtol=0.15)
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+@pytest.mark.parametrize("surface", SHARP, ids=[f"alpha{s[4]:g}" for s in SHARP])
+def test_sharp_lobe_matches_the_rust_core(llvm_variant, surface):
+    """The plugin against the core's glossy model at sharp lobes, 180 geometries in the three
+    groups of :func:`_geometry_groups`, within the measured bounds of ``SHARP_BOUNDS``."""
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        bsdf = _plugin(surface)
+        for group, (ti, to, dphi) in _geometry_groups(np.random.default_rng(7)).items():
+            ref = _core(surface, ti, to, dphi)
+            rel = np.abs(_eval(bsdf, ti, to, dphi) - ref) / ref
+            median, p99 = SHARP_BOUNDS[surface[4]][group]
+            assert np.median(rel) < median and np.percentile(rel, 99) < p99, \
+                (group, np.median(rel), np.percentile(rel, 99))
+    finally:
+        mi.set_variant("scalar_rgb")
+
+
+def test_glossy_shape_follows_the_roughness():
+    import pitted.mitsuba as pm
+
+    assert pm.glossy_shape(0.3) == pm.glossy_shape(0.1) == pm.GLOSSY_SHAPE == (65, 49, 33)
+    assert pm.glossy_shape(0.05) == (129, 97, 65)
+    assert pm.glossy_shape(0.02) == pm.glossy_shape(1e-4) == (193, 145, 97)
+    for bad in (0.0, -0.1, 1.5, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="roughness"):
+            pm.glossy_shape(bad)
+
+
+def test_lobe_bounds_enclose_each_cell():
+    """The limiter's bounds against a brute-force reading: at each node the min and max of the
+    table over the 3 × 3 × 3 nodes about it (edge-padded); so the trilinear bounds enclose every
+    cell's 8 node values, and the lower one is ≥ 0 for a table ≥ 0."""
+    import pitted.mitsuba as pm
+
+    rng = np.random.default_rng(2)
+    table = rng.random((6, 5, 4)) ** 4
+    bounds = pm.lobe_bounds(table)
+    padded = np.pad(table, 1, mode="edge")
+    windows = np.stack([padded[a:a + 6, b:b + 5, c:c + 4]
+                        for a in range(3) for b in range(3) for c in range(3)])
+    np.testing.assert_array_equal(bounds[..., 0], windows.min(axis=0))
+    np.testing.assert_array_equal(bounds[..., 1], windows.max(axis=0))
+    assert bounds.min() >= 0.0
+    cells = np.stack([table[a:a + 5, b:b + 4, c:c + 3]
+                      for a in range(2) for b in range(2) for c in range(2)])
+    for a in range(2):
+        for b in range(2):
+            for c in range(2):
+                corner = (slice(a, a + 5), slice(b, b + 4), slice(c, c + 3))
+                assert np.all(bounds[corner][..., 0] <= cells.min(axis=0))
+                assert np.all(bounds[corner][..., 1] >= cells.max(axis=0))
+
+
 def test_the_reference_is_the_public_model():
     """``_pitted.glossy_brdf`` without samples is the model ``pitted.brdf`` evaluates (the core's
     default closure), to rounding."""
@@ -151,7 +246,7 @@ def test_correction_is_symmetric_and_tabulated_off_the_nodes():
     u = np.sqrt(1 - 2 * tmax / math.pi) * (nx - 1)
     y = tmin / tmax
     v = np.where(y <= 0.5, np.sqrt(0.5 * y), 1 - np.sqrt(0.5 * (1 - y))) * (ny - 1)
-    w = d / math.pi * (nphi - 1)
+    w = pm._node_of_dphi(np, d) * (nphi - 1)
 
     def basis(x, n):
         k0 = np.floor(x).astype(int)

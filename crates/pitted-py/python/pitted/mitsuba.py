@@ -21,7 +21,11 @@ Parameters of the plugin:
 - ``specular`` s ∈ [0, 1] (default 0), ``roughness`` α ∈ (0, 1] (default 0.1), ``ior`` η ∈ (1, 3]
   (default 1.5): glossy walls (MATH.md §8), the wall ``(1 − s) ρ/π + s · GGX`` of Mitsuba's
   ``blendbsdf`` of ``diffuse`` and ``roughconductor`` (ggx, eta η, k 0); s = 0 is the matte
-  model, unchanged.
+  model, unchanged. Every α in (0, 1] is served, the sharpest lobes least accurately: the lobe
+  table's grid is refined below α = 0.1 (:func:`glossy_shape`, up to 3× per axis at α ≤ 0.033)
+  and its spline limited (never negative), but at α ≤ 0.05 the largest errors against the Rust
+  core, at forward grazing and within a degree or two of the mirror direction, are still 10–35 %
+  of the BRDF (medians ~1e-6, 99th percentiles 1e-3–7e-2; the README's table per α).
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
@@ -44,7 +48,10 @@ see ``table_accuracy`` and the README.
 (:func:`lobe_table`), the interreflection ``f_multiple`` of the Rust core's default (patterned)
 closure: the hybrid closure (lobe factors from :func:`lobe_albedos`) plus ``(1 − s) ρ s C``, C the
 one-body-bounce correction from a third table (:func:`correction_table`, the same grid; one cubic
-lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. Sampling:
+lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. The lobe's cubic spline
+is confined to bounds from the neighbouring nodes (:func:`lobe_bounds`), so that it does not ring
+across the sharp edges of a narrow lobe and is never negative; the glossy grid's shape follows α
+(:func:`glossy_shape`). Sampling:
 the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
 ``pdf`` is that mixture's density.
 
@@ -201,43 +208,52 @@ def _unwarp(z: np.ndarray, y_kink: np.ndarray) -> np.ndarray:
     return 0.5 * (lo + hi)
 
 
-def _dphi_of_node(t: np.ndarray) -> np.ndarray:
-    """Δφ (radians) at node coordinate t: ``π t``."""
-    return math.pi * t
-
-
 #: Node density of the matte table's Δφ axis at Δφ = 0 and 180° is ``1 + 2 DPHI_ENDS``, and
 #: ``1 − DPHI_ENDS`` at 90° (:func:`_node_of_dphi_matte`).
 DPHI_ENDS = 0.5
 
+#: The same for the glossy tables (:func:`lobe_table`, :func:`correction_table`): 2.6 times the
+#: mean node density at Δφ = 0° and 180°, 0.2 times at 90°. A sharp lobe's single scattering has
+#: its narrow peaks and edges near Δφ = 180° (the mirror direction; forward grazing, where the
+#: half vector crosses the rim of the pit's normals, MATH.md §8) and at the backscatter ridge.
+GLOSSY_DPHI_ENDS = 0.8
 
-def _node_of_dphi_matte(xp: Any, d: Any) -> Any:
-    """The matte table's Δφ node coordinate ``t = (1 − α) u + (α/2) ((2u − 1)³ + 1)``, u = Δφ/π,
-    α = ``DPHI_ENDS``: denser at Δφ = 180°, where the conical kink of Ψ = 90° and the grazing
-    forward peak of shallow pits lie, and at the backscatter ridge Δφ = 0 (a cubic: cheap in the
-    lookup, inverted by bisection for filling). ``xp`` is numpy or drjit."""
+
+def _node_of_dphi_matte(xp: Any, d: Any, ends: float = DPHI_ENDS) -> Any:
+    """The Δφ node coordinate ``t = (1 − e) u + (e/2) ((2u − 1)³ + 1)``, u = Δφ/π, e = ``ends``
+    (the matte table's :data:`DPHI_ENDS`, the glossy tables' :data:`GLOSSY_DPHI_ENDS`): denser at
+    Δφ = 180°, where the conical kink of Ψ = 90°, the grazing forward peak of shallow pits and the
+    mirror direction lie, and at the backscatter ridge Δφ = 0 (a cubic: cheap in the lookup,
+    inverted by bisection for filling). ``xp`` is numpy or drjit."""
     u = d * (1.0 / math.pi)
     v = 2.0 * u - 1.0
-    return (1.0 - DPHI_ENDS) * u + (0.5 * DPHI_ENDS) * (v * v * v + 1.0)
+    return (1.0 - ends) * u + (0.5 * ends) * (v * v * v + 1.0)
 
 
-def _dphi_of_node_matte(t: np.ndarray) -> np.ndarray:
+def _dphi_of_node_matte(t: np.ndarray, ends: float = DPHI_ENDS) -> np.ndarray:
     """The inverse of :func:`_node_of_dphi_matte` (numpy, float64, bisection to rounding)."""
     lo, hi = np.zeros_like(t), np.full_like(t, math.pi)
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        below = _node_of_dphi_matte(np, mid) < t
+        below = _node_of_dphi_matte(np, mid, ends) < t
         lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
     return 0.5 * (lo + hi)
 
 
-def _node_of_dphi(dr: Any, d: Any) -> Any:
-    return d * (1.0 / math.pi)
+def _dphi_of_node(t: np.ndarray) -> np.ndarray:
+    """Δφ (radians) at node coordinate t of the glossy tables (:data:`GLOSSY_DPHI_ENDS`)."""
+    return _dphi_of_node_matte(t, GLOSSY_DPHI_ENDS)
+
+
+def _node_of_dphi(xp: Any, d: Any) -> Any:
+    """The glossy tables' Δφ node coordinate of Δφ (radians); ``xp`` is numpy or drjit."""
+    return _node_of_dphi_matte(xp, d, GLOSSY_DPHI_ENDS)
 
 
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
-#: files in the disk cache are never read.
-TABLE_VERSION = 5
+#: files in the disk cache are never read. 6: the glossy tables' Δφ axis is warped
+#: (:data:`GLOSSY_DPHI_ENDS`) and their shape follows the roughness (:func:`glossy_shape`).
+TABLE_VERSION = 6
 
 
 def _cache_dir() -> str | None:
@@ -392,9 +408,31 @@ def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.nd
     return np.asarray(single).reshape(X.shape) * X
 
 
-#: Resolution of the glossy lobe's table (:func:`lobe_table`, unwarped coordinates): the
-#: core's adaptive cubature costs far more per value than the matte closed form.
+#: The glossy tables' coarsest resolution (:func:`lobe_table`, :func:`correction_table`; unwarped
+#: θ coordinates, Δφ warped by :data:`GLOSSY_DPHI_ENDS`), for roughness α ≥
+#: :data:`GLOSSY_FINE_ALPHA`: the core's cubature costs far more per value than the matte closed
+#: form. Sharper lobes get finer grids, :func:`glossy_shape`.
 GLOSSY_SHAPE = (65, 49, 33)
+
+#: Below this roughness the glossy grid is refined (:func:`glossy_shape`).
+GLOSSY_FINE_ALPHA = 0.1
+
+#: The most the glossy grid is refined, per axis (at α ≤ GLOSSY_FINE_ALPHA / GLOSSY_MAX_REFINE).
+GLOSSY_MAX_REFINE = 3.0
+
+
+def glossy_shape(roughness: float) -> Tuple[int, int, int]:
+    """The glossy tables' shape for roughness α: :data:`GLOSSY_SHAPE` for α ≥
+    :data:`GLOSSY_FINE_ALPHA`, below it every axis's node spacing shrinks like α (a lobe's edges,
+    where the half vector crosses the boundary of the pit's region Ω of normals, have a width ∝ α,
+    MATH.md §8), by at most :data:`GLOSSY_MAX_REFINE` (so that the fill takes at most ~30 s and
+    the two tables ~30 MB in float64). ``(65, 49, 33)`` at α ≥ 0.1, ``(129, 97, 65)`` at
+    α = 0.05, ``(193, 145, 97)`` at α ≤ 0.033."""
+    if not (math.isfinite(roughness) and 0.0 < roughness <= 1.0):
+        raise ValueError(f"roughness must be in (0, 1], got {roughness}")
+    k = min(max(GLOSSY_FINE_ALPHA / roughness, 1.0), GLOSSY_MAX_REFINE)
+    return tuple(int(round((n - 1) * k)) + 1 for n in GLOSSY_SHAPE)  # type: ignore[return-value]
+
 
 #: Nodes of the lobe-albedo table A(θ), evenly spaced in θ on [0°, ``GLOSSY_THETA_MAX``].
 GLOSSY_ALBEDO_NODES = 181
@@ -406,17 +444,19 @@ _glossy_albedos: Dict[Tuple[float, float, float],
 
 
 def lobe_table(aperture: float, roughness: float, ior: float,
-               shape: Tuple[int, int, int] = GLOSSY_SHAPE) -> np.ndarray:
-    """The table of ``f_lobe cos θmax`` (float64, shape ``shape``, the coordinates of
-    :func:`geometric_table` without its warps: θmax = (π/2)(1 − t²), θmin/θmax as
-    :func:`_ratio_of_node`, Δφ = πt) for pits of ``aperture`` degrees whose walls are the GGX lobe
+               shape: Tuple[int, int, int] | None = None) -> np.ndarray:
+    """The table of ``f_lobe cos θmax`` (float64, ≥ 0, shape ``shape``, by default
+    :func:`glossy_shape` of the roughness; the θ coordinates of :func:`geometric_table` without its
+    warps: θmax = (π/2)(1 − t²), θmin/θmax as :func:`_ratio_of_node`; Δφ as
+    :func:`_node_of_dphi`) for pits of ``aperture`` degrees whose walls are the GGX lobe
     alone (MATH.md §8 at s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from
     the Rust core's fixed Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
+    shape = glossy_shape(roughness) if shape is None else tuple(shape)
     key = (float(aperture), float(roughness), float(ior), tuple(shape))
     table = _glossy_tables.get(key)
     if table is None:
         name = (f"lobe-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
-                f"{'x'.join(map(str, shape))}")
+                f"{'x'.join(map(str, shape))}-{GLOSSY_DPHI_ENDS!r}")
         table = _disk_cached(name, lambda: _fill_lobe_table(aperture, roughness, ior, shape))
         _glossy_tables[key] = table
     return table
@@ -437,16 +477,40 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
                                    np.ascontiguousarray(D.ravel()),
                                    aperture=math.radians(aperture), roughness=roughness, ior=ior)
     table = np.asarray(f).reshape(X.shape) * X
-    if not np.all(np.isfinite(table)):
-        raise ValueError(f"the glossy lobe table has non-finite values (aperture {aperture}°, "
-                         f"roughness {roughness}, ior {ior})")
+    # the cubature of a nonnegative integrand with positive weights: never negative (which the
+    # limiter's nonnegativity, :func:`lobe_bounds`, relies on)
+    if not (np.all(np.isfinite(table)) and np.all(table >= 0.0)):
+        raise ValueError(f"the glossy lobe table has non-finite or negative values (aperture "
+                         f"{aperture}°, roughness {roughness}, ior {ior})")
     return table
 
 
+def lobe_bounds(table: np.ndarray) -> np.ndarray:
+    """The limiter's bounds of a lobe table (float64, shape ``table.shape + (2,)``): at each node
+    the smallest and the largest value of the table over the 3 × 3 × 3 nodes about it (clipped at
+    the table's ends). The plugin confines the cubic B-spline of the lobe to the trilinear
+    interpolation of these two (:meth:`_glossy_brdf`). Why: a sharp lobe's single scattering has
+    edges of width ~α where the half vector crosses the boundary of Ω (MATH.md §8), and an
+    interpolating cubic spline rings across an edge the grid hardly resolves (below zero at its
+    foot, above the plateau at its top). Every node of a cell's 8 corners lies in each corner's
+    neighbourhood, so the bounds enclose the cell's node values (where the data are smooth the
+    limiter is inactive, the spline lies within them); they are continuous (trilinear), so the
+    confined value is continuous; the lower one is ≥ 0 (the table is), so the lobe is never
+    negative."""
+    lo = hi = np.asarray(table, dtype=np.float64)
+    for axis in range(lo.ndim):
+        n = lo.shape[axis]
+        prev, succ = np.maximum(np.arange(n) - 1, 0), np.minimum(np.arange(n) + 1, n - 1)
+        lo = np.minimum(np.minimum(lo.take(prev, axis), lo), lo.take(succ, axis))
+        hi = np.maximum(np.maximum(hi.take(prev, axis), hi), hi.take(succ, axis))
+    return np.stack([lo, hi], axis=-1)
+
+
 def correction_table(aperture: float, roughness: float, ior: float,
-                     shape: Tuple[int, int, int] = GLOSSY_SHAPE) -> np.ndarray:
+                     shape: Tuple[int, int, int] | None = None) -> np.ndarray:
     """The table of the patterned closure's one-body-bounce correction per unit of ``b·s``
-    (float64, sr⁻¹, shape ``shape``, the coordinates of :func:`lobe_table`) for pits of
+    (float64, sr⁻¹, shape ``shape``, by default :func:`glossy_shape` of the roughness, the
+    coordinates of :func:`lobe_table`) for pits of
     ``aperture`` degrees with the GGX lobe of roughness α and index η (MATH.md §8): the exact
     one-body-bounce words L→B→e and B→L→e less what the landing closure puts in them, from the
     Rust core (``_pitted.glossy_one_body_correction``, the core's own landing table). A pit's
@@ -454,11 +518,12 @@ def correction_table(aperture: float, roughness: float, ior: float,
     this, b = (1 − s)ρ: linear in ρ, so the plugin keeps ρ exact and tabulates only this factor.
     It stays finite up to the horizon (the core evaluates it at θ = 90° itself), so the table holds
     it as it is, where the lobe table holds ``f_lobe cos θmax``. Cached per parameters."""
+    shape = glossy_shape(roughness) if shape is None else tuple(shape)
     key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape))
     table = _glossy_tables.get(key)
     if table is None:
         name = (f"correction-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
-                f"{'x'.join(map(str, shape))}")
+                f"{'x'.join(map(str, shape))}-{GLOSSY_DPHI_ENDS!r}")
         table = _disk_cached(name, lambda: _fill_correction_table(aperture, roughness, ior, shape))
         _glossy_tables[key] = table
     return table
@@ -631,17 +696,23 @@ def _make_class(mi: Any, dr: Any) -> type:
             textures[key] = tex
         return tex
 
-    def lobe_texture_for(aperture: float, roughness: float, ior: float) -> Any:
-        """Two channels on the glossy grid, one cubic lookup for both: ``f_lobe cos θmax``
-        (:func:`lobe_table`) and the one-body-bounce correction (:func:`correction_table`)."""
-        key = ("lobe", aperture, roughness, ior, GLOSSY_SHAPE)
+    def lobe_texture_for(aperture: float, roughness: float, ior: float) -> Tuple[Any, Any]:
+        """The glossy grid's two textures (shape :func:`glossy_shape`): the cubic B-spline
+        coefficients of two channels, one cubic lookup for both, ``f_lobe cos θmax``
+        (:func:`lobe_table`) and the one-body-bounce correction (:func:`correction_table`); and the
+        limiter's bounds of the lobe (:func:`lobe_bounds`, two channels, trilinear lookup)."""
+        key = ("lobe", aperture, roughness, ior, glossy_shape(roughness))
         tex = textures.get(key)
         if tex is None:
-            table = np.stack([bspline_coefficients(lobe_table(aperture, roughness, ior)),
+            lobe = lobe_table(aperture, roughness, ior)
+            table = np.stack([bspline_coefficients(lobe),
                               bspline_coefficients(correction_table(aperture, roughness, ior))],
                              axis=-1).astype(np.float32)
-            tex = mi.Texture3f(mi.TensorXf(table), use_accel=False,
-                               filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
+            tex = (mi.Texture3f(mi.TensorXf(table), use_accel=False,
+                                filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp),
+                   mi.Texture3f(mi.TensorXf(lobe_bounds(lobe).astype(np.float32)),
+                                use_accel=False, filter_mode=dr.FilterMode.Linear,
+                                wrap_mode=dr.WrapMode.Clamp))
             textures[key] = tex
         return tex
 
@@ -738,7 +809,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             if self.sampling == "cosine":
                 raise ValueError("specular > 0 samples the pit and the lobe: use sampling "
                                  "\"physical\"")
-            self.lobe_texture = lobe_texture_for(aperture, roughness, ior)
+            self.glossy_shape = glossy_shape(roughness)
+            self.lobe_texture, self.lobe_bounds = lobe_texture_for(aperture, roughness, ior)
             self.lobe_albedo, self.lobe_intermediate, self.lobe_hemispherical = \
                 lobe_albedo_texture_for(aperture, roughness, ior)
             # the flat wall's lobe (and the lobe sampler): Mitsuba's own roughconductor, k = 0
@@ -835,9 +907,12 @@ def _make_class(mi: Any, dr: Any) -> type:
             part ``(1 − s) ρ/π + s f_GGX``."""
             s = self.specular
             body = (1.0 - s) * rho
-            pos, cos_max = _table_position(mi, dr, GLOSSY_SHAPE, si.wi, wo)
+            pos, cos_max = _table_position(mi, dr, self.glossy_shape, si.wi, wo)
             lobe_and_correction = self.lobe_texture.eval_cubic(pos)
-            lobe = lobe_and_correction[0] / cos_max
+            # the lobe's spline confined to the limiter's bounds (:func:`lobe_bounds`): no
+            # ringing across the lobe's edges, never negative
+            low, high = self.lobe_bounds.eval(pos)
+            lobe = dr.clip(lobe_and_correction[0], low, high) / cos_max
             correction = lobe_and_correction[1]
             a_i, l_i = self._lobe_albedo_at(si.wi)
             a_o, l_o = self._lobe_albedo_at(wo)
