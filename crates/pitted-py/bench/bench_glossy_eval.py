@@ -3,14 +3,14 @@ Mitsuba's own ``blendbsdf`` of ``diffuse`` and ``roughconductor`` (the flat wall
 ``--baseline``, against an earlier version of the plugin, all in one process, interleaved.
 
     python bench/bench_glossy_eval.py [--n 1000000] [--repeat 7] [--baseline OLD_MITSUBA_PY]
-                                      [--json out.json]
+                                      [--roughness 0.3] [--json out.json]
 
 ``--baseline`` is the path of another ``pitted/mitsuba.py`` (e.g. ``git show
 main:crates/pitted-py/python/pitted/mitsuba.py > /tmp/old_mitsuba.py``), loaded as a module of the
 installed package (it uses the installed ``_pitted``). Each BSDF is evaluated at ``--n`` random
 pairs of directions (θ ≤ 89°, Δφ ∈ [0°, 360°)), once to compile, then ``--repeat`` times; the best
-time of each is printed, with the ratios. Wall: Ψ = 60°, ρ = 0.6, coverage 0.8, s = 0.4, α = 0.3,
-η = 1.5.
+time of each is printed, with the ratios. Wall: Ψ = 60°, ρ = 0.6, coverage 0.8, s = 0.4, α = 0.3
+(``--roughness`` changes it), η = 1.5.
 """
 
 from __future__ import annotations
@@ -32,9 +32,12 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--baseline")
+    ap.add_argument("--roughness", type=float, default=WALL["roughness"],
+                    help="α of the wall (the glossy grid's shape follows it)")
     ap.add_argument("--json")
     args = ap.parse_args()
 
+    WALL["roughness"] = args.roughness
     import drjit as dr
     import mitsuba as mi
 
@@ -95,7 +98,8 @@ def main() -> None:
               f"plugin / baseline: {rates['plugin'] / rates['baseline plugin']:.3f}")
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"n": n, "cpus": os.cpu_count(), "evals_per_s": rates}, fh, indent=2)
+            json.dump({"n": n, "roughness": args.roughness, "cpus": os.cpu_count(),
+                       "evals_per_s": rates}, fh, indent=2)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 glossy model, and of its one-body-bounce correction table alone.
 
     python bench/glossy_table_accuracy.py [--n 400] [--n-correction 20000] [--json out.json]
-    python bench/glossy_table_accuracy.py --sweep [--n 400] [--json out.json]
+    python bench/glossy_table_accuracy.py --sweep [--alphas 0.02 0.05] [--n 400] [--json out.json]
 
 ``--sweep`` measures the walls of ``SWEEP`` instead (the roughness α ∈ {0.02, 0.05, 0.1, 0.2} at
 Ψ = 30° and 90°, the sharp lobes whose table needs the most nodes) and, per wall, scans the plugin
@@ -98,6 +98,8 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=400)
     ap.add_argument("--n-correction", type=int, default=20000)
     ap.add_argument("--sweep", action="store_true")
+    ap.add_argument("--alphas", type=float, nargs="*",
+                    help="with --sweep: only the walls of these roughnesses")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -110,18 +112,25 @@ def main() -> None:
     mi.set_variant("llvm_ad_rgb")
     pm.register()
     rows = []
-    for wall in SWEEP if args.sweep else WALLS:
+    walls = SWEEP if args.sweep else WALLS
+    if args.sweep and args.alphas:
+        walls = [w for w in SWEEP if w[4] in args.alphas]
+    for wall in walls:
         ap_, rho, cov, s, alpha, eta = wall
         # the plugin's glossy grid for this roughness (one shape for all before it chose by α)
         shape = tuple(pm.glossy_shape(alpha)) if hasattr(pm, "glossy_shape") else pm.GLOSSY_SHAPE
         t0 = time.perf_counter()
-        pm._fill_correction_table(ap_, alpha, eta, shape)
+        correction = pm._fill_correction_table(ap_, alpha, eta, shape)
         fill = time.perf_counter() - t0
         lobe_fill = math.nan
         if args.sweep:
             t0 = time.perf_counter()
-            pm._fill_lobe_table(ap_, alpha, eta, shape)
+            lobe = pm._fill_lobe_table(ap_, alpha, eta, shape)
             lobe_fill = time.perf_counter() - t0
+            if hasattr(pm, "_glossy_name"):  # the plugin reads these from the disk cache
+                pm._disk_cached(pm._glossy_name("lobe", ap_, alpha, eta, shape), lambda: lobe)
+                pm._disk_cached(pm._glossy_name("correction", ap_, alpha, eta, shape),
+                                lambda: correction)
         bsdf = mi.load_dict({"type": "pitted", "aperture": ap_, "albedo": rho, "coverage": cov,
                              "specular": s, "roughness": alpha, "ior": eta})
 
@@ -134,7 +143,9 @@ def main() -> None:
             wo = _vectors(mi, to, dphi)
             f = np.asarray(bsdf.eval(mi.BSDFContext(), si, wo)[0], dtype=np.float64) \
                 / np.cos(np.radians(to))
-            pos, _ = pm._table_position(mi, dr, shape, si.wi, wo)
+            ends = getattr(bsdf, "glossy_dphi_ends", None)
+            pos, _ = (pm._table_position(mi, dr, shape, si.wi, wo) if ends is None else
+                      pm._table_position(mi, dr, shape, si.wi, wo, ends=ends))
             c = np.asarray(bsdf.lobe_texture.eval_cubic(pos)[1], dtype=np.float64)
             return f, cov * (1 - s) * rho * s * c
 

@@ -246,7 +246,7 @@ def test_correction_is_symmetric_and_tabulated_off_the_nodes():
     u = np.sqrt(1 - 2 * tmax / math.pi) * (nx - 1)
     y = tmin / tmax
     v = np.where(y <= 0.5, np.sqrt(0.5 * y), 1 - np.sqrt(0.5 * (1 - y))) * (ny - 1)
-    w = pm._node_of_dphi(np, d) * (nphi - 1)
+    w = pm._node_of_dphi(np, d, pm.glossy_dphi_ends(alpha)) * (nphi - 1)
 
     def basis(x, n):
         k0 = np.floor(x).astype(int)

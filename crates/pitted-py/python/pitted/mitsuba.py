@@ -212,11 +212,23 @@ def _unwarp(z: np.ndarray, y_kink: np.ndarray) -> np.ndarray:
 #: ``1 − DPHI_ENDS`` at 90° (:func:`_node_of_dphi_matte`).
 DPHI_ENDS = 0.5
 
-#: The same for the glossy tables (:func:`lobe_table`, :func:`correction_table`): 2.6 times the
-#: mean node density at Δφ = 0° and 180°, 0.2 times at 90°. A sharp lobe's single scattering has
-#: its narrow peaks and edges near Δφ = 180° (the mirror direction; forward grazing, where the
-#: half vector crosses the rim of the pit's normals, MATH.md §8) and at the backscatter ridge.
-GLOSSY_DPHI_ENDS = 0.8
+#: The same for the glossy tables (:func:`lobe_table`, :func:`correction_table`) at roughness α ≥
+#: :data:`GLOSSY_FINE_ALPHA`: twice the mean node density at Δφ = 0° and 180°, half of it at 90°.
+GLOSSY_DPHI_ENDS = 0.5
+
+#: ... and below it (the refined grids of :func:`glossy_shape`): 2.6 times the mean density at the
+#: ends, 0.2 times at 90°. A sharp lobe's single scattering has its narrow peaks and edges near
+#: Δφ = 180° (the mirror direction; forward grazing, where the half vector crosses the rim of the
+#: pit's normals, MATH.md §8). Measured (``bench/glossy_table_accuracy.py --sweep``, Ψ = 30°): at
+#: α = 0.02 and 0.05 this warp has 2–3 times smaller maxima at grazing than 0.5 and 10 times
+#: larger errors at random geometries (still ≤ 3e-3); at α ≥ 0.1 it made the random ones 10–30
+#: times worse for little gain.
+GLOSSY_DPHI_ENDS_FINE = 0.8
+
+
+def glossy_dphi_ends(roughness: float) -> float:
+    """The glossy tables' Δφ warp (:func:`_node_of_dphi_matte`) at roughness α."""
+    return GLOSSY_DPHI_ENDS if roughness >= GLOSSY_FINE_ALPHA else GLOSSY_DPHI_ENDS_FINE
 
 
 def _node_of_dphi_matte(xp: Any, d: Any, ends: float = DPHI_ENDS) -> Any:
@@ -240,19 +252,20 @@ def _dphi_of_node_matte(t: np.ndarray, ends: float = DPHI_ENDS) -> np.ndarray:
     return 0.5 * (lo + hi)
 
 
-def _dphi_of_node(t: np.ndarray) -> np.ndarray:
-    """Δφ (radians) at node coordinate t of the glossy tables (:data:`GLOSSY_DPHI_ENDS`)."""
-    return _dphi_of_node_matte(t, GLOSSY_DPHI_ENDS)
+def _dphi_of_node(t: np.ndarray, ends: float) -> np.ndarray:
+    """Δφ (radians) at node coordinate t of the glossy tables (warp ``ends``,
+    :func:`glossy_dphi_ends`)."""
+    return _dphi_of_node_matte(t, ends)
 
 
-def _node_of_dphi(xp: Any, d: Any) -> Any:
+def _node_of_dphi(xp: Any, d: Any, ends: float) -> Any:
     """The glossy tables' Δφ node coordinate of Δφ (radians); ``xp`` is numpy or drjit."""
-    return _node_of_dphi_matte(xp, d, GLOSSY_DPHI_ENDS)
+    return _node_of_dphi_matte(xp, d, ends)
 
 
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
 #: files in the disk cache are never read. 6: the glossy tables' Δφ axis is warped
-#: (:data:`GLOSSY_DPHI_ENDS`) and their shape follows the roughness (:func:`glossy_shape`).
+#: (:func:`glossy_dphi_ends`) and their shape follows the roughness (:func:`glossy_shape`).
 TABLE_VERSION = 6
 
 
@@ -409,7 +422,7 @@ def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.nd
 
 
 #: The glossy tables' coarsest resolution (:func:`lobe_table`, :func:`correction_table`; unwarped
-#: θ coordinates, Δφ warped by :data:`GLOSSY_DPHI_ENDS`), for roughness α ≥
+#: θ coordinates, Δφ warped by :func:`glossy_dphi_ends`), for roughness α ≥
 #: :data:`GLOSSY_FINE_ALPHA`: the core's cubature costs far more per value than the matte closed
 #: form. Sharper lobes get finer grids, :func:`glossy_shape`.
 GLOSSY_SHAPE = (65, 49, 33)
@@ -443,20 +456,26 @@ _glossy_albedos: Dict[Tuple[float, float, float],
                       Tuple[np.ndarray, float, np.ndarray, float]] = {}
 
 
+def _glossy_name(kind: str, aperture: float, roughness: float, ior: float,
+                 shape: Tuple[int, int, int]) -> str:
+    """The disk cache's name of a glossy table (``kind`` "lobe" or "correction")."""
+    return (f"{kind}-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
+            f"{'x'.join(map(str, shape))}-{glossy_dphi_ends(roughness)!r}")
+
+
 def lobe_table(aperture: float, roughness: float, ior: float,
                shape: Tuple[int, int, int] | None = None) -> np.ndarray:
     """The table of ``f_lobe cos θmax`` (float64, ≥ 0, shape ``shape``, by default
     :func:`glossy_shape` of the roughness; the θ coordinates of :func:`geometric_table` without its
     warps: θmax = (π/2)(1 − t²), θmin/θmax as :func:`_ratio_of_node`; Δφ as
-    :func:`_node_of_dphi`) for pits of ``aperture`` degrees whose walls are the GGX lobe
+    :func:`_node_of_dphi` with the warp :func:`glossy_dphi_ends` of the roughness) for pits of ``aperture`` degrees whose walls are the GGX lobe
     alone (MATH.md §8 at s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from
     the Rust core's fixed Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
     shape = glossy_shape(roughness) if shape is None else tuple(shape)
     key = (float(aperture), float(roughness), float(ior), tuple(shape))
     table = _glossy_tables.get(key)
     if table is None:
-        name = (f"lobe-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
-                f"{'x'.join(map(str, shape))}-{GLOSSY_DPHI_ENDS!r}")
+        name = _glossy_name("lobe", aperture, roughness, ior, shape)
         table = _disk_cached(name, lambda: _fill_lobe_table(aperture, roughness, ior, shape))
         _glossy_tables[key] = table
     return table
@@ -468,7 +487,8 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
     nx, ny, nphi = shape
     X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
                           _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
+                          indexing="ij")
     X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
     theta_max = np.arccos(X)
     theta_min = Y * theta_max
@@ -522,8 +542,7 @@ def correction_table(aperture: float, roughness: float, ior: float,
     key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape))
     table = _glossy_tables.get(key)
     if table is None:
-        name = (f"correction-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
-                f"{'x'.join(map(str, shape))}-{GLOSSY_DPHI_ENDS!r}")
+        name = _glossy_name("correction", aperture, roughness, ior, shape)
         table = _disk_cached(name, lambda: _fill_correction_table(aperture, roughness, ior, shape))
         _glossy_tables[key] = table
     return table
@@ -535,7 +554,8 @@ def _fill_correction_table(aperture: float, roughness: float, ior: float,
     nx, ny, nphi = shape
     X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
                           _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
+                          indexing="ij")
     theta_max = np.arccos(np.clip(X, 0.0, 1.0))  # the horizon row at θmax = 90° itself
     theta_min = Y * theta_max
     c = _pitted.glossy_one_body_correction(np.ascontiguousarray(theta_max.ravel()),
@@ -570,10 +590,11 @@ def lobe_albedos(aperture: float, roughness: float,
 
 
 def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
-                    kink: Any = None) -> Any:
+                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS) -> Any:
     """The texture coordinates of (wi, wo) in :func:`geometric_table` (``kink`` = π − Ψ, the
-    ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``), and
-    ``cos θmax``; both directions in the local frame with z > 0."""
+    ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``, the Δφ
+    warp ``ends`` of :func:`glossy_dphi_ends`), and ``cos θmax``; both directions in the local
+    frame with z > 0."""
     nx, ny, nphi = shape
     rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
     rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
@@ -589,7 +610,7 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
-    t_dphi = _node_of_dphi(dr, dphi) if kink is None else _node_of_dphi_matte(dr, dphi)
+    t_dphi = _node_of_dphi(dr, dphi, ends) if kink is None else _node_of_dphi_matte(dr, dphi)
     t_theta = _node_of_theta(dr, theta_max)
     if kink is not None:
         t_theta = _kink_warp(dr, t_theta, math.sqrt(1.0 - kink / math.pi))
@@ -810,6 +831,7 @@ def _make_class(mi: Any, dr: Any) -> type:
                 raise ValueError("specular > 0 samples the pit and the lobe: use sampling "
                                  "\"physical\"")
             self.glossy_shape = glossy_shape(roughness)
+            self.glossy_dphi_ends = glossy_dphi_ends(roughness)
             self.lobe_texture, self.lobe_bounds = lobe_texture_for(aperture, roughness, ior)
             self.lobe_albedo, self.lobe_intermediate, self.lobe_hemispherical = \
                 lobe_albedo_texture_for(aperture, roughness, ior)
@@ -907,7 +929,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             part ``(1 − s) ρ/π + s f_GGX``."""
             s = self.specular
             body = (1.0 - s) * rho
-            pos, cos_max = _table_position(mi, dr, self.glossy_shape, si.wi, wo)
+            pos, cos_max = _table_position(mi, dr, self.glossy_shape, si.wi, wo,
+                                           ends=self.glossy_dphi_ends)
             lobe_and_correction = self.lobe_texture.eval_cubic(pos)
             # the lobe's spline confined to the limiter's bounds (:func:`lobe_bounds`): no
             # ringing across the lobe's edges, never negative
