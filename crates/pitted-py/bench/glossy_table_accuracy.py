@@ -145,7 +145,8 @@ def main() -> None:
                 / np.cos(np.radians(to))
             ends = getattr(bsdf, "glossy_dphi_ends", None)
             pos, _ = (pm._table_position(mi, dr, shape, si.wi, wo) if ends is None else
-                      pm._table_position(mi, dr, shape, si.wi, wo, ends=ends))
+                      pm._table_position(mi, dr, shape, si.wi, wo, ends=ends,
+                                         ridge=pm._ridge_kink(ap_)))
             c = np.asarray(bsdf.lobe_texture.eval_cubic(pos)[1], dtype=np.float64)
             return f, cov * (1 - s) * rho * s * c
 

@@ -243,7 +243,7 @@ def test_correction_is_symmetric_and_tabulated_off_the_nodes():
     t = np.radians(rng.uniform(0, 80, (2, 300)))
     d = rng.uniform(0, math.pi, 300)
     tmax, tmin = t.max(axis=0), t.min(axis=0)
-    u = np.sqrt(1 - 2 * tmax / math.pi) * (nx - 1)
+    u = pm._kink_warp(np, np.sqrt(1 - 2 * tmax / math.pi), pm._ridge_kink(ap)) * (nx - 1)
     y = tmin / tmax
     v = np.where(y <= 0.5, np.sqrt(0.5 * y), 1 - np.sqrt(0.5 * (1 - y))) * (ny - 1)
     w = pm._node_of_dphi(np, d, pm.glossy_dphi_ends(alpha)) * (nphi - 1)

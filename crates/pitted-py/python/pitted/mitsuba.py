@@ -280,8 +280,9 @@ def _cache_dir() -> str | None:
 
 
 #: The disk cache's default size limit, MB (``$PITTED_CACHE_MAX_MB`` overrides it): a matte table is
-#: 26 MB, a glossy lobe table and its one-body-bounce correction table 0.8 MB each, so this keeps
-#: ~40 apertures.
+#: 26 MB, a glossy lobe table and its one-body-bounce correction table 0.84 MB each at roughness
+#: α ≥ 0.1 (6.5 MB at α = 0.05, 21.7 MB at α ≤ 0.033: :func:`glossy_shape`), so this keeps ~40
+#: apertures.
 CACHE_MAX_MB = 1024.0
 
 
@@ -456,23 +457,34 @@ _glossy_albedos: Dict[Tuple[float, float, float],
                       Tuple[np.ndarray, float, np.ndarray, float]] = {}
 
 
+def _glossy_r_of_node(t: np.ndarray, aperture: float) -> np.ndarray:
+    """The glossy tables' θmax axis: ``r = √(1 − 2θmax/π)`` at node coordinate t, warped by
+    :func:`_kink_warp` about :func:`_ridge_kink` as the matte table's, dense across θmax =
+    90° − Ψ/2. Why: there the pit's bottom (normals about the vertical) passes into the shadow of
+    the rim, and near the mirror direction a sharp lobe's single scattering falls by an order of
+    magnitude within a degree of θ (MATH.md §8: h leaves Ω)."""
+    return _unwarp(t, np.float64(_ridge_kink(aperture)))
+
+
 def _glossy_name(kind: str, aperture: float, roughness: float, ior: float,
                  shape: Tuple[int, int, int]) -> str:
     """The disk cache's name of a glossy table (``kind`` "lobe" or "correction")."""
     return (f"{kind}-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
-            f"{'x'.join(map(str, shape))}-{glossy_dphi_ends(roughness)!r}")
+            f"{'x'.join(map(str, shape))}-{KINK_STRENGTH!r}-{KINK_WIDTH!r}-"
+            f"{glossy_dphi_ends(roughness)!r}")
 
 
 def lobe_table(aperture: float, roughness: float, ior: float,
                shape: Tuple[int, int, int] | None = None) -> np.ndarray:
     """The table of ``f_lobe cos θmax`` (float64, ≥ 0, shape ``shape``, by default
-    :func:`glossy_shape` of the roughness; the θ coordinates of :func:`geometric_table` without its
-    warps: θmax = (π/2)(1 − t²), θmin/θmax as :func:`_ratio_of_node`; Δφ as
-    :func:`_node_of_dphi` with the warp :func:`glossy_dphi_ends` of the roughness) for pits of ``aperture`` degrees whose walls are the GGX lobe
-    alone (MATH.md §8 at s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from
-    the Rust core's fixed Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
+    :func:`glossy_shape` of the roughness; axis 0 θmax = (π/2)(1 − r²) with r warped as the
+    matte table's, :func:`_glossy_r_of_node`; axis 1 θmin/θmax as :func:`_ratio_of_node`, not
+    warped; axis 2 Δφ as :func:`_node_of_dphi` with the warp :func:`glossy_dphi_ends` of the
+    roughness) for pits of ``aperture`` degrees whose walls are the GGX lobe alone (MATH.md §8 at
+    s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from the Rust core's fixed
+    Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
     shape = glossy_shape(roughness) if shape is None else tuple(shape)
-    key = (float(aperture), float(roughness), float(ior), tuple(shape))
+    key = (float(aperture), float(roughness), float(ior), tuple(shape), KINK_STRENGTH, KINK_WIDTH)
     table = _glossy_tables.get(key)
     if table is None:
         name = _glossy_name("lobe", aperture, roughness, ior, shape)
@@ -485,7 +497,7 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
                      shape: Tuple[int, int, int]) -> np.ndarray:
     """The values of :func:`lobe_table`, computed by the Rust core."""
     nx, ny, nphi = shape
-    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+    X, Y, D = np.meshgrid(_cos_of_node(_glossy_r_of_node(np.linspace(0.0, 1.0, nx), aperture)),
                           _ratio_of_node(np.linspace(0.0, 1.0, ny)),
                           _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
                           indexing="ij")
@@ -539,7 +551,8 @@ def correction_table(aperture: float, roughness: float, ior: float,
     It stays finite up to the horizon (the core evaluates it at θ = 90° itself), so the table holds
     it as it is, where the lobe table holds ``f_lobe cos θmax``. Cached per parameters."""
     shape = glossy_shape(roughness) if shape is None else tuple(shape)
-    key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape))
+    key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape),
+           KINK_STRENGTH, KINK_WIDTH)
     table = _glossy_tables.get(key)
     if table is None:
         name = _glossy_name("correction", aperture, roughness, ior, shape)
@@ -552,7 +565,7 @@ def _fill_correction_table(aperture: float, roughness: float, ior: float,
                            shape: Tuple[int, int, int]) -> np.ndarray:
     """The values of :func:`correction_table`, computed by the Rust core."""
     nx, ny, nphi = shape
-    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+    X, Y, D = np.meshgrid(_cos_of_node(_glossy_r_of_node(np.linspace(0.0, 1.0, nx), aperture)),
                           _ratio_of_node(np.linspace(0.0, 1.0, ny)),
                           _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
                           indexing="ij")
@@ -590,11 +603,12 @@ def lobe_albedos(aperture: float, roughness: float,
 
 
 def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
-                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS) -> Any:
+                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS, ridge: Any = None) -> Any:
     """The texture coordinates of (wi, wo) in :func:`geometric_table` (``kink`` = π − Ψ, the
     ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``, the Δφ
-    warp ``ends`` of :func:`glossy_dphi_ends`), and ``cos θmax``; both directions in the local
-    frame with z > 0."""
+    warp ``ends`` of :func:`glossy_dphi_ends`, the θmax axis warped about ``ridge``,
+    :func:`_glossy_r_of_node`, when given), and ``cos θmax``; both directions in the local frame
+    with z > 0."""
     nx, ny, nphi = shape
     rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
     rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
@@ -614,6 +628,8 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     t_theta = _node_of_theta(dr, theta_max)
     if kink is not None:
         t_theta = _kink_warp(dr, t_theta, math.sqrt(1.0 - kink / math.pi))
+    elif ridge is not None:
+        t_theta = _kink_warp(dr, t_theta, ridge)
     pos = mi.Point3f((t_dphi * (nphi - 1) + 0.5) / nphi,
                      (_node_of_ratio(dr, y) * (ny - 1) + 0.5) / ny,
                      (t_theta * (nx - 1) + 0.5) / nx)
@@ -930,7 +946,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             s = self.specular
             body = (1.0 - s) * rho
             pos, cos_max = _table_position(mi, dr, self.glossy_shape, si.wi, wo,
-                                           ends=self.glossy_dphi_ends)
+                                           ends=self.glossy_dphi_ends,
+                                           ridge=_ridge_kink(self.aperture))
             lobe_and_correction = self.lobe_texture.eval_cubic(pos)
             # the lobe's spline confined to the limiter's bounds (:func:`lobe_bounds`): no
             # ringing across the lobe's edges, never negative
