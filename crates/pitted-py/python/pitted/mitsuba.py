@@ -21,11 +21,13 @@ Parameters of the plugin:
 - ``specular`` s ∈ [0, 1] (default 0), ``roughness`` α ∈ (0, 1] (default 0.1), ``ior`` η ∈ (1, 3]
   (default 1.5): glossy walls (MATH.md §8), the wall ``(1 − s) ρ/π + s · GGX`` of Mitsuba's
   ``blendbsdf`` of ``diffuse`` and ``roughconductor`` (ggx, eta η, k 0); s = 0 is the matte
-  model, unchanged. Every α in (0, 1] is served, the sharpest lobes least accurately: the lobe
-  table's grid is refined below α = 0.1 (:func:`glossy_shape`, up to 3× per axis at α ≤ 0.033)
-  and its spline limited (never negative), but at α ≤ 0.05 the largest errors against the Rust
-  core, at forward grazing and within a degree or two of the mirror direction, are still 10–35 %
-  of the BRDF (medians ~1e-6, 99th percentiles 1e-3–7e-2; the README's table per α).
+  model, unchanged. Every α in (0, 1] is served and the BSDF is never negative; the lobe table's
+  grid is refined below α = 0.1 (:func:`glossy_shape`, up to 3× per axis at α ≤ 0.033, which
+  takes up to ~80 s to fill once) and its spline limited (:func:`lobe_bounds`). Against the Rust
+  core the medians are 1e-6–2e-4 of the BRDF and the maxima ≤ 7e-3 in hemispherical pits at every
+  α measured (0.02–0.5), but in shallow pits single geometries at forward grazing (one direction
+  at 80°–87°, Δφ ≈ 170°, the half vector at the rim of the pit's normals) stay off by 16–49 % at
+  α = 0.02–0.2, and near the mirror direction by up to 7 % (the README's table per α).
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
@@ -85,7 +87,7 @@ import numpy as np
 from . import _pitted
 
 __all__ = ["register", "PLUGIN_NAME", "geometric_table", "lobe_table", "correction_table",
-           "lobe_albedos", "table_accuracy", "cavity_mesh", "cavity_shapes", "cavity_brdf", "wall_bsdf"]
+           "glossy_shape", "lobe_bounds", "lobe_albedos", "table_accuracy", "cavity_mesh", "cavity_shapes", "cavity_brdf", "wall_bsdf"]
 
 PLUGIN_NAME = "pitted"
 
