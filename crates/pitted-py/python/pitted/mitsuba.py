@@ -441,9 +441,11 @@ def glossy_shape(roughness: float) -> Tuple[int, int, int]:
     """The glossy tables' shape for roughness α: :data:`GLOSSY_SHAPE` for α ≥
     :data:`GLOSSY_FINE_ALPHA`, below it every axis's node spacing shrinks like α (a lobe's edges,
     where the half vector crosses the boundary of the pit's region Ω of normals, have a width ∝ α,
-    MATH.md §8), by at most :data:`GLOSSY_MAX_REFINE` (so that the fill takes at most ~30 s and
-    the two tables ~30 MB in float64). ``(65, 49, 33)`` at α ≥ 0.1, ``(129, 97, 65)`` at
-    α = 0.05, ``(193, 145, 97)`` at α ≤ 0.033."""
+    MATH.md §8), by at most :data:`GLOSSY_MAX_REFINE` (so that the two tables' fill stays under
+    ~80 s on 2 loaded cores and their size at 43 MB in float64, 2.7·10⁶ nodes; the renderer holds
+    the spline coefficients and the limiter's bounds, as much again in float32).
+    ``(65, 49, 33)`` at α ≥ 0.1, ``(129, 97, 65)`` at α = 0.05, ``(193, 145, 97)`` at
+    α ≤ 0.033."""
     if not (math.isfinite(roughness) and 0.0 < roughness <= 1.0):
         raise ValueError(f"roughness must be in (0, 1], got {roughness}")
     k = min(max(GLOSSY_FINE_ALPHA / roughness, 1.0), GLOSSY_MAX_REFINE)
