@@ -21,7 +21,13 @@ Parameters of the plugin:
 - ``specular`` s ∈ [0, 1] (default 0), ``roughness`` α ∈ (0, 1] (default 0.1), ``ior`` η ∈ (1, 3]
   (default 1.5): glossy walls (MATH.md §8), the wall ``(1 − s) ρ/π + s · GGX`` of Mitsuba's
   ``blendbsdf`` of ``diffuse`` and ``roughconductor`` (ggx, eta η, k 0); s = 0 is the matte
-  model, unchanged.
+  model, unchanged. Every α in (0, 1] is served and the BSDF is never negative; the lobe table's
+  grid is refined below α = 0.1 (:func:`glossy_shape`, up to 3× per axis at α ≤ 0.033, which
+  takes up to ~80 s to fill once) and its spline limited (:func:`lobe_bounds`). Against the Rust
+  core the medians are 1e-6–2e-4 of the BRDF and the maxima ≤ 7e-3 in hemispherical pits at every
+  α measured (0.02–0.5), but in shallow pits single geometries at forward grazing (one direction
+  at 80°–87°, Δφ ≈ 170°, the half vector at the rim of the pit's normals) stay off by 16–49 % at
+  α = 0.02–0.2, and near the mirror direction by up to 7 % (the README's table per α).
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
@@ -41,8 +47,13 @@ see ``table_accuracy`` and the README.
 
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
 ((1 − s) ρ/π + s f_GGX)`` with the lobe's exact single scattering ``f_lobe`` from a second table
-(:func:`lobe_table`), the Rust core's hybrid-closure interreflection ``f_multiple`` (lobe
-factors from :func:`lobe_albedos`) and Mitsuba's ``roughconductor`` for the flat part. Sampling:
+(:func:`lobe_table`), the interreflection ``f_multiple`` of the Rust core's default (patterned)
+closure: the hybrid closure (lobe factors from :func:`lobe_albedos`) plus ``(1 − s) ρ s C``, C the
+one-body-bounce correction from a third table (:func:`correction_table`, the same grid; one cubic
+lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. The lobe's cubic spline
+is confined to bounds from the neighbouring nodes (:func:`lobe_bounds`), so that it does not ring
+across the sharp edges of a narrow lobe and is never negative; the glossy grid's shape follows α
+(:func:`glossy_shape`). Sampling:
 the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
 ``pdf`` is that mixture's density.
 
@@ -75,8 +86,8 @@ import numpy as np
 
 from . import _pitted
 
-__all__ = ["register", "PLUGIN_NAME", "geometric_table", "lobe_table", "lobe_albedos",
-           "table_accuracy", "cavity_mesh", "cavity_shapes", "cavity_brdf", "wall_bsdf"]
+__all__ = ["register", "PLUGIN_NAME", "geometric_table", "lobe_table", "correction_table",
+           "glossy_shape", "lobe_bounds", "lobe_albedos", "table_accuracy", "cavity_mesh", "cavity_shapes", "cavity_brdf", "wall_bsdf"]
 
 PLUGIN_NAME = "pitted"
 
@@ -199,43 +210,65 @@ def _unwarp(z: np.ndarray, y_kink: np.ndarray) -> np.ndarray:
     return 0.5 * (lo + hi)
 
 
-def _dphi_of_node(t: np.ndarray) -> np.ndarray:
-    """Δφ (radians) at node coordinate t: ``π t``."""
-    return math.pi * t
-
-
 #: Node density of the matte table's Δφ axis at Δφ = 0 and 180° is ``1 + 2 DPHI_ENDS``, and
 #: ``1 − DPHI_ENDS`` at 90° (:func:`_node_of_dphi_matte`).
 DPHI_ENDS = 0.5
 
+#: The same for the glossy tables (:func:`lobe_table`, :func:`correction_table`) at roughness α ≥
+#: :data:`GLOSSY_FINE_ALPHA`: twice the mean node density at Δφ = 0° and 180°, half of it at 90°.
+GLOSSY_DPHI_ENDS = 0.5
 
-def _node_of_dphi_matte(xp: Any, d: Any) -> Any:
-    """The matte table's Δφ node coordinate ``t = (1 − α) u + (α/2) ((2u − 1)³ + 1)``, u = Δφ/π,
-    α = ``DPHI_ENDS``: denser at Δφ = 180°, where the conical kink of Ψ = 90° and the grazing
-    forward peak of shallow pits lie, and at the backscatter ridge Δφ = 0 (a cubic: cheap in the
-    lookup, inverted by bisection for filling). ``xp`` is numpy or drjit."""
+#: ... and below it (the refined grids of :func:`glossy_shape`): 2.6 times the mean density at the
+#: ends, 0.2 times at 90°. A sharp lobe's single scattering has its narrow peaks and edges near
+#: Δφ = 180° (the mirror direction; forward grazing, where the half vector crosses the rim of the
+#: pit's normals, MATH.md §8). Measured (``bench/glossy_table_accuracy.py --sweep``, Ψ = 30°): at
+#: α = 0.02 and 0.05 this warp has 2–3 times smaller maxima at grazing than 0.5 and 10 times
+#: larger errors at random geometries (still ≤ 3e-3); at α ≥ 0.1 it made the random ones 10–30
+#: times worse for little gain.
+GLOSSY_DPHI_ENDS_FINE = 0.8
+
+
+def glossy_dphi_ends(roughness: float) -> float:
+    """The glossy tables' Δφ warp (:func:`_node_of_dphi_matte`) at roughness α."""
+    return GLOSSY_DPHI_ENDS if roughness >= GLOSSY_FINE_ALPHA else GLOSSY_DPHI_ENDS_FINE
+
+
+def _node_of_dphi_matte(xp: Any, d: Any, ends: float = DPHI_ENDS) -> Any:
+    """The Δφ node coordinate ``t = (1 − e) u + (e/2) ((2u − 1)³ + 1)``, u = Δφ/π, e = ``ends``
+    (the matte table's :data:`DPHI_ENDS`, the glossy tables' :data:`GLOSSY_DPHI_ENDS`): denser at
+    Δφ = 180°, where the conical kink of Ψ = 90°, the grazing forward peak of shallow pits and the
+    mirror direction lie, and at the backscatter ridge Δφ = 0 (a cubic: cheap in the lookup,
+    inverted by bisection for filling). ``xp`` is numpy or drjit."""
     u = d * (1.0 / math.pi)
     v = 2.0 * u - 1.0
-    return (1.0 - DPHI_ENDS) * u + (0.5 * DPHI_ENDS) * (v * v * v + 1.0)
+    return (1.0 - ends) * u + (0.5 * ends) * (v * v * v + 1.0)
 
 
-def _dphi_of_node_matte(t: np.ndarray) -> np.ndarray:
+def _dphi_of_node_matte(t: np.ndarray, ends: float = DPHI_ENDS) -> np.ndarray:
     """The inverse of :func:`_node_of_dphi_matte` (numpy, float64, bisection to rounding)."""
     lo, hi = np.zeros_like(t), np.full_like(t, math.pi)
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        below = _node_of_dphi_matte(np, mid) < t
+        below = _node_of_dphi_matte(np, mid, ends) < t
         lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
     return 0.5 * (lo + hi)
 
 
-def _node_of_dphi(dr: Any, d: Any) -> Any:
-    return d * (1.0 / math.pi)
+def _dphi_of_node(t: np.ndarray, ends: float) -> np.ndarray:
+    """Δφ (radians) at node coordinate t of the glossy tables (warp ``ends``,
+    :func:`glossy_dphi_ends`)."""
+    return _dphi_of_node_matte(t, ends)
+
+
+def _node_of_dphi(xp: Any, d: Any, ends: float) -> Any:
+    """The glossy tables' Δφ node coordinate of Δφ (radians); ``xp`` is numpy or drjit."""
+    return _node_of_dphi_matte(xp, d, ends)
 
 
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
-#: files in the disk cache are never read.
-TABLE_VERSION = 4
+#: files in the disk cache are never read. 6: the glossy tables' Δφ axis is warped
+#: (:func:`glossy_dphi_ends`) and their shape follows the roughness (:func:`glossy_shape`).
+TABLE_VERSION = 6
 
 
 def _cache_dir() -> str | None:
@@ -249,7 +282,9 @@ def _cache_dir() -> str | None:
 
 
 #: The disk cache's default size limit, MB (``$PITTED_CACHE_MAX_MB`` overrides it): a matte table is
-#: 26 MB, a glossy lobe table 0.8 MB, so this keeps ~40 apertures.
+#: 26 MB, a glossy lobe table and its one-body-bounce correction table 0.84 MB each at roughness
+#: α ≥ 0.1 (6.5 MB at α = 0.05, 21.7 MB at α ≤ 0.033: :func:`glossy_shape`), so this keeps ~40
+#: apertures.
 CACHE_MAX_MB = 1024.0
 
 
@@ -389,9 +424,33 @@ def _fill_geometric_table(aperture: float, shape: Tuple[int, int, int]) -> np.nd
     return np.asarray(single).reshape(X.shape) * X
 
 
-#: Resolution of the glossy lobe's table (:func:`lobe_table`, unwarped coordinates): the
-#: core's adaptive cubature costs far more per value than the matte closed form.
+#: The glossy tables' coarsest resolution (:func:`lobe_table`, :func:`correction_table`; unwarped
+#: θ coordinates, Δφ warped by :func:`glossy_dphi_ends`), for roughness α ≥
+#: :data:`GLOSSY_FINE_ALPHA`: the core's cubature costs far more per value than the matte closed
+#: form. Sharper lobes get finer grids, :func:`glossy_shape`.
 GLOSSY_SHAPE = (65, 49, 33)
+
+#: Below this roughness the glossy grid is refined (:func:`glossy_shape`).
+GLOSSY_FINE_ALPHA = 0.1
+
+#: The most the glossy grid is refined, per axis (at α ≤ GLOSSY_FINE_ALPHA / GLOSSY_MAX_REFINE).
+GLOSSY_MAX_REFINE = 3.0
+
+
+def glossy_shape(roughness: float) -> Tuple[int, int, int]:
+    """The glossy tables' shape for roughness α: :data:`GLOSSY_SHAPE` for α ≥
+    :data:`GLOSSY_FINE_ALPHA`, below it every axis's node spacing shrinks like α (a lobe's edges,
+    where the half vector crosses the boundary of the pit's region Ω of normals, have a width ∝ α,
+    MATH.md §8), by at most :data:`GLOSSY_MAX_REFINE` (so that the two tables' fill stays under
+    ~80 s on 2 loaded cores and their size at 43 MB in float64, 2.7·10⁶ nodes; the renderer holds
+    the spline coefficients and the limiter's bounds, as much again in float32).
+    ``(65, 49, 33)`` at α ≥ 0.1, ``(129, 97, 65)`` at α = 0.05, ``(193, 145, 97)`` at
+    α ≤ 0.033."""
+    if not (math.isfinite(roughness) and 0.0 < roughness <= 1.0):
+        raise ValueError(f"roughness must be in (0, 1], got {roughness}")
+    k = min(max(GLOSSY_FINE_ALPHA / roughness, 1.0), GLOSSY_MAX_REFINE)
+    return tuple(int(round((n - 1) * k)) + 1 for n in GLOSSY_SHAPE)  # type: ignore[return-value]
+
 
 #: Nodes of the lobe-albedo table A(θ), evenly spaced in θ on [0°, ``GLOSSY_THETA_MAX``].
 GLOSSY_ALBEDO_NODES = 181
@@ -402,18 +461,37 @@ _glossy_albedos: Dict[Tuple[float, float, float],
                       Tuple[np.ndarray, float, np.ndarray, float]] = {}
 
 
+def _glossy_r_of_node(t: np.ndarray, aperture: float) -> np.ndarray:
+    """The glossy tables' θmax axis: ``r = √(1 − 2θmax/π)`` at node coordinate t, warped by
+    :func:`_kink_warp` about :func:`_ridge_kink` as the matte table's, dense across θmax =
+    90° − Ψ/2. Why: there the pit's bottom (normals about the vertical) passes into the shadow of
+    the rim, and near the mirror direction a sharp lobe's single scattering falls by an order of
+    magnitude within a degree of θ (MATH.md §8: h leaves Ω)."""
+    return _unwarp(t, np.float64(_ridge_kink(aperture)))
+
+
+def _glossy_name(kind: str, aperture: float, roughness: float, ior: float,
+                 shape: Tuple[int, int, int]) -> str:
+    """The disk cache's name of a glossy table (``kind`` "lobe" or "correction")."""
+    return (f"{kind}-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
+            f"{'x'.join(map(str, shape))}-{KINK_STRENGTH!r}-{KINK_WIDTH!r}-"
+            f"{glossy_dphi_ends(roughness)!r}")
+
+
 def lobe_table(aperture: float, roughness: float, ior: float,
-               shape: Tuple[int, int, int] = GLOSSY_SHAPE) -> np.ndarray:
-    """The table of ``f_lobe cos θmax`` (float64, shape ``shape``, the coordinates of
-    :func:`geometric_table` without its warps: θmax = (π/2)(1 − t²), θmin/θmax as
-    :func:`_ratio_of_node`, Δφ = πt) for pits of ``aperture`` degrees whose walls are the GGX lobe
-    alone (MATH.md §8 at s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from
-    the Rust core's fixed Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
-    key = (float(aperture), float(roughness), float(ior), tuple(shape))
+               shape: Tuple[int, int, int] | None = None) -> np.ndarray:
+    """The table of ``f_lobe cos θmax`` (float64, ≥ 0, shape ``shape``, by default
+    :func:`glossy_shape` of the roughness; axis 0 θmax = (π/2)(1 − r²) with r warped as the
+    matte table's, :func:`_glossy_r_of_node`; axis 1 θmin/θmax as :func:`_ratio_of_node`, not
+    warped; axis 2 Δφ as :func:`_node_of_dphi` with the warp :func:`glossy_dphi_ends` of the
+    roughness) for pits of ``aperture`` degrees whose walls are the GGX lobe alone (MATH.md §8 at
+    s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from the Rust core's fixed
+    Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
+    shape = glossy_shape(roughness) if shape is None else tuple(shape)
+    key = (float(aperture), float(roughness), float(ior), tuple(shape), KINK_STRENGTH, KINK_WIDTH)
     table = _glossy_tables.get(key)
     if table is None:
-        name = (f"lobe-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
-                f"{'x'.join(map(str, shape))}")
+        name = _glossy_name("lobe", aperture, roughness, ior, shape)
         table = _disk_cached(name, lambda: _fill_lobe_table(aperture, roughness, ior, shape))
         _glossy_tables[key] = table
     return table
@@ -423,9 +501,10 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
                      shape: Tuple[int, int, int]) -> np.ndarray:
     """The values of :func:`lobe_table`, computed by the Rust core."""
     nx, ny, nphi = shape
-    X, Y, D = np.meshgrid(_cos_of_node(np.linspace(0.0, 1.0, nx)),
+    X, Y, D = np.meshgrid(_cos_of_node(_glossy_r_of_node(np.linspace(0.0, 1.0, nx), aperture)),
                           _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                          _dphi_of_node(np.linspace(0.0, 1.0, nphi)), indexing="ij")
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
+                          indexing="ij")
     X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
     theta_max = np.arccos(X)
     theta_min = Y * theta_max
@@ -434,9 +513,77 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
                                    np.ascontiguousarray(D.ravel()),
                                    aperture=math.radians(aperture), roughness=roughness, ior=ior)
     table = np.asarray(f).reshape(X.shape) * X
+    # the cubature of a nonnegative integrand with positive weights: never negative (which the
+    # limiter's nonnegativity, :func:`lobe_bounds`, relies on)
+    if not (np.all(np.isfinite(table)) and np.all(table >= 0.0)):
+        raise ValueError(f"the glossy lobe table has non-finite or negative values (aperture "
+                         f"{aperture}°, roughness {roughness}, ior {ior})")
+    return table
+
+
+def lobe_bounds(table: np.ndarray) -> np.ndarray:
+    """The limiter's bounds of a lobe table (float64, shape ``table.shape + (2,)``): at each node
+    the smallest and the largest value of the table over the 3 × 3 × 3 nodes about it (clipped at
+    the table's ends). The plugin confines the cubic B-spline of the lobe to the trilinear
+    interpolation of these two (:meth:`_glossy_brdf`). Why: a sharp lobe's single scattering has
+    edges of width ~α where the half vector crosses the boundary of Ω (MATH.md §8), and an
+    interpolating cubic spline rings across an edge the grid hardly resolves (below zero at its
+    foot, above the plateau at its top). Every node of a cell's 8 corners lies in each corner's
+    neighbourhood, so the bounds enclose the cell's node values (where the data are smooth the
+    limiter is inactive, the spline lies within them); they are continuous (trilinear), so the
+    confined value is continuous; the lower one is ≥ 0 (the table is), so the lobe is never
+    negative."""
+    lo = hi = np.asarray(table, dtype=np.float64)
+    for axis in range(lo.ndim):
+        n = lo.shape[axis]
+        prev, succ = np.maximum(np.arange(n) - 1, 0), np.minimum(np.arange(n) + 1, n - 1)
+        lo = np.minimum(np.minimum(lo.take(prev, axis), lo), lo.take(succ, axis))
+        hi = np.maximum(np.maximum(hi.take(prev, axis), hi), hi.take(succ, axis))
+    return np.stack([lo, hi], axis=-1)
+
+
+def correction_table(aperture: float, roughness: float, ior: float,
+                     shape: Tuple[int, int, int] | None = None) -> np.ndarray:
+    """The table of the patterned closure's one-body-bounce correction per unit of ``b·s``
+    (float64, sr⁻¹, shape ``shape``, by default :func:`glossy_shape` of the roughness, the
+    coordinates of :func:`lobe_table`) for pits of
+    ``aperture`` degrees with the GGX lobe of roughness α and index η (MATH.md §8): the exact
+    one-body-bounce words L→B→e and B→L→e less what the landing closure puts in them, from the
+    Rust core (``_pitted.glossy_one_body_correction``, the core's own landing table). A pit's
+    interreflection in the core's default (patterned) closure is the hybrid one plus ``b s`` times
+    this, b = (1 − s)ρ: linear in ρ, so the plugin keeps ρ exact and tabulates only this factor.
+    It stays finite up to the horizon (the core evaluates it at θ = 90° itself), so the table holds
+    it as it is, where the lobe table holds ``f_lobe cos θmax``. Cached per parameters."""
+    shape = glossy_shape(roughness) if shape is None else tuple(shape)
+    key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape),
+           KINK_STRENGTH, KINK_WIDTH)
+    table = _glossy_tables.get(key)
+    if table is None:
+        name = _glossy_name("correction", aperture, roughness, ior, shape)
+        table = _disk_cached(name, lambda: _fill_correction_table(aperture, roughness, ior, shape))
+        _glossy_tables[key] = table
+    return table
+
+
+def _fill_correction_table(aperture: float, roughness: float, ior: float,
+                           shape: Tuple[int, int, int]) -> np.ndarray:
+    """The values of :func:`correction_table`, computed by the Rust core."""
+    nx, ny, nphi = shape
+    X, Y, D = np.meshgrid(_cos_of_node(_glossy_r_of_node(np.linspace(0.0, 1.0, nx), aperture)),
+                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
+                          indexing="ij")
+    theta_max = np.arccos(np.clip(X, 0.0, 1.0))  # the horizon row at θmax = 90° itself
+    theta_min = Y * theta_max
+    c = _pitted.glossy_one_body_correction(np.ascontiguousarray(theta_max.ravel()),
+                                           np.ascontiguousarray(theta_min.ravel()),
+                                           np.ascontiguousarray(D.ravel()),
+                                           aperture=math.radians(aperture), roughness=roughness,
+                                           ior=ior)
+    table = np.asarray(c).reshape(X.shape)
     if not np.all(np.isfinite(table)):
-        raise ValueError(f"the glossy lobe table has non-finite values (aperture {aperture}°, "
-                         f"roughness {roughness}, ior {ior})")
+        raise ValueError(f"the one-body-bounce correction table has non-finite values (aperture "
+                         f"{aperture}°, roughness {roughness}, ior {ior})")
     return table
 
 
@@ -445,7 +592,9 @@ def lobe_albedos(aperture: float, roughness: float,
     """``(a, ā, l, Ā)`` with ``a`` and ``l`` at the nodes
     θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1): the lobe factors of the core's hybrid
     closure (MATH.md §8, ``glossy_lobe_albedos``): the landed fractions T(θ) and τ̄ over
-    sin²(Ψ/2), the lobe's reflected power ⟨A⟩_lit(θ) and its hemispherical albedo Ā. Cached."""
+    sin²(Ψ/2), the lobe's reflected power ⟨A⟩_lit(θ) and its hemispherical albedo Ā. The hybrid
+    closure is the base of the core's default, the patterned closure, which adds the
+    one-body-bounce correction of :func:`correction_table` (ρ-linear, ``b s`` times it). Cached."""
     key = (float(aperture), float(roughness), float(ior))
     out = _glossy_albedos.get(key)
     if out is None:
@@ -458,10 +607,12 @@ def lobe_albedos(aperture: float, roughness: float,
 
 
 def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
-                    kink: Any = None) -> Any:
+                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS, ridge: Any = None) -> Any:
     """The texture coordinates of (wi, wo) in :func:`geometric_table` (``kink`` = π − Ψ, the
-    ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``), and
-    ``cos θmax``; both directions in the local frame with z > 0."""
+    ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``, the Δφ
+    warp ``ends`` of :func:`glossy_dphi_ends`, the θmax axis warped about ``ridge``,
+    :func:`_glossy_r_of_node`, when given), and ``cos θmax``; both directions in the local frame
+    with z > 0."""
     nx, ny, nphi = shape
     rho_i = dr.sqrt(dr.fma(wi.x, wi.x, wi.y * wi.y))
     rho_o = dr.sqrt(dr.fma(wo.x, wo.x, wo.y * wo.y))
@@ -477,10 +628,12 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
-    t_dphi = _node_of_dphi(dr, dphi) if kink is None else _node_of_dphi_matte(dr, dphi)
+    t_dphi = _node_of_dphi(dr, dphi, ends) if kink is None else _node_of_dphi_matte(dr, dphi)
     t_theta = _node_of_theta(dr, theta_max)
     if kink is not None:
         t_theta = _kink_warp(dr, t_theta, math.sqrt(1.0 - kink / math.pi))
+    elif ridge is not None:
+        t_theta = _kink_warp(dr, t_theta, ridge)
     pos = mi.Point3f((t_dphi * (nphi - 1) + 0.5) / nphi,
                      (_node_of_ratio(dr, y) * (ny - 1) + 0.5) / ny,
                      (t_theta * (nx - 1) + 0.5) / nx)
@@ -584,13 +737,23 @@ def _make_class(mi: Any, dr: Any) -> type:
             textures[key] = tex
         return tex
 
-    def lobe_texture_for(aperture: float, roughness: float, ior: float) -> Any:
-        key = ("lobe", aperture, roughness, ior, GLOSSY_SHAPE)
+    def lobe_texture_for(aperture: float, roughness: float, ior: float) -> Tuple[Any, Any]:
+        """The glossy grid's two textures (shape :func:`glossy_shape`): the cubic B-spline
+        coefficients of two channels, one cubic lookup for both, ``f_lobe cos θmax``
+        (:func:`lobe_table`) and the one-body-bounce correction (:func:`correction_table`); and the
+        limiter's bounds of the lobe (:func:`lobe_bounds`, two channels, trilinear lookup)."""
+        key = ("lobe", aperture, roughness, ior, glossy_shape(roughness))
         tex = textures.get(key)
         if tex is None:
-            table = bspline_coefficients(lobe_table(aperture, roughness, ior)).astype(np.float32)
-            tex = mi.Texture3f(mi.TensorXf(table[..., None]), use_accel=False,
-                               filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp)
+            lobe = lobe_table(aperture, roughness, ior)
+            table = np.stack([bspline_coefficients(lobe),
+                              bspline_coefficients(correction_table(aperture, roughness, ior))],
+                             axis=-1).astype(np.float32)
+            tex = (mi.Texture3f(mi.TensorXf(table), use_accel=False,
+                                filter_mode=dr.FilterMode.Linear, wrap_mode=dr.WrapMode.Clamp),
+                   mi.Texture3f(mi.TensorXf(lobe_bounds(lobe).astype(np.float32)),
+                                use_accel=False, filter_mode=dr.FilterMode.Linear,
+                                wrap_mode=dr.WrapMode.Clamp))
             textures[key] = tex
         return tex
 
@@ -687,7 +850,9 @@ def _make_class(mi: Any, dr: Any) -> type:
             if self.sampling == "cosine":
                 raise ValueError("specular > 0 samples the pit and the lobe: use sampling "
                                  "\"physical\"")
-            self.lobe_texture = lobe_texture_for(aperture, roughness, ior)
+            self.glossy_shape = glossy_shape(roughness)
+            self.glossy_dphi_ends = glossy_dphi_ends(roughness)
+            self.lobe_texture, self.lobe_bounds = lobe_texture_for(aperture, roughness, ior)
             self.lobe_albedo, self.lobe_intermediate, self.lobe_hemispherical = \
                 lobe_albedo_texture_for(aperture, roughness, ior)
             # the flat wall's lobe (and the lobe sampler): Mitsuba's own roughconductor, k = 0
@@ -774,15 +939,25 @@ def _make_class(mi: Any, dr: Any) -> type:
 
         def _glossy_brdf(self, si: Any, wo: Any, rho: Any, g: Any, active: Any) -> Any:
             """The BRDF (no cosine) with glossy walls (MATH.md §8): exact single scattering
-            ``(1 − s) ρ G + s f_lobe`` (two tables), the core's hybrid-closure interreflection
+            ``(1 − s) ρ G + s f_lobe`` (two tables), the interreflection of the core's default,
+            the patterned closure: the hybrid closure
             ``sin²Ψ/(4π) [(b + s a_i)(b + s a_o)/(1 − (b + s ā) h) − s² a_i a_o/(1 − s ā h)
             + s² l_i l_o/(1 − s Ā h)]`` (the landing closure for paths with a body bounce, the
             effective-albedo form for the pure-lobe chains) with b = (1 − s) ρ, h = sin²(Ψ/2),
-            a = T / h, ā = τ̄ / h, l = ⟨A⟩_lit, and the flat part ``(1 − s) ρ/π + s f_GGX``."""
+            a = T / h, ā = τ̄ / h, l = ⟨A⟩_lit, plus ``b s C`` with C the one-body-bounce
+            correction (:func:`correction_table`: the words L→B→e, B→L→e made exact), and the flat
+            part ``(1 − s) ρ/π + s f_GGX``."""
             s = self.specular
             body = (1.0 - s) * rho
-            pos, cos_max = _table_position(mi, dr, GLOSSY_SHAPE, si.wi, wo)
-            lobe = self.lobe_texture.eval_cubic(pos)[0] / cos_max
+            pos, cos_max = _table_position(mi, dr, self.glossy_shape, si.wi, wo,
+                                           ends=self.glossy_dphi_ends,
+                                           ridge=_ridge_kink(self.aperture))
+            lobe_and_correction = self.lobe_texture.eval_cubic(pos)
+            # the lobe's spline confined to the limiter's bounds (:func:`lobe_bounds`): no
+            # ringing across the lobe's edges, never negative
+            low, high = self.lobe_bounds.eval(pos)
+            lobe = dr.clip(lobe_and_correction[0], low, high) / cos_max
+            correction = lobe_and_correction[1]
             a_i, l_i = self._lobe_albedo_at(si.wi)
             a_o, l_o = self._lobe_albedo_at(wo)
             h = self.half_sin2
@@ -792,7 +967,7 @@ def _make_class(mi: Any, dr: Any) -> type:
             mixed = dr.maximum(landing - s * a_i * s * a_o / (1.0 - s * self.lobe_intermediate * h),
                                0.0)
             pure = s * l_i * s * l_o / (1.0 - s * self.lobe_hemispherical * h)
-            multiple = (mixed + pure) * (self.sin2 / (4.0 * math.pi))
+            multiple = (mixed + pure) * (self.sin2 / (4.0 * math.pi)) + body * (s * correction)
             pit = body * g + s * lobe + multiple
             flat = body * (1.0 / math.pi) + s * self._flat_lobe(si, wo, active)
             return self.coverage * pit + (1.0 - self.coverage) * flat
