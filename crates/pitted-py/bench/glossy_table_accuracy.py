@@ -146,7 +146,7 @@ def main() -> None:
             ends = getattr(bsdf, "glossy_dphi_ends", None)
             pos, _ = (pm._table_position(mi, dr, shape, si.wi, wo) if ends is None else
                       pm._table_position(mi, dr, shape, si.wi, wo, ends=ends,
-                                         ridge=pm._ridge_kink(ap_)))
+                                         ridge=pm._ridge_kink(ap_), rim=pm._rim(ap_)))
             c = np.asarray(bsdf.lobe_texture.eval_cubic(pos)[1], dtype=np.float64)
             return f, cov * (1 - s) * rho * s * c
 

@@ -198,6 +198,11 @@ def _ridge_kink(aperture: float) -> float:
     return math.sqrt(1.0 - _kink(aperture) / math.pi)
 
 
+def _rim(aperture: float) -> Any:
+    """cos²Ψ for the glossy tables' rim warp (:func:`_rim_unwarp`), None at Ψ = 90°."""
+    return None if aperture >= 90.0 else math.cos(math.radians(aperture)) ** 2
+
+
 def _unwarp(z: np.ndarray, y_kink: np.ndarray) -> np.ndarray:
     """The inverse of :func:`_kink_warp` (numpy, float64): bisection, 60 halvings (to rounding)."""
     lo = np.zeros(np.broadcast(z, y_kink).shape)
@@ -470,12 +475,37 @@ def _glossy_r_of_node(t: np.ndarray, aperture: float) -> np.ndarray:
     return _unwarp(t, np.float64(_ridge_kink(aperture)))
 
 
+def _rim_u(xp: Any, cos_i: Any, sin_i: Any, cos_o: Any, sin_o: Any, cos2_psi: float) -> Any:
+    """Δφ/π ∈ [0, 1] where the half vector of (θi, θo, Δφ) crosses the rim of the pit's normals,
+    θh = Ψ (``cos2_psi`` = cos²Ψ > 0): from ``cos θh = (cos θi + cos θo) / |i + e|``,
+    ``cos Δφ = ((cos θi + cos θo)² / (2 cos²Ψ) − 1 − cos θi cos θo) / (sin θi sin θo)``, clipped to
+    [0, 1] where there is no crossing (θh decreases with Δφ). ``xp`` is numpy or drjit."""
+    c = cos_i + cos_o
+    num = c * c * (0.5 / cos2_psi) - 1.0 - cos_i * cos_o
+    den = xp.maximum(sin_i * sin_o, 1e-12)
+    acos = getattr(xp, "acos", None) or xp.arccos  # drjit, numpy ≥ 2; numpy 1.x's arccos
+    return acos(xp.clip(num / den, -1.0, 1.0)) * (1.0 / math.pi)
+
+
+def _rim_unwarp(dphi: np.ndarray, theta_max: np.ndarray, theta_min: np.ndarray,
+                aperture: float) -> np.ndarray:
+    """The glossy nodes' Δφ after the rim warp (:func:`_kink_warp` about :func:`_rim_u`): the
+    lookup warps u = Δφ/π about the rim crossing of its own (θi, θo), so nodes even in the warped
+    coordinate are dense across it. None for Ψ = 90° (θh < 90° always)."""
+    if aperture >= 90.0:
+        return dphi
+    c2 = math.cos(math.radians(aperture)) ** 2
+    u_rim = _rim_u(np, np.cos(theta_max), np.sin(theta_max), np.cos(theta_min),
+                   np.sin(theta_min), c2)
+    return math.pi * _unwarp(dphi / math.pi, u_rim)
+
+
 def _glossy_name(kind: str, aperture: float, roughness: float, ior: float,
                  shape: Tuple[int, int, int]) -> str:
     """The disk cache's name of a glossy table (``kind`` "lobe" or "correction")."""
     return (f"{kind}-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
             f"{'x'.join(map(str, shape))}-{KINK_STRENGTH!r}-{KINK_WIDTH!r}-"
-            f"{glossy_dphi_ends(roughness)!r}")
+            f"{glossy_dphi_ends(roughness)!r}-rim")
 
 
 def lobe_table(aperture: float, roughness: float, ior: float,
@@ -508,6 +538,7 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
     X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
     theta_max = np.arccos(X)
     theta_min = Y * theta_max
+    D = _rim_unwarp(D, theta_max, theta_min, aperture)
     f = _pitted.glossy_lobe_single(np.ascontiguousarray(theta_max.ravel()),
                                    np.ascontiguousarray(theta_min.ravel()),
                                    np.ascontiguousarray(D.ravel()),
@@ -575,6 +606,7 @@ def _fill_correction_table(aperture: float, roughness: float, ior: float,
                           indexing="ij")
     theta_max = np.arccos(np.clip(X, 0.0, 1.0))  # the horizon row at θmax = 90° itself
     theta_min = Y * theta_max
+    D = _rim_unwarp(D, theta_max, theta_min, aperture)
     c = _pitted.glossy_one_body_correction(np.ascontiguousarray(theta_max.ravel()),
                                            np.ascontiguousarray(theta_min.ravel()),
                                            np.ascontiguousarray(D.ravel()),
@@ -607,7 +639,8 @@ def lobe_albedos(aperture: float, roughness: float,
 
 
 def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
-                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS, ridge: Any = None) -> Any:
+                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS, ridge: Any = None,
+                    rim: Any = None) -> Any:
     """The texture coordinates of (wi, wo) in :func:`geometric_table` (``kink`` = π − Ψ, the
     ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``, the Δφ
     warp ``ends`` of :func:`glossy_dphi_ends`, the θmax axis warped about ``ridge``,
@@ -628,7 +661,14 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
-    t_dphi = _node_of_dphi(dr, dphi, ends) if kink is None else _node_of_dphi_matte(dr, dphi)
+    if kink is None:
+        if rim is not None:  # the rim warp (:func:`_rim_unwarp`), rim = cos²Ψ
+            u = dphi * (1.0 / math.pi)
+            u_rim = _rim_u(dr, wi.z, rho_i, wo.z, rho_o, rim)
+            dphi = math.pi * _kink_warp(dr, u, u_rim)
+        t_dphi = _node_of_dphi(dr, dphi, ends)
+    else:
+        t_dphi = _node_of_dphi_matte(dr, dphi)
     t_theta = _node_of_theta(dr, theta_max)
     if kink is not None:
         t_theta = _kink_warp(dr, t_theta, math.sqrt(1.0 - kink / math.pi))
@@ -951,7 +991,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             body = (1.0 - s) * rho
             pos, cos_max = _table_position(mi, dr, self.glossy_shape, si.wi, wo,
                                            ends=self.glossy_dphi_ends,
-                                           ridge=_ridge_kink(self.aperture))
+                                           ridge=_ridge_kink(self.aperture),
+                                           rim=_rim(self.aperture))
             lobe_and_correction = self.lobe_texture.eval_cubic(pos)
             # the lobe's spline confined to the limiter's bounds (:func:`lobe_bounds`): no
             # ringing across the lobe's edges, never negative
