@@ -117,17 +117,17 @@ SHARP = [(30.0, 0.7, 1.0, 0.5, 0.05, 1.5), (30.0, 0.7, 1.0, 0.5, 0.02, 1.5)]
 #: Where the 65 × 49 × 33 cubic table of α = 0.05 rang worst: negative at the first, 2.3× the core
 #: near the mirror direction at the second, 3.7× forward grazing at the third.
 RINGING = [(76.0, 86.0, 159.0), (74.4, 75.8, 178.6), (87.9, 74.5, 167.1)]
-#: Bounds of |f / f_core − 1| there, 2–3 times the measured (α = 0.05: 5e-4, 4.0e-2, 6.3e-2;
-#: α = 0.02: 6e-5, 8.5e-2, 0.31, the last one low: the rim peak of forward grazing that the
-#: finest grid does not resolve, capped by the limiter, README).
-RINGING_BOUNDS = {0.05: [2e-3, 0.1, 0.15], 0.02: [2e-3, 0.2, 0.45]}
+#: Bounds of |f / f_core − 1| there, 2–15 times the measured (α = 0.05: 7e-5, 4.2e-2, 2.0e-3;
+#: α = 0.02: 3e-5, 7.9e-2, 1.2e-3: the second, just past θ = 90° − Ψ/2 near the mirror direction,
+#: is where the finest grid is still weakest, README).
+RINGING_BOUNDS = {0.05: [1e-3, 0.1, 1e-2], 0.02: [1e-3, 0.2, 1e-2]}
 # Per α and group: (median, p99) bounds of the relative error against the core, a few times the
-# values measured at these geometries (α = 0.05: median 1.4e-6 / 1.5e-6 / 1.3e-5, p99 2.0e-4 /
-# 4.4e-2 / 7.5e-4; α = 0.02: 1.6e-6 / 1.6e-6 / 1.7e-5, p99 4.8e-4 / 4.2e-2 / 2.3e-4; the table
-# before the limiter and the finer grids missed the p99 near the mirror and at grazing by
-# 10–50 times).
-SHARP_BOUNDS = {0.05: {"random": (1e-5, 1e-3), "mirror": (1e-5, 0.15), "grazing": (1e-4, 3e-3)},
-                0.02: {"random": (1e-5, 2e-3), "mirror": (1e-5, 0.15), "grazing": (1e-4, 1e-3)}}
+# values measured at these geometries (α = 0.05: median 3.0e-6 / 1.6e-6 / 1.6e-5, p99 2.9e-3 /
+# 4.4e-2 / 6.0e-4; α = 0.02: 2.2e-6 / 1.6e-6 / 1.8e-5, p99 9.8e-4 / 4.4e-2 / 2.3e-4; the table
+# before the limiter and the finer, warped grids missed the p99 near the mirror and at grazing
+# by 10–50 times).
+SHARP_BOUNDS = {0.05: {"random": (1e-5, 1e-2), "mirror": (1e-5, 0.15), "grazing": (1e-4, 3e-3)},
+                0.02: {"random": (1e-5, 3e-3), "mirror": (1e-5, 0.15), "grazing": (1e-4, 1e-3)}}
 
 
 @pytest.mark.parametrize("surface", SHARP, ids=[f"alpha{s[4]:g}" for s in SHARP])

@@ -497,7 +497,22 @@ def _rim_unwarp(dphi: np.ndarray, theta_max: np.ndarray, theta_min: np.ndarray,
     c2 = math.cos(math.radians(aperture)) ** 2
     u_rim = _rim_u(np, np.cos(theta_max), np.sin(theta_max), np.cos(theta_min),
                    np.sin(theta_min), c2)
-    return math.pi * _unwarp(dphi / math.pi, u_rim)
+    # :func:`_unwarp` with the warp's normalisation taken out of the loop (it does not depend on
+    # the unknown) and 45 halvings (3e-14, far below float32): the fill's grids have 10⁵–3·10⁶ nodes
+    a, w = KINK_STRENGTH, KINK_WIDTH
+
+    def sigmoid(x: np.ndarray) -> np.ndarray:  # as in :func:`_kink_warp`
+        return x / np.sqrt(1.0 + x * x)
+
+    low = a * w * sigmoid(-u_rim * (1.0 / w))
+    high = 1.0 + a * w * sigmoid((1.0 - u_rim) * (1.0 / w))
+    target = dphi / math.pi * (high - low) + low
+    lo, hi = np.zeros_like(target), np.ones_like(target)
+    for _ in range(45):
+        mid = 0.5 * (lo + hi)
+        below = mid + a * w * sigmoid((mid - u_rim) * (1.0 / w)) < target
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    return math.pi * 0.5 * (lo + hi)
 
 
 def _glossy_name(kind: str, aperture: float, roughness: float, ior: float,
