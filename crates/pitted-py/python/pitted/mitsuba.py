@@ -23,11 +23,12 @@ Parameters of the plugin:
   ``blendbsdf`` of ``diffuse`` and ``roughconductor`` (ggx, eta η, k 0); s = 0 is the matte
   model, unchanged. Every α in (0, 1] is served and the BSDF is never negative; the lobe table's
   grid is refined below α = 0.1 (:func:`glossy_shape`, up to 3× per axis at α ≤ 0.033, which
-  takes up to ~80 s to fill once) and its spline limited (:func:`lobe_bounds`). Against the Rust
-  core the medians are 1e-6–2e-4 of the BRDF and the maxima ≤ 7e-3 in hemispherical pits at every
-  α measured (0.02–0.5), but in shallow pits single geometries at forward grazing (one direction
-  at 80°–87°, Δφ ≈ 170°, the half vector at the rim of the pit's normals) stay off by 16–49 % at
-  α = 0.02–0.2, and near the mirror direction by up to 7 % (the README's table per α).
+  takes up to ~1–2 min to fill once), its nodes gather at the lobe's edges (:func:`_glossy_r_of_node`,
+  :func:`_rim_unwarp`) and its spline is limited (:func:`lobe_bounds`). Against the Rust core the
+  medians are 1e-6–2e-4 of the BRDF and the maxima ≤ 7e-3 in hemispherical pits at every α
+  measured (0.02–0.5); in shallow pits (Ψ = 30°) ≤ 3e-2 for α ≥ 0.05 and 8e-2 at α = 0.02 (forward
+  grazing), with up to 7 % just past θ = 90° − Ψ/2 near the mirror direction (the README's table
+  per α).
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
@@ -53,7 +54,8 @@ one-body-bounce correction from a third table (:func:`correction_table`, the sam
 lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. The lobe's cubic spline
 is confined to bounds from the neighbouring nodes (:func:`lobe_bounds`), so that it does not ring
 across the sharp edges of a narrow lobe and is never negative; the glossy grid's shape follows α
-(:func:`glossy_shape`). Sampling:
+(:func:`glossy_shape`), its θmax nodes are dense about 90° − Ψ/2 and its Δφ nodes about the rim
+crossing θh = Ψ of each (θi, θo) (:func:`_rim_unwarp`). Sampling:
 the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
 ``pdf`` is that mixture's density.
 
