@@ -187,6 +187,33 @@ def test_glossy_shape_follows_the_roughness():
             pm.glossy_shape(bad)
 
 
+def test_rim_warp_sits_where_the_half_vector_reaches_the_rim():
+    """The Δφ of the rim warp: there the half vector of (θi, θo, Δφ), built from the vectors, is at
+    θh = Ψ (where a crossing exists), and the fill's inverse warp goes back to the nodes."""
+    import pitted.mitsuba as pm
+
+    rng = np.random.default_rng(4)
+    ap = 30.0
+    ti, to = np.radians(rng.uniform(1, 89, 4000)), np.radians(rng.uniform(1, 89, 4000))
+    u = pm._rim_u(np, np.cos(ti), np.sin(ti), np.cos(to), np.sin(to),
+                  math.cos(math.radians(ap)) ** 2)
+    d = math.pi * u
+    i = np.stack([np.sin(ti), 0 * ti, np.cos(ti)])
+    e = np.stack([np.sin(to) * np.cos(d), np.sin(to) * np.sin(d), np.cos(to)])
+    h = (i + e) / np.linalg.norm(i + e, axis=0)
+    inside = (u > 1e-6) & (u < 1 - 1e-6)
+    assert inside.mean() > 0.2
+    np.testing.assert_allclose(np.degrees(np.arccos(h[2][inside])), ap, atol=1e-6)
+    # no crossing: θh stays on one side of Ψ over all Δφ (it falls with Δφ)
+    half_sum, half_diff = np.degrees(ti + to) / 2, np.degrees(np.abs(ti - to)) / 2
+    assert np.all(half_sum[u <= 1e-6] <= ap + 1e-6)  # θh(Δφ = 0) = (θi + θo)/2 below Ψ
+    assert np.all(half_diff[u >= 1 - 1e-6] >= ap - 1e-6)  # θh(Δφ = π) = |θi − θo|/2 above Ψ
+    dphi = rng.uniform(0, math.pi, 4000)
+    warped = pm._rim_unwarp(dphi, np.maximum(ti, to), np.minimum(ti, to), ap)
+    back = math.pi * pm._kink_warp(np, warped / math.pi, u)
+    np.testing.assert_allclose(back, dphi, rtol=0, atol=1e-12)
+
+
 def test_lobe_bounds_enclose_each_cell():
     """The limiter's bounds against a brute-force reading: at each node the min and max of the
     table over the 3 × 3 × 3 nodes about it (edge-padded); so the trilinear bounds enclose every
