@@ -83,7 +83,7 @@ def test_the_correction_table_goes_through_the_cache(cache, monkeypatch):
     filling again."""
     first = pm.correction_table(60.0, 0.3, 1.5, shape=(9, 7, 5))
     assert _files(cache) == [f"correction-60.0-0.3-1.5-9x7x5-{pm.KINK_STRENGTH!r}-"
-                             f"{pm.KINK_WIDTH!r}-{pm.glossy_dphi_ends(0.3)!r}"
+                             f"{pm.KINK_WIDTH!r}-{pm.glossy_dphi_ends(0.3)!r}-rim"
                              f"-v{pm.TABLE_VERSION}.npy"]
     monkeypatch.setattr(pm, "_glossy_tables", {})
     monkeypatch.setattr(pm, "_fill_correction_table",
