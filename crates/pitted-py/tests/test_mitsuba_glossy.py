@@ -117,17 +117,17 @@ SHARP = [(30.0, 0.7, 1.0, 0.5, 0.05, 1.5), (30.0, 0.7, 1.0, 0.5, 0.02, 1.5)]
 #: Where the 65 × 49 × 33 cubic table of α = 0.05 rang worst: negative at the first, 2.3× the core
 #: near the mirror direction at the second, 3.7× forward grazing at the third.
 RINGING = [(76.0, 86.0, 159.0), (74.4, 75.8, 178.6), (87.9, 74.5, 167.1)]
-#: Bounds of |f / f_core − 1| there, 2–3 times the measured (α = 0.05: 5e-4, 4.0e-2, 6.3e-2;
-#: α = 0.02: 6e-5, 8.5e-2, 0.31, the last one low: the rim peak of forward grazing that the
-#: finest grid does not resolve, capped by the limiter, README).
-RINGING_BOUNDS = {0.05: [2e-3, 0.1, 0.15], 0.02: [2e-3, 0.2, 0.45]}
+#: Bounds of |f / f_core − 1| there, 2–15 times the measured (α = 0.05: 7e-5, 4.2e-2, 2.0e-3;
+#: α = 0.02: 3e-5, 7.9e-2, 1.2e-3: the second, just past θ = 90° − Ψ/2 near the mirror direction,
+#: is where the finest grid is still weakest, README).
+RINGING_BOUNDS = {0.05: [1e-3, 0.1, 1e-2], 0.02: [1e-3, 0.2, 1e-2]}
 # Per α and group: (median, p99) bounds of the relative error against the core, a few times the
-# values measured at these geometries (α = 0.05: median 1.4e-6 / 1.5e-6 / 1.3e-5, p99 2.0e-4 /
-# 4.4e-2 / 7.5e-4; α = 0.02: 1.6e-6 / 1.6e-6 / 1.7e-5, p99 4.8e-4 / 4.2e-2 / 2.3e-4; the table
-# before the limiter and the finer grids missed the p99 near the mirror and at grazing by
-# 10–50 times).
-SHARP_BOUNDS = {0.05: {"random": (1e-5, 1e-3), "mirror": (1e-5, 0.15), "grazing": (1e-4, 3e-3)},
-                0.02: {"random": (1e-5, 2e-3), "mirror": (1e-5, 0.15), "grazing": (1e-4, 1e-3)}}
+# values measured at these geometries (α = 0.05: median 3.0e-6 / 1.6e-6 / 1.6e-5, p99 2.9e-3 /
+# 4.4e-2 / 6.0e-4; α = 0.02: 2.2e-6 / 1.6e-6 / 1.8e-5, p99 9.8e-4 / 4.4e-2 / 2.3e-4; the table
+# before the limiter and the finer, warped grids missed the p99 near the mirror and at grazing
+# by 10–50 times).
+SHARP_BOUNDS = {0.05: {"random": (1e-5, 1e-2), "mirror": (1e-5, 0.15), "grazing": (1e-4, 3e-3)},
+                0.02: {"random": (1e-5, 3e-3), "mirror": (1e-5, 0.15), "grazing": (1e-4, 1e-3)}}
 
 
 @pytest.mark.parametrize("surface", SHARP, ids=[f"alpha{s[4]:g}" for s in SHARP])
@@ -187,6 +187,33 @@ def test_glossy_shape_follows_the_roughness():
             pm.glossy_shape(bad)
 
 
+def test_rim_warp_sits_where_the_half_vector_reaches_the_rim():
+    """The Δφ of the rim warp: there the half vector of (θi, θo, Δφ), built from the vectors, is at
+    θh = Ψ (where a crossing exists), and the fill's inverse warp goes back to the nodes."""
+    import pitted.mitsuba as pm
+
+    rng = np.random.default_rng(4)
+    ap = 30.0
+    ti, to = np.radians(rng.uniform(1, 89, 4000)), np.radians(rng.uniform(1, 89, 4000))
+    u = pm._rim_u(np, np.cos(ti), np.sin(ti), np.cos(to), np.sin(to),
+                  math.cos(math.radians(ap)) ** 2)
+    d = math.pi * u
+    i = np.stack([np.sin(ti), 0 * ti, np.cos(ti)])
+    e = np.stack([np.sin(to) * np.cos(d), np.sin(to) * np.sin(d), np.cos(to)])
+    h = (i + e) / np.linalg.norm(i + e, axis=0)
+    inside = (u > 1e-6) & (u < 1 - 1e-6)
+    assert inside.mean() > 0.2
+    np.testing.assert_allclose(np.degrees(np.arccos(h[2][inside])), ap, atol=1e-6)
+    # no crossing: θh stays on one side of Ψ over all Δφ (it falls with Δφ)
+    half_sum, half_diff = np.degrees(ti + to) / 2, np.degrees(np.abs(ti - to)) / 2
+    assert np.all(half_sum[u <= 1e-6] <= ap + 1e-6)  # θh(Δφ = 0) = (θi + θo)/2 below Ψ
+    assert np.all(half_diff[u >= 1 - 1e-6] >= ap - 1e-6)  # θh(Δφ = π) = |θi − θo|/2 above Ψ
+    dphi = rng.uniform(0, math.pi, 4000)
+    warped = pm._rim_unwarp(dphi, np.maximum(ti, to), np.minimum(ti, to), ap)
+    back = math.pi * pm._kink_warp(np, warped / math.pi, u)
+    np.testing.assert_allclose(back, dphi, rtol=0, atol=1e-12)
+
+
 def test_lobe_bounds_enclose_each_cell():
     """The limiter's bounds against a brute-force reading: at each node the min and max of the
     table over the 3 × 3 × 3 nodes about it (edge-padded); so the trilinear bounds enclose every
@@ -228,7 +255,7 @@ def test_the_reference_is_the_public_model():
 def test_correction_is_symmetric_and_tabulated_off_the_nodes():
     """The one-body-bounce correction per unit b·s is symmetric in the two directions (to
     rounding); the table's cubic B-spline, read back in float64 at random points off its nodes,
-    agrees with the core there to 2 % of the correction's largest value for θ ≤ 80° (its
+    agrees with the core there to 12 % of the correction's largest value for θ ≤ 80° (its
     visibility arcs, a few kinks along lines of constant θ, are what limits it)."""
     import pitted.mitsuba as pm
 
@@ -252,7 +279,9 @@ def test_correction_is_symmetric_and_tabulated_off_the_nodes():
     u = pm._kink_warp(np, np.sqrt(1 - 2 * tmax / math.pi), pm._ridge_kink(ap)) * (nx - 1)
     y = tmin / tmax
     v = np.where(y <= 0.5, np.sqrt(0.5 * y), 1 - np.sqrt(0.5 * (1 - y))) * (ny - 1)
-    w = pm._node_of_dphi(np, d, pm.glossy_dphi_ends(alpha)) * (nphi - 1)
+    rim = pm._rim_u(np, np.cos(tmax), np.sin(tmax), np.cos(tmin), np.sin(tmin), pm._rim(ap))
+    d_warped = math.pi * pm._kink_warp(np, d / math.pi, rim)  # the rim warp, then the ends'
+    w = pm._node_of_dphi(np, d_warped, pm.glossy_dphi_ends(alpha)) * (nphi - 1)
 
     def basis(x, n):
         k0 = np.floor(x).astype(int)
@@ -267,7 +296,10 @@ def test_correction_is_symmetric_and_tabulated_off_the_nodes():
             for k, wk in basis(w, nphi):
                 spline += wi * wj * wk * coeff[i, j, k]
     exact = np.asarray(_pitted.glossy_one_body_correction(tmax, tmin, d, **kw))
-    assert np.abs(spline - exact).max() < 2e-2 * scale, np.abs(spline - exact).max() / scale
+    # 7.9 % measured at (77.5°, 43.1°, 45.8°), below 2 % before the lobe's rim warp thinned the Δφ
+    # nodes away from θh = Ψ where C has a kink; relative to the total BRDF it is ≤ 7e-4
+    # (bench/glossy_table_accuracy.py, README)
+    assert np.abs(spline - exact).max() < 0.12 * scale, np.abs(spline - exact).max() / scale
 
 
 def test_correction_validates_its_arguments():

@@ -23,11 +23,12 @@ Parameters of the plugin:
   ``blendbsdf`` of ``diffuse`` and ``roughconductor`` (ggx, eta η, k 0); s = 0 is the matte
   model, unchanged. Every α in (0, 1] is served and the BSDF is never negative; the lobe table's
   grid is refined below α = 0.1 (:func:`glossy_shape`, up to 3× per axis at α ≤ 0.033, which
-  takes up to ~80 s to fill once) and its spline limited (:func:`lobe_bounds`). Against the Rust
-  core the medians are 1e-6–2e-4 of the BRDF and the maxima ≤ 7e-3 in hemispherical pits at every
-  α measured (0.02–0.5), but in shallow pits single geometries at forward grazing (one direction
-  at 80°–87°, Δφ ≈ 170°, the half vector at the rim of the pit's normals) stay off by 16–49 % at
-  α = 0.02–0.2, and near the mirror direction by up to 7 % (the README's table per α).
+  takes up to ~1–2 min to fill once), its nodes gather at the lobe's edges (:func:`_glossy_r_of_node`,
+  :func:`_rim_unwarp`) and its spline is limited (:func:`lobe_bounds`). Against the Rust core the
+  medians are 1e-6–2e-4 of the BRDF and the maxima ≤ 7e-3 in hemispherical pits at every α
+  measured (0.02–0.5); in shallow pits (Ψ = 30°) ≤ 3e-2 for α ≥ 0.05 and 8e-2 at α = 0.02 (forward
+  grazing), with up to 7 % just past θ = 90° − Ψ/2 near the mirror direction (the README's table
+  per α).
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
@@ -53,7 +54,8 @@ one-body-bounce correction from a third table (:func:`correction_table`, the sam
 lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. The lobe's cubic spline
 is confined to bounds from the neighbouring nodes (:func:`lobe_bounds`), so that it does not ring
 across the sharp edges of a narrow lobe and is never negative; the glossy grid's shape follows α
-(:func:`glossy_shape`). Sampling:
+(:func:`glossy_shape`), its θmax nodes are dense about 90° − Ψ/2 and its Δφ nodes about the rim
+crossing θh = Ψ of each (θi, θo) (:func:`_rim_unwarp`). Sampling:
 the lobe with probability s (Mitsuba's GGX sampler), the matte physical pit sampler otherwise;
 ``pdf`` is that mixture's density.
 
@@ -196,6 +198,11 @@ def _ridge_kink(aperture: float) -> float:
     kink line θi + θo = π − Ψ crosses the ridge θi = θo: the θmax axis is dense about it (with
     Ψ = 90° both shadow circles coincide there, at Δφ = 180°, with the cone of :func:`_kink_warp`)."""
     return math.sqrt(1.0 - _kink(aperture) / math.pi)
+
+
+def _rim(aperture: float) -> Any:
+    """cos²Ψ for the glossy tables' rim warp (:func:`_rim_unwarp`), None at Ψ = 90°."""
+    return None if aperture >= 90.0 else math.cos(math.radians(aperture)) ** 2
 
 
 def _unwarp(z: np.ndarray, y_kink: np.ndarray) -> np.ndarray:
@@ -470,12 +477,52 @@ def _glossy_r_of_node(t: np.ndarray, aperture: float) -> np.ndarray:
     return _unwarp(t, np.float64(_ridge_kink(aperture)))
 
 
+def _rim_u(xp: Any, cos_i: Any, sin_i: Any, cos_o: Any, sin_o: Any, cos2_psi: float) -> Any:
+    """Δφ/π ∈ [0, 1] where the half vector of (θi, θo, Δφ) crosses the rim of the pit's normals,
+    θh = Ψ (``cos2_psi`` = cos²Ψ > 0): from ``cos θh = (cos θi + cos θo) / |i + e|``,
+    ``cos Δφ = ((cos θi + cos θo)² / (2 cos²Ψ) − 1 − cos θi cos θo) / (sin θi sin θo)``, clipped to
+    [0, 1] where there is no crossing (θh decreases with Δφ). ``xp`` is numpy or drjit."""
+    c = cos_i + cos_o
+    num = c * c * (0.5 / cos2_psi) - 1.0 - cos_i * cos_o
+    den = xp.maximum(sin_i * sin_o, 1e-12)
+    acos = getattr(xp, "acos", None) or xp.arccos  # drjit, numpy ≥ 2; numpy 1.x's arccos
+    return acos(xp.clip(num / den, -1.0, 1.0)) * (1.0 / math.pi)
+
+
+def _rim_unwarp(dphi: np.ndarray, theta_max: np.ndarray, theta_min: np.ndarray,
+                aperture: float) -> np.ndarray:
+    """The glossy nodes' Δφ after the rim warp (:func:`_kink_warp` about :func:`_rim_u`): the
+    lookup warps u = Δφ/π about the rim crossing of its own (θi, θo), so nodes even in the warped
+    coordinate are dense across it. None for Ψ = 90° (θh < 90° always)."""
+    if aperture >= 90.0:
+        return dphi
+    c2 = math.cos(math.radians(aperture)) ** 2
+    u_rim = _rim_u(np, np.cos(theta_max), np.sin(theta_max), np.cos(theta_min),
+                   np.sin(theta_min), c2)
+    # :func:`_unwarp` with the warp's normalisation taken out of the loop (it does not depend on
+    # the unknown) and 45 halvings (3e-14, far below float32): the fill's grids have 10⁵–3·10⁶ nodes
+    a, w = KINK_STRENGTH, KINK_WIDTH
+
+    def sigmoid(x: np.ndarray) -> np.ndarray:  # as in :func:`_kink_warp`
+        return x / np.sqrt(1.0 + x * x)
+
+    low = a * w * sigmoid(-u_rim * (1.0 / w))
+    high = 1.0 + a * w * sigmoid((1.0 - u_rim) * (1.0 / w))
+    target = dphi / math.pi * (high - low) + low
+    lo, hi = np.zeros_like(target), np.ones_like(target)
+    for _ in range(45):
+        mid = 0.5 * (lo + hi)
+        below = mid + a * w * sigmoid((mid - u_rim) * (1.0 / w)) < target
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    return math.pi * 0.5 * (lo + hi)
+
+
 def _glossy_name(kind: str, aperture: float, roughness: float, ior: float,
                  shape: Tuple[int, int, int]) -> str:
     """The disk cache's name of a glossy table (``kind`` "lobe" or "correction")."""
     return (f"{kind}-{float(aperture)!r}-{float(roughness)!r}-{float(ior)!r}-"
             f"{'x'.join(map(str, shape))}-{KINK_STRENGTH!r}-{KINK_WIDTH!r}-"
-            f"{glossy_dphi_ends(roughness)!r}")
+            f"{glossy_dphi_ends(roughness)!r}-rim")
 
 
 def lobe_table(aperture: float, roughness: float, ior: float,
@@ -508,6 +555,7 @@ def _fill_lobe_table(aperture: float, roughness: float, ior: float,
     X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
     theta_max = np.arccos(X)
     theta_min = Y * theta_max
+    D = _rim_unwarp(D, theta_max, theta_min, aperture)
     f = _pitted.glossy_lobe_single(np.ascontiguousarray(theta_max.ravel()),
                                    np.ascontiguousarray(theta_min.ravel()),
                                    np.ascontiguousarray(D.ravel()),
@@ -575,6 +623,7 @@ def _fill_correction_table(aperture: float, roughness: float, ior: float,
                           indexing="ij")
     theta_max = np.arccos(np.clip(X, 0.0, 1.0))  # the horizon row at θmax = 90° itself
     theta_min = Y * theta_max
+    D = _rim_unwarp(D, theta_max, theta_min, aperture)
     c = _pitted.glossy_one_body_correction(np.ascontiguousarray(theta_max.ravel()),
                                            np.ascontiguousarray(theta_min.ravel()),
                                            np.ascontiguousarray(D.ravel()),
@@ -607,7 +656,8 @@ def lobe_albedos(aperture: float, roughness: float,
 
 
 def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: Any,
-                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS, ridge: Any = None) -> Any:
+                    kink: Any = None, ends: float = GLOSSY_DPHI_ENDS, ridge: Any = None,
+                    rim: Any = None) -> Any:
     """The texture coordinates of (wi, wo) in :func:`geometric_table` (``kink`` = π − Ψ, the
     ratio axis warped by :func:`_kink_warp`) or in :func:`lobe_table` (``kink=None``, the Δφ
     warp ``ends`` of :func:`glossy_dphi_ends`, the θmax axis warped about ``ridge``,
@@ -628,7 +678,14 @@ def _table_position(mi: Any, dr: Any, shape: Tuple[int, int, int], wi: Any, wo: 
     dot = wi.x * wo.x + wi.y * wo.y
     dphi = dr.select((rho_i > 0) & (rho_o > 0), dr.atan2(dr.abs(cross), dot), 0.0)
     # texel centres of Dr.Jit's linear filter sit at (k + ½)/n
-    t_dphi = _node_of_dphi(dr, dphi, ends) if kink is None else _node_of_dphi_matte(dr, dphi)
+    if kink is None:
+        if rim is not None:  # the rim warp (:func:`_rim_unwarp`), rim = cos²Ψ
+            u = dphi * (1.0 / math.pi)
+            u_rim = _rim_u(dr, wi.z, rho_i, wo.z, rho_o, rim)
+            dphi = math.pi * _kink_warp(dr, u, u_rim)
+        t_dphi = _node_of_dphi(dr, dphi, ends)
+    else:
+        t_dphi = _node_of_dphi_matte(dr, dphi)
     t_theta = _node_of_theta(dr, theta_max)
     if kink is not None:
         t_theta = _kink_warp(dr, t_theta, math.sqrt(1.0 - kink / math.pi))
@@ -951,7 +1008,8 @@ def _make_class(mi: Any, dr: Any) -> type:
             body = (1.0 - s) * rho
             pos, cos_max = _table_position(mi, dr, self.glossy_shape, si.wi, wo,
                                            ends=self.glossy_dphi_ends,
-                                           ridge=_ridge_kink(self.aperture))
+                                           ridge=_ridge_kink(self.aperture),
+                                           rim=_rim(self.aperture))
             lobe_and_correction = self.lobe_texture.eval_cubic(pos)
             # the lobe's spline confined to the limiter's bounds (:func:`lobe_bounds`): no
             # ringing across the lobe's edges, never negative
