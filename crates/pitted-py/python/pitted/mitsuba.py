@@ -463,7 +463,7 @@ def glossy_shape(roughness: float) -> Tuple[int, int, int]:
 GLOSSY_ALBEDO_NODES = 181
 GLOSSY_THETA_MAX = 89.9
 
-_glossy_tables: Dict[Tuple[float, float, float, Tuple[int, int, int]], np.ndarray] = {}
+_glossy_tables: Dict[Tuple[Any, ...], np.ndarray] = {}
 _glossy_albedos: Dict[Tuple[float, float, float],
                       Tuple[np.ndarray, float, np.ndarray, float]] = {}
 
@@ -525,6 +525,35 @@ def _glossy_name(kind: str, aperture: float, roughness: float, ior: float,
             f"{glossy_dphi_ends(roughness)!r}-rim")
 
 
+def _glossy_cached(kind: str, aperture: float, roughness: float, ior: float,
+                   shape: Tuple[int, int, int] | None, fill: Any) -> np.ndarray:
+    """A glossy table of ``kind`` ("lobe" or "correction") from memory, the disk cache or
+    ``fill(aperture, roughness, ior, shape)``; ``shape`` by default :func:`glossy_shape`."""
+    shape = glossy_shape(roughness) if shape is None else tuple(shape)
+    key = (kind, float(aperture), float(roughness), float(ior), shape, KINK_STRENGTH, KINK_WIDTH)
+    table = _glossy_tables.get(key)
+    if table is None:
+        name = _glossy_name(kind, aperture, roughness, ior, shape)
+        table = _disk_cached(name, lambda: fill(aperture, roughness, ior, shape))
+        _glossy_tables[key] = table
+    return table
+
+
+def _glossy_nodes(aperture: float, roughness: float, shape: Tuple[int, int, int],
+                  cos_floor: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The glossy tables' nodes ``(cos θmax, θmax, θmin, Δφ)`` (radians, arrays of ``shape``):
+    the node maps of :func:`lobe_table` with cos θmax raised to at least ``cos_floor``."""
+    nx, ny, nphi = shape
+    X, Y, D = np.meshgrid(_cos_of_node(_glossy_r_of_node(np.linspace(0.0, 1.0, nx), aperture)),
+                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
+                          _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
+                          indexing="ij")
+    X = np.clip(X, cos_floor, 1.0)
+    theta_max = np.arccos(X)
+    theta_min = Y * theta_max
+    return X, theta_max, theta_min, _rim_unwarp(D, theta_max, theta_min, aperture)
+
+
 def lobe_table(aperture: float, roughness: float, ior: float,
                shape: Tuple[int, int, int] | None = None) -> np.ndarray:
     """The table of ``f_lobe cos θmax`` (float64, ≥ 0, shape ``shape``, by default
@@ -534,28 +563,14 @@ def lobe_table(aperture: float, roughness: float, ior: float,
     roughness) for pits of ``aperture`` degrees whose walls are the GGX lobe alone (MATH.md §8 at
     s = 1: roughness α, index η), f_lobe the single scattering (sr⁻¹) from the Rust core's fixed
     Gauss–Legendre cubature (the fits' rule, about 3e-4 relative). Cached per parameters."""
-    shape = glossy_shape(roughness) if shape is None else tuple(shape)
-    key = (float(aperture), float(roughness), float(ior), tuple(shape), KINK_STRENGTH, KINK_WIDTH)
-    table = _glossy_tables.get(key)
-    if table is None:
-        name = _glossy_name("lobe", aperture, roughness, ior, shape)
-        table = _disk_cached(name, lambda: _fill_lobe_table(aperture, roughness, ior, shape))
-        _glossy_tables[key] = table
-    return table
+    return _glossy_cached("lobe", aperture, roughness, ior, shape, _fill_lobe_table)
 
 
 def _fill_lobe_table(aperture: float, roughness: float, ior: float,
                      shape: Tuple[int, int, int]) -> np.ndarray:
     """The values of :func:`lobe_table`, computed by the Rust core."""
-    nx, ny, nphi = shape
-    X, Y, D = np.meshgrid(_cos_of_node(_glossy_r_of_node(np.linspace(0.0, 1.0, nx), aperture)),
-                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                          _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
-                          indexing="ij")
-    X = np.maximum(X, 1e-6)  # the horizon row: the limit of f cos θmax
-    theta_max = np.arccos(X)
-    theta_min = Y * theta_max
-    D = _rim_unwarp(D, theta_max, theta_min, aperture)
+    # the horizon row: the limit of f cos θmax
+    X, theta_max, theta_min, D = _glossy_nodes(aperture, roughness, shape, 1e-6)
     f = _pitted.glossy_lobe_single(np.ascontiguousarray(theta_max.ravel()),
                                    np.ascontiguousarray(theta_min.ravel()),
                                    np.ascontiguousarray(D.ravel()),
@@ -602,28 +617,14 @@ def correction_table(aperture: float, roughness: float, ior: float,
     this, b = (1 − s)ρ: linear in ρ, so the plugin keeps ρ exact and tabulates only this factor.
     It stays finite up to the horizon (the core evaluates it at θ = 90° itself), so the table holds
     it as it is, where the lobe table holds ``f_lobe cos θmax``. Cached per parameters."""
-    shape = glossy_shape(roughness) if shape is None else tuple(shape)
-    key = ("correction", float(aperture), float(roughness), float(ior), tuple(shape),
-           KINK_STRENGTH, KINK_WIDTH)
-    table = _glossy_tables.get(key)
-    if table is None:
-        name = _glossy_name("correction", aperture, roughness, ior, shape)
-        table = _disk_cached(name, lambda: _fill_correction_table(aperture, roughness, ior, shape))
-        _glossy_tables[key] = table
-    return table
+    return _glossy_cached("correction", aperture, roughness, ior, shape, _fill_correction_table)
 
 
 def _fill_correction_table(aperture: float, roughness: float, ior: float,
                            shape: Tuple[int, int, int]) -> np.ndarray:
     """The values of :func:`correction_table`, computed by the Rust core."""
-    nx, ny, nphi = shape
-    X, Y, D = np.meshgrid(_cos_of_node(_glossy_r_of_node(np.linspace(0.0, 1.0, nx), aperture)),
-                          _ratio_of_node(np.linspace(0.0, 1.0, ny)),
-                          _dphi_of_node(np.linspace(0.0, 1.0, nphi), glossy_dphi_ends(roughness)),
-                          indexing="ij")
-    theta_max = np.arccos(np.clip(X, 0.0, 1.0))  # the horizon row at θmax = 90° itself
-    theta_min = Y * theta_max
-    D = _rim_unwarp(D, theta_max, theta_min, aperture)
+    # the horizon row at θmax = 90° itself
+    X, theta_max, theta_min, D = _glossy_nodes(aperture, roughness, shape, 0.0)
     c = _pitted.glossy_one_body_correction(np.ascontiguousarray(theta_max.ravel()),
                                            np.ascontiguousarray(theta_min.ravel()),
                                            np.ascontiguousarray(D.ravel()),
