@@ -96,17 +96,24 @@ def test_glossy_eval_matches_the_rust_core(llvm_variant, surface):
     roughconductor for the flat part) against the core's default glossy model (exact single
     scattering by adaptive cubature, patterned-closure interreflection) at 180 geometries:
     random off the plane of incidence, near the mirror direction, grazing."""
+    for group, rel in _group_errors(llvm_variant, surface).items():
+        median, most = BOUNDS[group]
+        assert np.median(rel) < median and rel.max() < most, (group, np.median(rel), rel.max())
+
+
+def _group_errors(llvm_variant, surface):
+    """|plugin / core − 1| per group of :func:`_geometry_groups` (seed 7) for one surface."""
     mi.set_variant(llvm_variant)
     try:
         import pitted.mitsuba
 
         pitted.mitsuba.register()
         bsdf = _plugin(surface)
+        out = {}
         for group, (ti, to, dphi) in _geometry_groups(np.random.default_rng(7)).items():
             ref = _core(surface, ti, to, dphi)
-            rel = np.abs(_eval(bsdf, ti, to, dphi) - ref) / ref
-            median, most = BOUNDS[group]
-            assert np.median(rel) < median and rel.max() < most, (group, np.median(rel), rel.max())
+            out[group] = np.abs(_eval(bsdf, ti, to, dphi) - ref) / ref
+        return out
     finally:
         mi.set_variant("scalar_rgb")
 
@@ -160,20 +167,10 @@ def test_sharp_lobe_is_never_negative(llvm_variant, surface):
 def test_sharp_lobe_matches_the_rust_core(llvm_variant, surface):
     """The plugin against the core's glossy model at sharp lobes, 180 geometries in the three
     groups of :func:`_geometry_groups`, within the measured bounds of ``SHARP_BOUNDS``."""
-    mi.set_variant(llvm_variant)
-    try:
-        import pitted.mitsuba
-
-        pitted.mitsuba.register()
-        bsdf = _plugin(surface)
-        for group, (ti, to, dphi) in _geometry_groups(np.random.default_rng(7)).items():
-            ref = _core(surface, ti, to, dphi)
-            rel = np.abs(_eval(bsdf, ti, to, dphi) - ref) / ref
-            median, p99 = SHARP_BOUNDS[surface[4]][group]
-            assert np.median(rel) < median and np.percentile(rel, 99) < p99, \
-                (group, np.median(rel), np.percentile(rel, 99))
-    finally:
-        mi.set_variant("scalar_rgb")
+    for group, rel in _group_errors(llvm_variant, surface).items():
+        median, p99 = SHARP_BOUNDS[surface[4]][group]
+        assert np.median(rel) < median and np.percentile(rel, 99) < p99, \
+            (group, np.median(rel), np.percentile(rel, 99))
 
 
 def test_glossy_shape_follows_the_roughness():
