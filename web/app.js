@@ -112,8 +112,8 @@
       const glossy = s.spec > 0;
       cache = {
         key,
-        // glossy walls: the fits' fixed cubature for the curves and maps, tolerance 1e-10 for
-        // the read-outs
+        // glossy walls: the fits' fixed cubature (and patterned closure) for the curves and maps,
+        // the core's default model (tolerance 1e-10, two-lobe closure) for the read-outs
         pitted: glossy
           ? W.Model.pitted_glossy(s.rho, s.psi, s.cov, s.spec, s.alpha, s.eta, true)
           : W.Model.pitted(s.rho, s.psi, s.cov),

@@ -84,7 +84,11 @@ pub(crate) fn albedo<'py>(
         Ok(if let Some((specular, roughness, ior)) = spec.wall {
             let glossy = GlossySurface::new(surface, specular, roughness, ior)?;
             // the lobe's cubature a decade tighter than the quadrature, as the CLI does
-            let model = Glossy::new(glossy).with_tolerance(tolerance * 0.1);
+            // the patterned closure, as the CLI integrates (the two-lobe word's cubature
+            // costs ~8 ms per evaluation)
+            let model = Glossy::new(glossy)
+                .with_tolerance(tolerance * 0.1)
+                .with_closure(pitted::brdf::glossy::Closure::Patterned);
             directional_albedo_quadrature(&model, &i, tolerance)?
         } else if integrate {
             directional_albedo_quadrature(&Exact::new(surface), &i, tolerance)?

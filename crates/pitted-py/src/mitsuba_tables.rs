@@ -203,8 +203,10 @@ fn glossy_brdf(
     let e = Direction::new(theta_o, phi_o).map_err(value_error)?;
     match samples {
         None => {
-            // the core's default closure (the patterned one), which the plugin evaluates
+            // the patterned closure, which the plugin evaluates (the core's default adds the
+            // exact two-lobe word, ~8 ms per evaluation, which the plugin's tables do not carry)
             let v = Glossy::new(surface)
+                .with_closure(pitted::brdf::glossy::Closure::Patterned)
                 .checked_eval(&i, &e)
                 .map_err(value_error)?;
             Ok((v.total, v.single, v.multiple, 0.0))

@@ -116,15 +116,20 @@ def test_glossy_cavity_path_tracing_agrees_with_the_core(geometry):
                           n_theta=GLOSSY_N_THETA, res=GLOSSY_RES, spp=GLOSSY_SPP, renders=RENDERS, specular=s,
                           roughness=alpha, ior=1.5, max_depth=2)
     _, single, _, _ = _pitted.glossy_brdf(*angles, **wall)
+    # the core's default model (exact single scattering, the two-lobe closure)
+    model = float(pitted.brdf(ti, 0.0, to, dphi, aperture=aperture, albedo=albedo, specular=s,
+                              roughness=alpha, ior=1.5))
     z = (f - ref) / math.hypot(se, ref_se)
     z1 = (f1 - single) / se1
     record = dict(aperture=aperture, albedo=albedo, specular=s, roughness=alpha, theta_i=ti,
                   theta_o=to, dphi=dphi, mitsuba=f, stderr=se, pathtrace=ref,
                   pathtrace_stderr=ref_se, z=z, mitsuba_single=f1, single_stderr=se1,
-                  single=single, z_single=z1)
+                  single=single, z_single=z1, model=model, z_model=(model - f) / se)
     out = os.environ.get("PITTED_PEER_JSON")
     if out:
         with open(out, "a") as fh:
             fh.write(json.dumps(record) + "\n")
     assert se < 5e-3 * ref and se1 < 5e-3 * single, record  # the check is sharp
     assert abs(z) < 3.5 and abs(z1) < 3.5, record
+    # the deterministic model within the render's noise and 5e-4 (the closure's longer words)
+    assert abs(model - f) < 3.5 * se + 5e-4 * f, record

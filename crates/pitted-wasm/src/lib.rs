@@ -73,7 +73,8 @@ impl Model {
     /// A pitted surface with glossy walls (MATH.md §8): as [`Model::pitted`] plus the specular
     /// weight s ∈ [0, 1], GGX roughness α ∈ [0, 1] and index η ∈ (1, 3]. s = 0 is
     /// [`Model::pitted`]. `fast`: the fixed cubature the fits use (~3e-4 relative in the lobe's
-    /// single scattering) for the curves and maps; else tolerance 1e-10 (the read-outs). The
+    /// single scattering) and the patterned closure's word L→L→e, for the curves and maps; else
+    /// the core's default (tolerance 1e-10 and the two-lobe closure, ~10 ms; the read-outs). The
     /// directional albedo and the multiple part are NaN (no closed form, the latter depends on
     /// the directions).
     pub fn pitted_glossy(
@@ -457,7 +458,9 @@ mod tests {
         let fast = Model::pitted_glossy(0.8, psi, 1.0, 0.5, 0.3, 1.5, true).unwrap();
         let v = exact.eval(ti, 0.0, to, po).unwrap();
         let w = fast.eval(ti, 0.0, to, po).unwrap();
-        assert!((v[0] - w[0]).abs() < 1e-3 * v[0], "{v:?} vs {w:?}");
+        // the two models differ by the fixed cubature and by the word L→L→e (exact against the
+        // patterned closure's, s² = 0.25 of it here)
+        assert!((v[0] - w[0]).abs() < 3e-3 * v[0], "{v:?} vs {w:?}");
         let want = v[0] * rad(ti).cos();
         assert!(
             (t.pit_mean() - want).abs() < 0.03 * want,

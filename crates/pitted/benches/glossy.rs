@@ -81,15 +81,30 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
-    group.bench_function("glossy adaptive 1e-10", |b| {
+    let adaptive_patterned = adaptive
+        .clone()
+        .with_closure(pitted::brdf::glossy::Closure::Patterned);
+    group.bench_function("glossy adaptive 1e-10, patterned closure", |b| {
         b.iter(|| {
             black_box(
                 g.iter()
-                    .map(|(i, e)| adaptive.eval(i, e).total)
+                    .map(|(i, e)| adaptive_patterned.eval(i, e).total)
                     .sum::<f64>(),
             )
         })
     });
+    group.bench_function(
+        "glossy adaptive 1e-10, two-lobe closure (the default)",
+        |b| {
+            b.iter(|| {
+                black_box(
+                    g.iter()
+                        .map(|(i, e)| adaptive.eval(i, e).total)
+                        .sum::<f64>(),
+                )
+            })
+        },
+    );
     group.finish();
     // what a fit pays for every new (Ψ, α): the lobe's albedo table and the landing table (which
     // builds its θ nodes on rayon's global pool: RAYON_NUM_THREADS=1 times one core)

@@ -83,7 +83,11 @@ fn values() -> Vec<(String, f64)> {
                 out.push((format!("hybrid.{w}.{k}"), hybrid.eval(i, e).total));
             }
         }
-        let adaptive = Glossy::new(surface(wall)).with_tolerance(1e-6);
+        // pinned to the patterned closure (the default before the two-lobe word, which has its
+        // own tests in tests/glossy_lobe_pair.rs)
+        let adaptive = Glossy::new(surface(wall))
+            .with_tolerance(1e-6)
+            .with_closure(Closure::Patterned);
         for (k, (i, e)) in g.iter().enumerate().skip(10).step_by(40) {
             out.push((format!("adaptive.{w}.{k}"), adaptive.eval(i, e).total));
         }

@@ -83,8 +83,11 @@ pub fn run(args: Args) -> Result<()> {
     let closed = (!glossy).then(|| surface.directional_albedo());
     let (integrated, spent) = if glossy {
         let model = Budgeted {
+            // the patterned closure: the two-lobe word's cubature (~8 ms) times the 10⁴–10⁶
+            // evaluations of the hemisphere would take hours (README, "Glossy pits")
             model: pitted::brdf::glossy::Glossy::new(args.wall.glossy_surface(surface)?)
-                .with_tolerance(args.tolerance * 0.1),
+                .with_tolerance(args.tolerance * 0.1)
+                .with_closure(pitted::brdf::glossy::Closure::Patterned),
             cost,
             left: AtomicU64::new(MAX_EVALUATIONS),
         };

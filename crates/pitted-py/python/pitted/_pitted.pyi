@@ -289,7 +289,7 @@ def glossy_one_body_correction(
     ior: float,
 ) -> Float64Array: ...
 
-# without samples: the core's default (patterned) closure; with samples: the glossy path tracer
+# without samples: the core's patterned closure (the plugin's model); with samples: the glossy path tracer
 def glossy_brdf(
     theta_i: float,
     phi_i: float,

@@ -48,8 +48,9 @@ see ``table_accuracy`` and the README.
 
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
 ((1 − s) ρ/π + s f_GGX)`` with the lobe's exact single scattering ``f_lobe`` from a second table
-(:func:`lobe_table`), the interreflection ``f_multiple`` of the Rust core's default (patterned)
-closure: the hybrid closure (lobe factors from :func:`lobe_albedos`) plus ``(1 − s) ρ s C``, C the
+(:func:`lobe_table`), the interreflection ``f_multiple`` of the Rust core's patterned closure
+(the core's default, the two-lobe closure, adds its exact word L→L→e, ~8 ms per evaluation:
+too slow for a render; README, "Glossy pits"): the hybrid closure (lobe factors from :func:`lobe_albedos`) plus ``(1 − s) ρ s C``, C the
 one-body-bounce correction from a third table (:func:`correction_table`, the same grid; one cubic
 lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. The lobe's cubic spline
 is confined to bounds from the neighbouring nodes (:func:`lobe_bounds`), so that it does not ring
@@ -613,7 +614,7 @@ def correction_table(aperture: float, roughness: float, ior: float,
     ``aperture`` degrees with the GGX lobe of roughness α and index η (MATH.md §8): the exact
     one-body-bounce words L→B→e and B→L→e less what the landing closure puts in them, from the
     Rust core (``_pitted.glossy_one_body_correction``, the core's own landing table). A pit's
-    interreflection in the core's default (patterned) closure is the hybrid one plus ``b s`` times
+    interreflection in the core's patterned closure is the hybrid one plus ``b s`` times
     this, b = (1 − s)ρ: linear in ρ, so the plugin keeps ρ exact and tabulates only this factor.
     It stays finite up to the horizon (the core evaluates it at θ = 90° itself), so the table holds
     it as it is, where the lobe table holds ``f_lobe cos θmax``. Cached per parameters."""
@@ -643,7 +644,7 @@ def lobe_albedos(aperture: float, roughness: float,
     θ_k = k · GLOSSY_THETA_MAX / (GLOSSY_ALBEDO_NODES − 1): the lobe factors of the core's hybrid
     closure (MATH.md §8, ``glossy_lobe_albedos``): the landed fractions T(θ) and τ̄ over
     sin²(Ψ/2), the lobe's reflected power ⟨A⟩_lit(θ) and its hemispherical albedo Ā. The hybrid
-    closure is the base of the core's default, the patterned closure, which adds the
+    closure is the base of the core's patterned closure (which the plugin evaluates), which adds the
     one-body-bounce correction of :func:`correction_table` (ρ-linear, ``b s`` times it). Cached."""
     key = (float(aperture), float(roughness), float(ior))
     out = _glossy_albedos.get(key)

@@ -123,7 +123,7 @@ impl Method {
 
 impl Method {
     /// The model of a surface with glossy walls (MATH.md §8) evaluated this way: `exact` (exact
-    /// single scattering, hybrid-closure interreflection) or `pathtrace`; the pit's effects
+    /// single scattering, the two-lobe closure's interreflection, [`Glossy`]) or `pathtrace`; the pit's effects
     /// cannot be switched off with glossy walls.
     pub fn build_glossy(
         self,

@@ -371,14 +371,16 @@ impl FitResult {
                 coverage,
                 specular,
                 roughness,
-            } => Box::new(crate::brdf::glossy::Glossy::new(
-                crate::brdf::glossy::GlossySurface::new(
+            } => Box::new(
+                crate::brdf::glossy::Glossy::new(crate::brdf::glossy::GlossySurface::new(
                     Surface::new(*albedo, *coverage, ApertureDistribution::Single(*aperture))?,
                     *specular,
                     *roughness,
                     glossy_models::PIT_IOR,
-                )?,
-            )),
+                )?)
+                // the model the fit evaluated (its residuals are of this one)
+                .with_fixed_rule(),
+            ),
             FittedBrdf::OrenNayarLobe {
                 sigma,
                 albedo,

@@ -3,6 +3,7 @@
 
 mod chords;
 mod landing;
+mod lobe_pair;
 mod multiple;
 mod pathtrace;
 mod single;
@@ -85,10 +86,11 @@ impl GlossySurface {
 }
 
 /// The full model of a glossy pitted surface: exact single scattering (cubature to relative
-/// tolerance 1e-10) plus the patterned closure of the multiple scattering ([`Closure::Patterned`]:
+/// tolerance 1e-10) plus the two-lobe closure of the multiple scattering ([`Closure::TwoLobe`]:
 /// [`LandingTable`]'s landing fractions for every path with a body bounce, its landing pattern for
-/// the one-body-bounce words L→B→e and B→L→e exactly, the lobe's albedos for the pure-lobe
-/// chains); for mirror walls (α = 0) the pure-specular chains of every order exactly by
+/// the one-body-bounce words L→B→e and B→L→e exactly, the pure-lobe two-bounce word L→L→e by a
+/// cubature that resolves both lobes, the lobe's albedos for the longer pure-lobe chains); for
+/// mirror walls (α = 0) the pure-specular chains of every order exactly by
 /// the chord geometry ([`mirror_pit_chains`]), the closure only for paths with a diffuse bounce
 /// (MATH.md §8). `eval`
 /// returns [`Error::Diverges`] on a mirror pit's retro-reflection caustic.
@@ -106,7 +108,11 @@ pub struct Glossy {
 /// How [`Glossy`] closes the multiple scattering of rough glossy walls (MATH.md §8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Closure {
-    /// The patterned closure (the default): the hybrid closure with the one-body-bounce words
+    /// The two-lobe closure (the default): the patterned closure with the pure-lobe two-bounce
+    /// word L→L→e exact, a 4-D cubature over the chords in which both lobes are resolved
+    /// (MATH.md §8, "The two-lobe word"; ~1e-3 of the word, a few ms per evaluation).
+    TwoLobe,
+    /// The patterned closure (the fits' closure): the hybrid closure with the one-body-bounce words
     /// L→B→e and B→L→e exact (the landing pattern of the lobe's first reflection seen through the
     /// body bounce, [`LandingTable::seen`], MATH.md §8).
     Patterned,
@@ -146,11 +152,12 @@ impl Glossy {
             landing,
             tol: 1e-10,
             fixed: false,
-            closure: Closure::Patterned,
+            closure: Closure::TwoLobe,
         }
     }
     /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: within
-    /// 2.4e-4 of the adaptive cubature in the lobe's single scattering, and much faster).
+    /// 2.4e-4 of the adaptive cubature in the lobe's single scattering, and much faster); the
+    /// two-lobe closure then keeps the patterned closure's word L→L→e ([`Closure::Patterned`]).
     pub fn with_fixed_rule(mut self) -> Glossy {
         self.fixed = true;
         self
@@ -227,11 +234,16 @@ impl Glossy {
                     (t.reflected(ti), t.reflected(te), self.lobe.hemispherical()),
                 );
                 let mut words = words;
-                if self.closure == Closure::Patterned && i.z > 0.0 && e.z > 0.0 {
+                let patterned = matches!(self.closure, Closure::Patterned | Closure::TwoLobe);
+                if patterned && i.z > 0.0 && e.z > 0.0 {
                     // the exact one-body-bounce words (multiple::one_body_bounce_correction)
                     let (lb, bl) = multiple::one_body_bounce_words(aperture, body, s, t, i, e);
                     words[WORD_CLASSES.iter().position(|&c| c == "LB").unwrap_or(2)] = lb;
                     words[WORD_CLASSES.iter().position(|&c| c == "BL").unwrap_or(1)] = bl;
+                }
+                if self.exact_pair() {
+                    words[WORD_CLASSES.iter().position(|&c| c == "LL").unwrap_or(3)] =
+                        s * s * self.lobe_pair(aperture, i, e);
                 }
                 for (o, v) in out.iter_mut().zip(words) {
                     *o += cov * w * v;
@@ -243,6 +255,25 @@ impl Glossy {
 }
 
 impl Glossy {
+    /// The pure-lobe two-bounce word L→L→e of one pit per unit s², sr⁻¹ ([`lobe_pair`]); 0 at or
+    /// below the horizon and for mirror walls (their chains are exact in [`mirror_pit_chains`]).
+    fn lobe_pair(&self, aperture: f64, i: crate::geometry::Vec3, e: crate::geometry::Vec3) -> f64 {
+        let wall = &self.surface.wall;
+        if wall.is_mirror() {
+            return 0.0;
+        }
+        // the cubature's rules are placed about i and e asymmetrically: their mean is reciprocal
+        let (alpha, ior, rule) = (wall.roughness(), wall.ior(), lobe_pair::PAIR_RULE);
+        0.5 * (lobe_pair::lobe_lobe(aperture, alpha, ior, i, e, rule)
+            + lobe_pair::lobe_lobe(aperture, alpha, ior, e, i, rule))
+    }
+
+    /// Whether L→L→e is the exact word: the two-lobe closure, rough walls, and not the fits'
+    /// fixed rule (which keeps the patterned closure's word: the 4-D cubature costs milliseconds).
+    fn exact_pair(&self) -> bool {
+        self.closure == Closure::TwoLobe && !self.fixed && !self.surface.wall.is_mirror()
+    }
+
     /// The multiple-scattering part of the surface, sr⁻¹ (coverage times the aperture average).
     fn multiple(&self, incident: &Direction, exitant: &Direction) -> f64 {
         let cov = self.surface.surface.coverage();
@@ -253,7 +284,10 @@ impl Glossy {
                 if w > 0.0 {
                     let wall = &self.surface.wall;
                     multiple += w * match self.closure {
-                        Closure::Patterned | Closure::Hybrid | Closure::Landing => {
+                        Closure::TwoLobe
+                        | Closure::Patterned
+                        | Closure::Hybrid
+                        | Closure::Landing => {
                             let table = self.landing.get(k).and_then(Option::as_ref);
                             let base = multiple::pit_multiple(
                                 aperture,
@@ -265,16 +299,21 @@ impl Glossy {
                                 e,
                             );
                             match (self.closure, table) {
-                                (Closure::Patterned, Some(t)) => {
-                                    let body = (1.0 - wall.specular()) * wall.albedo();
-                                    base + multiple::one_body_bounce_correction(
-                                        aperture,
-                                        body,
-                                        wall.specular(),
-                                        t,
-                                        i,
-                                        e,
-                                    )
+                                (Closure::Patterned | Closure::TwoLobe, Some(t)) => {
+                                    let (s, body) =
+                                        (wall.specular(), (1.0 - wall.specular()) * wall.albedo());
+                                    let patterned = base
+                                        + multiple::one_body_bounce_correction(
+                                            aperture, body, s, t, i, e,
+                                        );
+                                    if self.exact_pair() {
+                                        // the closure's L→L→e replaced by the exact word
+                                        patterned
+                                            - multiple::lobe_lobe_closure(aperture, s, t, i, e)
+                                            + s * s * self.lobe_pair(aperture, i, e)
+                                    } else {
+                                        patterned
+                                    }
                                 }
                                 _ => base,
                             }

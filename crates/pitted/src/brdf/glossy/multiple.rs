@@ -359,6 +359,23 @@ pub(crate) fn hybrid_words(
     out
 }
 
+/// The hybrid closure's pure-lobe two-bounce word L→L→e, `(s ⟨A⟩_lit(θi)) (s ⟨A⟩_lit(θo)) sin²Ψ / (4π)`
+/// (the first term of its pure-lobe series, [`multiple_hybrid`]), sr⁻¹, which the two-lobe closure
+/// replaces by the exact word ([`super::lobe_pair`]).
+pub(crate) fn lobe_lobe_closure(
+    aperture: f64,
+    s: f64,
+    table: &LandingTable,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
+    let Some((_, sin2)) = orifice_factors(aperture) else {
+        return 0.0;
+    };
+    let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+    (s * table.reflected(ti)) * (s * table.reflected(te)) * sin2 / (4.0 * PI)
+}
+
 /// The exact one-body-bounce words `(L→B→e, B→L→e)` (MATH.md §8), sr⁻¹, for unit `i`, `e` in the
 /// frame where the source's azimuth is 0 (both above the horizon). The lobe's first reflection
 /// from i lands with the irradiance pattern E¹_i (the table's rays), and the body bounce shows the
