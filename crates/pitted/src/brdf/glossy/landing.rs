@@ -20,7 +20,7 @@
 
 use super::multiple::LobeAlbedo;
 use super::single::{fixed_nodes, frame};
-use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals};
+use super::wall::{fresnel_dielectric, VisibleNormals};
 use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
 use crate::Direction;
@@ -200,15 +200,23 @@ impl LandingTable {
 
 const FRAC_PI_4: f64 = PI / 4.0;
 
+/// The visible-normal sample points of the rule per entry point.
+const NORMALS: usize = U0_NODES * U1_NODES;
+
 /// The fixed nodes of the first-bounce rule, with what every table computes from them alike.
 struct Rules {
     /// `(√t, weight)` of the nodes t in r²/sin²Ψ.
     radius: Vec<(f64, f64)>,
     /// `(cos φ, sin φ, weight)` of the azimuths φ = π a.
     azimuth: Vec<(f64, f64, f64)>,
-    /// The visible-normal sample points (u₀ Gauss × u₁ midpoint, r = √u₀, φ = 2π u₁) as
-    /// `(p1 = r cos φ, √max(0, 1 − p1²), r, sin φ, weight of u₀)` ([`VisibleNormals::at`]).
-    normals: Vec<(f64, f64, f64, f64, f64)>,
+    /// The visible-normal sample points (u₀ Gauss × u₁ midpoint, r = √u₀, φ = 2π u₁), as arrays
+    /// over the points (so that the rays of one entry point vectorise): `p1 = r cos φ`,
+    /// `q1 = √max(0, 1 − p1²)`, `r sin φ` ([`VisibleNormals::at`]) and the weight of u₀ over the
+    /// count of u₁.
+    p1: [f64; NORMALS],
+    q1: [f64; NORMALS],
+    r_sin: [f64; NORMALS],
+    weight: [f64; NORMALS],
 }
 
 impl Rules {
@@ -222,14 +230,18 @@ impl Rules {
                     .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
                     .collect()
             };
-            let mut normals = Vec::with_capacity(U0_NODES * U1_NODES);
-            for (u0, w0) in unit(U0_NODES) {
+            let (mut p1, mut q1) = ([0.0; NORMALS], [0.0; NORMALS]);
+            let (mut r_sin, mut weight) = ([0.0; NORMALS], [0.0; NORMALS]);
+            for (a, (u0, w0)) in unit(U0_NODES).into_iter().enumerate() {
                 for k in 0..U1_NODES {
                     let u1 = (k as f64 + 0.5) / U1_NODES as f64;
                     let r = u0.sqrt();
                     let phi = 2.0 * PI * u1;
-                    let p1 = r * phi.cos();
-                    normals.push((p1, (1.0 - p1 * p1).max(0.0).sqrt(), r, phi.sin(), w0));
+                    let n = a * U1_NODES + k;
+                    p1[n] = r * phi.cos();
+                    q1[n] = (1.0 - p1[n] * p1[n]).max(0.0).sqrt();
+                    r_sin[n] = r * phi.sin();
+                    weight[n] = w0 / U1_NODES as f64;
                 }
             }
             Rules {
@@ -244,7 +256,10 @@ impl Rules {
                         (phi.cos(), phi.sin(), w)
                     })
                     .collect(),
-                normals,
+                p1,
+                q1,
+                r_sin,
+                weight,
             }
         })
     }
@@ -269,7 +284,8 @@ fn first_bounce(
     let radius = aperture.sin();
     let (mut land, mut all) = (0.0, 0.0);
     // the landed rays of one entry point: (landing point's normal, weight)
-    let mut landed: Vec<(Vec3, f64)> = Vec::with_capacity(U0_NODES * U1_NODES);
+    let mut landed: Vec<(Vec3, f64)> = Vec::with_capacity(1);
+    let mut rays = Rays::default();
     for &(t_sqrt, wt) in &rules.radius {
         let r = radius * t_sqrt;
         for &(cos_phi, sin_phi, wa) in &rules.azimuth {
@@ -283,48 +299,226 @@ fn first_bounce(
             let (b, c) = m.orthonormal_pair();
             let local = Vec3::new(d.dot(b), d.dot(c), cos_in);
             let w = wt * wa;
-            let (mut l, mut s) = (0.0, 0.0);
             landed.clear();
-            if alpha == 0.0 {
+            let (s, l) = if alpha == 0.0 {
                 let o = m * (2.0 * cos_in) - d;
                 let f = fresnel_dielectric(cos_in, ior);
-                s = f;
                 let (lw, q) = landing_point(x, o, center);
-                l = f * lw;
                 landed.push((center - q, f * lw));
+                (f, f * lw)
             } else {
-                let normals = VisibleNormals::new(local, alpha);
-                for &(p1, q1, r, sin_phi, w0) in &rules.normals {
-                    let hl = normals.at(p1, q1, r, sin_phi);
-                    let h = b * hl.x + c * hl.y + m * hl.z;
-                    let dh = d.dot(h);
-                    let o = h * (2.0 * dh) - d;
-                    let co = m.dot(o);
-                    if co <= 0.0 || dh <= 0.0 {
-                        continue;
-                    }
-                    let g =
-                        w0 * fresnel_dielectric(dh, ior) * smith_g1(co, alpha) / U1_NODES as f64;
-                    s += g;
-                    let (lw, q) = landing_point(x, o, center);
-                    l += g * lw;
-                    if lw > 0.0 {
-                        landed.push((center - q, g * lw));
-                    }
-                }
-            }
+                let frame = EntryFrame {
+                    normals: VisibleNormals::new(local, alpha),
+                    alpha,
+                    ior,
+                    local,
+                    b,
+                    c,
+                    m,
+                    d,
+                    center_z: center.z,
+                };
+                frame.rays(rules, &mut rays)
+            };
             if s > 0.0 {
                 let a = lobe.directional(cos_in);
                 land += w * a * l / s;
                 all += w * a;
-                for &(mq, g) in &landed {
-                    deposit(pattern, aperture, mq, w * a * g / s);
+                if alpha == 0.0 {
+                    for &(mq, g) in &landed {
+                        deposit(pattern, aperture, mq.x, mq.z, w * a * g / s);
+                    }
+                } else {
+                    let scale = w * a / s;
+                    for k in 0..NORMALS {
+                        if rays.landed[k] > 0.0 {
+                            let wk = scale * rays.landed[k];
+                            deposit(pattern, aperture, rays.mx[k], rays.mz[k], wk);
+                        }
+                    }
                 }
             }
         }
     }
     (land, all)
 }
+
+/// What the lobe's rays from one entry point share: the visible-normal sampler of the incident
+/// direction in the wall frame `(b, c, m)` at the first hit, and the pit's geometry.
+struct EntryFrame {
+    normals: VisibleNormals,
+    alpha: f64,
+    ior: f64,
+    /// The incident direction in the wall frame (`local.z = m·d`).
+    local: Vec3,
+    b: Vec3,
+    c: Vec3,
+    m: Vec3,
+    d: Vec3,
+    /// Height of the sphere's centre (cos Ψ).
+    center_z: f64,
+}
+
+/// The lobe's rays from one entry point, per visible-normal sample point: the weight
+/// `g = w F(d·h) G1(o)` (0 where d·h ≤ 0 or o is below the wall), its landed part `g ×` the
+/// landing ramp, and the landing point's normal `(x, z)`.
+struct Rays {
+    weight: [f64; NORMALS],
+    landed: [f64; NORMALS],
+    mx: [f64; NORMALS],
+    mz: [f64; NORMALS],
+}
+
+impl Default for Rays {
+    fn default() -> Rays {
+        Rays {
+            weight: [0.0; NORMALS],
+            landed: [0.0; NORMALS],
+            mx: [0.0; NORMALS],
+            mz: [0.0; NORMALS],
+        }
+    }
+}
+
+impl EntryFrame {
+    /// Traces the rule's rays into `rays` and returns `(Σ g, Σ g × landing)`. Branch-free over
+    /// the sample points, so that the loop vectorises: with `h` the visible normal (wall frame),
+    /// `o = 2 (d·h) h − d` has `m·o = 2 (d·h) h_z − m·d`, and the chord from the hit x (on the
+    /// unit sphere, centre − x = m) along o ends at `q = x + 2 (m·o) o`, whose normal is
+    /// `m − 2 (m·o) o` (no square root); F and G1 share one division.
+    fn rays(&self, rules: &Rules, rays: &mut Rays) -> (f64, f64) {
+        let (t1, t2, vh, s) = self.normals.frame();
+        let (alpha, local, b, c, m, d) = (self.alpha, self.local, self.b, self.c, self.m, self.d);
+        let f = F4::splat;
+        let (zero, one, two) = (f(0.0), f(1.0), f(2.0));
+        let (a2, eta2) = (f(alpha * alpha), f(self.ior * self.ior - 1.0));
+        let (ramp, half, top) = (f(1.0 / (2.0 * RIM)), f(0.5), f(self.center_z));
+        let (mut sum_all, mut sum_landed) = (zero, zero);
+        for k in (0..NORMALS).step_by(LANES) {
+            // the visible normal (VisibleNormals::at), normalised by one reciprocal
+            let p1 = F4::load(&rules.p1, k);
+            let p2 = f(1.0 - s) * F4::load(&rules.q1, k) + f(s) * F4::load(&rules.r_sin, k);
+            let up = (one - p1 * p1 - p2 * p2).max(zero).sqrt();
+            let nx = f(t1.x) * p1 + f(t2.x) * p2 + f(vh.x) * up;
+            let ny = f(t1.y) * p1 + f(t2.y) * p2 + f(vh.y) * up;
+            let nz = (f(t1.z) * p1 + f(t2.z) * p2 + f(vh.z) * up).max(zero);
+            let (sx, sy) = (f(alpha) * nx, f(alpha) * ny);
+            let inv = one / (sx * sx + sy * sy + nz * nz).sqrt();
+            let (hx, hy, hz) = (sx * inv, sy * inv, nz * inv);
+            let dh = f(local.x) * hx + f(local.y) * hy + f(local.z) * hz;
+            let co = two * dh * hz - f(local.z);
+            // o and the landing point's normal in the pit's frame (x and z only)
+            let two_dh = two * dh;
+            let ox = two_dh * (f(b.x) * hx + f(c.x) * hy + f(m.x) * hz) - f(d.x);
+            let oz = two_dh * (f(b.z) * hx + f(c.z) * hy + f(m.z) * hz) - f(d.z);
+            let two_co = two * co;
+            let (mx, mz) = (f(m.x) - two_co * ox, f(m.z) - two_co * oz);
+            // the landing ramp on the height center_z − m_q.z of the landing point
+            let lw = (half - (top - mz) * ramp).max(zero).min(one);
+            // F(d·h) (fresnel_dielectric) × G1(m·o) (smith_g1) with one division
+            let cf = dh.max(zero).min(one);
+            let g = (eta2 + cf * cf).sqrt();
+            let (num, den) = (cf * (g + cf) - one, cf * (g - cf) + one);
+            let cg = co.min(one);
+            let sg = cg + (cg * cg + a2 * (one - cg) * (one + cg)).sqrt();
+            let (gm, gp) = (g - cf, g + cf);
+            let f_g1 = gm * gm * (den * den + num * num) * cg / (gp * gp * den * den * sg);
+            let valid = co.gt(zero) & dh.gt(zero);
+            let weight = F4::select(valid, F4::load(&rules.weight, k) * f_g1, zero);
+            let landed = weight * lw;
+            sum_all = sum_all + weight;
+            sum_landed = sum_landed + landed;
+            weight.store(&mut rays.weight, k);
+            landed.store(&mut rays.landed, k);
+            mx.store(&mut rays.mx, k);
+            mz.store(&mut rays.mz, k);
+        }
+        (sum_all.sum(), sum_landed.sum())
+    }
+}
+
+/// Lanes of the rays' arithmetic: each operation on all lanes at once, which LLVM turns into
+/// vector instructions (two SSE2 or one AVX2 operation per `F4` operation).
+const LANES: usize = 4;
+
+/// Four `f64` lanes (module [`LANES`]).
+#[derive(Clone, Copy)]
+struct F4([f64; LANES]);
+
+/// Lane-wise comparison results.
+#[derive(Clone, Copy)]
+struct M4([bool; LANES]);
+
+impl F4 {
+    #[inline(always)]
+    fn splat(v: f64) -> F4 {
+        F4([v; LANES])
+    }
+    #[inline(always)]
+    fn load(a: &[f64; NORMALS], k: usize) -> F4 {
+        F4([a[k], a[k + 1], a[k + 2], a[k + 3]])
+    }
+    #[inline(always)]
+    fn store(self, a: &mut [f64; NORMALS], k: usize) {
+        a[k..k + LANES].copy_from_slice(&self.0);
+    }
+    #[inline(always)]
+    fn zip(self, o: F4, op: impl Fn(f64, f64) -> f64) -> F4 {
+        F4(std::array::from_fn(|i| op(self.0[i], o.0[i])))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> F4 {
+        F4(self.0.map(f64::sqrt))
+    }
+    /// Lane-wise `if a > b { a } else { b }` (the comparison a vector max makes).
+    #[inline(always)]
+    fn max(self, o: F4) -> F4 {
+        self.zip(o, |a, b| if a > b { a } else { b })
+    }
+    /// Lane-wise `if a < b { a } else { b }`.
+    #[inline(always)]
+    fn min(self, o: F4) -> F4 {
+        self.zip(o, |a, b| if a < b { a } else { b })
+    }
+    #[inline(always)]
+    fn gt(self, o: F4) -> M4 {
+        M4(std::array::from_fn(|i| self.0[i] > o.0[i]))
+    }
+    #[inline(always)]
+    fn select(mask: M4, a: F4, b: F4) -> F4 {
+        F4(std::array::from_fn(
+            |i| if mask.0[i] { a.0[i] } else { b.0[i] },
+        ))
+    }
+    #[inline(always)]
+    fn sum(self) -> f64 {
+        (self.0[0] + self.0[1]) + (self.0[2] + self.0[3])
+    }
+}
+
+impl std::ops::BitAnd for M4 {
+    type Output = M4;
+    #[inline(always)]
+    fn bitand(self, o: M4) -> M4 {
+        M4(std::array::from_fn(|i| self.0[i] & o.0[i]))
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl std::ops::$trait for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $method(self, o: F4) -> F4 {
+                self.zip(o, |a, b| a $op b)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
 
 /// The landing weight of the ray from the cavity point `x` along `o`: 1 if it meets the cavity
 /// (below the orifice plane z = 0), 0 if it leaves through the orifice, a linear ramp in the height
@@ -337,12 +531,13 @@ fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
 /// Adds the weight `w` of a ray landing where the wall normal is `m` to the pattern's moments:
 /// tent functions in the colatitude t of m (linear between the step midpoints, constant beyond
 /// the outer ones, so the deposit is continuous in m) times `cos(n φ)` of its azimuth.
-fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, m: Vec3, w: f64) {
-    let z = m.z.clamp(-1.0, 1.0);
+#[inline]
+fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, mx: f64, mz: f64, w: f64) {
+    let z = mz.clamp(-1.0, 1.0);
     let t = z.acos();
     let st = (1.0 - z * z).sqrt();
     let cphi = if st > 0.0 {
-        (m.x / st).clamp(-1.0, 1.0)
+        (mx / st).clamp(-1.0, 1.0)
     } else {
         1.0
     };

@@ -181,6 +181,13 @@ impl VisibleNormals {
         }
     }
 
+    /// The stretched view's frame `(t1, t2, vh)` and the warp `s = (1 + vh.z)/2` (what
+    /// [`VisibleNormals::at`] combines, for the landing table's batched rays).
+    #[inline]
+    pub(crate) fn frame(&self) -> (Vec3, Vec3, Vec3, f64) {
+        (self.t1, self.t2, self.vh, self.s)
+    }
+
     /// The normal for the sample point `(r cos φ, r sin φ)` of the unit disc, given as
     /// `p1 = r cos φ`, `q1 = √max(0, 1 − p1²)`, r and `sin φ` (r = √u₀, φ = 2π u₁).
     #[inline]
