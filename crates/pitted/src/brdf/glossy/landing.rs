@@ -283,8 +283,7 @@ fn first_bounce(
     let center = Vec3::new(0.0, 0.0, aperture.cos());
     let radius = aperture.sin();
     let (mut land, mut all) = (0.0, 0.0);
-    // the landed rays of one entry point: (landing point's normal, weight)
-    let mut landed: Vec<(Vec3, f64)> = Vec::with_capacity(1);
+    let per_step = PATTERN_T as f64 / aperture;
     let mut rays = Rays::default();
     for &(t_sqrt, wt) in &rules.radius {
         let r = radius * t_sqrt;
@@ -299,12 +298,11 @@ fn first_bounce(
             let (b, c) = m.orthonormal_pair();
             let local = Vec3::new(d.dot(b), d.dot(c), cos_in);
             let w = wt * wa;
-            landed.clear();
             let (s, l) = if alpha == 0.0 {
                 let o = m * (2.0 * cos_in) - d;
                 let f = fresnel_dielectric(cos_in, ior);
                 let (lw, q) = landing_point(x, o, center);
-                landed.push((center - q, f * lw));
+                rays.one(center - q, f * lw);
                 (f, f * lw)
             } else {
                 let frame = EntryFrame {
@@ -324,19 +322,7 @@ fn first_bounce(
                 let a = lobe.directional(cos_in);
                 land += w * a * l / s;
                 all += w * a;
-                if alpha == 0.0 {
-                    for &(mq, g) in &landed {
-                        deposit(pattern, aperture, mq.x, mq.z, w * a * g / s);
-                    }
-                } else {
-                    let scale = w * a / s;
-                    for k in 0..NORMALS {
-                        if rays.landed[k] > 0.0 {
-                            let wk = scale * rays.landed[k];
-                            deposit(pattern, aperture, rays.mx[k], rays.mz[k], wk);
-                        }
-                    }
-                }
+                rays.deposit(pattern, per_step, w * a / s);
             }
         }
     }
@@ -361,12 +347,15 @@ struct EntryFrame {
 
 /// The lobe's rays from one entry point, per visible-normal sample point: the weight
 /// `g = w F(d·h) G1(o)` (0 where d·h ≤ 0 or o is below the wall), its landed part `g ×` the
-/// landing ramp, and the landing point's normal `(x, z)`.
+/// landing ramp, the landing point's normal `(x, z)`, and the list of the rays that land.
 struct Rays {
     weight: [f64; NORMALS],
     landed: [f64; NORMALS],
     mx: [f64; NORMALS],
     mz: [f64; NORMALS],
+    /// The indices of the rays with a landed weight > 0, `count` of them.
+    hits: [usize; NORMALS],
+    count: usize,
 }
 
 impl Default for Rays {
@@ -376,6 +365,32 @@ impl Default for Rays {
             landed: [0.0; NORMALS],
             mx: [0.0; NORMALS],
             mz: [0.0; NORMALS],
+            hits: [0; NORMALS],
+            count: 0,
+        }
+    }
+}
+
+impl Rays {
+    /// One ray (the mirror's) landing where the wall normal is `m` with weight `landed`.
+    fn one(&mut self, m: Vec3, landed: f64) {
+        (self.landed[0], self.mx[0], self.mz[0]) = (landed, m.x, m.z);
+        self.hits[0] = 0;
+        self.count = usize::from(landed > 0.0);
+    }
+
+    /// Deposits the landed rays into the landing pattern with weights `scale × landed`
+    /// ([`deposit`]; `per_step` = PATTERN_T/Ψ). The list of hits keeps the loop free of the
+    /// unpredictable branch on whether a ray lands.
+    fn deposit(&self, pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, scale: f64) {
+        for &k in &self.hits[..self.count] {
+            deposit(
+                pattern,
+                per_step,
+                self.mx[k],
+                self.mz[k],
+                scale * self.landed[k],
+            );
         }
     }
 }
@@ -394,6 +409,7 @@ impl EntryFrame {
         let (a2, eta2) = (f(alpha * alpha), f(self.ior * self.ior - 1.0));
         let (ramp, half, top) = (f(1.0 / (2.0 * RIM)), f(0.5), f(self.center_z));
         let (mut sum_all, mut sum_landed) = (zero, zero);
+        let mut count = 0;
         for k in (0..NORMALS).step_by(LANES) {
             // the visible normal (VisibleNormals::at), normalised by one reciprocal
             let p1 = F4::load(&rules.p1, k);
@@ -432,7 +448,13 @@ impl EntryFrame {
             landed.store(&mut rays.landed, k);
             mx.store(&mut rays.mx, k);
             mz.store(&mut rays.mz, k);
+            // the landed rays' indices, without a branch
+            for (i, &v) in landed.0.iter().enumerate() {
+                rays.hits[count] = k + i;
+                count += usize::from(v > 0.0);
+            }
         }
+        rays.count = count;
         (sum_all.sum(), sum_landed.sum())
     }
 }
@@ -528,11 +550,12 @@ fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
     ((0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0), q)
 }
 
-/// Adds the weight `w` of a ray landing where the wall normal is `m` to the pattern's moments:
+/// Adds the weight `w` of a ray landing where the wall normal is `m` (its x and z; `per_step`
+/// is PATTERN_T/Ψ, the steps per radian) to the pattern's moments:
 /// tent functions in the colatitude t of m (linear between the step midpoints, constant beyond
 /// the outer ones, so the deposit is continuous in m) times `cos(n φ)` of its azimuth.
 #[inline]
-fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, mx: f64, mz: f64, w: f64) {
+fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, mx: f64, mz: f64, w: f64) {
     let z = mz.clamp(-1.0, 1.0);
     let t = z.acos();
     let st = (1.0 - z * z).sqrt();
@@ -541,7 +564,7 @@ fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, mx: f64, mz: f64
     } else {
         1.0
     };
-    let u = (t / aperture * PATTERN_T as f64 - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
+    let u = (t * per_step - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
     // u ≥ 0: truncation is the floor
     let j = (u as usize).min(PATTERN_T - 2);
     let frac = u - j as f64;
