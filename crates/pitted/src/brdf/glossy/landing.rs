@@ -214,6 +214,8 @@ struct Rules {
     /// `q1 = √max(0, 1 − p1²)`, `r sin φ` ([`VisibleNormals::at`]) and the weight of u₀ over the
     /// count of u₁.
     p1: [f64; NORMALS],
+    /// `1 − p1²`.
+    below_p1: [f64; NORMALS],
     q1: [f64; NORMALS],
     r_sin: [f64; NORMALS],
     weight: [f64; NORMALS],
@@ -231,6 +233,7 @@ impl Rules {
                     .collect()
             };
             let (mut p1, mut q1) = ([0.0; NORMALS], [0.0; NORMALS]);
+            let mut below_p1 = [0.0; NORMALS];
             let (mut r_sin, mut weight) = ([0.0; NORMALS], [0.0; NORMALS]);
             for (a, (u0, w0)) in unit(U0_NODES).into_iter().enumerate() {
                 for k in 0..U1_NODES {
@@ -239,7 +242,8 @@ impl Rules {
                     let phi = 2.0 * PI * u1;
                     let n = a * U1_NODES + k;
                     p1[n] = r * phi.cos();
-                    q1[n] = (1.0 - p1[n] * p1[n]).max(0.0).sqrt();
+                    below_p1[n] = 1.0 - p1[n] * p1[n];
+                    q1[n] = below_p1[n].max(0.0).sqrt();
                     r_sin[n] = r * phi.sin();
                     weight[n] = w0 / U1_NODES as f64;
                 }
@@ -257,6 +261,7 @@ impl Rules {
                     })
                     .collect(),
                 p1,
+                below_p1,
                 q1,
                 r_sin,
                 weight,
@@ -349,24 +354,25 @@ struct EntryFrame {
 /// `g = w F(d·h) G1(o)` (0 where d·h ≤ 0 or o is below the wall), its landed part `g ×` the
 /// landing ramp, the landing point's normal `(x, z)`, and the list of the rays that land.
 struct Rays {
-    weight: [f64; NORMALS],
     landed: [f64; NORMALS],
     mx: [f64; NORMALS],
     mz: [f64; NORMALS],
     /// The indices of the rays with a landed weight > 0, `count` of them.
     hits: [usize; NORMALS],
     count: usize,
+    /// Per hit: its lower tent j, the weights of tents j and j + 1, and cos φ ([`tent`]).
+    tents: [(usize, f64, f64, f64); NORMALS],
 }
 
 impl Default for Rays {
     fn default() -> Rays {
         Rays {
-            weight: [0.0; NORMALS],
             landed: [0.0; NORMALS],
             mx: [0.0; NORMALS],
             mz: [0.0; NORMALS],
             hits: [0; NORMALS],
             count: 0,
+            tents: [(0, 0.0, 0.0, 0.0); NORMALS],
         }
     }
 }
@@ -380,17 +386,24 @@ impl Rays {
     }
 
     /// Deposits the landed rays into the landing pattern with weights `scale × landed`
-    /// ([`deposit`]; `per_step` = PATTERN_T/Ψ). The list of hits keeps the loop free of the
-    /// unpredictable branch on whether a ray lands.
-    fn deposit(&self, pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, scale: f64) {
-        for &k in &self.hits[..self.count] {
-            deposit(
-                pattern,
-                per_step,
-                self.mx[k],
-                self.mz[k],
-                scale * self.landed[k],
-            );
+    /// ([`deposit`]; `per_step` = PATTERN_T/Ψ). The list of hits keeps the loops free of the
+    /// unpredictable branch on whether a ray lands; where each ray lands (its tent and
+    /// azimuth, through an arccosine) is found for all of them first, so that those latencies
+    /// overlap, then the moments are added.
+    fn deposit(&mut self, pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, scale: f64) {
+        let hits = &self.hits[..self.count];
+        for (i, &k) in hits.iter().enumerate() {
+            let (j, frac, cphi) = tent(per_step, self.mx[k], self.mz[k]);
+            let w = scale * self.landed[k];
+            self.tents[i] = (j, w * (1.0 - frac), w * frac, cphi);
+        }
+        for &(j, w0, w1, cphi) in &self.tents[..self.count] {
+            let harmonics = cos_multiples(cphi);
+            let (lo, hi) = pattern.split_at_mut(j + 1);
+            for ((a, b), c) in lo[j].iter_mut().zip(hi[0].iter_mut()).zip(&harmonics) {
+                *a += w0 * c;
+                *b += w1 * c;
+            }
         }
     }
 }
@@ -414,11 +427,11 @@ impl EntryFrame {
             // the visible normal (VisibleNormals::at), normalised by one reciprocal
             let p1 = F4::load(&rules.p1, k);
             let p2 = f(1.0 - s) * F4::load(&rules.q1, k) + f(s) * F4::load(&rules.r_sin, k);
-            let up = (one - p1 * p1 - p2 * p2).max(zero).sqrt();
-            let nx = f(t1.x) * p1 + f(t2.x) * p2 + f(vh.x) * up;
-            let ny = f(t1.y) * p1 + f(t2.y) * p2 + f(vh.y) * up;
-            let nz = (f(t1.z) * p1 + f(t2.z) * p2 + f(vh.z) * up).max(zero);
-            let (sx, sy) = (f(alpha) * nx, f(alpha) * ny);
+            let up = (F4::load(&rules.below_p1, k) - p2 * p2).max(zero).sqrt();
+            // the stretch by α folded into the frame; t1 is horizontal (t1.z = 0)
+            let sx = f(alpha * t1.x) * p1 + f(alpha * t2.x) * p2 + f(alpha * vh.x) * up;
+            let sy = f(alpha * t1.y) * p1 + f(alpha * t2.y) * p2 + f(alpha * vh.y) * up;
+            let nz = (f(t2.z) * p2 + f(vh.z) * up).max(zero);
             let inv = one / (sx * sx + sy * sy + nz * nz).sqrt();
             let (hx, hy, hz) = (sx * inv, sy * inv, nz * inv);
             let dh = f(local.x) * hx + f(local.y) * hy + f(local.z) * hz;
@@ -431,20 +444,22 @@ impl EntryFrame {
             let (mx, mz) = (f(m.x) - two_co * ox, f(m.z) - two_co * oz);
             // the landing ramp on the height center_z − m_q.z of the landing point
             let lw = (half - (top - mz) * ramp).max(zero).min(one);
-            // F(d·h) (fresnel_dielectric) × G1(m·o) (smith_g1) with one division
+            // F(d·h) (fresnel_dielectric) × G1(m·o) (smith_g1) with one division, up to a
+            // constant factor (only ratios of the weights are used): with g = √(η² − 1 + c²),
+            // (g − c)/(g + c) = (g − c)²/(η² − 1)
             let cf = dh.max(zero).min(one);
             let g = (eta2 + cf * cf).sqrt();
-            let (num, den) = (cf * (g + cf) - one, cf * (g - cf) + one);
+            let gm = g - cf;
+            let (num, den) = (cf * (g + cf) - one, cf * gm + one);
             let cg = co.min(one);
             let sg = cg + (cg * cg + a2 * (one - cg) * (one + cg)).sqrt();
-            let (gm, gp) = (g - cf, g + cf);
-            let f_g1 = gm * gm * (den * den + num * num) * cg / (gp * gp * den * den * sg);
+            let gm2 = gm * gm;
+            let f_g1 = gm2 * gm2 * (den * den + num * num) * cg / (den * den * sg);
             let valid = co.gt(zero) & dh.gt(zero);
             let weight = F4::select(valid, F4::load(&rules.weight, k) * f_g1, zero);
             let landed = weight * lw;
             sum_all = sum_all + weight;
             sum_landed = sum_landed + landed;
-            weight.store(&mut rays.weight, k);
             landed.store(&mut rays.landed, k);
             mx.store(&mut rays.mx, k);
             mz.store(&mut rays.mz, k);
@@ -478,7 +493,7 @@ impl F4 {
     }
     #[inline(always)]
     fn load(a: &[f64; NORMALS], k: usize) -> F4 {
-        F4([a[k], a[k + 1], a[k + 2], a[k + 3]])
+        F4(std::array::from_fn(|i| a[k + i]))
     }
     #[inline(always)]
     fn store(self, a: &mut [f64; NORMALS], k: usize) {
@@ -514,7 +529,7 @@ impl F4 {
     }
     #[inline(always)]
     fn sum(self) -> f64 {
-        (self.0[0] + self.0[1]) + (self.0[2] + self.0[3])
+        self.0.iter().sum()
     }
 }
 
@@ -550,12 +565,13 @@ fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
     ((0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0), q)
 }
 
-/// Adds the weight `w` of a ray landing where the wall normal is `m` (its x and z; `per_step`
-/// is PATTERN_T/Ψ, the steps per radian) to the pattern's moments:
-/// tent functions in the colatitude t of m (linear between the step midpoints, constant beyond
-/// the outer ones, so the deposit is continuous in m) times `cos(n φ)` of its azimuth.
+/// Where a ray lands in the landing pattern, for the wall normal m there (its x and z;
+/// `per_step` is PATTERN_T/Ψ, the steps per radian): `(j, frac, cos φ)`, its weight going to the
+/// tents j and j + 1 in the colatitude t of m as `1 − frac` and `frac` (linear between the step
+/// midpoints, constant beyond the outer ones, so the deposit is continuous in m), times
+/// `cos(n φ)` of its azimuth.
 #[inline]
-fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, mx: f64, mz: f64, w: f64) {
+fn tent(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
     let z = mz.clamp(-1.0, 1.0);
     let t = z.acos();
     let st = (1.0 - z * z).sqrt();
@@ -567,14 +583,7 @@ fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, mx: f64, mz: f64
     let u = (t * per_step - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
     // u ≥ 0: truncation is the floor
     let j = (u as usize).min(PATTERN_T - 2);
-    let frac = u - j as f64;
-    let harmonics = cos_multiples(cphi);
-    let (lo, hi) = pattern.split_at_mut(j + 1);
-    let (w0, w1) = (w * (1.0 - frac), w * frac);
-    for ((a, b), c) in lo[j].iter_mut().zip(hi[0].iter_mut()).zip(&harmonics) {
-        *a += w0 * c;
-        *b += w1 * c;
-    }
+    (j, u - j as f64, cphi)
 }
 
 /// `cos(n φ)` for n = 0..=PATTERN_N from `cos φ`: the Chebyshev recurrence in steps of four,
