@@ -455,8 +455,7 @@ impl EntryFrame {
             let sg = cg + (cg * cg + a2 * (one - cg) * (one + cg)).sqrt();
             let gm2 = gm * gm;
             let f_g1 = gm2 * gm2 * (den * den + num * num) * cg / (den * den * sg);
-            let valid = co.gt(zero) & dh.gt(zero);
-            let weight = F4::select(valid, F4::load(&rules.weight, k) * f_g1, zero);
+            let weight = (F4::load(&rules.weight, k) * f_g1).where_positive(co, dh);
             let landed = weight * lw;
             sum_all = sum_all + weight;
             sum_landed = sum_landed + landed;
@@ -481,10 +480,6 @@ const LANES: usize = 4;
 /// Four `f64` lanes (module [`LANES`]).
 #[derive(Clone, Copy)]
 struct F4([f64; LANES]);
-
-/// Lane-wise comparison results.
-#[derive(Clone, Copy)]
-struct M4([bool; LANES]);
 
 impl F4 {
     #[inline(always)]
@@ -517,27 +512,20 @@ impl F4 {
     fn min(self, o: F4) -> F4 {
         self.zip(o, |a, b| if a < b { a } else { b })
     }
+    /// Lane-wise `self` where `a > 0` and `b > 0`, else 0.
     #[inline(always)]
-    fn gt(self, o: F4) -> M4 {
-        M4(std::array::from_fn(|i| self.0[i] > o.0[i]))
-    }
-    #[inline(always)]
-    fn select(mask: M4, a: F4, b: F4) -> F4 {
-        F4(std::array::from_fn(
-            |i| if mask.0[i] { a.0[i] } else { b.0[i] },
-        ))
+    fn where_positive(self, a: F4, b: F4) -> F4 {
+        F4(std::array::from_fn(|i| {
+            if (a.0[i] > 0.0) & (b.0[i] > 0.0) {
+                self.0[i]
+            } else {
+                0.0
+            }
+        }))
     }
     #[inline(always)]
     fn sum(self) -> f64 {
         self.0.iter().sum()
-    }
-}
-
-impl std::ops::BitAnd for M4 {
-    type Output = M4;
-    #[inline(always)]
-    fn bitand(self, o: M4) -> M4 {
-        M4(std::array::from_fn(|i| self.0[i] & o.0[i]))
     }
 }
 
