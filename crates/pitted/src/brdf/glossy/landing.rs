@@ -44,6 +44,8 @@ pub(crate) const RIM: f64 = 0.01;
 /// azimuth about the plane of incidence.
 const PATTERN_T: usize = 24;
 const PATTERN_N: usize = 16;
+// [`LandingTable::seen`]'s dot products take the pattern eight entries at a time
+const _: () = assert!(PATTERN_T * (PATTERN_N + 1) % 8 == 0);
 
 /// `T(θ)` and `⟨A⟩_lit(θ)` of one pit (aperture Ψ, roughness α, index η) at Chebyshev nodes in θ,
 /// with the intermediate-bounce landing factor τ̄ and the moments of where the landed light lies
@@ -56,7 +58,9 @@ pub struct LandingTable {
     intermediate: f64,
     aperture: f64,
     /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)` (row-major in j, n).
-    pattern: Vec<[f64; PATTERN_N + 1]>,
+    /// Stored by harmonic: row n of node k is `pattern[k (PATTERN_N + 1) + n]`, over the tents j
+    /// (the layout of [`visible_harmonics`], so that [`LandingTable::seen`]'s loops run along j).
+    pattern: Vec<[f64; PATTERN_T]>,
     /// `(sin t_j, cos t_j)` of the pattern's step midpoints t_j (for [`visible_harmonics`]).
     circles: [(f64, f64); PATTERN_T],
     /// The barycentric weights `(−1)ᵏ sin((k + 1/2)π/n)` of the θ nodes.
@@ -87,11 +91,11 @@ impl LandingTable {
         let nodes: Vec<(f64, f64, Vec<[f64; PATTERN_N + 1]>)> = thetas.iter().map(node).collect();
         let mut landing = Vec::with_capacity(n);
         let mut lit = Vec::with_capacity(n);
-        let mut pattern = Vec::with_capacity(n * PATTERN_T);
+        let mut pattern = Vec::with_capacity(n * (PATTERN_N + 1));
         for (l, a, rows) in nodes {
             landing.push(l);
             lit.push(a);
-            pattern.extend(rows);
+            pattern.extend((0..=PATTERN_N).map(|h| std::array::from_fn(|j| rows[j][h])));
         }
         let mut circles = [(0.0, 0.0); PATTERN_T];
         for (j, c) in circles.iter_mut().enumerate() {
@@ -146,26 +150,24 @@ impl LandingTable {
     pub fn seen(&self, theta: f64, o: Vec3) -> f64 {
         let weights = barycentric_weights(&self.thetas, &self.node_weights, theta);
         let v = visible_harmonics(self.aperture, &self.circles, o);
-        // the pattern interpolated at θ first (the inner product is linear in it), then one
-        // inner product; flat element-wise loops with independent sums, so that they vectorise
-        const LEN: usize = PATTERN_T * (PATTERN_N + 1);
-        let mut pattern = [0.0; LEN];
+        // the inner product with each node's pattern (linear in the pattern, so the interpolant's
+        // is the same combination of them): dot products with eight partial sums, loads only
+        let v = v.as_flattened();
+        let mut total = 0.0;
         for (k, &wk) in weights.iter().enumerate() {
             if wk == 0.0 {
                 continue;
             }
-            let node = self.pattern[k * PATTERN_T..(k + 1) * PATTERN_T].as_flattened();
-            for (a, b) in pattern.iter_mut().zip(node) {
-                *a += wk * b;
+            let node = self.pattern[k * (PATTERN_N + 1)..(k + 1) * (PATTERN_N + 1)].as_flattened();
+            let mut acc = [0.0; 8];
+            for (a, b) in node.chunks_exact(8).zip(v.chunks_exact(8)) {
+                for ((s, x), y) in acc.iter_mut().zip(a).zip(b) {
+                    *s += x * y;
+                }
             }
+            total += wk * acc.iter().sum::<f64>();
         }
-        let mut sums = [0.0; PATTERN_N + 1];
-        for (p, vr) in pattern.chunks_exact(PATTERN_N + 1).zip(&v) {
-            for ((s, a), b) in sums.iter_mut().zip(p).zip(vr) {
-                *s += a * b;
-            }
-        }
-        sums.iter().sum()
+        total
     }
 
     /// The patterned closure's correction of the hybrid closure for one pit of this table's
@@ -594,7 +596,7 @@ fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
     c
 }
 
-/// The harmonics `v_{j,n}` of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on the circles of colatitude
+/// The harmonics `v_{j,n}` (as `v[n][j]`) of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on the circles of colatitude
 /// t_j (the pattern's step midpoints), so that `∫ V_o dμ = Σ v_{j,n} Σ w hat_j cos(n φ)` for a
 /// landing measure μ symmetric about the plane of incidence: with ψ = φ − φo the visible arc is
 /// |ψ| ≤ w(t), and `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`,
@@ -603,8 +605,8 @@ fn visible_harmonics(
     aperture: f64,
     circles: &[(f64, f64); PATTERN_T],
     o: Vec3,
-) -> [[f64; PATTERN_N + 1]; PATTERN_T] {
-    let mut v = [[0.0; PATTERN_N + 1]; PATTERN_T];
+) -> [[f64; PATTERN_T]; PATTERN_N + 1] {
+    let mut v = [[0.0; PATTERN_T]; PATTERN_N + 1];
     let cz = o.z.clamp(-1.0, 1.0);
     let so = (o.x * o.x + o.y * o.y).sqrt();
     let cphi = if so > 0.0 { o.x / so } else { 1.0 };
@@ -659,15 +661,14 @@ fn visible_harmonics(
     for n in 1..=PATTERN_N {
         factor[n] = cos_n[n] / PI;
     }
-    for (j, row) in v.iter_mut().enumerate() {
-        if ws[j] == 0.0 {
-            continue;
-        }
-        let half_b = 0.5 * b[j];
-        for n in 0..=PATTERN_N {
-            let below = if n == 0 { sk[1][j] } else { sk[n - 1][j] };
-            let i_n = a[j] * sk[n][j] + half_b * (below + sk[n + 1][j]);
-            row[n] = factor[n] * i_n;
+    // (all zero on a circle with w = 0, where every S(k) is 0), along the circles j
+    let half_b = b.map(|b| 0.5 * b);
+    for (n, row) in v.iter_mut().enumerate() {
+        let below = if n == 0 { &sk[1] } else { &sk[n - 1] };
+        let (here, above) = (&sk[n], &sk[n + 1]);
+        for j in 0..PATTERN_T {
+            let i_n = a[j] * here[j] + half_b[j] * (below[j] + above[j]);
+            row[j] = factor[n] * i_n;
         }
     }
     v
