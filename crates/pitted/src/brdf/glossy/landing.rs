@@ -420,9 +420,10 @@ impl EntryFrame {
         let (t1, t2, vh, s) = self.normals.frame();
         let (alpha, local, b, c, m, d) = (self.alpha, self.local, self.b, self.c, self.m, self.d);
         let f = F4::splat;
-        let (zero, one, two) = (f(0.0), f(1.0), f(2.0));
+        let (zero, one) = (f(0.0), f(1.0));
         let (a2, eta2) = (f(alpha * alpha), f(self.ior * self.ior - 1.0));
-        let (ramp, half, top) = (f(1.0 / (2.0 * RIM)), f(0.5), f(self.center_z));
+        let ramp = 1.0 / (2.0 * RIM);
+        let (base, ramp) = (f(0.5 - self.center_z * ramp), f(ramp));
         let (mut sum_all, mut sum_landed) = (zero, zero);
         let mut count = 0;
         for k in (0..NORMALS).step_by(LANES) {
@@ -437,15 +438,15 @@ impl EntryFrame {
             let inv = one / (sx * sx + sy * sy + nz * nz).sqrt();
             let (hx, hy, hz) = (sx * inv, sy * inv, nz * inv);
             let dh = f(local.x) * hx + f(local.y) * hy + f(local.z) * hz;
-            let co = two * dh * hz - f(local.z);
+            let two_dh = dh + dh;
+            let co = two_dh * hz - f(local.z);
             // o and the landing point's normal in the pit's frame (x and z only)
-            let two_dh = two * dh;
             let ox = two_dh * (f(b.x) * hx + f(c.x) * hy + f(m.x) * hz) - f(d.x);
             let oz = two_dh * (f(b.z) * hx + f(c.z) * hy + f(m.z) * hz) - f(d.z);
-            let two_co = two * co;
+            let two_co = co + co;
             let (mx, mz) = (f(m.x) - two_co * ox, f(m.z) - two_co * oz);
-            // the landing ramp on the height center_z − m_q.z of the landing point
-            let lw = (half - (top - mz) * ramp).max(zero).min(one);
+            // the landing ramp 1/2 − (center_z − m_q.z)/(2 RIM) on the landing point's height
+            let lw = (base + mz * ramp).max(zero).min(one);
             // F(d·h) (fresnel_dielectric) × G1(m·o) (smith_g1) with one division, up to a
             // constant factor (only ratios of the weights are used): with g = √(η² − 1 + c²),
             // (g − c)/(g + c) = (g − c)²/(η² − 1)
