@@ -57,9 +57,9 @@ pub struct LandingTable {
     lit: Vec<f64>,
     intermediate: f64,
     aperture: f64,
-    /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)` (row-major in j, n).
-    /// Stored by harmonic: row n of node k is `pattern[k (PATTERN_N + 1) + n]`, over the tents j
-    /// (the layout of [`visible_harmonics`], so that [`LandingTable::seen`]'s loops run along j).
+    /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)`, by harmonic: row n
+    /// of node k is `pattern[k (PATTERN_N + 1) + n]`, over the tents j (the layout of
+    /// [`visible_harmonics`], so that [`LandingTable::seen`]'s loops run along j).
     pattern: Vec<[f64; PATTERN_T]>,
     /// `(sin t_j, cos t_j)` of the pattern's step midpoints t_j (for [`visible_harmonics`]).
     circles: [(f64, f64); PATTERN_T],
@@ -387,11 +387,12 @@ impl Rays {
         self.count = usize::from(landed > 0.0);
     }
 
-    /// Deposits the landed rays into the landing pattern with weights `scale × landed`
-    /// ([`deposit`]; `per_step` = PATTERN_T/Ψ). The list of hits keeps the loops free of the
-    /// unpredictable branch on whether a ray lands; where each ray lands (its tent and
-    /// azimuth, through an arccosine) is found for all of them first, so that those latencies
-    /// overlap, then the moments are added.
+    /// Deposits the landed rays into the landing pattern (rows j, columns n) with weights
+    /// `scale × landed`: tents in the colatitude ([`tent`]; `per_step` = PATTERN_T/Ψ) times
+    /// `cos(n φ)` ([`cos_multiples`]). The list of hits keeps the loops free of the unpredictable
+    /// branch on whether a ray lands; where each ray lands (its tent and azimuth, through an
+    /// arccosine) is found for all of them first, so that those latencies overlap, then the
+    /// moments are added.
     fn deposit(&mut self, pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, scale: f64) {
         let hits = &self.hits[..self.count];
         for (i, &k) in hits.iter().enumerate() {
@@ -480,7 +481,7 @@ impl EntryFrame {
 /// vector instructions (two SSE2 or one AVX2 operation per `F4` operation).
 const LANES: usize = 4;
 
-/// Four `f64` lanes (module [`LANES`]).
+/// Four `f64` lanes ([`LANES`]), for [`EntryFrame::rays`].
 #[derive(Clone, Copy)]
 struct F4([f64; LANES]);
 
@@ -597,11 +598,11 @@ fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
     c
 }
 
-/// The harmonics `v_{j,n}` (as `v[n][j]`) of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on the circles of colatitude
-/// t_j (the pattern's step midpoints), so that `∫ V_o dμ = Σ v_{j,n} Σ w hat_j cos(n φ)` for a
-/// landing measure μ symmetric about the plane of incidence: with ψ = φ − φo the visible arc is
-/// |ψ| ≤ w(t), and `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`,
-/// `S(k) = 2 sin(k w)/k`, `S(0) = 2w`; `v_0 = I_0/(2π)`, `v_n = cos(n φo) I_n / π`.
+/// The harmonics `v_{j,n}` (returned as `v[n][j]`) of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on
+/// the circles of colatitude t_j (the pattern's step midpoints), so that
+/// `∫ V_o dμ = Σ v_{j,n} Σ w hat_j cos(n φ)` for a landing measure μ symmetric about the plane of
+/// incidence: with ψ = φ − φo the visible arc is |ψ| ≤ w(t), and
+/// `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`, `S(k) = 2 sin(k w)/k`, `S(0) = 2w`; `v_0 = I_0/(2π)`, `v_n = cos(n φo) I_n / π`.
 fn visible_harmonics(
     aperture: f64,
     circles: &[(f64, f64); PATTERN_T],
