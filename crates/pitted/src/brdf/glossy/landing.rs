@@ -44,8 +44,6 @@ pub(crate) const RIM: f64 = 0.01;
 /// azimuth about the plane of incidence.
 const PATTERN_T: usize = 24;
 const PATTERN_N: usize = 16;
-// [`LandingTable::seen`]'s dot products take the pattern eight entries at a time
-const _: () = assert!(PATTERN_T * (PATTERN_N + 1) % 8 == 0);
 
 /// `T(θ)` and `⟨A⟩_lit(θ)` of one pit (aperture Ψ, roughness α, index η) at Chebyshev nodes in θ,
 /// with the intermediate-bounce landing factor τ̄ and the moments of where the landed light lies
@@ -160,12 +158,19 @@ impl LandingTable {
             }
             let node = self.pattern[k * (PATTERN_N + 1)..(k + 1) * (PATTERN_N + 1)].as_flattened();
             let mut acc = [0.0; 8];
-            for (a, b) in node.chunks_exact(8).zip(v.chunks_exact(8)) {
+            let (nodes, views) = (node.chunks_exact(8), v.chunks_exact(8));
+            let rest: f64 = nodes
+                .remainder()
+                .iter()
+                .zip(views.remainder())
+                .map(|(x, y)| x * y)
+                .sum();
+            for (a, b) in nodes.zip(views) {
                 for ((s, x), y) in acc.iter_mut().zip(a).zip(b) {
                     *s += x * y;
                 }
             }
-            total += wk * acc.iter().sum::<f64>();
+            total += wk * (acc.iter().sum::<f64>() + rest);
         }
         total
     }
