@@ -108,6 +108,19 @@ fn bench(c: &mut Criterion) {
             ))
         })
     });
+    // the patterned closure's inner product (two per evaluation, 2 × 205 per new (Ψ, α) in a fit)
+    let lobe = pitted::brdf::glossy::LobeAlbedo::new(0.15, 1.5);
+    let table = pitted::brdf::glossy::LandingTable::new(70f64.to_radians(), 0.15, 1.5, &lobe);
+    let seen: Vec<(f64, pitted::Vec3)> = g
+        .iter()
+        .map(|(i, e)| {
+            let o = Direction::new(e.theta(), e.phi() - i.phi()).unwrap();
+            (i.theta(), o.vector())
+        })
+        .collect();
+    tables.bench_function("LandingTable::seen (16 geometries)", |b| {
+        b.iter(|| black_box(seen.iter().map(|&(t, o)| table.seen(t, o)).sum::<f64>()))
+    });
     tables.finish();
 }
 
