@@ -20,7 +20,7 @@
 
 use super::multiple::LobeAlbedo;
 use super::single::{fixed_nodes, frame};
-use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals};
+use super::wall::{fresnel_dielectric, VisibleNormals};
 use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
 use crate::Direction;
@@ -55,8 +55,10 @@ pub struct LandingTable {
     lit: Vec<f64>,
     intermediate: f64,
     aperture: f64,
-    /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)` (row-major in j, n).
-    pattern: Vec<[f64; PATTERN_N + 1]>,
+    /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)`, by harmonic: row n
+    /// of node k is `pattern[k (PATTERN_N + 1) + n]`, over the tents j (the layout of
+    /// [`visible_harmonics`], so that [`LandingTable::seen`]'s loops run along j).
+    pattern: Vec<[f64; PATTERN_T]>,
     /// `(sin t_j, cos t_j)` of the pattern's step midpoints t_j (for [`visible_harmonics`]).
     circles: [(f64, f64); PATTERN_T],
     /// The barycentric weights `(−1)ᵏ sin((k + 1/2)π/n)` of the θ nodes.
@@ -87,11 +89,11 @@ impl LandingTable {
         let nodes: Vec<(f64, f64, Vec<[f64; PATTERN_N + 1]>)> = thetas.iter().map(node).collect();
         let mut landing = Vec::with_capacity(n);
         let mut lit = Vec::with_capacity(n);
-        let mut pattern = Vec::with_capacity(n * PATTERN_T);
+        let mut pattern = Vec::with_capacity(n * (PATTERN_N + 1));
         for (l, a, rows) in nodes {
             landing.push(l);
             lit.push(a);
-            pattern.extend(rows);
+            pattern.extend((0..=PATTERN_N).map(|h| std::array::from_fn(|j| rows[j][h])));
         }
         let mut circles = [(0.0, 0.0); PATTERN_T];
         for (j, c) in circles.iter_mut().enumerate() {
@@ -146,26 +148,31 @@ impl LandingTable {
     pub fn seen(&self, theta: f64, o: Vec3) -> f64 {
         let weights = barycentric_weights(&self.thetas, &self.node_weights, theta);
         let v = visible_harmonics(self.aperture, &self.circles, o);
-        // the pattern interpolated at θ first (the inner product is linear in it), then one
-        // inner product; flat element-wise loops with independent sums, so that they vectorise
-        const LEN: usize = PATTERN_T * (PATTERN_N + 1);
-        let mut pattern = [0.0; LEN];
+        // the inner product with each node's pattern (linear in the pattern, so the interpolant's
+        // is the same combination of them): dot products with eight partial sums, loads only
+        let v = v.as_flattened();
+        let mut total = 0.0;
         for (k, &wk) in weights.iter().enumerate() {
             if wk == 0.0 {
                 continue;
             }
-            let node = self.pattern[k * PATTERN_T..(k + 1) * PATTERN_T].as_flattened();
-            for (a, b) in pattern.iter_mut().zip(node) {
-                *a += wk * b;
+            let node = self.pattern[k * (PATTERN_N + 1)..(k + 1) * (PATTERN_N + 1)].as_flattened();
+            let mut acc = [0.0; 8];
+            let (nodes, views) = (node.chunks_exact(8), v.chunks_exact(8));
+            let rest: f64 = nodes
+                .remainder()
+                .iter()
+                .zip(views.remainder())
+                .map(|(x, y)| x * y)
+                .sum();
+            for (a, b) in nodes.zip(views) {
+                for ((s, x), y) in acc.iter_mut().zip(a).zip(b) {
+                    *s += x * y;
+                }
             }
+            total += wk * (acc.iter().sum::<f64>() + rest);
         }
-        let mut sums = [0.0; PATTERN_N + 1];
-        for (p, vr) in pattern.chunks_exact(PATTERN_N + 1).zip(&v) {
-            for ((s, a), b) in sums.iter_mut().zip(p).zip(vr) {
-                *s += a * b;
-            }
-        }
-        sums.iter().sum()
+        total
     }
 
     /// The patterned closure's correction of the hybrid closure for one pit of this table's
@@ -200,15 +207,25 @@ impl LandingTable {
 
 const FRAC_PI_4: f64 = PI / 4.0;
 
+/// The visible-normal sample points of the rule per entry point.
+const NORMALS: usize = U0_NODES * U1_NODES;
+
 /// The fixed nodes of the first-bounce rule, with what every table computes from them alike.
 struct Rules {
     /// `(√t, weight)` of the nodes t in r²/sin²Ψ.
     radius: Vec<(f64, f64)>,
     /// `(cos φ, sin φ, weight)` of the azimuths φ = π a.
     azimuth: Vec<(f64, f64, f64)>,
-    /// The visible-normal sample points (u₀ Gauss × u₁ midpoint, r = √u₀, φ = 2π u₁) as
-    /// `(p1 = r cos φ, √max(0, 1 − p1²), r, sin φ, weight of u₀)` ([`VisibleNormals::at`]).
-    normals: Vec<(f64, f64, f64, f64, f64)>,
+    /// The visible-normal sample points (u₀ Gauss × u₁ midpoint, r = √u₀, φ = 2π u₁), as arrays
+    /// over the points (so that the rays of one entry point vectorise): `p1 = r cos φ`,
+    /// `q1 = √max(0, 1 − p1²)`, `r sin φ` ([`VisibleNormals::at`]) and the weight of u₀ over the
+    /// count of u₁.
+    p1: [f64; NORMALS],
+    /// `1 − p1²`.
+    below_p1: [f64; NORMALS],
+    q1: [f64; NORMALS],
+    r_sin: [f64; NORMALS],
+    weight: [f64; NORMALS],
 }
 
 impl Rules {
@@ -222,14 +239,20 @@ impl Rules {
                     .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
                     .collect()
             };
-            let mut normals = Vec::with_capacity(U0_NODES * U1_NODES);
-            for (u0, w0) in unit(U0_NODES) {
+            let (mut p1, mut q1) = ([0.0; NORMALS], [0.0; NORMALS]);
+            let mut below_p1 = [0.0; NORMALS];
+            let (mut r_sin, mut weight) = ([0.0; NORMALS], [0.0; NORMALS]);
+            for (a, (u0, w0)) in unit(U0_NODES).into_iter().enumerate() {
                 for k in 0..U1_NODES {
                     let u1 = (k as f64 + 0.5) / U1_NODES as f64;
                     let r = u0.sqrt();
                     let phi = 2.0 * PI * u1;
-                    let p1 = r * phi.cos();
-                    normals.push((p1, (1.0 - p1 * p1).max(0.0).sqrt(), r, phi.sin(), w0));
+                    let n = a * U1_NODES + k;
+                    p1[n] = r * phi.cos();
+                    below_p1[n] = 1.0 - p1[n] * p1[n];
+                    q1[n] = below_p1[n].max(0.0).sqrt();
+                    r_sin[n] = r * phi.sin();
+                    weight[n] = w0 / U1_NODES as f64;
                 }
             }
             Rules {
@@ -244,7 +267,11 @@ impl Rules {
                         (phi.cos(), phi.sin(), w)
                     })
                     .collect(),
-                normals,
+                p1,
+                below_p1,
+                q1,
+                r_sin,
+                weight,
             }
         })
     }
@@ -268,8 +295,8 @@ fn first_bounce(
     let center = Vec3::new(0.0, 0.0, aperture.cos());
     let radius = aperture.sin();
     let (mut land, mut all) = (0.0, 0.0);
-    // the landed rays of one entry point: (landing point's normal, weight)
-    let mut landed: Vec<(Vec3, f64)> = Vec::with_capacity(U0_NODES * U1_NODES);
+    let per_step = PATTERN_T as f64 / aperture;
+    let mut rays = Rays::default();
     for &(t_sqrt, wt) in &rules.radius {
         let r = radius * t_sqrt;
         for &(cos_phi, sin_phi, wa) in &rules.azimuth {
@@ -283,48 +310,249 @@ fn first_bounce(
             let (b, c) = m.orthonormal_pair();
             let local = Vec3::new(d.dot(b), d.dot(c), cos_in);
             let w = wt * wa;
-            let (mut l, mut s) = (0.0, 0.0);
-            landed.clear();
-            if alpha == 0.0 {
+            let (s, l) = if alpha == 0.0 {
                 let o = m * (2.0 * cos_in) - d;
                 let f = fresnel_dielectric(cos_in, ior);
-                s = f;
                 let (lw, q) = landing_point(x, o, center);
-                l = f * lw;
-                landed.push((center - q, f * lw));
+                rays.one(center - q, f * lw);
+                (f, f * lw)
             } else {
-                let normals = VisibleNormals::new(local, alpha);
-                for &(p1, q1, r, sin_phi, w0) in &rules.normals {
-                    let hl = normals.at(p1, q1, r, sin_phi);
-                    let h = b * hl.x + c * hl.y + m * hl.z;
-                    let dh = d.dot(h);
-                    let o = h * (2.0 * dh) - d;
-                    let co = m.dot(o);
-                    if co <= 0.0 || dh <= 0.0 {
-                        continue;
-                    }
-                    let g =
-                        w0 * fresnel_dielectric(dh, ior) * smith_g1(co, alpha) / U1_NODES as f64;
-                    s += g;
-                    let (lw, q) = landing_point(x, o, center);
-                    l += g * lw;
-                    if lw > 0.0 {
-                        landed.push((center - q, g * lw));
-                    }
-                }
-            }
+                let frame = EntryFrame {
+                    normals: VisibleNormals::new(local, alpha),
+                    alpha,
+                    ior,
+                    local,
+                    b,
+                    c,
+                    m,
+                    d,
+                    center_z: center.z,
+                };
+                frame.rays(rules, &mut rays)
+            };
             if s > 0.0 {
                 let a = lobe.directional(cos_in);
                 land += w * a * l / s;
                 all += w * a;
-                for &(mq, g) in &landed {
-                    deposit(pattern, aperture, mq, w * a * g / s);
-                }
+                rays.deposit(pattern, per_step, w * a / s);
             }
         }
     }
     (land, all)
 }
+
+/// What the lobe's rays from one entry point share: the visible-normal sampler of the incident
+/// direction in the wall frame `(b, c, m)` at the first hit, and the pit's geometry.
+struct EntryFrame {
+    normals: VisibleNormals,
+    alpha: f64,
+    ior: f64,
+    /// The incident direction in the wall frame (`local.z = m·d`).
+    local: Vec3,
+    b: Vec3,
+    c: Vec3,
+    m: Vec3,
+    d: Vec3,
+    /// Height of the sphere's centre (cos Ψ).
+    center_z: f64,
+}
+
+/// The lobe's rays from one entry point, per visible-normal sample point: the weight
+/// `g = w F(d·h) G1(o)` (0 where d·h ≤ 0 or o is below the wall), its landed part `g ×` the
+/// landing ramp, the landing point's normal `(x, z)`, and the list of the rays that land.
+struct Rays {
+    landed: [f64; NORMALS],
+    mx: [f64; NORMALS],
+    mz: [f64; NORMALS],
+    /// The indices of the rays with a landed weight > 0, `count` of them.
+    hits: [usize; NORMALS],
+    count: usize,
+    /// Per hit: its lower tent j, the weights of tents j and j + 1, and cos φ ([`tent`]).
+    tents: [(usize, f64, f64, f64); NORMALS],
+}
+
+impl Default for Rays {
+    fn default() -> Rays {
+        Rays {
+            landed: [0.0; NORMALS],
+            mx: [0.0; NORMALS],
+            mz: [0.0; NORMALS],
+            hits: [0; NORMALS],
+            count: 0,
+            tents: [(0, 0.0, 0.0, 0.0); NORMALS],
+        }
+    }
+}
+
+impl Rays {
+    /// One ray (the mirror's) landing where the wall normal is `m` with weight `landed`.
+    fn one(&mut self, m: Vec3, landed: f64) {
+        (self.landed[0], self.mx[0], self.mz[0]) = (landed, m.x, m.z);
+        self.hits[0] = 0;
+        self.count = usize::from(landed > 0.0);
+    }
+
+    /// Deposits the landed rays into the landing pattern (rows j, columns n) with weights
+    /// `scale × landed`: tents in the colatitude ([`tent`]; `per_step` = PATTERN_T/Ψ) times
+    /// `cos(n φ)` ([`cos_multiples`]). The list of hits keeps the loops free of the unpredictable
+    /// branch on whether a ray lands; where each ray lands (its tent and azimuth, through an
+    /// arccosine) is found for all of them first, so that those latencies overlap, then the
+    /// moments are added.
+    fn deposit(&mut self, pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, scale: f64) {
+        let hits = &self.hits[..self.count];
+        for (i, &k) in hits.iter().enumerate() {
+            let (j, frac, cphi) = tent(per_step, self.mx[k], self.mz[k]);
+            let w = scale * self.landed[k];
+            self.tents[i] = (j, w * (1.0 - frac), w * frac, cphi);
+        }
+        for &(j, w0, w1, cphi) in &self.tents[..self.count] {
+            let harmonics = cos_multiples(cphi);
+            let (lo, hi) = pattern.split_at_mut(j + 1);
+            for ((a, b), c) in lo[j].iter_mut().zip(hi[0].iter_mut()).zip(&harmonics) {
+                *a += w0 * c;
+                *b += w1 * c;
+            }
+        }
+    }
+}
+
+impl EntryFrame {
+    /// Traces the rule's rays into `rays` and returns `(Σ g, Σ g × landing)`. Branch-free over
+    /// the sample points, so that the loop vectorises: with `h` the visible normal (wall frame),
+    /// `o = 2 (d·h) h − d` has `m·o = 2 (d·h) h_z − m·d`, and the chord from the hit x (on the
+    /// unit sphere, centre − x = m) along o ends at `q = x + 2 (m·o) o`, whose normal is
+    /// `m − 2 (m·o) o` (no square root); F and G1 share one division.
+    fn rays(&self, rules: &Rules, rays: &mut Rays) -> (f64, f64) {
+        let (t1, t2, vh, s) = self.normals.frame();
+        let (alpha, local, b, c, m, d) = (self.alpha, self.local, self.b, self.c, self.m, self.d);
+        let f = F4::splat;
+        let (zero, one) = (f(0.0), f(1.0));
+        let (a2, eta2) = (f(alpha * alpha), f(self.ior * self.ior - 1.0));
+        let ramp = 1.0 / (2.0 * RIM);
+        let (base, ramp) = (f(0.5 - self.center_z * ramp), f(ramp));
+        let (mut sum_all, mut sum_landed) = (zero, zero);
+        let mut count = 0;
+        for k in (0..NORMALS).step_by(LANES) {
+            // the visible normal (VisibleNormals::at), normalised by one reciprocal
+            let p1 = F4::load(&rules.p1, k);
+            let p2 = f(1.0 - s) * F4::load(&rules.q1, k) + f(s) * F4::load(&rules.r_sin, k);
+            let up = (F4::load(&rules.below_p1, k) - p2 * p2).max(zero).sqrt();
+            // the stretch by α folded into the frame; t1 is horizontal (t1.z = 0)
+            let sx = f(alpha * t1.x) * p1 + f(alpha * t2.x) * p2 + f(alpha * vh.x) * up;
+            let sy = f(alpha * t1.y) * p1 + f(alpha * t2.y) * p2 + f(alpha * vh.y) * up;
+            let nz = (f(t2.z) * p2 + f(vh.z) * up).max(zero);
+            let inv = one / (sx * sx + sy * sy + nz * nz).sqrt();
+            let (hx, hy, hz) = (sx * inv, sy * inv, nz * inv);
+            let dh = f(local.x) * hx + f(local.y) * hy + f(local.z) * hz;
+            let two_dh = dh + dh;
+            let co = two_dh * hz - f(local.z);
+            // o and the landing point's normal in the pit's frame (x and z only)
+            let ox = two_dh * (f(b.x) * hx + f(c.x) * hy + f(m.x) * hz) - f(d.x);
+            let oz = two_dh * (f(b.z) * hx + f(c.z) * hy + f(m.z) * hz) - f(d.z);
+            let two_co = co + co;
+            let (mx, mz) = (f(m.x) - two_co * ox, f(m.z) - two_co * oz);
+            // the landing ramp 1/2 − (center_z − m_q.z)/(2 RIM) on the landing point's height
+            let lw = (base + mz * ramp).max(zero).min(one);
+            // F(d·h) (fresnel_dielectric) × G1(m·o) (smith_g1) with one division, up to a
+            // constant factor (only ratios of the weights are used): with g = √(η² − 1 + c²),
+            // (g − c)/(g + c) = (g − c)²/(η² − 1)
+            let cf = dh.max(zero).min(one);
+            let g = (eta2 + cf * cf).sqrt();
+            let gm = g - cf;
+            let (num, den) = (cf * (g + cf) - one, cf * gm + one);
+            let cg = co.min(one);
+            let sg = cg + (cg * cg + a2 * (one - cg) * (one + cg)).sqrt();
+            let gm2 = gm * gm;
+            let f_g1 = gm2 * gm2 * (den * den + num * num) * cg / (den * den * sg);
+            let weight = (F4::load(&rules.weight, k) * f_g1).where_positive(co, dh);
+            let landed = weight * lw;
+            sum_all = sum_all + weight;
+            sum_landed = sum_landed + landed;
+            landed.store(&mut rays.landed, k);
+            mx.store(&mut rays.mx, k);
+            mz.store(&mut rays.mz, k);
+            // the landed rays' indices, without a branch
+            for (i, &v) in landed.0.iter().enumerate() {
+                rays.hits[count] = k + i;
+                count += usize::from(v > 0.0);
+            }
+        }
+        rays.count = count;
+        (sum_all.sum(), sum_landed.sum())
+    }
+}
+
+/// Lanes of the rays' arithmetic: each operation on all lanes at once, which LLVM turns into
+/// vector instructions (two SSE2 or one AVX2 operation per `F4` operation).
+const LANES: usize = 4;
+
+/// Four `f64` lanes ([`LANES`]), for [`EntryFrame::rays`].
+#[derive(Clone, Copy)]
+struct F4([f64; LANES]);
+
+impl F4 {
+    #[inline(always)]
+    fn splat(v: f64) -> F4 {
+        F4([v; LANES])
+    }
+    #[inline(always)]
+    fn load(a: &[f64; NORMALS], k: usize) -> F4 {
+        F4(std::array::from_fn(|i| a[k + i]))
+    }
+    #[inline(always)]
+    fn store(self, a: &mut [f64; NORMALS], k: usize) {
+        a[k..k + LANES].copy_from_slice(&self.0);
+    }
+    #[inline(always)]
+    fn zip(self, o: F4, op: impl Fn(f64, f64) -> f64) -> F4 {
+        F4(std::array::from_fn(|i| op(self.0[i], o.0[i])))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> F4 {
+        F4(self.0.map(f64::sqrt))
+    }
+    /// Lane-wise `if a > b { a } else { b }` (the comparison a vector max makes).
+    #[inline(always)]
+    fn max(self, o: F4) -> F4 {
+        self.zip(o, |a, b| if a > b { a } else { b })
+    }
+    /// Lane-wise `if a < b { a } else { b }`.
+    #[inline(always)]
+    fn min(self, o: F4) -> F4 {
+        self.zip(o, |a, b| if a < b { a } else { b })
+    }
+    /// Lane-wise `self` where `a > 0` and `b > 0`, else 0.
+    #[inline(always)]
+    fn where_positive(self, a: F4, b: F4) -> F4 {
+        F4(std::array::from_fn(|i| {
+            if (a.0[i] > 0.0) & (b.0[i] > 0.0) {
+                self.0[i]
+            } else {
+                0.0
+            }
+        }))
+    }
+    #[inline(always)]
+    fn sum(self) -> f64 {
+        self.0.iter().sum()
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl std::ops::$trait for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $method(self, o: F4) -> F4 {
+                self.zip(o, |a, b| a $op b)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
 
 /// The landing weight of the ray from the cavity point `x` along `o`: 1 if it meets the cavity
 /// (below the orifice plane z = 0), 0 if it leaves through the orifice, a linear ramp in the height
@@ -334,29 +562,25 @@ fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
     ((0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0), q)
 }
 
-/// Adds the weight `w` of a ray landing where the wall normal is `m` to the pattern's moments:
-/// tent functions in the colatitude t of m (linear between the step midpoints, constant beyond
-/// the outer ones, so the deposit is continuous in m) times `cos(n φ)` of its azimuth.
-fn deposit(pattern: &mut [[f64; PATTERN_N + 1]], aperture: f64, m: Vec3, w: f64) {
-    let z = m.z.clamp(-1.0, 1.0);
+/// Where a ray lands in the landing pattern, for the wall normal m there (its x and z;
+/// `per_step` is PATTERN_T/Ψ, the steps per radian): `(j, frac, cos φ)`, its weight going to the
+/// tents j and j + 1 in the colatitude t of m as `1 − frac` and `frac` (linear between the step
+/// midpoints, constant beyond the outer ones, so the deposit is continuous in m), times
+/// `cos(n φ)` of its azimuth.
+#[inline]
+fn tent(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
+    let z = mz.clamp(-1.0, 1.0);
     let t = z.acos();
     let st = (1.0 - z * z).sqrt();
     let cphi = if st > 0.0 {
-        (m.x / st).clamp(-1.0, 1.0)
+        (mx / st).clamp(-1.0, 1.0)
     } else {
         1.0
     };
-    let u = (t / aperture * PATTERN_T as f64 - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
+    let u = (t * per_step - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
     // u ≥ 0: truncation is the floor
     let j = (u as usize).min(PATTERN_T - 2);
-    let frac = u - j as f64;
-    let harmonics = cos_multiples(cphi);
-    let (lo, hi) = pattern.split_at_mut(j + 1);
-    let (w0, w1) = (w * (1.0 - frac), w * frac);
-    for ((a, b), c) in lo[j].iter_mut().zip(hi[0].iter_mut()).zip(&harmonics) {
-        *a += w0 * c;
-        *b += w1 * c;
-    }
+    (j, u - j as f64, cphi)
 }
 
 /// `cos(n φ)` for n = 0..=PATTERN_N from `cos φ`: the Chebyshev recurrence in steps of four,
@@ -379,17 +603,17 @@ fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
     c
 }
 
-/// The harmonics `v_{j,n}` of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on the circles of colatitude
-/// t_j (the pattern's step midpoints), so that `∫ V_o dμ = Σ v_{j,n} Σ w hat_j cos(n φ)` for a
-/// landing measure μ symmetric about the plane of incidence: with ψ = φ − φo the visible arc is
-/// |ψ| ≤ w(t), and `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`,
-/// `S(k) = 2 sin(k w)/k`, `S(0) = 2w`; `v_0 = I_0/(2π)`, `v_n = cos(n φo) I_n / π`.
+/// The harmonics `v_{j,n}` (returned as `v[n][j]`) of `V_o(t_j, φ) = (m·o) [m·u_o ≥ −cos Ψ]` on
+/// the circles of colatitude t_j (the pattern's step midpoints), so that
+/// `∫ V_o dμ = Σ v_{j,n} Σ w hat_j cos(n φ)` for a landing measure μ symmetric about the plane of
+/// incidence: with ψ = φ − φo the visible arc is |ψ| ≤ w(t), and
+/// `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`, `S(k) = 2 sin(k w)/k`, `S(0) = 2w`; `v_0 = I_0/(2π)`, `v_n = cos(n φo) I_n / π`.
 fn visible_harmonics(
     aperture: f64,
     circles: &[(f64, f64); PATTERN_T],
     o: Vec3,
-) -> [[f64; PATTERN_N + 1]; PATTERN_T] {
-    let mut v = [[0.0; PATTERN_N + 1]; PATTERN_T];
+) -> [[f64; PATTERN_T]; PATTERN_N + 1] {
+    let mut v = [[0.0; PATTERN_T]; PATTERN_N + 1];
     let cz = o.z.clamp(-1.0, 1.0);
     let so = (o.x * o.x + o.y * o.y).sqrt();
     let cphi = if so > 0.0 { o.x / so } else { 1.0 };
@@ -444,15 +668,14 @@ fn visible_harmonics(
     for n in 1..=PATTERN_N {
         factor[n] = cos_n[n] / PI;
     }
-    for (j, row) in v.iter_mut().enumerate() {
-        if ws[j] == 0.0 {
-            continue;
-        }
-        let half_b = 0.5 * b[j];
-        for n in 0..=PATTERN_N {
-            let below = if n == 0 { sk[1][j] } else { sk[n - 1][j] };
-            let i_n = a[j] * sk[n][j] + half_b * (below + sk[n + 1][j]);
-            row[n] = factor[n] * i_n;
+    // (all zero on a circle with w = 0, where every S(k) is 0), along the circles j
+    let half_b = b.map(|b| 0.5 * b);
+    for (n, row) in v.iter_mut().enumerate() {
+        let below = if n == 0 { &sk[1] } else { &sk[n - 1] };
+        let (here, above) = (&sk[n], &sk[n + 1]);
+        for j in 0..PATTERN_T {
+            let i_n = a[j] * here[j] + half_b[j] * (below[j] + above[j]);
+            row[j] = factor[n] * i_n;
         }
     }
     v
