@@ -1,5 +1,5 @@
-"""Accuracy of the Mitsuba plugin's glossy tables against the Rust core's default (patterned)
-glossy model, and of its one-body-bounce correction table alone.
+"""Accuracy of the Mitsuba plugin's glossy tables against the Rust core's patterned-closure
+glossy model (the plugin's; the core's default adds the exact two-lobe word), and of its one-body-bounce correction table alone.
 
     python bench/glossy_table_accuracy.py [--n 400] [--n-correction 20000] [--json out.json]
     python bench/glossy_table_accuracy.py --sweep [--alphas 0.02 0.05] [--n 400] [--json out.json]

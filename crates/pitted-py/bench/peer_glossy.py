@@ -7,7 +7,7 @@ tracer and its exact single-scattering cubature, in units of the combined standa
 
 Prints one line per geometry: Mitsuba ± s.e., the core ± s.e., z; the same for single scattering;
 then the deterministic models against the Mitsuba cavity render, in units of its s.e.: the core's
-default (patterned) closure, the hybrid closure (the patterned one less its one-body-bounce
+patterned closure (the plugin's; the core's default two-lobe closure is `pitted.brdf`), the hybrid closure (the patterned one less its one-body-bounce
 correction, ``coverage (1 − s) ρ s C``), and the plugin's in-kernel table BSDF (first LLVM RGB
 variant; the plugin evaluated the hybrid closure before the correction table).
 """

@@ -1,7 +1,8 @@
 """The ``"pitted"`` plugin with glossy walls (issue 15, MATH.md §8: ``specular`` s, ``roughness``
-α, ``ior`` η): s = 0 is the matte path, the in-kernel BRDF against the Rust core's default glossy
-model (the patterned closure: the hybrid closure plus the one-body-bounce correction table), colour
-albedo, gradients, and Mitsuba's χ² test of the mixture sampler against ``pdf``."""
+α, ``ior`` η): s = 0 is the matte path, the in-kernel BRDF against the Rust core's glossy
+model with the patterned closure (the hybrid closure plus the one-body-bounce correction table;
+the core's default adds the exact two-lobe word), colour albedo, gradients, and Mitsuba's χ² test
+of the mixture sampler against ``pdf``."""
 
 from __future__ import annotations
 
@@ -62,8 +63,8 @@ def test_zero_specular_is_the_matte_plugin(llvm_variant):
 
 
 def _core(surface, ti, to, dphi):
-    """The core's glossy model (its default, the patterned closure; exact single scattering by
-    adaptive cubature), sr⁻¹, at arrays of (θi, θo, Δφ) in degrees."""
+    """The core's glossy model with the patterned closure the plugin evaluates (exact single
+    scattering by adaptive cubature), sr⁻¹, at arrays of (θi, θo, Δφ) in degrees."""
     ap, rho, cov, s, alpha, eta = surface
     return np.array([_pitted.glossy_brdf(*np.radians([a, 0.0, b, c]), aperture=math.radians(ap),
                                          albedo=rho, coverage=cov, specular=s, roughness=alpha,
@@ -93,8 +94,8 @@ BOUNDS = {"random": (2e-4, 2e-2), "mirror": (5e-4, 1.5e-1), "grazing": (1e-3, 1.
 @pytest.mark.parametrize("surface", SURFACES, ids=[f"psi{s[0]:g}-s{s[3]:g}" for s in SURFACES])
 def test_glossy_eval_matches_the_rust_core(llvm_variant, surface):
     """The in-kernel glossy BRDF (matte, lobe and correction tables, lobe-albedo table, Mitsuba's
-    roughconductor for the flat part) against the core's default glossy model (exact single
-    scattering by adaptive cubature, patterned-closure interreflection) at 180 geometries:
+    roughconductor for the flat part) against the core's glossy model with the patterned closure (exact
+    single scattering by adaptive cubature, patterned-closure interreflection) at 180 geometries:
     random off the plane of incidence, near the mirror direction, grazing."""
     for group, rel in _group_errors(llvm_variant, surface).items():
         median, most = BOUNDS[group]
@@ -236,9 +237,10 @@ def test_lobe_bounds_enclose_each_cell():
                 assert np.all(bounds[corner][..., 1] >= cells.max(axis=0))
 
 
-def test_the_reference_is_the_public_model():
-    """``_pitted.glossy_brdf`` without samples is the model ``pitted.brdf`` evaluates (the core's
-    default closure), to rounding."""
+def test_the_reference_is_the_public_model_less_its_two_lobe_word():
+    """``_pitted.glossy_brdf`` without samples is the patterned closure the plugin evaluates;
+    ``pitted.brdf`` evaluates the core's default, which replaces the closure's pure-lobe word
+    L→L→e by the exact one (README, "Glossy pits"): a change of a few 1e-4 here, not zero."""
     import pitted
 
     ap, rho, cov, s, alpha, eta = SURFACES[0]
@@ -246,7 +248,9 @@ def test_the_reference_is_the_public_model():
         np.array([30.0, 178.0, 0.0, 120.0])
     public = pitted.brdf(ti, 0.0 * ti, to, dphi, aperture=ap, albedo=rho, coverage=cov,
                          specular=s, roughness=alpha, ior=eta)
-    np.testing.assert_allclose(_core(SURFACES[0], ti, to, dphi), public, rtol=1e-12)
+    reference = _core(SURFACES[0], ti, to, dphi)
+    np.testing.assert_allclose(reference, public, rtol=2e-3)
+    assert np.all(np.abs(reference - public) > 1e-7 * public), (reference, public)
 
 
 def test_correction_is_symmetric_and_tabulated_off_the_nodes():
