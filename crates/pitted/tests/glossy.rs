@@ -338,3 +338,22 @@ fn hybrid_closure_has_no_outlier_at_shallow_grazing_backscatter() {
     );
     assert!(l > bound, "landing {l} vs bound {bound}");
 }
+
+#[test]
+fn regression_adaptive_lobe_cubature_near_the_plane_of_incidence() {
+    // CUReT sample 4's fitted wall at one of its 205 conditions (θi 78.75°, θo 11.25°, Δφ a hair
+    // off 180°): a circle about h barely enters Ω (an arc of ~3e-10 rad whose ends the arccosine
+    // knows only to rounding), and the adaptive rule used to bisect each such arc 2000 times at
+    // every outer node (3 minutes at tolerance 1e-10; now ~1 ms). The value against a looser
+    // tolerance and the fixed rule.
+    let surface = Surface::single(0.7531382053407153, 22.390988583454018f64.to_radians())
+        .unwrap()
+        .with_coverage(0.9701025582617216)
+        .unwrap();
+    let g = GlossySurface::new(surface, 0.42492696014494735, 0.11296944932415265, 1.5).unwrap();
+    let (i, e) = (dir(78.750012, 0.0), dir(11.249969, 180.00002));
+    let tight = g.single_scattering(&i, &e, 1e-10);
+    let loose = g.single_scattering(&i, &e, 1e-7);
+    assert!((tight - loose).abs() < 1e-8 * tight, "{tight} vs {loose}");
+    assert!((tight - 0.1302907518427379).abs() < 1e-12, "{tight}");
+}

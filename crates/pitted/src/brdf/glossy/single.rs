@@ -15,7 +15,7 @@
 use super::wall::{fresnel_dielectric, smith_g1_pair, Wall};
 use crate::brdf::{single_scattering_factor, Effects};
 use crate::geometry::{relative_azimuth, Direction, Vec3};
-use crate::quadrature::adaptive;
+use crate::quadrature::adaptive_intervals;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// A constraint `m·a ≥ c` on unit normals m (a spherical cap; `a` unit).
@@ -183,6 +183,18 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
     breaks.sort_by(f64::total_cmp);
     breaks.dedup_by(|x, y| (*x - *y).abs() < 1e-15);
     let a2 = alpha * alpha;
+    // Absolute floors for the adaptive rule, from the fixed rule's estimate S of the integral
+    // (~1e-4): an arc's inner integral need not be known better than 1e-2 tol S, nor a q segment
+    // better than 1e-1 tol S. Without them a circle that barely enters Ω (an arc of 1e-10 rad
+    // whose end points the arccosine knows to rounding only) drove the inner rule to its 2000
+    // bisections at every outer node: minutes for one evaluation near the plane of incidence.
+    let (inner_floor, outer_floor) = match rule {
+        Rule::Adaptive(tol) => {
+            let scale = lobe_integral(caps, i, e, alpha, crate::fitting::FIT_RULE);
+            (1e-2 * tol * scale, 1e-1 * tol * scale)
+        }
+        Rule::Fixed(..) => (0.0, 0.0),
+    };
     let mut arcs = Vec::with_capacity(2 * MAX_CAPS + 2);
     // the fixed rule's nodes, fetched once (the cache takes a lock)
     let (q_nodes, phi_nodes) = match rule {
@@ -221,7 +233,9 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
         };
         for &(p0, p1) in arcs.iter() {
             inner_sum += match rule {
-                Rule::Adaptive(tol) => adaptive(&mut g, p0, p1, tol * 0.1),
+                Rule::Adaptive(tol) => {
+                    adaptive_intervals(&mut g, &[p0, p1], tol * 0.1, inner_floor, 2000)
+                }
                 Rule::Fixed(..) => {
                     // the nodes come in pairs ±x about the arc's middle: the sines and cosines
                     // of mid ± half·x by the addition theorem from those of mid and half·x
@@ -251,7 +265,9 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
     for w in breaks.windows(2) {
         if w[1] > w[0] {
             total += match rule {
-                Rule::Adaptive(tol) => adaptive(&mut outer, w[0], w[1], tol),
+                Rule::Adaptive(tol) => {
+                    adaptive_intervals(&mut outer, &[w[0], w[1]], tol, outer_floor, 2000)
+                }
                 Rule::Fixed(..) => {
                     // q = a + (b − a) u(t), u = t²(3 − 2t): smooths the square roots at both ends
                     let (a, len) = (w[0], w[1] - w[0]);
