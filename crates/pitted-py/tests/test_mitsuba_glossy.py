@@ -240,7 +240,8 @@ def test_lobe_bounds_enclose_each_cell():
 def test_the_reference_is_the_public_model_less_its_two_lobe_word():
     """``_pitted.glossy_brdf`` without samples is the patterned closure the plugin evaluates;
     ``pitted.brdf`` evaluates the core's default, which replaces the closure's pure-lobe word
-    L→L→e by the exact one (README, "Glossy pits"): a change of a few 1e-4 here, not zero."""
+    L→L→e and its three-bounce words with a body bounce by the exact ones (README, "Glossy
+    pits"): a change of a few 1e-4 here, not zero."""
     import pitted
 
     ap, rho, cov, s, alpha, eta = SURFACES[0]

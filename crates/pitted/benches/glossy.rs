@@ -2,7 +2,7 @@
 //! baselines, same run; `brdf/oren_nayar`'s model and geometries' kind).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use pitted::brdf::glossy::{Glossy, GlossySurface};
+use pitted::brdf::glossy::{Closure, Glossy, GlossySurface};
 use pitted::{Brdf, Direction, Exact, OrenNayar, Surface};
 use std::hint::black_box;
 use std::time::Duration;
@@ -123,6 +123,23 @@ fn bench(c: &mut Criterion) {
             ))
         })
     });
+    // a new model's first evaluation: the two-lobe closure builds its three-bounce patterns then
+    // (on rayon's global pool), the patterned closure only the tables above
+    let (i0, e0) = g[3];
+    for (name, closure) in [
+        (
+            "new model + first eval, two-lobe (three-bounce patterns)",
+            Closure::TwoLobe,
+        ),
+        ("new model + first eval, patterned", Closure::Patterned),
+    ] {
+        tables.bench_function(name, |b| {
+            b.iter(|| {
+                let model = Glossy::new(glossy.clone()).with_closure(closure);
+                black_box(model.eval(&i0, &e0).total)
+            })
+        });
+    }
     // the patterned closure's inner product (two per evaluation, 2 × 205 per new (Ψ, α) in a fit)
     let lobe = pitted::brdf::glossy::LobeAlbedo::new(0.15, 1.5);
     let table = pitted::brdf::glossy::LandingTable::new(70f64.to_radians(), 0.15, 1.5, &lobe);

@@ -49,8 +49,8 @@ see ``table_accuracy`` and the README.
 **Glossy walls** (s > 0): ``coverage · ((1 − s) ρ G + s f_lobe + f_multiple) + (1 − coverage) ·
 ((1 − s) ρ/π + s f_GGX)`` with the lobe's exact single scattering ``f_lobe`` from a second table
 (:func:`lobe_table`), the interreflection ``f_multiple`` of the Rust core's patterned closure
-(the core's default, the two-lobe closure, adds its exact word L→L→e, ~8 ms per evaluation:
-too slow for a render; README, "Glossy pits"): the hybrid closure (lobe factors from :func:`lobe_albedos`) plus ``(1 − s) ρ s C``, C the
+(the core's default, the two-lobe closure, adds its exact word L→L→e, ~8 ms per evaluation,
+and its exact three-bounce words with a body bounce: too slow for a render; README, "Glossy pits"): the hybrid closure (lobe factors from :func:`lobe_albedos`) plus ``(1 − s) ρ s C``, C the
 one-body-bounce correction from a third table (:func:`correction_table`, the same grid; one cubic
 lookup serves both), and Mitsuba's ``roughconductor`` for the flat part. The lobe's cubic spline
 is confined to bounds from the neighbouring nodes (:func:`lobe_bounds`), so that it does not ring

@@ -27,7 +27,7 @@ use crate::Direction;
 use std::f64::consts::PI;
 
 /// Chebyshev nodes in θ ∈ [0, π/2].
-const THETA_NODES: usize = 10;
+pub(super) const THETA_NODES: usize = 10;
 /// Entry points: Gauss–Legendre nodes in r²/sin²Ψ and in the azimuth over [0, π] (the plane of
 /// incidence is a plane of symmetry).
 const RADIUS_NODES: usize = 6;
@@ -42,8 +42,8 @@ pub(crate) const RIM: f64 = 0.01;
 /// The landing pattern's resolution: tent functions at midpoints of PATTERN_T equal steps of the
 /// colatitude t ∈ [0, Ψ] of the landing point's normal, cosine harmonics 0..=PATTERN_N of its
 /// azimuth about the plane of incidence.
-const PATTERN_T: usize = 24;
-const PATTERN_N: usize = 16;
+pub(super) const PATTERN_T: usize = 24;
+pub(super) const PATTERN_N: usize = 16;
 
 /// `T(θ)` and `⟨A⟩_lit(θ)` of one pit (aperture Ψ, roughness α, index η) at Chebyshev nodes in θ,
 /// with the intermediate-bounce landing factor τ̄ and the moments of where the landed light lies
@@ -146,6 +146,13 @@ impl LandingTable {
     /// visible part is the arc `m·u_o ≥ −cos Ψ`, `u_o = 2 (n·o) o − n` (MATH.md §2), and
     /// `m·o = cos t cos θo + sin t sin θo cos(φ − φo)` on it (MATH.md §8).
     pub fn seen(&self, theta: f64, o: Vec3) -> f64 {
+        self.seen_in(&self.pattern, theta, o)
+    }
+
+    /// [`LandingTable::seen`] for another landing pattern with this table's θ nodes and layout
+    /// (rows by harmonic, PATTERN_N + 1 per node): `∫ V_o dμ(θ)` with μ(θ) the pattern's
+    /// interpolant at `theta` (radians) and `o` in the frame where the source's azimuth is 0.
+    pub(super) fn seen_in(&self, pattern: &[[f64; PATTERN_T]], theta: f64, o: Vec3) -> f64 {
         let weights = barycentric_weights(&self.thetas, &self.node_weights, theta);
         let v = visible_harmonics(self.aperture, &self.circles, o);
         // the inner product with each node's pattern (linear in the pattern, so the interpolant's
@@ -156,7 +163,7 @@ impl LandingTable {
             if wk == 0.0 {
                 continue;
             }
-            let node = self.pattern[k * (PATTERN_N + 1)..(k + 1) * (PATTERN_N + 1)].as_flattened();
+            let node = pattern[k * (PATTERN_N + 1)..(k + 1) * (PATTERN_N + 1)].as_flattened();
             let mut acc = [0.0; 8];
             let (nodes, views) = (node.chunks_exact(8), v.chunks_exact(8));
             let rest: f64 = nodes
@@ -173,6 +180,28 @@ impl LandingTable {
             total += wk * (acc.iter().sum::<f64>() + rest);
         }
         total
+    }
+
+    /// The θ nodes (radians) at which the table is computed.
+    pub(super) fn thetas(&self) -> &[f64] {
+        &self.thetas
+    }
+
+    /// The weights of the table's interpolant at `theta` (radians): a tabulated quantity's value
+    /// there is `Σ wₖ yₖ` over its values yₖ at the θ nodes.
+    pub(super) fn weights_at(&self, theta: f64) -> [f64; THETA_NODES] {
+        barycentric_weights(&self.thetas, &self.node_weights, theta)
+    }
+
+    /// The landing pattern of the lobe's first reflection: per θ node, its moments by harmonic
+    /// (row n of node k is `[k (PATTERN_N + 1) + n]`, over the tents j), per unit entering power.
+    pub(super) fn pattern(&self) -> &[[f64; PATTERN_T]] {
+        &self.pattern
+    }
+
+    /// The pit's aperture Ψ, radians.
+    pub(super) fn aperture(&self) -> f64 {
+        self.aperture
     }
 
     /// The patterned closure's correction of the hybrid closure for one pit of this table's
@@ -557,7 +586,7 @@ lane_op!(Div, div, /);
 /// The landing weight of the ray from the cavity point `x` along `o`: 1 if it meets the cavity
 /// (below the orifice plane z = 0), 0 if it leaves through the orifice, a linear ramp in the height
 /// of its next sphere point within [`RIM`] of the plane.
-fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
+pub(super) fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
     let q = sphere_exit(x, o, center);
     ((0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0), q)
 }
@@ -568,7 +597,7 @@ fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
 /// midpoints, constant beyond the outer ones, so the deposit is continuous in m), times
 /// `cos(n φ)` of its azimuth.
 #[inline]
-fn tent(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
+pub(super) fn tent(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
     let z = mz.clamp(-1.0, 1.0);
     let t = z.acos();
     let st = (1.0 - z * z).sqrt();
@@ -587,7 +616,7 @@ fn tent(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
 /// `cos((n + 4)φ) = 2 cos(4φ) cos(nφ) − cos((n − 4)φ)`, four independent chains (a quarter of the
 /// one-step recurrence's dependent latency; it is on the landing table's hot path).
 #[inline]
-fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
+pub(super) fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
     let mut c = [0.0; PATTERN_N + 1];
     let c2 = 2.0 * c1 * c1 - 1.0;
     let c3 = 2.0 * c1 * c2 - c1;

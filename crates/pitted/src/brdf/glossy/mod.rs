@@ -8,6 +8,7 @@ mod multiple;
 mod pathtrace;
 mod single;
 mod sum;
+mod three_bounce;
 mod wall;
 
 pub use chords::mirror_pit_chains;
@@ -89,7 +90,8 @@ impl GlossySurface {
 /// tolerance 1e-10) plus the two-lobe closure of the multiple scattering ([`Closure::TwoLobe`]:
 /// [`LandingTable`]'s landing fractions for every path with a body bounce, its landing pattern for
 /// the one-body-bounce words L→B→e and B→L→e exactly, the pure-lobe two-bounce word L→L→e by a
-/// cubature that resolves both lobes, the lobe's albedos for the longer pure-lobe chains); for
+/// cubature that resolves both lobes, the three-bounce words with a body bounce from landing
+/// patterns of two reflections, the lobe's albedos for the longer pure-lobe chains); for
 /// mirror walls (α = 0) the pure-specular chains of every order exactly by
 /// the chord geometry ([`mirror_pit_chains`]), the closure only for paths with a diffuse bounce
 /// (MATH.md §8). `eval`
@@ -103,6 +105,9 @@ pub struct Glossy {
     tol: f64,
     fixed: bool,
     closure: Closure,
+    /// The exact three-bounce words' landing patterns of the aperture nodes (the two-lobe
+    /// closure's; built at its first evaluation, tens of milliseconds per pit).
+    three_bounce: std::sync::OnceLock<Vec<Option<three_bounce::ThreeBounce>>>,
 }
 
 /// How [`Glossy`] closes the multiple scattering of rough glossy walls (MATH.md §8).
@@ -110,7 +115,10 @@ pub struct Glossy {
 pub enum Closure {
     /// The two-lobe closure (the default): the patterned closure with the pure-lobe two-bounce
     /// word L→L→e exact, a 4-D cubature over the chords in which both lobes are resolved
-    /// (MATH.md §8, "The two-lobe word"; ~1e-3 of the word, a few ms per evaluation).
+    /// (MATH.md §8, "The two-lobe word"; ~1e-3 of the word, a few ms per evaluation), and the
+    /// three-bounce words with a body bounce (B→L→B, B→L→L, L→B→L, L→L→B) from landing patterns
+    /// of two reflections (MATH.md §8, "The three-bounce words"; ~1.5 % of each word, built in
+    /// tens of milliseconds at the first evaluation).
     TwoLobe,
     /// The patterned closure (the fits' closure): the hybrid closure with the one-body-bounce words
     /// L→B→e and B→L→e exact (the landing pattern of the lobe's first reflection seen through the
@@ -153,6 +161,7 @@ impl Glossy {
             tol: 1e-10,
             fixed: false,
             closure: Closure::TwoLobe,
+            three_bounce: std::sync::OnceLock::new(),
         }
     }
     /// The same model with the fixed Gauss–Legendre cubature the fits use (MATH.md §8: within
@@ -244,6 +253,16 @@ impl Glossy {
                 if self.exact_pair() {
                     words[WORD_CLASSES.iter().position(|&c| c == "LL").unwrap_or(3)] =
                         s * s * self.lobe_pair(aperture, i, e);
+                    if let Some(three) = self.three_bounce(k) {
+                        if i.z > 0.0 && e.z > 0.0 {
+                            let exact = three.words(t, body, s, i, e);
+                            for (name, v) in ["BLB", "BLL", "LBL", "LLB"].iter().zip(exact) {
+                                if let Some(c) = WORD_CLASSES.iter().position(|c| c == name) {
+                                    words[c] = v;
+                                }
+                            }
+                        }
+                    }
                 }
                 for (o, v) in out.iter_mut().zip(words) {
                     *o += cov * w * v;
@@ -266,6 +285,69 @@ impl Glossy {
         let (alpha, ior, rule) = (wall.roughness(), wall.ior(), lobe_pair::PAIR_RULE);
         0.5 * (lobe_pair::lobe_lobe(aperture, alpha, ior, i, e, rule)
             + lobe_pair::lobe_lobe(aperture, alpha, ior, e, i, rule))
+    }
+
+    /// The exact three-bounce words' patterns of aperture node `k` (none without a landing table).
+    fn three_bounce(&self, k: usize) -> Option<&three_bounce::ThreeBounce> {
+        let wall = &self.surface.wall;
+        self.three_bounce
+            .get_or_init(|| {
+                self.landing
+                    .iter()
+                    .map(|t| {
+                        t.as_ref().map(|t| {
+                            three_bounce::ThreeBounce::new(
+                                t,
+                                wall.roughness(),
+                                wall.ior(),
+                                &self.lobe,
+                            )
+                        })
+                    })
+                    .collect()
+            })
+            .get(k)
+            .and_then(Option::as_ref)
+    }
+
+    /// The exact three-bounce words with a body bounce (B→L→B, B→L→L, L→B→L, L→L→B) less the
+    /// closure's, for aperture node `k` with landing table `table`, sr⁻¹ (0 at or below the
+    /// horizon, where the closure's words are kept).
+    fn three_bounce_correction(
+        &self,
+        k: usize,
+        table: &LandingTable,
+        aperture: f64,
+        i: crate::geometry::Vec3,
+        e: crate::geometry::Vec3,
+    ) -> f64 {
+        let Some(three) = self.three_bounce(k) else {
+            return 0.0;
+        };
+        if i.z <= 0.0 || e.z <= 0.0 {
+            return 0.0;
+        }
+        let wall = &self.surface.wall;
+        let (s, body) = (wall.specular(), (1.0 - wall.specular()) * wall.albedo());
+        let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+        let closure = multiple::hybrid_words(
+            aperture,
+            body,
+            s,
+            (table.landing(ti), table.landing(te), table.intermediate()),
+            (
+                table.reflected(ti),
+                table.reflected(te),
+                self.lobe.hemispherical(),
+            ),
+        );
+        let exact = three.words(table, body, s, i, e);
+        // hybrid_words' indices of B→L→B, B→L→L, L→B→L, L→L→B (WORD_CLASSES)
+        [6, 7, 9, 10]
+            .iter()
+            .zip(exact)
+            .map(|(&c, v)| v - closure[c])
+            .sum()
     }
 
     /// Whether L→L→e is the exact word: the two-lobe closure, rough walls, and not the fits'
@@ -307,10 +389,12 @@ impl Glossy {
                                             aperture, body, s, t, i, e,
                                         );
                                     if self.exact_pair() {
-                                        // the closure's L→L→e replaced by the exact word
+                                        // the closure's L→L→e and three-bounce words with a
+                                        // body bounce replaced by the exact words
                                         patterned
                                             - multiple::lobe_lobe_closure(aperture, s, t, i, e)
                                             + s * s * self.lobe_pair(aperture, i, e)
+                                            + self.three_bounce_correction(k, t, aperture, i, e)
                                     } else {
                                         patterned
                                     }

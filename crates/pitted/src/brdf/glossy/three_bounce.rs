@@ -1,0 +1,439 @@
+//! The three-bounce words with a body bounce, exactly (MATH.md §8, "The three-bounce words"):
+//! L→B→L, L→L→B, B→L→L and B→L→B, which the closures approximate by spreading landed light
+//! uniformly over the wall.
+//!
+//! - **L→B→L** is a bilinear form of two first-reflection landing patterns. The body bounce
+//!   between the lobes emits Lambertian light, so the viewer's lobe sees it through the landing
+//!   pattern of its own (reversed) first reflection, by reciprocity:
+//!   `f = b s² sin²Ψ ∫ ρ_i ρ_e dA` with ρ the patterns' densities on the unit sphere (their L²
+//!   projections on the tents × cosine harmonics in which they are stored, through the Gram
+//!   matrix of the tents). The two factors come from different rules (the [`LandingTable`]'s
+//!   and a finer set of entry points here), averaged over both assignments: one rule on both
+//!   sides would integrate its own clustering, which at i = e, where the first reflection
+//!   focuses (on the pole of a hemisphere), put the word 15 % high.
+//! - **L→L→B** (and B→L→L, its reciprocal) is `b s² ∫ V_e dμ_LL / (π cos θo)`: the landing
+//!   pattern μ_LL of two lobe reflections, seen through the last body bounce as in
+//!   [`LandingTable::seen`]. The rays of the first reflection are followed to where they land
+//!   and reflected there by the lobe again.
+//! - **B→L→B** is `b² s ∫ V_e dμ_BL / (π cos θo)` with μ_BL the landing pattern of a body bounce
+//!   followed by a lobe reflection. The body's emission from any cavity point irradiates the
+//!   whole sphere uniformly (MATH.md §2), so the lobe's points are uniform on the cavity,
+//!   independent of where the light entered, with the light arriving from the lit point.
+//!
+//! Both new patterns are fixed product rules (entry points × wall points or rays × visible
+//! normals) at the landing table's θ nodes, in its layout; deterministic, built once per pit.
+
+use super::landing::{cos_multiples, tent, LandingTable, PATTERN_N, PATTERN_T, RIM, THETA_NODES};
+use super::multiple::LobeAlbedo;
+use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals};
+use crate::geometry::{sphere_exit, Vec3};
+use crate::quadrature::gauss_legendre;
+use std::f64::consts::PI;
+
+/// Entry points on the orifice: Gauss–Legendre in r²/sin²Ψ and in the azimuth over [0, π] (the
+/// plane of incidence is a plane of symmetry).
+const ENTRY_RADII: usize = 4;
+const ENTRY_AZIMUTHS: usize = 6;
+/// Visible normals per lobe reflection: Gauss–Legendre in u₀, midpoint in the periodic u₁.
+const LOBE_U0: usize = 12;
+const LOBE_U1: usize = 6;
+/// Wall points of the body's uniform irradiance: Gauss–Legendre in cos t over [cos Ψ, 1],
+/// midpoint in the azimuth over [0, 2π).
+const WALL_COS: usize = 6;
+const WALL_AZIMUTHS: usize = 12;
+/// Entry points of L→B→L's own first-reflection pattern: its square is integrated, so the rings
+/// that each entry radius lands must overlap even for sharp lobes (module docs).
+const OVERLAP_RADII: usize = 24;
+const OVERLAP_AZIMUTHS: usize = 12;
+const OVERLAP_U: usize = 8;
+
+/// The two landing patterns of one pit (module docs), per unit entering power and without the
+/// weights s and b: rows by harmonic, PATTERN_N + 1 per θ node of the pit's [`LandingTable`]
+/// (its layout, for [`LandingTable::seen_in`]); and the first pattern's duals `M⁻¹ μ` (M the
+/// tents' Gram matrix on the sphere) for L→B→L.
+#[derive(Clone, Debug)]
+pub(crate) struct ThreeBounce {
+    lobe_lobe: Vec<[f64; PATTERN_T]>,
+    body_lobe: Vec<[f64; PATTERN_T]>,
+    single: Vec<[f64; PATTERN_T]>,
+    dual: Vec<[f64; PATTERN_T]>,
+    table_dual: Vec<[f64; PATTERN_T]>,
+}
+
+/// One θ node's landing pattern, rows by harmonic.
+type Patterns = Vec<[f64; PATTERN_T]>;
+
+/// A lobe's rule of visible normals: `(p1, q1, r, sin φ, weight)` ([`VisibleNormals::at`]).
+type LobeRule = Vec<(f64, f64, f64, f64, f64)>;
+
+/// Gauss–Legendre on [0, 1]: `(x, weight)`.
+fn unit_rule(n: usize) -> Vec<(f64, f64)> {
+    gauss_legendre(n)
+        .into_iter()
+        .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
+        .collect()
+}
+
+/// The product rule of `n0` × `n1` visible normals (Gauss–Legendre in u₀, midpoint in u₁).
+fn lobe_rule(n0: usize, n1: usize) -> LobeRule {
+    let mut rule = Vec::with_capacity(n0 * n1);
+    for (u0, w0) in unit_rule(n0) {
+        for k in 0..n1 {
+            let phi = 2.0 * PI * (k as f64 + 0.5) / n1 as f64;
+            let (r, p1) = (u0.sqrt(), u0.sqrt() * phi.cos());
+            let q1 = (1.0 - p1 * p1).max(0.0).sqrt();
+            rule.push((p1, q1, r, phi.sin(), w0 / n1 as f64));
+        }
+    }
+    rule
+}
+
+/// What one lobe reflection needs besides the point: the lobe, its albedo and its rule.
+struct Lobe<'a> {
+    alpha: f64,
+    ior: f64,
+    albedo: &'a LobeAlbedo,
+    rule: &'a LobeRule,
+}
+
+impl Lobe<'_> {
+    /// The lobe's reflection at the cavity point `x` (inward unit normal m) of light arriving from
+    /// the unit direction `d` (towards the source, m·d > 0): appends to `out` the rays that land on
+    /// the wall, `(power, landing point, direction)`, the power per unit incident power (the
+    /// rule's landed fraction of the reflection times the lobe's directional albedo `A(m·d)`, as
+    /// in the landing table) times the landing ramp of [`RIM`].
+    fn reflect(&self, x: Vec3, m: Vec3, d: Vec3, out: &mut Vec<(f64, Vec3, Vec3)>) {
+        let cos_in = m.dot(d);
+        if cos_in <= 0.0 {
+            return;
+        }
+        let (b, c) = m.orthonormal_pair();
+        let normals = VisibleNormals::new(Vec3::new(d.dot(b), d.dot(c), cos_in), self.alpha);
+        let start = out.len();
+        let mut total = 0.0;
+        for &(p1, q1, r, sin_phi, w) in self.rule {
+            let hl = normals.at(p1, q1, r, sin_phi);
+            let h = b * hl.x + c * hl.y + m * hl.z;
+            let dh = d.dot(h);
+            if dh <= 0.0 {
+                continue;
+            }
+            let o = h * (2.0 * dh) - d;
+            let co = m.dot(o);
+            if co <= 0.0 {
+                continue;
+            }
+            let g = w * fresnel_dielectric(dh, self.ior) * smith_g1(co, self.alpha);
+            total += g;
+            // the chord from x (unit sphere, centre − x = m) along o ends at x + 2 (m·o) o
+            let q = x + o * (2.0 * co);
+            let landed = (0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0);
+            if landed > 0.0 {
+                out.push((g * landed, q, o));
+            }
+        }
+        if total > 0.0 {
+            let scale = self.albedo.directional(cos_in) / total;
+            out[start..].iter_mut().for_each(|r| r.0 *= scale);
+        }
+    }
+}
+
+/// Adds `weight` landed where the wall normal is `m` to one θ node's pattern (rows by harmonic).
+fn deposit(rows: &mut [[f64; PATTERN_T]], per_step: f64, m: Vec3, weight: f64) {
+    let (j, frac, cphi) = tent(per_step, m.x, m.z);
+    for (row, c) in rows.iter_mut().zip(cos_multiples(cphi)) {
+        row[j] += weight * (1.0 - frac) * c;
+        row[j + 1] += weight * frac * c;
+    }
+}
+
+impl ThreeBounce {
+    /// The patterns of the pit of `table` (its aperture and θ nodes) with a lobe of roughness
+    /// `alpha` > 0 and index `ior`, whose directional albedo is `lobe`.
+    pub(crate) fn new(
+        table: &LandingTable,
+        alpha: f64,
+        ior: f64,
+        lobe: &LobeAlbedo,
+    ) -> ThreeBounce {
+        let aperture = table.aperture();
+        let rules = (lobe_rule(LOBE_U0, LOBE_U1), lobe_rule(OVERLAP_U, OVERLAP_U));
+        let node = |&theta: &f64| patterns_at(aperture, theta, alpha, ior, lobe, &rules);
+        #[cfg(feature = "parallel")]
+        let nodes: Vec<(Patterns, Patterns, Patterns)> = {
+            use rayon::prelude::*;
+            table.thetas().par_iter().map(node).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let nodes: Vec<(Patterns, Patterns, Patterns)> = table.thetas().iter().map(node).collect();
+        let (mut lobe_lobe, mut body_lobe, mut single) = (Vec::new(), Vec::new(), Vec::new());
+        for (ll, bl, l) in nodes {
+            lobe_lobe.extend(ll);
+            body_lobe.extend(bl);
+            single.extend(l);
+        }
+        let gram = TentGram::new(aperture);
+        let dual = single.iter().map(|row| gram.solve(row)).collect();
+        let table_dual = table.pattern().iter().map(|row| gram.solve(row)).collect();
+        ThreeBounce {
+            lobe_lobe,
+            body_lobe,
+            single,
+            dual,
+            table_dual,
+        }
+    }
+
+    /// The exact words `[B→L→B, B→L→L, L→B→L, L→L→B]` of one pit (the order of
+    /// [`super::WORD_CLASSES`]), sr⁻¹, for the body's albedo `body` = (1 − s)ρ and the weight `s`,
+    /// unit `i`, `e` in the frame where the source's azimuth is 0, both above the horizon.
+    /// B→L→B is the mean of its two reciprocal forms (the rule is not symmetric in i and e).
+    pub(crate) fn words(
+        &self,
+        table: &LandingTable,
+        body: f64,
+        s: f64,
+        i: Vec3,
+        e: Vec3,
+    ) -> [f64; 4] {
+        let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+        let i_from_e = seen_from_exitant(i, e);
+        let seen = |pattern: &[[f64; PATTERN_T]]| {
+            (
+                table.seen_in(pattern, ti, e) / (PI * e.z),
+                table.seen_in(pattern, te, i_from_e) / (PI * i.z),
+            )
+        };
+        let (llb, bll) = seen(&self.lobe_lobe);
+        let (blb, blb_reversed) = seen(&self.body_lobe);
+        let sin2 = table.aperture().sin().powi(2);
+        let lbl = sin2 * self.overlap(table, ti, te, e);
+        [
+            body * body * s * 0.5 * (blb + blb_reversed),
+            body * s * s * bll,
+            body * s * s * lbl,
+            body * s * s * llb,
+        ]
+    }
+
+    /// `∫ ρ_i ρ_e dA` of the first reflection's landing densities from θi and θo, the second
+    /// turned to the exitant azimuth: `Σₙ cos(n φo)/Nₙ μ_i,n · M⁻¹ μ_e,n` (N₀ = 2π, Nₙ = π).
+    fn overlap(&self, table: &LandingTable, ti: f64, te: f64, e: Vec3) -> f64 {
+        let (wi, we) = (table.weights_at(ti), table.weights_at(te));
+        let interpolate = |rows: &[[f64; PATTERN_T]], w: &[f64; THETA_NODES]| {
+            let mut out = [[0.0; PATTERN_T]; PATTERN_N + 1];
+            for (k, &wk) in w.iter().enumerate() {
+                if wk == 0.0 {
+                    continue;
+                }
+                let node = &rows[k * (PATTERN_N + 1)..(k + 1) * (PATTERN_N + 1)];
+                for (o, r) in out.iter_mut().zip(node) {
+                    o.iter_mut().zip(r).for_each(|(a, b)| *a += wk * b);
+                }
+            }
+            out
+        };
+        let (mu_a, dual_b) = (
+            interpolate(table.pattern(), &wi),
+            interpolate(&self.dual, &we),
+        );
+        let (mu_b, dual_a) = (
+            interpolate(&self.single, &wi),
+            interpolate(&self.table_dual, &we),
+        );
+        let se = (e.x * e.x + e.y * e.y).sqrt();
+        let cphi = if se > 0.0 { e.x / se } else { 1.0 };
+        let harmonics = cos_multiples(cphi);
+        (0..=PATTERN_N)
+            .map(|n| {
+                let norm = if n == 0 { 2.0 * PI } else { PI };
+                let ab: f64 = mu_a[n].iter().zip(&dual_b[n]).map(|(a, b)| a * b).sum();
+                let ba: f64 = mu_b[n].iter().zip(&dual_a[n]).map(|(a, b)| a * b).sum();
+                let dot = 0.5 * (ab + ba);
+                harmonics[n] / norm * dot
+            })
+            .sum()
+    }
+}
+
+/// The incident direction in the frame where the exitant's azimuth is 0 (at azimuth −Δφ: the
+/// patterns are symmetric about their plane of incidence, so the sign does not matter).
+fn seen_from_exitant(i: Vec3, e: Vec3) -> Vec3 {
+    let e_perp = (e.x * e.x + e.y * e.y).sqrt();
+    if e_perp > 0.0 {
+        let si = (1.0 - i.z * i.z).max(0.0).sqrt();
+        Vec3::new(si * e.x / e_perp, si * e.y / e_perp, i.z)
+    } else {
+        i
+    }
+}
+
+/// The patterns `(μ_LL, μ_BL)` at one θ node (module docs), rows by harmonic.
+fn patterns_at(
+    aperture: f64,
+    theta: f64,
+    alpha: f64,
+    ior: f64,
+    albedo: &LobeAlbedo,
+    (rule, fine): &(LobeRule, LobeRule),
+) -> (Patterns, Patterns, Patterns) {
+    let (st, ct) = theta.sin_cos();
+    let d = Vec3::new(st, 0.0, ct.max(1e-9)).normalized();
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let per_step = PATTERN_T as f64 / aperture;
+    let lobe = Lobe {
+        alpha,
+        ior,
+        albedo,
+        rule,
+    };
+    let mut lobe_lobe = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
+    let mut body_lobe = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
+    // the body's wall points: uniform on the cavity, area weights (total 4π sin²(Ψ/2))
+    let mut wall = Vec::with_capacity(WALL_COS * WALL_AZIMUTHS);
+    let cp = aperture.cos();
+    for (x, w) in unit_rule(WALL_COS) {
+        let z = cp + (1.0 - cp) * x;
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        for k in 0..WALL_AZIMUTHS {
+            let phi = 2.0 * PI * (k as f64 + 0.5) / WALL_AZIMUTHS as f64;
+            let m = Vec3::new(r * phi.cos(), r * phi.sin(), z);
+            wall.push((m, (1.0 - cp) * w * 2.0 * PI / WALL_AZIMUTHS as f64));
+        }
+    }
+    let (mut first, mut second) = (Vec::new(), Vec::new());
+    for (t, wt) in unit_rule(ENTRY_RADII) {
+        let r = aperture.sin() * t.sqrt();
+        for (a, wa) in unit_rule(ENTRY_AZIMUTHS) {
+            let (sa, ca) = (PI * a).sin_cos();
+            let x = sphere_exit(Vec3::new(r * ca, r * sa, 0.0), -d, center);
+            let m = (center - x).normalized();
+            if m.dot(d) <= 0.0 {
+                continue;
+            }
+            let w_entry = wt * wa;
+            // L→L: the first reflection's landed rays reflected again where they land
+            first.clear();
+            lobe.reflect(x, m, d, &mut first);
+            for &(w1, q, o) in &first {
+                second.clear();
+                lobe.reflect(q, (center - q).normalized(), -o, &mut second);
+                for &(w2, q2, _) in &second {
+                    deposit(&mut lobe_lobe, per_step, center - q2, w_entry * w1 * w2);
+                }
+            }
+            // B→L: the body's emission from x (albedo 1) irradiates the sphere uniformly, with
+            // 1/(4π) of the power per unit area; the lobe reflects it where it arrives
+            for &(m2, area) in &wall {
+                let p2 = center - m2;
+                let towards = x - p2;
+                let len = towards.norm();
+                if len < 1e-12 {
+                    continue;
+                }
+                second.clear();
+                lobe.reflect(p2, m2, towards * (1.0 / len), &mut second);
+                let w = w_entry * area / (4.0 * PI);
+                for &(w2, q2, _) in &second {
+                    deposit(&mut body_lobe, per_step, center - q2, w * w2);
+                }
+            }
+        }
+    }
+    // L→B→L: the first reflection alone, from a finer set of entry points and normals
+    let lobe = Lobe { rule: fine, ..lobe };
+    let mut single = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
+    for (t, wt) in unit_rule(OVERLAP_RADII) {
+        let r = aperture.sin() * t.sqrt();
+        for (a, wa) in unit_rule(OVERLAP_AZIMUTHS) {
+            let (sa, ca) = (PI * a).sin_cos();
+            let x = sphere_exit(Vec3::new(r * ca, r * sa, 0.0), -d, center);
+            let m = (center - x).normalized();
+            first.clear();
+            lobe.reflect(x, m, d, &mut first);
+            for &(w1, q, _) in &first {
+                deposit(&mut single, per_step, center - q, wt * wa * w1);
+            }
+        }
+    }
+    (lobe_lobe, body_lobe, single)
+}
+
+/// The Gram matrix `M_jk = ∫ τ_j τ_k sin t dt` over t ∈ [0, Ψ] of the landing pattern's tents τ
+/// in the colatitude (linear between the step midpoints, constant beyond the outer ones), which
+/// is tridiagonal: its diagonal and its first off-diagonal.
+struct TentGram {
+    diagonal: [f64; PATTERN_T],
+    off: [f64; PATTERN_T],
+}
+
+impl TentGram {
+    fn new(aperture: f64) -> TentGram {
+        let step = aperture / PATTERN_T as f64;
+        let mid = |j: usize| (j as f64 + 0.5) * step;
+        let rule = unit_rule(8);
+        let integral = |a: f64, b: f64, f: &dyn Fn(f64) -> f64| -> f64 {
+            rule.iter()
+                .map(|&(x, w)| {
+                    let t = a + (b - a) * x;
+                    (b - a) * w * f(t) * t.sin()
+                })
+                .sum()
+        };
+        let (mut diagonal, mut off) = ([0.0; PATTERN_T], [0.0; PATTERN_T]);
+        // the flat ends
+        diagonal[0] += integral(0.0, mid(0), &|_| 1.0);
+        diagonal[PATTERN_T - 1] += integral(mid(PATTERN_T - 1), aperture, &|_| 1.0);
+        // between midpoints j and j + 1: τ_j = 1 − u, τ_{j+1} = u
+        for j in 0..PATTERN_T - 1 {
+            let (a, b) = (mid(j), mid(j + 1));
+            let u = |t: f64| (t - a) / (b - a);
+            diagonal[j] += integral(a, b, &|t| (1.0 - u(t)).powi(2));
+            diagonal[j + 1] += integral(a, b, &|t| u(t).powi(2));
+            off[j] += integral(a, b, &|t| u(t) * (1.0 - u(t)));
+        }
+        TentGram { diagonal, off }
+    }
+
+    /// `M⁻¹ y` (the Thomas algorithm; M is symmetric positive definite and diagonally dominant).
+    fn solve(&self, y: &[f64; PATTERN_T]) -> [f64; PATTERN_T] {
+        let n = PATTERN_T;
+        let (mut c, mut x) = ([0.0; PATTERN_T], [0.0; PATTERN_T]);
+        c[0] = self.off[0] / self.diagonal[0];
+        x[0] = y[0] / self.diagonal[0];
+        for j in 1..n {
+            let den = self.diagonal[j] - self.off[j - 1] * c[j - 1];
+            c[j] = self.off[j] / den;
+            x[j] = (y[j] - self.off[j - 1] * x[j - 1]) / den;
+        }
+        for j in (0..n - 1).rev() {
+            x[j] -= c[j] * x[j + 1];
+        }
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Gram matrix against the sphere's area: the tents are a partition of unity, so
+    /// `Σ_jk M_jk = ∫₀^Ψ sin t dt = 1 − cos Ψ`, and `M⁻¹ (M 1) = 1`.
+    #[test]
+    fn tent_gram_is_the_cap_area_and_inverts() {
+        for psi in [0.3f64, 1.0, PI / 2.0] {
+            let g = TentGram::new(psi);
+            let total: f64 =
+                g.diagonal.iter().sum::<f64>() + 2.0 * g.off[..PATTERN_T - 1].iter().sum::<f64>();
+            assert!((total - (1.0 - psi.cos())).abs() < 1e-13, "{total}");
+            let y: [f64; PATTERN_T] = std::array::from_fn(|j| {
+                g.diagonal[j]
+                    + if j > 0 { g.off[j - 1] } else { 0.0 }
+                    + if j + 1 < PATTERN_T { g.off[j] } else { 0.0 }
+            });
+            let x = g.solve(&y);
+            assert!(x.iter().all(|v| (v - 1.0).abs() < 1e-11), "{x:?}");
+        }
+    }
+}

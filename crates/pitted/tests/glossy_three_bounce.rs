@@ -1,0 +1,189 @@
+//! The two-lobe closure's exact three-bounce words with a body bounce (MATH.md §8, "The
+//! three-bounce words"): B→L→B, B→L→L, L→B→L and L→L→B against a brute-force Monte Carlo over
+//! triples of wall points written here, against the path tracer's word split, and the model's
+//! reciprocity with them.
+
+use pitted::brdf::glossy::{Closure, Glossy, GlossyPathTrace, GlossySurface, Wall, WORD_CLASSES};
+use pitted::{ApertureDistribution, Brdf, Direction, Surface, Vec3};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use std::f64::consts::PI;
+
+/// The words this file checks, in the order of [`WORD_CLASSES`] (first letter = first bounce).
+const WORDS: [&str; 4] = ["BLB", "BLL", "LBL", "LLB"];
+
+fn dir(theta_deg: f64, phi_deg: f64) -> Direction {
+    Direction::from_degrees(theta_deg, phi_deg).unwrap()
+}
+
+/// A pit of aperture `psi` degrees (coverage 1) with the blend wall (ρ, s, α, η = 1.5).
+fn pit(rho: f64, psi: f64, s: f64, alpha: f64) -> GlossySurface {
+    let surface = Surface::new(rho, 1.0, ApertureDistribution::Single(psi.to_radians())).unwrap();
+    GlossySurface::new(surface, s, alpha, 1.5).unwrap()
+}
+
+/// The model's words [`WORDS`], sr⁻¹.
+fn model_words(g: &GlossySurface, i: &Direction, e: &Direction) -> [f64; 4] {
+    let words = Glossy::new(g.clone()).multiple_by_word(i, e);
+    WORDS.map(|w| words[WORD_CLASSES.iter().position(|&c| c == w).unwrap()])
+}
+
+/// The words [`WORDS`] by brute force, `(mean, standard error)` each: triples of wall points,
+/// the first where a ray entering the orifice uniformly from i first meets the wall (so that it
+/// is distributed as the irradiance `m·i` on the lit cavity), the last likewise from e, the
+/// middle one uniform on the cavity (unit sphere, centre at height cos Ψ above the orifice
+/// plane); each bounce the wall's body `(1 − s)ρ/π` or lobe `s f_lobe` as the word says, and
+/// the étendue `cos γ₁ cos γ₂ / r²` of each chord spelled out.
+fn brute_force(
+    (rho, psi, s, alpha): (f64, f64, f64, f64),
+    i: &Direction,
+    e: &Direction,
+    n: usize,
+    seed: u64,
+) -> [(f64, f64); 4] {
+    let wall = Wall::new(rho, 1.0, alpha, 1.5).unwrap();
+    let body = (1.0 - s) * rho / PI;
+    let psi = psi.to_radians();
+    let (sp, cp) = psi.sin_cos();
+    let centre = Vec3::new(0.0, 0.0, cp);
+    let (i, e) = (i.vector(), e.vector());
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    // the far intersection of the ray p − t w (t > 0) with the unit sphere about the centre
+    let first_hit = |w: Vec3, rng: &mut Pcg64Mcg| {
+        let (r, ph) = (
+            sp * rng.random::<f64>().sqrt(),
+            2.0 * PI * rng.random::<f64>(),
+        );
+        let p = Vec3::new(r * ph.cos(), r * ph.sin(), 0.0);
+        let q = p - centre;
+        let b = q.dot(w);
+        let t = b + (b * b - q.dot(q) + 1.0).sqrt();
+        let x = p - w * t;
+        (x, centre - x)
+    };
+    let (mut s1, mut s2) = ([0.0; 4], [0.0; 4]);
+    for _ in 0..n {
+        let (p1, m1) = first_hit(i, &mut rng);
+        let (p3, m3) = first_hit(e, &mut rng);
+        let z = 1.0 - rng.random::<f64>() * (1.0 - cp);
+        let ph = 2.0 * PI * rng.random::<f64>();
+        let rz = (1.0 - z * z).max(0.0).sqrt();
+        let m2 = Vec3::new(rz * ph.cos(), rz * ph.sin(), z);
+        let p2 = centre - m2;
+        let etendue = |p: Vec3, mp: Vec3, q: Vec3, mq: Vec3| {
+            let chord = q - p;
+            let r2 = chord.dot(chord);
+            let d = chord * (1.0 / r2.sqrt());
+            (d, (mp.dot(d) * -mq.dot(d)).max(0.0) / r2)
+        };
+        let (d12, g12) = etendue(p1, m1, p2, m2);
+        let (d23, g23) = etendue(p2, m2, p3, m3);
+        let first = [body, s * wall.lobe(m1, i, d12)];
+        let middle = [body, s * wall.lobe(m2, -d12, d23)];
+        let last = [body, s * wall.lobe(m3, -d23, e)];
+        for (k, w) in WORDS.iter().enumerate() {
+            let lobe = |j: usize| usize::from(w.as_bytes()[j] == b'L');
+            let x = first[lobe(0)] * middle[lobe(1)] * last[lobe(2)] * g12 * g23;
+            s1[k] += x;
+            s2[k] += x * x;
+        }
+    }
+    // the densities: (m·i)/(π sin²Ψ cos θi) of the first point, likewise of the last, and
+    // 1/(2π (1 − cos Ψ)) of the middle; the orifice π sin²Ψ and cos θi cos θo normalise
+    let k = PI * sp * sp * 2.0 * PI * (1.0 - cp);
+    std::array::from_fn(|w| {
+        let mean = s1[w] / n as f64;
+        let se = ((s2[w] / n as f64 - mean * mean) / n as f64).sqrt();
+        (k * mean, k * se)
+    })
+}
+
+#[test]
+fn three_bounce_words_match_brute_force_triples_of_wall_points() {
+    // broad lobes, where uniform triples converge; the rules' own error is up to 1.5 % of a word
+    for (k, &(wall, ti, to, po)) in [
+        ((0.8, 70.0, 0.5, 0.4), 40.0, 30.0, 120.0),
+        ((0.9, 90.0, 0.5, 0.5), 0.0, 50.0, 0.0),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let (i, e) = (dir(ti, 0.0), dir(to, po));
+        let got = model_words(&pit(wall.0, wall.1, wall.2, wall.3), &i, &e);
+        let want = brute_force(wall, &i, &e, 6_000_000, 21 + k as u64);
+        for (w, (x, (m, se))) in WORDS.iter().zip(got.iter().zip(want)) {
+            assert!(
+                (x - m).abs() < 4.0 * se + 2.5e-2 * m,
+                "{wall:?} {ti}→{to},{po} {w}: model {x:e}, brute force {m:e} ± {se:e}"
+            );
+            assert!(se < 0.02 * m, "the test's noise in {w}: {se:e} of {m:e}");
+        }
+    }
+}
+
+#[test]
+fn three_bounce_words_match_the_path_tracers_words() {
+    // sharper lobes than brute force can reach, off the plane of incidence and near grazing
+    for (k, &(wall, ti, to, po)) in [
+        ((0.9, 60.0, 0.5, 0.1), 50.0, 40.0, 100.0),
+        ((0.7, 90.0, 0.8, 0.2), 70.0, 60.0, 180.0),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let g = pit(wall.0, wall.1, wall.2, wall.3);
+        let (i, e) = (dir(ti, 0.0), dir(to, po));
+        let got = model_words(&g, &i, &e);
+        let est = GlossyPathTrace::new(g, 200_000, 60 + k as u64)
+            .unwrap()
+            .estimate_by_word(&i, &e);
+        for (w, x) in WORDS.iter().zip(got) {
+            let (m, se) = est.classes[WORD_CLASSES.iter().position(|c| c == w).unwrap()];
+            assert!(
+                (x - m).abs() < 4.0 * se + 2e-2 * m,
+                "{wall:?} {ti}→{to},{po} {w}: model {x:e}, path tracer {m:e} ± {se:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn three_bounce_words_keep_the_model_reciprocal() {
+    let model = Glossy::new(pit(0.8, 75.0, 0.6, 0.15));
+    for &(ti, to, po) in &[(20.0, 50.0, 30.0), (65.0, 40.0, 160.0), (80.0, 75.0, 95.0)] {
+        let (i, e) = (dir(ti, 0.0), dir(to, po));
+        let a = model.eval(&i, &e).total;
+        let b = model.eval(&dir(to, po), &dir(ti, 0.0)).total;
+        assert!((a - b).abs() <= 1e-12 * a, "{ti}→{to},{po}: {a} vs {b}");
+        // B→L→L is L→L→B reversed; B→L→B and L→B→L are their own reverses
+        let (w, r) = (
+            model.multiple_by_word(&i, &e),
+            model.multiple_by_word(&e, &i),
+        );
+        let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name).unwrap();
+        for (x, y) in [("BLL", "LLB"), ("BLB", "BLB"), ("LBL", "LBL")] {
+            let (u, v) = (w[at(x)], r[at(y)]);
+            assert!(u > 0.0 && (u - v).abs() <= 1e-12 * u, "{x}: {u} vs {v}");
+        }
+    }
+    // the words differ from the patterned closure's, which spreads landed light uniformly, and
+    // the fits' fixed rule keeps the patterned closure
+    let (i, e) = (dir(40.0, 0.0), dir(25.0, 135.0));
+    let patterned = model.clone().with_closure(Closure::Patterned);
+    let (w2, wp) = (
+        model.multiple_by_word(&i, &e),
+        patterned.multiple_by_word(&i, &e),
+    );
+    for name in WORDS {
+        let c = WORD_CLASSES.iter().position(|&x| x == name).unwrap();
+        assert!(
+            (w2[c] - wp[c]).abs() > 1e-3 * wp[c],
+            "{name}: {} {}",
+            w2[c],
+            wp[c]
+        );
+    }
+    let fixed = model.clone().with_fixed_rule().multiple_by_word(&i, &e);
+    let fixed_patterned = patterned.with_fixed_rule().multiple_by_word(&i, &e);
+    assert_eq!(fixed, fixed_patterned);
+}
