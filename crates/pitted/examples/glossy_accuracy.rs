@@ -3,7 +3,8 @@
 //! hybrid closure, the pure landing closure and the earlier effective-albedo closure, each as a fraction of the path-traced total,
 //! with the tracer's standard error.
 //! `cargo run --release -p pitted --example glossy_accuracy [paths] [part/parts]`
-//! (part k of n runs every n-th wall, so that several processes share the sweep).
+//! (part k of n runs every n-th wall, so that several processes share the sweep; 0 paths: only
+//! the step at α = 0).
 
 #[path = "../tests/common/sweep.rs"]
 mod sweep;
@@ -18,7 +19,12 @@ fn main() {
     // per closure: (s, |error|/total) of every case
     let mut errors: [Vec<(f64, f64)>; 5] = Default::default();
     let (mut worst_hyb, mut worst_new, mut worst_old): (f64, f64, f64) = (0.0, 0.0, 0.0);
-    for (k, g, (rho, psi, s, alpha)) in sweep::walls_of_part(part, parts) {
+    let walls = if paths == 0 {
+        Vec::new()
+    } else {
+        sweep::walls_of_part(part, parts)
+    };
+    for (k, g, (rho, psi, s, alpha)) in walls {
         let two = Glossy::new(g.clone()).with_tolerance(1e-8);
         let patterned = two.clone().with_closure(Closure::Patterned);
         let hybrid = patterned.clone().with_closure(Closure::Hybrid);

@@ -187,3 +187,21 @@ fn three_bounce_words_keep_the_model_reciprocal() {
     let fixed_patterned = patterned.with_fixed_rule().multiple_by_word(&i, &e);
     assert_eq!(fixed, fixed_patterned);
 }
+
+/// Regression: the mirror wall (α = 0) kept the closure for every word with a body bounce when
+/// rough walls got the exact three-bounce words, so the model jumped by 1.9e-2 of the total at
+/// α = 0 (s = 0.5, Ψ 60°, 75° → 70° forward). Both now take them from the same patterns (one ray
+/// per mirror reflection), and the step is ≤ 2.4e-4 off the retro-reflection direction.
+#[test]
+fn regression_three_bounce_words_are_continuous_at_the_mirror() {
+    let at = |alpha: f64| Glossy::new(pit(0.8, 60.0, 0.5, alpha));
+    let (near, mirror) = (at(1e-4), at(0.0));
+    for &(ti, to, po) in &[(30.0, 30.0, 180.0), (45.0, 30.0, 90.0), (75.0, 70.0, 180.0)] {
+        let (i, e) = (dir(ti, 0.0), dir(to, po));
+        let (a, b) = (near.eval(&i, &e).total, mirror.eval(&i, &e).total);
+        assert!(
+            (a - b).abs() < 1e-3 * b,
+            "{ti}→{to},{po}: {a} at α 1e-4, {b} at 0"
+        );
+    }
+}

@@ -253,6 +253,8 @@ impl Glossy {
                 if self.exact_pair() {
                     words[WORD_CLASSES.iter().position(|&c| c == "LL").unwrap_or(3)] =
                         s * s * self.lobe_pair(aperture, i, e);
+                }
+                if self.exact_three_bounce() {
                     if let Some(three) = self.three_bounce(k) {
                         if i.z > 0.0 && e.z > 0.0 {
                             let exact = three.words(t, body, s, i, e);
@@ -350,6 +352,12 @@ impl Glossy {
             .sum()
     }
 
+    /// Whether the three-bounce words with a body bounce are the exact words: the two-lobe
+    /// closure, not the fits' fixed rule (mirror walls included).
+    fn exact_three_bounce(&self) -> bool {
+        self.closure == Closure::TwoLobe && !self.fixed
+    }
+
     /// Whether L→L→e is the exact word: the two-lobe closure, rough walls, and not the fits'
     /// fixed rule (which keeps the patterned closure's word: the 4-D cubature costs milliseconds).
     fn exact_pair(&self) -> bool {
@@ -394,6 +402,10 @@ impl Glossy {
                                         patterned
                                             - multiple::lobe_lobe_closure(aperture, s, t, i, e)
                                             + s * s * self.lobe_pair(aperture, i, e)
+                                            + self.three_bounce_correction(k, t, aperture, i, e)
+                                    } else if self.exact_three_bounce() {
+                                        // mirror walls: their pure-lobe chains are exact already
+                                        patterned
                                             + self.three_bounce_correction(k, t, aperture, i, e)
                                     } else {
                                         patterned

@@ -107,6 +107,16 @@ impl Lobe<'_> {
         if cos_in <= 0.0 {
             return;
         }
+        if self.alpha == 0.0 {
+            // the mirror: one ray, the lobe's albedo F
+            let o = m * (2.0 * cos_in) - d;
+            let q = x + o * (2.0 * cos_in);
+            let landed = (0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0);
+            if landed > 0.0 {
+                out.push((self.albedo.directional(cos_in) * landed, q, o));
+            }
+            return;
+        }
         let (b, c) = m.orthonormal_pair();
         let normals = VisibleNormals::new(Vec3::new(d.dot(b), d.dot(c), cos_in), self.alpha);
         let start = out.len();
@@ -150,7 +160,8 @@ fn deposit(rows: &mut [[f64; PATTERN_T]], per_step: f64, m: Vec3, weight: f64) {
 
 impl ThreeBounce {
     /// The patterns of the pit of `table` (its aperture and θ nodes) with a lobe of roughness
-    /// `alpha` > 0 and index `ior`, whose directional albedo is `lobe`.
+    /// `alpha` (0: the mirror, one ray per reflection) and index `ior`, whose directional albedo
+    /// is `lobe`.
     pub(crate) fn new(
         table: &LandingTable,
         alpha: f64,
