@@ -127,7 +127,9 @@ impl LandingTable {
 
     /// `⟨A⟩_lit(θ)`: the lobe's first reflection in all, per unit entering power (without s).
     pub fn reflected(&self, theta: f64) -> f64 {
-        barycentric(&self.thetas, &self.node_weights, &self.lit, theta)
+        // as for T: at the horizon (θ = 90°, past the last node) the interpolant of a sharp
+        // lobe's ⟨A⟩_lit can dip to −1e-16, which made the closure's pure-lobe words negative
+        barycentric(&self.thetas, &self.node_weights, &self.lit, theta).max(0.0)
     }
 
     /// τ̄: the fraction of uniform wall irradiance (arriving from every wall direction alike) that
