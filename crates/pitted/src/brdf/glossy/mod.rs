@@ -117,8 +117,8 @@ pub enum Closure {
     /// word L→L→e exact, a 4-D cubature over the chords in which both lobes are resolved
     /// (MATH.md §8, "The two-lobe word"; ~1e-3 of the word, a few ms per evaluation), and the
     /// three-bounce words with a body bounce (B→L→B, B→L→L, L→B→L, L→L→B) from landing patterns
-    /// of two reflections (MATH.md §8, "The three-bounce words"; ~1.5 % of each word, built in
-    /// tens of milliseconds at the first evaluation).
+    /// of two reflections (MATH.md §8, "The three-bounce words"; fixed rules, within 5e-4 of the
+    /// BRDF, built in tens of milliseconds at the first evaluation).
     TwoLobe,
     /// The patterned closure (the fits' closure): the hybrid closure with the one-body-bounce words
     /// L→B→e and B→L→e exact (the landing pattern of the lobe's first reflection seen through the

@@ -1,6 +1,9 @@
-//! The three-bounce words with a body bounce, exactly (MATH.md §8, "The three-bounce words"):
-//! L→B→L, L→L→B, B→L→L and B→L→B, which the closures approximate by spreading landed light
-//! uniformly over the wall.
+//! The three-bounce words with a body bounce (MATH.md §8, "The three-bounce words"): L→B→L,
+//! L→L→B, B→L→L and B→L→B, which the closures approximate by spreading landed light uniformly
+//! over the wall, computed from where the light lands instead, by fixed rules (their error, against
+//! rules with twice the nodes in every dimension: ≤ 5e-4 of the BRDF, a few % of a word that is
+//! more than ~1e-4 of it, and more where a word is smaller; the harmonics can make a word of
+//! ≲ 1e-6 of the BRDF slightly negative).
 //!
 //! - **L→B→L** is a bilinear form of two first-reflection landing patterns. The body bounce
 //!   between the lobes emits Lambertian light, so the viewer's lobe sees it through the landing
