@@ -317,61 +317,66 @@ fn patterns_at(
         }
     }
     let (mut first, mut second) = (Vec::new(), Vec::new());
-    for (t, wt) in unit_rule(ENTRY_RADII) {
-        let r = aperture.sin() * t.sqrt();
-        for (a, wa) in unit_rule(ENTRY_AZIMUTHS) {
-            let (sa, ca) = (PI * a).sin_cos();
-            let x = sphere_exit(Vec3::new(r * ca, r * sa, 0.0), -d, center);
-            let m = (center - x).normalized();
-            if m.dot(d) <= 0.0 {
+    for (x, m, w_entry) in entry_points(aperture, d, ENTRY_RADII, ENTRY_AZIMUTHS) {
+        // L→L: the first reflection's landed rays reflected again where they land
+        first.clear();
+        lobe.reflect(x, m, d, &mut first);
+        for &(w1, q, o) in &first {
+            second.clear();
+            lobe.reflect(q, (center - q).normalized(), -o, &mut second);
+            for &(w2, q2, _) in &second {
+                deposit(&mut lobe_lobe, per_step, center - q2, w_entry * w1 * w2);
+            }
+        }
+        // B→L: the body's emission from x (albedo 1) irradiates the sphere uniformly, with
+        // 1/(4π) of the power per unit area; the lobe reflects it where it arrives
+        for &(m2, area) in &wall {
+            let p2 = center - m2;
+            let towards = x - p2;
+            let len = towards.norm();
+            if len < 1e-12 {
                 continue;
             }
-            let w_entry = wt * wa;
-            // L→L: the first reflection's landed rays reflected again where they land
-            first.clear();
-            lobe.reflect(x, m, d, &mut first);
-            for &(w1, q, o) in &first {
-                second.clear();
-                lobe.reflect(q, (center - q).normalized(), -o, &mut second);
-                for &(w2, q2, _) in &second {
-                    deposit(&mut lobe_lobe, per_step, center - q2, w_entry * w1 * w2);
-                }
-            }
-            // B→L: the body's emission from x (albedo 1) irradiates the sphere uniformly, with
-            // 1/(4π) of the power per unit area; the lobe reflects it where it arrives
-            for &(m2, area) in &wall {
-                let p2 = center - m2;
-                let towards = x - p2;
-                let len = towards.norm();
-                if len < 1e-12 {
-                    continue;
-                }
-                second.clear();
-                lobe.reflect(p2, m2, towards * (1.0 / len), &mut second);
-                let w = w_entry * area / (4.0 * PI);
-                for &(w2, q2, _) in &second {
-                    deposit(&mut body_lobe, per_step, center - q2, w * w2);
-                }
+            second.clear();
+            lobe.reflect(p2, m2, towards * (1.0 / len), &mut second);
+            let w = w_entry * area / (4.0 * PI);
+            for &(w2, q2, _) in &second {
+                deposit(&mut body_lobe, per_step, center - q2, w * w2);
             }
         }
     }
     // L→B→L: the first reflection alone, from a finer set of entry points and normals
     let lobe = Lobe { rule: fine, ..lobe };
     let mut single = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
-    for (t, wt) in unit_rule(OVERLAP_RADII) {
-        let r = aperture.sin() * t.sqrt();
-        for (a, wa) in unit_rule(OVERLAP_AZIMUTHS) {
-            let (sa, ca) = (PI * a).sin_cos();
-            let x = sphere_exit(Vec3::new(r * ca, r * sa, 0.0), -d, center);
-            let m = (center - x).normalized();
-            first.clear();
-            lobe.reflect(x, m, d, &mut first);
-            for &(w1, q, _) in &first {
-                deposit(&mut single, per_step, center - q, wt * wa * w1);
-            }
+    for (x, m, w_entry) in entry_points(aperture, d, OVERLAP_RADII, OVERLAP_AZIMUTHS) {
+        first.clear();
+        lobe.reflect(x, m, d, &mut first);
+        for &(w1, q, _) in &first {
+            deposit(&mut single, per_step, center - q, w_entry * w1);
         }
     }
     (lobe_lobe, body_lobe, single)
+}
+
+/// The lit cavity points `(x, inward normal m, weight)` where light entering the orifice of a pit
+/// of aperture Ψ from the unit direction `d` first meets the wall, from a product rule of
+/// `radii` × `azimuths` entry points (Gauss–Legendre in r²/sin²Ψ and in the azimuth over
+/// [0, π]); the weights sum to 1 (per unit entering power).
+fn entry_points(aperture: f64, d: Vec3, radii: usize, azimuths: usize) -> Vec<(Vec3, Vec3, f64)> {
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let mut points = Vec::with_capacity(radii * azimuths);
+    for (t, wt) in unit_rule(radii) {
+        let r = aperture.sin() * t.sqrt();
+        for (a, wa) in unit_rule(azimuths) {
+            let (sa, ca) = (PI * a).sin_cos();
+            let x = sphere_exit(Vec3::new(r * ca, r * sa, 0.0), -d, center);
+            let m = (center - x).normalized();
+            if m.dot(d) > 0.0 {
+                points.push((x, m, wt * wa));
+            }
+        }
+    }
+    points
 }
 
 /// The Gram matrix `M_jk = ∫ τ_j τ_k sin t dt` over t ∈ [0, Ψ] of the landing pattern's tents τ
