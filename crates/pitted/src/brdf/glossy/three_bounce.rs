@@ -436,6 +436,110 @@ impl TentGram {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brdf::glossy::sample_visible_normal;
+    use rand::{Rng, SeedableRng};
+
+    /// The patterns' total masses, the fractions of the entering power that two lobe reflections
+    /// land (μ_LL) and that a body bounce (albedo 1) and then a lobe reflection land (μ_BL),
+    /// against a Monte Carlo of those rays written here: uniform entry points, visible normals
+    /// sampled with the weight F G1 (the reflected fraction's estimator), the body's
+    /// cosine-weighted emission, the rim a sharp step (the rules' ramp of half-width RIM is a
+    /// second-order difference). `(mean, standard error)` per pattern.
+    fn monte_carlo(psi: f64, alpha: f64, theta: f64, n: usize) -> [(f64, f64); 2] {
+        let (sp, cp) = psi.sin_cos();
+        let center = Vec3::new(0.0, 0.0, cp);
+        let d = Vec3::new(theta.sin(), 0.0, theta.cos());
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+        // the next sphere point along w from x on the unit sphere about the centre
+        let chord = |x: Vec3, w: Vec3| x + w * (2.0 * (center - x).dot(w));
+        // one lobe reflection at x of light from `from`: (weight F G1, direction)
+        let lobe = |x: Vec3, from: Vec3, rng: &mut rand_pcg::Pcg64Mcg| {
+            let m = center - x;
+            let (b, c) = m.orthonormal_pair();
+            let local = Vec3::new(from.dot(b), from.dot(c), from.dot(m));
+            let hl = sample_visible_normal(local, alpha, [rng.random(), rng.random()]);
+            let h = b * hl.x + c * hl.y + m * hl.z;
+            let o = h * (2.0 * from.dot(h)) - from;
+            let w = fresnel_dielectric(from.dot(h), 1.5) * smith_g1(m.dot(o), alpha);
+            (w, o)
+        };
+        let (mut sums, mut squares) = ([0.0; 2], [0.0; 2]);
+        for _ in 0..n {
+            let (r, ph) = (
+                sp * rng.random::<f64>().sqrt(),
+                2.0 * PI * rng.random::<f64>(),
+            );
+            let p = Vec3::new(r * ph.cos(), r * ph.sin(), 0.0);
+            // the far intersection of p − t d with the sphere
+            let q = p - center;
+            let t = q.dot(d) + (q.dot(d).powi(2) - q.dot(q) + 1.0).sqrt();
+            let x = p - d * t;
+            // L→L
+            let (w1, o1) = lobe(x, d, &mut rng);
+            let x2 = chord(x, o1);
+            let mut ll = 0.0;
+            if w1 > 0.0 && x2.z < 0.0 {
+                let (w2, o2) = lobe(x2, -o1, &mut rng);
+                if w2 > 0.0 && chord(x2, o2).z < 0.0 {
+                    ll = w1 * w2;
+                }
+            }
+            // B→L: a cosine-weighted direction about the wall normal at x
+            let m = center - x;
+            let (b, c) = m.orthonormal_pair();
+            let (u, v) = (rng.random::<f64>(), 2.0 * PI * rng.random::<f64>());
+            let w = b * (u.sqrt() * v.cos()) + c * (u.sqrt() * v.sin()) + m * (1.0 - u).sqrt();
+            let p2 = chord(x, w);
+            let mut bl = 0.0;
+            if p2.z < 0.0 {
+                let (w2, o2) = lobe(p2, -w, &mut rng);
+                if w2 > 0.0 && chord(p2, o2).z < 0.0 {
+                    bl = w2;
+                }
+            }
+            for (k, v) in [ll, bl].into_iter().enumerate() {
+                sums[k] += v;
+                squares[k] += v * v;
+            }
+        }
+        std::array::from_fn(|k| {
+            let mean = sums[k] / n as f64;
+            (
+                mean,
+                ((squares[k] / n as f64 - mean * mean) / n as f64).sqrt(),
+            )
+        })
+    }
+
+    #[test]
+    fn pattern_masses_match_a_monte_carlo_of_their_rays() {
+        for &(psi, alpha) in &[(90f64, 0.4), (60.0, 0.15), (45.0, 0.6)] {
+            let psi = psi.to_radians();
+            let lobe = LobeAlbedo::new(alpha, 1.5);
+            let table = LandingTable::new(psi, alpha, 1.5, &lobe);
+            let three = ThreeBounce::new(&table, alpha, 1.5, &lobe);
+            for k in [2, 7] {
+                let theta = table.thetas()[k];
+                let mass =
+                    |rows: &[[f64; PATTERN_T]]| -> f64 { rows[k * (PATTERN_N + 1)].iter().sum() };
+                let got = [mass(&three.lobe_lobe), mass(&three.body_lobe)];
+                let want = monte_carlo(psi, alpha, theta, 1_000_000);
+                // the rules' measured errors: μ_BL within 1.1 %, μ_LL within 7 % (at θ = 77°,
+                // where the lit cap is a sliver and both reflections graze)
+                for (name, tol, (g, (m, se))) in [("LL", 8e-2), ("BL", 2.5e-2)]
+                    .iter()
+                    .zip(got.iter().zip(want))
+                    .map(|((n, t), v)| (n, t, v))
+                {
+                    assert!(se < 2e-2 * m, "{name}: the test's noise {se:e} of {m:e}");
+                    assert!(
+                        (g - m).abs() < 4.0 * se + tol * m,
+                        "{name} Ψ {psi} α {alpha} θ {theta}: rules {g:e}, Monte Carlo {m:e} ± {se:e}"
+                    );
+                }
+            }
+        }
+    }
 
     /// The Gram matrix against the sphere's area: the tents are a partition of unity, so
     /// `Σ_jk M_jk = ∫₀^Ψ sin t dt = 1 − cos Ψ`, and `M⁻¹ (M 1) = 1`.
