@@ -113,7 +113,8 @@
       cache = {
         key,
         // glossy walls: the fits' fixed cubature (and patterned closure) for the curves and maps,
-        // the core's default model (tolerance 1e-10, two-lobe closure) for the read-outs
+        // the core's default model (tolerance 1e-10, two-lobe closure; its first evaluation builds
+        // the three-bounce patterns) for the read-outs
         pitted: glossy
           ? W.Model.pitted_glossy(s.rho, s.psi, s.cov, s.spec, s.alpha, s.eta, true)
           : W.Model.pitted(s.rho, s.psi, s.cov),
