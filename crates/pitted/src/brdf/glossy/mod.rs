@@ -289,7 +289,7 @@ impl Glossy {
             + lobe_pair::lobe_lobe(aperture, alpha, ior, e, i, rule))
     }
 
-    /// The exact three-bounce words' patterns of aperture node `k` (none without a landing table).
+    /// The three-bounce words' patterns of aperture node `k` (none without a landing table).
     fn three_bounce(&self, k: usize) -> Option<&three_bounce::ThreeBounce> {
         let wall = &self.surface.wall;
         self.three_bounce
@@ -312,8 +312,8 @@ impl Glossy {
             .and_then(Option::as_ref)
     }
 
-    /// The exact three-bounce words with a body bounce (B→L→B, B→L→L, L→B→L, L→L→B) less the
-    /// closure's, for aperture node `k` with landing table `table`, sr⁻¹ (0 at or below the
+    /// The three-bounce words with a body bounce (B→L→B, B→L→L, L→B→L, L→L→B) from where the
+    /// light lands ([`three_bounce`]) less the closure's, for aperture node `k` with landing table `table`, sr⁻¹ (0 at or below the
     /// horizon, where the closure's words are kept).
     fn three_bounce_correction(
         &self,
@@ -352,8 +352,8 @@ impl Glossy {
             .sum()
     }
 
-    /// Whether the three-bounce words with a body bounce are the exact words: the two-lobe
-    /// closure, not the fits' fixed rule (mirror walls included).
+    /// Whether the three-bounce words with a body bounce come from where the light lands (not
+    /// the closure's): the two-lobe closure, not the fits' fixed rule (mirror walls included).
     fn exact_three_bounce(&self) -> bool {
         self.closure == Closure::TwoLobe && !self.fixed
     }

@@ -50,16 +50,19 @@ const OVERLAP_RADII: usize = 24;
 const OVERLAP_AZIMUTHS: usize = 12;
 const OVERLAP_U: usize = 8;
 
-/// The two landing patterns of one pit (module docs), per unit entering power and without the
+/// The landing patterns of one pit (module docs), per unit entering power and without the
 /// weights s and b: rows by harmonic, PATTERN_N + 1 per θ node of the pit's [`LandingTable`]
-/// (its layout, for [`LandingTable::seen_in`]); and the first pattern's duals `M⁻¹ μ` (M the
-/// tents' Gram matrix on the sphere) for L→B→L.
+/// (its layout, for [`LandingTable::seen_in`]). For L→B→L, the first reflection's pattern from
+/// the finer entry points and the duals `M⁻¹ μ` (M the tents' Gram matrix on the sphere) of it
+/// and of the table's own pattern.
 #[derive(Clone, Debug)]
 pub(crate) struct ThreeBounce {
     lobe_lobe: Vec<[f64; PATTERN_T]>,
     body_lobe: Vec<[f64; PATTERN_T]>,
     single: Vec<[f64; PATTERN_T]>,
+    /// `M⁻¹` of `single`.
     dual: Vec<[f64; PATTERN_T]>,
+    /// `M⁻¹` of the table's pattern.
     table_dual: Vec<[f64; PATTERN_T]>,
 }
 
@@ -199,7 +202,7 @@ impl ThreeBounce {
         }
     }
 
-    /// The exact words `[B→L→B, B→L→L, L→B→L, L→L→B]` of one pit (the order of
+    /// The words `[B→L→B, B→L→L, L→B→L, L→L→B]` of one pit (the order of
     /// [`super::WORD_CLASSES`]), sr⁻¹, for the body's albedo `body` = (1 − s)ρ and the weight `s`,
     /// unit `i`, `e` in the frame where the source's azimuth is 0, both above the horizon.
     /// B→L→B is the mean of its two reciprocal forms (the rule is not symmetric in i and e).
