@@ -172,12 +172,14 @@ fn status_of(answer: &[u8]) -> u16 {
         .unwrap_or(0)
 }
 
-/// A well-behaved client fetching the page every 50 ms until `stop`: (answers, the slowest
-/// answer). Every answer must be 200 with the whole page.
+/// A well-behaved client fetching the page every 50 ms until `stop`, and at least three times:
+/// (answers, the slowest answer). Every answer must be 200 with the whole page. (At least three,
+/// because an attack that the server disposes of within ~100 ms leaves time for only two: the
+/// thousand concurrent requests once did, and the test failed on its count, not on the server.)
 fn watch(addr: &str, stop: &std::sync::atomic::AtomicBool) -> (usize, Duration) {
     let page = web("index.html");
     let (mut n, mut slowest) = (0, Duration::ZERO);
-    while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+    while n < 3 || !stop.load(std::sync::atomic::Ordering::Relaxed) {
         let t = std::time::Instant::now();
         let (status, _, body) = request(addr, "GET", "/");
         slowest = slowest.max(t.elapsed());
@@ -199,10 +201,9 @@ fn while_watched(addr: &str, hostile: impl FnOnce()) {
         hostile();
         stop.store(true, std::sync::atomic::Ordering::Relaxed);
         let (n, slowest) = w.join().expect("the watching client");
-        assert!(n >= 3, "only {n} answers while under attack");
         assert!(
             slowest < bound,
-            "an answer took {slowest:?} while under attack"
+            "an answer took {slowest:?} while under attack ({n} answers)"
         );
     });
 }
