@@ -177,8 +177,16 @@ impl ThreeBounce {
         let aperture = table.aperture();
         let rules = (lobe_rule(LOBE_U0, LOBE_U1), lobe_rule(OVERLAP_U, OVERLAP_U));
         let node = |&theta: &f64| patterns_at(aperture, theta, alpha, ior, lobe, &rules);
+        // In parallel only from outside rayon's pool. The model builds these lazily, under a
+        // `OnceLock`, at its first evaluation. A pool thread waiting for its own stolen jobs would
+        // run other queued work meanwhile, and that work may be another evaluation of the same
+        // model, which would re-enter the lock on this thread and deadlock. So a batch's pool
+        // thread builds them alone.
         #[cfg(feature = "parallel")]
-        let nodes: Vec<(Patterns, Patterns, Patterns)> = {
+        let nodes: Vec<(Patterns, Patterns, Patterns)> = if rayon::current_thread_index().is_some()
+        {
+            table.thetas().iter().map(node).collect()
+        } else {
             use rayon::prelude::*;
             table.thetas().par_iter().map(node).collect()
         };
