@@ -176,8 +176,9 @@ let wasm_bindgen = (function(exports) {
          * weight s ∈ [0, 1], GGX roughness α ∈ [0, 1] and index η ∈ (1, 3]. s = 0 is
          * [`Model::pitted`]. `fast`: the fixed cubature the fits use (~3e-4 relative in the lobe's
          * single scattering) and the patterned closure's word L→L→e, for the curves and maps; else
-         * the core's default (tolerance 1e-10 and the two-lobe closure, ~10 ms, whose first evaluation
-         * builds the three-bounce patterns, ~50 ms natively; the read-outs). The
+         * the core's default (tolerance 1e-10 and the two-lobe closure, ~14 ms natively with its
+         * L→L→L from rays, whose first evaluation builds the three-bounce patterns, ~50 ms; the
+         * read-outs). The
          * directional albedo and the multiple part are NaN (no closed form, the latter depends on
          * the directions).
          * @param {number} albedo

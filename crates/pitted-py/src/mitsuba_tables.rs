@@ -204,8 +204,8 @@ fn glossy_brdf(
     match samples {
         None => {
             // the patterned closure, which the plugin evaluates (the core's default adds the
-            // exact two-lobe word, ~8 ms per evaluation, and the three-bounce words, which the
-            // plugin's tables do not carry)
+            // exact two-lobe word, ~8 ms per evaluation, and the three-bounce words, L→L→L among
+            // them, which the plugin's tables do not carry)
             let v = Glossy::new(surface)
                 .with_closure(pitted::brdf::glossy::Closure::Patterned)
                 .checked_eval(&i, &e)

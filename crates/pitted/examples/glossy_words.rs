@@ -18,6 +18,8 @@ fn main() {
     let mut errors: Vec<Vec<f64>> = vec![Vec::new(); nc];
     let mut noise: Vec<Vec<f64>> = vec![Vec::new(); nc];
     let mut shares: Vec<Vec<f64>> = vec![Vec::new(); nc];
+    // the whole multiple scattering: (model − tracer)/total and the tracer's s.e./total
+    let mut multiple: Vec<(f64, f64)> = Vec::new();
     println!(
         "rho psi s alpha | ti phi_i to phi_o | total | class: (model − pt)/total (se/total) ..."
     );
@@ -31,6 +33,10 @@ fn main() {
             let value = model.eval(&i, &e);
             let total = value.single + est.multiple;
             let words = model.multiple_by_word(&i, &e);
+            multiple.push((
+                (value.multiple - est.multiple) / total,
+                est.multiple_stderr / total,
+            ));
             let mut line = format!(
                 "{rho} {psi} {s} {alpha} | {ti} {pi} {to} {po} | {total:.5} (mult err {:+.1e} se {:.1e}) |",
                 (value.multiple - est.multiple) / total,
@@ -72,6 +78,27 @@ fn main() {
             max(&errors[c]),
             median(&noise[c]),
             errors[c].len()
+        );
+    }
+    // The single scattering is exact (the model's adaptive cubature), so the error of the total is
+    // the error of the multiple part; against the tracer's multiple part alone its noise is far
+    // smaller than that of the path-traced total at grazing, where the single lobe dominates it.
+    let mut errs: Vec<f64> = multiple.iter().map(|m| m.0.abs()).collect();
+    errs.sort_by(f64::total_cmp);
+    if let Some(&worst) = errs.last() {
+        let q = |p: f64| errs[((errs.len() - 1) as f64 * p).round() as usize];
+        let n = errs.len();
+        let within = |t: f64| errs.iter().filter(|&&x| x <= t).count();
+        let within_noise = multiple
+            .iter()
+            .filter(|m| m.0.abs() <= 1e-3 + 2.0 * m.1)
+            .count();
+        println!(
+            "multiple scattering against the tracer's, per total (single exact): median {:.2e}, 90th percentile {:.2e}, max {worst:.2e}; within 1e-3 {}/{n}, within 1e-3 + 2 s.e. {within_noise}/{n}, within 1e-2 {}/{n}",
+            q(0.5),
+            q(0.9),
+            within(1e-3),
+            within(1e-2)
         );
     }
 }

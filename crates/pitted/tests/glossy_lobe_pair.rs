@@ -153,24 +153,24 @@ fn two_lobe_closure_is_reciprocal_and_mirror_symmetric() {
         assert!((a - b).abs() <= 1e-12 * a, "{ti}→{to},{po}: {a} vs {b}");
         assert!((a - c).abs() <= 1e-9 * a, "{ti}→{to},±{po}: {a} vs {c}");
     }
-    // only the word L→L→e differs from the patterned closure
+    // of the pure lobe's words only L→L→e and L→L→L (tests/glossy_three_bounce.rs) differ from
+    // the patterned closure's
     let patterned = model.clone().with_closure(Closure::Patterned);
     let (i, e) = (dir(40.0, 0.0), dir(25.0, 135.0));
     let (w2, wp) = (
         model.multiple_by_word(&i, &e),
         patterned.multiple_by_word(&i, &e),
     );
-    let ll = WORD_CLASSES.iter().position(|&c| c == "LL").unwrap();
+    let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name).unwrap();
+    let (ll, lll) = (at("LL"), at("LLL"));
     for (k, (x, y)) in w2.iter().zip(&wp).enumerate() {
-        if k != ll {
+        if k != ll && k != lll {
             assert_eq!(x, y, "{}", WORD_CLASSES[k]);
         }
     }
     let (m2, mp) = (model.eval(&i, &e).multiple, patterned.eval(&i, &e).multiple);
-    assert!(
-        ((m2 - mp) - (w2[ll] - wp[ll])).abs() < 1e-12 * m2,
-        "{m2} {mp}"
-    );
+    let changed = w2[ll] - wp[ll] + w2[lll] - wp[lll];
+    assert!(((m2 - mp) - changed).abs() < 1e-12 * m2, "{m2} {mp}");
     // the fits' fixed rule keeps the patterned closure's word
     let fixed = model.clone().with_fixed_rule();
     assert_eq!(fixed.multiple_by_word(&i, &e)[ll], wp[ll]);

@@ -1,6 +1,6 @@
-//! The two-lobe closure's exact three-bounce words with a body bounce (MATH.md §8, "The
-//! three-bounce words"): B→L→B, B→L→L, L→B→L and L→L→B against a brute-force Monte Carlo over
-//! triples of wall points written here, against the path tracer's word split, and the model's
+//! The two-lobe closure's three-bounce words (MATH.md §8, "The three-bounce words"): B→L→B,
+//! B→L→L, L→B→L, L→L→B and the pure-lobe L→L→L against a brute-force Monte Carlo over triples
+//! of wall points written here, against the path tracer's word split, and the model's
 //! reciprocity with them.
 
 use pitted::brdf::glossy::{Closure, Glossy, GlossyPathTrace, GlossySurface, Wall, WORD_CLASSES};
@@ -10,7 +10,19 @@ use rand_pcg::Pcg64Mcg;
 use std::f64::consts::PI;
 
 /// The words this file checks, in the order of [`WORD_CLASSES`] (first letter = first bounce).
-const WORDS: [&str; 4] = ["BLB", "BLL", "LBL", "LLB"];
+const WORDS: [&str; 5] = ["BLB", "BLL", "LBL", "LLB", "LLL"];
+
+/// The tolerance of each word of [`WORDS`] against an independent estimate (besides its noise),
+/// `(of the word, of the total)`: the rules' own error, measured up to 1.5 % of each word with a
+/// body bounce, and for L→L→L up to 4.3 % where the lobes are broad (α 0.4–0.5) and 27 % near grazing
+/// (70° → 60° forward, α = 0.2, where the word is 7e-4 of the total: 1.5e-4 of it).
+fn tolerance(word: &str) -> (f64, f64) {
+    if word == "LLL" {
+        (5e-2, 2e-4)
+    } else {
+        (2.5e-2, 0.0)
+    }
+}
 
 fn dir(theta_deg: f64, phi_deg: f64) -> Direction {
     Direction::from_degrees(theta_deg, phi_deg).unwrap()
@@ -23,7 +35,7 @@ fn pit(rho: f64, psi: f64, s: f64, alpha: f64) -> GlossySurface {
 }
 
 /// The model's words [`WORDS`], sr⁻¹.
-fn model_words(g: &GlossySurface, i: &Direction, e: &Direction) -> [f64; 4] {
+fn model_words(g: &GlossySurface, i: &Direction, e: &Direction) -> [f64; 5] {
     let words = Glossy::new(g.clone()).multiple_by_word(i, e);
     WORDS.map(|w| words[WORD_CLASSES.iter().position(|&c| c == w).unwrap()])
 }
@@ -40,7 +52,7 @@ fn brute_force(
     e: &Direction,
     n: usize,
     seed: u64,
-) -> [(f64, f64); 4] {
+) -> [(f64, f64); 5] {
     let wall = Wall::new(rho, 1.0, alpha, 1.5).unwrap();
     let body = (1.0 - s) * rho / PI;
     let psi = psi.to_radians();
@@ -61,7 +73,7 @@ fn brute_force(
         let x = p - w * t;
         (x, centre - x)
     };
-    let (mut s1, mut s2) = ([0.0; 4], [0.0; 4]);
+    let (mut s1, mut s2) = ([0.0; 5], [0.0; 5]);
     for _ in 0..n {
         let (p1, m1) = first_hit(i, &mut rng);
         let (p3, m3) = first_hit(e, &mut rng);
@@ -109,11 +121,14 @@ fn three_bounce_words_match_brute_force_triples_of_wall_points() {
     .enumerate()
     {
         let (i, e) = (dir(ti, 0.0), dir(to, po));
-        let got = model_words(&pit(wall.0, wall.1, wall.2, wall.3), &i, &e);
+        let g = pit(wall.0, wall.1, wall.2, wall.3);
+        let got = model_words(&g, &i, &e);
+        let total = Glossy::new(g).eval(&i, &e).total;
         let want = brute_force(wall, &i, &e, 6_000_000, 21 + k as u64);
         for (w, (x, (m, se))) in WORDS.iter().zip(got.iter().zip(want)) {
+            let (of_word, of_total) = tolerance(w);
             assert!(
-                (x - m).abs() < 4.0 * se + 2.5e-2 * m,
+                (x - m).abs() < 4.0 * se + of_word * m + of_total * total,
                 "{wall:?} {ti}→{to},{po} {w}: model {x:e}, brute force {m:e} ± {se:e}"
             );
             assert!(se < 0.02 * m, "the test's noise in {w}: {se:e} of {m:e}");
@@ -134,14 +149,16 @@ fn three_bounce_words_match_the_path_tracers_words() {
         let g = pit(wall.0, wall.1, wall.2, wall.3);
         let (i, e) = (dir(ti, 0.0), dir(to, po));
         let got = model_words(&g, &i, &e);
+        let total = Glossy::new(g.clone()).eval(&i, &e).total;
         let est = GlossyPathTrace::new(g, 200_000, 60 + k as u64)
             .unwrap()
             .estimate_by_word(&i, &e);
         for (w, x) in WORDS.iter().zip(got) {
             let (m, se) = est.classes[WORD_CLASSES.iter().position(|c| c == w).unwrap()];
+            let (of_word, of_total) = tolerance(w);
             assert!(
-                (x - m).abs() < 4.0 * se + 2e-2 * m,
-                "{wall:?} {ti}→{to},{po} {w}: model {x:e}, path tracer {m:e} ± {se:e}"
+                (x - m).abs() < 4.0 * se + of_word * m + of_total * total,
+                "{wall:?} {ti}→{to},{po} {w}: model {x:e}, path tracer {m:e} ± {se:e}, total {total:e}"
             );
         }
     }
@@ -161,7 +178,12 @@ fn three_bounce_words_keep_the_model_reciprocal() {
             model.multiple_by_word(&e, &i),
         );
         let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name).unwrap();
-        for (x, y) in [("BLL", "LLB"), ("BLB", "BLB"), ("LBL", "LBL")] {
+        for (x, y) in [
+            ("BLL", "LLB"),
+            ("BLB", "BLB"),
+            ("LBL", "LBL"),
+            ("LLL", "LLL"),
+        ] {
             let (u, v) = (w[at(x)], r[at(y)]);
             assert!(u > 0.0 && (u - v).abs() <= 1e-12 * u, "{x}: {u} vs {v}");
         }
@@ -203,5 +225,63 @@ fn regression_three_bounce_words_are_continuous_at_the_mirror() {
             (a - b).abs() < 1e-3 * b,
             "{ti}→{to},{po}: {a} at α 1e-4, {b} at 0"
         );
+    }
+}
+
+/// Regression: L→L→L's first rule of rays sampled each lobe reflection by visible normals, which
+/// at i = e put the word 2.5 times the tracer's (θ 60°, Ψ 60°, α 0.2; 11 times at Ψ 30°): a path
+/// that returns on itself meets the third lobe where the first was sampled, an integrand ∝ D²
+/// that a rule in which D is not smooth cannot integrate. The rule about the wall normal (D
+/// uniform in its warped polar angle) has no such spike: within 30 % of the tracer there, where
+/// the word is 8e-4 of the total, and within 3 % a few degrees away.
+#[test]
+fn regression_lobe_lobe_lobe_has_no_spike_at_retro_reflection() {
+    let g = pit(0.3, 60.0, 1.0, 0.2);
+    let c = WORD_CLASSES.iter().position(|&w| w == "LLL").unwrap();
+    for (k, &(ti, to, po, tol)) in [(60.0, 60.0, 0.0, 0.3), (30.0, 30.0, 180.0, 3e-2)]
+        .iter()
+        .enumerate()
+    {
+        let (i, e) = (dir(ti, 0.0), dir(to, po));
+        let got = Glossy::new(g.clone()).multiple_by_word(&i, &e)[c];
+        let (m, se) = GlossyPathTrace::new(g.clone(), 400_000, 80 + k as u64)
+            .unwrap()
+            .estimate_by_word(&i, &e)
+            .classes[c];
+        assert!(
+            (got - m).abs() < 4.0 * se + tol * m,
+            "{ti}→{to},{po}: model {got:e}, path tracer {m:e} ± {se:e}"
+        );
+    }
+}
+
+/// Below α = 0.02 no fixed rule of rays meets three sharp lobes, and L→L→L is the closure's
+/// (the patterned closure's word); from 0.05 up it is the rays'; between, a smooth blend, so
+/// the model stays continuous in α.
+#[test]
+fn lobe_lobe_lobe_passes_to_the_closure_for_sharp_lobes() {
+    let c = WORD_CLASSES.iter().position(|&w| w == "LLL").unwrap();
+    let (i, e) = (dir(35.0, 0.0), dir(50.0, 150.0));
+    let word = |alpha: f64, closure: Closure| {
+        Glossy::new(pit(0.7, 80.0, 0.9, alpha))
+            .with_closure(closure)
+            .multiple_by_word(&i, &e)[c]
+    };
+    for alpha in [1e-4, 0.01, 0.02] {
+        assert_eq!(
+            word(alpha, Closure::TwoLobe),
+            word(alpha, Closure::Patterned)
+        );
+    }
+    // the rays' word differs from the closure's (by far, for these lobes)
+    let (rays, closure) = (word(0.05, Closure::TwoLobe), word(0.05, Closure::Patterned));
+    assert!((rays - closure).abs() > 0.5 * closure, "{rays} {closure}");
+    // continuous across both ends of the blend: steps of 1e-6 in α move it by ≪ 1e-3
+    for alpha in [0.02, 0.035, 0.05] {
+        let (a, b) = (
+            word(alpha - 1e-6, Closure::TwoLobe),
+            word(alpha + 1e-6, Closure::TwoLobe),
+        );
+        assert!((a - b).abs() < 1e-3 * a.max(b), "α {alpha}: {a} vs {b}");
     }
 }

@@ -118,7 +118,9 @@ pub enum Closure {
     /// (MATH.md §8, "The two-lobe word"; ~1e-3 of the word, a few ms per evaluation), and the
     /// three-bounce words with a body bounce (B→L→B, B→L→L, L→B→L, L→L→B) from landing patterns
     /// of two reflections (MATH.md §8, "The three-bounce words"; fixed rules, within 5e-4 of the
-    /// BRDF, built in tens of milliseconds at the first evaluation).
+    /// BRDF, built in tens of milliseconds at the first evaluation), and for α ≥ 0.05 the
+    /// pure-lobe L→L→L from rays of two reflections met by the third lobe (MATH.md §8, "The
+    /// pure-lobe word L L L"; ~4 ms per evaluation; blended into the closure's word below 0.05).
     TwoLobe,
     /// The patterned closure (the fits' closure): the hybrid closure with the one-body-bounce words
     /// L→B→e and B→L→e exact (the landing pattern of the lobe's first reflection seen through the
@@ -263,6 +265,12 @@ impl Glossy {
                                     words[c] = v;
                                 }
                             }
+                            let w = three_bounce::triple_weight(wall.roughness());
+                            if self.exact_pair() && w > 0.0 {
+                                let c = WORD_CLASSES.iter().position(|&c| c == "LLL").unwrap_or(11);
+                                let triple = three.lobe_lobe_lobe(aperture, wall, &self.lobe, i, e);
+                                words[c] += w * (s * s * s * triple - words[c]);
+                            }
                         }
                     }
                 }
@@ -345,11 +353,22 @@ impl Glossy {
         );
         let exact = three.words(table, body, s, i, e);
         // hybrid_words' indices of B→L→B, B→L→L, L→B→L, L→L→B (WORD_CLASSES)
-        [6, 7, 9, 10]
+        let with_body: f64 = [6, 7, 9, 10]
             .iter()
             .zip(exact)
             .map(|(&c, v)| v - closure[c])
-            .sum()
+            .sum();
+        if !self.exact_pair() {
+            // mirror walls: their pure-lobe chains are exact already
+            return with_body;
+        }
+        // L→L→L (index 11) from the rays of two reflections, where the lobe is broad enough
+        let w = three_bounce::triple_weight(wall.roughness());
+        if w == 0.0 {
+            return with_body;
+        }
+        let triple = s * s * s * three.lobe_lobe_lobe(aperture, wall, &self.lobe, i, e);
+        with_body + w * (triple - closure[11])
     }
 
     /// Whether the three-bounce words with a body bounce come from where the light lands (not

@@ -25,10 +25,19 @@
 //!
 //! Both new patterns are fixed product rules (entry points × wall points or rays × visible
 //! normals) at the landing table's θ nodes, in its layout; deterministic, built once per pit.
+//!
+//! - **L→L→L** (the pure-lobe word, [`ThreeBounce::lobe_lobe_lobe`]) needs the directions of the
+//!   twice-reflected light, not only where it lands, so it is computed at each evaluation: the
+//!   rays of two reflections from each end met by the third lobe towards the other end, the
+//!   mean of the two (MATH.md §8, "The pure-lobe word L L L"). Its rule of normals lies about
+//!   the wall normal, where D is smooth, because a path that returns on itself meets the third
+//!   lobe where the first was sampled (an integrand ∝ D²). A fixed rule of rays cannot meet
+//!   three sharp lobes, so below α = 0.05 the model blends it into the closure's word
+//!   ([`triple_weight`]).
 
 use super::landing::{cos_multiples, tent, LandingTable, PATTERN_N, PATTERN_T, RIM, THETA_NODES};
 use super::multiple::LobeAlbedo;
-use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals};
+use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals, Wall};
 use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
 use std::f64::consts::PI;
@@ -49,6 +58,22 @@ const WALL_AZIMUTHS: usize = 12;
 const OVERLAP_RADII: usize = 24;
 const OVERLAP_AZIMUTHS: usize = 12;
 const OVERLAP_U: usize = 8;
+/// L→L→L's rule: entry points (as above) and the normals of each lobe reflection about the wall
+/// normal, Gauss–Legendre in the warped polar angle q (`tan θ = α tan q`, in which the GGX
+/// density is uniform) × midpoints in the azimuth. About the normal, not about the visible
+/// normals: the third lobe is evaluated where the first was sampled when a path returns on
+/// itself (i = e), and only a rule in which D is smooth integrates D² there (the visible-normal
+/// rule put L→L→L 2.5 to 11 times too high at i = e, θ = 60°, α = 0.2).
+const TRIPLE_RADII: usize = 8;
+/// The roughness range over which L→L→L passes from the closure's word (below) to the rays'
+/// (above): a fixed rule of rays cannot meet three sharp lobes. At α = 0.05 the rays' word is
+/// smooth in the directions (1° steps: second differences ~4 % of it), at 0.02 it wiggles by
+/// ~10–20 %, and at 0.001 it collapses to ~1e-3 of itself between rare spikes.
+const TRIPLE_SHARP: f64 = 0.02;
+const TRIPLE_RESOLVED: f64 = 0.05;
+const TRIPLE_AZIMUTHS: usize = 12;
+const TRIPLE_Q: usize = 8;
+const TRIPLE_PHI: usize = 6;
 
 /// The landing patterns of one pit (module docs), per unit entering power and without the
 /// weights s and b: rows by harmonic, PATTERN_N + 1 per θ node of the pit's [`LandingTable`]
@@ -64,6 +89,8 @@ pub(crate) struct ThreeBounce {
     dual: Vec<[f64; PATTERN_T]>,
     /// `M⁻¹` of the table's pattern.
     table_dual: Vec<[f64; PATTERN_T]>,
+    /// The normals of one lobe reflection for L→L→L ([`ThreeBounce::lobe_lobe_lobe`]).
+    polar: PolarRule,
 }
 
 /// One θ node's landing pattern, rows by harmonic.
@@ -116,11 +143,7 @@ impl Lobe<'_> {
         if self.alpha == 0.0 {
             // the mirror: one ray, the lobe's albedo F
             let o = m * (2.0 * cos_in) - d;
-            let q = x + o * (2.0 * cos_in);
-            let landed = (0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0);
-            if landed > 0.0 {
-                out.push((self.albedo.directional(cos_in) * landed, q, o));
-            }
+            push_landed(out, x, o, cos_in, self.albedo.directional(cos_in));
             return;
         }
         let (b, c) = m.orthonormal_pair();
@@ -130,28 +153,50 @@ impl Lobe<'_> {
         for &(p1, q1, r, sin_phi, w) in self.rule {
             let hl = normals.at(p1, q1, r, sin_phi);
             let h = b * hl.x + c * hl.y + m * hl.z;
-            let dh = d.dot(h);
-            if dh <= 0.0 {
+            let Some((dh, o, co)) = facet_reflection(h, m, d) else {
                 continue;
-            }
-            let o = h * (2.0 * dh) - d;
-            let co = m.dot(o);
-            if co <= 0.0 {
-                continue;
-            }
+            };
             let g = w * fresnel_dielectric(dh, self.ior) * smith_g1(co, self.alpha);
             total += g;
-            // the chord from x (unit sphere, centre − x = m) along o ends at x + 2 (m·o) o
-            let q = x + o * (2.0 * co);
-            let landed = (0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0);
-            if landed > 0.0 {
-                out.push((g * landed, q, o));
-            }
+            push_landed(out, x, o, co, g);
         }
-        if total > 0.0 {
-            let scale = self.albedo.directional(cos_in) / total;
-            out[start..].iter_mut().for_each(|r| r.0 *= scale);
-        }
+        scale_to_albedo(&mut out[start..], total, self.albedo, cos_in);
+    }
+}
+
+/// The reflection of light from the unit `d` by the microfacet of normal `h` on the wall of
+/// normal `m`: `(d·h, o, m·o)` with o the reflected direction, if the light reaches the facet
+/// and o leaves above the wall.
+#[inline]
+fn facet_reflection(h: Vec3, m: Vec3, d: Vec3) -> Option<(f64, Vec3, f64)> {
+    let dh = d.dot(h);
+    if dh <= 0.0 {
+        return None;
+    }
+    let o = h * (2.0 * dh) - d;
+    let co = m.dot(o);
+    (co > 0.0).then_some((dh, o, co))
+}
+
+/// Appends the ray of power `g` from `x` along `o` (`co` = m·o) if it lands on the wall, with
+/// the landing ramp of [`RIM`]: the chord from x (unit sphere, centre − x = m) along o ends at
+/// x + 2 (m·o) o.
+#[inline]
+fn push_landed(out: &mut Vec<(f64, Vec3, Vec3)>, x: Vec3, o: Vec3, co: f64, g: f64) {
+    let q = x + o * (2.0 * co);
+    let landed = (0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0);
+    if landed > 0.0 {
+        out.push((g * landed, q, o));
+    }
+}
+
+/// Scales one reflection's rays so that the rule's total reflected power `total` becomes the
+/// lobe's directional albedo `A(cos_in)` (the rule gives where the light goes, the finer
+/// albedo table how much).
+fn scale_to_albedo(rays: &mut [(f64, Vec3, Vec3)], total: f64, albedo: &LobeAlbedo, cos_in: f64) {
+    if total > 0.0 {
+        let scale = albedo.directional(cos_in) / total;
+        rays.iter_mut().for_each(|r| r.0 *= scale);
     }
 }
 
@@ -207,7 +252,32 @@ impl ThreeBounce {
             single,
             dual,
             table_dual,
+            polar: PolarRule::new(alpha, TRIPLE_Q, TRIPLE_PHI),
         }
+    }
+
+    /// The pure-lobe word L→L→L of one pit of aperture Ψ (radians) per unit s³, sr⁻¹ (module
+    /// docs), for a rough lobe (`wall`'s α > 0 and η, directional albedo `albedo`) and unit `i`,
+    /// `e` in the frame where the source's azimuth is 0, both above the horizon: the rays of two
+    /// lobe reflections from each end ([`forward_lobe_lobe_lobe`]) with the third lobe evaluated
+    /// towards the other, the mean of the two (exactly reciprocal).
+    pub(crate) fn lobe_lobe_lobe(
+        &self,
+        aperture: f64,
+        wall: &Wall,
+        albedo: &LobeAlbedo,
+        i: Vec3,
+        e: Vec3,
+    ) -> f64 {
+        if i.z <= 0.0 || e.z <= 0.0 || wall.is_mirror() {
+            return 0.0;
+        }
+        let lobe = (wall, albedo, &self.polar);
+        // e's own frame: e at azimuth 0, i at −Δφ
+        let e_own = Vec3::new((1.0 - e.z * e.z).max(0.0).sqrt(), 0.0, e.z);
+        let i_from_e = seen_from_exitant(i, e);
+        0.5 * (forward_lobe_lobe_lobe(aperture, lobe, i, e)
+            + forward_lobe_lobe_lobe(aperture, lobe, e_own, i_from_e))
     }
 
     /// The words `[B→L→B, B→L→L, L→B→L, L→L→B]` of one pit (the order of
@@ -367,6 +437,126 @@ fn patterns_at(
         }
     }
     (lobe_lobe, body_lobe, single)
+}
+
+/// The weight of the rays' L→L→L against the closure's at roughness α: 0 up to TRIPLE_SHARP,
+/// 1 from TRIPLE_RESOLVED, a cubic smoothstep between (continuous with its derivative in α).
+pub(crate) fn triple_weight(alpha: f64) -> f64 {
+    let t = ((alpha - TRIPLE_SHARP) / (TRIPLE_RESOLVED - TRIPLE_SHARP)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// L→L→L from the source's end (MATH.md §8, "The three-bounce words"), per unit s³, sr⁻¹: the
+/// rays of two lobe reflections of the light entering from `i` (at azimuth 0; the entry points
+/// over half the orifice, by the symmetry about the plane of incidence), each met at its landing
+/// point q by the third lobe towards `e` and towards e's mirror image in that plane (averaged),
+/// where q sees them: `Σ P f_lobe(m_q; −o, e) (m_q·e) [e visible from q] / cos θo` with P the
+/// ray's power per unit entering power (the landed irradiance of a ray times the lobe's BRDF is
+/// the radiance it reflects).
+fn forward_lobe_lobe_lobe(
+    aperture: f64,
+    (wall, albedo, rule): (&Wall, &LobeAlbedo, &PolarRule),
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    // off the plane of incidence the half-orifice rule needs e's mirror image as well
+    let views = [e, Vec3::new(e.x, -e.y, e.z)];
+    let n_views = if e.y == 0.0 { 1 } else { 2 };
+    let (mut first, mut second) = (Vec::new(), Vec::new());
+    let mut total = 0.0;
+    for (x, m, w_entry) in entry_points(aperture, i, TRIPLE_RADII, TRIPLE_AZIMUTHS) {
+        first.clear();
+        rule.reflect(wall, albedo, x, m, i, &mut first);
+        for &(w1, q, o) in &first {
+            second.clear();
+            rule.reflect(wall, albedo, q, (center - q).normalized(), -o, &mut second);
+            for &(w2, q2, o2) in &second {
+                let m2 = (center - q2).normalized();
+                for &v in &views[..n_views] {
+                    let cv = m2.dot(v);
+                    // e is seen from q2 if the chord along e leaves through the orifice
+                    if cv > 0.0 && q2.z + 2.0 * cv * v.z >= 0.0 {
+                        total += w_entry * w1 * w2 * wall.lobe(m2, -o2, v) * cv;
+                    }
+                }
+            }
+        }
+    }
+    total / (n_views as f64 * e.z)
+}
+
+/// A product rule of wall-frame microfacet normals about the wall normal for one roughness:
+/// per node of the warped polar angle q (`tan θ = α tan q`, GGX's `D dω = sin q cos q / π dq dφ`)
+/// `(cos θ, sin θ, weight)`, and the azimuths' `(cos φ, sin φ)` (midpoints, equal weights).
+#[derive(Clone, Debug)]
+struct PolarRule {
+    alpha: f64,
+    polar: Vec<(f64, f64, f64)>,
+    azimuths: Vec<(f64, f64)>,
+}
+
+impl PolarRule {
+    fn new(alpha: f64, nq: usize, nphi: usize) -> PolarRule {
+        let polar = unit_rule(nq)
+            .into_iter()
+            .map(|(x, w)| {
+                let q = 0.5 * PI * x;
+                let (sq, cq) = q.sin_cos();
+                let norm = (cq * cq + alpha * alpha * sq * sq).sqrt();
+                // the density's measure sin q cos q / π dq, with the azimuths' 2π/n folded in
+                let weight = 0.5 * PI * w * sq * cq / PI * 2.0 * PI / nphi as f64;
+                (cq / norm, alpha * sq / norm, weight)
+            })
+            .collect();
+        let azimuths = (0..nphi)
+            .map(|k| {
+                let phi = 2.0 * PI * (k as f64 + 0.5) / nphi as f64;
+                (phi.cos(), phi.sin())
+            })
+            .collect();
+        PolarRule {
+            alpha,
+            polar,
+            azimuths,
+        }
+    }
+
+    /// The lobe's reflection at `x` (inward unit normal m) of light arriving from the unit `d`
+    /// (m·d > 0), as [`Lobe::reflect`] but by this rule: each normal h carries
+    /// `F(d·h) G1(m·d) G1(m·o) (d·h)/(m·d)` of its weight (the reflected power per unit incident
+    /// power), scaled so that the rule's total is the directional albedo `A(m·d)`.
+    fn reflect(
+        &self,
+        wall: &Wall,
+        albedo: &LobeAlbedo,
+        x: Vec3,
+        m: Vec3,
+        d: Vec3,
+        out: &mut Vec<(f64, Vec3, Vec3)>,
+    ) {
+        let cos_in = m.dot(d);
+        if cos_in <= 0.0 {
+            return;
+        }
+        let (b, c) = m.orthonormal_pair();
+        let (alpha, ior) = (self.alpha, wall.ior());
+        let g_in = smith_g1(cos_in, alpha) / cos_in;
+        let start = out.len();
+        let mut total = 0.0;
+        for &(ct, st, w) in &self.polar {
+            for &(cphi, sphi) in &self.azimuths {
+                let h = m * ct + (b * cphi + c * sphi) * st;
+                let Some((dh, o, co)) = facet_reflection(h, m, d) else {
+                    continue;
+                };
+                let g = w * fresnel_dielectric(dh, ior) * g_in * smith_g1(co, alpha) * dh;
+                total += g;
+                push_landed(out, x, o, co, g);
+            }
+        }
+        scale_to_albedo(&mut out[start..], total, albedo, cos_in);
+    }
 }
 
 /// The lit cavity points `(x, inward normal m, weight)` where light entering the orifice of a pit
