@@ -16,8 +16,8 @@ fn main() {
     let (paths, part, parts) = sweep::arguments(400_000);
     let geometries = sweep::SWEEP_GEOMETRIES;
     println!("rho psi s alpha | ti phi_i to phi_o | pt total stderr | (two-lobe patterned hybrid landing old − pt)/total (se/total) | mult: two-lobe patterned hybrid landing old pt");
-    // per closure: (s, |error|/total) of every case
-    let mut errors: [Vec<(f64, f64)>; 5] = Default::default();
+    // per closure: (s, |error|/total, the tracer's s.e./total) of every case
+    let mut errors: [Vec<(f64, f64, f64)>; 5] = Default::default();
     let (mut worst_hyb, mut worst_new, mut worst_old): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let walls = if paths == 0 {
         Vec::new()
@@ -45,7 +45,7 @@ fn main() {
             let rp = (z.total - t) / t;
             let (rh, rn, ro) = ((y.total - t) / t, (v.total - t) / t, (o.total - t) / t);
             for (list, r) in errors.iter_mut().zip([rt, rp, rh, rn, ro]) {
-                list.push((s, r.abs()));
+                list.push((s, r.abs(), est.total_stderr / t));
             }
             worst_hyb = worst_hyb.max(rh.abs());
             worst_new = worst_new.max(rn.abs());
@@ -66,7 +66,7 @@ fn main() {
     println!(
         "worst |relative difference|: hybrid {worst_hyb:.2e}, landing {worst_new:.2e}, effective albedo {worst_old:.2e}"
     );
-    println!("closure | median p90 max | within 1e-3, 1e-2 | median by s (0.2 0.5 0.8 1)");
+    println!("closure | median p90 max | within 1e-3, 1e-2 | within 1e-3 + 2 s.e. | median by s (0.2 0.5 0.8 1)");
     for (name, list) in [
         "two-lobe",
         "patterned",
@@ -96,8 +96,10 @@ fn main() {
                 }
             })
             .collect();
+        // within the target or the tracer's own noise
+        let within_noise = list.iter().filter(|x| x.1 <= 1e-3 + 2.0 * x.2).count();
         println!(
-            "{name} | {:.2e} {:.2e} {:.2e} | {}/{n} {}/{n} | {}",
+            "{name} | {:.2e} {:.2e} {:.2e} | {}/{n} {}/{n} | {within_noise}/{n} | {}",
             q(&all, 0.5),
             q(&all, 0.9),
             all[all.len() - 1],

@@ -285,3 +285,27 @@ fn lobe_lobe_lobe_passes_to_the_closure_for_sharp_lobes() {
         assert!((a - b).abs() < 1e-3 * a.max(b), "α {alpha}: {a} vs {b}");
     }
 }
+
+/// Regression: for sharp lobes in shallow pits almost nothing lands, and between the landing
+/// table's θ nodes its patterns' interpolant dipped below 0, so the one-body-bounce words L→B
+/// and B→L were −4e-5 to −1e-4 sr⁻¹ and the multiple part negative (α 0.02, Ψ ≤ 0.01 rad; found
+/// by an edge probe). The default model's words are at least 0 (the fits' patterned closure
+/// keeps its frozen values).
+#[test]
+fn regression_one_body_bounce_words_are_never_negative() {
+    let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name).unwrap();
+    for psi in [1e-4f64, 1e-2] {
+        let surface = Surface::new(1.0, 1.0, ApertureDistribution::Single(psi)).unwrap();
+        let model = Glossy::new(GlossySurface::new(surface, 0.5, 0.02, 1.5).unwrap());
+        for &(ti, to, po) in &[(0.0, 0.0, 0.0), (30.0, 30.0, 180.0), (60.0, 45.0, 90.0)] {
+            let (i, e) = (dir(ti, 0.0), dir(to, po));
+            let words = model.multiple_by_word(&i, &e);
+            let value = model.eval(&i, &e);
+            assert!(
+                words[at("LB")] >= 0.0 && words[at("BL")] >= 0.0 && value.multiple >= 0.0,
+                "Ψ {psi} {ti}→{to},{po}: {words:?}, multiple {}",
+                value.multiple
+            );
+        }
+    }
+}

@@ -248,7 +248,9 @@ impl Glossy {
                 let patterned = matches!(self.closure, Closure::Patterned | Closure::TwoLobe);
                 if patterned && i.z > 0.0 && e.z > 0.0 {
                     // the exact one-body-bounce words (multiple::one_body_bounce_correction)
-                    let (lb, bl) = multiple::one_body_bounce_words(aperture, body, s, t, i, e);
+                    let nonnegative = self.exact_three_bounce();
+                    let (lb, bl) =
+                        multiple::one_body_bounce_words(aperture, body, s, t, nonnegative, i, e);
                     words[WORD_CLASSES.iter().position(|&c| c == "LB").unwrap_or(2)] = lb;
                     words[WORD_CLASSES.iter().position(|&c| c == "BL").unwrap_or(1)] = bl;
                 }
@@ -265,11 +267,9 @@ impl Glossy {
                                     words[c] = v;
                                 }
                             }
-                            let w = three_bounce::triple_weight(wall.roughness());
-                            if self.exact_pair() && w > 0.0 {
+                            if self.exact_pair() {
                                 let c = WORD_CLASSES.iter().position(|&c| c == "LLL").unwrap_or(11);
-                                let triple = three.lobe_lobe_lobe(aperture, wall, &self.lobe, i, e);
-                                words[c] += w * (s * s * s * triple - words[c]);
+                                words[c] = self.lobe_lobe_lobe(k, aperture, words[c], i, e);
                             }
                         }
                     }
@@ -353,22 +353,32 @@ impl Glossy {
         );
         let exact = three.words(table, body, s, i, e);
         // hybrid_words' indices of B→L→B, B→L→L, L→B→L, L→L→B (WORD_CLASSES)
-        let with_body: f64 = [6, 7, 9, 10]
+        [6, 7, 9, 10]
             .iter()
             .zip(exact)
             .map(|(&c, v)| v - closure[c])
-            .sum();
-        if !self.exact_pair() {
-            // mirror walls: their pure-lobe chains are exact already
-            return with_body;
-        }
-        // L→L→L (index 11) from the rays of two reflections, where the lobe is broad enough
+            .sum()
+    }
+
+    /// The pure-lobe word L→L→L of aperture node `k` for rough walls, sr⁻¹: from the rays of
+    /// two reflections ([`three_bounce`]) where the lobe is broad enough, the closure's word
+    /// `closure` below α = 0.02, blended between ([`three_bounce::triple_weight`]).
+    fn lobe_lobe_lobe(
+        &self,
+        k: usize,
+        aperture: f64,
+        closure: f64,
+        i: crate::geometry::Vec3,
+        e: crate::geometry::Vec3,
+    ) -> f64 {
+        let wall = &self.surface.wall;
         let w = three_bounce::triple_weight(wall.roughness());
-        if w == 0.0 {
-            return with_body;
-        }
+        let Some(three) = self.three_bounce(k).filter(|_| w > 0.0) else {
+            return closure;
+        };
+        let s = wall.specular();
         let triple = s * s * s * three.lobe_lobe_lobe(aperture, wall, &self.lobe, i, e);
-        with_body + w * (triple - closure[11])
+        w * triple + (1.0 - w) * closure
     }
 
     /// Whether the three-bounce words with a body bounce come from where the light lands (not
@@ -411,17 +421,37 @@ impl Glossy {
                                 (Closure::Patterned | Closure::TwoLobe, Some(t)) => {
                                     let (s, body) =
                                         (wall.specular(), (1.0 - wall.specular()) * wall.albedo());
-                                    let patterned = base
-                                        + multiple::one_body_bounce_correction(
-                                            aperture, body, s, t, i, e,
-                                        );
+                                    let one_body = multiple::one_body_bounce_correction(
+                                        aperture,
+                                        body,
+                                        s,
+                                        t,
+                                        self.exact_three_bounce(),
+                                        i,
+                                        e,
+                                    );
+                                    let patterned = base + one_body;
                                     if self.exact_pair() {
-                                        // the closure's L→L→e and three-bounce words with a
-                                        // body bounce replaced by the exact words
-                                        patterned
-                                            - multiple::lobe_lobe_closure(aperture, s, t, i, e)
-                                            + s * s * self.lobe_pair(aperture, i, e)
+                                        // the closure's L→L→e, L→L→L and three-bounce words
+                                        // with a body bounce replaced by the exact words; the
+                                        // pure-lobe words summed term by term (a difference
+                                        // of the closure's series and its first terms left
+                                        // rounding, −1e-22, where the lobe is ~0 at grazing)
+                                        let (with_body, [_, lll, longer]) = multiple::hybrid_parts(
+                                            aperture,
+                                            body,
+                                            s,
+                                            t,
+                                            self.lobe.hemispherical(),
+                                            i,
+                                            e,
+                                        );
+                                        with_body
+                                            + one_body
                                             + self.three_bounce_correction(k, t, aperture, i, e)
+                                            + s * s * self.lobe_pair(aperture, i, e)
+                                            + self.lobe_lobe_lobe(k, aperture, lll, i, e)
+                                            + longer
                                     } else if self.exact_three_bounce() {
                                         // mirror walls: their pure-lobe chains are exact already
                                         patterned

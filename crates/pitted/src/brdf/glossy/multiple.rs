@@ -359,21 +359,29 @@ pub(crate) fn hybrid_words(
     out
 }
 
-/// The hybrid closure's pure-lobe two-bounce word L→L→e, `(s ⟨A⟩_lit(θi)) (s ⟨A⟩_lit(θo)) sin²Ψ / (4π)`
-/// (the first term of its pure-lobe series, [`multiple_hybrid`]), sr⁻¹, which the two-lobe closure
-/// replaces by the exact word ([`super::lobe_pair`]).
-pub(crate) fn lobe_lobe_closure(
+/// The hybrid closure ([`multiple_hybrid`], for `table`'s pit and a lobe of hemispherical albedo
+/// `hemispherical`) in parts that are each computed on their own, so that the two-lobe closure can
+/// replace some without subtracting them from the sum: the part with at least one body bounce and
+/// the pure-lobe words `[L→L, L→L→L, four and more]`, `(ll, ll q, ll q²/(1 − q))` with
+/// `q = s Ā sin²(Ψ/2)`, sr⁻¹; `i`, `e` unit, both above the horizon.
+pub(crate) fn hybrid_parts(
     aperture: f64,
+    body: f64,
     s: f64,
     table: &LandingTable,
+    hemispherical: f64,
     i: Vec3,
     e: Vec3,
-) -> f64 {
-    let Some((_, sin2)) = orifice_factors(aperture) else {
-        return 0.0;
+) -> (f64, [f64; 3]) {
+    let Some((h, sin2)) = orifice_factors(aperture) else {
+        return (0.0, [0.0; 3]);
     };
     let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
-    (s * table.reflected(ti)) * (s * table.reflected(te)) * sin2 / (4.0 * PI)
+    let landing = (table.landing(ti), table.landing(te), table.intermediate());
+    let with_body = with_a_body_bounce(multiple_from_landing(aperture, body, s, landing));
+    let q = s * hemispherical * h;
+    let ll = (s * table.reflected(ti)) * (s * table.reflected(te)) * sin2 / (4.0 * PI);
+    (with_body, [ll, ll * q, ll * q * q / (1.0 - q)])
 }
 
 /// The exact one-body-bounce words `(L→B→e, B→L→e)` (MATH.md §8), sr⁻¹, for unit `i`, `e` in the
@@ -381,12 +389,17 @@ pub(crate) fn lobe_lobe_closure(
 /// from i lands with the irradiance pattern E¹_i (the table's rays), and the body bounce shows the
 /// viewer `b/(π² sin²Ψ cos θi cos θo) ∫ E¹_i V_e dA` with `V_e = (m·e)[visible from e]`, i.e.
 /// `b s seen(θi, e) / (π cos θo)` per unit normal irradiance ([`LandingTable::seen`]). B→L→e is
-/// L→B→e with i and e exchanged (reciprocity).
+/// L→B→e with i and e exchanged (reciprocity). With `nonnegative` (the two-lobe closure) each
+/// word is at least 0: between the table's θ nodes the patterns' interpolant can dip below 0 for
+/// sharp lobes in shallow pits, where almost nothing lands (α 0.02, Ψ ≤ 0.01 rad: −4e-5 to
+/// −1e-4 sr⁻¹, a negative multiple part); the patterned closure, the fits', keeps the raw words,
+/// so that their values stay the frozen ones (`tests/glossy_frozen.rs`).
 pub(crate) fn one_body_bounce_words(
     aperture: f64,
     body: f64,
     s: f64,
     table: &LandingTable,
+    nonnegative: bool,
     i: Vec3,
     e: Vec3,
 ) -> (f64, f64) {
@@ -403,20 +416,22 @@ pub(crate) fn one_body_bounce_words(
     } else {
         i
     };
+    let floor = if nonnegative { 0.0 } else { f64::NEG_INFINITY };
     (
-        body * s / PI * table.seen(ti, e) / e.z,
-        body * s / PI * table.seen(te, i_from_e) / i.z,
+        body * s / PI * table.seen(ti, e).max(floor) / e.z,
+        body * s / PI * table.seen(te, i_from_e).max(floor) / i.z,
     )
 }
 
 /// The exact one-body-bounce words ([`one_body_bounce_words`]) less what the landing closure puts
 /// in them, `b s T(θ) sin²Ψ / (4π h)` each (it spreads E¹ uniformly), sr⁻¹: symmetric in i, e and
-/// zero with s (the matte model is untouched).
+/// zero with s (the matte model is untouched). `nonnegative` as in [`one_body_bounce_words`].
 pub(crate) fn one_body_bounce_correction(
     aperture: f64,
     body: f64,
     s: f64,
     table: &LandingTable,
+    nonnegative: bool,
     i: Vec3,
     e: Vec3,
 ) -> f64 {
@@ -427,7 +442,7 @@ pub(crate) fn one_body_bounce_correction(
         return 0.0;
     }
     let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
-    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, i, e);
+    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, nonnegative, i, e);
     let closure = body * s * (table.landing(ti) + table.landing(te)) * sin2 / (4.0 * PI * h);
     lb + bl - closure
 }

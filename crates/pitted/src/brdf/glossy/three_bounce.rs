@@ -2,8 +2,8 @@
 //! L→L→B, B→L→L and B→L→B, which the closures approximate by spreading landed light uniformly
 //! over the wall, computed from where the light lands instead, by fixed rules (their error, against
 //! rules with twice the nodes in every dimension: ≤ 5e-4 of the BRDF, a few % of a word that is
-//! more than ~1e-4 of it, and more where a word is smaller; the harmonics can make a word of
-//! ≲ 1e-6 of the BRDF slightly negative).
+//! more than ~1e-4 of it, and more where a word is smaller; where the harmonics or the
+//! interpolant between the θ nodes dip below 0, a word is 0).
 //!
 //! - **L→B→L** is a bilinear form of two first-reflection landing patterns. The body bounce
 //!   between the lobes emits Lambertian light, so the viewer's lobe sees it through the landing
@@ -192,10 +192,11 @@ fn push_landed(out: &mut Vec<(f64, Vec3, Vec3)>, x: Vec3, o: Vec3, co: f64, g: f
 
 /// Scales one reflection's rays so that the rule's total reflected power `total` becomes the
 /// lobe's directional albedo `A(cos_in)` (the rule gives where the light goes, the finer
-/// albedo table how much).
+/// albedo table how much). A's polynomial interpolant dips below 0 (by ~1e-16) where A itself is
+/// ~1e-9 (η → 1), which made L→L→L −1e-22 at grazing: an albedo is ≥ 0.
 fn scale_to_albedo(rays: &mut [(f64, Vec3, Vec3)], total: f64, albedo: &LobeAlbedo, cos_in: f64) {
     if total > 0.0 {
-        let scale = albedo.directional(cos_in) / total;
+        let scale = albedo.directional(cos_in).max(0.0) / total;
         rays.iter_mut().for_each(|r| r.0 *= scale);
     }
 }
@@ -294,16 +295,19 @@ impl ThreeBounce {
     ) -> [f64; 4] {
         let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
         let i_from_e = seen_from_exitant(i, e);
+        // each word at least 0: the patterns' interpolant between the θ nodes and their
+        // harmonics can dip below 0 where almost nothing lands (sharp lobes in shallow pits:
+        // L→L→B was −3.4e-6 sr⁻¹ at α 0.02, Ψ 1e-4, 30° → 30°, the multiple part negative)
         let seen = |pattern: &[[f64; PATTERN_T]]| {
             (
-                table.seen_in(pattern, ti, e) / (PI * e.z),
-                table.seen_in(pattern, te, i_from_e) / (PI * i.z),
+                (table.seen_in(pattern, ti, e) / (PI * e.z)).max(0.0),
+                (table.seen_in(pattern, te, i_from_e) / (PI * i.z)).max(0.0),
             )
         };
         let (llb, bll) = seen(&self.lobe_lobe);
         let (blb, blb_reversed) = seen(&self.body_lobe);
         let sin2 = table.aperture().sin().powi(2);
-        let lbl = sin2 * self.overlap(table, ti, te, e);
+        let lbl = (sin2 * self.overlap(table, ti, te, e)).max(0.0);
         [
             body * body * s * 0.5 * (blb + blb_reversed),
             body * s * s * bll,
