@@ -153,8 +153,8 @@ fn two_lobe_closure_is_reciprocal_and_mirror_symmetric() {
         assert!((a - b).abs() <= 1e-12 * a, "{ti}→{to},{po}: {a} vs {b}");
         assert!((a - c).abs() <= 1e-9 * a, "{ti}→{to},±{po}: {a} vs {c}");
     }
-    // of the pure lobe's words only L→L→e and L→L→L (tests/glossy_three_bounce.rs) differ from
-    // the patterned closure's
+    // of the pure lobe's words only L→L→e, L→L→L and the longer ones, their tail
+    // (tests/glossy_three_bounce.rs), differ from the patterned closure's
     let patterned = model.clone().with_closure(Closure::Patterned);
     let (i, e) = (dir(40.0, 0.0), dir(25.0, 135.0));
     let (w2, wp) = (
@@ -162,16 +162,16 @@ fn two_lobe_closure_is_reciprocal_and_mirror_symmetric() {
         patterned.multiple_by_word(&i, &e),
     );
     let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name).unwrap();
-    let (ll, lll) = (at("LL"), at("LLL"));
+    let exact = [at("LL"), at("LLL"), at("4+ pure L")];
     for (k, (x, y)) in w2.iter().zip(&wp).enumerate() {
-        if k != ll && k != lll {
+        if !exact.contains(&k) {
             assert_eq!(x, y, "{}", WORD_CLASSES[k]);
         }
     }
     let (m2, mp) = (model.eval(&i, &e).multiple, patterned.eval(&i, &e).multiple);
-    let changed = w2[ll] - wp[ll] + w2[lll] - wp[lll];
+    let changed: f64 = exact.iter().map(|&k| w2[k] - wp[k]).sum();
     assert!(((m2 - mp) - changed).abs() < 1e-12 * m2, "{m2} {mp}");
     // the fits' fixed rule keeps the patterned closure's word
     let fixed = model.clone().with_fixed_rule();
-    assert_eq!(fixed.multiple_by_word(&i, &e)[ll], wp[ll]);
+    assert_eq!(fixed.multiple_by_word(&i, &e)[exact[0]], wp[exact[0]]);
 }

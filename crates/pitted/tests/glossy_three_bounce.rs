@@ -289,8 +289,9 @@ fn lobe_lobe_lobe_passes_to_the_closure_for_sharp_lobes() {
 /// Regression: for sharp lobes in shallow pits almost nothing lands, and between the landing
 /// table's θ nodes its patterns' interpolant dipped below 0, so the one-body-bounce words L→B
 /// and B→L were −4e-5 to −1e-4 sr⁻¹ and the multiple part negative (α 0.02, Ψ ≤ 0.01 rad; found
-/// by an edge probe). The default model's words are at least 0 (the fits' patterned closure
-/// keeps its frozen values).
+/// by an edge probe). Every closure's words are at least 0, the fits' patterned closure's too
+/// (flooring its raw words moved its values by up to 2.5e-3 of the BRDF, on a mirror wall at
+/// 75° → 70°, 180°).
 #[test]
 fn regression_one_body_bounce_words_are_never_negative() {
     let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name).unwrap();
@@ -307,5 +308,52 @@ fn regression_one_body_bounce_words_are_never_negative() {
                 value.multiple
             );
         }
+    }
+    // the fits' model (the patterned closure by the fixed rule): its raw L→B was −2.9e-5 sr⁻¹
+    // at the first geometry (a wall of tests/glossy_frozen.rs)
+    for &(rho, psi, cov, s, alpha, ti, to, po) in &[
+        (0.9, 30.0, 1.0, 0.2, 0.05, 89.9, 10.0, 90.0),
+        (1.0, 0.01f64.to_degrees(), 1.0, 0.5, 0.02, 30.0, 30.0, 180.0),
+    ] {
+        let surface =
+            Surface::new(rho, cov, ApertureDistribution::Single(f64::to_radians(psi))).unwrap();
+        let wall = GlossySurface::new(surface, s, alpha, 1.5).unwrap();
+        let fits = Glossy::new(wall).with_fixed_rule();
+        let (i, e) = (dir(ti, 0.0), dir(to, po));
+        let words = fits.multiple_by_word(&i, &e);
+        assert!(
+            words.iter().all(|&w| w >= 0.0),
+            "fits' model, Ψ {psi} α {alpha} {ti}→{to},{po}: {words:?}"
+        );
+    }
+}
+
+/// The pure-lobe words of four and more bounces against the path tracer's, where lobe chains
+/// focus (a hemisphere at normal incidence, sharp lobes): the closure's geometric tail spreads
+/// each further bounce as the lobe's albedo and was 1/100–1/300 of the tracer's word; the tail
+/// of the exact words (ratio L→L→L / L→L→e) is within a factor of about 2 (measured −48 %, −54 %
+/// at 10⁶ paths). The closure's word is checked too, so that the comparison can fail.
+#[test]
+fn longer_pure_lobe_words_follow_the_focusing_chains() {
+    let at = WORD_CLASSES.iter().position(|&c| c == "4+ pure L").unwrap();
+    for (k, &(s, alpha, to)) in [(0.8, 0.05, 0.0), (1.0, 0.1, 10.0)].iter().enumerate() {
+        let g = pit(0.9, 90.0, s, alpha);
+        let (i, e) = (dir(0.0, 0.0), dir(to, 0.0));
+        let model = Glossy::new(g.clone()).multiple_by_word(&i, &e)[at];
+        let closure = Glossy::new(g.clone())
+            .with_closure(Closure::Patterned)
+            .multiple_by_word(&i, &e)[at];
+        let (m, se) = GlossyPathTrace::new(g, 1_000_000, 90 + k as u64)
+            .unwrap()
+            .estimate_by_word(&i, &e)
+            .classes[at];
+        assert!(
+            (model - m).abs() < 4.0 * se + 0.6 * m,
+            "s {s} α {alpha}: the model's {model:.3e} against the tracer's {m:.3e} ± {se:.1e}"
+        );
+        assert!(
+            closure < 0.1 * m,
+            "the closure's {closure:.3e}, the tracer's {m:.3e}"
+        );
     }
 }

@@ -169,7 +169,7 @@ impl<'a> PittedGlossyModel<'a> {
                 landing.landing(te),
                 landing.reflected(ti),
                 landing.reflected(te),
-                one_body_bounce_correction(aperture, 1.0, 1.0, &landing, false, i, e),
+                one_body_bounce_correction(aperture, 1.0, 1.0, &landing, i, e),
             ]
         });
         let column = |k: usize| terms.iter().map(|t| t[k]).collect::<Vec<f64>>();

@@ -213,7 +213,7 @@ impl LandingTable {
     /// symmetric in the two directions; 0 for a flat pit or a direction at or below the horizon.
     pub fn one_body_bounce_correction(&self, incident: &Direction, exitant: &Direction) -> f64 {
         let (i, e) = frame(incident, exitant);
-        super::multiple::one_body_bounce_correction(self.aperture, 1.0, 1.0, self, false, i, e)
+        super::multiple::one_body_bounce_correction(self.aperture, 1.0, 1.0, self, i, e)
     }
 
     /// τ̄ = Q / (4π² h²) with h = sin²(Ψ/2) and

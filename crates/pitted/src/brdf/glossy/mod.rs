@@ -248,9 +248,7 @@ impl Glossy {
                 let patterned = matches!(self.closure, Closure::Patterned | Closure::TwoLobe);
                 if patterned && i.z > 0.0 && e.z > 0.0 {
                     // the exact one-body-bounce words (multiple::one_body_bounce_correction)
-                    let nonnegative = self.exact_three_bounce();
-                    let (lb, bl) =
-                        multiple::one_body_bounce_words(aperture, body, s, t, nonnegative, i, e);
+                    let (lb, bl) = multiple::one_body_bounce_words(aperture, body, s, t, i, e);
                     words[WORD_CLASSES.iter().position(|&c| c == "LB").unwrap_or(2)] = lb;
                     words[WORD_CLASSES.iter().position(|&c| c == "BL").unwrap_or(1)] = bl;
                 }
@@ -268,8 +266,18 @@ impl Glossy {
                                 }
                             }
                             if self.exact_pair() {
-                                let c = WORD_CLASSES.iter().position(|&c| c == "LLL").unwrap_or(11);
-                                words[c] = self.lobe_lobe_lobe(k, aperture, words[c], i, e);
+                                let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name);
+                                let (c, l) =
+                                    (at("LLL").unwrap_or(11), at("4+ pure L").unwrap_or(13));
+                                let ll = words[at("LL").unwrap_or(3)];
+                                let (lll, longer) = self.pure_lobe_words(
+                                    k,
+                                    aperture,
+                                    (ll, words[c], words[l]),
+                                    i,
+                                    e,
+                                );
+                                (words[c], words[l]) = (lll, longer);
                             }
                         }
                     }
@@ -381,6 +389,38 @@ impl Glossy {
         w * triple + (1.0 - w) * closure
     }
 
+    /// The pure-lobe words `(L→L→L, four and more)` of aperture node `k` for rough walls, sr⁻¹,
+    /// from the exact L→L→e `ll` and the closure's `lll`, `longer`: L→L→L as
+    /// [`Glossy::lobe_lobe_lobe`], and the longer words as the geometric tail of the exact words,
+    /// `L→L→L · r/(1 − r)` with `r = L→L→L / L→L→e` at most `s max A(μ)` (each lobe bounce keeps
+    /// at most the lobe's largest directional albedo; MATH.md §8). The closure's tail
+    /// (`q = s Ā sin²(Ψ/2)` per bounce) spreads the light as its albedo and misses the chains that
+    /// focus: in a hemisphere at normal incidence with α = 0.05 it was 1/300 of the tracer's word.
+    /// Blended into the closure's tail below α = 0.05 as L→L→L is; reciprocal as both words are.
+    fn pure_lobe_words(
+        &self,
+        k: usize,
+        aperture: f64,
+        (ll, lll, longer): (f64, f64, f64),
+        i: crate::geometry::Vec3,
+        e: crate::geometry::Vec3,
+    ) -> (f64, f64) {
+        let exact = self.lobe_lobe_lobe(k, aperture, lll, i, e);
+        if exact == lll {
+            return (lll, longer);
+        }
+        let wall = &self.surface.wall;
+        let w = three_bounce::triple_weight(wall.roughness());
+        let r_max = wall.specular() * self.lobe.max_directional();
+        let r = if ll > 0.0 {
+            (exact / ll).min(r_max)
+        } else {
+            r_max
+        };
+        let tail = exact * r / (1.0 - r);
+        (exact, w * tail + (1.0 - w) * longer)
+    }
+
     /// Whether the three-bounce words with a body bounce come from where the light lands (not
     /// the closure's): the two-lobe closure, not the fits' fixed rule (mirror walls included).
     fn exact_three_bounce(&self) -> bool {
@@ -422,13 +462,7 @@ impl Glossy {
                                     let (s, body) =
                                         (wall.specular(), (1.0 - wall.specular()) * wall.albedo());
                                     let one_body = multiple::one_body_bounce_correction(
-                                        aperture,
-                                        body,
-                                        s,
-                                        t,
-                                        self.exact_three_bounce(),
-                                        i,
-                                        e,
+                                        aperture, body, s, t, i, e,
                                     );
                                     let patterned = base + one_body;
                                     if self.exact_pair() {
@@ -446,11 +480,19 @@ impl Glossy {
                                             i,
                                             e,
                                         );
+                                        let ll = s * s * self.lobe_pair(aperture, i, e);
+                                        let (lll_exact, longer) = self.pure_lobe_words(
+                                            k,
+                                            aperture,
+                                            (ll, lll, longer),
+                                            i,
+                                            e,
+                                        );
                                         with_body
                                             + one_body
                                             + self.three_bounce_correction(k, t, aperture, i, e)
-                                            + s * s * self.lobe_pair(aperture, i, e)
-                                            + self.lobe_lobe_lobe(k, aperture, lll, i, e)
+                                            + ll
+                                            + lll_exact
                                             + longer
                                     } else if self.exact_three_bounce() {
                                         // mirror walls: their pure-lobe chains are exact already

@@ -132,6 +132,12 @@ impl LobeAlbedo {
         num / den
     }
 
+    /// The largest directional albedo at the table's nodes (without the weight s): a bound on the
+    /// fraction of its power that light keeps at each lobe bounce.
+    pub(crate) fn max_directional(&self) -> f64 {
+        self.values.iter().fold(0.0, |m: f64, &a| m.max(a))
+    }
+
     /// The lobe's albedo under uniform cosine-weighted incidence, `2 ∫ A(μ) μ dμ`.
     pub fn hemispherical(&self) -> f64 {
         self.hemispherical
@@ -389,17 +395,15 @@ pub(crate) fn hybrid_parts(
 /// from i lands with the irradiance pattern E¹_i (the table's rays), and the body bounce shows the
 /// viewer `b/(π² sin²Ψ cos θi cos θo) ∫ E¹_i V_e dA` with `V_e = (m·e)[visible from e]`, i.e.
 /// `b s seen(θi, e) / (π cos θo)` per unit normal irradiance ([`LandingTable::seen`]). B→L→e is
-/// L→B→e with i and e exchanged (reciprocity). With `nonnegative` (the two-lobe closure) each
-/// word is at least 0: between the table's θ nodes the patterns' interpolant can dip below 0 for
-/// sharp lobes in shallow pits, where almost nothing lands (α 0.02, Ψ ≤ 0.01 rad: −4e-5 to
-/// −1e-4 sr⁻¹, a negative multiple part); the patterned closure, the fits', keeps the raw words,
-/// so that their values stay the frozen ones (`tests/glossy_frozen.rs`).
+/// L→B→e with i and e exchanged (reciprocity). Each word is at least 0: between the table's θ
+/// nodes the patterns' interpolant can dip below 0 where little lands (sharp lobes in shallow
+/// pits, α 0.02, Ψ ≤ 0.01 rad: −4e-5 to −1e-4 sr⁻¹, a negative multiple part; α 0.05, Ψ 30°:
+/// −1.4e-4 of the BRDF), and a word is a non-negative integral.
 pub(crate) fn one_body_bounce_words(
     aperture: f64,
     body: f64,
     s: f64,
     table: &LandingTable,
-    nonnegative: bool,
     i: Vec3,
     e: Vec3,
 ) -> (f64, f64) {
@@ -416,22 +420,20 @@ pub(crate) fn one_body_bounce_words(
     } else {
         i
     };
-    let floor = if nonnegative { 0.0 } else { f64::NEG_INFINITY };
     (
-        body * s / PI * table.seen(ti, e).max(floor) / e.z,
-        body * s / PI * table.seen(te, i_from_e).max(floor) / i.z,
+        body * s / PI * table.seen(ti, e).max(0.0) / e.z,
+        body * s / PI * table.seen(te, i_from_e).max(0.0) / i.z,
     )
 }
 
 /// The exact one-body-bounce words ([`one_body_bounce_words`]) less what the landing closure puts
 /// in them, `b s T(θ) sin²Ψ / (4π h)` each (it spreads E¹ uniformly), sr⁻¹: symmetric in i, e and
-/// zero with s (the matte model is untouched). `nonnegative` as in [`one_body_bounce_words`].
+/// zero with s (the matte model is untouched).
 pub(crate) fn one_body_bounce_correction(
     aperture: f64,
     body: f64,
     s: f64,
     table: &LandingTable,
-    nonnegative: bool,
     i: Vec3,
     e: Vec3,
 ) -> f64 {
@@ -442,7 +444,7 @@ pub(crate) fn one_body_bounce_correction(
         return 0.0;
     }
     let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
-    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, nonnegative, i, e);
+    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, i, e);
     let closure = body * s * (table.landing(ti) + table.landing(te)) * sin2 / (4.0 * PI * h);
     lb + bl - closure
 }
