@@ -153,8 +153,8 @@ fn two_lobe_closure_is_reciprocal_and_mirror_symmetric() {
         assert!((a - b).abs() <= 1e-12 * a, "{ti}→{to},{po}: {a} vs {b}");
         assert!((a - c).abs() <= 1e-9 * a, "{ti}→{to},±{po}: {a} vs {c}");
     }
-    // of the pure lobe's words only L→L→e, L→L→L and the longer ones, their tail
-    // (tests/glossy_three_bounce.rs), differ from the patterned closure's
+    // of the lobe's words only L→L→e, L→L→L, the three-bounce words and the longer ones
+    // (tests/glossy_three_bounce.rs) differ from the patterned closure's
     let patterned = model.clone().with_closure(Closure::Patterned);
     let (i, e) = (dir(40.0, 0.0), dir(25.0, 135.0));
     let (w2, wp) = (
@@ -162,7 +162,16 @@ fn two_lobe_closure_is_reciprocal_and_mirror_symmetric() {
         patterned.multiple_by_word(&i, &e),
     );
     let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name).unwrap();
-    let exact = [at("LL"), at("LLL"), at("4+ pure L")];
+    let exact = [
+        at("LL"),
+        at("LLL"),
+        at("4+ pure L"),
+        at("4+ with B"),
+        at("BLB"),
+        at("BLL"),
+        at("LBL"),
+        at("LLB"),
+    ];
     for (k, (x, y)) in w2.iter().zip(&wp).enumerate() {
         if !exact.contains(&k) {
             assert_eq!(x, y, "{}", WORD_CLASSES[k]);

@@ -357,3 +357,30 @@ fn longer_pure_lobe_words_follow_the_focusing_chains() {
         );
     }
 }
+
+/// The words of four and more bounces with a body bounce against the path tracer's where runs of
+/// lobe reflections focus (a hemisphere, α = 0.05, s = 0.8): by runs (two reflections from
+/// either end as the patterns land them, consecutive reflections of uniform irradiance as
+/// measured) the word is 39 % and 8 % below the tracer's at normal incidence and at 30° → 30°
+/// (10⁶ paths, s.e. 12 % and 13 %), the closure's 67 % and 35 % below.
+#[test]
+fn longer_words_with_a_body_bounce_follow_runs_of_lobe_reflections() {
+    let at = WORD_CLASSES.iter().position(|&c| c == "4+ with B").unwrap();
+    let g = pit(0.9, 90.0, 0.8, 0.05);
+    for (k, &(t, po)) in [(0.0, 0.0), (30.0, 180.0)].iter().enumerate() {
+        let (i, e) = (dir(t, 0.0), dir(t, po));
+        let model = Glossy::new(g.clone()).multiple_by_word(&i, &e)[at];
+        let closure = Glossy::new(g.clone())
+            .with_closure(Closure::Patterned)
+            .multiple_by_word(&i, &e)[at];
+        let (m, se) = GlossyPathTrace::new(g.clone(), 1_000_000, 95 + k as u64)
+            .unwrap()
+            .estimate_by_word(&i, &e)
+            .classes[at];
+        assert!(
+            (model - m).abs() < 4.0 * se + 0.3 * m,
+            "{t}°: the model's {model:.3e} against the tracer's {m:.3e} ± {se:.1e}"
+        );
+        assert!((closure - m).abs() > (model - m).abs(), "{closure:.3e}");
+    }
+}

@@ -265,6 +265,11 @@ impl Glossy {
                                     words[c] = v;
                                 }
                             }
+                            let (ti, te) =
+                                (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
+                            let c = WORD_CLASSES.iter().position(|&c| c == "4+ with B");
+                            words[c.unwrap_or(12)] +=
+                                self.longer_with_body_correction(three, t, aperture, ti, te);
                             if self.exact_pair() {
                                 let at = |name: &str| WORD_CLASSES.iter().position(|&c| c == name);
                                 let (c, l) =
@@ -361,11 +366,35 @@ impl Glossy {
         );
         let exact = three.words(table, body, s, i, e);
         // hybrid_words' indices of B→L→B, B→L→L, L→B→L, L→L→B (WORD_CLASSES)
-        [6, 7, 9, 10]
+        let three_letters: f64 = [6, 7, 9, 10]
             .iter()
             .zip(exact)
             .map(|(&c, v)| v - closure[c])
-            .sum()
+            .sum();
+        three_letters + self.longer_with_body_correction(three, table, aperture, ti, te)
+    }
+
+    /// The words of four and more bounces with a body bounce by runs of lobe reflections
+    /// ([`multiple::longer_with_body`]: two reflections from either end landed as the patterns
+    /// land them, consecutive reflections of uniform irradiance as [`three_bounce`]'s chains)
+    /// less the closure's, sr⁻¹; `ti`, `te` the polar angles (radians).
+    fn longer_with_body_correction(
+        &self,
+        three: &three_bounce::ThreeBounce,
+        table: &LandingTable,
+        aperture: f64,
+        ti: f64,
+        te: f64,
+    ) -> f64 {
+        let wall = &self.surface.wall;
+        let (s, body) = (wall.specular(), (1.0 - wall.specular()) * wall.albedo());
+        let (t_i, t_e, tau) = (table.landing(ti), table.landing(te), table.intermediate());
+        let landing = (t_i, t_e, tau);
+        let twice = (three.twice_landed(table, ti), three.twice_landed(table, te));
+        let ratio = three.chain_ratio();
+        let runs = multiple::longer_with_body(aperture, body, s, landing, twice, (ratio, ratio));
+        let closure = (t_i * tau, t_e * tau);
+        runs - multiple::longer_with_body(aperture, body, s, landing, closure, (tau, tau))
     }
 
     /// The pure-lobe word L→L→L of aperture node `k` for rough walls, sr⁻¹: from the rays of

@@ -365,6 +365,49 @@ pub(crate) fn hybrid_words(
     out
 }
 
+/// The words of four and more bounces with a body bounce, sr⁻¹, by runs of consecutive lobe
+/// reflections (MATH.md §8, "Runs of lobe reflections"): a word is `Lᵃ B (Lᵐ B)* Lᶜ`, and after a
+/// body bounce the light irradiates the wall uniformly, so each run lands its own power: from an
+/// end at θ, `Pₐ(θ)` (P₁ = T, P₂ = T₂ of the patterns, then the ratio q₃ per reflection), between
+/// body bounces `τₘ` (τ₁ = τ̄, τ₂ = τ̄ ρ₂, then q₃). In units of `sin²Ψ / (4π h²)` the words with a
+/// body bounce sum to `A_i A_e x / (1 − x g) − x`, with `x = b h`,
+/// `A = 1 + s P₁ + s² P₂ / (1 − s q₃)` per end and `g = 1 + s τ₁ + s² τ₂ / (1 − s q₃)`; their
+/// words of two and three letters are subtracted. `landing = (T(θi), T(θo), τ̄)`,
+/// `twice = (T₂(θi), T₂(θo))`, `chains = (ρ₂, q₃)`. With `T₂ = T τ̄`, `ρ₂ = q₃ = τ̄` it is the
+/// landing closure's (every reflection τ̄). Bounded: s q₃ ≤ s max A(μ) < 1.
+pub(crate) fn longer_with_body(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    (t_i, t_e, tau): (f64, f64, f64),
+    (t2_i, t2_e): (f64, f64),
+    (rho2, q3): (f64, f64),
+) -> f64 {
+    let Some((h, sin2)) = orifice_factors(aperture) else {
+        return 0.0;
+    };
+    let x = body * h;
+    let tail = 1.0 / (1.0 - s * q3);
+    let (a1, c1) = (s * t_i, s * t_e);
+    let (a2, c2) = (s * s * t2_i, s * s * t2_e);
+    let (ends_i, ends_e) = (1.0 + a1 + a2 * tail, 1.0 + c1 + c2 * tail);
+    let (y1, y2) = (s * tau, s * s * tau * rho2);
+    let g = 1.0 + y1 + y2 * tail;
+    let all = ends_i * ends_e * x / (1.0 - x * g) - x;
+    // BB, BL, LB; BBB, BBL, BLB, BLL, LBB, LBL, LLB
+    let short = x * x
+        + x * c1
+        + a1 * x
+        + x * x * x
+        + x * x * c1
+        + x * y1 * x
+        + x * c2
+        + a1 * x * x
+        + a1 * x * c1
+        + a2 * x;
+    ((all - short) * sin2 / (4.0 * PI * h * h)).max(0.0)
+}
+
 /// The hybrid closure ([`multiple_hybrid`], for `table`'s pit and a lobe of hemispherical albedo
 /// `hemispherical`) in parts that are each computed on their own, so that the two-lobe closure can
 /// replace some without subtracting them from the sum: the part with at least one body bounce and

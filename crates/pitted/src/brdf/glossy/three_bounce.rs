@@ -74,6 +74,11 @@ const TRIPLE_RESOLVED: f64 = 0.05;
 const TRIPLE_AZIMUTHS: usize = 12;
 const TRIPLE_Q: usize = 8;
 const TRIPLE_PHI: usize = 6;
+/// The rules of [`uniform_chains`]: wall points on a meridian, emitters `(cos, φ)` on the wall, and
+/// visible normals `(u₀, u₁)` per reflection.
+const CHAIN_POINTS: usize = 4;
+const CHAIN_EMITTERS: (usize, usize) = (4, 8);
+const CHAIN_NORMALS: (usize, usize) = (8, 6);
 
 /// The landing patterns of one pit (module docs), per unit entering power and without the
 /// weights s and b: rows by harmonic, PATTERN_N + 1 per θ node of the pit's [`LandingTable`]
@@ -91,6 +96,9 @@ pub(crate) struct ThreeBounce {
     table_dual: Vec<[f64; PATTERN_T]>,
     /// The normals of one lobe reflection for L→L→L ([`ThreeBounce::lobe_lobe_lobe`]).
     polar: PolarRule,
+    /// `τ₂/τ₁`: the fraction of uniform wall irradiance that the second of two consecutive lobe
+    /// reflections lands, per unit of what the first landed ([`uniform_chains`]).
+    chains: f64,
 }
 
 /// One θ node's landing pattern, rows by harmonic.
@@ -247,6 +255,8 @@ impl ThreeBounce {
         let gram = TentGram::new(aperture);
         let dual = single.iter().map(|row| gram.solve(row)).collect();
         let table_dual = table.pattern().iter().map(|row| gram.solve(row)).collect();
+        let [t1, t2] = uniform_chains(aperture, alpha, ior, lobe);
+        let chains = if t1 > 0.0 { t2 / t1 } else { 0.0 };
         ThreeBounce {
             lobe_lobe,
             body_lobe,
@@ -254,7 +264,27 @@ impl ThreeBounce {
             dual,
             table_dual,
             polar: PolarRule::new(alpha, TRIPLE_Q, TRIPLE_PHI),
+            chains,
         }
+    }
+
+    /// T₂(θ): the power that lands after two lobe reflections (the mass of μ_LL) per unit power
+    /// entering from θ, without s², interpolated between the θ nodes as the patterns are; at
+    /// least 0. The closures put it at `T(θ) τ̄`.
+    pub(crate) fn twice_landed(&self, table: &LandingTable, theta: f64) -> f64 {
+        let weights = table.weights_at(theta);
+        let mass: f64 = weights
+            .iter()
+            .enumerate()
+            .filter(|&(_, &w)| w != 0.0)
+            .map(|(k, &w)| w * self.lobe_lobe[k * (PATTERN_N + 1)].iter().sum::<f64>())
+            .sum();
+        mass.max(0.0)
+    }
+
+    /// `τ₂/τ₁` of [`uniform_chains`].
+    pub(crate) fn chain_ratio(&self) -> f64 {
+        self.chains
     }
 
     /// The pure-lobe word L→L→L of one pit of aperture Ψ (radians) per unit s³, sr⁻¹ (module
@@ -389,18 +419,8 @@ fn patterns_at(
     };
     let mut lobe_lobe = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
     let mut body_lobe = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
-    // the body's wall points: uniform on the cavity, area weights (total 4π sin²(Ψ/2))
-    let mut wall = Vec::with_capacity(WALL_COS * WALL_AZIMUTHS);
-    let cp = aperture.cos();
-    for (x, w) in unit_rule(WALL_COS) {
-        let z = cp + (1.0 - cp) * x;
-        let r = (1.0 - z * z).max(0.0).sqrt();
-        for k in 0..WALL_AZIMUTHS {
-            let phi = 2.0 * PI * (k as f64 + 0.5) / WALL_AZIMUTHS as f64;
-            let m = Vec3::new(r * phi.cos(), r * phi.sin(), z);
-            wall.push((m, (1.0 - cp) * w * 2.0 * PI / WALL_AZIMUTHS as f64));
-        }
-    }
+    // the body's wall points: uniform on the cavity
+    let wall = wall_grid(aperture, WALL_COS, WALL_AZIMUTHS);
     let (mut first, mut second) = (Vec::new(), Vec::new());
     for (x, m, w_entry) in entry_points(aperture, d, ENTRY_RADII, ENTRY_AZIMUTHS) {
         // L→L: the first reflection's landed rays reflected again where they land
@@ -441,6 +461,76 @@ fn patterns_at(
         }
     }
     (lobe_lobe, body_lobe, single)
+}
+
+/// Points of the cavity of a pit of aperture Ψ as inward normals m (the point is `centre − m`),
+/// on a product rule of `nz` Gauss–Legendre nodes in m·z ∈ [cos Ψ, 1] (area is uniform in it)
+/// × `nphi` midpoints in the azimuth, with area weights (total 4π sin²(Ψ/2)).
+fn wall_grid(aperture: f64, nz: usize, nphi: usize) -> Vec<(Vec3, f64)> {
+    let cp = aperture.cos();
+    let mut out = Vec::with_capacity(nz * nphi);
+    for (x, w) in unit_rule(nz) {
+        let z = cp + (1.0 - cp) * x;
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        for k in 0..nphi {
+            let phi = 2.0 * PI * (k as f64 + 0.5) / nphi as f64;
+            let m = Vec3::new(r * phi.cos(), r * phi.sin(), z);
+            out.push((m, (1.0 - cp) * w * 2.0 * PI / nphi as f64));
+        }
+    }
+    out
+}
+
+/// Chains of consecutive lobe reflections of uniform wall irradiance (the light after a body
+/// bounce, MATH.md §2) in a pit of aperture Ψ: `[τ₁, τ₂]`, τₘ the fraction of it that m
+/// reflections land on the wall again (τ₁ is the closures' τ̄, [`LandingTable::intermediate`],
+/// which they keep for every reflection: τₘ = τ̄ᵐ). The light that keeps landing creeps along the
+/// wall at grazing incidence, where F is large: in a hemisphere with α = 0.05, τ₂ is 2.8 τ̄² (a
+/// Monte Carlo: 2.8 τ̄², and τ₃ 10 τ̄³). By the pit's rotational symmetry the receiving wall
+/// points lie on one meridian (area weights, CHAIN_POINTS in the cosine); the light arrives from
+/// Lambertian emitters on the wall (CHAIN_EMITTERS), each of which irradiates the sphere
+/// uniformly; each reflection by CHAIN_NORMALS visible normals.
+fn uniform_chains(aperture: f64, alpha: f64, ior: f64, albedo: &LobeAlbedo) -> [f64; 2] {
+    let rule = lobe_rule(CHAIN_NORMALS.0, CHAIN_NORMALS.1);
+    let lobe = Lobe {
+        alpha,
+        ior,
+        albedo,
+        rule: &rule,
+    };
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let emitters = wall_grid(aperture, CHAIN_EMITTERS.0, CHAIN_EMITTERS.1);
+    let (mut first, mut second) = (Vec::new(), Vec::new());
+    let (mut irradiance, mut landed) = (0.0, [0.0; 2]);
+    // receivers on one meridian (the pit is symmetric about its axis)
+    for (m, w_point) in wall_grid(aperture, CHAIN_POINTS, 1) {
+        let p = center - m;
+        for &(m_emitter, area) in &emitters {
+            // a Lambertian emitter irradiates the sphere uniformly, 1/(4π) of its power per
+            // unit area, the light arriving from the emitter
+            let towards = (center - m_emitter) - p;
+            let len = towards.norm();
+            if len < 1e-9 {
+                continue;
+            }
+            let d = towards * (1.0 / len);
+            let w = w_point * area / (4.0 * PI);
+            irradiance += w;
+            first.clear();
+            lobe.reflect(p, m, d, &mut first);
+            for &(w1, q1, o1) in &first {
+                landed[0] += w * w1;
+                second.clear();
+                lobe.reflect(q1, (center - q1).normalized(), -o1, &mut second);
+                landed[1] += w * w1 * second.iter().map(|r| r.0).sum::<f64>();
+            }
+        }
+    }
+    if irradiance > 0.0 {
+        landed.map(|l| l / irradiance)
+    } else {
+        [0.0; 2]
+    }
 }
 
 /// The weight of the rays' L→L→L against the closure's at roughness α: 0 up to TRIPLE_SHARP,
@@ -644,6 +734,23 @@ mod tests {
     use crate::brdf::glossy::sample_visible_normal;
     use rand::{Rng, SeedableRng};
 
+    /// One lobe reflection (η 1.5) on the wall of inward normal `m` of light from the unit `from`,
+    /// by a visible normal sampled from `rng`: `(weight F G1, reflected direction)`.
+    fn sampled_reflection(
+        m: Vec3,
+        from: Vec3,
+        alpha: f64,
+        rng: &mut rand_pcg::Pcg64Mcg,
+    ) -> (f64, Vec3) {
+        let (b, c) = m.orthonormal_pair();
+        let local = Vec3::new(from.dot(b), from.dot(c), from.dot(m));
+        let hl = sample_visible_normal(local, alpha, [rng.random(), rng.random()]);
+        let h = b * hl.x + c * hl.y + m * hl.z;
+        let o = h * (2.0 * from.dot(h)) - from;
+        let w = fresnel_dielectric(from.dot(h), 1.5) * smith_g1(m.dot(o), alpha);
+        (w, o)
+    }
+
     /// The patterns' total masses, the fractions of the entering power that two lobe reflections
     /// land (μ_LL) and that a body bounce (albedo 1) and then a lobe reflection land (μ_BL),
     /// against a Monte Carlo of those rays written here: uniform entry points, visible normals
@@ -657,16 +764,8 @@ mod tests {
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
         // the next sphere point along w from x on the unit sphere about the centre
         let chord = |x: Vec3, w: Vec3| x + w * (2.0 * (center - x).dot(w));
-        // one lobe reflection at x of light from `from`: (weight F G1, direction)
         let lobe = |x: Vec3, from: Vec3, rng: &mut rand_pcg::Pcg64Mcg| {
-            let m = center - x;
-            let (b, c) = m.orthonormal_pair();
-            let local = Vec3::new(from.dot(b), from.dot(c), from.dot(m));
-            let hl = sample_visible_normal(local, alpha, [rng.random(), rng.random()]);
-            let h = b * hl.x + c * hl.y + m * hl.z;
-            let o = h * (2.0 * from.dot(h)) - from;
-            let w = fresnel_dielectric(from.dot(h), 1.5) * smith_g1(m.dot(o), alpha);
-            (w, o)
+            sampled_reflection(center - x, from, alpha, rng)
         };
         let (mut sums, mut squares) = ([0.0; 2], [0.0; 2]);
         for _ in 0..n {
@@ -714,6 +813,89 @@ mod tests {
                 ((squares[k] / n as f64 - mean * mean) / n as f64).sqrt(),
             )
         })
+    }
+
+    /// [`uniform_chains`]' `[τ₁, τ₂]` by a Monte Carlo written here: uniform points on the
+    /// cavity, light arriving cosine-weighted from the wall (directions through the orifice
+    /// count in neither the irradiance nor the landed light), visible normals sampled with the
+    /// weight F G1, a sharp rim. `(mean, standard error)` each.
+    fn chains_monte_carlo(psi: f64, alpha: f64, n: usize) -> [(f64, f64); 2] {
+        let cp = psi.cos();
+        let center = Vec3::new(0.0, 0.0, cp);
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+        let chord = |x: Vec3, w: Vec3| x + w * (2.0 * (center - x).dot(w));
+        let (mut sums, mut squares, mut lit) = ([0.0; 2], [0.0; 2], 0usize);
+        for _ in 0..n {
+            // uniform on the cap: m·z uniform in [cos Ψ, 1]
+            let z = cp + (1.0 - cp) * rng.random::<f64>();
+            let ph = 2.0 * PI * rng.random::<f64>();
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let m = Vec3::new(r * ph.cos(), r * ph.sin(), z);
+            let mut x = center - m;
+            let (b, c) = m.orthonormal_pair();
+            let (u, v) = (rng.random::<f64>(), 2.0 * PI * rng.random::<f64>());
+            let (su, cu) = (u.sqrt(), (1.0 - u).sqrt());
+            let mut from = b * (su * v.cos()) + c * (su * v.sin()) + m * cu;
+            if chord(x, from).z >= 0.0 {
+                continue; // the orifice: no wall irradiance from there
+            }
+            lit += 1;
+            let mut w = 1.0;
+            let mut landed = [0.0; 2];
+            for slot in landed.iter_mut() {
+                let m = center - x;
+                let (g, o) = sampled_reflection(m, from, alpha, &mut rng);
+                w *= g;
+                let next = chord(x, o);
+                if w <= 0.0 || m.dot(o) <= 0.0 || next.z >= 0.0 {
+                    break;
+                }
+                *slot = w;
+                (x, from) = (next, -o);
+            }
+            for (k, v) in landed.into_iter().enumerate() {
+                sums[k] += v;
+                squares[k] += v * v;
+            }
+        }
+        let n = lit as f64;
+        std::array::from_fn(|k| {
+            let mean = sums[k] / n;
+            (mean, ((squares[k] / n - mean * mean) / n).sqrt())
+        })
+    }
+
+    /// The chains' τ₁ and τ₂ against the Monte Carlo, and τ₁ against the closed form τ̄ of the
+    /// landing table (MATH.md §8). Measured: τ₁ within 1–6 % of the Monte Carlo (1–4 % of τ̄),
+    /// τ₂ within 2.6–4.3 % of it; the closures' τ̄² is 1.07×, 1.17× and 2.8× too low.
+    #[test]
+    fn uniform_chains_match_a_monte_carlo_and_the_closed_form() {
+        for &(psi, alpha) in &[(90f64, 0.05), (60.0, 0.3), (30.0, 0.1)] {
+            let psi = psi.to_radians();
+            let lobe = LobeAlbedo::new(alpha, 1.5);
+            let tau = LandingTable::new(psi, alpha, 1.5, &lobe).intermediate();
+            let [t1, t2] = uniform_chains(psi, alpha, 1.5, &lobe);
+            let [(m1, se1), (m2, se2)] = chains_monte_carlo(psi, alpha, 400_000);
+            assert!(
+                (t1 - tau).abs() < 0.06 * tau,
+                "Ψ {psi}, α {alpha}: τ₁ {t1} vs τ̄ {tau}"
+            );
+            assert!(
+                (t1 - m1).abs() < 4.0 * se1 + 0.06 * m1,
+                "τ₁ {t1} vs {m1} ± {se1}"
+            );
+            assert!(
+                (t2 - m2).abs() < 4.0 * se2 + 0.06 * m2,
+                "τ₂ {t2} vs {m2} ± {se2}"
+            );
+            // the sharp lobe in the hemisphere: the chains that creep along the wall
+            let low = if alpha < 0.1 { 2.0 } else { 1.0 };
+            assert!(
+                m2 > low * tau * tau,
+                "the closure's τ̄² {} vs {m2}",
+                tau * tau
+            );
+        }
     }
 
     #[test]
