@@ -65,9 +65,10 @@ fn the_words_sum_to_the_path_tracers_multiple_scattering() {
 #[test]
 fn exact_words_and_the_one_body_bounce_words_match_the_path_tracer() {
     // BB and BBB: b² sin²Ψ/(4π) and b³ h sin²Ψ/(4π) whatever the lobe (uniform irradiance after a
-    // body bounce), exact in every closure. LB, BL: the patterned closure's landing-pattern terms,
-    // exact but for the table's fixed rule (within 3 % of these words on the sweep of
-    // examples/glossy_words.rs where the hybrid closure is 20–40 % off), 4 s.e. on top.
+    // body bounce), exact in every closure. LB, BL: the landing-pattern terms, exact but for the
+    // tables' fixed rules (the default model's finer table within 1 % of these words on the sweep
+    // of examples/glossy_words.rs, the fits' within 3 %, where the hybrid closure is 20–40 % off),
+    // 4 s.e. on top.
     for &(rho, psi, s, alpha, ti, to, po) in &[
         (0.9, 30.0, 0.5, 0.5, 60.0, 60.0, 0.0),
         (0.8, 60.0, 0.5, 0.2, 30.0, 40.0, 180.0),
@@ -87,6 +88,40 @@ fn exact_words_and_the_one_body_bounce_words_match_the_path_tracer() {
                 "{psi} {s} {alpha} {name}: model {want} vs path tracing {mean} ± {se}"
             );
         }
+    }
+}
+
+/// A deep pit's one-body-bounce words at grazing, where the fits' landing table is coarse: a
+/// sharp lobe (α 0.05) lands in a thin sheet that its 24 tents, 6 × 8 entry points and 10 θ nodes
+/// resolve 5 % low at 80° → 80°, 150°, and a broader one (α 0.2) near the wall's horizon, where
+/// its 16 × 16 visible normals put it 3 % high. The default model takes these words from the finer
+/// table built with its three-bounce patterns (within 0.7 % of a brute-force Monte Carlo of the
+/// landing pattern at θ ≤ 80°). Against the tracer's B→L→e at 10⁶ paths (s.e. 0.3 %, 0.4 %) the
+/// model is −0.3 % and +0.4 % off, the fits' words −5.1 % and +3.1 %; those are checked to be
+/// off, so that the comparison can fail. (L→B→e is the same word read backwards, the same here
+/// by symmetry; the tracer's estimate of it is 5 % noisy at this count.)
+#[test]
+fn regression_one_body_bounce_words_resolve_sharp_lobes_in_deep_pits() {
+    let bl = class("BL");
+    for &(rho, s, alpha, seed) in &[(0.9, 0.8, 0.05, 21), (0.3, 0.5, 0.2, 22)] {
+        let g = glossy(rho, 90.0, s, alpha);
+        let (i, e) = (dir(80.0, 0.0), dir(80.0, 150.0));
+        let model = Glossy::new(g.clone()).multiple_by_word(&i, &e)[bl];
+        let fits = Glossy::new(g.clone())
+            .with_closure(Closure::Patterned)
+            .multiple_by_word(&i, &e)[bl];
+        let (mean, se) = GlossyPathTrace::new(g, 1_000_000, seed)
+            .unwrap()
+            .estimate_by_word(&i, &e)
+            .classes[bl];
+        assert!(
+            (model - mean).abs() < 1.5e-2 * mean + 4.0 * se,
+            "α {alpha}: the model's {model:.5e} against path tracing {mean:.5e} ± {se:.1e}"
+        );
+        assert!(
+            (fits - mean).abs() > 2e-2 * mean + 2.0 * se,
+            "α {alpha}: the coarse table's {fits:.5e} is as close"
+        );
     }
 }
 

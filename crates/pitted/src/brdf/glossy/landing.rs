@@ -47,9 +47,23 @@ pub(super) const PATTERN_N: usize = 16;
 
 /// `T(θ)` and `⟨A⟩_lit(θ)` of one pit (aperture Ψ, roughness α, index η) at Chebyshev nodes in θ,
 /// with the intermediate-bounce landing factor τ̄ and the moments of where the landed light lies
-/// ([`LandingTable::seen`]) (module docs).
+/// ([`LandingTable::seen`]) (module docs): the fits' resolution, [`LandingGrid`] at PATTERN_T
+/// tents, PATTERN_N + 1 harmonics and THETA_NODES nodes in θ, RADIUS_NODES × AZIMUTH_NODES entry
+/// points.
+pub type LandingTable = LandingGrid<PATTERN_T, { PATTERN_N + 1 }, THETA_NODES>;
+
+/// The default model's finer table for the one-body-bounce words, where a sharp lobe's landing
+/// pattern in a deep pit or a lobe near the wall's horizon needs it (Ψ 90°, 80° → 80°, 150°:
+/// [`LandingTable::seen`] 5 % low at α 0.05, 3 % high at α 0.2; this one within 0.9 % at θ ≤ 80°,
+/// MATH.md §8): 32 tents, 25 harmonics, 16 θ nodes, 12 × 16 entry points, 32 × 32 visible
+/// normals (~85 ms per pit on one thread, ~40× the fits' table).
+pub(super) type FineLanding = LandingGrid<32, 25, 16>;
+
+/// A landing table ([`LandingTable`]) at the resolution of its landing pattern: `T` tents in the
+/// colatitude of the landing point's normal, the cosine harmonics 0..`H` of its azimuth, `K`
+/// Chebyshev nodes in θ.
 #[derive(Clone, Debug)]
-pub struct LandingTable {
+pub struct LandingGrid<const T: usize, const H: usize, const K: usize> {
     thetas: Vec<f64>,
     landing: Vec<f64>,
     lit: Vec<f64>,
@@ -58,53 +72,92 @@ pub struct LandingTable {
     /// Per θ node, the landing irradiance's moments `Σ w hat_j(t) cos(n φ)`, by harmonic: row n
     /// of node k is `pattern[k (PATTERN_N + 1) + n]`, over the tents j (the layout of
     /// [`visible_harmonics`], so that [`LandingTable::seen`]'s loops run along j).
-    pattern: Vec<[f64; PATTERN_T]>,
+    pattern: Vec<[f64; T]>,
     /// `(sin t_j, cos t_j)` of the pattern's step midpoints t_j (for [`visible_harmonics`]).
-    circles: [(f64, f64); PATTERN_T],
+    circles: [(f64, f64); T],
     /// The barycentric weights `(−1)ᵏ sin((k + 1/2)π/n)` of the θ nodes.
-    node_weights: [f64; THETA_NODES],
+    node_weights: [f64; K],
 }
 
 impl LandingTable {
     /// The table for aperture `aperture` ∈ (0, π/2] (radians) and the lobe whose directional albedo
     /// is `lobe` (its roughness `alpha` ∈ [0, 1], 0: the mirror, and index `ior` > 1).
     pub fn new(aperture: f64, alpha: f64, ior: f64, lobe: &LobeAlbedo) -> LandingTable {
-        let n = THETA_NODES;
+        let rules = Rules::<NORMALS>::new(U0_NODES);
+        let entries = EntryPoints::new((RADIUS_NODES, AZIMUTH_NODES));
+        LandingGrid::with_rule(aperture, (alpha, ior, lobe), &rules, &entries, true)
+    }
+}
+
+impl FineLanding {
+    /// The finer table ([`FineLanding`]) for aperture `aperture` (radians) and the lobe of
+    /// roughness `alpha`, index `ior` and directional albedo `lobe`, its θ nodes in parallel if
+    /// `parallel` (not where a rayon pool thread builds it under a lock: see `ThreeBounce::new`).
+    pub(super) fn new(
+        aperture: f64,
+        alpha: f64,
+        ior: f64,
+        lobe: &LobeAlbedo,
+        parallel: bool,
+    ) -> FineLanding {
+        let rules = Rules::<1024>::new(32);
+        let entries = EntryPoints::new((12, 16));
+        LandingGrid::with_rule(aperture, (alpha, ior, lobe), &rules, &entries, parallel)
+    }
+}
+
+impl<const T: usize, const H: usize, const K: usize> LandingGrid<T, H, K> {
+    /// The table at this resolution by the rule of visible normals `rules` and entry points
+    /// `points` for the lobe `(α, η, its directional albedo)`, its θ nodes in parallel if
+    /// `parallel`.
+    fn with_rule<const M: usize>(
+        aperture: f64,
+        (alpha, ior, lobe): (f64, f64, &LobeAlbedo),
+        rules: &Rules<M>,
+        points: &EntryPoints,
+        parallel: bool,
+    ) -> LandingGrid<T, H, K> {
+        let n = K;
         let thetas: Vec<f64> = (0..n)
             .map(|k| FRAC_PI_4 * (1.0 - (PI * (k as f64 + 0.5) / n as f64).cos()))
             .collect();
-        let rules = Rules::get();
         // the θ nodes are independent: in parallel where the fits build one table at a time
         let node = |&t: &f64| {
-            let mut rows = vec![[0.0; PATTERN_N + 1]; PATTERN_T];
-            let (l, a) = first_bounce(aperture, alpha, ior, t, rules, lobe, &mut rows);
+            let mut rows = vec![[0.0; H]; T];
+            let (l, a) =
+                first_bounce::<T, H, M>(aperture, alpha, ior, t, rules, points, lobe, &mut rows);
             (l, a, rows)
         };
         #[cfg(feature = "parallel")]
-        let nodes: Vec<(f64, f64, Vec<[f64; PATTERN_N + 1]>)> = {
+        let nodes: Vec<(f64, f64, Vec<[f64; H]>)> = if parallel {
             use rayon::prelude::*;
             thetas.par_iter().map(node).collect()
+        } else {
+            thetas.iter().map(node).collect()
         };
         #[cfg(not(feature = "parallel"))]
-        let nodes: Vec<(f64, f64, Vec<[f64; PATTERN_N + 1]>)> = thetas.iter().map(node).collect();
+        let nodes: Vec<(f64, f64, Vec<[f64; H]>)> = {
+            let _ = parallel;
+            thetas.iter().map(node).collect()
+        };
         let mut landing = Vec::with_capacity(n);
         let mut lit = Vec::with_capacity(n);
-        let mut pattern = Vec::with_capacity(n * (PATTERN_N + 1));
+        let mut pattern = Vec::with_capacity(n * H);
         for (l, a, rows) in nodes {
             landing.push(l);
             lit.push(a);
-            pattern.extend((0..=PATTERN_N).map(|h| std::array::from_fn(|j| rows[j][h])));
+            pattern.extend((0..H).map(|h| std::array::from_fn(|j| rows[j][h])));
         }
-        let mut circles = [(0.0, 0.0); PATTERN_T];
+        let mut circles = [(0.0, 0.0); T];
         for (j, c) in circles.iter_mut().enumerate() {
-            *c = (aperture * (j as f64 + 0.5) / PATTERN_T as f64).sin_cos();
+            *c = (aperture * (j as f64 + 0.5) / T as f64).sin_cos();
         }
-        let mut node_weights = [0.0; THETA_NODES];
+        let mut node_weights = [0.0; K];
         for (k, w) in node_weights.iter_mut().enumerate() {
             let ang = PI * (k as f64 + 0.5) / n as f64;
             *w = if k % 2 == 0 { 1.0 } else { -1.0 } * ang.sin();
         }
-        let mut table = LandingTable {
+        let mut table = LandingGrid {
             node_weights,
             thetas,
             landing,
@@ -154,9 +207,9 @@ impl LandingTable {
     /// [`LandingTable::seen`] for another landing pattern with this table's θ nodes and layout
     /// (rows by harmonic, PATTERN_N + 1 per node): `∫ V_o dμ(θ)` with μ(θ) the pattern's
     /// interpolant at `theta` (radians) and `o` in the frame where the source's azimuth is 0.
-    pub(super) fn seen_in(&self, pattern: &[[f64; PATTERN_T]], theta: f64, o: Vec3) -> f64 {
-        let weights = barycentric_weights(&self.thetas, &self.node_weights, theta);
-        let v = visible_harmonics(self.aperture, &self.circles, o);
+    pub(super) fn seen_in(&self, pattern: &[[f64; T]], theta: f64, o: Vec3) -> f64 {
+        let weights: [f64; K] = barycentric_weights(&self.thetas, &self.node_weights, theta);
+        let v: [[f64; T]; H] = visible_harmonics(self.aperture, &self.circles, o);
         // the inner product with each node's pattern (linear in the pattern, so the interpolant's
         // is the same combination of them): dot products with eight partial sums, loads only
         let v = v.as_flattened();
@@ -165,7 +218,7 @@ impl LandingTable {
             if wk == 0.0 {
                 continue;
             }
-            let node = pattern[k * (PATTERN_N + 1)..(k + 1) * (PATTERN_N + 1)].as_flattened();
+            let node = pattern[k * H..(k + 1) * H].as_flattened();
             let mut acc = [0.0; 8];
             let (nodes, views) = (node.chunks_exact(8), v.chunks_exact(8));
             let rest: f64 = nodes
@@ -191,13 +244,13 @@ impl LandingTable {
 
     /// The weights of the table's interpolant at `theta` (radians): a tabulated quantity's value
     /// there is `Σ wₖ yₖ` over its values yₖ at the θ nodes.
-    pub(super) fn weights_at(&self, theta: f64) -> [f64; THETA_NODES] {
+    pub(super) fn weights_at(&self, theta: f64) -> [f64; K] {
         barycentric_weights(&self.thetas, &self.node_weights, theta)
     }
 
     /// The landing pattern of the lobe's first reflection: per θ node, its moments by harmonic
     /// (row n of node k is `[k (PATTERN_N + 1) + n]`, over the tents j), per unit entering power.
-    pub(super) fn pattern(&self) -> &[[f64; PATTERN_T]] {
+    pub(super) fn pattern(&self) -> &[[f64; T]] {
         &self.pattern
     }
 
@@ -238,99 +291,119 @@ impl LandingTable {
 
 const FRAC_PI_4: f64 = PI / 4.0;
 
-/// The visible-normal sample points of the rule per entry point.
+/// The visible-normal sample points of the fits' rule per entry point.
 const NORMALS: usize = U0_NODES * U1_NODES;
 
-/// The fixed nodes of the first-bounce rule, with what every table computes from them alike.
-struct Rules {
-    /// `(√t, weight)` of the nodes t in r²/sin²Ψ.
-    radius: Vec<(f64, f64)>,
-    /// `(cos φ, sin φ, weight)` of the azimuths φ = π a.
-    azimuth: Vec<(f64, f64, f64)>,
+/// The fixed visible-normal nodes of the first-bounce rule, with what every table computes from
+/// them alike.
+struct Rules<const M: usize> {
     /// The visible-normal sample points (u₀ Gauss × u₁ midpoint, r = √u₀, φ = 2π u₁), as arrays
     /// over the points (so that the rays of one entry point vectorise): `p1 = r cos φ`,
     /// `q1 = √max(0, 1 − p1²)`, `r sin φ` ([`VisibleNormals::at`]) and the weight of u₀ over the
     /// count of u₁.
-    p1: [f64; NORMALS],
+    p1: [f64; M],
     /// `1 − p1²`.
-    below_p1: [f64; NORMALS],
-    q1: [f64; NORMALS],
-    r_sin: [f64; NORMALS],
-    weight: [f64; NORMALS],
+    below_p1: [f64; M],
+    q1: [f64; M],
+    r_sin: [f64; M],
+    weight: [f64; M],
 }
 
-impl Rules {
-    /// The rules, computed once.
-    fn get() -> &'static Rules {
-        static RULES: std::sync::OnceLock<Rules> = std::sync::OnceLock::new();
-        RULES.get_or_init(|| {
-            let unit = |n: usize| -> Vec<(f64, f64)> {
-                gauss_legendre(n)
-                    .into_iter()
-                    .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
-                    .collect()
-            };
-            let (mut p1, mut q1) = ([0.0; NORMALS], [0.0; NORMALS]);
-            let mut below_p1 = [0.0; NORMALS];
-            let (mut r_sin, mut weight) = ([0.0; NORMALS], [0.0; NORMALS]);
-            for (a, (u0, w0)) in unit(U0_NODES).into_iter().enumerate() {
-                for k in 0..U1_NODES {
-                    let u1 = (k as f64 + 0.5) / U1_NODES as f64;
-                    let r = u0.sqrt();
-                    let phi = 2.0 * PI * u1;
-                    let n = a * U1_NODES + k;
-                    p1[n] = r * phi.cos();
-                    below_p1[n] = 1.0 - p1[n] * p1[n];
-                    q1[n] = below_p1[n].max(0.0).sqrt();
-                    r_sin[n] = r * phi.sin();
-                    weight[n] = w0 / U1_NODES as f64;
-                }
+impl<const M: usize> Rules<M> {
+    /// The rule of `u0_nodes` Gauss–Legendre nodes in u₀ × `M / u0_nodes` midpoints in u₁ (a few
+    /// microseconds: every table builds its own).
+    fn new(u0_nodes: usize) -> Box<Rules<M>> {
+        const { assert!(M.is_multiple_of(LANES)) };
+        let u1_nodes = M / u0_nodes;
+        assert_eq!(
+            u0_nodes * u1_nodes,
+            M,
+            "the normals' rule is a product rule"
+        );
+        let mut rules = Box::new(Rules {
+            p1: [0.0; M],
+            below_p1: [0.0; M],
+            q1: [0.0; M],
+            r_sin: [0.0; M],
+            weight: [0.0; M],
+        });
+        for (a, (u0, w0)) in unit_nodes(u0_nodes).into_iter().enumerate() {
+            for k in 0..u1_nodes {
+                let u1 = (k as f64 + 0.5) / u1_nodes as f64;
+                let r = u0.sqrt();
+                let phi = 2.0 * PI * u1;
+                let n = a * u1_nodes + k;
+                rules.p1[n] = r * phi.cos();
+                rules.below_p1[n] = 1.0 - rules.p1[n] * rules.p1[n];
+                rules.q1[n] = rules.below_p1[n].max(0.0).sqrt();
+                rules.r_sin[n] = r * phi.sin();
+                rules.weight[n] = w0 / u1_nodes as f64;
             }
-            Rules {
-                radius: unit(RADIUS_NODES)
-                    .into_iter()
-                    .map(|(t, w)| (t.sqrt(), w))
-                    .collect(),
-                azimuth: unit(AZIMUTH_NODES)
-                    .into_iter()
-                    .map(|(a, w)| {
-                        let phi = PI * a;
-                        (phi.cos(), phi.sin(), w)
-                    })
-                    .collect(),
-                p1,
-                below_p1,
-                q1,
-                r_sin,
-                weight,
-            }
-        })
+        }
+        rules
     }
+}
+
+/// Entry points on the orifice: Gauss–Legendre nodes in r²/sin²Ψ and in the azimuth over [0, π].
+struct EntryPoints {
+    /// `(√t, weight)` of the nodes t in r²/sin²Ψ.
+    radius: Vec<(f64, f64)>,
+    /// `(cos φ, sin φ, weight)` of the azimuths φ = π a.
+    azimuth: Vec<(f64, f64, f64)>,
+}
+
+impl EntryPoints {
+    /// `(radius, azimuth)` nodes.
+    fn new((radius, azimuth): (usize, usize)) -> EntryPoints {
+        EntryPoints {
+            radius: unit_nodes(radius)
+                .into_iter()
+                .map(|(t, w)| (t.sqrt(), w))
+                .collect(),
+            azimuth: unit_nodes(azimuth)
+                .into_iter()
+                .map(|(a, w)| {
+                    let phi = PI * a;
+                    (phi.cos(), phi.sin(), w)
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Gauss–Legendre nodes and weights on [0, 1].
+fn unit_nodes(n: usize) -> Vec<(f64, f64)> {
+    gauss_legendre(n)
+        .into_iter()
+        .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
+        .collect()
 }
 
 /// `(T(θ), ⟨A⟩_lit(θ))` by the fixed rule (module docs). At each entry point the rule gives the
 /// landing *fraction* of the lobe's reflection, which multiplies the lobe's directional albedo
 /// `A(m·d)` from `lobe` (a finer quadrature): the fixed rule's error on the lobe's kink at the
 /// wall's horizon (G1 → 0 linearly) largely cancels in the fraction.
-fn first_bounce(
+#[allow(clippy::too_many_arguments)]
+fn first_bounce<const T: usize, const H: usize, const M: usize>(
     aperture: f64,
     alpha: f64,
     ior: f64,
     theta: f64,
-    rules: &Rules,
+    rules: &Rules<M>,
+    points: &EntryPoints,
     lobe: &LobeAlbedo,
-    pattern: &mut [[f64; PATTERN_N + 1]],
+    pattern: &mut [[f64; H]],
 ) -> (f64, f64) {
     let (st, ct) = theta.sin_cos();
     let d = Vec3::new(st, 0.0, ct.max(1e-9)).normalized();
     let center = Vec3::new(0.0, 0.0, aperture.cos());
     let radius = aperture.sin();
     let (mut land, mut all) = (0.0, 0.0);
-    let per_step = PATTERN_T as f64 / aperture;
-    let mut rays = Rays::default();
-    for &(t_sqrt, wt) in &rules.radius {
+    let per_step = T as f64 / aperture;
+    let mut rays = Box::new(Rays::<M>::default());
+    for &(t_sqrt, wt) in &points.radius {
         let r = radius * t_sqrt;
-        for &(cos_phi, sin_phi, wa) in &rules.azimuth {
+        for &(cos_phi, sin_phi, wa) in &points.azimuth {
             let p = Vec3::new(r * cos_phi, r * sin_phi, 0.0);
             let x = sphere_exit(p, -d, center);
             let m = (center - x).normalized();
@@ -359,13 +432,13 @@ fn first_bounce(
                     d,
                     center_z: center.z,
                 };
-                frame.rays(rules, &mut rays)
+                frame.rays(rules, &mut *rays)
             };
             if s > 0.0 {
                 let a = lobe.directional(cos_in);
                 land += w * a * l / s;
                 all += w * a;
-                rays.deposit(pattern, per_step, w * a / s);
+                rays.deposit::<T, H>(pattern, per_step, w * a / s);
             }
         }
     }
@@ -391,31 +464,31 @@ struct EntryFrame {
 /// The lobe's rays from one entry point, per visible-normal sample point: the weight
 /// `g = w F(d·h) G1(o)` (0 where d·h ≤ 0 or o is below the wall), its landed part `g ×` the
 /// landing ramp, the landing point's normal `(x, z)`, and the list of the rays that land.
-struct Rays {
-    landed: [f64; NORMALS],
-    mx: [f64; NORMALS],
-    mz: [f64; NORMALS],
+struct Rays<const M: usize> {
+    landed: [f64; M],
+    mx: [f64; M],
+    mz: [f64; M],
     /// The indices of the rays with a landed weight > 0, `count` of them.
-    hits: [usize; NORMALS],
+    hits: [usize; M],
     count: usize,
     /// Per hit: its lower tent j, the weights of tents j and j + 1, and cos φ ([`tent`]).
-    tents: [(usize, f64, f64, f64); NORMALS],
+    tents: [(usize, f64, f64, f64); M],
 }
 
-impl Default for Rays {
-    fn default() -> Rays {
+impl<const M: usize> Default for Rays<M> {
+    fn default() -> Rays<M> {
         Rays {
-            landed: [0.0; NORMALS],
-            mx: [0.0; NORMALS],
-            mz: [0.0; NORMALS],
-            hits: [0; NORMALS],
+            landed: [0.0; M],
+            mx: [0.0; M],
+            mz: [0.0; M],
+            hits: [0; M],
             count: 0,
-            tents: [(0, 0.0, 0.0, 0.0); NORMALS],
+            tents: [(0, 0.0, 0.0, 0.0); M],
         }
     }
 }
 
-impl Rays {
+impl<const M: usize> Rays<M> {
     /// One ray (the mirror's) landing where the wall normal is `m` with weight `landed`.
     fn one(&mut self, m: Vec3, landed: f64) {
         (self.landed[0], self.mx[0], self.mz[0]) = (landed, m.x, m.z);
@@ -429,15 +502,20 @@ impl Rays {
     /// branch on whether a ray lands; where each ray lands (its tent and azimuth, through an
     /// arccosine) is found for all of them first, so that those latencies overlap, then the
     /// moments are added.
-    fn deposit(&mut self, pattern: &mut [[f64; PATTERN_N + 1]], per_step: f64, scale: f64) {
+    fn deposit<const T: usize, const H: usize>(
+        &mut self,
+        pattern: &mut [[f64; H]],
+        per_step: f64,
+        scale: f64,
+    ) {
         let hits = &self.hits[..self.count];
         for (i, &k) in hits.iter().enumerate() {
-            let (j, frac, cphi) = tent(per_step, self.mx[k], self.mz[k]);
+            let (j, frac, cphi) = tent::<T>(per_step, self.mx[k], self.mz[k]);
             let w = scale * self.landed[k];
             self.tents[i] = (j, w * (1.0 - frac), w * frac, cphi);
         }
         for &(j, w0, w1, cphi) in &self.tents[..self.count] {
-            let harmonics = cos_multiples(cphi);
+            let harmonics: [f64; H] = cos_multiples(cphi);
             let (lo, hi) = pattern.split_at_mut(j + 1);
             for ((a, b), c) in lo[j].iter_mut().zip(hi[0].iter_mut()).zip(&harmonics) {
                 *a += w0 * c;
@@ -453,7 +531,7 @@ impl EntryFrame {
     /// `o = 2 (d·h) h − d` has `m·o = 2 (d·h) h_z − m·d`, and the chord from the hit x (on the
     /// unit sphere, centre − x = m) along o ends at `q = x + 2 (m·o) o`, whose normal is
     /// `m − 2 (m·o) o` (no square root); F and G1 share one division.
-    fn rays(&self, rules: &Rules, rays: &mut Rays) -> (f64, f64) {
+    fn rays<const M: usize>(&self, rules: &Rules<M>, rays: &mut Rays<M>) -> (f64, f64) {
         let (t1, t2, vh, s) = self.normals.frame();
         let (alpha, local, b, c, m, d) = (self.alpha, self.local, self.b, self.c, self.m, self.d);
         let f = F4::splat;
@@ -463,7 +541,7 @@ impl EntryFrame {
         let (base, ramp) = (f(0.5 - self.center_z * ramp), f(ramp));
         let (mut sum_all, mut sum_landed) = (zero, zero);
         let mut count = 0;
-        for k in (0..NORMALS).step_by(LANES) {
+        for k in (0..M).step_by(LANES) {
             // the visible normal (VisibleNormals::at), normalised by one reciprocal
             let p1 = F4::load(&rules.p1, k);
             let p2 = f(1.0 - s) * F4::load(&rules.q1, k) + f(s) * F4::load(&rules.r_sin, k);
@@ -527,11 +605,11 @@ impl F4 {
         F4([v; LANES])
     }
     #[inline(always)]
-    fn load(a: &[f64; NORMALS], k: usize) -> F4 {
+    fn load<const M: usize>(a: &[f64; M], k: usize) -> F4 {
         F4(std::array::from_fn(|i| a[k + i]))
     }
     #[inline(always)]
-    fn store(self, a: &mut [f64; NORMALS], k: usize) {
+    fn store<const M: usize>(self, a: &mut [f64; M], k: usize) {
         a[k..k + LANES].copy_from_slice(&self.0);
     }
     #[inline(always)]
@@ -593,13 +671,13 @@ pub(super) fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
     ((0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0), q)
 }
 
-/// Where a ray lands in the landing pattern, for the wall normal m there (its x and z;
-/// `per_step` is PATTERN_T/Ψ, the steps per radian): `(j, frac, cos φ)`, its weight going to the
+/// Where a ray lands in a landing pattern of `T` tents, for the wall normal m there (its x and z;
+/// `per_step` is T/Ψ, the steps per radian): `(j, frac, cos φ)`, its weight going to the
 /// tents j and j + 1 in the colatitude t of m as `1 − frac` and `frac` (linear between the step
 /// midpoints, constant beyond the outer ones, so the deposit is continuous in m), times
 /// `cos(n φ)` of its azimuth.
 #[inline]
-pub(super) fn tent(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
+pub(super) fn tent<const T: usize>(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
     let z = mz.clamp(-1.0, 1.0);
     let t = z.acos();
     let st = (1.0 - z * z).sqrt();
@@ -608,18 +686,19 @@ pub(super) fn tent(per_step: f64, mx: f64, mz: f64) -> (usize, f64, f64) {
     } else {
         1.0
     };
-    let u = (t * per_step - 0.5).clamp(0.0, (PATTERN_T - 1) as f64);
+    let u = (t * per_step - 0.5).clamp(0.0, (T - 1) as f64);
     // u ≥ 0: truncation is the floor
-    let j = (u as usize).min(PATTERN_T - 2);
+    let j = (u as usize).min(T - 2);
     (j, u - j as f64, cphi)
 }
 
-/// `cos(n φ)` for n = 0..=PATTERN_N from `cos φ`: the Chebyshev recurrence in steps of four,
+/// `cos(n φ)` for n = 0..H (H ≥ 8) from `cos φ`: the Chebyshev recurrence in steps of four,
 /// `cos((n + 4)φ) = 2 cos(4φ) cos(nφ) − cos((n − 4)φ)`, four independent chains (a quarter of the
 /// one-step recurrence's dependent latency; it is on the landing table's hot path).
 #[inline]
-pub(super) fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
-    let mut c = [0.0; PATTERN_N + 1];
+pub(super) fn cos_multiples<const H: usize>(c1: f64) -> [f64; H] {
+    const { assert!(H >= 8) };
+    let mut c = [0.0; H];
     let c2 = 2.0 * c1 * c1 - 1.0;
     let c3 = 2.0 * c1 * c2 - c1;
     let c4 = 2.0 * c2 * c2 - 1.0;
@@ -628,7 +707,7 @@ pub(super) fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
     c[5] = k * c1 - c3;
     c[6] = k * c2 - c2;
     c[7] = k * c3 - c1;
-    for n in 8..=PATTERN_N {
+    for n in 8..H {
         c[n] = k * c[n - 4] - c[n - 8];
     }
     c
@@ -639,29 +718,29 @@ pub(super) fn cos_multiples(c1: f64) -> [f64; PATTERN_N + 1] {
 /// `∫ V_o dμ = Σ v_{j,n} Σ w hat_j cos(n φ)` for a landing measure μ symmetric about the plane of
 /// incidence: with ψ = φ − φo the visible arc is |ψ| ≤ w(t), and
 /// `∫_{−w}^{w} (A + B cos ψ) cos(n ψ) dψ = A S(n) + B (S(n − 1) + S(n + 1)) / 2`, `S(k) = 2 sin(k w)/k`, `S(0) = 2w`; `v_0 = I_0/(2π)`, `v_n = cos(n φo) I_n / π`.
-fn visible_harmonics(
+fn visible_harmonics<const T: usize, const H: usize>(
     aperture: f64,
-    circles: &[(f64, f64); PATTERN_T],
+    circles: &[(f64, f64); T],
     o: Vec3,
-) -> [[f64; PATTERN_T]; PATTERN_N + 1] {
-    let mut v = [[0.0; PATTERN_T]; PATTERN_N + 1];
+) -> [[f64; T]; H] {
+    let mut v = [[0.0; T]; H];
     let cz = o.z.clamp(-1.0, 1.0);
     let so = (o.x * o.x + o.y * o.y).sqrt();
     let cphi = if so > 0.0 { o.x / so } else { 1.0 };
     let (c2, s2) = (2.0 * cz * cz - 1.0, 2.0 * cz * so);
     let cpsi = aperture.cos();
     // cos(n φo) by the Chebyshev recurrence
-    let mut cos_n = [0.0; PATTERN_N + 1];
+    let mut cos_n = [0.0; H];
     cos_n[0] = 1.0;
-    if PATTERN_N >= 1 {
+    if H >= 2 {
         cos_n[1] = cphi;
     }
-    for n in 2..=PATTERN_N {
+    for n in 2..H {
         cos_n[n] = 2.0 * cphi * cos_n[n - 1] - cos_n[n - 2];
     }
     // per circle: the arc's half-width w and the coefficients of V_o = a + b cos ψ on it
-    let (mut ws, mut a, mut b) = ([0.0; PATTERN_T], [0.0; PATTERN_T], [0.0; PATTERN_T]);
-    let (mut s_cur, mut cw) = ([0.0; PATTERN_T], [0.0; PATTERN_T]);
+    let (mut ws, mut a, mut b) = ([0.0; T], [0.0; T], [0.0; T]);
+    let (mut s_cur, mut cw) = ([0.0; T], [0.0; T]);
     for (j, &(st, ct)) in circles.iter().enumerate() {
         let num = -cpsi - ct * c2;
         let den = st * s2;
@@ -678,15 +757,21 @@ fn visible_harmonics(
         (a[j], b[j]) = (ct * cz, st * so);
         (s_cur[j], cw[j]) = (sw, c);
     }
-    // S(k) = 2 sin(k w)/k for k = 0..=N+1 with sin(k w) by recurrence, all circles at once
-    let mut sk = [[0.0; PATTERN_T]; PATTERN_N + 2];
+    // S(k) = 2 sin(k w)/k for k = 0..=H with sin(k w) by recurrence, all circles at once (S(H)
+    // apart: an array of H + 1 rows needs a generic length)
+    let (mut sk, mut top) = ([[0.0; T]; H], [0.0; T]);
     for (s, w) in sk[0].iter_mut().zip(&ws) {
         *s = 2.0 * w;
     }
-    let mut s_prev = [0.0; PATTERN_T];
-    for (k, row) in sk.iter_mut().enumerate().skip(1) {
-        let two_over_k = 2.0 / k as f64;
-        for j in 0..PATTERN_T {
+    let mut s_prev = [0.0; T];
+    for (k, row) in sk
+        .iter_mut()
+        .skip(1)
+        .chain(std::iter::once(&mut top))
+        .enumerate()
+    {
+        let two_over_k = 2.0 / (k + 1) as f64;
+        for j in 0..T {
             row[j] = two_over_k * s_cur[j];
             let next = 2.0 * cw[j] * s_cur[j] - s_prev[j];
             s_prev[j] = s_cur[j];
@@ -694,17 +779,17 @@ fn visible_harmonics(
         }
     }
     // v_0 = I_0/(2π), v_n = cos(n φo) I_n / π
-    let mut factor = [0.0; PATTERN_N + 1];
+    let mut factor = [0.0; H];
     factor[0] = 0.5 / PI;
-    for n in 1..=PATTERN_N {
+    for n in 1..H {
         factor[n] = cos_n[n] / PI;
     }
     // (all zero on a circle with w = 0, where every S(k) is 0), along the circles j
     let half_b = b.map(|b| 0.5 * b);
     for (n, row) in v.iter_mut().enumerate() {
         let below = if n == 0 { &sk[1] } else { &sk[n - 1] };
-        let (here, above) = (&sk[n], &sk[n + 1]);
-        for j in 0..PATTERN_T {
+        let (here, above) = (&sk[n], sk.get(n + 1).unwrap_or(&top));
+        for j in 0..T {
             let i_n = a[j] * here[j] + half_b[j] * (below[j] + above[j]);
             row[j] = factor[n] * i_n;
         }
@@ -714,14 +799,14 @@ fn visible_harmonics(
 
 /// The weights of barycentric interpolation (second kind) at Chebyshev nodes of the first kind:
 /// the interpolant at x is `Σ wₖ yₖ`.
-fn barycentric_weights(nodes: &[f64], node_weights: &[f64], x: f64) -> [f64; THETA_NODES] {
+fn barycentric_weights<const K: usize>(nodes: &[f64], node_weights: &[f64], x: f64) -> [f64; K] {
     let n = nodes.len();
-    let mut w = [0.0; THETA_NODES];
+    let mut w = [0.0; K];
     let mut den = 0.0;
     for k in 0..n {
         let dx = x - nodes[k];
         if dx == 0.0 {
-            let mut one = [0.0; THETA_NODES];
+            let mut one = [0.0; K];
             one[k] = 1.0;
             return one;
         }

@@ -12,7 +12,7 @@ mod three_bounce;
 mod wall;
 
 pub use chords::mirror_pit_chains;
-pub use landing::LandingTable;
+pub use landing::{LandingGrid, LandingTable};
 
 pub use multiple::LobeAlbedo;
 pub(crate) use multiple::{multiple_hybrid, one_body_bounce_correction};
@@ -88,8 +88,8 @@ impl GlossySurface {
 
 /// The full model of a glossy pitted surface: exact single scattering (cubature to relative
 /// tolerance 1e-10) plus the two-lobe closure of the multiple scattering ([`Closure::TwoLobe`]:
-/// [`LandingTable`]'s landing fractions for every path with a body bounce, its landing pattern for
-/// the one-body-bounce words L→B→e and B→L→e exactly, the pure-lobe two-bounce word L→L→e by a
+/// [`LandingTable`]'s landing fractions for every path with a body bounce, a finer table's landing
+/// pattern for the one-body-bounce words L→B→e and B→L→e exactly, the pure-lobe two-bounce word L→L→e by a
 /// cubature that resolves both lobes, the three-bounce words with a body bounce from landing
 /// patterns of two reflections, the lobe's albedos for the longer pure-lobe chains); for
 /// mirror walls (α = 0) the pure-specular chains of every order exactly by
@@ -118,7 +118,9 @@ pub enum Closure {
     /// (MATH.md §8, "The two-lobe word"; ~1e-3 of the word, a few ms per evaluation), and the
     /// three-bounce words with a body bounce (B→L→B, B→L→L, L→B→L, L→L→B) from landing patterns
     /// of two reflections (MATH.md §8, "The three-bounce words"; fixed rules, within 5e-4 of the
-    /// BRDF, built in tens of milliseconds at the first evaluation), and for α ≥ 0.05 the
+    /// BRDF, built in tens of milliseconds at the first evaluation), L→B→e and B→L→e from a finer
+    /// landing table built with them (MATH.md §8, "The one-body words from a finer table"; within
+    /// 1 % of the words, ~85 ms per pit on one thread), and for α ≥ 0.05 the
     /// pure-lobe L→L→L from rays of two reflections met by the third lobe (MATH.md §8, "The
     /// pure-lobe word L L L"; ~4 ms per evaluation; blended into the closure's word below 0.05).
     TwoLobe,
@@ -247,8 +249,14 @@ impl Glossy {
                 let mut words = words;
                 let patterned = matches!(self.closure, Closure::Patterned | Closure::TwoLobe);
                 if patterned && i.z > 0.0 && e.z > 0.0 {
-                    // the exact one-body-bounce words (multiple::one_body_bounce_correction)
-                    let (lb, bl) = multiple::one_body_bounce_words(aperture, body, s, t, i, e);
+                    // the exact one-body-bounce words (multiple::one_body_bounce_correction), from
+                    // the finer table where the default model has it
+                    let (lb, bl) = match self.fine_landing(k) {
+                        Some(fine) => {
+                            multiple::one_body_bounce_words(aperture, body, s, fine, i, e)
+                        }
+                        None => multiple::one_body_bounce_words(aperture, body, s, t, i, e),
+                    };
                     words[WORD_CLASSES.iter().position(|&c| c == "LB").unwrap_or(2)] = lb;
                     words[WORD_CLASSES.iter().position(|&c| c == "BL").unwrap_or(1)] = bl;
                 }
@@ -308,6 +316,37 @@ impl Glossy {
         let (alpha, ior, rule) = (wall.roughness(), wall.ior(), lobe_pair::PAIR_RULE);
         0.5 * (lobe_pair::lobe_lobe(aperture, alpha, ior, i, e, rule)
             + lobe_pair::lobe_lobe(aperture, alpha, ior, e, i, rule))
+    }
+
+    /// The finer landing table of aperture node `k` for the one-body-bounce words: the default
+    /// model's (built with the three-bounce words' patterns), none for the fits' fixed rule and the
+    /// other closures.
+    fn fine_landing(&self, k: usize) -> Option<&landing::FineLanding> {
+        if self.exact_three_bounce() {
+            self.three_bounce(k).map(three_bounce::ThreeBounce::fine)
+        } else {
+            None
+        }
+    }
+
+    /// The patterned closure's correction of the one-body-bounce words of aperture node `k`
+    /// (`(Ψ, b, s)`, landing table `t`), sr⁻¹ ([`multiple::one_body_bounce_correction`]): the words
+    /// from the finer table where the model has one, less the closure's from `t`.
+    fn one_body_correction(
+        &self,
+        k: usize,
+        (aperture, body, s): (f64, f64, f64),
+        t: &LandingTable,
+        i: crate::geometry::Vec3,
+        e: crate::geometry::Vec3,
+    ) -> f64 {
+        match self.fine_landing(k) {
+            Some(fine) if i.z > 0.0 && e.z > 0.0 => {
+                let (lb, bl) = multiple::one_body_bounce_words(aperture, body, s, fine, i, e);
+                lb + bl - multiple::one_body_bounce_closure(aperture, body, s, t, i, e)
+            }
+            _ => multiple::one_body_bounce_correction(aperture, body, s, t, i, e),
+        }
     }
 
     /// The three-bounce words' patterns of aperture node `k` (none without a landing table).
@@ -490,9 +529,8 @@ impl Glossy {
                                 (Closure::Patterned | Closure::TwoLobe, Some(t)) => {
                                     let (s, body) =
                                         (wall.specular(), (1.0 - wall.specular()) * wall.albedo());
-                                    let one_body = multiple::one_body_bounce_correction(
-                                        aperture, body, s, t, i, e,
-                                    );
+                                    let one_body =
+                                        self.one_body_correction(k, (aperture, body, s), t, i, e);
                                     let patterned = base + one_body;
                                     if self.exact_pair() {
                                         // the closure's L→L→e, L→L→L and three-bounce words

@@ -25,7 +25,7 @@
 //! `examples/glossy_accuracy.rs` and reported in the README. For mirror walls (α = 0) its pure-lobe
 //! terms are replaced by the exact chord sum of [`super::chords`] (MATH.md §8).
 
-use super::landing::LandingTable;
+use super::landing::{LandingGrid, LandingTable};
 use super::single::{fixed_nodes, omega_caps, CapsAbout, Half};
 use super::wall::{fresnel_dielectric, smith_g1, Wall};
 use crate::geometry::Vec3;
@@ -442,11 +442,11 @@ pub(crate) fn hybrid_parts(
 /// nodes the patterns' interpolant can dip below 0 where little lands (sharp lobes in shallow
 /// pits, α 0.02, Ψ ≤ 0.01 rad: −4e-5 to −1e-4 sr⁻¹, a negative multiple part; α 0.05, Ψ 30°:
 /// −1.4e-4 of the BRDF), and a word is a non-negative integral.
-pub(crate) fn one_body_bounce_words(
+pub(crate) fn one_body_bounce_words<const T: usize, const H: usize, const K: usize>(
     aperture: f64,
     body: f64,
     s: f64,
-    table: &LandingTable,
+    table: &LandingGrid<T, H, K>,
     i: Vec3,
     e: Vec3,
 ) -> (f64, f64) {
@@ -472,22 +472,34 @@ pub(crate) fn one_body_bounce_words(
 /// The exact one-body-bounce words ([`one_body_bounce_words`]) less what the landing closure puts
 /// in them, `b s T(θ) sin²Ψ / (4π h)` each (it spreads E¹ uniformly), sr⁻¹: symmetric in i, e and
 /// zero with s (the matte model is untouched).
-pub(crate) fn one_body_bounce_correction(
+pub(crate) fn one_body_bounce_correction<const T: usize, const H: usize, const K: usize>(
     aperture: f64,
     body: f64,
     s: f64,
-    table: &LandingTable,
+    table: &LandingGrid<T, H, K>,
+    i: Vec3,
+    e: Vec3,
+) -> f64 {
+    if orifice_factors(aperture).is_none() || body == 0.0 || s == 0.0 || i.z <= 0.0 || e.z <= 0.0 {
+        return 0.0;
+    }
+    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, i, e);
+    lb + bl - one_body_bounce_closure(aperture, body, s, table, i, e)
+}
+
+/// What the landing closure puts in the one-body-bounce words, `b s (T(θi) + T(θo)) sin²Ψ / (4π h)`
+/// ([`one_body_bounce_correction`]), sr⁻¹; 0 for a flat pit.
+pub(crate) fn one_body_bounce_closure<const T: usize, const H: usize, const K: usize>(
+    aperture: f64,
+    body: f64,
+    s: f64,
+    table: &LandingGrid<T, H, K>,
     i: Vec3,
     e: Vec3,
 ) -> f64 {
     let Some((h, sin2)) = orifice_factors(aperture) else {
         return 0.0;
     };
-    if body == 0.0 || s == 0.0 || i.z <= 0.0 || e.z <= 0.0 {
-        return 0.0;
-    }
     let (ti, te) = (i.z.clamp(-1.0, 1.0).acos(), e.z.clamp(-1.0, 1.0).acos());
-    let (lb, bl) = one_body_bounce_words(aperture, body, s, table, i, e);
-    let closure = body * s * (table.landing(ti) + table.landing(te)) * sin2 / (4.0 * PI * h);
-    lb + bl - closure
+    body * s * (table.landing(ti) + table.landing(te)) * sin2 / (4.0 * PI * h)
 }

@@ -35,7 +35,9 @@
 //!   three sharp lobes, so below α = 0.05 the model blends it into the closure's word
 //!   ([`triple_weight`]).
 
-use super::landing::{cos_multiples, tent, LandingTable, PATTERN_N, PATTERN_T, RIM, THETA_NODES};
+use super::landing::{
+    cos_multiples, tent, FineLanding, LandingTable, PATTERN_N, PATTERN_T, RIM, THETA_NODES,
+};
 use super::multiple::LobeAlbedo;
 use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals, Wall};
 use crate::geometry::{sphere_exit, Vec3};
@@ -84,7 +86,8 @@ const CHAIN_NORMALS: (usize, usize) = (8, 6);
 /// weights s and b: rows by harmonic, PATTERN_N + 1 per θ node of the pit's [`LandingTable`]
 /// (its layout, for [`LandingTable::seen_in`]). For L→B→L, the first reflection's pattern from
 /// the finer entry points and the duals `M⁻¹ μ` (M the tents' Gram matrix on the sphere) of it
-/// and of the table's own pattern.
+/// and of the table's own pattern. With them, the ratio of the uniform chains and the finer table
+/// of the first reflection that the default model takes the one-body-bounce words from.
 #[derive(Clone, Debug)]
 pub(crate) struct ThreeBounce {
     lobe_lobe: Vec<[f64; PATTERN_T]>,
@@ -99,6 +102,9 @@ pub(crate) struct ThreeBounce {
     /// `τ₂/τ₁`: the fraction of uniform wall irradiance that the second of two consecutive lobe
     /// reflections lands, per unit of what the first landed ([`uniform_chains`]).
     chains: f64,
+    /// The first reflection's landing table at the finer resolution of the one-body-bounce words
+    /// ([`FineLanding`]).
+    fine: FineLanding,
 }
 
 /// One θ node's landing pattern, rows by harmonic.
@@ -211,8 +217,11 @@ fn scale_to_albedo(rays: &mut [(f64, Vec3, Vec3)], total: f64, albedo: &LobeAlbe
 
 /// Adds `weight` landed where the wall normal is `m` to one θ node's pattern (rows by harmonic).
 fn deposit(rows: &mut [[f64; PATTERN_T]], per_step: f64, m: Vec3, weight: f64) {
-    let (j, frac, cphi) = tent(per_step, m.x, m.z);
-    for (row, c) in rows.iter_mut().zip(cos_multiples(cphi)) {
+    let (j, frac, cphi) = tent::<PATTERN_T>(per_step, m.x, m.z);
+    for (row, c) in rows
+        .iter_mut()
+        .zip(cos_multiples::<{ PATTERN_N + 1 }>(cphi))
+    {
         row[j] += weight * (1.0 - frac) * c;
         row[j + 1] += weight * frac * c;
     }
@@ -237,8 +246,11 @@ impl ThreeBounce {
         // model, which would re-enter the lock on this thread and deadlock. So a batch's pool
         // thread builds them alone.
         #[cfg(feature = "parallel")]
-        let nodes: Vec<(Patterns, Patterns, Patterns)> = if rayon::current_thread_index().is_some()
-        {
+        let nested = rayon::current_thread_index().is_some();
+        #[cfg(not(feature = "parallel"))]
+        let nested = true;
+        #[cfg(feature = "parallel")]
+        let nodes: Vec<(Patterns, Patterns, Patterns)> = if nested {
             table.thetas().iter().map(node).collect()
         } else {
             use rayon::prelude::*;
@@ -265,7 +277,13 @@ impl ThreeBounce {
             table_dual,
             polar: PolarRule::new(alpha, TRIPLE_Q, TRIPLE_PHI),
             chains,
+            fine: FineLanding::new(aperture, alpha, ior, lobe, !nested),
         }
+    }
+
+    /// The finer landing table of the pit's first lobe reflection, for the one-body-bounce words.
+    pub(crate) fn fine(&self) -> &FineLanding {
+        &self.fine
     }
 
     /// T₂(θ): the power that lands after two lobe reflections (the mass of μ_LL) per unit power
@@ -373,7 +391,7 @@ impl ThreeBounce {
         );
         let se = (e.x * e.x + e.y * e.y).sqrt();
         let cphi = if se > 0.0 { e.x / se } else { 1.0 };
-        let harmonics = cos_multiples(cphi);
+        let harmonics = cos_multiples::<{ PATTERN_N + 1 }>(cphi);
         (0..=PATTERN_N)
             .map(|n| {
                 let norm = if n == 0 { 2.0 * PI } else { PI };
