@@ -328,6 +328,32 @@ fn regression_one_body_bounce_words_are_never_negative() {
     }
 }
 
+/// In a pit too shallow for the closure's arithmetic (Ψ = 1e-9 rad: cos Ψ is 1 in floating point)
+/// the closure's sum with a body bounce lost its one-body words to rounding while its words split
+/// out kept them, so taking the one-body words from the finer table (and subtracting the coarse
+/// table's) left the multiple part negative: −3.6e-4 sr⁻¹ at 80° → 80°, 150° (α 0.05) and
+/// −1.07e-3 on a mirror wall at 75° → 70°, 180° (η 3; found by an edge probe of 6480
+/// evaluations). The words with a body bounce sum to at least 0, and the mirror's multiple part.
+#[test]
+fn regression_multiple_part_of_the_flattest_pits_is_not_negative() {
+    for &(alpha, ior) in &[(0.0, 3.0), (0.0, 1.0001), (0.02, 1.0001), (0.05, 3.0)] {
+        let surface = Surface::new(1.0, 1.0, ApertureDistribution::Single(1e-9)).unwrap();
+        let model = Glossy::new(GlossySurface::new(surface, 0.5, alpha, ior).unwrap());
+        for &(ti, to, po) in &[
+            (75.0, 70.0, 180.0),
+            (80.0, 80.0, 150.0),
+            (45.0, 45.0, 180.0),
+        ] {
+            let value = model.eval(&dir(ti, 0.0), &dir(to, po));
+            assert!(
+                value.multiple >= 0.0,
+                "α {alpha} η {ior} {ti}→{to},{po}: multiple {:e}",
+                value.multiple
+            );
+        }
+    }
+}
+
 /// The pure-lobe words of four and more bounces against the path tracer's, where lobe chains
 /// focus (a hemisphere at normal incidence, sharp lobes): the closure's geometric tail spreads
 /// each further bounce as the lobe's albedo and was 1/100–1/300 of the tracer's word; the tail

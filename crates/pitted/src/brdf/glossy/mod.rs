@@ -555,16 +555,21 @@ impl Glossy {
                                             i,
                                             e,
                                         );
-                                        with_body
-                                            + one_body
-                                            + self.three_bounce_correction(k, t, aperture, i, e)
+                                        // the words with a body bounce sum to at least 0: in
+                                        // the flattest pits (Ψ ~ 1e-9 rad) the closure's sum
+                                        // loses its one-body words to rounding that the
+                                        // corrections subtract
+                                        let three =
+                                            self.three_bounce_correction(k, t, aperture, i, e);
+                                        (with_body + one_body + three).max(0.0)
                                             + ll
                                             + lll_exact
                                             + longer
                                     } else if self.exact_three_bounce() {
                                         // mirror walls: their pure-lobe chains are exact already
-                                        patterned
-                                            + self.three_bounce_correction(k, t, aperture, i, e)
+                                        let three =
+                                            self.three_bounce_correction(k, t, aperture, i, e);
+                                        (patterned + three).max(0.0)
                                     } else {
                                         patterned
                                     }
