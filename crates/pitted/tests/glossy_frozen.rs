@@ -2,8 +2,11 @@
 //! with the patterned and the hybrid closure, the adaptive cubature at a loose tolerance, and the
 //! landing table's `landing`, `reflected`, `intermediate`, `seen` and
 //! `one_body_bounce_correction`, at ~200 geometries × 7 walls, written by the code at main ada81f8
-//! and rewritten once since, when the patterned closure's one-body-bounce words were floored at 0
-//! (34 of the 1400 `patterned` values moved, by at most 2.5e-3 of the total, on the mirror wall)
+//! and rewritten twice since: when the patterned closure's one-body-bounce words were floored at 0
+//! (34 of the 1400 `patterned` values moved, by at most 2.5e-3 of the total, on the mirror wall),
+//! and when the landing ramp went to units of the pit's depth and τ̄ to a directly computed landed
+//! fraction (the `patterned` values by at most 1.0e-3 relative on the mirror wall, 2.6e-4 on the
+//! others; the hemisphere's landing fractions and patterns, and the wall with s = 1, unchanged)
 //! (`PITTED_WRITE_FROZEN=1 cargo test -p pitted --test glossy_frozen` rewrites
 //! `tests/glossy_frozen.txt`). Faster code must give the same numbers to 1e-12 of the total.
 

@@ -57,6 +57,51 @@ fn intermediate_factor_lies_between_zero_and_the_lobe_albedo() {
     }
 }
 
+/// A shallow pit lands almost nothing: the landing ramp was 0.01 sphere radii wide, wider than the
+/// pit (depth 1 − cos Ψ = 5e-5 at Ψ 0.01 rad), so rays leaving within a few degrees of the orifice
+/// plane counted as half landed and T(80°) stayed 6.7e-3 (α 0.05) however flat the pit; and τ̄ as
+/// `Q/(4π² h²)` was 1.6 there, the difference of two quadratures of Ā over h². The multiple part
+/// was then 70× the path tracer's at 80° → 80°, 150° (+4.2e-3 of the BRDF, default model and
+/// fits' model alike; now +2.7e-5 and +5.2e-5). Against the tracer at 10⁶ paths, in units of the
+/// BRDF; the landing fraction and τ̄ vanish with the depth.
+#[test]
+fn regression_shallow_pits_land_almost_nothing() {
+    use pitted::brdf::glossy::{Glossy, GlossyPathTrace, GlossySurface};
+    use pitted::{ApertureDistribution, Brdf, Direction, Surface};
+    let (psi, alpha, ior) = (0.01, 0.05, 3.0);
+    let lobe = LobeAlbedo::new(alpha, ior);
+    for flatter in [psi, 1e-6] {
+        let table = LandingTable::new(flatter, alpha, ior, &lobe);
+        let (t, tau) = (table.landing(80f64.to_radians()), table.intermediate());
+        let bound = if flatter == psi { 2e-4 } else { 1e-12 };
+        assert!(
+            t < bound && tau < bound,
+            "Ψ {flatter}: T(80°) {t:e}, τ̄ {tau:e}"
+        );
+    }
+    let surface = Surface::new(1.0, 1.0, ApertureDistribution::Single(psi)).unwrap();
+    let g = GlossySurface::new(surface, 0.5, alpha, ior).unwrap();
+    let (i, e) = (
+        Direction::from_degrees(80.0, 0.0).unwrap(),
+        Direction::from_degrees(80.0, 150.0).unwrap(),
+    );
+    let words = GlossyPathTrace::new(g.clone(), 1_000_000, 31)
+        .unwrap()
+        .estimate_by_word(&i, &e);
+    for model in [Glossy::new(g.clone()), Glossy::new(g).with_fixed_rule()] {
+        let value = model.eval(&i, &e);
+        assert!(
+            (value.multiple - words.multiple).abs()
+                < 1e-4 * value.total + 4.0 * words.multiple_stderr,
+            "{:e} against path tracing {:e} ± {:e} (total {:e})",
+            value.multiple,
+            words.multiple,
+            words.multiple_stderr,
+            value.total
+        );
+    }
+}
+
 #[test]
 fn full_model_at_zero_specular_is_exact_and_the_closure_is_reciprocal() {
     use pitted::brdf::glossy::{Closure, Glossy, GlossySurface};

@@ -188,8 +188,10 @@ fn three_bounce_words_keep_the_model_reciprocal() {
             assert!(u > 0.0 && (u - v).abs() <= 1e-12 * u, "{x}: {u} vs {v}");
         }
     }
-    // the words differ from the patterned closure's, which spreads landed light uniformly, and
-    // the fits' fixed rule keeps the patterned closure
+    // the words differ from the patterned closure's, which spreads landed light uniformly, but
+    // B→L→B: its lobe reflects the uniform irradiance a body bounce leaves, which the closure's
+    // τ̄ (a landed fraction of that irradiance, computed on its own) lands as the patterns do
+    // (measured 2.0e-4 apart); and the fits' fixed rule keeps the patterned closure
     let (i, e) = (dir(40.0, 0.0), dir(25.0, 135.0));
     let patterned = model.clone().with_closure(Closure::Patterned);
     let (w2, wp) = (
@@ -198,12 +200,12 @@ fn three_bounce_words_keep_the_model_reciprocal() {
     );
     for name in WORDS {
         let c = WORD_CLASSES.iter().position(|&x| x == name).unwrap();
-        assert!(
-            (w2[c] - wp[c]).abs() > 1e-3 * wp[c],
-            "{name}: {} {}",
-            w2[c],
-            wp[c]
-        );
+        let apart = (w2[c] - wp[c]).abs();
+        if name == "BLB" {
+            assert!(apart < 2e-3 * wp[c], "{name}: {} {}", w2[c], wp[c]);
+        } else {
+            assert!(apart > 1e-3 * wp[c], "{name}: {} {}", w2[c], wp[c]);
+        }
     }
     let fixed = model.clone().with_fixed_rule().multiple_by_word(&i, &e);
     let fixed_patterned = patterned.with_fixed_rule().multiple_by_word(&i, &e);

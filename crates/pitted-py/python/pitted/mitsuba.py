@@ -276,8 +276,9 @@ def _node_of_dphi(xp: Any, d: Any, ends: float) -> Any:
 #: Bumped whenever the content of a table changes (coordinates, the core's values), so that stale
 #: files in the disk cache are never read. 6: the glossy tables' Δφ axis is warped
 #: (:func:`glossy_dphi_ends`) and their shape follows the roughness (:func:`glossy_shape`). 7: the
-#: core's one-body-bounce words are at least 0 (the glossy tables' values moved by ≤ 2.5e-3).
-TABLE_VERSION = 7
+#: core's one-body-bounce words are at least 0 (the glossy tables' values moved by ≤ 2.5e-3). 8: the
+#: core's landing ramp is in units of the pit's depth and τ̄ a landed fraction (shallow pits).
+TABLE_VERSION = 8
 
 
 def _cache_dir() -> str | None:

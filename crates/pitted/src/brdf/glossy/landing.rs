@@ -11,7 +11,7 @@
 //! direction (MATH.md §8). Both are computed by a fixed product rule (Gauss–Legendre in the radius²
 //! and azimuth of the entry point and in the first visible-normal coordinate, midpoint in its
 //! periodic second coordinate) at Chebyshev nodes in θ and interpolated between them
-//! (barycentric); the landing test is a linear ramp of half-width [`RIM`] in the height of the
+//! (barycentric); the landing test is a linear ramp of half-width [`rim`] in the height of the
 //! point where the reflected ray meets the sphere, so that the table is continuous in Ψ and α
 //! (finite differences in fits stay clean). The same rays deposit their landed weight in a
 //! landing pattern (tents in the colatitude of the landing point's normal × cosine harmonics of its
@@ -19,7 +19,7 @@
 //! one-body-bounce words of the patterned closure (MATH.md §8).
 
 use super::multiple::LobeAlbedo;
-use super::single::{fixed_nodes, frame};
+use super::single::frame;
 use super::wall::{fresnel_dielectric, VisibleNormals};
 use crate::geometry::{sphere_exit, Vec3};
 use crate::quadrature::gauss_legendre;
@@ -35,10 +35,22 @@ const AZIMUTH_NODES: usize = 8;
 /// Visible-normal coordinates: Gauss–Legendre in u₀, midpoint in the periodic u₁.
 const U0_NODES: usize = 16;
 const U1_NODES: usize = 16;
-/// Half-width of the landing ramp, in units of the sphere's radius, on the height of the reflected
-/// ray's next sphere point (0 is the orifice plane): light counts as landing with weight
-/// `clamp(1/2 − z/(2 RIM), 0, 1)`. Symmetric, so its bias is second order in RIM.
+/// Half-width of the landing ramp in units of the pit's depth `1 − cos Ψ` ([`rim`]), on the height
+/// of the reflected ray's next sphere point (0 is the orifice plane): light counts as landing with
+/// weight `clamp(1/2 − z/(2 rim), 0, 1)`. Symmetric, so its bias is second order in RIM.
 pub(crate) const RIM: f64 = 0.01;
+
+/// The landing ramp's half-width for a pit of aperture `aperture` (radians), in units of the
+/// sphere's radius: [`RIM`] times the depth `1 − cos Ψ = 2 sin²(Ψ/2)`. A ramp of fixed width
+/// counted rays that leave a shallow pit within a few degrees of the orifice plane as half landed
+/// (Ψ 0.01 rad, α 0.05, 80° → 80°: the multiple part 70× the path tracer's, +4.2e-3 of the BRDF,
+/// and the landing fraction not vanishing as Ψ → 0); in units of the depth the ramp is the same
+/// fraction of every pit.
+pub(crate) fn rim(aperture: f64) -> f64 {
+    // at least the smallest normal number: where sin²(Ψ/2) underflows (Ψ < 1e-154) a zero width
+    // would make the ramp 0/0 for a ray exactly in the plane
+    (2.0 * RIM * (0.5 * aperture).sin().powi(2)).max(f64::MIN_POSITIVE)
+}
 /// The landing pattern's resolution: tent functions at midpoints of PATTERN_T equal steps of the
 /// colatitude t ∈ [0, Ψ] of the landing point's normal, cosine harmonics 0..=PATTERN_N of its
 /// azimuth about the plane of incidence.
@@ -167,7 +179,7 @@ impl<const T: usize, const H: usize, const K: usize> LandingGrid<T, H, K> {
             pattern,
             circles,
         };
-        table.intermediate = table.intermediate_factor(aperture, lobe.hemispherical());
+        table.intermediate = super::three_bounce::uniform_landing(aperture, alpha, ior, lobe);
         table
     }
 
@@ -186,7 +198,8 @@ impl<const T: usize, const H: usize, const K: usize> LandingGrid<T, H, K> {
     }
 
     /// τ̄: the fraction of uniform wall irradiance (arriving from every wall direction alike) that
-    /// the lobe lands on the wall again (without s).
+    /// the lobe lands on the wall again (without s), computed as a landed fraction of receivers ×
+    /// wall emitters × visible normals (MATH.md §8; `Q/(4π² h²)` cancels to rounding in shallow pits).
     pub fn intermediate(&self) -> f64 {
         self.intermediate
     }
@@ -267,25 +280,6 @@ impl<const T: usize, const H: usize, const K: usize> LandingGrid<T, H, K> {
     pub fn one_body_bounce_correction(&self, incident: &Direction, exitant: &Direction) -> f64 {
         let (i, e) = frame(incident, exitant);
         super::multiple::one_body_bounce_correction(self.aperture, 1.0, 1.0, self, i, e)
-    }
-
-    /// τ̄ = Q / (4π² h²) with h = sin²(Ψ/2) and
-    /// `Q = 4π² h Ā − 2π² sin²Ψ ∫₀¹ μ (⟨A⟩_lit + T) dμ` (MATH.md §8): the lobe's landing power under
-    /// uniform wall radiance, i.e. all light minus what comes from or leaves through the orifice.
-    fn intermediate_factor(&self, aperture: f64, hemispherical: f64) -> f64 {
-        let h = (0.5 * aperture).sin().powi(2);
-        let sin2 = aperture.sin().powi(2);
-        // ∫₀¹ μ g(μ) dμ = ∫₀^{π/2} cos θ sin θ g(θ) dθ by Gauss–Legendre on the interpolant
-        let integral: f64 = fixed_nodes(24)
-            .iter()
-            .map(|&(x, w)| {
-                let t = FRAC_PI_4 * (x + 1.0);
-                let g = self.reflected(t) + self.landing(t);
-                FRAC_PI_4 * w * t.cos() * t.sin() * g
-            })
-            .sum();
-        let q = 4.0 * PI * PI * h * hemispherical - 2.0 * PI * PI * sin2 * integral;
-        (q / (4.0 * PI * PI * h * h)).max(0.0)
     }
 }
 
@@ -417,7 +411,7 @@ fn first_bounce<const T: usize, const H: usize, const M: usize>(
             let (s, l) = if alpha == 0.0 {
                 let o = m * (2.0 * cos_in) - d;
                 let f = fresnel_dielectric(cos_in, ior);
-                let (lw, q) = landing_point(x, o, center);
+                let (lw, q) = landing_point(x, o, center, rim(aperture));
                 rays.one(center - q, f * lw);
                 (f, f * lw)
             } else {
@@ -431,6 +425,7 @@ fn first_bounce<const T: usize, const H: usize, const M: usize>(
                     m,
                     d,
                     center_z: center.z,
+                    rim: rim(aperture),
                 };
                 frame.rays(rules, &mut *rays)
             };
@@ -459,6 +454,8 @@ struct EntryFrame {
     d: Vec3,
     /// Height of the sphere's centre (cos Ψ).
     center_z: f64,
+    /// The landing ramp's half-width ([`rim`]).
+    rim: f64,
 }
 
 /// The lobe's rays from one entry point, per visible-normal sample point: the weight
@@ -537,7 +534,7 @@ impl EntryFrame {
         let f = F4::splat;
         let (zero, one) = (f(0.0), f(1.0));
         let (a2, eta2) = (f(alpha * alpha), f(self.ior * self.ior - 1.0));
-        let ramp = 1.0 / (2.0 * RIM);
+        let ramp = 1.0 / (2.0 * self.rim);
         let (base, ramp) = (f(0.5 - self.center_z * ramp), f(ramp));
         let (mut sum_all, mut sum_landed) = (zero, zero);
         let mut count = 0;
@@ -560,7 +557,7 @@ impl EntryFrame {
             let oz = two_dh * (f(b.z) * hx + f(c.z) * hy + f(m.z) * hz) - f(d.z);
             let two_co = co + co;
             let (mx, mz) = (f(m.x) - two_co * ox, f(m.z) - two_co * oz);
-            // the landing ramp 1/2 − (center_z − m_q.z)/(2 RIM) on the landing point's height
+            // the landing ramp 1/2 − (center_z − m_q.z)/(2 rim) on the landing point's height
             let lw = (base + mz * ramp).max(zero).min(one);
             // F(d·h) (fresnel_dielectric) × G1(m·o) (smith_g1) with one division, up to a
             // constant factor (only ratios of the weights are used): with g = √(η² − 1 + c²),
@@ -665,10 +662,10 @@ lane_op!(Div, div, /);
 
 /// The landing weight of the ray from the cavity point `x` along `o`: 1 if it meets the cavity
 /// (below the orifice plane z = 0), 0 if it leaves through the orifice, a linear ramp in the height
-/// of its next sphere point within [`RIM`] of the plane.
-pub(super) fn landing_point(x: Vec3, o: Vec3, center: Vec3) -> (f64, Vec3) {
+/// of its next sphere point within `rim` ([`rim`]) of the plane.
+pub(super) fn landing_point(x: Vec3, o: Vec3, center: Vec3, rim: f64) -> (f64, Vec3) {
     let q = sphere_exit(x, o, center);
-    ((0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0), q)
+    ((0.5 - q.z / (2.0 * rim)).clamp(0.0, 1.0), q)
 }
 
 /// Where a ray lands in a landing pattern of `T` tents, for the wall normal m there (its x and z;

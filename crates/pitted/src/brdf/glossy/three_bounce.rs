@@ -36,7 +36,7 @@
 //!   ([`triple_weight`]).
 
 use super::landing::{
-    cos_multiples, tent, FineLanding, LandingTable, PATTERN_N, PATTERN_T, RIM, THETA_NODES,
+    cos_multiples, rim, tent, FineLanding, LandingTable, PATTERN_N, PATTERN_T, THETA_NODES,
 };
 use super::multiple::LobeAlbedo;
 use super::wall::{fresnel_dielectric, smith_g1, VisibleNormals, Wall};
@@ -141,14 +141,31 @@ struct Lobe<'a> {
     ior: f64,
     albedo: &'a LobeAlbedo,
     rule: &'a LobeRule,
+    /// The pit's landing ramp ([`rim`]).
+    rim: f64,
 }
 
-impl Lobe<'_> {
+impl<'a> Lobe<'a> {
+    /// The lobe `(α, η, its directional albedo)` by `rule` in a pit of aperture `aperture`.
+    fn in_pit(
+        aperture: f64,
+        (alpha, ior, albedo): (f64, f64, &'a LobeAlbedo),
+        rule: &'a LobeRule,
+    ) -> Lobe<'a> {
+        Lobe {
+            alpha,
+            ior,
+            albedo,
+            rule,
+            rim: rim(aperture),
+        }
+    }
+
     /// The lobe's reflection at the cavity point `x` (inward unit normal m) of light arriving from
     /// the unit direction `d` (towards the source, m·d > 0): appends to `out` the rays that land on
     /// the wall, `(power, landing point, direction)`, the power per unit incident power (the
     /// rule's landed fraction of the reflection times the lobe's directional albedo `A(m·d)`, as
-    /// in the landing table) times the landing ramp of [`RIM`].
+    /// in the landing table) times the landing ramp ([`rim`]).
     fn reflect(&self, x: Vec3, m: Vec3, d: Vec3, out: &mut Vec<(f64, Vec3, Vec3)>) {
         let cos_in = m.dot(d);
         if cos_in <= 0.0 {
@@ -157,7 +174,12 @@ impl Lobe<'_> {
         if self.alpha == 0.0 {
             // the mirror: one ray, the lobe's albedo F
             let o = m * (2.0 * cos_in) - d;
-            push_landed(out, x, o, cos_in, self.albedo.directional(cos_in));
+            push_landed(
+                out,
+                (x, o, cos_in),
+                self.albedo.directional(cos_in),
+                self.rim,
+            );
             return;
         }
         let (b, c) = m.orthonormal_pair();
@@ -172,7 +194,7 @@ impl Lobe<'_> {
             };
             let g = w * fresnel_dielectric(dh, self.ior) * smith_g1(co, self.alpha);
             total += g;
-            push_landed(out, x, o, co, g);
+            push_landed(out, (x, o, co), g, self.rim);
         }
         scale_to_albedo(&mut out[start..], total, self.albedo, cos_in);
     }
@@ -193,12 +215,12 @@ fn facet_reflection(h: Vec3, m: Vec3, d: Vec3) -> Option<(f64, Vec3, f64)> {
 }
 
 /// Appends the ray of power `g` from `x` along `o` (`co` = m·o) if it lands on the wall, with
-/// the landing ramp of [`RIM`]: the chord from x (unit sphere, centre − x = m) along o ends at
-/// x + 2 (m·o) o.
+/// the landing ramp of half-width `rim` ([`rim`]): the chord from x (unit sphere, centre − x = m)
+/// along o ends at x + 2 (m·o) o.
 #[inline]
-fn push_landed(out: &mut Vec<(f64, Vec3, Vec3)>, x: Vec3, o: Vec3, co: f64, g: f64) {
+fn push_landed(out: &mut Vec<(f64, Vec3, Vec3)>, (x, o, co): (Vec3, Vec3, f64), g: f64, rim: f64) {
     let q = x + o * (2.0 * co);
-    let landed = (0.5 - q.z / (2.0 * RIM)).clamp(0.0, 1.0);
+    let landed = (0.5 - q.z / (2.0 * rim)).clamp(0.0, 1.0);
     if landed > 0.0 {
         out.push((g * landed, q, o));
     }
@@ -434,6 +456,7 @@ fn patterns_at(
         ior,
         albedo,
         rule,
+        rim: rim(aperture),
     };
     let mut lobe_lobe = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
     let mut body_lobe = vec![[0.0; PATTERN_T]; PATTERN_N + 1];
@@ -499,6 +522,65 @@ fn wall_grid(aperture: f64, nz: usize, nphi: usize) -> Vec<(Vec3, f64)> {
     out
 }
 
+/// The rule of [`uniform_landing`]: receiving wall points on a meridian, emitters `(cos, φ)` on
+/// the wall, visible normals `(u₀, u₁)`.
+const LANDING_POINTS: usize = 6;
+const LANDING_EMITTERS: (usize, usize) = (6, 12);
+const LANDING_NORMALS: (usize, usize) = (12, 8);
+
+/// τ̄, the fraction of uniform wall irradiance (the light after a body bounce, MATH.md §2) that
+/// one lobe reflection lands on the wall again, computed as a landed fraction ([`uniform_chains`]'
+/// τ₁ by a finer rule: receivers on a meridian × Lambertian emitters on the wall, each of which
+/// irradiates the sphere uniformly, × visible normals), so that it goes to 0 as the pit flattens
+/// ([`LandingTable::intermediate`]).
+pub(crate) fn uniform_landing(aperture: f64, alpha: f64, ior: f64, albedo: &LobeAlbedo) -> f64 {
+    let rule = lobe_rule(LANDING_NORMALS.0, LANDING_NORMALS.1);
+    let lobe = Lobe::in_pit(aperture, (alpha, ior, albedo), &rule);
+    let mut first = Vec::new();
+    let mut landed = 0.0;
+    let irradiance =
+        uniform_irradiance(aperture, LANDING_POINTS, LANDING_EMITTERS, |p, m, d, w| {
+            first.clear();
+            lobe.reflect(p, m, d, &mut first);
+            landed += w * first.iter().map(|r| r.0).sum::<f64>();
+        });
+    if irradiance > 0.0 {
+        landed / irradiance
+    } else {
+        0.0
+    }
+}
+
+/// Uniform wall irradiance of a pit of aperture Ψ, sampled: `visit(p, m, d, w)` for `points`
+/// receiving wall points on one meridian (the pit is symmetric about its axis; p the point, m
+/// its inward normal) × Lambertian emitters on the wall (a grid of `emitters`, cosine × azimuth),
+/// the light arriving along the unit d (towards the emitter) with weight w; returns Σ w. A
+/// Lambertian emitter irradiates the sphere uniformly, 1/(4π) of its power per unit area.
+fn uniform_irradiance(
+    aperture: f64,
+    points: usize,
+    emitters: (usize, usize),
+    mut visit: impl FnMut(Vec3, Vec3, Vec3, f64),
+) -> f64 {
+    let center = Vec3::new(0.0, 0.0, aperture.cos());
+    let emitters = wall_grid(aperture, emitters.0, emitters.1);
+    let mut irradiance = 0.0;
+    for (m, w_point) in wall_grid(aperture, points, 1) {
+        let p = center - m;
+        for &(m_emitter, area) in &emitters {
+            let towards = (center - m_emitter) - p;
+            let len = towards.norm();
+            if len < 1e-9 {
+                continue;
+            }
+            let w = w_point * area / (4.0 * PI);
+            irradiance += w;
+            visit(p, m, towards * (1.0 / len), w);
+        }
+    }
+    irradiance
+}
+
 /// Chains of consecutive lobe reflections of uniform wall irradiance (the light after a body
 /// bounce, MATH.md §2) in a pit of aperture Ψ: `[τ₁, τ₂]`, τₘ the fraction of it that m
 /// reflections land on the wall again (τ₁ is the closures' τ̄, [`LandingTable::intermediate`],
@@ -510,40 +592,20 @@ fn wall_grid(aperture: f64, nz: usize, nphi: usize) -> Vec<(Vec3, f64)> {
 /// uniformly; each reflection by CHAIN_NORMALS visible normals.
 fn uniform_chains(aperture: f64, alpha: f64, ior: f64, albedo: &LobeAlbedo) -> [f64; 2] {
     let rule = lobe_rule(CHAIN_NORMALS.0, CHAIN_NORMALS.1);
-    let lobe = Lobe {
-        alpha,
-        ior,
-        albedo,
-        rule: &rule,
-    };
+    let lobe = Lobe::in_pit(aperture, (alpha, ior, albedo), &rule);
     let center = Vec3::new(0.0, 0.0, aperture.cos());
-    let emitters = wall_grid(aperture, CHAIN_EMITTERS.0, CHAIN_EMITTERS.1);
     let (mut first, mut second) = (Vec::new(), Vec::new());
-    let (mut irradiance, mut landed) = (0.0, [0.0; 2]);
-    // receivers on one meridian (the pit is symmetric about its axis)
-    for (m, w_point) in wall_grid(aperture, CHAIN_POINTS, 1) {
-        let p = center - m;
-        for &(m_emitter, area) in &emitters {
-            // a Lambertian emitter irradiates the sphere uniformly, 1/(4π) of its power per
-            // unit area, the light arriving from the emitter
-            let towards = (center - m_emitter) - p;
-            let len = towards.norm();
-            if len < 1e-9 {
-                continue;
-            }
-            let d = towards * (1.0 / len);
-            let w = w_point * area / (4.0 * PI);
-            irradiance += w;
-            first.clear();
-            lobe.reflect(p, m, d, &mut first);
-            for &(w1, q1, o1) in &first {
-                landed[0] += w * w1;
-                second.clear();
-                lobe.reflect(q1, (center - q1).normalized(), -o1, &mut second);
-                landed[1] += w * w1 * second.iter().map(|r| r.0).sum::<f64>();
-            }
+    let mut landed = [0.0; 2];
+    let irradiance = uniform_irradiance(aperture, CHAIN_POINTS, CHAIN_EMITTERS, |p, m, d, w| {
+        first.clear();
+        lobe.reflect(p, m, d, &mut first);
+        for &(w1, q1, o1) in &first {
+            landed[0] += w * w1;
+            second.clear();
+            lobe.reflect(q1, (center - q1).normalized(), -o1, &mut second);
+            landed[1] += w * w1 * second.iter().map(|r| r.0).sum::<f64>();
         }
-    }
+    });
     if irradiance > 0.0 {
         landed.map(|l| l / irradiance)
     } else {
@@ -579,10 +641,11 @@ fn forward_lobe_lobe_lobe(
     let mut total = 0.0;
     for (x, m, w_entry) in entry_points(aperture, i, TRIPLE_RADII, TRIPLE_AZIMUTHS) {
         first.clear();
-        rule.reflect(wall, albedo, x, m, i, &mut first);
+        let lobe = (wall, albedo, rim(aperture));
+        rule.reflect(lobe, x, m, i, &mut first);
         for &(w1, q, o) in &first {
             second.clear();
-            rule.reflect(wall, albedo, q, (center - q).normalized(), -o, &mut second);
+            rule.reflect(lobe, q, (center - q).normalized(), -o, &mut second);
             for &(w2, q2, o2) in &second {
                 let m2 = (center - q2).normalized();
                 for &v in &views[..n_views] {
@@ -637,11 +700,11 @@ impl PolarRule {
     /// The lobe's reflection at `x` (inward unit normal m) of light arriving from the unit `d`
     /// (m·d > 0), as [`Lobe::reflect`] but by this rule: each normal h carries
     /// `F(d·h) G1(m·d) G1(m·o) (d·h)/(m·d)` of its weight (the reflected power per unit incident
-    /// power), scaled so that the rule's total is the directional albedo `A(m·d)`.
+    /// power), scaled so that the rule's total is the directional albedo `A(m·d)`; `rim` the pit's
+    /// landing ramp ([`rim`]).
     fn reflect(
         &self,
-        wall: &Wall,
-        albedo: &LobeAlbedo,
+        (wall, albedo, rim): (&Wall, &LobeAlbedo, f64),
         x: Vec3,
         m: Vec3,
         d: Vec3,
@@ -664,7 +727,7 @@ impl PolarRule {
                 };
                 let g = w * fresnel_dielectric(dh, ior) * g_in * smith_g1(co, alpha) * dh;
                 total += g;
-                push_landed(out, x, o, co, g);
+                push_landed(out, (x, o, co), g, rim);
             }
         }
         scale_to_albedo(&mut out[start..], total, albedo, cos_in);
@@ -751,6 +814,7 @@ mod tests {
     use super::*;
     use crate::brdf::glossy::sample_visible_normal;
     use rand::{Rng, SeedableRng};
+    use std::f64::consts::FRAC_PI_2;
 
     /// One lobe reflection (η 1.5) on the wall of inward normal `m` of light from the unit `from`,
     /// by a visible normal sampled from `rng`: `(weight F G1, reflected direction)`.
@@ -883,21 +947,42 @@ mod tests {
         })
     }
 
-    /// The chains' τ₁ and τ₂ against the Monte Carlo, and τ₁ against the closed form τ̄ of the
-    /// landing table (MATH.md §8). Measured: τ₁ within 1–6 % of the Monte Carlo (1–4 % of τ̄),
-    /// τ₂ within 2.6–4.3 % of it; the closures' τ̄² is 1.07×, 1.17× and 2.8× too low.
+    /// The closed form `Q/(4π² h²)` of τ̄ in a pit deep enough for it (MATH.md §8: all the light
+    /// of uniform wall radiance minus what comes from or leaves through the orifice, from the
+    /// table's T and ⟨A⟩_lit and the lobe's Ā; its terms cancel in shallow pits).
+    fn closed_form_tau(psi: f64, table: &LandingTable, lobe: &LobeAlbedo) -> f64 {
+        let (h, sin2) = ((0.5 * psi).sin().powi(2), psi.sin().powi(2));
+        let n = 400;
+        let integral: f64 = (0..n)
+            .map(|k| {
+                let t = FRAC_PI_2 * (k as f64 + 0.5) / n as f64;
+                let g = table.reflected(t) + table.landing(t);
+                FRAC_PI_2 / n as f64 * t.cos() * t.sin() * g
+            })
+            .sum();
+        let q = 4.0 * PI * PI * h * lobe.hemispherical() - 2.0 * PI * PI * sin2 * integral;
+        q / (4.0 * PI * PI * h * h)
+    }
+
+    /// The chains' τ₁ and τ₂ against the Monte Carlo, and the table's τ̄ (a finer rule of the
+    /// same landed fraction) and τ₁ against the closed form (MATH.md §8). Measured: τ₁ within
+    /// 1–6 % of the Monte Carlo (1–4 % of the closed form), τ₂ within 2.6–4.3 % of it; the
+    /// closures' τ̄² is 1.07×, 1.17× and 2.8× too low.
     #[test]
     fn uniform_chains_match_a_monte_carlo_and_the_closed_form() {
         for &(psi, alpha) in &[(90f64, 0.05), (60.0, 0.3), (30.0, 0.1)] {
             let psi = psi.to_radians();
             let lobe = LobeAlbedo::new(alpha, 1.5);
-            let tau = LandingTable::new(psi, alpha, 1.5, &lobe).intermediate();
+            let table = LandingTable::new(psi, alpha, 1.5, &lobe);
+            let (tau, closed) = (table.intermediate(), closed_form_tau(psi, &table, &lobe));
             let [t1, t2] = uniform_chains(psi, alpha, 1.5, &lobe);
             let [(m1, se1), (m2, se2)] = chains_monte_carlo(psi, alpha, 400_000);
-            assert!(
-                (t1 - tau).abs() < 0.06 * tau,
-                "Ψ {psi}, α {alpha}: τ₁ {t1} vs τ̄ {tau}"
-            );
+            for (name, v) in [("τ₁", t1), ("τ̄", tau)] {
+                assert!(
+                    (v - closed).abs() < 0.06 * closed,
+                    "Ψ {psi}, α {alpha}: {name} {v} vs the closed form {closed}"
+                );
+            }
             assert!(
                 (t1 - m1).abs() < 4.0 * se1 + 0.06 * m1,
                 "τ₁ {t1} vs {m1} ± {se1}"
