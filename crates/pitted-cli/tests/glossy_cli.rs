@@ -27,7 +27,7 @@ fn wall_flags_are_validated_with_one_line_errors() {
             (
                 "brdf --specular 0.5 --roughness -0.1 --theta-i 30 --theta-o 20",
                 1,
-                "--roughness must be in [0, 1]",
+                "--roughness must be 0 (a mirror) or in [1e-10, 1]",
             ),
             (
                 "brdf --specular 0.5 --ior 1 --theta-i 30 --theta-o 20",
@@ -38,6 +38,18 @@ fn wall_flags_are_validated_with_one_line_errors() {
                 "brdf --specular 0.5 --ior inf --theta-i 30 --theta-o 20",
                 1,
                 "--ior must be in (1, 3], got inf",
+            ),
+            // between the mirror and the sharpest lobe the cubatures resolve
+            (
+                "brdf --specular 0.5 --roughness 1e-11 --theta-i 30 --theta-o 20",
+                1,
+                "--roughness must be 0 (a mirror) or in [1e-10, 1]",
+            ),
+            // a glossy albedo asks no more of the quadrature than its model's cubature holds
+            (
+                "albedo --specular 0.5 --tolerance 1e-9",
+                1,
+                "tolerance must be in [1e-8, 1) with glossy walls",
             ),
             // a method without glossy walls is refused
             (
@@ -75,4 +87,48 @@ fn zero_specular_is_the_matte_value_and_glossy_differs() {
     // half the body's albedo goes to a lobe reflecting ~5 %: much darker than the matte pit
     let m: f64 = matte.trim().parse().unwrap();
     assert!(total > 0.05 && total < 0.2 && total < m, "{total}");
+}
+
+/// Issue 15, sharp lobes: `pitted brdf --roughness 1e-10` printed NaN (GGX's peak rounded to ∞,
+/// times the flat plane's share 0) with exit status 0; it prints the mirror's pits' value now,
+/// and a non-finite value would be an error rather than output.
+#[test]
+fn regression_the_sharpest_lobe_prints_a_finite_brdf() {
+    for geometry in [
+        "--theta-i 0 --theta-o 0",
+        "--theta-i 30 --theta-o 30 --phi-o 180",
+    ] {
+        let line = format!("brdf --albedo 0.8 --aperture 70 --specular 0.5 {geometry}");
+        let sharp = json(&with(&words(&line), &words("--roughness 1e-10")));
+        let total = sharp["brdf"].as_f64().expect("a number, not null");
+        assert!(total.is_finite() && total > 0.0, "{sharp}");
+    }
+}
+
+/// Issue 15, glossy albedo: the default command ran for minutes (tolerance 1e-9 of a model
+/// evaluated in ~0.3 ms), a mirror wall's plane reflection was missing (a Dirac no BRDF value
+/// carries) and α = 1e-12 never returned. The default tolerance with glossy walls is 1e-5, the
+/// plane's lobe is integrated over its half vectors: with coverage 0 the plane alone,
+/// `(1 − s)ρ + s F(θi)` for a mirror (the Fresnel closed form written here).
+#[test]
+fn regression_the_glossy_albedo_finishes_and_keeps_the_planes_reflection() {
+    let v = json(&words("albedo --specular 0.5 --theta-i 30"));
+    let a = v["integrated"].as_f64().unwrap();
+    assert!(a > 0.3 && a < 0.5, "{v}");
+    let fresnel = |c: f64, eta: f64| {
+        let g = (eta * eta - 1.0 + c * c).sqrt();
+        let (x, y) = ((g - c) / (g + c), (c * (g + c) - 1.0) / (c * (g - c) + 1.0));
+        0.5 * x * x * (1.0 + y * y)
+    };
+    for roughness in ["0", "1e-10"] {
+        let v = json(&words(&format!(
+            "albedo --specular 0.5 --albedo 0.6 --coverage 0 --theta-i 45 --roughness {roughness}"
+        )));
+        let expected = 0.5 * 0.6 + 0.5 * fresnel(45f64.to_radians().cos(), 1.5);
+        let a = v["integrated"].as_f64().unwrap();
+        assert!(
+            ((a - expected) / expected).abs() < 1e-9,
+            "α {roughness}: {a} against {expected}"
+        );
+    }
 }

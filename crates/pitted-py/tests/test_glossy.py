@@ -69,6 +69,35 @@ def test_glossy_albedo_integrates_and_stays_below_one():
         pitted.albedo(aperture=60, specular=0.5)
 
 
+def _fresnel(c, eta):
+    g = np.sqrt(eta * eta - 1.0 + c * c)
+    x, y = (g - c) / (g + c), (c * (g + c) - 1.0) / (c * (g - c) + 1.0)
+    return 0.5 * x * x * (1.0 + y * y)
+
+
+def test_regression_glossy_albedo_finishes_and_keeps_the_planes_reflection():
+    # issue 15: the default tolerance (1e-9) took minutes, a mirror plane's reflection (a Dirac)
+    # was missing and α = 1e-12 never returned; now 1e-5 by default, the plane's lobe over its
+    # half vectors, and α ∈ (0, 1e-10) refused
+    a = pitted.albedo(30.0, specular=0.5, integrate=True)
+    assert 0.3 < a < 0.5
+    for roughness in (0.0, 1e-10):
+        a = pitted.albedo(45.0, albedo=0.6, coverage=0.0, specular=0.5, roughness=roughness,
+                          integrate=True)
+        expected = 0.5 * 0.6 + 0.5 * _fresnel(np.cos(np.radians(45.0)), 1.5)
+        assert a == pytest.approx(expected, rel=1e-9)
+    with pytest.raises(ValueError, match=r"roughness must be in \{0\} ∪ \[1e-10, 1\]"):
+        pitted.albedo(30.0, specular=0.5, roughness=1e-12, integrate=True)
+    with pytest.raises(ValueError, match=r"tolerance must be in \[1e-8, 1\) with glossy walls"):
+        pitted.albedo(30.0, specular=0.5, integrate=True, tolerance=1e-9)
+
+
+def test_regression_the_sharpest_lobe_gives_a_finite_brdf():
+    # issue 15: GGX's peak rounded to ∞ for α ≲ 1e-8 and the BRDF was NaN at normal incidence
+    v = pitted.brdf(0.0, 0.0, 0.0, 0.0, aperture=70, albedo=0.8, specular=0.5, roughness=1e-10)
+    assert np.isfinite(v) and v > 0
+
+
 @pytest.mark.parametrize(
     "kw, needle",
     [

@@ -9,7 +9,7 @@ mod midpoint;
 
 use geometries::GEOMETRIES;
 use midpoint::polar_midpoint;
-use pitted::brdf::glossy::{fresnel_dielectric, GlossyPathTrace, GlossySurface, Wall};
+use pitted::brdf::glossy::{fresnel_dielectric, Glossy, GlossyPathTrace, GlossySurface, Wall};
 use pitted::{Brdf, Direction, Exact, Surface};
 use std::f64::consts::PI;
 
@@ -53,6 +53,48 @@ fn wall_parameters_are_validated() {
         .unwrap_err()
         .to_string();
     assert!(msg.contains("ior"), "{msg}");
+    // between the mirror and the sharpest lobe the cubatures resolve
+    for alpha in [1e-300, 1e-12, 9.9e-11] {
+        let msg = Wall::new(0.5, 0.5, alpha, 1.5).unwrap_err().to_string();
+        assert!(msg.contains("roughness") && msg.contains("1e-10"), "{msg}");
+    }
+    assert!(Wall::new(0.5, 0.5, 0.0, 1.5).is_ok());
+    assert!(Wall::new(0.5, 0.5, pitted::brdf::glossy::MIN_ROUGHNESS, 1.5).is_ok());
+}
+
+/// Issue 15, sharp lobes: GGX's `(m·h)² (α² − 1) + 1` rounds to 0 at its peak once α² is below the
+/// machine epsilon, so D was ∞ there and the flat plane's share `(1 − coverage) · ∞` NaN even at
+/// coverage 1: `pitted brdf --roughness 1e-10` printed NaN at normal incidence and in the mirror
+/// direction. The peak is `1/(π α²)` exactly (D's closed form at θ_h = 0).
+#[test]
+fn regression_the_sharpest_lobe_has_a_finite_peak() {
+    use pitted::brdf::glossy::{ggx_distribution, MIN_ROUGHNESS};
+    for alpha in [1e-4, 1e-8, MIN_ROUGHNESS] {
+        let peak = ggx_distribution(1.0, alpha);
+        assert!(
+            ((peak * PI * alpha * alpha) - 1.0).abs() < 1e-12,
+            "α {alpha:e}: {peak:e}"
+        );
+        for (ti, to, po) in [(0.0, 0.0, 0.0), (30.0, 30.0, 180.0)] {
+            for cov in [1.0, 0.5] {
+                let g = glossy(0.8, 70.0, cov, 0.5, alpha);
+                let v = Glossy::new(g.clone())
+                    .checked_eval(&dir(ti, 0.0), &dir(to, po))
+                    .unwrap();
+                assert!(v.total.is_finite(), "α {alpha:e}, coverage {cov}: {v:?}");
+                // the pits' part equals the mirror's (the sharp lobe's single scattering differs
+                // from the mirror's by O(α²) there; the flat plane's peak is a point)
+                if cov == 1.0 && alpha <= 1e-8 {
+                    let m = Glossy::new(glossy(0.8, 70.0, 1.0, 0.5, 0.0))
+                        .checked_eval(&dir(ti, 0.0), &dir(to, po))
+                        .map(|m| m.single);
+                    if let Ok(m) = m {
+                        assert!(((v.single - m) / m).abs() < 1e-9, "{} vs {m}", v.single);
+                    }
+                }
+            }
+        }
+    }
 }
 
 #[test]

@@ -184,3 +184,48 @@ fn two_lobe_closure_is_reciprocal_and_mirror_symmetric() {
     let fixed = model.clone().with_fixed_rule();
     assert_eq!(fixed.multiple_by_word(&i, &e)[exact[0]], wp[exact[0]]);
 }
+
+/// Issue 15, sharp lobes: the two-lobe word's GGX factors were evaluated from cosines, whose
+/// `1 − cos²` cancels once α² nears the machine epsilon: the word drifted by 1 % at α = 1e-7 and
+/// was NaN from α ≈ 3e-9 (and the BRDF with it, printed as NaN by `pitted brdf`). Now the word
+/// keeps its α → 0 limits down to the smallest roughness a wall takes: off the caustic the mirror's
+/// two-bounce chords in closed form (an independent computation), on the retro-reflection caustic
+/// growth exactly as 1/α (the overlap of two lobes of width α).
+#[test]
+fn regression_the_two_lobe_word_of_sharp_lobes_is_finite_and_tends_to_its_limits() {
+    use pitted::brdf::glossy::MIN_ROUGHNESS;
+    let (i, e) = (dir(30.0, 0.0), dir(40.0, 150.0));
+    let mirror = Wall::new(0.5, 1.0, 0.0, 1.5).unwrap();
+    for psi in [70.0, 90.0] {
+        let chain = mirror_pit_chains(f64::to_radians(psi), &mirror, &i, &e, 2)
+            - mirror_pit_chains(f64::to_radians(psi), &mirror, &i, &e, 3);
+        let word = |alpha: f64| model_word(&lobe_pit(psi, alpha), &i, &e);
+        let reference = word(1e-6);
+        // the cubature's own error against the closed form (its rule, ~1e-3 of the word)
+        assert!(
+            ((reference - chain) / chain).abs() < 2e-3,
+            "Ψ {psi}: {reference:e} against the chords' {chain:e}"
+        );
+        for alpha in [1e-8, 1e-9, MIN_ROUGHNESS] {
+            let w = word(alpha);
+            assert!(
+                ((w - reference) / reference).abs() < 1e-6,
+                "Ψ {psi}, α {alpha:e}: {w:e} against {reference:e} at α 1e-6"
+            );
+        }
+    }
+    // the caustic: i = e, where the mirror's chains focus
+    for (ti, psi) in [(0.0, 90.0), (30.0, 70.0)] {
+        let i = dir(ti, 0.0);
+        let scaled = |alpha: f64| alpha * model_word(&lobe_pit(psi, alpha), &i, &i);
+        let reference = scaled(1e-6);
+        assert!(reference.is_finite() && reference > 0.0);
+        for alpha in [1e-8, MIN_ROUGHNESS] {
+            let v = scaled(alpha);
+            assert!(
+                ((v - reference) / reference).abs() < 1e-5,
+                "θ {ti}, Ψ {psi}, α {alpha:e}: α·word {v:e} against {reference:e} at α 1e-6"
+            );
+        }
+    }
+}

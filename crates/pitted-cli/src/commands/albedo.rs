@@ -1,11 +1,8 @@
 //! `pitted albedo`: the directional albedo integrated from the exact BRDF beside the closed form.
 
 use super::common::{incident, SurfaceArgs};
-use anyhow::{bail, Result};
-use pitted::brdf::directional_albedo_quadrature;
-use pitted::format_number;
-use pitted::{Brdf, BrdfValue, Direction, Exact};
-use std::sync::atomic::{AtomicU64, Ordering};
+use anyhow::Result;
+use pitted::Exact;
 
 /// Arguments of `pitted albedo`.
 #[derive(clap::Args, Debug)]
@@ -18,59 +15,32 @@ pub struct Args {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub theta_i: f64,
     /// Relative tolerance of the adaptive quadrature, in [1e-12, 1) (double precision reaches no
-    /// further); the work is bounded by 2·10⁷ BRDF evaluations (some 20 s).
-    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
-    pub tolerance: f64,
+    /// further; [1e-8, 1) with glossy walls) [default: 1e-9; 1e-5 with glossy walls, whose model
+    /// is itself within ~1e-3 of path tracing]; the work is bounded by 2·10⁷ evaluations of the
+    /// matte model (some 20 s) or 2·10⁵ of the glossy one (one to two minutes at the tightest
+    /// tolerances; 2·10⁷ for mirror walls, whose evaluations are cheap).
+    #[arg(long, allow_negative_numbers = true)]
+    pub tolerance: Option<f64>,
     /// Print JSON (keys integrated, closed_form, difference).
     #[arg(long)]
     pub json: bool,
 }
 
-/// The most single-aperture BRDF evaluations one run may spend (some 20 s; an evaluation of an
-/// aperture distribution counts once per aperture): near-grazing light on shallow pits can make a
-/// tight tolerance cost an hour otherwise (the defaults use 10⁵ to 10⁷).
-const MAX_EVALUATIONS: u64 = 20_000_000;
-
-/// The exact model with an evaluation budget: once spent, every checked evaluation (the one the
-/// quadrature makes) fails at once, which ends the (nested, adaptive) quadrature quickly.
-struct Budgeted<B: Brdf> {
-    model: B,
-    /// Single-aperture evaluations per evaluation of the model.
-    cost: u64,
-    left: AtomicU64,
-}
-
-impl<B: Brdf> Brdf for Budgeted<B> {
-    fn name(&self) -> &'static str {
-        self.model.name()
-    }
-    fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
-        self.model.eval(incident, exitant)
-    }
-    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), pitted::Error> {
-        self.model.domain(incident, exitant)
-    }
-    fn checked_eval(
-        &self,
-        incident: &Direction,
-        exitant: &Direction,
-    ) -> Result<BrdfValue, pitted::Error> {
-        // one thread evaluates: a plain load and store suffice
-        let left = self.left.load(Ordering::Relaxed);
-        if left == 0 {
-            return Err(pitted::Error::invalid("albedo", "evaluation budget spent"));
-        }
-        self.left
-            .store(left.saturating_sub(self.cost), Ordering::Relaxed);
-        self.model.checked_eval(incident, exitant)
-    }
-}
-
 /// Runs `pitted albedo`.
 pub fn run(args: Args) -> Result<()> {
-    pitted::brdf::check_albedo_tolerance(args.tolerance)?;
+    use pitted::brdf::glossy::GLOSSY_ALBEDO_TOLERANCE;
+    // With a glossy lobe there is no closed form: the integral of the glossy model only.
+    let glossy = args.wall.is_glossy()?;
+    let default = if glossy {
+        GLOSSY_ALBEDO_TOLERANCE
+    } else {
+        1e-9
+    };
+    let tolerance = args.tolerance.unwrap_or(default);
+    pitted::brdf::check_albedo_tolerance(tolerance)?;
     let surface = args.surface.surface()?;
     let i = incident(args.theta_i, 0.0)?;
+    // an aperture distribution's evaluation costs one evaluation per aperture
     let cost = if args.surface.aperture_range.is_some() {
         24
     } else if let Some(list) = &args.surface.apertures {
@@ -78,38 +48,22 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         1
     };
-    // With a glossy lobe there is no closed form: the integral of the glossy model only.
-    let glossy = args.wall.is_glossy()?;
     let closed = (!glossy).then(|| surface.directional_albedo());
-    let (integrated, spent) = if glossy {
-        let model = Budgeted {
-            // the patterned closure: the two-lobe word's cubature (~8 ms) times the 10⁴–10⁶
-            // evaluations of the hemisphere would take hours (README, "Glossy pits")
-            model: pitted::brdf::glossy::Glossy::new(args.wall.glossy_surface(surface)?)
-                .with_tolerance(args.tolerance * 0.1)
-                .with_closure(pitted::brdf::glossy::Closure::Patterned),
-            cost,
-            left: AtomicU64::new(MAX_EVALUATIONS),
-        };
-        let integrated = directional_albedo_quadrature(&model, &i, args.tolerance);
-        (integrated, model.left.load(Ordering::Relaxed) == 0)
+    let integrated = if glossy {
+        // the patterned closure: the two-lobe word's cubature (~8 ms) times the 10⁴–10⁶
+        // evaluations of the hemisphere would take hours (README, "Glossy pits")
+        let model = pitted::brdf::glossy::Glossy::new(args.wall.glossy_surface(surface)?)
+            .with_tolerance(tolerance * 0.1)
+            .with_closure(pitted::brdf::glossy::Closure::Patterned);
+        model.directional_albedo(&i, tolerance, (model.albedo_evaluations() / cost).max(1))
     } else {
-        let model = Budgeted {
-            model: Exact::new(surface),
-            cost,
-            left: AtomicU64::new(MAX_EVALUATIONS),
-        };
-        let integrated = directional_albedo_quadrature(&model, &i, args.tolerance);
-        (integrated, model.left.load(Ordering::Relaxed) == 0)
+        pitted::brdf::directional_albedo_within(
+            &Exact::new(surface),
+            &i,
+            tolerance,
+            (pitted::brdf::ALBEDO_EVALUATIONS / cost).max(1),
+        )
     };
-    if spent {
-        bail!(
-            "the quadrature did not reach --tolerance {} within {MAX_EVALUATIONS} BRDF \
-             evaluations (grazing light on shallow pits converges slowly); give a larger \
-             tolerance",
-            format_number(args.tolerance)
-        );
-    }
     let integrated = integrated?;
     if args.json {
         let obj = serde_json::json!({

@@ -18,7 +18,7 @@ pub struct WallArgs {
         allow_negative_numbers = true
     )]
     pub specular: f64,
-    /// GGX roughness α of the specular part, in [0, 1] (0: mirror).
+    /// GGX roughness α of the specular part: 0 (a mirror) or in [1e-10, 1].
     #[arg(
         long,
         default_value_t = 0.2,
@@ -42,8 +42,15 @@ impl WallArgs {
         if !(self.specular.is_finite() && (0.0..=1.0).contains(&self.specular)) {
             bail!("--specular must be in [0, 1], got {}", self.specular);
         }
-        if !(self.roughness.is_finite() && (0.0..=1.0).contains(&self.roughness)) {
-            bail!("--roughness must be in [0, 1], got {}", self.roughness);
+        let min = pitted::brdf::glossy::MIN_ROUGHNESS;
+        if !(self.roughness.is_finite()
+            && (self.roughness == 0.0 || (min..=1.0).contains(&self.roughness)))
+        {
+            bail!(
+                "--roughness must be 0 (a mirror) or in [1e-10, 1] (sharper lobes are not \
+                 resolved in double precision), got {}",
+                self.roughness
+            );
         }
         if !(self.ior.is_finite() && self.ior > 1.0 && self.ior <= 3.0) {
             bail!("--ior must be in (1, 3], got {}", self.ior);

@@ -84,7 +84,7 @@ def albedo(
     apertures: Optional[Sequence[Tuple[float, float]]] = None,
     aperture_range: Optional[Tuple[float, float]] = None,
     integrate: bool = False,
-    tolerance: float = 1e-9,
+    tolerance: Optional[float] = None,
     degrees: bool = True,
     specular: float = 0.0,
     roughness: float = 0.2,

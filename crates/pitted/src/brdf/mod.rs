@@ -136,6 +136,68 @@ pub fn directional_albedo_quadrature<B: Brdf + ?Sized>(
     }
 }
 
+/// The evaluations of the matte exact model one albedo quadrature of the front ends may spend
+/// (some 20 s; an aperture distribution's evaluation counts once per aperture): near-grazing
+/// light on shallow pits makes a tight tolerance cost an hour otherwise (the defaults use 10⁵ to
+/// 10⁷).
+pub const ALBEDO_EVALUATIONS: u64 = 20_000_000;
+
+/// [`directional_albedo_quadrature`] with at most `max_evaluations` evaluations of `model`: once
+/// they are spent every further evaluation fails at once, which ends the nested quadrature
+/// quickly, and the error names the tolerance that was not reached.
+pub fn directional_albedo_within<B: Brdf + ?Sized>(
+    model: &B,
+    incident: &Direction,
+    tol: f64,
+    max_evaluations: u64,
+) -> Result<f64, Error> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    /// The model with a budget of evaluations (one thread evaluates: relaxed atomics suffice).
+    struct Budgeted<'a, B: ?Sized> {
+        model: &'a B,
+        left: AtomicU64,
+    }
+    impl<B: Brdf + ?Sized> Brdf for Budgeted<'_, B> {
+        fn name(&self) -> &'static str {
+            self.model.name()
+        }
+        fn eval(&self, incident: &Direction, exitant: &Direction) -> BrdfValue {
+            self.model.eval(incident, exitant)
+        }
+        fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+            self.model.domain(incident, exitant)
+        }
+        fn checked_eval(
+            &self,
+            incident: &Direction,
+            exitant: &Direction,
+        ) -> Result<BrdfValue, Error> {
+            let left = self.left.load(Ordering::Relaxed);
+            if left == 0 {
+                return Err(Error::invalid("tolerance", "evaluation budget spent"));
+            }
+            self.left.store(left - 1, Ordering::Relaxed);
+            self.model.checked_eval(incident, exitant)
+        }
+    }
+    let budgeted = Budgeted {
+        model,
+        left: AtomicU64::new(max_evaluations),
+    };
+    let value = directional_albedo_quadrature(&budgeted, incident, tol);
+    if budgeted.left.load(Ordering::Relaxed) == 0 {
+        return Err(Error::invalid(
+            "tolerance",
+            format!(
+                "{} was not reached within {max_evaluations} BRDF evaluations (grazing light on \
+                 shallow pits and sharp lobes converge slowly); give a larger tolerance",
+                crate::error::format_number(tol)
+            ),
+        ));
+    }
+    value
+}
+
 /// The BRDF's total (sr⁻¹) along a signed meridian: light from `incident`, the viewer in the plane
 /// through the normal at absolute azimuth `azimuth` (radians), at signed co-elevation `beta`
 /// (radians, |β| ≤ π/2): β ≥ 0 on the `azimuth` side, β < 0 on the opposite one. With `azimuth`

@@ -115,10 +115,24 @@ pub trait Brdf: Send + Sync {
     }
 
     /// [`Brdf::eval`] where [`Brdf::domain`] admits the directions, its error otherwise: the one
-    /// function the front ends use to report a value.
+    /// function the front ends use to report a value. A value that is not finite where the domain
+    /// admits it is a defect of the model, reported as an error rather than printed.
     fn checked_eval(&self, incident: &Direction, exitant: &Direction) -> Result<BrdfValue, Error> {
         self.domain(incident, exitant)?;
-        Ok(self.eval(incident, exitant))
+        let value = self.eval(incident, exitant);
+        if value.total.is_finite() {
+            Ok(value)
+        } else {
+            Err(Error::invalid(
+                "BRDF",
+                format!(
+                    "the {} model evaluated to {} inside its domain, a defect: please report \
+                     the parameters and directions",
+                    self.name(),
+                    value.total
+                ),
+            ))
+        }
     }
 
     /// Samples an incident direction for a given exitant one from `u ∈ [0,1)²`. The default is

@@ -33,7 +33,7 @@
 //! lobe is resolved wherever it sits.
 
 use super::single::{fixed_nodes, CapsAbout, Half};
-use super::wall::{fresnel_dielectric, ggx_distribution};
+use super::wall::fresnel_dielectric;
 use crate::geometry::Vec3;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -71,9 +71,11 @@ fn reflect(x: Vec3, d: Vec3) -> Vec3 {
 /// rotation about the normal leaves its nodes where they were relative to i, e and the pit).
 fn frame_towards(c: Vec3, t: Vec3) -> (Vec3, Vec3) {
     for t in [t, Vec3::Z] {
-        let p = t - c * t.dot(c);
+        // from the difference, which keeps the direction of a t within ~α of c (sharp lobes)
+        let w = t - c;
+        let p = w - c * w.dot(c);
         let n = p.norm();
-        if n > 1e-9 {
+        if n > 64.0 * f64::EPSILON {
             let t1 = p * (1.0 / n);
             return (t1, c.cross(t1));
         }
@@ -105,19 +107,24 @@ pub(crate) fn lobe_lobe(
     let (u_i, u_e) = (u(i), u(e));
     let kappa = 2.0 * alpha;
     let a2 = alpha * alpha;
-    let inner_q: Vec<(f64, f64, f64, f64)> = fixed_nodes(rule.inner_q)
+    let inv_a2 = 1.0 / a2;
+    let inner_q: Vec<(f64, f64, f64, f64, f64)> = fixed_nodes(rule.inner_q)
         .iter()
         .map(|&(x, w)| {
             // q ∈ [0, π/2], tan θ = α tan q; the density's measure sin q cos q / π dq
             let q = FRAC_PI_2 * 0.5 * (x + 1.0);
             let (sq, cq) = q.sin_cos();
-            let norm = (cq * cq + alpha * alpha * sq * sq).sqrt();
+            let norm2 = cq * cq + a2 * sq * sq;
+            let norm = norm2.sqrt();
             let (ct, st) = (cq / norm, alpha * sq / norm);
+            // D(θ) = α² / (π (sin²θ + α² cos²θ)²) = norm⁴ / (π α²) in closed form: from cos θ
+            // alone, 1 − cos²θ cancels to rounding once α² nears the machine epsilon
             (
                 FRAC_PI_2 * 0.5 * w * sq * cq / PI,
                 ct,
                 st,
-                ggx_distribution(ct, alpha),
+                norm2 * norm2 / (PI * a2),
+                ct * norm2 * norm2,
             )
         })
         .collect();
@@ -159,12 +166,12 @@ pub(crate) fn lobe_lobe(
             for (centre, other) in [(a, b), (b, a)] {
                 let (p1, p2) = frame_towards(centre, other);
                 let about = CapsAbout::new(&caps, centre, p1, p2);
-                for &(wq_in, ct_in, st_in, d_c) in &inner_q {
+                for &(wq_in, ct_in, st_in, d_c, k1) in &inner_q {
                     about.arcs(ct_in, st_in, &mut arcs);
-                    // r g with one division: with D_o = α² / (π t²), t = (m·o)² (α² − 1) + 1,
-                    // r = D_c / (D_c (m·c) π t² / α² + m·o), and
+                    // r g with one division: with D_o = α² / (π α⁴ t²), t = sin²θ_o / α² + (m·o)²
+                    // and sin θ_o = |m × o| (not from the cosine, which cancels for sharp
+                    // lobes), r = D_c / (D_c (m·c) π α² t² + m·o) = D_c / (k1 t² + m·o), and
                     // G1(x) G1(y)² / y G1(z) = 16 x y z / ((x + √·)(y + √·)² (z + √·))
-                    let k1 = d_c * ct_in * PI / a2;
                     let at = |cf: f64, sf: f64| {
                         let m = centre * ct_in + (p1 * cf + p2 * sf) * st_in;
                         let (co, x, y, z) = (m.dot(other), m.dot(i), m.dot(d), m.dot(v));
@@ -174,7 +181,9 @@ pub(crate) fn lobe_lobe(
                         let (x, y, z) = (x.min(1.0), y.min(1.0), z.min(1.0));
                         let root = |c: f64| c + (c * c + a2 * (1.0 - c) * (1.0 + c)).sqrt();
                         let ry = root(y);
-                        let t = co * co * (a2 - 1.0) + 1.0;
+                        let mo = m.cross(other);
+                        let sin2 = mo.dot(mo);
+                        let t = sin2 * inv_a2 + co * co;
                         16.0 * d_c * x * y * z / ((k1 * t * t + co) * root(x) * ry * ry * root(z))
                     };
                     for &(f0, f1) in &arcs {

@@ -1,6 +1,7 @@
 //! Pits with glossy walls (MATH.md §8): the wall model, its exact single scattering, a path tracer,
 //! and the full model used for fitting.
 
+mod albedo;
 mod chords;
 mod landing;
 mod lobe_pair;
@@ -11,6 +12,10 @@ mod sum;
 mod three_bounce;
 mod wall;
 
+pub use albedo::{
+    lobe_directional_albedo, GLOSSY_ALBEDO_EVALUATIONS, GLOSSY_ALBEDO_TOLERANCE,
+    MIN_GLOSSY_ALBEDO_TOLERANCE,
+};
 pub use chords::mirror_pit_chains;
 pub use landing::{LandingGrid, LandingTable};
 
@@ -21,7 +26,9 @@ pub use single::{flat_wall, glossy_pit_single};
 pub(crate) use single::{frame, pit_lobe_single, Rule};
 pub(crate) use sum::flat_lobe_vectors;
 pub use sum::{flat_lobe, OrenNayarLobe};
-pub use wall::{fresnel_dielectric, ggx_distribution, sample_visible_normal, smith_g1, Wall};
+pub use wall::{
+    fresnel_dielectric, ggx_distribution, sample_visible_normal, smith_g1, Wall, MIN_ROUGHNESS,
+};
 
 use crate::brdf::{Brdf, BrdfValue};
 use crate::error::Error;

@@ -20,16 +20,30 @@ pub fn fresnel_dielectric(cos: f64, eta: f64) -> f64 {
 
 /// The GGX (Trowbridge–Reitz) distribution of microfacet normals, sr⁻¹, for the cosine of the angle
 /// between the half vector and the wall normal and roughness `alpha` > 0:
-/// `D = α² / (π ((m·h)² (α² − 1) + 1)²)` (the same as MATH.md §8's form in tan θ_h, without its
-/// 1/cos⁴ cancellation). Zero for `cos_h ≤ 0`.
+/// `D = α² / (π (sin²θ_h + α² cos²θ_h)²)` (MATH.md §8's form in tan θ_h, without its 1/cos⁴
+/// cancellation), with `sin²θ_h = (1 − cos θ_h)(1 + cos θ_h)`: the textbook `(m·h)² (α² − 1) + 1`
+/// rounds to 0 at the peak once α² is below the machine epsilon (α ≲ 1e-8), and D to ∞.
+/// Zero for `cos_h ≤ 0`.
 pub fn ggx_distribution(cos_h: f64, alpha: f64) -> f64 {
     if cos_h <= 0.0 {
         return 0.0;
     }
+    ggx_from_sine(cos_h, (1.0 - cos_h) * (1.0 + cos_h), alpha)
+}
+
+/// [`ggx_distribution`] from the cosine and the squared sine of θ_h (the sine from a cross
+/// product keeps its relative precision where θ_h ~ α is below ~1e-8 rad).
+fn ggx_from_sine(cos_h: f64, sin2_h: f64, alpha: f64) -> f64 {
     let a2 = alpha * alpha;
-    let t = cos_h * cos_h * (a2 - 1.0) + 1.0;
+    let t = sin2_h + a2 * cos_h * cos_h;
     a2 / (PI * t * t)
 }
+
+/// The smallest positive GGX roughness a [`Wall`] takes (α = 0 is the mirror): below it the lobe
+/// is narrower than the cubatures resolve from unit vectors in double precision (their differences
+/// carry ~1e-16 absolute; the two-lobe word drifts by 3e-4 at α = 1e-14), and it reflects like the
+/// mirror to rounding everywhere but within 1e-10 rad of the mirror direction.
+pub const MIN_ROUGHNESS: f64 = 1e-10;
 
 /// The separable Smith shadowing term of GGX for a direction at cosine `cos` ∈ [0, 1] to the wall
 /// normal: `G1 = 2 / (1 + √(1 + α² tan²θ))`, written as `2c / (c + √(c² + α² (1 − c²)))` so that it
@@ -67,12 +81,20 @@ pub struct Wall {
 }
 
 impl Wall {
-    /// A validated wall: `albedo` ρ ∈ [0, 1], `specular` s ∈ [0, 1], `roughness` α ∈ [0, 1]
-    /// (0 is a mirror), `ior` η ∈ (1, 3].
+    /// A validated wall: `albedo` ρ ∈ [0, 1], `specular` s ∈ [0, 1], `roughness` α = 0 (a mirror)
+    /// or α ∈ [[`MIN_ROUGHNESS`], 1], `ior` η ∈ (1, 3].
     pub fn new(albedo: f64, specular: f64, roughness: f64, ior: f64) -> Result<Wall, Error> {
         check_unit_range("albedo", albedo, 0.0, 1.0)?;
         check_unit_range("specular", specular, 0.0, 1.0)?;
         check_unit_range("roughness", roughness, 0.0, 1.0)?;
+        if roughness > 0.0 && roughness < MIN_ROUGHNESS {
+            return Err(Error::out_of_range(
+                "roughness",
+                roughness,
+                "{0} ∪ [1e-10, 1] (0 is a mirror; sharper lobes are not resolved in double \
+                 precision)",
+            ));
+        }
         if !(ior.is_finite() && ior > 1.0 && ior <= 3.0) {
             return Err(Error::out_of_range("ior", ior, "(1, 3]"));
         }
@@ -122,8 +144,12 @@ impl Wall {
         }
         let h = (i + o).normalized();
         let a = self.roughness;
+        let (cos_h, sin_h) = (m.dot(h), m.cross(h));
+        if cos_h <= 0.0 {
+            return 0.0;
+        }
         fresnel_dielectric(i.dot(h), self.ior)
-            * ggx_distribution(m.dot(h), a)
+            * ggx_from_sine(cos_h, sin_h.dot(sin_h), a)
             * smith_g1(ci, a)
             * smith_g1(co, a)
             / (4.0 * ci * co)
