@@ -45,6 +45,12 @@ fn wall_flags_are_validated_with_one_line_errors() {
                 1,
                 "--roughness must be 0 (a mirror) or in [1e-10, 1]",
             ),
+            // a glossy pit shallower than its cubature resolves (its lobe was lost to rounding)
+            (
+                "brdf --specular 0.5 --aperture 0.001 --theta-i 30 --theta-o 20",
+                1,
+                "aperture must be in [0.0057296°, 90°] with glossy walls",
+            ),
             // a glossy albedo asks no more of the quadrature than its model's cubature holds
             (
                 "albedo --specular 0.5 --tolerance 1e-9",

@@ -92,6 +92,13 @@ def test_regression_glossy_albedo_finishes_and_keeps_the_planes_reflection():
         pitted.albedo(30.0, specular=0.5, integrate=True, tolerance=1e-9)
 
 
+def test_regression_shallow_glossy_pits_are_refused():
+    # issue 15: below ~1e-8 rad the glossy pit's lobe was lost to rounding (the body's value alone)
+    with pytest.raises(ValueError, match="aperture must be in"):
+        pitted.brdf(30, 0, 20, 0, aperture=1e-6, specular=0.5)
+    assert np.isfinite(pitted.brdf(30, 0, 20, 0, aperture=1e-6))
+
+
 def test_regression_the_sharpest_lobe_gives_a_finite_brdf():
     # issue 15: GGX's peak rounded to ∞ for α ≲ 1e-8 and the BRDF was NaN at normal incidence
     v = pitted.brdf(0.0, 0.0, 0.0, 0.0, aperture=70, albedo=0.8, specular=0.5, roughness=1e-10)

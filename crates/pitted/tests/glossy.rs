@@ -62,6 +62,47 @@ fn wall_parameters_are_validated() {
     assert!(Wall::new(0.5, 0.5, pitted::brdf::glossy::MIN_ROUGHNESS, 1.5).is_ok());
 }
 
+/// Issue 15, shallow glossy pits: the exact single scattering meets the pit's normals through
+/// cosines of angles ~Ψ, which lose Ψ to rounding: at Ψ = 1e-6 rad the lobe's part was 1e-4 off
+/// and below ~1e-8 rad it vanished (0.159, the body alone, for the flat limit's 0.214 in the mirror
+/// direction). Such pits are refused with glossy walls now; the smallest accepted one is checked
+/// against the flat wall's expansion `f_flat (1 + C Ψ²)`, C from Ψ = 1e-3 rad (the flat wall
+/// evaluated by its own formula).
+#[test]
+fn regression_shallow_glossy_pits_are_refused_not_reduced_to_their_body() {
+    use pitted::brdf::glossy::{flat_wall, glossy_pit_single, MIN_GLOSSY_APERTURE};
+    for psi in [1e-6, 1e-9] {
+        let surface = Surface::single(0.8, psi).unwrap();
+        let msg = GlossySurface::new(surface.clone(), 0.5, 0.2, 1.5)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("aperture") && msg.contains("0.0057296°"),
+            "{msg}"
+        );
+        assert!(GlossySurface::new(surface, 0.0, 0.2, 1.5).is_ok());
+    }
+    let shallow = Surface::single(0.8, MIN_GLOSSY_APERTURE).unwrap();
+    assert!(GlossySurface::new(shallow, 0.5, 0.2, 1.5).is_ok());
+    for (ti, to, po, alpha) in [
+        (30.0, 30.0, 180.0, 0.2),
+        (30.0, 40.0, 150.0, 0.2),
+        (60.0, 20.0, 90.0, 0.5),
+    ] {
+        let (i, e) = (dir(ti, 0.0), dir(to, po));
+        let wall = Wall::new(0.0, 1.0, alpha, 1.5).unwrap();
+        let flat = flat_wall(&wall, &i, &e);
+        let c = (glossy_pit_single(1e-3, &wall, &i, &e, 1e-12) - flat) / (flat * 1e-6);
+        let psi = MIN_GLOSSY_APERTURE;
+        let expected = flat * (1.0 + c * psi * psi);
+        let v = glossy_pit_single(psi, &wall, &i, &e, 1e-12);
+        assert!(
+            ((v - expected) / expected).abs() < 1e-7,
+            "{ti} → {to}, {po}: {v:e} against {expected:e}"
+        );
+    }
+}
+
 /// Issue 15, sharp lobes: GGX's `(m·h)² (α² − 1) + 1` rounds to 0 at its peak once α² is below the
 /// machine epsilon, so D was ∞ there and the flat plane's share `(1 − coverage) · ∞` NaN even at
 /// coverage 1: `pitted brdf --roughness 1e-10` printed NaN at normal incidence and in the mirror

@@ -336,10 +336,16 @@ fn regression_one_body_bounce_words_are_never_negative() {
 /// table's) left the multiple part negative: −3.6e-4 sr⁻¹ at 80° → 80°, 150° (α 0.05) and
 /// −1.07e-3 on a mirror wall at 75° → 70°, 180° (η 3; found by an edge probe of 6480
 /// evaluations). The words with a body bounce sum to at least 0, and the mirror's multiple part.
+/// (Glossy pits that shallow are refused since: their single scattering lost the lobe to the same
+/// rounding; the flattest accepted pit, Ψ = 1e-4 rad, is checked.)
 #[test]
 fn regression_multiple_part_of_the_flattest_pits_is_not_negative() {
+    use pitted::brdf::glossy::MIN_GLOSSY_APERTURE;
+    let flattest = Surface::new(1.0, 1.0, ApertureDistribution::Single(1e-9)).unwrap();
+    assert!(GlossySurface::new(flattest, 0.5, 0.05, 3.0).is_err());
     for &(alpha, ior) in &[(0.0, 3.0), (0.0, 1.0001), (0.02, 1.0001), (0.05, 3.0)] {
-        let surface = Surface::new(1.0, 1.0, ApertureDistribution::Single(1e-9)).unwrap();
+        let surface =
+            Surface::new(1.0, 1.0, ApertureDistribution::Single(MIN_GLOSSY_APERTURE)).unwrap();
         let model = Glossy::new(GlossySurface::new(surface, 0.5, alpha, ior).unwrap());
         for &(ti, to, po) in &[
             (75.0, 70.0, 180.0),

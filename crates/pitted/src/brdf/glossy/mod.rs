@@ -35,6 +35,13 @@ use crate::error::Error;
 use crate::geometry::Direction;
 use crate::surface::Surface;
 
+/// The smallest aperture of a glossy pit (s > 0), radians (0.0057°): the exact single scattering's
+/// cubature meets the pit's normals through cosines of angles ~Ψ, which lose Ψ to rounding below
+/// it. At 1e-4 rad the lobe's single scattering is within 2e-8 of its expansion about the flat
+/// wall (`f_flat (1 + C Ψ²)`, C from Ψ ≥ 3e-4 rad), at 1e-6 rad 1e-4 off, and below ~1e-8 rad the
+/// lobe vanished (the body's value alone); the matte model (s = 0) takes any aperture.
+pub const MIN_GLOSSY_APERTURE: f64 = 1e-4;
+
 /// A pitted surface whose walls (and the flat plane between the pits) are glossy: the matte
 /// [`Surface`] (albedo ρ, coverage, apertures) with a specular weight s, GGX roughness α and index
 /// of refraction η (MATH.md §8). s = 0 is the matte model.
@@ -45,8 +52,9 @@ pub struct GlossySurface {
 }
 
 impl GlossySurface {
-    /// A validated glossy surface: `specular` s ∈ [0, 1], `roughness` α ∈ [0, 1] (0: mirror),
-    /// `ior` η ∈ (1, 3]; the wall's body albedo is the surface's.
+    /// A validated glossy surface: `specular` s ∈ [0, 1], `roughness` α = 0 (a mirror) or in
+    /// [[`MIN_ROUGHNESS`], 1], `ior` η ∈ (1, 3]; the wall's body albedo is the surface's. With
+    /// s > 0 every aperture (of positive weight) is at least [`MIN_GLOSSY_APERTURE`].
     pub fn new(
         surface: Surface,
         specular: f64,
@@ -54,6 +62,20 @@ impl GlossySurface {
         ior: f64,
     ) -> Result<GlossySurface, Error> {
         let wall = Wall::new(surface.albedo(), specular, roughness, ior)?;
+        if specular > 0.0 {
+            for &(aperture, w) in surface.aperture_nodes() {
+                if w > 0.0 && aperture < MIN_GLOSSY_APERTURE {
+                    return Err(Error::OutOfRange {
+                        name: "aperture".into(),
+                        value: aperture.to_degrees(),
+                        range: "[0.0057296°, 90°] with glossy walls (specular > 0: the lobe's \
+                                cubature over the pit's normals resolves no shallower pit)"
+                            .into(),
+                        unit: "°",
+                    });
+                }
+            }
+        }
         Ok(GlossySurface { surface, wall })
     }
     /// The matte surface underneath (albedo, coverage, apertures).

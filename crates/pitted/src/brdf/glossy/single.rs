@@ -365,8 +365,9 @@ pub(crate) fn pit_lobe_single(aperture: f64, wall: &Wall, i: Vec3, e: Vec3, rule
 }
 
 /// Exact single-scattering BRDF of one glossy pit (its orifice as the mega-scale element), sr⁻¹, for
-/// aperture Ψ (radians), the wall, and the two directions; `tol` is the relative tolerance of the
-/// lobe's cubature (1e-10 gives ~1e-10).
+/// aperture Ψ (radians; at least [`super::MIN_GLOSSY_APERTURE`] where the wall is glossy, below
+/// which the cubature loses the lobe to rounding), the wall, and the two directions; `tol` is the
+/// relative tolerance of the lobe's cubature (1e-10 gives ~1e-10).
 pub fn glossy_pit_single(
     aperture: f64,
     wall: &Wall,
