@@ -184,3 +184,36 @@ fn the_budget_ends_the_quadrature_with_an_error_naming_the_tolerance() {
         .to_string();
     assert!(msg.contains("tolerance must be in [1e-8, 1)"), "{msg}");
 }
+
+/// An aperture distribution's albedo is the weighted sum of its apertures' (an identity of the
+/// model, linear in the nodes): the distribution's quadrature splits at the cones of its shallowest
+/// and deepest apertures only (with every node's cone, `pitted albedo --aperture-range 30:90
+/// --specular 0.5` spent its budget at the default tolerance), each aperture's at its own.
+#[test]
+fn a_distributions_albedo_is_the_sum_of_its_apertures() {
+    use pitted::ApertureDistribution;
+    let dist = ApertureDistribution::Uniform {
+        min: 2f64.to_radians(),
+        max: 12f64.to_radians(),
+        nodes: 4,
+    };
+    let surface = Surface::new(0.8, 1.0, dist).unwrap();
+    let glossy = |s: Surface| {
+        Glossy::new(GlossySurface::new(s, 0.5, 0.2, 1.5).unwrap())
+            .with_tolerance(1e-7)
+            .with_closure(Closure::Patterned)
+    };
+    let i = dir(30.0, 0.0);
+    let whole = glossy(surface.clone())
+        .directional_albedo(&i, 1e-5, 10_000_000)
+        .unwrap();
+    let sum: f64 = surface
+        .aperture_nodes()
+        .iter()
+        .map(|&(a, w)| {
+            let one = glossy(Surface::single(0.8, a).unwrap());
+            w * one.directional_albedo(&i, 1e-5, 10_000_000).unwrap()
+        })
+        .sum();
+    assert!(((whole - sum) / sum).abs() < 1e-5, "{whole} against {sum}");
+}

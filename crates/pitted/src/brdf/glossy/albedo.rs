@@ -120,15 +120,16 @@ impl Glossy {
             // the same model (its tables depend on the apertures only) with the pits everywhere
             let mut pits = self.clone();
             pits.surface.surface = self.surface.surface.with_coverage(1.0)?;
-            let apertures: Vec<f64> = self
-                .surface
-                .surface
-                .aperture_nodes()
-                .iter()
-                .filter(|n| n.1 > 0.0)
-                .map(|n| n.0)
-                .collect();
-            pits_albedo(&pits, &apertures, incident, tol, max_evaluations)?
+            // the cones of the shallowest and the deepest aperture: a distribution's other nodes
+            // each add a step of their weight only (24 nodes' break points made the default
+            // tolerance cost ~3·10⁵ evaluations of 24 apertures each)
+            let nodes = self.surface.surface.aperture_nodes().iter();
+            let positive = nodes.filter(|n| n.1 > 0.0).map(|n| n.0);
+            let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(lo, hi), a| {
+                (lo.min(a), hi.max(a))
+            });
+            let apertures: &[f64] = if lo < hi { &[lo, hi] } else { &[hi] };
+            pits_albedo(&pits, apertures, incident, tol, max_evaluations)?
         } else {
             0.0
         };
