@@ -47,9 +47,9 @@ fn wall_flags_are_validated_with_one_line_errors() {
             ),
             // a glossy pit shallower than its cubature resolves (its lobe was lost to rounding)
             (
-                "brdf --specular 0.5 --aperture 0.001 --theta-i 30 --theta-o 20",
+                "brdf --specular 0.5 --aperture 0.0001 --theta-i 30 --theta-o 20",
                 1,
-                "aperture must be in [0.0057296°, 90°] with glossy walls",
+                "aperture must be in [0.00057296°, 90°] with glossy walls",
             ),
             // a glossy albedo asks no more of the quadrature than its model's cubature holds
             (
@@ -109,6 +109,54 @@ fn regression_the_sharpest_lobe_prints_a_finite_brdf() {
         let total = sharp["brdf"].as_f64().expect("a number, not null");
         assert!(total.is_finite() && total > 0.0, "{sharp}");
     }
+}
+
+/// Issue 15, path tracing sharp lobes: `brdf --method pathtrace --specular 0.5 --roughness 1e-6`
+/// printed 0.0928 ± 0.0003 for the exact 0.0978 (17 standard errors: its 10⁵ paths missed the
+/// lobe's peak and its standard error did not show it), α = 1e-10 printed 1.8e42 ± 1.8e42, and
+/// with glossy walls `--samples` had no bound (10¹¹ ran for hours). Now the tracer takes a lobe
+/// only with at least 10/α² paths, which 10⁹ allow down to α = 1e-4.
+#[test]
+fn regression_path_tracing_refuses_a_lobe_sharper_than_its_paths_resolve() {
+    const TRACE: &str = "brdf --method pathtrace --specular 0.5 --theta-i 30 --theta-o 30";
+    check_errors(
+        &[],
+        &[
+            (
+                &format!("{TRACE} --roughness 1e-6"),
+                1,
+                "roughness must be in [0.0001, 1] for path tracing",
+            ),
+            (
+                &format!("{TRACE} --roughness 1e-10 --samples 1000000000"),
+                1,
+                "roughness must be in [0.0001, 1] for path tracing",
+            ),
+            (
+                &format!("{TRACE} --roughness 0.001"),
+                1,
+                "samples must be in [10000000, 1000000000] for path tracing at roughness 0.001",
+            ),
+            (
+                &format!("{TRACE} --samples 100000000000"),
+                1,
+                "--samples must be in [2, 1000000000]",
+            ),
+        ],
+    );
+    // at the fewest paths it takes, within 4 standard errors of the exact model
+    let traced = json(&words(&format!(
+        "{TRACE} --phi-o 180 --roughness 0.01 --samples 100000"
+    )));
+    let exact = json(&words(
+        "brdf --specular 0.5 --theta-i 30 --theta-o 30 --phi-o 180 --roughness 0.01",
+    ));
+    let (t, se, x) = (
+        traced["brdf"].as_f64().unwrap(),
+        traced["stderr"].as_f64().unwrap(),
+        exact["brdf"].as_f64().unwrap(),
+    );
+    assert!((t - x).abs() < 4.0 * se, "{traced} vs {exact}");
 }
 
 /// Issue 15, glossy albedo: the default command ran for minutes (tolerance 1e-9 of a model

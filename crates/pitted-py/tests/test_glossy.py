@@ -114,6 +114,19 @@ def test_regression_the_sharpest_lobe_gives_a_finite_brdf():
         (dict(specular=0.5, ior=1.0), "ior must be in (1, 3], got 1"),
         (dict(specular=0.5, method="closed"), "must be exact or pathtrace for glossy walls"),
         (dict(specular=0.5, cast_shadow=False), "cannot be switched off with glossy walls"),
+        # issue 15: the tracer missed a sharp lobe's peak with a small standard error (α 1e-6,
+        # 10⁵ paths: 17 standard errors low); it takes a lobe only with ≥ 10/α² paths now
+        (
+            dict(specular=0.5, roughness=1e-6, method="pathtrace"),
+            "roughness must be in [0.0001, 1] for path tracing",
+        ),
+        (
+            dict(specular=0.5, roughness=1e-3, method="pathtrace"),
+            "samples must be in [10000000, 1000000000] for path tracing at roughness 0.001",
+        ),
+        # one evaluation's work is bounded, matte or glossy (10¹¹ paths ran for hours)
+        (dict(method="pathtrace", samples=10**11), "samples must be in [2, 1000000000]"),
+        (dict(specular=0.5, method="pathtrace", samples=10**11), "samples must be in [2, 1000000000]"),
     ],
 )
 def test_bad_wall_arguments_raise_naming_them(kw, needle):

@@ -24,6 +24,8 @@ fn main() {
         for &alpha in &[0.01f64, 0.02, 0.05, 0.1, 0.2] {
             let surface = Surface::single(0.0, psi.to_radians()).unwrap();
             let g = GlossySurface::new(surface, 1.0, alpha, 1.5).unwrap();
+            // at least the tracer's 10/α² paths
+            let paths = paths.max(GlossyPathTrace::min_samples(alpha).ceil() as u64);
             let pt = GlossyPathTrace::new(g.clone(), paths, 7).unwrap();
             for &(ti, pi, to, po) in &GEOMETRIES {
                 let i = Direction::from_degrees(ti, pi).unwrap();
@@ -53,6 +55,7 @@ fn full(paths: u64, geometries: &[(f64, f64, f64, f64)]) {
     ] {
         let surface = Surface::single(rho, psi.to_radians()).unwrap();
         let model = Glossy::new(GlossySurface::new(surface.clone(), s, 0.0, 1.5).unwrap());
+        let paths = paths.max(GlossyPathTrace::min_samples(0.01).ceil() as u64);
         let pt = GlossyPathTrace::new(GlossySurface::new(surface, s, 0.01, 1.5).unwrap(), paths, 3)
             .unwrap();
         for &(ti, pi, to, po) in geometries {

@@ -27,6 +27,8 @@ fn main() {
             let surf = Surface::single(rho, f64::to_radians(psi)).unwrap();
             let g = GlossySurface::new(surf, s, alpha, 1.5).unwrap();
             let m = Glossy::new(g.clone());
+            // at least the tracer's 10/α² paths (10⁷ at α = 0.001)
+            let paths = paths.max(GlossyPathTrace::min_samples(alpha).ceil() as u64);
             let pt = GlossyPathTrace::new(g.clone(), paths, 7).unwrap();
             for &(ti, pi, to, po) in &geoms {
                 let i = Direction::new(f64::to_radians(ti), f64::to_radians(pi)).unwrap();

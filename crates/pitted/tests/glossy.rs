@@ -62,22 +62,22 @@ fn wall_parameters_are_validated() {
     assert!(Wall::new(0.5, 0.5, pitted::brdf::glossy::MIN_ROUGHNESS, 1.5).is_ok());
 }
 
-/// Issue 15, shallow glossy pits: the exact single scattering meets the pit's normals through
-/// cosines of angles ~Ψ, which lose Ψ to rounding: at Ψ = 1e-6 rad the lobe's part was 1e-4 off
-/// and below ~1e-8 rad it vanished (0.159, the body alone, for the flat limit's 0.214 in the mirror
-/// direction). Such pits are refused with glossy walls now; the smallest accepted one is checked
-/// against the flat wall's expansion `f_flat (1 + C Ψ²)`, C from Ψ = 1e-3 rad (the flat wall
-/// evaluated by its own formula).
+/// Issue 15, shallow glossy pits: the single scattering's caps were cosines, whose `1 − cos Ψ`
+/// lost Ψ² to rounding (2e-8 off at Ψ = 1e-4 rad, 1e-4 at 1e-6, and below ~1e-8 rad the lobe was
+/// gone: the body's 0.159 for the flat limit's 0.214); they were refused below 1e-4 rad, then the
+/// caps went to versines. Against the flat wall's expansion `f_flat (1 + C Ψ² + D Ψ⁴)`, C and D
+/// from Ψ = 1e-3 and 3e-3 rad and the flat wall by its own formula, the lobe's single scattering
+/// holds 1e-10 down to the flattest accepted pit, 1e-5 rad (the cosines: 5e-9 at 1e-4 rad).
 #[test]
-fn regression_shallow_glossy_pits_are_refused_not_reduced_to_their_body() {
+fn regression_shallow_glossy_pits_keep_their_lobe_to_1e10() {
     use pitted::brdf::glossy::{flat_wall, glossy_pit_single, MIN_GLOSSY_APERTURE};
-    for psi in [1e-6, 1e-9] {
+    for psi in [3e-6, 1e-9] {
         let surface = Surface::single(0.8, psi).unwrap();
         let msg = GlossySurface::new(surface.clone(), 0.5, 0.2, 1.5)
             .unwrap_err()
             .to_string();
         assert!(
-            msg.contains("aperture") && msg.contains("0.0057296°"),
+            msg.contains("aperture") && msg.contains("[0.00057296°, 90°]"),
             "{msg}"
         );
         assert!(GlossySurface::new(surface, 0.0, 0.2, 1.5).is_ok());
@@ -88,18 +88,27 @@ fn regression_shallow_glossy_pits_are_refused_not_reduced_to_their_body() {
         (30.0, 30.0, 180.0, 0.2),
         (30.0, 40.0, 150.0, 0.2),
         (60.0, 20.0, 90.0, 0.5),
+        (0.0, 0.0, 0.0, 0.05),
+        (70.0, 70.0, 180.0, 0.05),
+        (20.0, 60.0, 180.0, 0.01),
     ] {
         let (i, e) = (dir(ti, 0.0), dir(to, po));
         let wall = Wall::new(0.0, 1.0, alpha, 1.5).unwrap();
         let flat = flat_wall(&wall, &i, &e);
-        let c = (glossy_pit_single(1e-3, &wall, &i, &e, 1e-12) - flat) / (flat * 1e-6);
-        let psi = MIN_GLOSSY_APERTURE;
-        let expected = flat * (1.0 + c * psi * psi);
-        let v = glossy_pit_single(psi, &wall, &i, &e, 1e-12);
-        assert!(
-            ((v - expected) / expected).abs() < 1e-7,
-            "{ti} → {to}, {po}: {v:e} against {expected:e}"
-        );
+        let g =
+            |psi: f64| (glossy_pit_single(psi, &wall, &i, &e, 1e-13) - flat) / (flat * psi * psi);
+        let (a, b) = (1e-3, 3e-3);
+        let (ga, gb) = (g(a), g(b));
+        let d = (gb - ga) / (b * b - a * a);
+        let c = ga - d * a * a;
+        for psi in [1e-4, 3e-5, MIN_GLOSSY_APERTURE] {
+            let expected = flat * (1.0 + (c + d * psi * psi) * psi * psi);
+            let v = glossy_pit_single(psi, &wall, &i, &e, 1e-13);
+            assert!(
+                ((v - expected) / expected).abs() < 1e-10,
+                "Ψ {psi}, {ti} → {to}, {po}: {v:e} against {expected:e}"
+            );
+        }
     }
 }
 
@@ -135,6 +144,47 @@ fn regression_the_sharpest_lobe_has_a_finite_peak() {
                 }
             }
         }
+    }
+}
+
+#[test]
+fn regression_path_tracing_refuses_a_lobe_too_sharp_for_its_paths() {
+    // with fewer than ~1/α² paths the tracer missed most of the lobe's peak while its standard
+    // error stayed small: α = 1e-6, 10⁵ paths gave 0.0928 ± 0.0003 for the exact 0.0978
+    let (i, e) = (dir(30.0, 0.0), dir(30.0, 180.0));
+    let refusal = |alpha: f64, samples: u64| {
+        GlossyPathTrace::new(glossy(0.7, 90.0, 1.0, 0.5, alpha), samples, 1)
+            .unwrap_err()
+            .to_string()
+    };
+    let err = refusal(1e-3, 100_000);
+    assert!(
+        err.starts_with(
+            "samples must be in [10000000, 1000000000] for path tracing at roughness 0.001 (10/α²"
+        ),
+        "{err}"
+    );
+    // below 1e-4 no admissible sample count suffices
+    let err = refusal(1e-6, 1_000_000_000);
+    assert!(
+        err.starts_with("roughness must be in [0.0001, 1] for path tracing"),
+        "{err}"
+    );
+    assert!(GlossyPathTrace::new(glossy(0.7, 90.0, 1.0, 0.5, 1e-4), 1_000_000_000, 1).is_ok());
+    assert!(refusal(0.01, 1_000_000_001).starts_with("samples must be in [2, 1000000000]"));
+    assert!(GlossyPathTrace::new(glossy(0.7, 90.0, 1.0, 0.5, 0.01), 99_999, 1).is_err());
+    // a matte wall has no lobe and no such limit
+    assert!(GlossyPathTrace::new(glossy(0.7, 90.0, 1.0, 0.0, 1e-6), 100, 1).is_ok());
+    // at the fewest paths it takes (10/α²) the errors are a normal's: every seed within 4 s.e. of
+    // the exact model (the single scattering exact, the rest within 1e-3 here)
+    let g = glossy(0.7, 90.0, 1.0, 0.5, 0.01);
+    let want = Glossy::new(g.clone()).eval(&i, &e).total;
+    for seed in 1..=6 {
+        let est = GlossyPathTrace::new(g.clone(), 100_000, seed)
+            .unwrap()
+            .estimate(&i, &e);
+        let z = (est.single + est.multiple - want) / est.total_stderr;
+        assert!(z.abs() < 4.0, "seed {seed}: {est:?} vs {want} (z {z:.1})");
     }
 }
 

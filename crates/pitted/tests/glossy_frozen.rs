@@ -6,7 +6,9 @@
 //! (34 of the 1400 `patterned` values moved, by at most 2.5e-3 of the total, on the mirror wall),
 //! and when the landing ramp went to units of the pit's depth and τ̄ to a directly computed landed
 //! fraction (the `patterned` values by at most 1.0e-3 relative on the mirror wall, 2.6e-4 on the
-//! others; the hemisphere's landing fractions and patterns, and the wall with s = 1, unchanged)
+//! others; the hemisphere's landing fractions and patterns, and the wall with s = 1, unchanged),
+//! and when the caps' arcs went to versines (shallow glossy pits: every value within 5.2e-12
+//! relative, the rounding of arcs near tangency)
 //! (`PITTED_WRITE_FROZEN=1 cargo test -p pitted --test glossy_frozen` rewrites
 //! `tests/glossy_frozen.txt`). Faster code must give the same numbers to 1e-12 of the total.
 

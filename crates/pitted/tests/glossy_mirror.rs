@@ -60,12 +60,13 @@ fn chords_carry_the_energy_that_brute_force_mirror_tracing_finds() {
 #[test]
 fn mirror_model_matches_path_tracing_at_small_roughness() {
     // s = 1 and a black body: the whole BRDF is pure-specular chains, which the mirror model has
-    // exactly; the path tracer at α = 0.01 blurs them by ~1°, below its noise here
+    // exactly; the path tracer at α = 0.01 blurs them by ~1°, below its noise here (with the
+    // fewest paths it takes at that roughness, 10/α²)
     let surface = Surface::single(0.0, 90f64.to_radians()).unwrap();
     let mirror = Glossy::new(GlossySurface::new(surface.clone(), 1.0, 0.0, 1.5).unwrap());
     let pt = GlossyPathTrace::new(
         GlossySurface::new(surface, 1.0, 0.01, 1.5).unwrap(),
-        40_000,
+        100_000,
         21,
     )
     .unwrap();

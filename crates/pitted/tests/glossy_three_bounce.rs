@@ -337,7 +337,7 @@ fn regression_one_body_bounce_words_are_never_negative() {
 /// −1.07e-3 on a mirror wall at 75° → 70°, 180° (η 3; found by an edge probe of 6480
 /// evaluations). The words with a body bounce sum to at least 0, and the mirror's multiple part.
 /// (Glossy pits that shallow are refused since: their single scattering lost the lobe to the same
-/// rounding; the flattest accepted pit, Ψ = 1e-4 rad, is checked.)
+/// rounding until the caps went to versines; the flattest accepted pit, Ψ = 1e-5 rad, is checked.)
 #[test]
 fn regression_multiple_part_of_the_flattest_pits_is_not_negative() {
     use pitted::brdf::glossy::MIN_GLOSSY_APERTURE;

@@ -24,7 +24,7 @@ fn models() -> Vec<Box<dyn Brdf>> {
         Box::new(OrenNayar::new(0.7, 0.4, OrenNayarVariant::Qualitative).unwrap()),
         Box::new(Lambert::new(0.7).unwrap()),
         Box::new(Glossy::new(glossy.clone())),
-        Box::new(GlossyPathTrace::new(glossy, 16, 1).unwrap()),
+        Box::new(GlossyPathTrace::new(glossy, 112, 1).unwrap()),
         Box::new(OrenNayarLobe::new(0.7, 0.4, 0.3, 0.3, 1.5).unwrap()),
     ]
 }

@@ -195,7 +195,7 @@ impl Method {
 }
 
 /// The most samples per stochastic evaluation: a bound on the work of one evaluation.
-pub const MAX_SAMPLES: u64 = 1_000_000_000;
+pub use pitted::brdf::MAX_SAMPLES;
 
 /// Model choice and its settings.
 #[derive(clap::Args, Clone, Debug)]
@@ -234,14 +234,21 @@ impl ModelArgs {
         }
     }
 
-    /// The model for `surface`.
-    pub fn model(&self, surface: Surface) -> Result<Box<dyn Brdf>> {
+    /// `--samples` at most [`MAX_SAMPLES`] for the stochastic methods, with the option's name (the
+    /// core checks the whole range [2, MAX_SAMPLES] too, in the words Python shares).
+    pub fn check_samples(&self) -> Result<()> {
         if self.method.is_stochastic() && self.samples > MAX_SAMPLES {
             bail!(
                 "--samples must be in [2, {MAX_SAMPLES}] (the work grows with it), got {}",
                 self.samples
             );
         }
+        Ok(())
+    }
+
+    /// The model for `surface`.
+    pub fn model(&self, surface: Surface) -> Result<Box<dyn Brdf>> {
+        self.check_samples()?;
         let options = ModelOptions {
             effects: self.effects(),
             samples: self.samples,

@@ -81,6 +81,7 @@ impl WallArgs {
         if !self.is_glossy()? {
             return Ok(None);
         }
+        model.check_samples()?;
         let glossy = self.glossy_surface(surface.clone())?;
         let options = pitted::brdf::ModelOptions {
             effects: model.effects(),

@@ -27,6 +27,7 @@ pub(crate) use lambert::Lambert;
 pub use method::{Method, ModelOptions};
 pub(crate) use model::{Brdf, BrdfValue, Effects};
 pub(crate) use montecarlo::MonteCarlo;
+pub use montecarlo::MAX_SAMPLES;
 pub(crate) use oren_nayar::{OrenNayar, OrenNayarVariant};
 pub(crate) use pathtrace::PathTrace;
 

@@ -66,10 +66,19 @@ pub(crate) fn pick(nodes: &[(f64, f64)], u: f64) -> usize {
     nodes.len() - 1
 }
 
-/// The path tracers' and Monte Carlo evaluators' sample count: at least 2, for a standard error.
+/// The most samples per evaluation the Monte Carlo evaluators and path tracers take: a bound on
+/// the work of one evaluation (10⁹ path-traced samples take minutes on two cores).
+pub const MAX_SAMPLES: u64 = 1_000_000_000;
+
+/// The path tracers' and Monte Carlo evaluators' sample count: at least 2, for a standard error,
+/// and at most [`MAX_SAMPLES`].
 pub(crate) fn check_samples(samples: u64) -> Result<(), Error> {
-    if samples < 2 {
-        return Err(Error::out_of_range("samples", samples as f64, "[2, ∞)"));
+    if !(2..=MAX_SAMPLES).contains(&samples) {
+        return Err(Error::out_of_range(
+            "samples",
+            samples as f64,
+            format!("[2, {MAX_SAMPLES}] (the work of one evaluation grows with it)"),
+        ));
     }
     Ok(())
 }

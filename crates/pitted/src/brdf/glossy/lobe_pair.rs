@@ -32,7 +32,7 @@
 //! `∫ D_a D_b g = ∫ p_a r + ∫ p_b r` with the bounded `r = D_a D_b g / (p_a + p_b)`, so that a sharp
 //! lobe is resolved wherever it sits.
 
-use super::single::{fixed_nodes, CapsAbout, Half};
+use super::single::{cos_and_versine, fixed_nodes, CapsAbout, Half};
 use super::wall::fresnel_dielectric;
 use crate::geometry::Vec3;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -98,11 +98,7 @@ pub(crate) fn lobe_lobe(
     if ci <= 0.0 || ce <= 0.0 || aperture <= 0.0 || alpha <= 0.0 {
         return 0.0;
     }
-    let cp = if aperture == FRAC_PI_2 {
-        0.0
-    } else {
-        aperture.cos()
-    };
+    let cv = cos_and_versine(aperture);
     let u = |w: Vec3| w * (2.0 * w.z) - Vec3::Z;
     let (u_i, u_e) = (u(i), u(e));
     let kappa = 2.0 * alpha;
@@ -149,17 +145,11 @@ pub(crate) fn lobe_lobe(
             let eh = ((1.0 - e.dot(d)) * 0.5).max(0.0).sqrt();
             let fres = fresnel_dielectric(i.dot(a), ior) * fresnel_dielectric(eh, ior);
             let caps = [
-                Half { a: Vec3::Z, c: cp },
-                Half { a: u_i, c: -cp },
-                Half { a: d, c: 0.0 },
-                Half {
-                    a: reflect(Vec3::Z, d),
-                    c: cp,
-                },
-                Half {
-                    a: reflect(u_e, d),
-                    c: -cp,
-                },
+                Half::within(Vec3::Z, cv),
+                Half::beyond(u_i, cv),
+                Half::hemisphere(d),
+                Half::within(reflect(Vec3::Z, d), cv),
+                Half::beyond(reflect(u_e, d), cv),
             ];
             let mut inner = 0.0;
             // the two warped rules, about a (D_a the density's lobe) and about b

@@ -35,12 +35,14 @@ use crate::error::Error;
 use crate::geometry::Direction;
 use crate::surface::Surface;
 
-/// The smallest aperture of a glossy pit (s > 0), radians (0.0057°): the exact single scattering's
-/// cubature meets the pit's normals through cosines of angles ~Ψ, which lose Ψ to rounding below
-/// it. At 1e-4 rad the lobe's single scattering is within 2e-8 of its expansion about the flat
-/// wall (`f_flat (1 + C Ψ²)`, C from Ψ ≥ 3e-4 rad), at 1e-6 rad 1e-4 off, and below ~1e-8 rad the
-/// lobe vanished (the body's value alone); the matte model (s = 0) takes any aperture.
-pub const MIN_GLOSSY_APERTURE: f64 = 1e-4;
+/// The smallest aperture of a glossy pit (s > 0), radians (0.00057°): the exact single
+/// scattering's cubature in polar coordinates about the half vector places its nodes to ~1e-16 rad,
+/// which is ~1e-16/Ψ of a pit's cap of normals. With the caps in versines its lobe part is within
+/// 3.4e-11 of the expansion about the flat wall (`f_flat (1 + C Ψ²)`, C and the Ψ⁴ term from
+/// Ψ = 1e-3 and 3e-3 rad) at 1e-5 rad, 3.4e-10 at 1e-6 rad; before them (cosines, whose `1 − cos`
+/// lost Ψ²) 2e-8 at 1e-4 rad and the lobe's whole value below ~1e-8 rad. The matte model (s = 0)
+/// takes any aperture.
+pub const MIN_GLOSSY_APERTURE: f64 = 1e-5;
 
 /// A pitted surface whose walls (and the flat plane between the pits) are glossy: the matte
 /// [`Surface`] (albedo ρ, coverage, apertures) with a specular weight s, GGX roughness α and index
@@ -68,7 +70,7 @@ impl GlossySurface {
                     return Err(Error::OutOfRange {
                         name: "aperture".into(),
                         value: aperture.to_degrees(),
-                        range: "[0.0057296°, 90°] with glossy walls (specular > 0: the lobe's \
+                        range: "[0.00057296°, 90°] with glossy walls (specular > 0: the lobe's \
                                 cubature over the pit's normals resolves no shallower pit)"
                             .into(),
                         unit: "°",

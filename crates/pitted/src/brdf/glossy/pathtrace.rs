@@ -6,11 +6,11 @@
 //! the multiple scattering by bounce word (which wall hits were body and which lobe bounces,
 //! MATH.md §8), to find where a closure errs.
 
-use super::wall::{ggx_distribution, sample_visible_normal, smith_g1, Wall};
+use super::wall::{ggx_between, sample_visible_normal, smith_g1, Wall};
 use super::GlossySurface;
-use crate::brdf::montecarlo::{check_samples, disc_point, frame_vectors, pick};
+use crate::brdf::montecarlo::{check_samples, disc_point, frame_vectors, pick, MAX_SAMPLES};
 use crate::brdf::{Brdf, BrdfValue};
-use crate::error::Error;
+use crate::error::{format_number, Error};
 use crate::geometry::{sphere_exit, Direction, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
@@ -40,17 +40,45 @@ pub struct GlossyPathTrace {
 }
 
 impl GlossyPathTrace {
-    /// `samples` ≥ 2. The roughness must be positive: a mirror's lobe is a Dirac distribution that a
-    /// point source cannot be connected to (use a small α, or the mirror limit of the exact single
-    /// scattering).
+    /// `samples` ≥ 2. With a lobe (s > 0) the roughness must be positive, since a mirror's lobe is
+    /// a Dirac distribution that a point source cannot be connected to (use the exact model's mirror
+    /// limit), and `samples` at least [`GlossyPathTrace::min_samples`] of it.
     pub fn new(surface: GlossySurface, samples: u64, seed: u64) -> Result<GlossyPathTrace, Error> {
         check_samples(samples)?;
-        if surface.wall().specular() > 0.0 && surface.wall().is_mirror() {
+        let wall = surface.wall();
+        if wall.specular() > 0.0 && wall.is_mirror() {
             return Err(Error::out_of_range(
                 "roughness",
                 0.0,
                 "(0, 1] for path tracing (a mirror lobe cannot meet a point source)",
             ));
+        }
+        if wall.specular() > 0.0 {
+            let a2 = wall.roughness() * wall.roughness();
+            if (MAX_SAMPLES as f64) * a2 < SHARP_LOBE_PATHS {
+                return Err(Error::out_of_range(
+                    "roughness",
+                    wall.roughness(),
+                    format!(
+                        "[{}, 1] for path tracing (10⁹ paths at most resolve lobes of α ≥ \
+                         √(10/10⁹); the exact method has no such limit)",
+                        format_number(Self::min_roughness()),
+                    ),
+                ));
+            }
+            if (samples as f64) * a2 < SHARP_LOBE_PATHS {
+                return Err(Error::out_of_range(
+                    "samples",
+                    samples as f64,
+                    format!(
+                        "[{}, {MAX_SAMPLES}] for path tracing at roughness {} (10/α²: fewer paths rarely meet \
+                         the lobe's peak, and their standard error does not show it; the exact \
+                         method has no such limit)",
+                        format_number(Self::min_samples(wall.roughness())),
+                        format_number(wall.roughness()),
+                    ),
+                ));
+            }
         }
         Ok(GlossyPathTrace {
             surface,
@@ -59,6 +87,22 @@ impl GlossyPathTrace {
             max_bounces: u32::MAX,
         })
     }
+    /// The fewest paths that resolve a lobe of GGX roughness `roughness` > 0: `10/α²`. A wall's lobe
+    /// peaks over normals within ~α of the half vector, which a path's connection to the source
+    /// meets with a probability ~α²; with fewer than ~1/α² paths the estimate misses most of the
+    /// peak while its sample standard error stays small (at α = 1e-6 and 10⁵ paths: 5 % low,
+    /// 17 standard errors). At 10/α² the errors of 16 seeds spread as a normal's (measured at
+    /// α = 0.01 and 10⁵ paths); at 0.3/α² one was −7.2 standard errors.
+    pub fn min_samples(roughness: f64) -> f64 {
+        SHARP_LOBE_PATHS / (roughness * roughness)
+    }
+
+    /// The sharpest lobe the tracer resolves within [`MAX_SAMPLES`] paths: `√(10/MAX_SAMPLES)` =
+    /// 1e-4 (see [`GlossyPathTrace::min_samples`]).
+    pub fn min_roughness() -> f64 {
+        (SHARP_LOBE_PATHS / MAX_SAMPLES as f64).sqrt()
+    }
+
     /// Only paths with at most `bounces` wall hits (1: single scattering only).
     pub fn with_max_bounces(mut self, bounces: u32) -> GlossyPathTrace {
         self.max_bounces = bounces.max(1);
@@ -161,11 +205,7 @@ fn trace(rng: &mut Pcg64Mcg, aperture: f64, view: &View) -> (f64, f64) {
         if cwi <= 0.0 || cwo <= 0.0 {
             break;
         }
-        let mut pdf = (1.0 - p_lobe) * cwi / PI;
-        if p_lobe > 0.0 {
-            let h = (wi + wo).normalized();
-            pdf += p_lobe * smith_g1(cwo, alpha) * ggx_distribution(m.dot(h), alpha) / (4.0 * cwo);
-        }
+        let pdf = mixture_pdf(m, wi, wo, alpha, p_lobe);
         if pdf <= 0.0 {
             break;
         }
@@ -181,6 +221,24 @@ fn trace(rng: &mut Pcg64Mcg, aperture: f64, view: &View) -> (f64, f64) {
         wo = -wi;
     }
     (single, multiple)
+}
+
+/// `α² · samples` below which [`GlossyPathTrace::new`] refuses a lobe.
+const SHARP_LOBE_PATHS: f64 = 10.0;
+
+/// The density, per steradian, of [`sample_direction`]'s mixture at `wi` (the lobe chosen with
+/// probability `p_lobe`) for the wall normal `m` and `wo`, both above the wall. The lobe's part is
+/// the visible-normal density over the reflection's Jacobian, `G1(wo) D(h) / (4 m·wo)`, with D
+/// from `m × h` so that a sharp lobe's weight `f/pdf` stays bounded (from the cosine alone, D at
+/// α = 1e-10 was ~1e8 too small at the peak and weights reached 1e42).
+fn mixture_pdf(m: Vec3, wi: Vec3, wo: Vec3, alpha: f64, p_lobe: f64) -> f64 {
+    let (cwi, cwo) = (m.dot(wi), m.dot(wo));
+    let mut pdf = (1.0 - p_lobe) * cwi / PI;
+    if p_lobe > 0.0 {
+        let h = (wi + wo).normalized();
+        pdf += p_lobe * smith_g1(cwo, alpha) * ggx_between(m, h, alpha) / (4.0 * cwo);
+    }
+    pdf
 }
 
 /// The probability of sampling the lobe at a wall hit: the lobe's weight `s` against the body's
@@ -388,8 +446,7 @@ fn trace_words(rng: &mut Pcg64Mcg, aperture: f64, view: &View, out: &mut [f64]) 
             break;
         }
         if lobe {
-            let h = (wi + wo).normalized();
-            let pdf = smith_g1(cwo, alpha) * ggx_distribution(m.dot(h), alpha) / (4.0 * cwo);
+            let pdf = mixture_pdf(m, wi, wo, alpha, 1.0);
             if pdf <= 0.0 {
                 break;
             }
@@ -410,5 +467,34 @@ fn trace_words(rng: &mut Pcg64Mcg, aperture: f64, view: &View, out: &mut [f64]) 
         }
         p = next;
         wo = -wi;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regression_the_mixture_density_of_a_sharp_lobe_keeps_its_peak() {
+        // wall normal z, half vector tilted by t in closed form; wi is wo reflected about it. The
+        // density is G1(wo) D(t) / (4 m·wo) with D = α²/(π(sin²t + α²cos²t)²) from sin t itself;
+        // D from the cosine of t was ~1e8 too small at α = 1e-10
+        let m = Vec3::new(0.0, 0.0, 1.0);
+        let wo = Vec3::new(0.6, 0.0, 0.8);
+        for &alpha in &[1e-10, 1e-9, 1e-7, 1e-3] {
+            for &k in &[0.0, 0.5, 3.0] {
+                let t: f64 = k * alpha;
+                let h = Vec3::new(0.6 * t.sin(), 0.8 * t.sin(), t.cos());
+                let wi = h * (2.0 * wo.dot(h)) - wo;
+                let (s2, c2) = (t.sin().powi(2), t.cos().powi(2));
+                let d = alpha * alpha / (PI * (s2 + alpha * alpha * c2).powi(2));
+                let want = smith_g1(0.8, alpha) * d / (4.0 * 0.8);
+                let got = mixture_pdf(m, wi, wo, alpha, 1.0);
+                assert!(
+                    (got - want).abs() <= 1e-5 * want,
+                    "α {alpha}, θh {k}α: density {got:e}, closed form {want:e}"
+                );
+            }
+        }
     }
 }

@@ -18,29 +18,77 @@ use crate::geometry::{relative_azimuth, Direction, Vec3};
 use crate::quadrature::adaptive_intervals;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// A constraint `m·a ≥ c` on unit normals m (a spherical cap; `a` unit).
+/// A constraint `m·a ≥ c` on unit normals m (a spherical cap; `a` unit), with `w = 1 − |c|` given
+/// to full relative precision: for a cap of angular radius r ≤ π/2 about `a` (c ≥ 0) the versine
+/// `1 − cos r`, for one of radius π − r (c < 0, the complement of the cap of radius r about −a)
+/// the same. The arcs and the containment tests work from `w`, not from `c`, whose `1 − c` a
+/// shallow pit's Ψ² (cos Ψ) would lose to rounding.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Half {
     pub a: Vec3,
     pub c: f64,
+    pub w: f64,
+}
+
+impl Half {
+    /// `m·a ≥ 0`.
+    pub(crate) fn hemisphere(a: Vec3) -> Half {
+        Half { a, c: 0.0, w: 1.0 }
+    }
+    /// `m·a ≥ cos r` (within r of a), from `(cos r, 1 − cos r)` of [`cos_and_versine`].
+    pub(crate) fn within(a: Vec3, (cos, vers): (f64, f64)) -> Half {
+        Half { a, c: cos, w: vers }
+    }
+    /// `m·a ≥ −cos r` (farther than r from −a), from `(cos r, 1 − cos r)` of [`cos_and_versine`].
+    pub(crate) fn beyond(a: Vec3, (cos, vers): (f64, f64)) -> Half {
+        Half {
+            a,
+            c: -cos,
+            w: vers,
+        }
+    }
+    /// Whether unit `m` is in the cap, to a relative `1e-12` of the versine (with the rounding of
+    /// `|m ∓ a|²` for caps of ~1e-6 rad): the versine of m's angle to a (or −a) is `|m ∓ a|²/2`,
+    /// which keeps its precision where `1 − m·a` cancels.
+    pub(crate) fn contains(&self, m: Vec3, slack: bool) -> bool {
+        let tol = if slack {
+            1e-12 * self.w + 1e-15 * self.w.sqrt()
+        } else {
+            0.0
+        };
+        if self.c >= 0.0 {
+            let d = m - self.a;
+            0.5 * d.dot(d) <= self.w + tol
+        } else {
+            let d = m + self.a;
+            0.5 * d.dot(d) >= self.w - tol
+        }
+    }
+}
+
+/// `(cos r, 1 − cos r)` of an angle r ∈ [0, π/2], the versine as `2 sin²(r/2)` (exact 0 and 1 at
+/// r = π/2).
+pub(crate) fn cos_and_versine(r: f64) -> (f64, f64) {
+    if r == FRAC_PI_2 {
+        (0.0, 1.0)
+    } else {
+        let s = (0.5 * r).sin();
+        (r.cos(), 2.0 * s * s)
+    }
 }
 
 /// The caps whose intersection is Ω(i, e) for aperture Ψ (MATH.md §2): the cap of normals K, the
 /// lit cap `m·u_i ≥ −cos Ψ`, the visible cap `m·u_e ≥ −cos Ψ`, and the two attached-shadow
 /// hemispheres `m·i ≥ 0`, `m·e ≥ 0` (implied by the others; kept so that the lobe's domain is explicit).
 pub(crate) fn omega_caps(aperture: f64, i: Vec3, e: Vec3) -> [Half; 5] {
-    let cp = if aperture == FRAC_PI_2 {
-        0.0
-    } else {
-        aperture.cos()
-    };
+    let cv = cos_and_versine(aperture);
     let u = |d: Vec3| d * (2.0 * d.z) - Vec3::Z;
     [
-        Half { a: Vec3::Z, c: cp },
-        Half { a: u(i), c: -cp },
-        Half { a: u(e), c: -cp },
-        Half { a: i, c: 0.0 },
-        Half { a: e, c: 0.0 },
+        Half::within(Vec3::Z, cv),
+        Half::beyond(u(i), cv),
+        Half::beyond(u(e), cv),
+        Half::hemisphere(i),
+        Half::hemisphere(e),
     ]
 }
 
@@ -51,50 +99,100 @@ const MAX_CAPS: usize = 5;
 /// of the circles `m(φ) = cos θ h + sin θ (cos φ b + sin φ c)` that lie in every cap; what does not
 /// depend on the circle's radius is computed once for all the circles about h.
 pub(crate) struct CapsAbout {
-    /// Per cap: `(a·h, |a − (a·h) h|, azimuth of a about h, c)`.
-    caps: [(f64, f64, f64, f64); MAX_CAPS],
+    caps: [AboutCap; MAX_CAPS],
     len: usize,
+}
+
+/// One cap seen from h: the angle `d` from h to the centre of the small cap (a, or −a for a cap
+/// with c < 0) by the sine and cosine of its half, its sine, the centre's azimuth about h, the
+/// versine w, and whether the allowed set is the small cap (`inside`) or its complement.
+#[derive(Clone, Copy, Default)]
+struct AboutCap {
+    /// `(sin(d/2), cos(d/2))`.
+    half_d: (f64, f64),
+    sin_d: f64,
+    azimuth: f64,
+    w: f64,
+    inside: bool,
 }
 
 impl CapsAbout {
     pub(crate) fn new(caps: &[Half], h: Vec3, b: Vec3, c: Vec3) -> CapsAbout {
         let mut out = CapsAbout {
-            caps: [(0.0, 0.0, 0.0, 0.0); MAX_CAPS],
+            caps: [AboutCap::default(); MAX_CAPS],
             len: caps.len().min(MAX_CAPS),
         };
         for (slot, cap) in out.caps.iter_mut().zip(caps) {
-            let (ab, ac) = (cap.a.dot(b), cap.a.dot(c));
-            *slot = (cap.a.dot(h), ab.hypot(ac), ac.atan2(ab), cap.c);
+            let inside = cap.c >= 0.0;
+            let a = if inside { cap.a } else { -cap.a };
+            let (ab, ac) = (a.dot(b), a.dot(c));
+            let sin_d = ab.hypot(ac);
+            let d = sin_d.atan2(a.dot(h));
+            *slot = AboutCap {
+                half_d: (0.5 * d).sin_cos(),
+                sin_d,
+                azimuth: ac.atan2(ab),
+                w: cap.w,
+                inside,
+            };
         }
         out
     }
 
     /// The arcs of the circle at angle θ from h (given by its cosine and sine) inside every cap.
+    ///
+    /// On that circle the versine of m's angle to a cap's centre is
+    /// `2 sin²((θ − d)/2) + 2 sin θ sin d sin²(Δ/2)`, Δ the azimuth from the centre's (MATH.md §2's
+    /// caps in versines), so the small cap holds `sin²(Δ/2) ≤ (w/2 − sin²((θ − d)/2)) / (sin θ
+    /// sin d)`: no difference of cosines near 1, which lost a shallow pit's arcs (relative error
+    /// ~1e-16/Ψ²) when this was `acos((c − cos θ cos d) / (sin θ sin d))`.
     pub(crate) fn arcs(&self, cos_t: f64, sin_t: f64, out: &mut Vec<(f64, f64)>) {
         out.clear();
         out.push((0.0, 2.0 * PI));
+        // sin(θ/2) and cos(θ/2) from sin θ and cos θ, each from the half-angle formula where it
+        // does not cancel, for sin((θ − d)/2) by the addition theorem
+        let (sh_t, ch) = if cos_t >= 0.0 {
+            let ch = (0.5 * (1.0 + cos_t)).sqrt();
+            (0.5 * sin_t / ch, ch)
+        } else {
+            let sh = (0.5 * (1.0 - cos_t)).sqrt();
+            (sh, 0.5 * sin_t / sh)
+        };
         // n arcs of one circle intersect in at most n pieces, one more where [0, 2π) cuts one
         let mut next = [(0.0, 0.0); 2 * MAX_CAPS + 2];
-        for &(ah, perp, center, cc) in &self.caps[..self.len] {
-            let amp = sin_t * perp;
-            let base = cos_t * ah;
-            // m·a = base + amp cos(φ − φa) ≥ c
-            if amp <= 1e-300 {
-                if base >= cc {
-                    continue; // the whole circle
+        for cap in &self.caps[..self.len] {
+            let amp = sin_t * cap.sin_d;
+            let sh = sh_t * cap.half_d.1 - ch * cap.half_d.0;
+            let room = 0.5 * cap.w - sh * sh;
+            // the small cap's arc: none, all, or the half-width `half` about its azimuth
+            let small = if amp <= 1e-300 {
+                if room >= 0.0 {
+                    Arc::All
+                } else {
+                    Arc::None
                 }
-                out.clear();
-                return;
-            }
-            let k = (cc - base) / amp;
-            if k <= -1.0 {
-                continue; // the whole circle
-            }
-            if k >= 1.0 {
-                out.clear();
-                return;
-            }
-            let w = k.acos();
+            } else {
+                let k = room / amp;
+                if k <= 0.0 {
+                    Arc::None
+                } else if k >= 1.0 {
+                    Arc::All
+                } else if k >= 0.25 {
+                    // cos w = 1 − 2k without cancellation here (|cos w| ≤ 1/2)
+                    Arc::Half((1.0 - 2.0 * k).acos())
+                } else {
+                    Arc::Half(2.0 * k.sqrt().asin())
+                }
+            };
+            let (center, w) = match (small, cap.inside) {
+                (Arc::All, true) | (Arc::None, false) => continue, // the whole circle
+                (Arc::None, true) | (Arc::All, false) => {
+                    out.clear();
+                    return;
+                }
+                (Arc::Half(w), true) => (cap.azimuth, w),
+                (Arc::Half(w), false) => (cap.azimuth + PI, PI - w),
+            };
             let mut lo = (center - w).rem_euclid(2.0 * PI);
             let hi0 = lo + 2.0 * w;
             if lo >= 2.0 * PI {
@@ -126,6 +224,15 @@ impl CapsAbout {
     }
 }
 
+/// A circle's part in a small cap.
+#[derive(Clone, Copy)]
+enum Arc {
+    None,
+    All,
+    /// An arc of this half-width about the cap centre's azimuth.
+    Half(f64),
+}
+
 /// How the lobe's cubature is done.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Rule {
@@ -141,7 +248,7 @@ pub(crate) enum Rule {
 pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: Rule) -> f64 {
     let h = (i + e).normalized();
     if alpha == 0.0 {
-        return if caps.iter().all(|k| h.dot(k.a) >= k.c) {
+        return if caps.iter().all(|k| k.contains(h, false)) {
             1.0
         } else {
             0.0
@@ -160,9 +267,11 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
         }
     };
     for (k, cap) in caps.iter().enumerate() {
-        let d = h.angle_to(cap.a);
-        let r = cap.c.clamp(-1.0, 1.0).acos();
-        let towards = cap.a - h * cap.a.dot(h);
+        // the small cap's centre and radius (the boundary circle is the same)
+        let a = if cap.c >= 0.0 { cap.a } else { -cap.a };
+        let d = h.angle_to(a);
+        let r = 2.0 * (0.5 * cap.w).sqrt().min(1.0).asin();
+        let towards = a - h * a.dot(h);
         let len = towards.norm();
         if len < 1e-12 {
             push((d - r).abs()); // concentric: the whole circle enters or leaves at once
@@ -287,11 +396,12 @@ pub(crate) fn lobe_integral(caps: &[Half], i: Vec3, e: Vec3, alpha: f64, rule: R
     total
 }
 
-/// Whether `m` lies in every cap of `caps` other than those numbered `p` and `q` (to 1e-12).
+/// Whether `m` lies in every cap of `caps` other than those numbered `p` and `q` (with
+/// [`Half::contains`]'s slack).
 fn inside_others(caps: &[Half], m: Vec3, p: usize, q: usize) -> bool {
     caps.iter()
         .enumerate()
-        .all(|(k, cap)| k == p || k == q || m.dot(cap.a) >= cap.c - 1e-12)
+        .all(|(k, cap)| k == p || k == q || cap.contains(m, true))
 }
 
 /// The crossing points of the boundary circles of every pair of `caps` that lie in all the other
@@ -366,8 +476,8 @@ pub(crate) fn pit_lobe_single(aperture: f64, wall: &Wall, i: Vec3, e: Vec3, rule
 
 /// Exact single-scattering BRDF of one glossy pit (its orifice as the mega-scale element), sr⁻¹, for
 /// aperture Ψ (radians; at least [`super::MIN_GLOSSY_APERTURE`] where the wall is glossy, below
-/// which the cubature loses the lobe to rounding), the wall, and the two directions; `tol` is the
-/// relative tolerance of the lobe's cubature (1e-10 gives ~1e-10).
+/// which the rounding of the cubature's nodes, ~1e-16/Ψ of the value, passes 1e-10), the wall, and
+/// the two directions; `tol` is the relative tolerance of the lobe's cubature (1e-10 gives ~1e-10).
 pub fn glossy_pit_single(
     aperture: f64,
     wall: &Wall,

@@ -39,6 +39,19 @@ fn ggx_from_sine(cos_h: f64, sin2_h: f64, alpha: f64) -> f64 {
     a2 / (PI * t * t)
 }
 
+/// [`ggx_distribution`] at the half vector `h` of a wall of unit normal `m` (both unit vectors),
+/// with the sine from `m × h`: exact to rounding however sharp the lobe (the cosine alone loses
+/// θ_h below ~1e-8 rad). Zero for `m·h ≤ 0`.
+#[inline]
+pub(crate) fn ggx_between(m: Vec3, h: Vec3, alpha: f64) -> f64 {
+    let cos_h = m.dot(h);
+    if cos_h <= 0.0 {
+        return 0.0;
+    }
+    let sin = m.cross(h);
+    ggx_from_sine(cos_h, sin.dot(sin), alpha)
+}
+
 /// The smallest positive GGX roughness a [`Wall`] takes (α = 0 is the mirror): below it the lobe
 /// is narrower than the cubatures resolve from unit vectors in double precision (their differences
 /// carry ~1e-16 absolute; the two-lobe word drifts by 3e-4 at α = 1e-14), and it reflects like the
@@ -144,12 +157,8 @@ impl Wall {
         }
         let h = (i + o).normalized();
         let a = self.roughness;
-        let (cos_h, sin_h) = (m.dot(h), m.cross(h));
-        if cos_h <= 0.0 {
-            return 0.0;
-        }
         fresnel_dielectric(i.dot(h), self.ior)
-            * ggx_from_sine(cos_h, sin_h.dot(sin_h), a)
+            * ggx_between(m, h, a)
             * smith_g1(ci, a)
             * smith_g1(co, a)
             / (4.0 * ci * co)
