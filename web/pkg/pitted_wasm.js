@@ -396,12 +396,21 @@ let wasm_bindgen = (function(exports) {
             return ret;
         }
         /**
-         * Standard error of [`Texton::pit_mean`]'s interreflected part (0 for matte walls).
-         * @returns {number}
+         * Standard error of [`Texton::pit_mean`]'s interreflected part (0 for matte walls;
+         * `undefined` where the orifice's samples traced fewer than 10/α² paths, too few to resolve
+         * the walls' lobe).
+         * @returns {number | undefined}
          */
         pit_mean_stderr() {
-            const ret = wasm.texton_pit_mean_stderr(this.__wbg_ptr);
-            return ret;
+            try {
+                const retptr = wasm.__wbindgen_add_to_stack_pointer(-16);
+                wasm.texton_pit_mean_stderr(retptr, this.__wbg_ptr);
+                var r0 = getDataViewMemory0().getInt32(retptr + 4 * 0, true);
+                var r2 = getDataViewMemory0().getFloat64(retptr + 8 * 1, true);
+                return r0 === 0 ? undefined : r2;
+            } finally {
+                wasm.__wbindgen_add_to_stack_pointer(16);
+            }
         }
         /**
          * Radiance of the plane around the pit, ρ/π cos θi.

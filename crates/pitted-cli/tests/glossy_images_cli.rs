@@ -128,6 +128,24 @@ fn glossy_texture_mean_is_near_the_model_and_reports_its_noise() {
     );
 }
 
+/// Issue 15, images of sharp lobes: `texton --roughness 1e-4 --stats` reported the
+/// interreflection 49 of its standard errors below the model (its 6·10⁴ traced paths missed the
+/// lobe's peak, its spread stayed small). Below 10/α² traced paths the standard error is `null`.
+#[test]
+fn regression_image_statistics_withhold_a_standard_error_their_paths_cannot_give() {
+    for (command, key) in [
+        ("texton", "orifice_multiple_stderr"),
+        ("texture", "interreflection_stderr"),
+    ] {
+        let mut args = vec![command, "--size", "64", "--aperture", "70", "--stats"];
+        args.extend(GEOMETRY);
+        args.extend(["--specular", "0.5", "--roughness", "1e-4"]);
+        let t = run_json(&args);
+        assert!(t[key].is_null(), "{command}: {t}");
+        assert!(t["mean_radiance"].as_f64().unwrap() > 0.0, "{t}");
+    }
+}
+
 #[test]
 fn histogram_and_texton_grid_take_the_wall_options() {
     let dir = tempfile::tempdir().unwrap();

@@ -291,8 +291,10 @@ texton_constructor! {
 
 #[wasm_bindgen]
 impl Texton {
-    /// Standard error of [`Texton::pit_mean`]'s interreflected part (0 for matte walls).
-    pub fn pit_mean_stderr(&self) -> f64 {
+    /// Standard error of [`Texton::pit_mean`]'s interreflected part (0 for matte walls;
+    /// `undefined` where the orifice's samples traced fewer than 10/α² paths, too few to resolve
+    /// the walls' lobe).
+    pub fn pit_mean_stderr(&self) -> Option<f64> {
         self.image.orifice_multiple_stderr()
     }
     /// Grey-level RGBA image, the brightest pixel white (as in the paper's fig. 13).
@@ -469,7 +471,7 @@ mod tests {
             "{} vs {want}",
             t.pit_mean()
         );
-        assert!(t.pit_mean_stderr() > 0.0);
+        assert!(t.pit_mean_stderr().unwrap() > 0.0);
         assert!(exact.directional_albedo().is_nan());
         // s = 0: the matte model and texton
         let m0 = Model::pitted_glossy(0.8, psi, 1.0, 0.0, 0.3, 1.5, true).unwrap();

@@ -69,7 +69,7 @@ fn glossy_texton_orifice_mean_is_the_glossy_pit_brdf_times_cos_theta_i() {
             .sqrt()
             .max(pt.total_stderr * 0.5)
             * ci;
-        let se = t.orifice_multiple_stderr().hypot(pt_se);
+        let se = t.orifice_multiple_stderr().unwrap().hypot(pt_se);
         assert!(
             se > 0.0 && se < 0.05 * pt_multiple.max(1e-3),
             "case {k}: s.e. {se}"
@@ -78,7 +78,7 @@ fn glossy_texton_orifice_mean_is_the_glossy_pit_brdf_times_cos_theta_i() {
         eprintln!(
             "case {k}: single rel {rel:.2e}; multiple {:.5} vs {pt_multiple:.5} ± {se:.1e} (image s.e. {:.1e}), z = {z:.2}",
             multiple[0],
-            t.orifice_multiple_stderr()
+            t.orifice_multiple_stderr().unwrap()
         );
         assert!(
             z.abs() < 4.0,
@@ -103,7 +103,7 @@ fn zero_specular_reproduces_the_matte_images() {
             for (x, y) in a.radiance().iter().zip(b.radiance()) {
                 assert!((x - y).abs() as f64 <= 1e-12 * x.abs() as f64);
             }
-            assert_eq!(b.orifice_multiple_stderr(), 0.0);
+            assert_eq!(b.orifice_multiple_stderr(), Some(0.0));
         }
     }
 }
@@ -211,6 +211,7 @@ fn glossy_texture_mean_matches_the_glossy_surface() {
     // the pixel grid's discretisation of the single part, and the two tracers' noise
     let se = r
         .interreflection_stderr(&band.stats)
+        .unwrap()
         .hypot(pt.total_stderr * ci);
     let tol = 4.0 * se + 3e-3 * single;
     eprintln!(
@@ -281,4 +282,66 @@ fn glossy_walls_are_validated() {
     let w = GlossyWalls::new(0.5, 0.3, 1.5).unwrap();
     assert!(w.with_paths(0).is_err() && w.with_paths(5000).is_err());
     assert_eq!(w.with_paths(8).unwrap().paths(), 8);
+}
+
+/// Issue 15, images of sharp lobes: a texton's interreflection is traced with connections to the
+/// source that meet a lobe's peak with a probability ~α², so with fewer than ~1/α² paths over the
+/// orifice its mean missed most of the peak while its spread stayed small: `pitted texton
+/// --aperture 70 --specular 0.5 --roughness 1e-4 --theta-i 30 --theta-o 30 --phi-o 180 --size 96
+/// --stats` reported the interreflection 0.02287 ± 0.00005 for the model's 0.02522 (49 standard
+/// errors). The standard error is withheld (`None`) below 10/α² traced paths, the BRDF tracer's
+/// rule; the image itself is what its samples show.
+#[test]
+fn regression_an_images_standard_error_is_withheld_when_its_paths_miss_the_lobe() {
+    let (i, e) = (dir(30.0, 0.0), dir(30.0, 180.0));
+    let texton = |alpha: f64, paths: u32| {
+        let walls = GlossyWalls::new(0.5, alpha, 1.5)
+            .unwrap()
+            .with_paths(paths)
+            .unwrap();
+        let scene = Scene::new(i, e, Albedo::Grey(0.7)).with_walls(walls);
+        render_texton(70f64.to_radians(), &scene, &settings(48, 4)).unwrap()
+    };
+    // a few thousand samples in the orifice: enough for α = 0.1 (10/α² = 1000), not for 0.01
+    // (10⁵) unless each traces 32 paths
+    let t = texton(0.1, 1);
+    let cavity = (t.sampled_orifice_fraction() * (48 * 48 * 4) as f64).round();
+    assert!(
+        (3125.0..100_000.0).contains(&cavity),
+        "{cavity} samples in the orifice"
+    );
+    assert!(t.orifice_multiple_stderr().unwrap() > 0.0);
+    assert_eq!(texton(0.01, 1).orifice_multiple_stderr(), None);
+    assert!(texton(0.01, 32).orifice_multiple_stderr().unwrap() > 0.0);
+    assert_eq!(texton(1e-4, 1).orifice_multiple_stderr(), None);
+    // a texture's likewise, over the cavity samples of the region
+    let (dw, dh) = texture_domain(64, 64, Projection::View, &e).unwrap();
+    let layout = Layout::generate(&LayoutSpec {
+        kind: LayoutKind::Hexagonal,
+        width: dw,
+        height: dh,
+        coverage: 0.6,
+        diameters: pitted::imaging::DiameterDistribution::Fixed(14.0),
+        apertures: ApertureDistribution::Single(70f64.to_radians()),
+        seed: 5,
+    })
+    .unwrap();
+    let st = TextureSettings {
+        width: 64,
+        height: 64,
+        samples_per_pixel: 1,
+        projection: Projection::View,
+        jitter_seed: Some(2),
+    };
+    for (alpha, resolved) in [(0.2, true), (1e-3, false)] {
+        let scene = Scene::new(i, e, Albedo::Grey(0.7))
+            .with_walls(GlossyWalls::new(0.5, alpha, 1.5).unwrap());
+        let r = TextureRenderer::new(&layout, &scene, &st).unwrap();
+        let band = r.render().unwrap();
+        assert_eq!(
+            r.interreflection_stderr(&band.stats).is_some(),
+            resolved,
+            "α {alpha}"
+        );
+    }
 }

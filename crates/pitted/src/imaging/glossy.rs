@@ -46,7 +46,8 @@
 use super::colour::AlbedoChannels;
 use super::Scene;
 use crate::brdf::glossy::{
-    fresnel_dielectric, sample_visible_normal, smith_g1, Glossy, GlossySurface, Wall,
+    fresnel_dielectric, sample_visible_normal, smith_g1, Glossy, GlossyPathTrace, GlossySurface,
+    Wall,
 };
 use crate::brdf::Brdf;
 use crate::error::Error;
@@ -214,6 +215,15 @@ impl GlossyShade {
             .map(|(a, &psi)| g.body_field(a as u64, psi, i))
             .collect();
         Ok(g)
+    }
+
+    /// Whether the interreflection paths of `cavity_samples` samples (times the paths per sample)
+    /// number at least [`GlossyPathTrace::min_samples`] of the lobe's roughness: the rule of the
+    /// BRDF's path tracer, whose connections to the source meet the lobe's peak as these do.
+    pub(crate) fn traces_enough(&self, cavity_samples: u64) -> bool {
+        self.s == 0.0
+            || cavity_samples as f64 * self.paths as f64
+                >= GlossyPathTrace::min_samples(self.wall.roughness())
     }
 
     /// `s · lobe(m; i, o)`, sr⁻¹.

@@ -160,6 +160,16 @@ impl Shader {
         })
     }
 
+    /// Whether `cavity_samples` samples inside the orifices trace enough interreflection paths to
+    /// resolve the walls' lobe ([`crate::brdf::glossy::GlossyPathTrace::min_samples`], 10/α²:
+    /// with fewer the traced mean misses most of the lobe's peak and its standard error does not
+    /// show it); always for matte walls, which trace nothing.
+    pub(crate) fn traces_enough(&self, cavity_samples: u64) -> bool {
+        self.gloss
+            .as_ref()
+            .is_none_or(|g| g.traces_enough(cavity_samples))
+    }
+
     /// Number of channels.
     #[inline]
     pub(crate) fn channel_count(&self) -> usize {

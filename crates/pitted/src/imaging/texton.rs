@@ -202,6 +202,7 @@ impl TextonRenderer {
             let lum = self.shader.channels.luminance(&mean);
             stats.max_pixel_luminance = stats.max_pixel_luminance.max(lum);
         });
+        let stats_cavity = stats.classes[1] + stats.classes[2];
         Texton {
             width: w,
             height: h,
@@ -216,6 +217,7 @@ impl TextonRenderer {
             vertical_scale: self.shader.frame.vertical_scale,
             orifice_radius: self.pit.orifice_radius(),
             field_stderr: self.shader.field_stderr(),
+            resolves_lobe: self.shader.traces_enough(stats_cavity),
         }
     }
 
@@ -316,6 +318,8 @@ pub struct Texton {
     orifice_radius: f64,
     /// Standard error of the uniform body field (glossy walls).
     field_stderr: f64,
+    /// Whether the orifice's samples traced enough paths to resolve the walls' lobe.
+    resolves_lobe: bool,
 }
 
 impl Texton {
@@ -412,15 +416,21 @@ impl Texton {
     /// Standard error of the mean interreflected radiance (luminance) over the orifice: 0 for
     /// matte walls (exact); for glossy walls the path-traced part's, from the spread of its
     /// samples (conservative: the spread includes the field's variation over the cavity), and
-    /// the uniform body field's, in quadrature.
-    pub fn orifice_multiple_stderr(&self) -> f64 {
+    /// the uniform body field's, in quadrature. `None` where the orifice's samples traced fewer
+    /// than 10/α² paths ([`crate::brdf::glossy::GlossyPathTrace::min_samples`]): their mean then
+    /// misses most of the lobe's peak while their spread stays small (a 96² texton with 16 samples
+    /// per pixel at α = 1e-4 was 49 of these standard errors below the model).
+    pub fn orifice_multiple_stderr(&self) -> Option<f64> {
+        if !self.resolves_lobe {
+            return None;
+        }
         let n = self.cavity_samples() as f64;
         if n < 2.0 {
-            return self.field_stderr;
+            return Some(self.field_stderr);
         }
         let mean = self.stats.traced / n;
         let var = ((self.stats.traced_sq / n - mean * mean) * n / (n - 1.0)).max(0.0);
-        (var / n).sqrt().hypot(self.field_stderr)
+        Some((var / n).sqrt().hypot(self.field_stderr))
     }
     /// Fraction of the samples inside the orifice (the realised pit coverage of the image).
     pub fn sampled_orifice_fraction(&self) -> f64 {

@@ -397,11 +397,16 @@ impl TextureRenderer {
     /// Standard error (luminance) of the mean radiance of a region with `stats` due to the
     /// interreflection of glossy walls: the traced part's ([`RenderStats::traced_stderr`]) and,
     /// in quadrature, the largest uniform body field's times the cavity fraction. 0 for matte
-    /// walls (exact).
-    pub fn interreflection_stderr(&self, stats: &RenderStats) -> f64 {
-        stats
-            .traced_stderr()
-            .hypot(self.shader.field_stderr() * stats.cavity_fraction())
+    /// walls (exact). `None` where the region's cavity samples traced fewer than 10/α² paths
+    /// ([`crate::brdf::glossy::GlossyPathTrace::min_samples`]), which miss most of the lobe's
+    /// peak while their spread stays small.
+    pub fn interreflection_stderr(&self, stats: &RenderStats) -> Option<f64> {
+        let cavity = stats.class_samples[1] + stats.class_samples[2];
+        self.shader.traces_enough(cavity).then(|| {
+            stats
+                .traced_stderr()
+                .hypot(self.shader.field_stderr() * stats.cavity_fraction())
+        })
     }
     /// The plane radiance `ρ/π cos θi` per channel.
     pub fn plane_radiance(&self) -> Vec<f64> {

@@ -3,7 +3,7 @@
 
 use super::plot::{render, Figure, Legend, LineChart, Panel, Picture, Series, Stroke, PALETTE};
 use super::{csv_numbers, Quality, Section};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use pitted::brdf::glossy::{GlossyPathTrace, GlossySurface};
 use pitted::imaging::linear_to_srgb;
 use pitted::imaging::{render_texton, TextonSettings};
@@ -327,7 +327,9 @@ fn pictures(q: &Quality, sec: &mut Section) -> Result<()> {
             let r = TextureRenderer::new(&layout, &scene, &settings)?;
             let band = r.render()?;
             let mean = band.stats.mean_radiance(1)[0];
-            let se = r.interreflection_stderr(&band.stats);
+            let se = r
+                .interreflection_stderr(&band.stats)
+                .context("the glossy texture traced too few paths for its lobe")?;
             Ok((band, mean, r.model_radiance()[0], se))
         })
         .collect::<Result<Vec<_>>>()?;
