@@ -99,7 +99,7 @@ def main() -> None:
     ap.add_argument("--n-correction", type=int, default=20000)
     ap.add_argument("--sweep", action="store_true")
     ap.add_argument("--alphas", type=float, nargs="*",
-                    help="with --sweep: only the walls of these roughnesses")
+                    help="with --sweep: its two apertures at these roughnesses instead")
     ap.add_argument("--json")
     args = ap.parse_args()
 
@@ -114,7 +114,8 @@ def main() -> None:
     rows = []
     walls = SWEEP if args.sweep else WALLS
     if args.sweep and args.alphas:
-        walls = [w for w in SWEEP if w[4] in args.alphas]
+        # SWEEP's walls at these roughnesses (any α, not only SWEEP's)
+        walls = [(ap_, 0.7, 1.0, 0.5, a, 1.5) for ap_ in (30.0, 90.0) for a in args.alphas]
     for wall in walls:
         ap_, rho, cov, s, alpha, eta = wall
         # the plugin's glossy grid for this roughness (one shape for all before it chose by α)

@@ -7,6 +7,7 @@ of the mixture sampler against ``pdf``."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -183,6 +184,37 @@ def test_glossy_shape_follows_the_roughness():
     for bad in (0.0, -0.1, 1.5, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="roughness"):
             pm.glossy_shape(bad)
+
+
+def test_regression_lobes_sharper_than_the_tables_resolve_warn():
+    # issue 15: the plugin claimed to serve every α ∈ (0, 1]; its refinement stops at α = 0.033
+    # and below α = 0.01 its grazing errors grow to ~30 % of the BRDF (measured at 0.005, 0.001)
+    import pitted.mitsuba as pm
+
+    assert pm.sharp_lobe_warning(pm.GLOSSY_RESOLVED_ALPHA) is None
+    assert pm.sharp_lobe_warning(0.3) is None
+    message = pm.sharp_lobe_warning(0.005)
+    assert message is not None and "roughness 0.005 is below 0.01" in message
+
+
+def test_regression_the_plugin_warns_of_a_lobe_sharper_than_its_tables(llvm_variant):
+    # the warning comes before the tables' fill: an evaluation without tables shows it at once
+    mi.set_variant(llvm_variant)
+    try:
+        import pitted.mitsuba
+
+        pitted.mitsuba.register()
+        wall = {"type": "pitted", "aperture": 60.0, "albedo": 0.5, "specular": 0.5,
+                "evaluation": "exact"}
+        with pytest.warns(UserWarning, match="roughness 0.005 is below 0.01"):
+            with pytest.raises(Exception, match="needs evaluation"):
+                mi.load_dict({**wall, "roughness": 0.005})
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with pytest.raises(Exception, match="needs evaluation"):
+                mi.load_dict({**wall, "roughness": 0.05})
+    finally:
+        mi.set_variant("scalar_rgb")
 
 
 def test_rim_warp_sits_where_the_half_vector_reaches_the_rim():

@@ -28,7 +28,9 @@ Parameters of the plugin:
   medians are 1e-6–2e-4 of the BRDF and the maxima ≤ 7e-3 in hemispherical pits at every α
   measured (0.02–0.5); in shallow pits (Ψ = 30°) ≤ 3e-2 for α ≥ 0.05 and 8e-2 at α = 0.02 (forward
   grazing), with up to 7 % just past θ = 90° − Ψ/2 near the mirror direction (the README's table
-  per α).
+  per α). At α = 0.01 the grazing maxima are 6e-2 (Ψ 30°) and 4.5e-2 (Ψ 90°); below it the grid
+  stops following the lobe and they grow to 0.32 (α = 0.005) and 0.29 (α = 0.001), within ~1e-2
+  elsewhere: loading such walls warns (:func:`sharp_lobe_warning`).
 
 **Evaluation.** The single-scattering part of the pit BRDF is ρ times a purely geometric factor
 G(θi, θo, Δφ; Ψ) and the interreflection part is a closed form in ρ (MATH.md §2), so the BSDF is
@@ -83,6 +85,7 @@ import random
 import re
 import struct
 import tempfile
+import warnings
 from typing import Any, Dict, List, Tuple
 
 import numpy as np
@@ -442,6 +445,22 @@ GLOSSY_SHAPE = (65, 49, 33)
 
 #: Below this roughness the glossy grid is refined (:func:`glossy_shape`).
 GLOSSY_FINE_ALPHA = 0.1
+
+#: The sharpest lobe the glossy tables resolve as measured: their refinement stops at
+#: :data:`GLOSSY_MAX_REFINE`, and below α = 0.01 the lobe's edges fall between the nodes (README,
+#: the plugin's *Sharp lobes*: at grazing up to 32 % of the BRDF at α = 0.005, 29 % at 0.001).
+GLOSSY_RESOLVED_ALPHA = 0.01
+
+
+def sharp_lobe_warning(roughness: float) -> str | None:
+    """The warning the plugin gives for glossy walls sharper than :data:`GLOSSY_RESOLVED_ALPHA`
+    (``None`` for α ≥ it)."""
+    if roughness >= GLOSSY_RESOLVED_ALPHA:
+        return None
+    return (f"pitted: roughness {roughness} is below {GLOSSY_RESOLVED_ALPHA}, the sharpest lobe "
+            "the plugin's tables resolve: against the core they are within ~1e-2 of the BRDF "
+            "away from grazing but up to ~30 % at θ > 80° (measured at α = 0.005 and 0.001); "
+            "pitted.brdf(..., specular=, roughness=) evaluates the exact model")
 
 #: The most the glossy grid is refined, per axis (at α ≤ GLOSSY_FINE_ALPHA / GLOSSY_MAX_REFINE).
 GLOSSY_MAX_REFINE = 3.0
@@ -904,6 +923,9 @@ def _make_class(mi: Any, dr: Any) -> type:
             if roughness <= 0.0:
                 raise ValueError("roughness must be in (0, 1] for glossy walls in Mitsuba "
                                  "(α = 0, the mirror, has no microfacet lobe to sample)")
+            message = sharp_lobe_warning(roughness)
+            if message is not None:
+                warnings.warn(message, UserWarning, stacklevel=3)
             if self.texture is None:
                 raise ValueError("specular > 0 needs evaluation \"table\"")
             if self.differentiable_aperture:
