@@ -25,7 +25,7 @@ use std::rc::Rc;
 /// The index of refraction of the glossy pit's walls in the fit.
 pub(crate) const PIT_IOR: f64 = 1.5;
 /// The smallest roughness fitted (a sharper lobe than the CUReT angular sampling can resolve).
-const MIN_ROUGHNESS: f64 = 0.01;
+const FIT_MIN_ROUGHNESS: f64 = 0.01;
 /// The lobe's cubature during fits: fixed Gauss–Legendre rules, 8 nodes per q segment and 8 per φ
 /// arc (continuous in Ψ and α: the segments' ends move continuously, so finite differences are
 /// clean). Against the adaptive cubature on 3000 geometries (α 0.01–0.8, Ψ 10°–90°; the scan in
@@ -240,7 +240,7 @@ impl ParametricModel for PittedGlossyModel<'_> {
     }
     fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
         (
-            vec![0.0, MIN_APERTURE, 0.0, 0.0, MIN_ROUGHNESS],
+            vec![0.0, MIN_APERTURE, 0.0, 0.0, FIT_MIN_ROUGHNESS],
             vec![1.0, FRAC_PI_2, 1.0, 1.0, 1.0],
         )
     }
@@ -357,12 +357,12 @@ impl ParametricModel for OrenNayarLobeModel<'_> {
     fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
         if self.bounded {
             (
-                vec![0.0, 0.0, 0.0, MIN_ROUGHNESS, 1.05],
+                vec![0.0, 0.0, 0.0, FIT_MIN_ROUGHNESS, 1.05],
                 vec![FRAC_PI_2, 1.0, 1.0, 1.0, 3.0],
             )
         } else {
             (
-                vec![0.0, 0.0, 0.0, MIN_ROUGHNESS],
+                vec![0.0, 0.0, 0.0, FIT_MIN_ROUGHNESS],
                 vec![FRAC_PI_2, 1.0, 100.0, 1.0],
             )
         }
