@@ -8,7 +8,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Duration;
 
 /// Four float64 arrays `(theta_i, phi_i, theta_o, phi_o)`.
 pub(crate) type Angles4 = (Py<PyAny>, Py<PyAny>, Py<PyAny>, Py<PyAny>);
@@ -152,12 +153,65 @@ macro_rules! directions_function {
 }
 pub(crate) use directions_function;
 
+/// How often a call that runs without the GIL looks for a signal (Ctrl-C) on the Python side.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Runs `work` without the GIL on a thread of its own while this thread checks for signals every
+/// [`SIGNAL_POLL`]: on Ctrl-C (or any signal handler that raises) the flag passed to `work` is
+/// set, `work` is waited for (it stops at its next check of the flag), and the handler's
+/// exception (`KeyboardInterrupt`) is returned. Without this a long evaluation (path-traced
+/// arrays, fits) ignored Ctrl-C until it had finished.
+pub(crate) fn interruptible<T, W>(py: Python<'_>, work: W) -> PyResult<T>
+where
+    T: Send,
+    W: FnOnce(&AtomicBool) -> T + Send,
+{
+    let cancel = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let (done, finished) = std::sync::mpsc::channel::<()>();
+        // (a receiver is not Sync; the waits below run without the GIL on this thread)
+        let finished = std::sync::Mutex::new(finished);
+        let cancel = &cancel;
+        let handle = scope.spawn(move || {
+            let out = work(cancel);
+            let _ = done.send(());
+            out
+        });
+        let join = |handle: std::thread::ScopedJoinHandle<'_, T>| {
+            handle
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        };
+        loop {
+            let over = py.detach(|| {
+                !matches!(
+                    finished
+                        .lock()
+                        .expect("only this thread waits")
+                        .recv_timeout(SIGNAL_POLL),
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout)
+                )
+            });
+            if over {
+                return Ok(py.detach(|| join(handle)));
+            }
+            if let Err(signal) = py.check_signals() {
+                cancel.store(true, Ordering::Relaxed);
+                py.detach(|| join(handle));
+                return Err(signal);
+            }
+        }
+    })
+}
+
 /// Evaluates `f(state, index, out)` for every index in `0..n`, `k` outputs each, in parallel for
 /// large `n`; one `state` (a model cache) per work item. Returns the outputs interleaved, or the
-/// error of the smallest failing index (deterministic, whatever the scheduling).
+/// error of the smallest failing index (deterministic, whatever the scheduling). Once `cancel` is
+/// set no further element starts (the result is then meaningless; [`interruptible`] drops it).
 pub(crate) fn evaluate<S, M, F>(
     n: usize,
     k: usize,
+    cancel: &AtomicBool,
     make: M,
     f: F,
 ) -> Result<Vec<f64>, pitted::Error>
@@ -177,6 +231,9 @@ where
         }
         let mut state = make();
         for (j, slot) in chunk.chunks_mut(k).enumerate() {
+            if cancel.load(Ordering::Relaxed) {
+                return;
+            }
             if f(&mut state, start + j, slot).is_err() {
                 failed.fetch_min(start + j, Ordering::Relaxed);
                 return;
@@ -309,16 +366,17 @@ where
     F: Fn(usize) -> Result<f64, pitted::Error> + Sync,
 {
     let n: usize = shape.iter().product();
-    let out = py.detach(|| {
+    let out = interruptible(py, |cancel| {
         evaluate(
             n,
             1,
+            cancel,
             || (),
             |_, j, slot| {
                 slot[0] = f(j)?;
                 Ok(())
             },
         )
-    });
+    })?;
     to_numpy(py, shape, out.map_err(value_error)?)
 }

@@ -231,10 +231,11 @@ pub(crate) fn brdf_impl(
             }
             _ => None,
         };
-        let out = py.detach(|| {
+        let out = interruptible(py, |cancel| {
             evaluate(
                 n,
                 k,
+                cancel,
                 ModelCache::new,
                 |cache: &mut ModelCache, j: usize, slot: &mut [f64]| {
                     let model: &dyn Brdf = match &shared {
@@ -252,7 +253,7 @@ pub(crate) fn brdf_impl(
                     Ok(())
                 },
             )
-        });
+        })?;
         Ok((shape.to_vec(), out.map_err(value_error)?))
     })
 }
@@ -427,22 +428,28 @@ pub(crate) fn brdf_local<'py>(
         }
         Direction::new(x.hypot(y).atan2(z), y.atan2(x)).ok()
     };
-    let out = py.detach(|| {
-        evaluate(n, 1, ModelCache::new, |cache: &mut ModelCache, j, slot| {
-            let (Some(i), Some(e)) = (
-                direction(ops[0].at(j), ops[1].at(j), ops[2].at(j)),
-                direction(ops[3].at(j), ops[4].at(j), ops[5].at(j)),
-            ) else {
-                slot[0] = 0.0;
-                return Ok(());
-            };
-            let model: &dyn Brdf = match &shared {
-                Some(m) => m.as_ref(),
-                None => cache.get(&spec, ap.at(j), rho.at(j), cov.at(j))?,
-            };
-            slot[0] = model.checked_eval(&i, &e)?.total;
-            Ok(())
-        })
-    });
+    let out = interruptible(py, |cancel| {
+        evaluate(
+            n,
+            1,
+            cancel,
+            ModelCache::new,
+            |cache: &mut ModelCache, j, slot| {
+                let (Some(i), Some(e)) = (
+                    direction(ops[0].at(j), ops[1].at(j), ops[2].at(j)),
+                    direction(ops[3].at(j), ops[4].at(j), ops[5].at(j)),
+                ) else {
+                    slot[0] = 0.0;
+                    return Ok(());
+                };
+                let model: &dyn Brdf = match &shared {
+                    Some(m) => m.as_ref(),
+                    None => cache.get(&spec, ap.at(j), rho.at(j), cov.at(j))?,
+                };
+                slot[0] = model.checked_eval(&i, &e)?.total;
+                Ok(())
+            },
+        )
+    })?;
     to_numpy(py, &shape, out.map_err(value_error)?)
 }

@@ -144,7 +144,27 @@ pub(crate) fn fit_many_native(
         options.oren_nayar_variant = OrenNayarVariant::Qualitative;
     }
     let sets: Vec<Vec<Measurement>> = datasets.iter().map(|d| d.data.clone()).collect();
-    let results = py.detach(|| fitting::fit_many(&sets, &kinds, &options));
+    // one fit per (set, model) job, as `fit_many` does, so that Ctrl-C stops between fits
+    let results = interruptible(py, |cancel| {
+        use rayon::prelude::*;
+        let jobs: Vec<(usize, usize)> = (0..sets.len())
+            .flat_map(|d| (0..kinds.len()).map(move |m| (d, m)))
+            .collect();
+        let flat: Vec<Option<Result<FitResult, pitted::Error>>> = jobs
+            .par_iter()
+            .map(|&(d, m)| {
+                (!cancel.load(std::sync::atomic::Ordering::Relaxed))
+                    .then(|| fitting::fit(&sets[d], kinds[m], &options))
+            })
+            .collect();
+        let mut out: Vec<Vec<Result<FitResult, pitted::Error>>> =
+            (0..sets.len()).map(|_| Vec::new()).collect();
+        for ((d, _), r) in jobs.iter().zip(flat) {
+            // every job ran unless cancelled, and a cancelled call returns its signal instead
+            out[*d].push(r.unwrap_or_else(|| Err(pitted::Error::invalid("fit", "interrupted"))));
+        }
+        out
+    })?;
     results
         .into_iter()
         .map(|row| {

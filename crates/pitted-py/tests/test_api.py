@@ -431,3 +431,36 @@ def test_gil_is_released():
     assert box["dt"] > 0.05
     assert len(stamps) > 1000
     assert gaps.max() < 0.6 * box["dt"], (gaps.max(), box["dt"])
+
+
+def test_regression_ctrl_c_interrupts_a_long_evaluation():
+    # a path-traced array ran to its end whatever the user pressed: the work ran without the GIL
+    # and nothing looked for signals. Now the call returns KeyboardInterrupt within ~0.1 s of
+    # SIGINT (it stops between elements; one element here is 10⁵ paths, a few ms).
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = (
+        "import sys, numpy as np, pitted\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        "    pitted.brdf(np.full(100000, 30.0), 0, 20, 0, method='pathtrace', specular=0.5)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+        "    sys.exit(3)\n"
+        "print('finished', flush=True)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "ready"
+        time.sleep(1.5)  # well inside the evaluation (10¹⁰ paths: hours)
+        sent = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=20)
+        waited = time.monotonic() - sent
+    finally:
+        proc.kill()
+    assert proc.returncode == 3 and out.strip() == "interrupted", (proc.returncode, out)
+    assert waited < 5.0, waited
