@@ -4,7 +4,7 @@ use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::IntoPyArray;
 use pitted::imaging::{
     self, Albedo, DiameterDistribution, HistogramSpec, Layout, LayoutKind, LayoutSpec, PixelRect,
-    PlacedPit, Projection, RadianceHistogram, Scene, SpectralAlbedo, TextonRenderer,
+    PlacedPit, Projection, RadianceHistogram, RenderStats, Scene, SpectralAlbedo, TextonRenderer,
     TextonSettings, TextureRenderer, TextureSettings,
 };
 use pyo3::exceptions::PyValueError;
@@ -495,20 +495,39 @@ impl PyTextureRenderer {
     ) -> PyResult<Bound<'py, PyDict>> {
         let r = &self.renderer;
         let rect = rect(r, window);
-        if !keep_pixels {
-            let (stats, _) = py
-                .detach(|| r.scan(rect, None, &mut |_| {}))
-                .map_err(value_error)?;
-            return stats_dict(py, r, &stats);
-        }
-        let band = py
-            .detach(|| r.render_window(rect, None))
+        // band by band, so that Ctrl-C stops it between bands (`interruptible`): ~2¹⁶ pixels, and
+        // at least four rows per thread (the rows of a band are rendered in parallel)
+        rect.check_inside(r.width(), r.height())
             .map_err(value_error)?;
-        let d = stats_dict(py, r, &band.stats)?;
-        d.set_item(
-            "radiance",
-            image_array(py, rect.height, rect.width, band.channels, band.radiance)?,
-        )?;
+        let band_rows = ((1usize << 16) / rect.width.max(1))
+            .max(4 * rayon::current_num_threads())
+            .clamp(1, rect.height.max(1));
+        let (stats, pixels) = interruptible(py, |cancel| {
+            let mut stats = RenderStats::default();
+            let mut pixels = Vec::new();
+            let (mut y, end) = (rect.y, rect.y + rect.height);
+            loop {
+                let rows = band_rows.min(end - y);
+                let band = r.render_window(PixelRect::new(rect.x, y, rect.width, rows), None)?;
+                stats.merge(&band.stats);
+                if keep_pixels {
+                    pixels.extend_from_slice(&band.radiance);
+                }
+                y += rows;
+                if y >= end || cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                    break;
+                }
+            }
+            Ok::<_, pitted::Error>((stats, pixels))
+        })?
+        .map_err(value_error)?;
+        let d = stats_dict(py, r, &stats)?;
+        if keep_pixels {
+            d.set_item(
+                "radiance",
+                image_array(py, rect.height, rect.width, r.channels(), pixels)?,
+            )?;
+        }
         Ok(d)
     }
 }

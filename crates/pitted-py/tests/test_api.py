@@ -433,10 +433,9 @@ def test_gil_is_released():
     assert gaps.max() < 0.6 * box["dt"], (gaps.max(), box["dt"])
 
 
-def test_regression_ctrl_c_interrupts_a_long_evaluation():
-    # a path-traced array ran to its end whatever the user pressed: the work ran without the GIL
-    # and nothing looked for signals. Now the call returns KeyboardInterrupt within ~0.1 s of
-    # SIGINT (it stops between elements; one element here is 10⁵ paths, a few ms).
+def _interrupted_after(call: str, wait: float = 1.5) -> float:
+    """Runs ``pitted.<call>`` in a child interpreter, sends SIGINT ``wait`` s in, and returns how
+    long the child took to raise KeyboardInterrupt and exit (failing if it did otherwise)."""
     import signal
     import subprocess
     import sys
@@ -444,9 +443,10 @@ def test_regression_ctrl_c_interrupts_a_long_evaluation():
 
     script = (
         "import sys, numpy as np, pitted\n"
+        "lay = pitted.layout(256, 256, coverage=0.5, diameter=16, seed=1)\n"
         "print('ready', flush=True)\n"
         "try:\n"
-        "    pitted.brdf(np.full(100000, 30.0), 0, 20, 0, method='pathtrace', specular=0.5)\n"
+        f"    pitted.{call}\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True)\n"
         "    sys.exit(3)\n"
@@ -455,12 +455,25 @@ def test_regression_ctrl_c_interrupts_a_long_evaluation():
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
     try:
         assert proc.stdout.readline().strip() == "ready"
-        time.sleep(1.5)  # well inside the evaluation (10¹⁰ paths: hours)
+        time.sleep(wait)  # well inside the call
         sent = time.monotonic()
         proc.send_signal(signal.SIGINT)
-        out, _ = proc.communicate(timeout=20)
+        out, _ = proc.communicate(timeout=30)
         waited = time.monotonic() - sent
     finally:
         proc.kill()
-    assert proc.returncode == 3 and out.strip() == "interrupted", (proc.returncode, out)
+    assert proc.returncode == 3 and out.strip() == "interrupted", (call, proc.returncode, out)
+    return waited
+
+
+def test_regression_ctrl_c_interrupts_a_long_evaluation():
+    # a path-traced array (10¹⁰ paths: hours) and a texture (4096² pixels × 64 samples) ran to
+    # their end whatever the user pressed: the work ran without the GIL and nothing looked for
+    # signals. Now they stop between elements (10⁵ paths here, a few ms) or bands of rows.
+    waited = _interrupted_after(
+        "brdf(np.full(100000, 30.0), 0, 20, 0, method='pathtrace', specular=0.5)")
+    assert waited < 5.0, waited
+    waited = _interrupted_after(
+        "texture(lay, 30, 0, 0, 0, width=4096, height=4096, samples_per_pixel=64, "
+        "keep_pixels=False)")
     assert waited < 5.0, waited

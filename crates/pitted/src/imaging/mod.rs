@@ -134,7 +134,7 @@ impl PixelRect {
         self.width * self.height
     }
     /// Checks that the rectangle is non-empty and inside a `width × height` image.
-    pub(crate) fn check_inside(&self, width: usize, height: usize) -> Result<(), Error> {
+    pub fn check_inside(&self, width: usize, height: usize) -> Result<(), Error> {
         if self.width == 0 || self.height == 0 {
             return Err(Error::invalid(
                 "region",
