@@ -9,8 +9,9 @@ use pitted::{ApertureDistribution, Brdf, Direction, Surface};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
+use std::sync::atomic::Ordering;
 
-use crate::array::value_error;
+use crate::array::{interruptible, value_error};
 
 /// The glossy surface of one aperture (radians) with the wall `(specular, roughness, ior)`.
 fn glossy_surface(
@@ -46,10 +47,12 @@ fn glossy_lobe_single<'py>(
     // with s = 1 the model's single-scattering part is the lobe's alone
     let fixed = Glossy::new(surface.clone()).with_fixed_rule();
     let pairs = direction_pairs(theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?)?;
-    let out: Vec<f64> = py.detach(|| {
+    // (a table's fill takes up to a minute: Ctrl-C stops it between entries)
+    let out: Vec<f64> = interruptible(py, |cancel| {
         pairs
             .par_iter()
             .map(|(i, e)| match tol {
+                _ if cancel.load(Ordering::Relaxed) => f64::NAN,
                 Some(tol) => surface.single_scattering(i, e, tol),
                 None => fixed
                     .checked_eval(i, e)
@@ -57,7 +60,7 @@ fn glossy_lobe_single<'py>(
                     .unwrap_or(f64::NAN),
             })
             .collect()
-    });
+    })?;
     Ok(out.into_pyarray(py))
 }
 
@@ -142,14 +145,20 @@ fn glossy_one_body_correction<'py>(
     // validates the parameters with the core's messages
     glossy_surface(aperture, 0.5, 1.0, (1.0, roughness, ior))?;
     let pairs = direction_pairs(theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?)?;
-    let out: Vec<f64> = py.detach(|| {
+    let out: Vec<f64> = interruptible(py, |cancel| {
         let lobe = LobeAlbedo::new(roughness, ior);
         let table = LandingTable::new(aperture, roughness, ior, &lobe);
         pairs
             .par_iter()
-            .map(|(i, e)| table.one_body_bounce_correction(i, e))
+            .map(|(i, e)| {
+                if cancel.load(Ordering::Relaxed) {
+                    f64::NAN
+                } else {
+                    table.one_body_bounce_correction(i, e)
+                }
+            })
             .collect()
-    });
+    })?;
     Ok(out.into_pyarray(py))
 }
 
