@@ -442,7 +442,7 @@ def _interrupted_after(call: str, wait: float = 1.5) -> float:
     import time
 
     script = (
-        "import sys, numpy as np, pitted\n"
+        "import sys, numpy as np, pitted, pitted.mitsuba\n"
         "lay = pitted.layout(256, 256, coverage=0.5, diameter=16, seed=1)\n"
         "print('ready', flush=True)\n"
         "try:\n"
@@ -467,13 +467,17 @@ def _interrupted_after(call: str, wait: float = 1.5) -> float:
 
 
 def test_regression_ctrl_c_interrupts_a_long_evaluation():
-    # a path-traced array (10¹⁰ paths: hours) and a texture (4096² pixels × 64 samples) ran to
-    # their end whatever the user pressed: the work ran without the GIL and nothing looked for
-    # signals. Now they stop between elements (10⁵ paths here, a few ms) or bands of rows.
+    # a path-traced array (10¹⁰ paths: hours), a texture (4096² pixels × 64 samples) and a table's
+    # fill ran to their end whatever the user pressed: the work ran without the GIL and nothing
+    # looked for signals. Now they stop between elements (10⁵ paths here, a few ms), bands of
+    # rows or table entries.
     waited = _interrupted_after(
         "brdf(np.full(100000, 30.0), 0, 20, 0, method='pathtrace', specular=0.5)")
     assert waited < 5.0, waited
     waited = _interrupted_after(
         "texture(lay, 30, 0, 0, 0, width=4096, height=4096, samples_per_pixel=64, "
         "keep_pixels=False)")
+    assert waited < 5.0, waited
+    # a Mitsuba glossy lobe table's fill at the sharpest grid (20–50 s)
+    waited = _interrupted_after("mitsuba._fill_lobe_table(30.0, 0.02, 1.5, (193, 145, 97))")
     assert waited < 5.0, waited
