@@ -85,7 +85,7 @@ pub(crate) fn albedo<'py>(
     ];
     let names = ["theta_i", "aperture", "albedo", "coverage"];
     let (shape, ops) = broadcast(&views, &names)?;
-    map_elements(py, &shape, |j| {
+    map_elements(py, &shape, false, |j| {
         let dist = spec.apertures.distribution(angle(ops[1].at(j), degrees));
         let surface = Surface::new(ops[2].at(j), ops[3].at(j), dist)?;
         let closed = surface.directional_albedo();

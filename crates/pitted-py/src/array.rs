@@ -156,17 +156,38 @@ pub(crate) use directions_function;
 /// How often a call that runs without the GIL looks for a signal (Ctrl-C) on the Python side.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
+/// Arrays of at most this many elements of a deterministic model are evaluated on the calling
+/// thread (see [`interruptible`]): a thread costs ~100 µs, ten exact BRDF values ~30 µs, and
+/// 64 of the slowest deterministic model (the glossy one, ~13 ms) take 0.4 s.
+const INLINE_CHEAP: usize = 64;
+
+/// The `units` of [`interruptible`] for `n` elements: 1 (this thread) for up to [`INLINE_CHEAP`]
+/// elements of a `cheap` (deterministic) evaluation, else `n`.
+pub(crate) fn units(n: usize, cheap: bool) -> usize {
+    if cheap && n <= INLINE_CHEAP {
+        1
+    } else {
+        n
+    }
+}
+
 /// Runs `work` without the GIL on a thread of its own while this thread checks for signals every
 /// [`SIGNAL_POLL`]: on Ctrl-C (or any signal handler that raises) the flag passed to `work` is
 /// set, `work` is waited for (it stops at its next check of the flag), and the handler's
 /// exception (`KeyboardInterrupt`) is returned. Without this a long evaluation (path-traced
-/// arrays, fits) ignored Ctrl-C until it had finished.
-pub(crate) fn interruptible<T, W>(py: Python<'_>, work: W) -> PyResult<T>
+/// arrays, fits) ignored Ctrl-C until it had finished. `units` is how many pieces `work` checks
+/// the flag between (elements, fits, bands): with no more than the threads that run them, all
+/// start at once and none could be skipped, so `work` runs on this thread as before (a thread per
+/// call made a scalar `brdf` 10× slower, 48 µs against 4.6).
+pub(crate) fn interruptible<T, W>(py: Python<'_>, units: usize, work: W) -> PyResult<T>
 where
     T: Send,
     W: FnOnce(&AtomicBool) -> T + Send,
 {
     let cancel = AtomicBool::new(false);
+    if units <= rayon::current_num_threads() {
+        return Ok(py.detach(|| work(&cancel)));
+    }
     std::thread::scope(|scope| {
         let (done, finished) = std::sync::mpsc::channel::<()>();
         // (a receiver is not Sync; the waits below run without the GIL on this thread)
@@ -360,13 +381,18 @@ pub(crate) fn directions(
 
 /// `f(j)` for every element `j` of the broadcast `shape` (C order), in parallel for large arrays
 /// with the GIL released, as a float64 array (the error of the first failing element otherwise):
-/// the body of every function with one value per element.
-pub(crate) fn map_elements<F>(py: Python<'_>, shape: &[usize], f: F) -> PyResult<Py<PyAny>>
+/// the body of every function with one value per element; `cheap` as in [`units`].
+pub(crate) fn map_elements<F>(
+    py: Python<'_>,
+    shape: &[usize],
+    cheap: bool,
+    f: F,
+) -> PyResult<Py<PyAny>>
 where
     F: Fn(usize) -> Result<f64, pitted::Error> + Sync,
 {
     let n: usize = shape.iter().product();
-    let out = interruptible(py, |cancel| {
+    let out = interruptible(py, units(n, cheap), |cancel| {
         evaluate(
             n,
             1,

@@ -231,7 +231,7 @@ pub(crate) fn brdf_impl(
             }
             _ => None,
         };
-        let out = interruptible(py, |cancel| {
+        let out = interruptible(py, units(n, !spec.method.is_stochastic()), |cancel| {
             evaluate(
                 n,
                 k,
@@ -428,7 +428,7 @@ pub(crate) fn brdf_local<'py>(
         }
         Direction::new(x.hypot(y).atan2(z), y.atan2(x)).ok()
     };
-    let out = interruptible(py, |cancel| {
+    let out = interruptible(py, units(n, !spec.method.is_stochastic()), |cancel| {
         evaluate(
             n,
             1,

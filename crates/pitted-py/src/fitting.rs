@@ -80,7 +80,7 @@ impl NativeFit {
         let model = self.fit.model().map_err(value_error)?;
         let angles = [&theta_i, &phi_i, &theta_o, &phi_o];
         broadcast_directions(angles, &[], |shape, ops| {
-            map_elements(py, shape, |j| {
+            map_elements(py, shape, true, |j| {
                 let (i, e) = directions(ops, j, degrees)?;
                 Ok(model.checked_eval(&i, &e)?.total)
             })
@@ -145,7 +145,7 @@ pub(crate) fn fit_many_native(
     }
     let sets: Vec<Vec<Measurement>> = datasets.iter().map(|d| d.data.clone()).collect();
     // one fit per (set, model) job, as `fit_many` does, so that Ctrl-C stops between fits
-    let results = interruptible(py, |cancel| {
+    let results = interruptible(py, sets.len() * kinds.len(), |cancel| {
         use rayon::prelude::*;
         let jobs: Vec<(usize, usize)> = (0..sets.len())
             .flat_map(|d| (0..kinds.len()).map(move |m| (d, m)))

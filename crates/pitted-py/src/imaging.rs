@@ -502,7 +502,8 @@ impl PyTextureRenderer {
         let band_rows = ((1usize << 16) / rect.width.max(1))
             .max(4 * rayon::current_num_threads())
             .clamp(1, rect.height.max(1));
-        let (stats, pixels) = interruptible(py, |cancel| {
+        // (the bands run one after another, each on every thread: always worth a thread)
+        let (stats, pixels) = interruptible(py, usize::MAX, |cancel| {
             let mut stats = RenderStats::default();
             let mut pixels = Vec::new();
             let (mut y, end) = (rect.y, rect.y + rect.height);

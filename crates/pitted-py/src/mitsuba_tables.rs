@@ -48,7 +48,7 @@ fn glossy_lobe_single<'py>(
     let fixed = Glossy::new(surface.clone()).with_fixed_rule();
     let pairs = direction_pairs(theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?)?;
     // (a table's fill takes up to a minute: Ctrl-C stops it between entries)
-    let out: Vec<f64> = interruptible(py, |cancel| {
+    let out: Vec<f64> = interruptible(py, pairs.len(), |cancel| {
         pairs
             .par_iter()
             .map(|(i, e)| match tol {
@@ -145,7 +145,7 @@ fn glossy_one_body_correction<'py>(
     // validates the parameters with the core's messages
     glossy_surface(aperture, 0.5, 1.0, (1.0, roughness, ior))?;
     let pairs = direction_pairs(theta_i.as_slice()?, theta_o.as_slice()?, dphi.as_slice()?)?;
-    let out: Vec<f64> = interruptible(py, |cancel| {
+    let out: Vec<f64> = interruptible(py, pairs.len(), |cancel| {
         let lobe = LobeAlbedo::new(roughness, ior);
         let table = LandingTable::new(aperture, roughness, ior, &lobe);
         pairs

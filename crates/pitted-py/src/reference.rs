@@ -23,7 +23,7 @@ directions_function! {
         };
         let extra = [("albedo", albedo.as_array()), ("sigma", sigma.as_array())];
         broadcast_directions(angles, &extra, |shape, ops| {
-            map_elements(py, shape, |j| {
+            map_elements(py, shape, true, |j| {
                 let model = OrenNayar::new(ops[4].at(j), angle(ops[5].at(j), degrees), variant)?;
                 let (i, e) = directions(ops, j, degrees)?;
                 Ok(model.checked_eval(&i, &e)?.total)
@@ -41,7 +41,7 @@ directions_function! {
         let albedo = or_one(py, albedo)?;
         let extra = [("albedo", albedo.as_array())];
         broadcast_directions(angles, &extra, |shape, ops| {
-            map_elements(py, shape, |j| {
+            map_elements(py, shape, true, |j| {
                 let model = Lambert::new(ops[4].at(j))?;
                 let (i, e) = directions(ops, j, degrees)?;
                 Ok(model.checked_eval(&i, &e)?.total)
