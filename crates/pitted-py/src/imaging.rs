@@ -199,7 +199,9 @@ pub(crate) struct PyTextonRenderer {
 impl PyTextonRenderer {
     /// Renders the image: a dict of numpy arrays and statistics.
     fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let t = py.detach(|| self.renderer.render());
+        // (one thread renders a texton row by row: Ctrl-C stops it between rows)
+        let t = interruptible(py, usize::MAX, |cancel| self.renderer.render_unless(cancel))?
+            .expect("a texton render is cancelled only by a signal, which returned above");
         let (w, h, nc) = (t.width(), t.height(), t.channels());
         let d = PyDict::new(py);
         d.set_item(

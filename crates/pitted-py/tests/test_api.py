@@ -478,6 +478,10 @@ def test_regression_ctrl_c_interrupts_a_long_evaluation():
         "texture(lay, 30, 0, 0, 0, width=4096, height=4096, samples_per_pixel=64, "
         "keep_pixels=False)")
     assert waited < 5.0, waited
+    # a texton (one thread, row by row; 2048² pixels × 256 samples: minutes)
+    waited = _interrupted_after(
+        "texton(30, 0, 0, 0, width=2048, height=2048, samples_per_pixel=256)")
+    assert waited < 5.0, waited
     # a Mitsuba glossy lobe table's fill at the sharpest grid (20–50 s)
     waited = _interrupted_after("mitsuba._fill_lobe_table(30.0, 0.02, 1.5, (193, 145, 97))")
     assert waited < 5.0, waited

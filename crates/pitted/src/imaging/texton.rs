@@ -12,6 +12,7 @@ use super::shading::{shade_pixel, ImageMapping, Locate, PixelSums, Shader};
 use super::{PixelClass, Projection, Scene, Strata};
 use crate::error::Error;
 use crate::pit::Pit;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The largest texton side, pixels.
 pub const MAX_TEXTON_SIDE: usize = 8192;
@@ -151,11 +152,25 @@ impl TextonRenderer {
     /// (column, row); `histogram`, when given, collects the sample radiances on the way.
     fn for_each_pixel(
         &self,
-        mut histogram: Option<&mut RadianceHistogram>,
+        histogram: Option<&mut RadianceHistogram>,
         mut each: impl FnMut(usize, usize, PixelSums),
     ) {
+        self.for_each_pixel_unless(&AtomicBool::new(false), histogram, &mut each);
+    }
+
+    /// [`Self::for_each_pixel`] until `cancel` is set (checked before every row); whether it ran to
+    /// the end.
+    fn for_each_pixel_unless(
+        &self,
+        cancel: &AtomicBool,
+        mut histogram: Option<&mut RadianceHistogram>,
+        each: &mut impl FnMut(usize, usize, PixelSums),
+    ) -> bool {
         let locate = self.locator();
         for row in 0..self.settings.height {
+            if cancel.load(Ordering::Relaxed) {
+                return false;
+            }
             for col in 0..self.settings.width {
                 let p = shade_pixel(
                     &self.shader,
@@ -169,10 +184,18 @@ impl TextonRenderer {
                 each(col, row, p);
             }
         }
+        true
     }
 
     /// Renders the image.
     pub fn render(&self) -> Texton {
+        self.render_unless(&AtomicBool::new(false))
+            .expect("a render that cannot be cancelled ends")
+    }
+
+    /// Renders the image, or returns `None` once `cancel` is set (checked before every row): for
+    /// front ends that stop on a signal (Python's Ctrl-C).
+    pub fn render_unless(&self, cancel: &AtomicBool) -> Option<Texton> {
         let (w, h) = (self.settings.width, self.settings.height);
         let nc = self.shader.channel_count();
         let spp = self.strata.count();
@@ -180,7 +203,7 @@ impl TextonRenderer {
         let mut single = vec![0f32; w * h * nc];
         let mut class_counts = vec![[0u16; 3]; w * h];
         let mut stats = TextonStats::default();
-        self.for_each_pixel(None, |col, row, p| {
+        let finished = self.for_each_pixel_unless(cancel, None, &mut |col, row, p| {
             let k = row * w + col;
             let mean = p.mean(&self.shader, spp);
             let mean_single = p.mean_single(&self.shader, spp);
@@ -202,8 +225,11 @@ impl TextonRenderer {
             let lum = self.shader.channels.luminance(&mean);
             stats.max_pixel_luminance = stats.max_pixel_luminance.max(lum);
         });
+        if !finished {
+            return None;
+        }
         let stats_cavity = stats.classes[1] + stats.classes[2];
-        Texton {
+        Some(Texton {
             width: w,
             height: h,
             channels: nc,
@@ -218,7 +244,7 @@ impl TextonRenderer {
             orifice_radius: self.pit.orifice_radius(),
             field_stderr: self.shader.field_stderr(),
             resolves_lobe: self.shader.traces_enough(stats_cavity),
-        }
+        })
     }
 
     /// The area-weighted histogram of the sample radiances (luminance for colour). With an automatic
