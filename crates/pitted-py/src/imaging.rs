@@ -178,15 +178,20 @@ pub(crate) fn histogram<'py>(
                 ));
             }
             let r = &t.get().renderer;
-            py.detach(|| r.histogram(&spec))
+            interruptible(py, usize::MAX, |cancel| r.histogram_unless(&spec, cancel))?
         }
         Renderer::Texture(t) => {
             let r = &t.get().renderer;
             let rect = window.map(|(x, y, w, h)| PixelRect::new(x, y, w, h));
-            py.detach(|| r.histogram(rect, &spec))
+            interruptible(py, usize::MAX, |cancel| {
+                r.histogram_unless(rect, &spec, cancel)
+            })?
         }
     };
-    histogram_dict(py, &hist.map_err(value_error)?)
+    let hist = hist
+        .map_err(value_error)?
+        .expect("a histogram is cancelled only by a signal, which returned above");
+    histogram_dict(py, &hist)
 }
 
 /// A validated texton set-up (the Python `pitted.texton` / `pitted.texton_histogram` use it).

@@ -482,6 +482,12 @@ def test_regression_ctrl_c_interrupts_a_long_evaluation():
     waited = _interrupted_after(
         "texton(30, 0, 0, 0, width=2048, height=2048, samples_per_pixel=256)")
     assert waited < 5.0, waited
+    # the histograms (two renderings each with an automatic range)
+    for call in ("texton_histogram(30, 0, 0, 0, width=2048, height=2048, samples_per_pixel=256)",
+                 "texture_histogram(lay, 30, 0, 0, 0, width=4096, height=4096, "
+                 "samples_per_pixel=64)"):
+        waited = _interrupted_after(call)
+        assert waited < 5.0, (call, waited)
     # a Mitsuba glossy lobe table's fill at the sharpest grid (20–50 s)
     waited = _interrupted_after("mitsuba._fill_lobe_table(30.0, 0.02, 1.5, (193, 145, 97))")
     assert waited < 5.0, waited

@@ -149,18 +149,9 @@ impl TextonRenderer {
     }
 
     /// Shades every pixel in raster order and hands each one's sums to `each` with its
-    /// (column, row); `histogram`, when given, collects the sample radiances on the way.
+    /// (column, row); `histogram`, when given, collects the sample radiances on the way. Stops
+    /// once `cancel` is set (checked before every row); returns whether it ran to the end.
     fn for_each_pixel(
-        &self,
-        histogram: Option<&mut RadianceHistogram>,
-        mut each: impl FnMut(usize, usize, PixelSums),
-    ) {
-        self.for_each_pixel_unless(&AtomicBool::new(false), histogram, &mut each);
-    }
-
-    /// [`Self::for_each_pixel`] until `cancel` is set (checked before every row); whether it ran to
-    /// the end.
-    fn for_each_pixel_unless(
         &self,
         cancel: &AtomicBool,
         mut histogram: Option<&mut RadianceHistogram>,
@@ -203,7 +194,7 @@ impl TextonRenderer {
         let mut single = vec![0f32; w * h * nc];
         let mut class_counts = vec![[0u16; 3]; w * h];
         let mut stats = TextonStats::default();
-        let finished = self.for_each_pixel_unless(cancel, None, &mut |col, row, p| {
+        let finished = self.for_each_pixel(cancel, None, &mut |col, row, p| {
             let k = row * w + col;
             let mean = p.mean(&self.shader, spp);
             let mean_single = p.mean_single(&self.shader, spp);
@@ -250,29 +241,44 @@ impl TextonRenderer {
     /// The area-weighted histogram of the sample radiances (luminance for colour). With an automatic
     /// range this renders twice (once for the largest sample).
     pub fn histogram(&self, spec: &HistogramSpec) -> Result<RadianceHistogram, Error> {
+        Ok(self
+            .histogram_unless(spec, &AtomicBool::new(false))?
+            .expect("a histogram that cannot be cancelled ends"))
+    }
+
+    /// [`TextonRenderer::histogram`], or `Ok(None)` once `cancel` is set (checked before every row
+    /// of each rendering).
+    pub fn histogram_unless(
+        &self,
+        spec: &HistogramSpec,
+        cancel: &AtomicBool,
+    ) -> Result<Option<RadianceHistogram>, Error> {
         spec.validate()?;
         let largest = match spec.range {
             Some(_) => 0.0,
-            None => self.largest_sample(spec.include_plane),
+            None => match self.largest_sample(spec.include_plane, cancel) {
+                Some(m) => m,
+                None => return Ok(None),
+            },
         };
         let mut hist = spec.empty(largest)?;
-        self.for_each_pixel(Some(&mut hist), |_, _, _| {});
-        Ok(hist)
+        let finished = self.for_each_pixel(cancel, Some(&mut hist), &mut |_, _, _| {});
+        Ok(finished.then_some(hist))
     }
 
     /// The largest sample radiance (luminance) over the cavity, and over the plane too when
-    /// `include_plane` and the image shows some plane.
-    fn largest_sample(&self, include_plane: bool) -> f64 {
+    /// `include_plane` and the image shows some plane; `None` once `cancel` is set.
+    fn largest_sample(&self, include_plane: bool, cancel: &AtomicBool) -> Option<f64> {
         let mut max = 0.0f64;
         let mut plane_seen = false;
-        self.for_each_pixel(None, |_, _, p| {
+        let finished = self.for_each_pixel(cancel, None, &mut |_, _, p| {
             max = max.max(p.max_cavity_luminance);
             plane_seen |= p.classes[0] > 0;
         });
         if include_plane && plane_seen {
             max = max.max(self.shader.channels.luminance(&self.shader.plane));
         }
-        max
+        finished.then_some(max)
     }
 }
 

@@ -17,6 +17,7 @@ use super::{PixelClass, PixelRect, Projection, Scene, Strata};
 use crate::brdf::{Brdf, Exact};
 use crate::error::Error;
 use crate::geometry::Direction;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The largest texture side, pixels.
 pub const MAX_TEXTURE_SIDE: usize = 1 << 17;
@@ -497,6 +498,19 @@ impl TextureRenderer {
         histogram: Option<&RadianceHistogram>,
         progress: &mut dyn FnMut(usize),
     ) -> Result<(RenderStats, Option<RadianceHistogram>), Error> {
+        Ok(self
+            .scan_unless(rect, histogram, progress, &AtomicBool::new(false))?
+            .expect("a scan that cannot be cancelled ends"))
+    }
+
+    /// [`TextureRenderer::scan`], or `Ok(None)` once `cancel` is set (checked before every band).
+    fn scan_unless(
+        &self,
+        rect: PixelRect,
+        histogram: Option<&RadianceHistogram>,
+        progress: &mut dyn FnMut(usize),
+        cancel: &AtomicBool,
+    ) -> Result<Option<(RenderStats, Option<RadianceHistogram>)>, Error> {
         rect.check_inside(self.settings.width, self.settings.height)?;
         let band_rows = (1 << 20) / rect.width.max(1);
         let band_rows = band_rows.clamp(1, 256);
@@ -504,6 +518,9 @@ impl TextureRenderer {
         let mut hist = histogram.cloned();
         let mut y = rect.y;
         while y < rect.y + rect.height {
+            if cancel.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
             let rows = band_rows.min(rect.y + rect.height - y);
             let band =
                 self.render_window(PixelRect::new(rect.x, y, rect.width, rows), histogram)?;
@@ -514,7 +531,7 @@ impl TextureRenderer {
             y += rows;
             progress(y - rect.y);
         }
-        Ok((stats, hist))
+        Ok(Some((stats, hist)))
     }
 
     /// The area-weighted radiance histogram of a rectangle (the whole image when `None`); with an
@@ -524,19 +541,33 @@ impl TextureRenderer {
         rect: Option<PixelRect>,
         spec: &HistogramSpec,
     ) -> Result<RadianceHistogram, Error> {
+        Ok(self
+            .histogram_unless(rect, spec, &AtomicBool::new(false))?
+            .expect("a histogram that cannot be cancelled ends"))
+    }
+
+    /// [`TextureRenderer::histogram`], or `Ok(None)` once `cancel` is set (checked before every
+    /// band of each scan): for front ends that stop on a signal (Python's Ctrl-C).
+    pub fn histogram_unless(
+        &self,
+        rect: Option<PixelRect>,
+        spec: &HistogramSpec,
+        cancel: &AtomicBool,
+    ) -> Result<Option<RadianceHistogram>, Error> {
         spec.validate()?;
         let rect =
             rect.unwrap_or_else(|| PixelRect::new(0, 0, self.settings.width, self.settings.height));
         let largest = match spec.range {
             Some(_) => 0.0,
-            None => {
-                let (stats, _) = self.scan(rect, None, &mut |_| {})?;
-                self.largest_sample(&stats, spec.include_plane)
-            }
+            None => match self.scan_unless(rect, None, &mut |_| {}, cancel)? {
+                Some((stats, _)) => self.largest_sample(&stats, spec.include_plane),
+                None => return Ok(None),
+            },
         };
         let empty = spec.empty(largest)?;
-        let (_, hist) = self.scan(rect, Some(&empty), &mut |_| {})?;
-        Ok(hist.unwrap_or(empty))
+        Ok(self
+            .scan_unless(rect, Some(&empty), &mut |_| {}, cancel)?
+            .map(|(_, hist)| hist.unwrap_or(empty)))
     }
 
     fn render_row(
