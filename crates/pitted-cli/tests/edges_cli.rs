@@ -56,6 +56,28 @@ fn divergence_is_an_error_and_a_batch_row_of_inf() {
                 1,
                 "diverges",
             ),
+            // issue 15: the glossy model printed 2.2e15 there (its cubatures lift the directions)
+            (
+                "brdf --theta-i 90 --theta-o 90 --specular 0.5",
+                1,
+                "the BRDF diverges",
+            ),
+            (
+                "brdf --theta-i 90 --theta-o 90 --phi-o 179 --specular 1e-12",
+                1,
+                "the BRDF diverges",
+            ),
+            // forward along the horizon the tracers reached no wall point: 0 ± 0
+            (
+                "brdf --theta-i 90 --theta-o 90 --phi-o 180 --method pathtrace",
+                1,
+                "directions must have one above the horizon (θ < 90°) for path tracing",
+            ),
+            (
+                "brdf --theta-i 90 --theta-o 90 --phi-o 180 --method pathtrace --specular 0.5",
+                1,
+                "directions must have one above the horizon (θ < 90°) for path tracing",
+            ),
         ],
     );
     let dir = std::env::temp_dir().join(format!("pitted-edges-{}", std::process::id()));

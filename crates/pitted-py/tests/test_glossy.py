@@ -92,6 +92,13 @@ def test_regression_glossy_albedo_finishes_and_keeps_the_planes_reflection():
         pitted.albedo(30.0, specular=0.5, integrate=True, tolerance=1e-9)
 
 
+def test_regression_glossy_walls_diverge_at_the_horizon_as_matte_ones_do():
+    # issue 15: the glossy model returned 2.2e15 where the matte one raises (θi = θo = 90°, Δφ < 180°)
+    for kw in (dict(), dict(specular=0.5), dict(specular=1e-12)):
+        with pytest.raises(ValueError, match="the BRDF diverges"):
+            pitted.brdf(90, 0, 90, 0, **kw)
+
+
 def test_regression_shallow_glossy_pits_are_refused():
     # issue 15: below ~1e-8 rad the glossy pit's lobe was lost to rounding (the body's value alone)
     with pytest.raises(ValueError, match="aperture must be in"):

@@ -188,6 +188,53 @@ fn regression_path_tracing_refuses_a_lobe_too_sharp_for_its_paths() {
     }
 }
 
+/// Issue 15, the horizon: with both directions at θ = 90° and Δφ < 180° the matte pit diverges
+/// (MATH.md §9) and its models say so, but the glossy model, whose cubatures lift a direction to
+/// cos θ = 1e-5, printed 2.2e15 sr⁻¹ (4.4e15 at s = 1e-12, where the matte model reports the
+/// divergence). The path tracers gave 0 ± 0 with both directions at the horizon (the exact limit
+/// is finite at Δφ = 180°) and the glossy one 0 ± 0 with the source alone there (820 sr⁻¹).
+#[test]
+fn regression_the_glossy_model_diverges_where_the_matte_one_does() {
+    use pitted::Error;
+    let horizon = |phi: f64| (dir(90.0, 0.0), dir(90.0, phi));
+    for (s, alpha) in [(1e-12, 0.2), (0.5, 0.2), (1.0, 0.0), (0.5, 0.02)] {
+        let model = Glossy::new(glossy(0.7, 60.0, 1.0, s, alpha));
+        for phi in [0.0, 90.0, 179.9] {
+            let (i, e) = horizon(phi);
+            assert!(
+                matches!(model.checked_eval(&i, &e), Err(Error::Diverges { .. })),
+                "s {s} α {alpha} Δφ {phi}"
+            );
+        }
+        // forward along the horizon the value is finite, and near it it follows the matte one
+        let (i, e) = horizon(180.0);
+        assert!(model.checked_eval(&i, &e).unwrap().total.is_finite());
+    }
+    let (i, e) = (dir(90.0, 0.0), dir(89.99, 0.0));
+    let matte = Exact::new(glossy(0.7, 60.0, 1.0, 0.0, 0.2).surface().clone()).eval(&i, &e);
+    let nearly = Glossy::new(glossy(0.7, 60.0, 1.0, 1e-12, 0.2)).eval(&i, &e);
+    assert!((nearly.total - matte.total).abs() <= 1e-9 * matte.total);
+    // the tracers: the source alone at the horizon traced from the view by reciprocity; both
+    // there refused
+    let g = glossy(0.7, 90.0, 1.0, 0.5, 0.2);
+    let want = Glossy::new(g.clone()).eval(&i, &e).total;
+    let pt = GlossyPathTrace::new(g.clone(), 100_000, 3).unwrap();
+    let est = pt.estimate(&i, &e);
+    let z = (est.single + est.multiple - want) / est.total_stderr;
+    assert!(z.abs() < 4.0, "{est:?} vs {want} (z {z:.1})");
+    let (i, e) = horizon(180.0);
+    for tracer in [
+        Box::new(pt) as Box<dyn Brdf>,
+        Box::new(pitted::PathTrace::new(g.surface().clone(), 1000, 1).unwrap()),
+    ] {
+        let err = tracer.checked_eval(&i, &e).unwrap_err().to_string();
+        assert!(
+            err.contains("directions must have one above the horizon"),
+            "{err}"
+        );
+    }
+}
+
 #[test]
 fn single_scattering_is_reciprocal() {
     let g = glossy(0.6, 70.0, 1.0, 0.7, 0.25);

@@ -117,6 +117,27 @@ impl Brdf for PathTrace {
         v
     }
     fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
-        super::check_divergence(&self.surface, incident, exitant, super::Effects::default())
+        super::check_divergence(&self.surface, incident, exitant, super::Effects::default())?;
+        check_one_above_horizon(&self.surface, incident, exitant)
     }
+}
+
+/// The path tracers' limit at the horizon: with both directions at θ = 90° (and Δφ = 180°, where
+/// the value is finite) no path reaches a wall point both lit and seen, and the tracers printed
+/// 0 ± 0 sr⁻¹ where the exact model's limit is 0.159 (matte, ρ 1). A surface without pits is
+/// the plane's value, which the tracers give exactly.
+pub(crate) fn check_one_above_horizon(
+    surface: &Surface,
+    incident: &Direction,
+    exitant: &Direction,
+) -> Result<(), Error> {
+    use std::f64::consts::FRAC_PI_2;
+    if surface.coverage() > 0.0 && incident.theta() >= FRAC_PI_2 && exitant.theta() >= FRAC_PI_2 {
+        return Err(Error::invalid(
+            "directions",
+            "must have one above the horizon (θ < 90°) for path tracing: with both at 90° no \
+             path reaches a wall point (the exact method gives the limit)",
+        ));
+    }
+    Ok(())
 }

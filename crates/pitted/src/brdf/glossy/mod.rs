@@ -237,6 +237,17 @@ impl Brdf for Glossy {
         BrdfValue::from_parts(single, multiple)
     }
     fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+        // Where the matte pit diverges (both directions at the horizon, Δφ < 180°, MATH.md §9)
+        // so does the glossy one: the lit and visible region's width ∝ cos θ against the
+        // 1/(cos θi cos θo), with a body or a lobe of bounded D G1 G1 on it. The cubatures, which
+        // lift a direction to cos θ = 1e-5, gave 2.2e15 there (4.4e15 at s = 1e-12, where the
+        // matte model reports the divergence).
+        crate::brdf::check_divergence(
+            &self.surface.surface,
+            incident,
+            exitant,
+            crate::brdf::Effects::default(),
+        )?;
         // Only a mirror wall focuses: its chord families meet on the retro-reflection caustic.
         let wall = &self.surface.wall;
         if wall.roughness() == 0.0

@@ -14,7 +14,7 @@ use crate::error::{format_number, Error};
 use crate::geometry::{sphere_exit, Direction, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// A path-traced estimate of a glossy surface's BRDF with the standard errors of its parts, sr⁻¹.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -122,6 +122,14 @@ impl GlossyPathTrace {
 
     /// The estimate with its parts and standard errors.
     pub fn estimate(&self, incident: &Direction, exitant: &Direction) -> GlossyEstimate {
+        // A source exactly at the horizon lights no wall point a path can reach (cos θi = 6e-17:
+        // the estimate was 0 ± 0 where the exact model gives 820 sr⁻¹ at θi 90°, θo 89.99°);
+        // by reciprocity the view then runs from it instead, as the matte tracer's always does.
+        let (incident, exitant) = if incident.theta() >= FRAC_PI_2 && exitant.theta() < FRAC_PI_2 {
+            (exitant, incident)
+        } else {
+            (incident, exitant)
+        };
         let view = self.view(incident, exitant);
         let (cov, i, e) = (self.surface.surface().coverage(), view.i, view.e);
         let flat = super::single::flat_wall(&view.wall, incident, exitant);
@@ -297,6 +305,16 @@ impl Brdf for GlossyPathTrace {
         let mut v = BrdfValue::from_parts(est.single, est.multiple);
         v.stderr = Some(est.total_stderr);
         v
+    }
+    fn domain(&self, incident: &Direction, exitant: &Direction) -> Result<(), Error> {
+        // the exact model's divergence at the horizon (the tracer divided by cos θi = 6e-17)
+        crate::brdf::check_divergence(
+            self.surface.surface(),
+            incident,
+            exitant,
+            crate::brdf::Effects::default(),
+        )?;
+        crate::brdf::pathtrace::check_one_above_horizon(self.surface.surface(), incident, exitant)
     }
 }
 
